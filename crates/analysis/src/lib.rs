@@ -1,0 +1,1 @@
+//! Analysis of saved piles (see ARCHITECTURE.md).

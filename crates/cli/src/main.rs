@@ -1,0 +1,5 @@
+//! forcechain command-line interface.
+
+fn main() {
+    println!("forcechain {}", env!("CARGO_PKG_VERSION"));
+}

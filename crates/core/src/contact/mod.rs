@@ -1,0 +1,13 @@
+//! Contact laws between two bodies: one law per file, named after the law.
+//!
+//! * [`normal`]: Hertz elastic normal force, computed from the overlap directly.
+//! * [`damping`]: viscous normal damping (Tsuji form) or none.
+//! * [`tangential`]: the tangential laws (`mindlin-deresiewicz`,
+//!   `mindlin-no-slip`, `linear-coulomb`), each with its own per-contact history.
+//!
+//! The laws are pure functions of their inputs and of a small `Copy` history
+//! owned by the caller (the engine's contact table).
+
+pub mod damping;
+pub mod normal;
+pub mod tangential;

@@ -1,0 +1,19 @@
+//! # forcechain-core
+//!
+//! The engine of forcechain: contact mechanics of elastic spheres with coplanar
+//! centres (Hertz normal force, Mindlin–Deresiewicz tangential force with full
+//! loading history) and, on top of it, the DEM time stepper. This crate does no
+//! I/O and knows nothing about TOML, CSV or plotting: see `ARCHITECTURE.md`.
+//!
+//! Units are SI throughout. Motion is two-dimensional (x horizontal, y up) but
+//! mass, inertia and contact mechanics are those of 3D spheres.
+
+pub mod contact;
+pub mod material;
+
+pub use contact::normal::{hertz, NormalForce};
+pub use contact::tangential::{
+    LinearCoulomb, LinearHistory, MdHistory, MindlinDeresiewicz, MindlinNoSlip, NoSlipHistory,
+    TangentialForce, TangentialInput, TangentialLaw,
+};
+pub use material::{Body, Material, PairParams};
