@@ -9,11 +9,22 @@
 //! mass, inertia and contact mechanics are those of 3D spheres.
 
 pub mod contact;
+pub mod deposit;
+pub mod domain;
 pub mod material;
+pub mod neighbor;
+pub mod particles;
+pub mod snapshot;
+pub mod stop;
+pub mod timestep;
+pub mod world;
 
-pub use contact::normal::{hertz, NormalForce};
+pub use contact::normal::{self as normal, hertz, NormalForce};
 pub use contact::tangential::{
     LinearCoulomb, LinearHistory, MdHistory, MindlinDeresiewicz, MindlinNoSlip, NoSlipHistory,
     TangentialForce, TangentialInput, TangentialLaw,
 };
+pub use domain::{Domain, Floor};
 pub use material::{Body, Material, PairParams};
+pub use particles::{GrainInit, Particles};
+pub use world::{Diagnostics, Settings, World, WorldState};

@@ -9,7 +9,7 @@
 //! * m* = m_i m_j / (m_i + m_j)
 
 /// Elastic and frictional properties of one material.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Material {
     /// Density ρ (kg/m³).
     pub density: f64,

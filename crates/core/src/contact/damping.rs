@@ -30,7 +30,7 @@
 use crate::material::PairParams;
 
 /// How the normal contact dissipates energy.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum NormalDamping {
     /// Purely elastic normal contact.
     None,

@@ -10,4 +10,5 @@
 
 pub mod damping;
 pub mod normal;
+pub mod table;
 pub mod tangential;

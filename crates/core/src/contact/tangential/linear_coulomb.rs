@@ -21,7 +21,7 @@ pub struct LinearCoulomb {
 }
 
 /// History of `linear-coulomb`: the tangential force alone.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LinearHistory {
     /// Tangential force T (N), signed like the displacement.
     pub force: f64,

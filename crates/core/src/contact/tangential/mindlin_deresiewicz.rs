@@ -33,7 +33,7 @@ use super::{coulomb, positive, TangentialForce, TangentialInput, TangentialLaw};
 pub struct MindlinDeresiewicz;
 
 /// Which branch of the hysteresis loop a contact is on.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[repr(u8)]
 pub enum Branch {
     /// k = 0: loading (virgin curve), |T| growing in the loading direction.
@@ -46,7 +46,7 @@ pub enum Branch {
 }
 
 /// History of one `mindlin-deresiewicz` contact: 4 × f64 + 2 bytes, 40 bytes with alignment.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MdHistory {
     /// Tangential force T (N), in the global t frame, signed like the displacement.
     pub force: f64,

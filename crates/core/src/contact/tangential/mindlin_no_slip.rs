@@ -11,7 +11,7 @@ use super::{coulomb, positive, TangentialForce, TangentialInput, TangentialLaw};
 pub struct MindlinNoSlip;
 
 /// History of `mindlin-no-slip`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct NoSlipHistory {
     /// Tangential force T (N), signed like the displacement.
     pub force: f64,

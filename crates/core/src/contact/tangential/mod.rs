@@ -71,7 +71,14 @@ pub struct TangentialForce {
 /// the law, so the call is static and inlined and the history has exact size.
 pub trait TangentialLaw: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// Per-contact memory; `Default` is a fresh (virgin) contact.
-    type History: Copy + Default + Send + Sync + PartialEq + std::fmt::Debug;
+    type History: Copy
+        + Default
+        + Send
+        + Sync
+        + PartialEq
+        + std::fmt::Debug
+        + serde::Serialize
+        + serde::de::DeserializeOwned;
 
     /// The law's name as used in configuration files.
     const NAME: &'static str;

@@ -1,0 +1,154 @@
+//! Stage one of configuration: the TOML file as serde structs, exactly as
+//! written (unknown keys are errors, absent keys are `None`).
+
+use serde::Deserialize;
+
+/// The whole file.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawConfig {
+    /// `[grains]`
+    pub grains: Option<RawGrains>,
+    /// `[[grain]]`
+    pub grain: Option<Vec<RawGrain>>,
+    /// `[material]`
+    pub material: Option<RawMaterial>,
+    /// `[contact]`
+    pub contact: Option<RawContact>,
+    /// `[domain]`
+    pub domain: Option<RawDomain>,
+    /// `[floor]`
+    pub floor: Option<RawFloor>,
+    /// `[time]`
+    pub time: Option<RawTime>,
+    /// `[output]`
+    pub output: Option<RawOutput>,
+}
+
+/// `[grains]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGrains {
+    /// Number of grains to deposit.
+    pub count: Option<i64>,
+    /// Diameter (m).
+    pub diameter: Option<f64>,
+    /// RNG seed.
+    pub seed: Option<i64>,
+    /// Lattice jitter (fraction of d).
+    pub jitter: Option<f64>,
+    /// CSV of explicit grains.
+    pub file: Option<String>,
+}
+
+/// One `[[grain]]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawGrain {
+    /// x (m).
+    pub x: f64,
+    /// y (m).
+    pub y: f64,
+    /// vx (m/s).
+    pub vx: Option<f64>,
+    /// vy (m/s).
+    pub vy: Option<f64>,
+    /// ω (rad/s).
+    pub omega: Option<f64>,
+    /// Radius (m); defaults to half of `[grains] diameter`.
+    pub radius: Option<f64>,
+    /// Fixed in space.
+    pub fixed: Option<bool>,
+}
+
+/// `[material]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMaterial {
+    /// ρ (kg/m³).
+    pub density: Option<f64>,
+    /// E (Pa).
+    pub youngs_modulus: Option<f64>,
+    /// ν.
+    pub poisson_ratio: Option<f64>,
+    /// μ.
+    pub friction: Option<f64>,
+    /// e.
+    pub restitution: Option<f64>,
+}
+
+/// `[contact]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawContact {
+    /// Tangential law name.
+    pub tangential: Option<String>,
+    /// η_t/η_n.
+    pub tangential_damping: Option<f64>,
+    /// k_t for linear-coulomb (N/m).
+    pub linear_stiffness: Option<f64>,
+    /// α_ref for linear-coulomb (m).
+    pub linear_reference_overlap: Option<f64>,
+    /// Damping convention: "tsuji" (default) or "tsuji-lammps2022".
+    pub damping: Option<String>,
+}
+
+/// `[domain]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDomain {
+    /// Periodic width (m); absent or 0 for no periodicity... must be set when periodic.
+    pub width: Option<f64>,
+    /// "flat", "rough" or "none".
+    pub floor: Option<String>,
+    /// g (m/s²).
+    pub gravity: Option<f64>,
+    /// Whether x is periodic (default true).
+    pub periodic: Option<bool>,
+}
+
+/// `[floor]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFloor {
+    /// Infinitely stiff.
+    pub rigid: Option<bool>,
+    /// E (Pa).
+    pub youngs_modulus: Option<f64>,
+    /// ν.
+    pub poisson_ratio: Option<f64>,
+    /// μ grain–floor.
+    pub friction: Option<f64>,
+}
+
+/// `[time]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTime {
+    /// Δt / T_R.
+    pub step_fraction: Option<f64>,
+    /// Simulated time limit (s).
+    pub max_time: Option<f64>,
+    /// "static" or "max_time".
+    pub stop: Option<String>,
+    /// KE threshold (× m g d per grain).
+    pub static_kinetic: Option<f64>,
+    /// Unbalanced force ratio threshold.
+    pub static_unbalanced: Option<f64>,
+    /// Window (simulated s).
+    pub static_window: Option<f64>,
+    /// Per-grain imbalance threshold (× m g).
+    pub static_max_imbalance: Option<f64>,
+    /// Steps between checks.
+    pub check_every: Option<i64>,
+}
+
+/// `[output]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawOutput {
+    /// Wall seconds between checkpoints.
+    pub checkpoint_every: Option<f64>,
+    /// Per-step trace files.
+    pub trace: Option<bool>,
+}

@@ -1,0 +1,76 @@
+//! Errors of the command line, each with its exit code.
+
+use std::path::PathBuf;
+
+/// Exit code for bad input: a configuration, a file or an argument.
+pub const EXIT_BAD_INPUT: i32 = 2;
+/// Exit code for a run that failed while running (I/O during a run).
+pub const EXIT_RUNTIME: i32 = 1;
+
+/// What went wrong, with the file and key that caused it.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// A file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// A configuration file is not valid TOML or has an unknown key or wrong type.
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message, with line and column.
+        message: String,
+    },
+    /// A key has a value out of its range.
+    #[error("{path}: key `{key}`: {message}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Dotted key path, e.g. `material.poisson_ratio`.
+        key: String,
+        /// What was expected and what was found.
+        message: String,
+    },
+    /// A run directory holds a checkpoint that cannot be used.
+    #[error("{path}: {message}")]
+    Checkpoint {
+        /// The checkpoint file.
+        path: PathBuf,
+        /// Why it was refused.
+        message: String,
+    },
+    /// Writing an output failed.
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The analysis failed.
+    #[error("{0}")]
+    Analysis(String),
+}
+
+impl CliError {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::Write { .. } => EXIT_RUNTIME,
+            _ => EXIT_BAD_INPUT,
+        }
+    }
+
+    /// A `CliError::Write` for `path`.
+    pub fn write(path: &std::path::Path, source: std::io::Error) -> Self {
+        CliError::Write {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}

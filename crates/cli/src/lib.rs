@@ -1,0 +1,8 @@
+//! The forcechain command line as a library: configuration, run loop,
+//! checkpoints and writers, so that commands can call each other in-process.
+
+pub mod checkpoint;
+pub mod config;
+pub mod error;
+pub mod output;
+pub mod run;

@@ -1,0 +1,111 @@
+//! VTK XML PolyData (ASCII) that ParaView opens directly.
+//!
+//! * grains.vtp: one vertex per grain with point data `radius`, `id`,
+//!   `velocity` (3 components), `omega`, `mass`. Use ParaView's Glyph filter
+//!   (sphere, scale by `radius`, factor 2... or 1 with a unit-radius sphere).
+//! * contacts.vtp: one line per contact between the two centres (the minimum
+//!   image of j, so lines never span the periodic box; to the contact point
+//!   for the floor), cell data `fn`, `ft`, `force` (= |F|) and `sliding`.
+
+use forcechain_core::snapshot::{ContactRow, GrainRow};
+use std::fmt::Write as _;
+
+fn data_array(out: &mut String, name: &str, comps: usize, values: impl Iterator<Item = f64>) {
+    let _ = write!(
+        out,
+        "<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"{comps}\" format=\"ascii\">"
+    );
+    for v in values {
+        let _ = write!(out, "{v} ");
+    }
+    out.push_str("</DataArray>\n");
+}
+
+fn int_array(out: &mut String, name: &str, values: impl Iterator<Item = usize>) {
+    let _ = write!(
+        out,
+        "<DataArray type=\"Int64\" Name=\"{name}\" format=\"ascii\">"
+    );
+    for v in values {
+        let _ = write!(out, "{v} ");
+    }
+    out.push_str("</DataArray>\n");
+}
+
+fn head(out: &mut String, points: usize, verts: usize, lines: usize) {
+    out.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\">\n<PolyData>\n");
+    let _ = writeln!(
+        out,
+        "<Piece NumberOfPoints=\"{points}\" NumberOfVerts=\"{verts}\" NumberOfLines=\"{lines}\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">"
+    );
+}
+
+const TAIL: &str = "</Piece>\n</PolyData>\n</VTKFile>\n";
+
+/// grains.vtp as a string.
+pub fn grains(rows: &[GrainRow]) -> String {
+    let mut s = String::new();
+    head(&mut s, rows.len(), rows.len(), 0);
+    s.push_str("<PointData Scalars=\"radius\">\n");
+    data_array(&mut s, "radius", 1, rows.iter().map(|g| g.radius));
+    int_array(&mut s, "id", rows.iter().map(|g| g.id));
+    data_array(
+        &mut s,
+        "velocity",
+        3,
+        rows.iter().flat_map(|g| [g.vx, g.vy, 0.0]),
+    );
+    data_array(&mut s, "omega", 1, rows.iter().map(|g| g.omega));
+    data_array(&mut s, "mass", 1, rows.iter().map(|g| g.mass));
+    s.push_str("</PointData>\n<Points>\n");
+    data_array(
+        &mut s,
+        "Points",
+        3,
+        rows.iter().flat_map(|g| [g.x, g.y, 0.0]),
+    );
+    s.push_str("</Points>\n<Verts>\n");
+    int_array(&mut s, "connectivity", 0..rows.len());
+    int_array(&mut s, "offsets", 1..=rows.len());
+    s.push_str("</Verts>\n");
+    s.push_str(TAIL);
+    s
+}
+
+/// contacts.vtp as a string; `width` is the periodic width (for the minimum image).
+pub fn contacts(grains: &[GrainRow], rows: &[ContactRow], width: Option<f64>) -> String {
+    let mut s = String::new();
+    head(&mut s, 2 * rows.len(), 0, rows.len());
+    s.push_str("<CellData Scalars=\"force\">\n");
+    data_array(&mut s, "fn", 1, rows.iter().map(|c| c.fn_));
+    data_array(&mut s, "ft", 1, rows.iter().map(|c| c.ft));
+    data_array(&mut s, "force", 1, rows.iter().map(|c| c.fn_.hypot(c.ft)));
+    data_array(
+        &mut s,
+        "sliding",
+        1,
+        rows.iter().map(|c| c.sliding as u8 as f64),
+    );
+    s.push_str("</CellData>\n<Points>\n");
+    let pts = rows.iter().flat_map(|c| {
+        let gi = &grains[c.i];
+        let (xj, yj) = if c.j < 0 {
+            (c.cx, c.cy)
+        } else {
+            let gj = &grains[c.j as usize];
+            let mut dx = gj.x - gi.x;
+            if let Some(w) = width {
+                dx -= w * (dx / w).round();
+            }
+            (gi.x + dx, gj.y)
+        };
+        [gi.x, gi.y, 0.0, xj, yj, 0.0]
+    });
+    data_array(&mut s, "Points", 3, pts);
+    s.push_str("</Points>\n<Lines>\n");
+    int_array(&mut s, "connectivity", 0..2 * rows.len());
+    int_array(&mut s, "offsets", (1..=rows.len()).map(|k| 2 * k));
+    s.push_str("</Lines>\n");
+    s.push_str(TAIL);
+    s
+}

@@ -1,0 +1,471 @@
+//! `forcechain run`: settle a pile from a configuration, with progress,
+//! checkpoints, resume and the output files.
+
+use crate::checkpoint::{self, Payload};
+use crate::config::RunSpec;
+use crate::error::CliError;
+use crate::output::{csv, vtp};
+use forcechain_core::contact::damping::{clamped_restitution_alpha, NormalDamping};
+use forcechain_core::contact::tangential::LinearStiffness;
+use forcechain_core::stop::{StaticRule, StaticTracker};
+use forcechain_core::timestep::{hertz_contact_time, rayleigh_time};
+use forcechain_core::{
+    Domain, Floor, LinearCoulomb, Material, MindlinDeresiewicz, MindlinNoSlip, PairParams,
+    Particles, Settings, TangentialLaw, World,
+};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde::{Deserialize, Serialize};
+use std::fs::{File, OpenOptions};
+use std::io::{BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Fewest steps per fastest expected collision before a warning.
+pub const MIN_STEPS_PER_COLLISION: f64 = 30.0;
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Output directory.
+    pub out: PathBuf,
+    /// Continue from DIR/checkpoint.bin.
+    pub resume: bool,
+    /// No progress bar, no warnings on stderr.
+    pub quiet: bool,
+    /// Stop (as if interrupted, checkpoint written) after this many steps in this
+    /// session: a testing aid, never changes the physics.
+    pub stop_after_steps: Option<u64>,
+}
+
+/// DIR/run.json.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time (s).
+    pub sim_time_s: f64,
+    /// Wall time over all sessions (s).
+    pub wall_time_s: f64,
+    /// Time step (s).
+    pub dt_s: f64,
+    /// Rayleigh time of the smallest grain (s).
+    pub rayleigh_time_s: f64,
+    /// Whether the `static` rule was met.
+    pub static_reached: bool,
+    /// "static", "max_time" or "interrupted".
+    pub stop_reason: String,
+    /// Kinetic energy of the mobile grains at the end (J).
+    #[serde(rename = "kinetic_energy_J")]
+    pub kinetic_energy_j: f64,
+    /// Mean kinetic energy per grain / (m g d) at the end.
+    pub kinetic_per_grain_mgd: f64,
+    /// Unbalanced force ratio at the end.
+    pub unbalanced_force_ratio: f64,
+    /// Worst |ΣF + mg|/(mg) of grains with ≥ 2 contacts at the end.
+    pub max_imbalance_mg: f64,
+    /// Grains (fixed floor grains included).
+    pub grains: usize,
+    /// Contacts in force at the end (grain–grain and floor).
+    pub contacts: usize,
+    /// Seed of the deposition.
+    pub seed: u64,
+    /// forcechain version.
+    pub version: String,
+    /// Mobile grain-steps per wall second over the whole run.
+    pub grain_steps_per_s: f64,
+    /// Estimated fastest collision speed (m/s): initial speed + free fall from the top.
+    pub fastest_collision_speed_m_s: f64,
+    /// Steps resolving the Hertz contact at that speed.
+    pub steps_per_fastest_collision: f64,
+    /// Threads of the force computation.
+    pub threads: usize,
+    /// The resolved configuration.
+    pub config: RunSpec,
+}
+
+/// Runs the configuration `spec`, writing into `opts.out`.
+pub fn run(spec: &RunSpec, opts: &RunOptions) -> Result<RunRecord, CliError> {
+    match spec.contact.tangential.as_str() {
+        "mindlin-no-slip" => run_law(MindlinNoSlip, spec, opts),
+        "linear-coulomb" => {
+            let stiffness = match spec.contact.linear_stiffness {
+                Some(k) => LinearStiffness::Fixed(k),
+                None => LinearStiffness::HertzAtOverlap(spec.contact.linear_reference_overlap),
+            };
+            run_law(LinearCoulomb { stiffness }, spec, opts)
+        }
+        _ => run_law(MindlinDeresiewicz, spec, opts),
+    }
+}
+
+/// Time step, Rayleigh time and the collision check of a configuration.
+pub struct Timing {
+    /// Δt (s).
+    pub dt: f64,
+    /// T_R of the smallest grain (s).
+    pub rayleigh: f64,
+    /// Estimated fastest collision speed (m/s).
+    pub v_max: f64,
+    /// Steps per contact at that speed.
+    pub steps_per_collision: f64,
+}
+
+/// Δt = step_fraction × T_R; the fastest collision is the largest initial speed
+/// plus free fall from the highest grain to the floor.
+pub fn timing(spec: &RunSpec, p: &Particles) -> Timing {
+    let m = spec.grain_material();
+    let r_min = p.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+    let rayleigh = rayleigh_time(r_min, &m);
+    let dt = spec.time.step_fraction * rayleigh;
+    let y_top = p.y.iter().cloned().fold(0.0, f64::max);
+    let v0 = (0..p.len())
+        .map(|i| p.vx[i].hypot(p.vy[i]))
+        .fold(0.0, f64::max);
+    let v_max = v0 + (2.0 * spec.domain.gravity * y_top.max(0.0)).sqrt();
+    let pair = PairParams::identical_spheres(r_min, m);
+    let steps_per_collision = if v_max > 0.0 {
+        hertz_contact_time(&pair, v_max) / dt
+    } else {
+        f64::INFINITY
+    };
+    Timing {
+        dt,
+        rayleigh,
+        v_max,
+        steps_per_collision,
+    }
+}
+
+/// Domain, settings and grains of a configuration.
+pub fn build(spec: &RunSpec) -> (Domain, Settings, Particles) {
+    let m = spec.grain_material();
+    let floor = match spec.domain.floor.as_str() {
+        "flat" => Floor::Flat(Material {
+            density: m.density,
+            youngs_modulus: if spec.floor.rigid {
+                f64::INFINITY
+            } else {
+                spec.floor.youngs_modulus
+            },
+            poisson_ratio: spec.floor.poisson_ratio,
+            friction: spec.floor.friction,
+        }),
+        "rough" => Floor::Rough,
+        _ => Floor::None,
+    };
+    let domain = Domain {
+        width: spec.domain.periodic.then_some(spec.domain.width),
+        floor,
+        gravity: spec.domain.gravity,
+    };
+    let particles = Particles::from_grains(&spec.initial_grains(), m.density);
+    let e = spec.material.restitution;
+    let damping = if e >= 1.0 {
+        NormalDamping::None
+    } else if spec.contact.damping == "tsuji-lammps2022" {
+        NormalDamping::TsujiReducedMass {
+            alpha: forcechain_core::contact::damping::tsuji_alpha(e),
+        }
+    } else {
+        NormalDamping::Tsuji {
+            alpha: clamped_restitution_alpha(e),
+        }
+    };
+    let t = timing(spec, &particles);
+    let settings = Settings {
+        dt: t.dt,
+        skin: 0.1 * spec.max_diameter(),
+        damping,
+        tangential_damping: spec.contact.tangential_damping,
+        material: m,
+    };
+    (domain, settings, particles)
+}
+
+/// The stop rule of a configuration.
+pub fn static_rule(spec: &RunSpec) -> StaticRule {
+    StaticRule {
+        kinetic: spec.time.static_kinetic,
+        unbalanced: spec.time.static_unbalanced,
+        max_imbalance: spec.time.static_max_imbalance,
+        window: spec.time.static_window,
+    }
+}
+
+struct Trace {
+    contacts: BufWriter<File>,
+    grains: BufWriter<File>,
+}
+
+impl Trace {
+    fn open(dir: &Path, resume_at: Option<(u64, u64)>) -> Result<Trace, CliError> {
+        let open =
+            |name: &str, len: Option<u64>, header: &str| -> Result<BufWriter<File>, CliError> {
+                let p = dir.join(name);
+                let mut f = OpenOptions::new()
+                    .create(true)
+                    .write(true)
+                    .truncate(len.is_none())
+                    .open(&p)
+                    .map_err(|e| CliError::write(&p, e))?;
+                match len {
+                    Some(l) => {
+                        f.set_len(l).map_err(|e| CliError::write(&p, e))?;
+                        f.seek(std::io::SeekFrom::End(0))
+                            .map_err(|e| CliError::write(&p, e))?;
+                    }
+                    None => writeln!(f, "{header}").map_err(|e| CliError::write(&p, e))?,
+                }
+                Ok(BufWriter::new(f))
+            };
+        Ok(Trace {
+            contacts: open(
+                "trace_contacts.csv",
+                resume_at.map(|r| r.0),
+                "t,i,j,overlap,fn,ft",
+            )?,
+            grains: open(
+                "trace_grains.csv",
+                resume_at.map(|r| r.1),
+                "t,id,x,y,vx,vy,omega",
+            )?,
+        })
+    }
+
+    fn record<L: TangentialLaw>(&mut self, w: &World<L>) -> std::io::Result<()> {
+        let t = w.time();
+        for c in w.contact_rows() {
+            writeln!(
+                self.contacts,
+                "{t},{},{},{},{},{}",
+                c.i, c.j, c.overlap, c.fn_, c.ft
+            )?;
+        }
+        let p = &w.particles;
+        for i in 0..p.len() {
+            writeln!(
+                self.grains,
+                "{t},{i},{},{},{},{},{}",
+                p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i]
+            )?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> std::io::Result<(u64, u64)> {
+        self.contacts.flush()?;
+        self.grains.flush()?;
+        Ok((
+            self.contacts.get_ref().metadata()?.len(),
+            self.grains.get_ref().metadata()?.len(),
+        ))
+    }
+}
+
+fn run_law<L: TangentialLaw>(
+    law: L,
+    spec: &RunSpec,
+    opts: &RunOptions,
+) -> Result<RunRecord, CliError> {
+    let dir = &opts.out;
+    std::fs::create_dir_all(dir).map_err(|e| CliError::write(dir, e))?;
+    let fingerprint = spec.fingerprint();
+    let (domain, settings, particles0) = build(spec);
+    let timing = timing(spec, &particles0);
+    let rule = static_rule(spec);
+
+    let (mut world, mut tracker, wall_before, trace_at, finished) = if opts.resume {
+        let c: Payload<L::History> = checkpoint::read(dir, fingerprint)?;
+        if c.law != L::NAME {
+            return Err(CliError::Checkpoint {
+                path: checkpoint::path(dir),
+                message: format!("written by law {}, configuration says {}", c.law, L::NAME),
+            });
+        }
+        let w = World::from_state(law, domain, settings, c.world);
+        let fin = c
+            .finished
+            .then(|| c.stop_reason.clone().unwrap_or_default());
+        (w, c.tracker, c.wall_time_s, Some(c.trace_bytes), fin)
+    } else {
+        let _ = std::fs::remove_file(checkpoint::path(dir));
+        (
+            World::new(law, domain, settings, particles0),
+            StaticTracker::default(),
+            0.0,
+            None,
+            None,
+        )
+    };
+
+    if !opts.quiet && timing.steps_per_collision < MIN_STEPS_PER_COLLISION {
+        eprintln!(
+            "warning: the fastest expected collision ({:.2} m/s) is resolved by only {:.1} steps \
+             (Δt = {:.3e} s = {} T_R); consider a smaller time.step_fraction",
+            timing.v_max, timing.steps_per_collision, timing.dt, spec.time.step_fraction
+        );
+    }
+
+    let mut trace = if spec.output.trace {
+        let mut t = Trace::open(dir, trace_at)?;
+        if trace_at.is_none() {
+            t.record(&world).map_err(|e| CliError::write(dir, e))?;
+        }
+        Some(t)
+    } else {
+        None
+    };
+
+    let max_steps = (spec.time.max_time / timing.dt).ceil() as u64;
+    let bar = if opts.quiet {
+        ProgressBar::with_draw_target(Some(max_steps), ProgressDrawTarget::hidden())
+    } else {
+        ProgressBar::new(max_steps)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise} ETA≤{eta_precise}] {bar:30} t = {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_position(world.step);
+
+    let start = Instant::now();
+    let mut last_ckpt = Instant::now();
+    let steps_at_start = world.step;
+    let mut stop_reason = finished;
+    let check_every = spec.time.check_every;
+    let save = |world: &World<L>,
+                tracker: &StaticTracker,
+                trace: &mut Option<Trace>,
+                fin: Option<&String>| {
+        let trace_bytes = match trace {
+            Some(t) => t.flush().map_err(|e| CliError::write(dir, e))?,
+            None => (0, 0),
+        };
+        checkpoint::write(
+            dir,
+            fingerprint,
+            &Payload {
+                law: L::NAME.to_string(),
+                world: world.state(),
+                tracker: *tracker,
+                wall_time_s: wall_before + start.elapsed().as_secs_f64(),
+                trace_bytes,
+                finished: fin.is_some(),
+                stop_reason: fin.cloned(),
+            },
+        )
+    };
+
+    while stop_reason.is_none() {
+        if world.step >= max_steps {
+            stop_reason = Some("max_time".into());
+            break;
+        }
+        if opts
+            .stop_after_steps
+            .is_some_and(|n| world.step - steps_at_start >= n)
+        {
+            save(&world, &tracker, &mut trace, None)?;
+            bar.finish_and_clear();
+            return Err(CliError::Checkpoint {
+                path: checkpoint::path(dir),
+                message: format!(
+                    "stopped after {} steps as asked; resume with --resume",
+                    world.step - steps_at_start
+                ),
+            });
+        }
+        world.step();
+        if let Some(t) = &mut trace {
+            t.record(&world).map_err(|e| CliError::write(dir, e))?;
+        }
+        if world.step % check_every == 0 {
+            let d = world.diagnostics();
+            if spec.time.stop == "static" && tracker.record(&rule, &d, world.time()) {
+                stop_reason = Some("static".into());
+            }
+            let secs = start.elapsed().as_secs_f64().max(1e-9);
+            bar.set_position(world.step);
+            bar.set_message(format!(
+                "{:.4} s  KE/(N m g d) = {:.2e} (stop < {:.0e})  unbalanced = {:.2e} (stop < {:.0e})  {:.0} steps/s",
+                world.time(),
+                d.kinetic_per_grain_mgd,
+                rule.kinetic,
+                d.unbalanced_force_ratio,
+                rule.unbalanced,
+                (world.step - steps_at_start) as f64 / secs
+            ));
+            if last_ckpt.elapsed().as_secs_f64() >= spec.output.checkpoint_every {
+                save(&world, &tracker, &mut trace, None)?;
+                last_ckpt = Instant::now();
+            }
+        }
+    }
+    bar.finish_and_clear();
+    let reason = stop_reason.unwrap_or_default();
+    save(&world, &tracker, &mut trace, Some(&reason))?;
+
+    let d = world.diagnostics();
+    let wall = wall_before + start.elapsed().as_secs_f64();
+    let mobile = world.particles.mobile_count() as f64;
+    let record = RunRecord {
+        steps: world.step,
+        sim_time_s: world.time(),
+        wall_time_s: wall,
+        dt_s: timing.dt,
+        rayleigh_time_s: timing.rayleigh,
+        static_reached: reason == "static",
+        stop_reason: reason,
+        kinetic_energy_j: d.kinetic_energy,
+        kinetic_per_grain_mgd: d.kinetic_per_grain_mgd,
+        unbalanced_force_ratio: d.unbalanced_force_ratio,
+        max_imbalance_mg: d.max_imbalance_mg,
+        grains: world.particles.len(),
+        contacts: d.contacts,
+        seed: spec.grains.seed,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        grain_steps_per_s: mobile * world.step as f64 / wall.max(1e-9),
+        fastest_collision_speed_m_s: timing.v_max,
+        steps_per_fastest_collision: timing.steps_per_collision,
+        threads: rayon::current_num_threads(),
+        config: spec.clone(),
+    };
+    write_outputs(dir, &world, &record)?;
+    Ok(record)
+}
+
+fn write_file(
+    path: &Path,
+    f: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    let file = File::create(path).map_err(|e| CliError::write(path, e))?;
+    let mut w = BufWriter::new(file);
+    f(&mut w)
+        .and_then(|_| w.flush())
+        .map_err(|e| CliError::write(path, e))
+}
+
+fn write_outputs<L: TangentialLaw>(
+    dir: &Path,
+    world: &World<L>,
+    record: &RunRecord,
+) -> Result<(), CliError> {
+    let grains = world.grain_rows();
+    let contacts = world.contact_rows();
+    write_file(&dir.join("grains.csv"), |w| csv::write_grains(w, &grains))?;
+    write_file(&dir.join("contacts.csv"), |w| {
+        csv::write_contacts(w, &contacts)
+    })?;
+    write_file(&dir.join("grains.vtp"), |w| {
+        w.write_all(vtp::grains(&grains).as_bytes())
+    })?;
+    write_file(&dir.join("contacts.vtp"), |w| {
+        w.write_all(vtp::contacts(&grains, &contacts, world.domain.width).as_bytes())
+    })?;
+    write_file(&dir.join("run.json"), |w| {
+        serde_json::to_writer_pretty(&mut *w, record).map_err(std::io::Error::other)?;
+        writeln!(w)
+    })
+}

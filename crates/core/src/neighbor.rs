@@ -1,0 +1,148 @@
+//! Neighbour search: a cell grid giving every pair closer than R_i + R_j + skin,
+//! and a brute-force oracle for tests.
+//!
+//! Pairs come out as `(i, j)` with i < j, sorted by (i, j), so that the contact
+//! table can carry histories across rebuilds by a sorted merge and the force
+//! reduction order is fixed. Separations use the minimum image in periodic x.
+
+use crate::domain::Domain;
+use crate::particles::Particles;
+
+/// `true` when grains i and j are closer than R_i + R_j + skin (minimum image).
+#[inline]
+pub fn within(d: &Domain, p: &Particles, i: usize, j: usize, skin: f64) -> bool {
+    let dx = d.min_image_dx(p.x[j] - p.x[i]);
+    let dy = p.y[j] - p.y[i];
+    let c = p.radius[i] + p.radius[j] + skin;
+    dx * dx + dy * dy < c * c
+}
+
+/// All pairs within R_i + R_j + skin by checking every pair: O(n²), the test oracle.
+pub fn brute_force_pairs(d: &Domain, p: &Particles, skin: f64) -> Vec<(u32, u32)> {
+    let n = p.len();
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            if within(d, p, i, j, skin) {
+                out.push((i as u32, j as u32));
+            }
+        }
+    }
+    out
+}
+
+/// Reusable buffers of the cell grid.
+#[derive(Clone, Debug, Default)]
+pub struct CellGrid {
+    cell_of: Vec<u32>,
+    start: Vec<u32>,
+    items: Vec<u32>,
+    scratch: Vec<u32>,
+}
+
+impl CellGrid {
+    /// All pairs within R_i + R_j + skin, sorted by (i, j), i < j. Pairs between
+    /// two fixed grains are left out (they never interact).
+    pub fn pairs(&mut self, d: &Domain, p: &Particles, skin: f64, out: &mut Vec<(u32, u32)>) {
+        out.clear();
+        let n = p.len();
+        if n < 2 {
+            return;
+        }
+        let r_max = p.radius.iter().cloned().fold(0.0, f64::max);
+        let cell = 2.0 * r_max + skin;
+        let (mut y_min, mut y_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut x_min, mut x_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..n {
+            y_min = y_min.min(p.y[i]);
+            y_max = y_max.max(p.y[i]);
+            x_min = x_min.min(p.x[i]);
+            x_max = x_max.max(p.x[i]);
+        }
+        let cap = (2 * n + 1) as f64;
+        let (nx, x0, wx, periodic) = match d.width {
+            Some(w) => {
+                let nx = (w / cell).floor();
+                if nx < 3.0 || !y_min.is_finite() {
+                    return self.fallback(d, p, skin, out);
+                }
+                let nx = nx.min(cap);
+                (nx as usize, 0.0, w / nx, true)
+            }
+            None => {
+                let nx = ((x_max - x_min) / cell).floor().clamp(1.0, cap);
+                (nx as usize, x_min, ((x_max - x_min) / nx).max(cell), false)
+            }
+        };
+        let ny_f = ((y_max - y_min) / cell).floor().clamp(1.0, cap);
+        if !ny_f.is_finite() || !x0.is_finite() {
+            return self.fallback(d, p, skin, out);
+        }
+        let ny = ny_f as usize;
+        let wy = ((y_max - y_min) / ny_f).max(cell);
+        let ncell = nx * ny;
+
+        // Counting sort of the grains by cell.
+        self.cell_of.clear();
+        self.start.clear();
+        self.start.resize(ncell + 1, 0);
+        for i in 0..n {
+            let cx = (((p.x[i] - x0) / wx).floor().max(0.0) as usize).min(nx - 1);
+            let cy = (((p.y[i] - y_min) / wy).floor().max(0.0) as usize).min(ny - 1);
+            let c = (cy * nx + cx) as u32;
+            self.cell_of.push(c);
+            self.start[c as usize + 1] += 1;
+        }
+        for c in 0..ncell {
+            self.start[c + 1] += self.start[c];
+        }
+        self.items.clear();
+        self.items.resize(n, 0);
+        let mut fill = self.start.clone();
+        for i in 0..n {
+            let c = self.cell_of[i] as usize;
+            self.items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+
+        for i in 0..n {
+            let c = self.cell_of[i] as usize;
+            let (cx, cy) = ((c % nx) as isize, (c / nx) as isize);
+            self.scratch.clear();
+            for oy in -1..=1 {
+                let yy = cy + oy;
+                if yy < 0 || yy >= ny as isize {
+                    continue;
+                }
+                for ox in -1..=1 {
+                    let mut xx = cx + ox;
+                    if periodic {
+                        xx = xx.rem_euclid(nx as isize);
+                    } else if xx < 0 || xx >= nx as isize {
+                        continue;
+                    }
+                    let cc = yy as usize * nx + xx as usize;
+                    for k in self.start[cc]..self.start[cc + 1] {
+                        let j = self.items[k as usize];
+                        if j as usize > i
+                            && (p.is_mobile(i) || p.is_mobile(j as usize))
+                            && within(d, p, i, j as usize, skin)
+                        {
+                            self.scratch.push(j);
+                        }
+                    }
+                }
+            }
+            self.scratch.sort_unstable();
+            out.extend(self.scratch.iter().map(|&j| (i as u32, j)));
+        }
+    }
+
+    fn fallback(&mut self, d: &Domain, p: &Particles, skin: f64, out: &mut Vec<(u32, u32)>) {
+        out.extend(
+            brute_force_pairs(d, p, skin)
+                .into_iter()
+                .filter(|&(i, j)| p.is_mobile(i as usize) || p.is_mobile(j as usize)),
+        );
+    }
+}

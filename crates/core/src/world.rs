@@ -1,0 +1,522 @@
+//! The world: grain state, domain, contact table, and one velocity-Verlet step.
+//!
+//! One step of length Δt (mobile grains only):
+//!
+//! 1. v ← v + ½Δt (F/m − g ŷ), ω ← ω + ½Δt τ/I;  x ← x + Δt v (x wrapped into [0, W))
+//! 2. if some grain moved more than skin/2 since the last rebuild: new neighbour
+//!    list, histories merged;
+//! 3. forces: each pair (in parallel, each writing its own slot), each grain on
+//!    the floor; Δδ = v_t Δt with the half-step velocities;
+//! 4. reduction per grain in the fixed order of the sorted pair list (same bits
+//!    on any thread count);
+//! 5. v ← v + ½Δt (F/m − g ŷ), ω ← ω + ½Δt τ/I.
+//!
+//! Contact kinematics for the pair (i, j), n from i to j, t = (−n_y, n_x):
+//! lever arms l = R − α/2, v_t = (v_j − v_i)·t − ω_i l_i − ω_j l_j.
+//! The force on j is F_n n + F_t t with F_n = max(0, N − η_n v_n) and
+//! F_t = −(T + η_t v_t), |T + η_t v_t| ≤ μN; the torques are −l_i F_t on i and
+//! −l_j F_t on j. The floor is the body j = −1 with n = (0, −1).
+
+use crate::contact::damping::NormalDamping;
+use crate::contact::table::{ContactTable, PairForce};
+use crate::contact::tangential::{TangentialInput, TangentialLaw};
+use crate::domain::{Domain, Floor};
+use crate::material::{Material, PairParams};
+use crate::neighbor::CellGrid;
+use crate::normal::hertz;
+use crate::particles::Particles;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Numerical and dissipation settings of a world.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// Time step Δt (s).
+    pub dt: f64,
+    /// Verlet skin added to the contact distance in the neighbour list (m).
+    pub skin: f64,
+    /// Normal damping law.
+    pub damping: NormalDamping,
+    /// Tangential viscous damping as a ratio of the normal coefficient: η_t = γ_t η_n.
+    pub tangential_damping: f64,
+    /// The grains' material (all grains share it).
+    pub material: Material,
+}
+
+/// Elastic constants of a kind of pair, mixed once.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Mixed {
+    e_star: f64,
+    g_star: f64,
+    friction: f64,
+}
+
+impl Mixed {
+    fn of(a: &Material, b: &Material, friction: f64) -> Self {
+        let p = PairParams::mix(
+            &crate::Body::sphere(1.0, *a),
+            &crate::Body::sphere(1.0, *b),
+            friction,
+        );
+        Mixed {
+            e_star: p.e_star,
+            g_star: p.g_star,
+            friction,
+        }
+    }
+
+    #[inline]
+    fn pair(&self, r_star: f64, m_star: f64) -> PairParams {
+        PairParams {
+            r_star,
+            e_star: self.e_star,
+            g_star: self.g_star,
+            m_star,
+            friction: self.friction,
+            hertz_k: 4.0 / 3.0 * self.e_star * r_star.sqrt(),
+        }
+    }
+}
+
+/// Diagnostics of the current state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    /// Kinetic energy (translation + rotation) of the mobile grains (J).
+    pub kinetic_energy: f64,
+    /// Mean kinetic energy per mobile grain divided by m g d of the mean grain.
+    pub kinetic_per_grain_mgd: f64,
+    /// Unbalanced force ratio: mean over mobile grains of |ΣF + m g| divided by the
+    /// mean contact force magnitude (∞ with no contact).
+    pub unbalanced_force_ratio: f64,
+    /// Largest |ΣF + m g| / (m g) over mobile grains with two or more contacts.
+    pub max_imbalance_mg: f64,
+    /// Contacts in force (grain–grain and grain–floor).
+    pub contacts: usize,
+}
+
+/// Everything that determines the future of a world, for checkpoints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WorldState<H> {
+    /// Grain state, forces included.
+    pub particles: Particles,
+    /// Grain–grain contact table.
+    pub pairs: ContactTable<H>,
+    /// Floor-contact history of each grain.
+    pub wall_history: Vec<H>,
+    /// Floor-contact force of each grain.
+    pub wall_force: Vec<PairForce>,
+    /// Steps taken.
+    pub step: u64,
+}
+
+/// A DEM world generic over the tangential law `L`.
+#[derive(Clone, Debug)]
+pub struct World<L: TangentialLaw> {
+    /// The tangential law.
+    pub law: L,
+    /// The domain.
+    pub domain: Domain,
+    /// Settings.
+    pub settings: Settings,
+    /// Grains.
+    pub particles: Particles,
+    /// Grain–grain contact table.
+    pub pairs: ContactTable<L::History>,
+    /// Floor-contact history per grain.
+    pub wall_history: Vec<L::History>,
+    /// Floor-contact force per grain.
+    pub wall_force: Vec<PairForce>,
+    /// Steps taken.
+    pub step: u64,
+    /// Neighbour-list rebuilds so far (in this process).
+    pub rebuilds: u64,
+    grain_pair: Mixed,
+    wall_pair: Option<Mixed>,
+    grid: CellGrid,
+    ref_x: Vec<f64>,
+    ref_y: Vec<f64>,
+    pair_buf: Vec<(u32, u32)>,
+    contact_count: Vec<u32>,
+}
+
+impl<L: TangentialLaw> World<L> {
+    /// Builds a world and evaluates the initial forces (no tangential displacement).
+    pub fn new(law: L, domain: Domain, settings: Settings, particles: Particles) -> Self {
+        let n = particles.len();
+        let mut w = Self::empty(law, domain, settings, particles);
+        w.wall_history = vec![L::History::default(); n];
+        w.wall_force = vec![PairForce::default(); n];
+        w.rebuild();
+        w.compute_forces(0.0);
+        w
+    }
+
+    /// Restores a world from a checkpointed state (forces included).
+    pub fn from_state(
+        law: L,
+        domain: Domain,
+        settings: Settings,
+        s: WorldState<L::History>,
+    ) -> Self {
+        let mut w = Self::empty(law, domain, settings, s.particles);
+        w.pairs = s.pairs;
+        w.wall_history = s.wall_history;
+        w.wall_force = s.wall_force;
+        w.step = s.step;
+        w.rebuild();
+        w
+    }
+
+    fn empty(law: L, domain: Domain, settings: Settings, particles: Particles) -> Self {
+        let m = settings.material;
+        let wall_pair = match domain.floor {
+            Floor::Flat(wm) => Some(Mixed::of(&m, &wm, wm.friction)),
+            _ => None,
+        };
+        World {
+            law,
+            domain,
+            settings,
+            particles,
+            pairs: ContactTable::default(),
+            wall_history: Vec::new(),
+            wall_force: Vec::new(),
+            step: 0,
+            rebuilds: 0,
+            grain_pair: Mixed::of(&m, &m, m.friction),
+            wall_pair,
+            grid: CellGrid::default(),
+            ref_x: Vec::new(),
+            ref_y: Vec::new(),
+            pair_buf: Vec::new(),
+            contact_count: Vec::new(),
+        }
+    }
+
+    /// The state to checkpoint.
+    pub fn state(&self) -> WorldState<L::History> {
+        WorldState {
+            particles: self.particles.clone(),
+            pairs: self.pairs.clone(),
+            wall_history: self.wall_history.clone(),
+            wall_force: self.wall_force.clone(),
+            step: self.step,
+        }
+    }
+
+    /// Simulated time t = steps × Δt (s).
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.settings.dt
+    }
+
+    /// Neighbour list from scratch, histories merged.
+    pub fn rebuild(&mut self) {
+        let mut buf = std::mem::take(&mut self.pair_buf);
+        self.grid
+            .pairs(&self.domain, &self.particles, self.settings.skin, &mut buf);
+        self.pairs.merge(&buf);
+        self.pair_buf = buf;
+        self.ref_x.clone_from(&self.particles.x);
+        self.ref_y.clone_from(&self.particles.y);
+        self.rebuilds += 1;
+    }
+
+    fn needs_rebuild(&self) -> bool {
+        let half = 0.5 * self.settings.skin;
+        let lim = half * half;
+        let p = &self.particles;
+        (0..p.len()).any(|i| {
+            let dx = self.domain.min_image_dx(p.x[i] - self.ref_x[i]);
+            let dy = p.y[i] - self.ref_y[i];
+            dx * dx + dy * dy > lim
+        })
+    }
+
+    fn kick(&mut self, h: f64) {
+        let g = self.domain.gravity;
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            let im = p.inv_mass[i];
+            if im > 0.0 {
+                p.vx[i] += h * p.fx[i] * im;
+                p.vy[i] += h * (p.fy[i] * im - g);
+                p.omega[i] += h * p.torque[i] * p.inv_inertia[i];
+            }
+        }
+    }
+
+    /// Advances the world by one step.
+    pub fn step(&mut self) {
+        let dt = self.settings.dt;
+        self.kick(0.5 * dt);
+        {
+            let p = &mut self.particles;
+            for i in 0..p.len() {
+                if p.inv_mass[i] > 0.0 {
+                    p.x[i] = self.domain.wrap_x(p.x[i] + dt * p.vx[i]);
+                    p.y[i] += dt * p.vy[i];
+                }
+            }
+        }
+        if self.needs_rebuild() {
+            self.rebuild();
+        }
+        self.compute_forces(dt);
+        self.kick(0.5 * dt);
+        self.step += 1;
+    }
+
+    /// Evaluates every contact force with tangential increments Δδ = v_t `dt`,
+    /// then reduces them per grain in a fixed order.
+    pub fn compute_forces(&mut self, dt: f64) {
+        let law = self.law;
+        let p = &self.particles;
+        let d = &self.domain;
+        let s = &self.settings;
+        let gp = self.grain_pair;
+        let ContactTable {
+            pairs,
+            history,
+            force,
+        } = &mut self.pairs;
+        pairs
+            .par_iter()
+            .zip(history.par_iter_mut())
+            .zip(force.par_iter_mut())
+            .with_min_len(1024)
+            .for_each(|((&(i, j), h), f)| {
+                *f = pair_force(&law, p, d, s, &gp, i as usize, j as usize, h, dt);
+            });
+        if let Some(wp) = self.wall_pair {
+            self.wall_history
+                .par_iter_mut()
+                .zip(self.wall_force.par_iter_mut())
+                .enumerate()
+                .with_min_len(1024)
+                .for_each(|(i, (h, f))| {
+                    *f = wall_force(&law, p, s, &wp, i, h, dt);
+                });
+        }
+        self.reduce();
+    }
+
+    fn reduce(&mut self) {
+        let p = &mut self.particles;
+        let n = p.len();
+        p.fx.iter_mut().for_each(|v| *v = 0.0);
+        p.fy.iter_mut().for_each(|v| *v = 0.0);
+        p.torque.iter_mut().for_each(|v| *v = 0.0);
+        self.contact_count.clear();
+        self.contact_count.resize(n, 0);
+        for (&(i, j), f) in self.pairs.pairs.iter().zip(&self.pairs.force) {
+            if !f.active() {
+                continue;
+            }
+            let (i, j) = (i as usize, j as usize);
+            // force on j: F_n n + F_t t, t = (−n_y, n_x)
+            let fx = f.fn_ * f.nx - f.ft * f.ny;
+            let fy = f.fn_ * f.ny + f.ft * f.nx;
+            p.fx[j] += fx;
+            p.fy[j] += fy;
+            p.fx[i] -= fx;
+            p.fy[i] -= fy;
+            let half = 0.5 * f.overlap;
+            p.torque[i] -= (p.radius[i] - half) * f.ft;
+            p.torque[j] -= (p.radius[j] - half) * f.ft;
+            self.contact_count[i] += 1;
+            self.contact_count[j] += 1;
+        }
+        for (i, f) in self.wall_force.iter().enumerate() {
+            if !f.active() {
+                continue;
+            }
+            // the floor is j with n = (0, −1): force on the grain is −(F_n n + F_t t)
+            p.fx[i] += f.ft * f.ny;
+            p.fy[i] -= f.fn_ * f.ny;
+            p.torque[i] -= (p.radius[i] - f.overlap) * f.ft;
+            self.contact_count[i] += 1;
+        }
+    }
+
+    /// Contacts (grain–grain and floor) of each grain at the last evaluation.
+    pub fn contact_counts(&self) -> &[u32] {
+        &self.contact_count
+    }
+
+    /// Elastic energy stored in the normal contacts, Σ (2/5) K α^{5/2} with
+    /// K = (4/3)E*√R* (J). Tangential springs are not included.
+    pub fn normal_elastic_energy(&self) -> f64 {
+        let p = &self.particles;
+        let mut u = 0.0;
+        for (&(i, j), f) in self.pairs.pairs.iter().zip(&self.pairs.force) {
+            if f.active() {
+                let (ri, rj) = (p.radius[i as usize], p.radius[j as usize]);
+                let k = 4.0 / 3.0 * self.grain_pair.e_star * (ri * rj / (ri + rj)).sqrt();
+                u += 0.4 * k * f.overlap.powf(2.5);
+            }
+        }
+        if let Some(wp) = self.wall_pair {
+            for (i, f) in self.wall_force.iter().enumerate() {
+                if f.active() {
+                    u += 0.4 * 4.0 / 3.0 * wp.e_star * p.radius[i].sqrt() * f.overlap.powf(2.5);
+                }
+            }
+        }
+        u
+    }
+
+    /// Gravitational potential energy Σ m g y of the mobile grains (J).
+    pub fn gravity_energy(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .filter(|&i| p.is_mobile(i))
+            .map(|i| p.mass[i] * self.domain.gravity * p.y[i])
+            .sum()
+    }
+
+    /// Kinetic energy, unbalanced force ratio and contact count of the current state.
+    pub fn diagnostics(&self) -> Diagnostics {
+        let p = &self.particles;
+        let g = self.domain.gravity;
+        let mobile = p.mobile_count().max(1) as f64;
+        let ke = p.kinetic_energy();
+        let (mut m_sum, mut d_sum) = (0.0, 0.0);
+        let (mut net_sum, mut worst) = (0.0_f64, 0.0_f64);
+        for i in 0..p.len() {
+            if !p.is_mobile(i) {
+                continue;
+            }
+            m_sum += p.mass[i];
+            d_sum += 2.0 * p.radius[i];
+            let fy = p.fy[i] - p.mass[i] * g;
+            let net = (p.fx[i] * p.fx[i] + fy * fy).sqrt();
+            net_sum += net;
+            if self.contact_count.get(i).copied().unwrap_or(0) >= 2 && g > 0.0 {
+                worst = worst.max(net / (p.mass[i] * g));
+            }
+        }
+        let (mut fsum, mut nc) = (0.0, 0usize);
+        for f in self.pairs.force.iter().chain(&self.wall_force) {
+            if f.active() {
+                fsum += (f.fn_ * f.fn_ + f.ft * f.ft).sqrt();
+                nc += 1;
+            }
+        }
+        let mgd = (m_sum / mobile) * g.max(f64::MIN_POSITIVE) * (d_sum / mobile);
+        Diagnostics {
+            kinetic_energy: ke,
+            kinetic_per_grain_mgd: ke / mobile / mgd,
+            unbalanced_force_ratio: if nc > 0 && fsum > 0.0 {
+                (net_sum / mobile) / (fsum / nc as f64)
+            } else {
+                f64::INFINITY
+            },
+            max_imbalance_mg: worst,
+            contacts: nc,
+        }
+    }
+}
+
+/// Force of the pair (i, j); resets the history when the pair does not touch.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn pair_force<L: TangentialLaw>(
+    law: &L,
+    p: &Particles,
+    d: &Domain,
+    s: &Settings,
+    mixed: &Mixed,
+    i: usize,
+    j: usize,
+    h: &mut L::History,
+    dt: f64,
+) -> PairForce {
+    let dx = d.min_image_dx(p.x[j] - p.x[i]);
+    let dy = p.y[j] - p.y[i];
+    let (ri, rj) = (p.radius[i], p.radius[j]);
+    let sum = ri + rj;
+    let r2 = dx * dx + dy * dy;
+    if r2 >= sum * sum {
+        *h = L::History::default();
+        return PairForce {
+            overlap: sum - r2.sqrt(),
+            ..PairForce::default()
+        };
+    }
+    let r = r2.sqrt();
+    let (nx, ny) = (dx / r, dy / r);
+    let overlap = sum - r;
+    let r_star = ri * rj / sum;
+    let m_star = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+    let pp = mixed.pair(r_star, m_star);
+    let nf = hertz(&pp, overlap);
+    let (dvx, dvy) = (p.vx[j] - p.vx[i], p.vy[j] - p.vy[i]);
+    let v_n = dvx * nx + dvy * ny;
+    let half = 0.5 * overlap;
+    let v_t = -dvx * ny + dvy * nx - p.omega[i] * (ri - half) - p.omega[j] * (rj - half);
+    contact_force(law, s, &pp, &nf, v_n, v_t, h, dt, nx, ny, overlap)
+}
+
+/// Force of grain i on the flat floor (body j = −1, n = (0, −1)).
+#[inline]
+fn wall_force<L: TangentialLaw>(
+    law: &L,
+    p: &Particles,
+    s: &Settings,
+    mixed: &Mixed,
+    i: usize,
+    h: &mut L::History,
+    dt: f64,
+) -> PairForce {
+    let overlap = p.radius[i] - p.y[i];
+    if overlap.is_nan() || overlap <= 0.0 || p.inv_mass[i] == 0.0 {
+        *h = L::History::default();
+        return PairForce {
+            overlap: overlap.min(0.0),
+            ..PairForce::default()
+        };
+    }
+    let pp = mixed.pair(p.radius[i], p.mass[i]);
+    let nf = hertz(&pp, overlap);
+    // j is the wall at rest: v_rel = −v_i; n = (0, −1), t = (1, 0); lever arm R − α
+    let v_n = p.vy[i];
+    let v_t = -p.vx[i] - p.omega[i] * (p.radius[i] - overlap);
+    contact_force(law, s, &pp, &nf, v_n, v_t, h, dt, 0.0, -1.0, overlap)
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn contact_force<L: TangentialLaw>(
+    law: &L,
+    s: &Settings,
+    pp: &PairParams,
+    nf: &crate::NormalForce,
+    v_n: f64,
+    v_t: f64,
+    h: &mut L::History,
+    dt: f64,
+    nx: f64,
+    ny: f64,
+    overlap: f64,
+) -> PairForce {
+    let eta = s.damping.coefficient(pp, nf.contact_radius);
+    let fn_ = (nf.elastic - eta * v_n).max(0.0);
+    let t = law.update(h, &TangentialInput::new(pp, nf, v_t * dt));
+    let limit = pp.friction * nf.elastic;
+    let (mut tt, mut sliding) = (t.force, t.sliding);
+    if s.tangential_damping > 0.0 {
+        tt += s.tangential_damping * eta * v_t;
+        if tt.abs() > limit {
+            tt = limit.copysign(tt);
+            sliding = true;
+        }
+    }
+    PairForce {
+        fn_,
+        ft: -tt,
+        nx,
+        ny,
+        overlap,
+        sliding,
+    }
+}
