@@ -36,6 +36,16 @@ pub enum CliError {
         /// What was expected and what was found.
         message: String,
     },
+    /// A data file (CSV) has a bad line.
+    #[error("{path}:{line}: {message}")]
+    Data {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// What was expected and what was found.
+        message: String,
+    },
     /// A run directory holds a checkpoint that cannot be used.
     #[error("{path}: {message}")]
     Checkpoint {

@@ -108,7 +108,15 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                     stop_after_steps,
                 },
             )?;
-            if !quiet {
+            if r.stop_reason == "interrupted" {
+                eprintln!(
+                    "{}: stopped at step {} (checkpoint written); continue with: forcechain run {} -o {} --resume",
+                    out.display(),
+                    r.steps,
+                    config.display(),
+                    out.display()
+                );
+            } else if !quiet {
                 eprintln!(
                     "{}: {} after {} steps, {:.4} s simulated, {:.1} s wall ({:.3e} grain-steps/s); {} grains, {} contacts",
                     out.display(),

@@ -369,13 +369,12 @@ fn run_law<L: TangentialLaw>(
         {
             save(&world, &tracker, &mut trace, None)?;
             bar.finish_and_clear();
-            return Err(CliError::Checkpoint {
-                path: checkpoint::path(dir),
-                message: format!(
-                    "stopped after {} steps as asked; resume with --resume",
-                    world.step - steps_at_start
-                ),
-            });
+            return Ok(interrupted_record(
+                spec,
+                &world,
+                &timing,
+                wall_before + start.elapsed().as_secs_f64(),
+            ));
         }
         world.step();
         if let Some(t) = &mut trace {
@@ -434,6 +433,38 @@ fn run_law<L: TangentialLaw>(
     };
     write_outputs(dir, &world, &record)?;
     Ok(record)
+}
+
+/// The record of a run stopped before its end (outputs are not written).
+fn interrupted_record<L: TangentialLaw>(
+    spec: &RunSpec,
+    world: &World<L>,
+    timing: &Timing,
+    wall: f64,
+) -> RunRecord {
+    let d = world.diagnostics();
+    RunRecord {
+        steps: world.step,
+        sim_time_s: world.time(),
+        wall_time_s: wall,
+        dt_s: timing.dt,
+        rayleigh_time_s: timing.rayleigh,
+        static_reached: false,
+        stop_reason: "interrupted".into(),
+        kinetic_energy_j: d.kinetic_energy,
+        kinetic_per_grain_mgd: d.kinetic_per_grain_mgd,
+        unbalanced_force_ratio: d.unbalanced_force_ratio,
+        max_imbalance_mg: d.max_imbalance_mg,
+        grains: world.particles.len(),
+        contacts: d.contacts,
+        seed: spec.grains.seed,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        grain_steps_per_s: 0.0,
+        fastest_collision_speed_m_s: timing.v_max,
+        steps_per_fastest_collision: timing.steps_per_collision,
+        threads: rayon::current_num_threads(),
+        config: spec.clone(),
+    }
 }
 
 fn write_file(

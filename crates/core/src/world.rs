@@ -14,8 +14,14 @@
 //! Contact kinematics for the pair (i, j), n from i to j, t = (−n_y, n_x):
 //! lever arms l = R − α/2, v_t = (v_j − v_i)·t − ω_i l_i − ω_j l_j.
 //! The force on j is F_n n + F_t t with F_n = max(0, N − η_n v_n) and
-//! F_t = −(T + η_t v_t), |T + η_t v_t| ≤ μN; the torques are −l_i F_t on i and
+//! F_t = −(T + η_t v_t), |T + η_t v_t| ≤ μF_n; the torques are −l_i F_t on i and
 //! −l_j F_t on j. The floor is the body j = −1 with n = (0, −1).
+//!
+//! The tangential law is given the total normal force F_n (damping included)
+//! as its N: at rest the two are equal, so the M-D closed forms are unchanged,
+//! and in an impact Coulomb's limit is μ times the force that actually presses
+//! the surfaces together (as LAMMPS caps with μ|F_n,total|); with the elastic N
+//! instead, the oblique-impact spin of physics.md §7 came out 6 % low.
 
 use crate::contact::damping::NormalDamping;
 use crate::contact::table::{ContactTable, PairForce};
@@ -501,8 +507,14 @@ fn contact_force<L: TangentialLaw>(
 ) -> PairForce {
     let eta = s.damping.coefficient(pp, nf.contact_radius);
     let fn_ = (nf.elastic - eta * v_n).max(0.0);
-    let t = law.update(h, &TangentialInput::new(pp, nf, v_t * dt));
-    let limit = pp.friction * nf.elastic;
+    // The tangential law sees the total normal force (damping included), so that
+    // Coulomb's limit is μ times the force actually pressing the surfaces together.
+    let total = crate::NormalForce {
+        elastic: fn_,
+        contact_radius: nf.contact_radius,
+    };
+    let t = law.update(h, &TangentialInput::new(pp, &total, v_t * dt));
+    let limit = pp.friction * fn_;
     let (mut tt, mut sliding) = (t.force, t.sliding);
     if s.tangential_damping > 0.0 {
         tt += s.tangential_damping * eta * v_t;

@@ -500,9 +500,9 @@ pub fn read_grain_csv(path: &Path) -> Result<Vec<GrainInit>, CliError> {
         path: path.to_path_buf(),
         source,
     })?;
-    let bad = |line: usize, message: String| CliError::Invalid {
+    let bad = |line: usize, message: String| CliError::Data {
         path: path.to_path_buf(),
-        key: format!("line {line}"),
+        line,
         message,
     };
     let mut lines = text

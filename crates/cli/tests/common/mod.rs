@@ -1,0 +1,57 @@
+//! Helpers of the command-line tests: run the binary on a configuration
+//! written into a temporary directory, and read its CSV outputs back.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The forcechain binary under test.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_forcechain"))
+}
+
+/// Writes `toml` as `dir/name` and returns its path.
+pub fn write_config(dir: &Path, name: &str, toml: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, toml).unwrap();
+    p
+}
+
+/// `forcechain run CONFIG -o OUT --quiet [extra…]`.
+pub fn run(config: &Path, out: &Path, extra: &[&str]) -> Output {
+    bin()
+        .arg("run")
+        .arg(config)
+        .arg("-o")
+        .arg(out)
+        .arg("--quiet")
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+/// Runs and asserts success.
+pub fn run_ok(config: &Path, out: &Path, extra: &[&str]) {
+    let o = run(config, out, extra);
+    assert!(
+        o.status.success(),
+        "forcechain run failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// A CSV file as a header and rows of numbers.
+pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// run.json as JSON.
+pub fn run_json(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap()
+}
