@@ -30,8 +30,10 @@ impl Domain {
     #[inline]
     pub fn min_image_dx(&self, dx: f64) -> f64 {
         match self.width {
-            Some(w) => dx - w * (dx / w).round(),
-            None => dx,
+            // positions are kept in [0, W), so |dx| < W and one shift suffices
+            Some(w) if dx >= 0.5 * w => dx - w,
+            Some(w) if dx < -0.5 * w => dx + w,
+            _ => dx,
         }
     }
 
