@@ -1,6 +1,7 @@
 //! The forcechain command line as a library: configuration, run loop,
 //! checkpoints and writers, so that commands can call each other in-process.
 
+pub mod bench;
 pub mod checkpoint;
 pub mod config;
 pub mod error;

@@ -40,6 +40,36 @@ enum Command {
         #[arg(long, hide = true)]
         stop_after_steps: Option<u64>,
     },
+    /// Throughput on a dense pile (built once from a seed, then cached); prints one JSON line.
+    Bench {
+        /// Grains (above 12000: whole copies of the 12000-grain base pile, tiled in x).
+        #[arg(long, default_value_t = 12000)]
+        grains: usize,
+        /// Steps to time.
+        #[arg(long, default_value_t = 2000)]
+        steps: u64,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Friction μ of the pile.
+        #[arg(long, default_value_t = 0.5)]
+        friction: f64,
+        /// Tangential law.
+        #[arg(long, default_value = "mindlin-deresiewicz")]
+        tangential: String,
+        /// Deposition seed of the pile.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Simulated settling time of the base pile (s).
+        #[arg(long, default_value_t = 0.6)]
+        settle_time: f64,
+        /// Cache of base piles (default: $CARGO_TARGET_DIR or ./target, then forcechain-bench).
+        #[arg(long)]
+        cache: Option<PathBuf>,
+        /// Report the pile build on stderr.
+        #[arg(short, long)]
+        verbose: bool,
+    },
     /// Configuration helpers.
     Config {
         #[command(subcommand)]
@@ -74,6 +104,22 @@ fn main() -> ExitCode {
             ExitCode::from(e.exit_code() as u8)
         }
     }
+}
+
+fn set_threads(threads: Option<usize>) -> Result<(), CliError> {
+    if let Some(n) = threads {
+        if n == 0 {
+            return Err(CliError::Invalid {
+                path: "--threads".into(),
+                key: "threads".into(),
+                message: "expected at least 1".into(),
+            });
+        }
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global();
+    }
+    Ok(())
 }
 
 fn dispatch(cli: Cli) -> Result<(), CliError> {
@@ -129,6 +175,37 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                     r.contacts
                 );
             }
+            Ok(())
+        }
+        Command::Bench {
+            grains,
+            steps,
+            threads,
+            friction,
+            tangential,
+            seed,
+            settle_time,
+            cache,
+            verbose,
+        } => {
+            set_threads(threads)?;
+            let cache = cache.unwrap_or_else(|| {
+                std::env::var_os("CARGO_TARGET_DIR")
+                    .map(PathBuf::from)
+                    .unwrap_or_else(|| PathBuf::from("target"))
+                    .join("forcechain-bench")
+            });
+            let r = forcechain::bench::bench(&forcechain::bench::BenchArgs {
+                grains,
+                steps,
+                friction,
+                law: tangential,
+                seed,
+                settle_time,
+                cache,
+                verbose,
+            })?;
+            println!("{}", serde_json::to_string(&r).unwrap_or_default());
             Ok(())
         }
         Command::Config { what } => match what {

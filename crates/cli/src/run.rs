@@ -16,7 +16,7 @@ use forcechain_core::{
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
-use std::io::{BufWriter, Seek, Write};
+use std::io::{BufWriter, IsTerminal, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -332,6 +332,9 @@ fn run_law<L: TangentialLaw>(
 
     let start = Instant::now();
     let mut last_ckpt = Instant::now();
+    // Without a terminal the bar is hidden: log a plain line every 30 s instead.
+    let plain_log = !opts.quiet && !std::io::stderr().is_terminal();
+    let mut last_log = Instant::now();
     let steps_at_start = world.step;
     let mut stop_reason = finished;
     let check_every = spec.time.check_every;
@@ -387,6 +390,18 @@ fn run_law<L: TangentialLaw>(
             }
             let secs = start.elapsed().as_secs_f64().max(1e-9);
             bar.set_position(world.step);
+            if plain_log && last_log.elapsed().as_secs_f64() >= 30.0 {
+                eprintln!(
+                    "step {} t = {:.4} s  KE/(N m g d) = {:.2e}  unbalanced = {:.2e}  contacts {}  {:.0} steps/s",
+                    world.step,
+                    world.time(),
+                    d.kinetic_per_grain_mgd,
+                    d.unbalanced_force_ratio,
+                    d.contacts,
+                    (world.step - steps_at_start) as f64 / secs
+                );
+                last_log = Instant::now();
+            }
             bar.set_message(format!(
                 "{:.4} s  KE/(N m g d) = {:.2e} (stop < {:.0e})  unbalanced = {:.2e} (stop < {:.0e})  {:.0} steps/s",
                 world.time(),

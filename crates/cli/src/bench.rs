@@ -1,0 +1,260 @@
+//! `forcechain bench`: throughput of the engine on a dense pile.
+//!
+//! The pile is built reproducibly from a seed: the paper's sand deposited as
+//! by `forcechain run` (a base of at most 12000 grains in a box 100 d wide per
+//! 12000 grains), settled for `settle_time` simulated seconds with the chosen μ
+//! and law, and cached under `cache/pile-<fingerprint>/` so that later benches
+//! start at once. More grains than the base are made by tiling the base side
+//! by side along the periodic x axis: since the base is periodic, every copy is
+//! in the same mechanical state, contacts and histories included, so a tiled
+//! pile of any size has the same contacts per grain as the base.
+//!
+//! Only the stepping is timed (no I/O).
+
+use crate::checkpoint::{self, Payload};
+use crate::config::{RunSpec, DEFAULT_TOML};
+use crate::error::CliError;
+use crate::run::{build, run, RunOptions};
+use forcechain_core::{
+    LinearCoulomb, MindlinDeresiewicz, MindlinNoSlip, TangentialLaw, World, WorldState,
+};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Grains in one base pile.
+pub const BASE_GRAINS: usize = 12000;
+
+/// What to bench.
+#[derive(Clone, Debug)]
+pub struct BenchArgs {
+    /// Grains wanted (rounded up to whole copies of the base pile when above it).
+    pub grains: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Friction μ.
+    pub friction: f64,
+    /// Tangential law.
+    pub law: String,
+    /// Deposition seed.
+    pub seed: u64,
+    /// Simulated settling time of the base pile (s).
+    pub settle_time: f64,
+    /// Cache directory of base piles.
+    pub cache: PathBuf,
+    /// Print progress of the pile build.
+    pub verbose: bool,
+}
+
+/// One JSON line of results.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchResult {
+    /// Mobile grain-steps per wall second.
+    pub grain_steps_per_s: f64,
+    /// Wall time per step per contact in force (ns).
+    pub ns_per_contact: f64,
+    /// Contacts in force at the start of the timed steps.
+    pub contacts: usize,
+    /// Threads of the force computation.
+    pub threads: usize,
+    /// Grains (mobile) in the benched pile.
+    pub grains: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Wall time of the timed steps (s).
+    pub wall_s: f64,
+    /// Neighbour-list rebuilds during the timed steps.
+    pub rebuilds: u64,
+    /// Law benched.
+    pub law: String,
+    /// μ.
+    pub friction: f64,
+    /// Δt (s).
+    pub dt_s: f64,
+    /// Peak resident memory of the process divided by the grains (bytes).
+    pub peak_rss_bytes_per_grain: f64,
+}
+
+/// The base pile's configuration.
+pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, CliError> {
+    let n = args.grains.min(BASE_GRAINS);
+    let width = (0.25 * n as f64 / BASE_GRAINS as f64).max(10.0 * 2.5e-3);
+    let text = DEFAULT_TOML
+        .replace("count = 12000 ", &format!("count = {n} "))
+        .replace("seed = 1 ", &format!("seed = {} ", args.seed))
+        .replace("friction = 0.5 ", &format!("friction = {} ", args.friction))
+        .replace(
+            "tangential = \"mindlin-deresiewicz\"",
+            &format!("tangential = \"{}\"", args.law),
+        )
+        .replace("width = 0.25 ", &format!("width = {width} "))
+        .replace(
+            "max_time = 60.0 ",
+            &format!("max_time = {} ", args.settle_time),
+        )
+        .replace("stop = \"static\" ", "stop = \"max_time\" ");
+    RunSpec::from_str(&text, Path::new("<bench pile>"))
+}
+
+/// Runs the bench.
+pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
+    let spec = base_spec(args)?;
+    let dir = args.cache.join(format!("pile-{:08x}", spec.fingerprint()));
+    let ready = dir.join("run.json").exists() && checkpoint::path(&dir).exists();
+    if !ready {
+        if args.verbose {
+            eprintln!(
+                "building the bench pile: {} grains, μ = {}, {} s simulated, cached in {}",
+                spec.grains.count,
+                args.friction,
+                args.settle_time,
+                dir.display()
+            );
+        }
+        run(
+            &spec,
+            &RunOptions {
+                out: dir.clone(),
+                resume: false,
+                quiet: !args.verbose,
+                stop_after_steps: None,
+            },
+        )?;
+    }
+    match args.law.as_str() {
+        "mindlin-no-slip" => time_law(MindlinNoSlip, &spec, &dir, args),
+        "linear-coulomb" => time_law(
+            LinearCoulomb {
+                stiffness: forcechain_core::contact::tangential::LinearStiffness::HertzAtOverlap(
+                    spec.contact.linear_reference_overlap,
+                ),
+            },
+            &spec,
+            &dir,
+            args,
+        ),
+        _ => time_law(MindlinDeresiewicz, &spec, &dir, args),
+    }
+}
+
+/// `copies` copies of a periodic pile side by side, ids copy-major.
+pub fn tile<H: Copy + Default + PartialEq>(
+    s: &WorldState<H>,
+    width: f64,
+    copies: usize,
+) -> WorldState<H> {
+    let n = s.particles.len();
+    let mut out = WorldState {
+        particles: Default::default(),
+        pairs: Default::default(),
+        wall_history: Vec::with_capacity(n * copies),
+        wall_force: Vec::with_capacity(n * copies),
+        step: s.step,
+    };
+    let p = &s.particles;
+    let q = &mut out.particles;
+    for c in 0..copies {
+        let shift = c as f64 * width;
+        q.x.extend(p.x.iter().map(|x| x + shift));
+        q.y.extend_from_slice(&p.y);
+        q.vx.extend_from_slice(&p.vx);
+        q.vy.extend_from_slice(&p.vy);
+        q.omega.extend_from_slice(&p.omega);
+        q.radius.extend_from_slice(&p.radius);
+        q.mass.extend_from_slice(&p.mass);
+        q.inv_mass.extend_from_slice(&p.inv_mass);
+        q.inv_inertia.extend_from_slice(&p.inv_inertia);
+        q.fx.extend_from_slice(&p.fx);
+        q.fy.extend_from_slice(&p.fy);
+        q.torque.extend_from_slice(&p.torque);
+        out.wall_history.extend_from_slice(&s.wall_history);
+        out.wall_force.extend_from_slice(&s.wall_force);
+    }
+    // Pairs: a pair closer through the seam connects to the neighbouring copy.
+    // Swapping i and j keeps the history valid (n and t both flip).
+    let mut entries = Vec::with_capacity(s.pairs.pairs.len() * copies);
+    for c in 0..copies {
+        for (k, &(i, j)) in s.pairs.pairs.iter().enumerate() {
+            let dx = p.x[j as usize] - p.x[i as usize];
+            let cj = if dx > 0.5 * width {
+                (c + copies - 1) % copies
+            } else if dx < -0.5 * width {
+                (c + 1) % copies
+            } else {
+                c
+            };
+            let (a, b) = ((c * n) as u32 + i, (cj * n) as u32 + j);
+            let key = if a < b { (a, b) } else { (b, a) };
+            let mut f = s.pairs.force[k];
+            if a > b {
+                f.nx = -f.nx;
+                f.ny = -f.ny;
+            }
+            entries.push((key, s.pairs.history[k], f));
+        }
+    }
+    entries.sort_by_key(|e| e.0);
+    entries.dedup_by_key(|e| e.0);
+    out.pairs.pairs = entries.iter().map(|e| e.0).collect();
+    out.pairs.history = entries.iter().map(|e| e.1).collect();
+    out.pairs.force = entries.iter().map(|e| e.2).collect();
+    out
+}
+
+fn time_law<L: TangentialLaw>(
+    law: L,
+    spec: &RunSpec,
+    dir: &Path,
+    args: &BenchArgs,
+) -> Result<BenchResult, CliError> {
+    let c: Payload<L::History> = checkpoint::read(dir, spec.fingerprint())?;
+    let base = c.world.particles.len();
+    let copies = args.grains.div_ceil(base).max(1);
+    let (mut domain, settings, _) = build(spec);
+    let width = spec.domain.width;
+    domain.width = Some(width * copies as f64);
+    let state = if copies > 1 {
+        tile(&c.world, width, copies)
+    } else {
+        c.world
+    };
+    let mut world = World::from_state(law, domain, settings, state);
+    world.compute_forces(0.0);
+    let contacts = world.diagnostics().contacts;
+    let rebuilds0 = world.rebuilds;
+    let t0 = Instant::now();
+    for _ in 0..args.steps {
+        world.step();
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let grains = world.particles.mobile_count();
+    Ok(BenchResult {
+        grain_steps_per_s: grains as f64 * args.steps as f64 / wall,
+        ns_per_contact: wall * 1e9 / (args.steps as f64 * contacts.max(1) as f64),
+        contacts,
+        threads: rayon::current_num_threads(),
+        grains,
+        steps: args.steps,
+        wall_s: wall,
+        rebuilds: world.rebuilds - rebuilds0,
+        law: L::NAME.to_string(),
+        friction: args.friction,
+        dt_s: settings.dt,
+        peak_rss_bytes_per_grain: peak_rss_bytes() as f64 / world.particles.len() as f64,
+    })
+}
+
+/// Peak resident set size of this process (bytes), from /proc/self/status; 0 if unknown.
+pub fn peak_rss_bytes() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| {
+                l.split_whitespace()
+                    .nth(1)
+                    .and_then(|v| v.parse::<u64>().ok())
+            })
+        })
+        .map(|kb| kb * 1024)
+        .unwrap_or(0)
+}
