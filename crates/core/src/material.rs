@@ -95,8 +95,6 @@ pub struct PairParams {
     pub m_star: f64,
     /// Friction coefficient μ of the pair.
     pub friction: f64,
-    /// Hertz prefactor K = (4/3) E* √R*, so that F_n = K α^{3/2} (N/m^{3/2}).
-    pub hertz_k: f64,
 }
 
 impl PairParams {
@@ -122,8 +120,12 @@ impl PairParams {
             g_star,
             m_star,
             friction,
-            hertz_k: 4.0 / 3.0 * e_star * r_star.sqrt(),
         }
+    }
+
+    /// Hertz prefactor K = (4/3) E* √R*, so that F_n = K α^{3/2} (N/m^{3/2}).
+    pub fn hertz_k(&self) -> f64 {
+        4.0 / 3.0 * self.e_star * self.r_star.sqrt()
     }
 
     /// Two identical spheres of radius `r` made of `m`, with the material's friction.

@@ -79,7 +79,6 @@ impl Mixed {
             g_star: self.g_star,
             m_star,
             friction: self.friction,
-            hertz_k: 4.0 / 3.0 * self.e_star * r_star.sqrt(),
         }
     }
 }
@@ -143,6 +142,8 @@ pub struct World<L: TangentialLaw> {
     ref_y: Vec<f64>,
     pair_buf: Vec<(u32, u32)>,
     contact_count: Vec<u32>,
+    /// Mobile grains within a skin of the floor at the last rebuild, by id.
+    wall_candidates: Vec<u32>,
 }
 
 impl<L: TangentialLaw> World<L> {
@@ -196,6 +197,7 @@ impl<L: TangentialLaw> World<L> {
             ref_y: Vec::new(),
             pair_buf: Vec::new(),
             contact_count: Vec::new(),
+            wall_candidates: Vec::new(),
         }
     }
 
@@ -222,6 +224,19 @@ impl<L: TangentialLaw> World<L> {
             .pairs(&self.domain, &self.particles, self.settings.skin, &mut buf);
         self.pairs.merge(&buf);
         self.pair_buf = buf;
+        // Floor candidates: a grain moves less than skin/2 before the next rebuild.
+        self.wall_candidates.clear();
+        if self.wall_pair.is_some() {
+            let p = &self.particles;
+            for i in 0..p.len() {
+                if p.is_mobile(i) && p.y[i] - p.radius[i] < self.settings.skin {
+                    self.wall_candidates.push(i as u32);
+                } else if i < self.wall_force.len() {
+                    self.wall_force[i] = PairForce::default();
+                    self.wall_history[i] = L::History::default();
+                }
+            }
+        }
         self.ref_x.clone_from(&self.particles.x);
         self.ref_y.clone_from(&self.particles.y);
         self.rebuilds += 1;
@@ -294,14 +309,10 @@ impl<L: TangentialLaw> World<L> {
                 *f = pair_force(&law, p, d, s, &gp, i as usize, j as usize, h, dt);
             });
         if let Some(wp) = self.wall_pair {
-            self.wall_history
-                .par_iter_mut()
-                .zip(self.wall_force.par_iter_mut())
-                .enumerate()
-                .with_min_len(1024)
-                .for_each(|(i, (h, f))| {
-                    *f = wall_force(&law, p, s, &wp, i, h, dt);
-                });
+            for &i in &self.wall_candidates {
+                let i = i as usize;
+                self.wall_force[i] = wall_force(&law, p, s, &wp, i, &mut self.wall_history[i], dt);
+            }
         }
         self.reduce();
     }
@@ -332,7 +343,9 @@ impl<L: TangentialLaw> World<L> {
             self.contact_count[i] += 1;
             self.contact_count[j] += 1;
         }
-        for (i, f) in self.wall_force.iter().enumerate() {
+        for &i in &self.wall_candidates {
+            let i = i as usize;
+            let f = &self.wall_force[i];
             if !f.active() {
                 continue;
             }

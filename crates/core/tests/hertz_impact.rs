@@ -52,7 +52,7 @@ fn sand_impact_matches_closed_forms() {
     let p = PairParams::mix(&s, &s, m.friction);
     let v = 1.0;
     let alpha_max = (15.0 * p.m_star * v * v / (16.0 * p.e_star * p.r_star.sqrt())).powf(0.4);
-    let f_max = p.hertz_k * alpha_max.powf(1.5);
+    let f_max = p.hertz_k() * alpha_max.powf(1.5);
     let t_c = 2.94328 * alpha_max / v;
     // physics.md §5's other form of the contact time, ≈ 104 µs for this sand at 1 m/s
     let t_c5 = 2.8683 * (p.m_star * p.m_star / (p.r_star * p.e_star * p.e_star * v)).powf(0.2);

@@ -33,8 +33,8 @@ pub fn hertz(p: &PairParams, overlap: f64) -> NormalForce {
     if overlap > 0.0 {
         let a = (p.r_star * overlap).sqrt();
         NormalForce {
-            // K α^{3/2} = (4/3)E*√R* α^{3/2} = (4/3)E* a³/R*: one square root for both
-            elastic: (4.0 / 3.0) * p.e_star * a * a * a / p.r_star,
+            // K α^{3/2} = (4/3)E*√R* α^{3/2} = (4/3)E* a α: one square root for both
+            elastic: (4.0 / 3.0) * p.e_star * a * overlap,
             contact_radius: a,
         }
     } else {

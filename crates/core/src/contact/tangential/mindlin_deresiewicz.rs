@@ -122,10 +122,11 @@ impl TangentialLaw for MindlinDeresiewicz {
         let dt = if trial.abs() < mu_dn {
             trial
         } else {
+            let inv = 1.0 / mu_n;
             let (theta3, sign) = match h.branch {
-                Branch::Loading => (1.0 - (t + mu_dn) / mu_n, 1.0),
-                Branch::Unloading => (1.0 - (h.t_star - t + 2.0 * mu_dn) / (2.0 * mu_n), -1.0),
-                Branch::Reloading => (1.0 - (t - h.t_2star + 2.0 * mu_dn) / (2.0 * mu_n), 1.0),
+                Branch::Loading => (1.0 - (t + mu_dn) * inv, 1.0),
+                Branch::Unloading => (1.0 - (h.t_star - t + 2.0 * mu_dn) * (0.5 * inv), -1.0),
+                Branch::Reloading => (1.0 - (t - h.t_2star + 2.0 * mu_dn) * (0.5 * inv), 1.0),
             };
             let theta = cbrt_unit(theta3.clamp(0.0, 1.0));
             kt * theta * dd + sign * mu_dn * (1.0 - theta)
