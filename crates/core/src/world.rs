@@ -34,6 +34,9 @@ use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// Smallest number of items a parallel task gets (below it the work stays on one thread).
+const MIN_CHUNK: usize = 2048;
+
 /// Numerical and dissipation settings of a world.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
@@ -144,6 +147,10 @@ pub struct World<L: TangentialLaw> {
     contact_count: Vec<u32>,
     /// Mobile grains within a skin of the floor at the last rebuild, by id.
     wall_candidates: Vec<u32>,
+    /// Per grain, the pairs it belongs to (CSR over `incidence`), in pair order.
+    incidence_start: Vec<u32>,
+    /// Pair index × 2, + 1 when the grain is the pair's j.
+    incidence: Vec<u32>,
 }
 
 impl<L: TangentialLaw> World<L> {
@@ -198,6 +205,8 @@ impl<L: TangentialLaw> World<L> {
             pair_buf: Vec::new(),
             contact_count: Vec::new(),
             wall_candidates: Vec::new(),
+            incidence_start: Vec::new(),
+            incidence: Vec::new(),
         }
     }
 
@@ -224,6 +233,7 @@ impl<L: TangentialLaw> World<L> {
             .pairs(&self.domain, &self.particles, self.settings.skin, &mut buf);
         self.pairs.merge(&buf);
         self.pair_buf = buf;
+        self.build_incidence();
         // Floor candidates: a grain moves less than skin/2 before the next rebuild.
         self.wall_candidates.clear();
         if self.wall_pair.is_some() {
@@ -242,43 +252,115 @@ impl<L: TangentialLaw> World<L> {
         self.rebuilds += 1;
     }
 
+    /// Per-grain lists of pair indices in increasing pair order, so that the
+    /// parallel gather adds each grain's forces in exactly the order of a serial
+    /// scatter over the sorted pairs (same bits on any thread count).
+    fn build_incidence(&mut self) {
+        let n = self.particles.len();
+        self.incidence_start.clear();
+        self.incidence_start.resize(n + 1, 0);
+        for &(i, j) in &self.pairs.pairs {
+            self.incidence_start[i as usize + 1] += 1;
+            self.incidence_start[j as usize + 1] += 1;
+        }
+        for g in 0..n {
+            self.incidence_start[g + 1] += self.incidence_start[g];
+        }
+        self.incidence.clear();
+        self.incidence.resize(self.incidence_start[n] as usize, 0);
+        let mut fill: Vec<u32> = self.incidence_start[..n].to_vec();
+        for (k, &(i, j)) in self.pairs.pairs.iter().enumerate() {
+            let k = k as u32;
+            self.incidence[fill[i as usize] as usize] = 2 * k;
+            fill[i as usize] += 1;
+            self.incidence[fill[j as usize] as usize] = 2 * k + 1;
+            fill[j as usize] += 1;
+        }
+    }
+
     fn needs_rebuild(&self) -> bool {
         let half = 0.5 * self.settings.skin;
         let lim = half * half;
         let p = &self.particles;
-        (0..p.len()).any(|i| {
-            let dx = self.domain.min_image_dx(p.x[i] - self.ref_x[i]);
+        let d = &self.domain;
+        let moved = |i: usize| {
+            let dx = d.min_image_dx(p.x[i] - self.ref_x[i]);
             let dy = p.y[i] - self.ref_y[i];
             dx * dx + dy * dy > lim
-        })
+        };
+        if rayon::current_num_threads() == 1 {
+            (0..p.len()).any(moved)
+        } else {
+            (0..p.len())
+                .into_par_iter()
+                .with_min_len(MIN_CHUNK)
+                .any(moved)
+        }
     }
 
     fn kick(&mut self, h: f64) {
         let g = self.domain.gravity;
         let p = &mut self.particles;
-        for i in 0..p.len() {
-            let im = p.inv_mass[i];
-            if im > 0.0 {
-                p.vx[i] += h * p.fx[i] * im;
-                p.vy[i] += h * (p.fy[i] * im - g);
-                p.omega[i] += h * p.torque[i] * p.inv_inertia[i];
+        if rayon::current_num_threads() == 1 {
+            for i in 0..p.len() {
+                let im = p.inv_mass[i];
+                if im > 0.0 {
+                    p.vx[i] += h * p.fx[i] * im;
+                    p.vy[i] += h * (p.fy[i] * im - g);
+                    p.omega[i] += h * p.torque[i] * p.inv_inertia[i];
+                }
             }
+            return;
         }
+        p.vx.par_iter_mut()
+            .zip(p.vy.par_iter_mut())
+            .zip(p.omega.par_iter_mut())
+            .zip(
+                p.fx.par_iter()
+                    .zip(p.fy.par_iter())
+                    .zip(p.torque.par_iter()),
+            )
+            .zip(p.inv_mass.par_iter().zip(p.inv_inertia.par_iter()))
+            .with_min_len(MIN_CHUNK)
+            .for_each(|((((vx, vy), w), ((fx, fy), t)), (im, ii))| {
+                if *im > 0.0 {
+                    *vx += h * fx * im;
+                    *vy += h * (fy * im - g);
+                    *w += h * t * ii;
+                }
+            });
+    }
+
+    fn drift(&mut self, dt: f64) {
+        let d = self.domain;
+        let p = &mut self.particles;
+        if rayon::current_num_threads() == 1 {
+            for i in 0..p.len() {
+                if p.inv_mass[i] > 0.0 {
+                    p.x[i] = d.wrap_x(p.x[i] + dt * p.vx[i]);
+                    p.y[i] += dt * p.vy[i];
+                }
+            }
+            return;
+        }
+        p.x.par_iter_mut()
+            .zip(p.y.par_iter_mut())
+            .zip(p.vx.par_iter().zip(p.vy.par_iter()))
+            .zip(p.inv_mass.par_iter())
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(((x, y), (vx, vy)), im)| {
+                if *im > 0.0 {
+                    *x = d.wrap_x(*x + dt * vx);
+                    *y += dt * vy;
+                }
+            });
     }
 
     /// Advances the world by one step.
     pub fn step(&mut self) {
         let dt = self.settings.dt;
         self.kick(0.5 * dt);
-        {
-            let p = &mut self.particles;
-            for i in 0..p.len() {
-                if p.inv_mass[i] > 0.0 {
-                    p.x[i] = self.domain.wrap_x(p.x[i] + dt * p.vx[i]);
-                    p.y[i] += dt * p.vy[i];
-                }
-            }
-        }
+        self.drift(dt);
         if self.needs_rebuild() {
             self.rebuild();
         }
@@ -304,7 +386,7 @@ impl<L: TangentialLaw> World<L> {
             .par_iter()
             .zip(history.par_iter_mut())
             .zip(force.par_iter_mut())
-            .with_min_len(1024)
+            .with_min_len(MIN_CHUNK)
             .for_each(|((&(i, j), h), f)| {
                 *f = pair_force(&law, p, d, s, &gp, i as usize, j as usize, h, dt);
             });
@@ -317,7 +399,19 @@ impl<L: TangentialLaw> World<L> {
         self.reduce();
     }
 
+    /// Sums the contact forces per grain. On one thread: a scatter over the
+    /// sorted pairs, then the floor contacts. On more: a parallel gather over each
+    /// grain's pairs in increasing pair order, then its floor contact — the same
+    /// additions in the same order, hence the same bits.
     fn reduce(&mut self) {
+        if rayon::current_num_threads() == 1 {
+            self.reduce_serial()
+        } else {
+            self.reduce_parallel()
+        }
+    }
+
+    fn reduce_serial(&mut self) {
         let p = &mut self.particles;
         let n = p.len();
         p.fx.iter_mut().for_each(|v| *v = 0.0);
@@ -330,13 +424,12 @@ impl<L: TangentialLaw> World<L> {
                 continue;
             }
             let (i, j) = (i as usize, j as usize);
-            // force on j: F_n n + F_t t, t = (−n_y, n_x)
-            let fx = f.fn_ * f.nx - f.ft * f.ny;
-            let fy = f.fn_ * f.ny + f.ft * f.nx;
-            p.fx[j] += fx;
-            p.fy[j] += fy;
-            p.fx[i] -= fx;
-            p.fy[i] -= fy;
+            let ax = f.fn_ * f.nx - f.ft * f.ny;
+            let ay = f.fn_ * f.ny + f.ft * f.nx;
+            p.fx[j] += ax;
+            p.fy[j] += ay;
+            p.fx[i] -= ax;
+            p.fy[i] -= ay;
             let half = 0.5 * f.overlap;
             p.torque[i] -= (p.radius[i] - half) * f.ft;
             p.torque[j] -= (p.radius[j] - half) * f.ft;
@@ -346,15 +439,67 @@ impl<L: TangentialLaw> World<L> {
         for &i in &self.wall_candidates {
             let i = i as usize;
             let f = &self.wall_force[i];
-            if !f.active() {
-                continue;
+            if f.active() {
+                p.fx[i] += f.ft * f.ny;
+                p.fy[i] -= f.fn_ * f.ny;
+                p.torque[i] -= (p.radius[i] - f.overlap) * f.ft;
+                self.contact_count[i] += 1;
             }
-            // the floor is j with n = (0, −1): force on the grain is −(F_n n + F_t t)
-            p.fx[i] += f.ft * f.ny;
-            p.fy[i] -= f.fn_ * f.ny;
-            p.torque[i] -= (p.radius[i] - f.overlap) * f.ft;
-            self.contact_count[i] += 1;
         }
+    }
+
+    fn reduce_parallel(&mut self) {
+        let p = &mut self.particles;
+        let n = p.len();
+        self.contact_count.resize(n, 0);
+        let force = &self.pairs.force;
+        let start = &self.incidence_start;
+        let inc = &self.incidence;
+        let radius = &p.radius;
+        let wall = &self.wall_force;
+        let has_wall = self.wall_pair.is_some();
+        p.fx.par_iter_mut()
+            .zip(p.fy.par_iter_mut())
+            .zip(p.torque.par_iter_mut())
+            .zip(self.contact_count.par_iter_mut())
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(g, (((fxg, fyg), tg), cg))| {
+                let (mut fx, mut fy, mut t, mut c) = (0.0, 0.0, 0.0, 0u32);
+                let r = radius[g];
+                for &e in &inc[start[g] as usize..start[g + 1] as usize] {
+                    let f = &force[(e >> 1) as usize];
+                    if !f.active() {
+                        continue;
+                    }
+                    // force on j: F_n n + F_t t, t = (−n_y, n_x); on i its opposite
+                    let ax = f.fn_ * f.nx - f.ft * f.ny;
+                    let ay = f.fn_ * f.ny + f.ft * f.nx;
+                    if e & 1 == 1 {
+                        fx += ax;
+                        fy += ay;
+                    } else {
+                        fx -= ax;
+                        fy -= ay;
+                    }
+                    t -= (r - 0.5 * f.overlap) * f.ft;
+                    c += 1;
+                }
+                if has_wall {
+                    let f = &wall[g];
+                    if f.active() {
+                        // the floor is j with n = (0, −1): force on the grain is −(F_n n + F_t t)
+                        fx += f.ft * f.ny;
+                        fy -= f.fn_ * f.ny;
+                        t -= (r - f.overlap) * f.ft;
+                        c += 1;
+                    }
+                }
+                *fxg = fx;
+                *fyg = fy;
+                *tg = t;
+                *cg = c;
+            });
     }
 
     /// Contacts (grain–grain and floor) of each grain at the last evaluation.
