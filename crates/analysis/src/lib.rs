@@ -1,1 +1,440 @@
-//! Analysis of saved piles (see ARCHITECTURE.md).
+//! Analysis of saved piles (see ARCHITECTURE.md): the force-chain statistics, stress maps and
+//! figures of Sun & Wang 2008 §4 (definitions: physics.md §6), computed from a run directory
+//! (grains.csv, contacts.csv, run.json), never from the live engine.
+//!
+//! Entry points: [`read_run_dir`] → [`analyze`] → [`write_outputs`], or [`analyze_dir`] for all three.
+//! All quantities are SI; 2D stresses are forces per length (N/m) and packing fractions are area
+//! fractions of the discs' cross-sections.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+pub mod chains;
+pub mod coordination;
+mod error;
+pub mod figures;
+pub mod fit;
+pub mod forces;
+pub mod frame;
+pub mod io;
+mod output;
+pub mod packing;
+pub mod stress;
+
+pub use error::AnalysisError;
+pub use frame::{Contact, Frame, Grain};
+pub use io::read_run_dir;
+pub use output::write_outputs;
+
+use chains::Chains;
+use coordination::Coordination;
+use forces::{AngleCurve, ChainLengthAnalysis, ContactForces, FBins, PfAnalysis};
+use packing::Packing;
+use stress::{CgField, CgSpec, GridSpec, StressGrid, Tensor2};
+
+/// Options of [`analyze`]. Lengths given in mean diameters d carry the suffix `_d`.
+#[derive(Debug, Clone, Serialize)]
+pub struct AnalyzeOptions {
+    /// Use |F| = |f_n| instead of the resultant √(f_n² + f_t²).
+    pub normal_only: bool,
+    /// Number of f-bins for P(f), L(f), θ(f).
+    pub bins: usize,
+    /// Upper edge of the f-bins; `None`: the largest f (nothing overflows).
+    pub f_max: Option<f64>,
+    /// Packing window margin above the floor and below the top (d).
+    pub packing_margin_d: f64,
+    /// Explicit packing window [y₀, y₁] (m), overriding the margins.
+    pub packing_window_m: Option<[f64; 2]>,
+    /// Stress cell size (d); the cells are square and span the periodic width exactly.
+    pub cell_size_d: f64,
+    /// Coarse-graining Gaussian standard deviation w (d).
+    pub cg_width_d: f64,
+    /// Spacing of the coarse-grained field's points (d).
+    pub cg_spacing_d: f64,
+    /// Kernel cutoff (multiples of w).
+    pub cg_cutoff: f64,
+    /// Gauss–Legendre points along each branch vector (1..=5).
+    pub cg_quad_points: usize,
+    /// Peters alignment threshold (deg).
+    pub chain_angle_deg: f64,
+    /// Minimum grains per Peters chain.
+    pub chain_min_grains: usize,
+    /// Width of the force-network and stress-map figures (px).
+    pub figure_width_px: u32,
+    /// Whether [`write_outputs`] draws the figures.
+    pub figures: bool,
+}
+
+impl Default for AnalyzeOptions {
+    fn default() -> Self {
+        AnalyzeOptions {
+            normal_only: false,
+            bins: 40,
+            f_max: None,
+            packing_margin_d: 10.0,
+            packing_window_m: None,
+            cell_size_d: 10.0,
+            cg_width_d: 2.0,
+            cg_spacing_d: 1.0,
+            cg_cutoff: 4.0,
+            cg_quad_points: 5,
+            chain_angle_deg: 45.0,
+            chain_min_grains: 3,
+            figure_width_px: 1200,
+            figures: true,
+        }
+    }
+}
+
+/// θ(f) for the branch vector and for the force direction.
+#[derive(Debug, Clone, Serialize)]
+pub struct Angles {
+    /// The reference: θ = arccos(|v̂·ĝ|), ĝ = (0, −1), folded into [0, π/2].
+    pub reference: String,
+    /// θ of the branch vector r_ij (the paper's eq. 10).
+    pub branch: AngleCurve,
+    /// θ of the contact force F (the paper's text).
+    pub force: AngleCurve,
+}
+
+/// Summary of the coarse-grained field.
+#[derive(Debug, Clone, Serialize)]
+pub struct CgSummary {
+    /// Kernel: "gaussian".
+    pub kernel: String,
+    /// Gaussian standard deviation w (m).
+    pub width_m: f64,
+    /// Point spacing (m).
+    pub spacing_m: f64,
+    /// Cutoff (multiples of w).
+    pub cutoff: f64,
+    /// Quadrature points along each branch vector.
+    pub quad_points: usize,
+    /// Σ_c F ⊗ r over all contacts (N·m).
+    pub total_dyad_nm: Tensor2,
+    /// ∫ σ dA over the field's grid (N·m): should equal `total_dyad_nm`.
+    pub integral_nm: Tensor2,
+    /// |∫σ dA − Σ F⊗r| / |Σ F⊗r| (Frobenius norms).
+    pub integral_relative_error: Option<f64>,
+    /// Max/min pressure of the field over points inside the packing window.
+    pub range_ratio: Option<f64>,
+}
+
+/// Stress results.
+#[derive(Debug, Clone, Serialize)]
+pub struct StressSummary {
+    /// Sign convention and units.
+    pub convention: String,
+    /// Cell size (m), square cells.
+    pub cell_size_m: f64,
+    /// Max/min of the cell pressure over interior cells (the paper quotes about 13).
+    pub range_ratio: Option<f64>,
+    /// Min interior cell pressure (N/m).
+    pub pressure_min: Option<f64>,
+    /// Max interior cell pressure (N/m).
+    pub pressure_max: Option<f64>,
+    /// Number of interior cells.
+    pub n_interior_cells: usize,
+    /// The interior rule.
+    pub interior_rule: String,
+    /// The grid (eq. 8).
+    pub grid: StressGrid,
+    /// The coarse-grained field's summary.
+    pub coarse_grained: CgSummary,
+}
+
+/// A figure written by [`write_outputs`]: both formats share the pixel size.
+#[derive(Debug, Clone, Serialize)]
+pub struct FigureInfo {
+    /// Base name (files NAME.png and NAME.svg).
+    pub name: String,
+    /// What it shows.
+    pub description: String,
+    /// Width (px).
+    pub width_px: u32,
+    /// Height (px).
+    pub height_px: u32,
+}
+
+/// Everything [`analyze`] computes; serialises to OUT/analysis.json.
+#[derive(Debug, Clone, Serialize)]
+pub struct Analysis {
+    /// Units of the numbers in this file.
+    pub units: BTreeMap<String, String>,
+    /// The options used.
+    pub options: AnalyzeOptions,
+    /// Number of grains.
+    pub n_grains: usize,
+    /// Number of contacts (all).
+    pub n_contacts: usize,
+    /// Grain–grain contacts.
+    pub n_grain_grain_contacts: usize,
+    /// Floor-wall contacts.
+    pub n_wall_contacts: usize,
+    /// Periodic width (m).
+    pub width_m: f64,
+    /// Mean diameter d (m).
+    pub mean_diameter_m: f64,
+    /// "resultant sqrt(fn^2+ft^2)" or "normal |fn|".
+    pub force_measure: String,
+    /// ⟨|F|⟩ over grain–grain contacts (N).
+    #[serde(rename = "mean_force_N")]
+    pub mean_force_n: f64,
+    /// Packing fraction in the bulk window.
+    pub packing_fraction: Option<f64>,
+    /// The window and its rule.
+    pub packing: Packing,
+    /// Coordination numbers.
+    pub coordination: Coordination,
+    /// P(f) and its fits.
+    pub pf: PfAnalysis,
+    /// L(f) and its fit.
+    pub chain_length: ChainLengthAnalysis,
+    /// θ(f).
+    pub angle: Angles,
+    /// Stress grid and coarse-grained field.
+    pub stress: StressSummary,
+    /// Peters chains.
+    pub chains: Chains,
+    /// Figures (drawn by [`write_outputs`]).
+    pub figures: Vec<FigureInfo>,
+    /// Remarks.
+    pub notes: Vec<String>,
+    /// Per-contact forces (not serialised; see contacts_f.csv).
+    #[serde(skip)]
+    pub forces: ContactForces,
+    /// The coarse-grained field (not serialised; see stress_cg.csv).
+    #[serde(skip)]
+    pub cg: CgField,
+}
+
+fn units() -> BTreeMap<String, String> {
+    [
+        ("length", "m"),
+        ("force", "N"),
+        ("stress", "N/m (2D: force per length)"),
+        (
+            "packing_fraction",
+            "area fraction of the discs' cross-sections, pi R^2 / area",
+        ),
+        ("f", "|F| / <|F|> over grain-grain contacts (dimensionless)"),
+        ("angle", "rad unless the key ends in _deg"),
+        ("total_dyad_nm", "N m"),
+    ]
+    .into_iter()
+    .map(|(a, b)| (a.to_string(), b.to_string()))
+    .collect()
+}
+
+fn frob(t: &Tensor2) -> f64 {
+    (t.xx * t.xx + t.xy * t.xy + t.yx * t.yx + t.yy * t.yy).sqrt()
+}
+
+/// Computes every statistic of the frame (see the crate documentation and [`Analysis`]).
+///
+/// A frame that fails [`Frame::validate`] is not rejected: contacts that name missing grains (or
+/// carry non-finite numbers) are dropped with a note; an empty frame gives empty statistics.
+pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
+    let mut notes = Vec::new();
+    let cleaned;
+    let frame = if frame.validate().is_ok() {
+        frame
+    } else {
+        let n = frame.grains.len();
+        let mut f = frame.clone();
+        f.contacts.retain(|c| {
+            c.i < n
+                && c.j.is_none_or(|j| j < n && j != c.i)
+                && [c.fn_, c.ft, c.nx, c.ny, c.cx, c.cy]
+                    .iter()
+                    .all(|v| v.is_finite())
+        });
+        notes.push(format!(
+            "the frame is inconsistent: {} invalid contacts were dropped",
+            frame.contacts.len() - f.contacts.len()
+        ));
+        cleaned = f;
+        &cleaned
+    };
+    let d = frame.mean_diameter();
+    let forces = forces::contact_forces(frame, opts.normal_only);
+    let gg = &forces.grain_grain;
+    let fs: Vec<f64> = gg.iter().map(|&k| forces.f[k]).collect();
+    let branches: Vec<[f64; 2]> = gg
+        .iter()
+        .map(|&k| frame.branch(&frame.contacts[k]).unwrap_or([0.0, 0.0]))
+        .collect();
+    let lengths: Vec<f64> = branches.iter().map(|r| r[0].hypot(r[1])).collect();
+    let th_branch: Vec<f64> = branches
+        .iter()
+        .map(|&r| forces::angle_to_gravity(r))
+        .collect();
+    let th_force: Vec<f64> = gg
+        .iter()
+        .map(|&k| forces::angle_to_gravity(frame.contacts[k].force()))
+        .collect();
+    let f_top = fs.iter().copied().fold(0.0, f64::max);
+    let bins = FBins::new(
+        opts.bins,
+        opts.f_max.unwrap_or(if f_top > 0.0 { f_top } else { 1.0 }),
+    );
+    if gg.is_empty() {
+        notes.push("no grain-grain contacts: force statistics are empty".into());
+    }
+
+    let pf = forces::pf_analysis(&fs, &bins);
+    let chain_length = forces::chain_length(&fs, &lengths, &bins);
+    let angle = Angles {
+        reference: "theta = arccos(|v.g|/|v|), g = (0,-1), folded into [0, pi/2]".into(),
+        branch: forces::angle_curve("branch vector r_ij", &fs, &th_branch, &bins),
+        force: forces::angle_curve("contact force F", &fs, &th_force, &bins),
+    };
+    let coordination = coordination::coordination(frame);
+    let packing = packing::packing(frame, opts.packing_margin_d, opts.packing_window_m);
+    if packing.packing_fraction.is_none() {
+        notes.push("the packing window is empty (pile too thin for the margins)".into());
+    }
+
+    // Stress: grid (eq. 8) and coarse-grained field.
+    let (cell, grid_spec, cg_spec_grid, cg) = if frame.grains.is_empty() || d <= 0.0 {
+        let g = GridSpec {
+            x0: 0.0,
+            y0: 0.0,
+            nx: 1,
+            ny: 1,
+            dx: frame.width,
+            dy: frame.width,
+        };
+        (
+            frame.width,
+            g,
+            g,
+            CgSpec {
+                width: 1.0,
+                cutoff: opts.cg_cutoff,
+                quad_points: 1,
+            },
+        )
+    } else {
+        let cell = opts.cell_size_d * d;
+        let cgw = opts.cg_width_d * d;
+        let g = GridSpec::covering(frame, cell, 0.0);
+        let gc = GridSpec::covering(frame, opts.cg_spacing_d * d, opts.cg_cutoff * cgw);
+        (
+            g.dx,
+            g,
+            gc,
+            CgSpec {
+                width: cgw,
+                cutoff: opts.cg_cutoff,
+                quad_points: opts.cg_quad_points,
+            },
+        )
+    };
+    let mut grid = stress::grid_stress(frame, &grid_spec);
+    let range = stress::mark_interior(&mut grid, packing.packing_fraction);
+    let n_interior = grid.cells.iter().filter(|c| c.interior).count();
+    let cg_field = stress::coarse_grained_stress(frame, &cg_spec_grid, &cg);
+    let total = stress::total_dyad(frame);
+    let integral = cg_field.integral();
+    let err = {
+        let diff = Tensor2 {
+            xx: integral.xx - total.xx,
+            xy: integral.xy - total.xy,
+            yx: integral.yx - total.yx,
+            yy: integral.yy - total.yy,
+        };
+        (frob(&total) > 0.0).then(|| frob(&diff) / frob(&total))
+    };
+    let cg_range = {
+        let [y0, y1] = packing.window_y_m;
+        let ps: Vec<f64> = (0..cg_field.values.len())
+            .filter(|&k| {
+                let y = cg_spec_grid.center(0, k / cg_spec_grid.nx)[1];
+                y >= y0 && y <= y1
+            })
+            .map(|k| cg_field.values[k].pressure())
+            .collect();
+        let lo = ps.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = ps.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        (lo > 0.0 && lo.is_finite()).then(|| hi / lo)
+    };
+    let stress = StressSummary {
+        convention: "sigma_ab = (1/S) sum_c F_a r_b, F the force on j from i, r = r_j - r_i (minimum image); \
+                     compression positive; floor contacts use r = c - r_i; a contact belongs to the cell of \
+                     its contact point; N/m"
+            .into(),
+        cell_size_m: cell,
+        range_ratio: range.map(|r| r.0),
+        pressure_min: range.map(|r| r.1),
+        pressure_max: range.map(|r| r.2),
+        n_interior_cells: n_interior,
+        interior_rule: stress::INTERIOR_RULE.into(),
+        grid,
+        coarse_grained: CgSummary {
+            kernel: "gaussian exp(-r^2/(2 w^2))/(2 pi w^2), contact term spread along r_ij (Goldhirsch 2010)"
+                .into(),
+            width_m: cg.width,
+            spacing_m: cg_spec_grid.dx,
+            cutoff: cg.cutoff,
+            quad_points: cg.quad_points.clamp(1, 5),
+            total_dyad_nm: total,
+            integral_nm: integral,
+            integral_relative_error: err,
+            range_ratio: cg_range,
+        },
+    };
+    let chains = chains::peters_chains(frame, opts.chain_angle_deg, opts.chain_min_grains);
+    notes.extend(pf.notes.iter().cloned());
+    let figures = figures::plan(frame, opts);
+    Analysis {
+        units: units(),
+        options: opts.clone(),
+        n_grains: frame.grains.len(),
+        n_contacts: frame.contacts.len(),
+        n_grain_grain_contacts: gg.len(),
+        n_wall_contacts: frame.contacts.len() - gg.len(),
+        width_m: frame.width,
+        mean_diameter_m: d,
+        force_measure: if opts.normal_only {
+            "normal |fn|"
+        } else {
+            "resultant sqrt(fn^2+ft^2)"
+        }
+        .into(),
+        mean_force_n: forces.mean_force_n,
+        packing_fraction: packing.packing_fraction,
+        packing,
+        coordination,
+        pf,
+        chain_length,
+        angle,
+        stress,
+        chains,
+        figures,
+        notes,
+        forces,
+        cg: cg_field,
+    }
+}
+
+/// Reads `run_dir`, analyses it and writes everything into `out_dir` (see [`write_outputs`]).
+pub fn analyze_dir(
+    run_dir: &Path,
+    out_dir: &Path,
+    opts: &AnalyzeOptions,
+) -> Result<Analysis, AnalysisError> {
+    let frame = read_run_dir(run_dir)?;
+    let analysis = analyze(&frame, opts);
+    write_outputs(&analysis, &frame, out_dir)?;
+    Ok(analysis)
+}
+
+/// The files [`write_outputs`] wrote.
+#[derive(Debug, Clone, Serialize)]
+pub struct Written {
+    /// All files, in writing order.
+    pub files: Vec<PathBuf>,
+}

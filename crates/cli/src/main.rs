@@ -40,6 +40,32 @@ enum Command {
         #[arg(long, hide = true)]
         stop_after_steps: Option<u64>,
     },
+    /// Force-chain statistics, stress maps and figures of a saved pile (RUN_DIR of `run`).
+    Analyze {
+        /// A run directory with grains.csv, contacts.csv and run.json.
+        run_dir: PathBuf,
+        /// Output directory (analysis.json, CSVs, PNG and SVG figures).
+        #[arg(short, long)]
+        out: PathBuf,
+        /// f from the normal force only (default: the resultant |F| = √(F_n² + F_t²)).
+        #[arg(long)]
+        normal_only: bool,
+        /// Number of f-bins.
+        #[arg(long, default_value_t = 40)]
+        bins: usize,
+        /// Upper end of the f-bins (default: the largest f).
+        #[arg(long)]
+        f_max: Option<f64>,
+        /// Stress cell size in mean diameters.
+        #[arg(long, default_value_t = 10.0)]
+        cell_size: f64,
+        /// Skip the figures.
+        #[arg(long)]
+        no_figures: bool,
+        /// Print nothing but errors.
+        #[arg(short, long)]
+        quiet: bool,
+    },
     /// Throughput on a dense pile (built once from a seed, then cached); prints one JSON line.
     Bench {
         /// Grains (above 12000: whole copies of the 12000-grain base pile, tiled in x).
@@ -104,6 +130,12 @@ fn main() -> ExitCode {
             ExitCode::from(e.exit_code() as u8)
         }
     }
+}
+
+fn fmt3(v: &serde_json::Value) -> String {
+    v.as_f64()
+        .map(|x| format!("{x:.3}"))
+        .unwrap_or_else(|| "n/a".into())
 }
 
 fn set_threads(threads: Option<usize>) -> Result<(), CliError> {
@@ -173,6 +205,46 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                     r.grain_steps_per_s,
                     r.grains,
                     r.contacts
+                );
+            }
+            Ok(())
+        }
+        Command::Analyze {
+            run_dir,
+            out,
+            normal_only,
+            bins,
+            f_max,
+            cell_size,
+            no_figures,
+            quiet,
+        } => {
+            if bins < 2 {
+                return Err(CliError::Invalid {
+                    path: "--bins".into(),
+                    key: "bins".into(),
+                    message: format!("expected at least 2 bins, got {bins}"),
+                });
+            }
+            let opts = forcechain_analysis::AnalyzeOptions {
+                normal_only,
+                bins,
+                f_max,
+                cell_size_d: cell_size,
+                figures: !no_figures,
+                ..Default::default()
+            };
+            let a = forcechain_analysis::analyze_dir(&run_dir, &out, &opts)
+                .map_err(|e| CliError::Analysis(e.to_string()))?;
+            if !quiet {
+                let v = serde_json::to_value(&a).unwrap_or_default();
+                eprintln!(
+                    "{}: packing fraction {}, mean coordination {}, P(f) peak at f = {}; see {}",
+                    out.display(),
+                    fmt3(&v["packing_fraction"]),
+                    fmt3(&v["coordination"]["mean"]),
+                    fmt3(&v["pf"]["peak_f"]),
+                    out.join("analysis.json").display()
                 );
             }
             Ok(())

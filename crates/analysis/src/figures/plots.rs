@@ -1,0 +1,465 @@
+//! Charts: stress maps with a colour bar, P(f), L(f), θ(f) and the coordination histogram.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::{colormap, FONT};
+use crate::forces::{mueth, power_exp, radjai};
+use crate::{Analysis, Frame};
+
+/// Width of the colour-bar panel of stress maps (px).
+pub const COLORBAR_PX: u32 = 150;
+/// Extra height of stress maps for the title and x axis (px).
+pub const MAP_EXTRA_H: u32 = 90;
+
+macro_rules! t {
+    ($e:expr) => {
+        $e.map_err(|e| e.to_string())?
+    };
+}
+
+/// A finite, non-empty axis range: (lo, hi) if both are finite and hi > lo, else (lo, lo + 1)
+/// or (0, 1).
+pub fn safe_range(lo: f64, hi: f64) -> (f64, f64) {
+    if lo.is_finite() && hi.is_finite() && hi > lo {
+        (lo, hi)
+    } else if lo.is_finite() {
+        (lo, lo + 1.0)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
+fn font(size: f64) -> TextStyle<'static> {
+    TextStyle::from((FONT, size).into_font())
+}
+
+/// A stress map: 0 grid pressure, 1 coarse-grained pressure, 2 coarse-grained σ_yy,
+/// 3 coarse-grained deviatoric stress; a colour bar on the right (N/m).
+pub fn draw_stress<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+    frame: &Frame,
+    which: u8,
+) -> Result<(), String> {
+    t!(root.fill(&WHITE));
+    let (w, _) = root.dim_in_pixel();
+    let (left, right) = root.split_horizontally(w.saturating_sub(COLORBAR_PX));
+    // Rectangles (x0, y0, x1, y1, value).
+    let mut rects: Vec<(f64, f64, f64, f64, f64)> = Vec::new();
+    let title;
+    if which == 0 {
+        let g = &a.stress.grid;
+        title = format!(
+            "pressure per {:.3e} m cell (eq. 8), N/m",
+            a.stress.cell_size_m
+        );
+        for c in &g.cells {
+            if c.n_contacts > 0 {
+                let (x0, y0) = (
+                    g.spec.x0 + c.ix as f64 * g.spec.dx,
+                    g.spec.y0 + c.iy as f64 * g.spec.dy,
+                );
+                rects.push((x0, y0, x0 + g.spec.dx, y0 + g.spec.dy, c.pressure));
+            }
+        }
+    } else {
+        let cg = &a.cg;
+        let sp = &cg.spec;
+        title = match which {
+            1 => "coarse-grained pressure (sxx+syy)/2, N/m",
+            2 => "coarse-grained sigma_yy, N/m",
+            _ => "coarse-grained deviatoric stress, N/m",
+        }
+        .to_string();
+        let (ylo, yhi) = (frame.y_floor(), frame.y_top());
+        for (k, v) in cg.values.iter().enumerate() {
+            let (ix, iy) = (k % sp.nx, k / sp.nx);
+            let [cx, cy] = sp.center(ix, iy);
+            if cy < ylo || cy > yhi {
+                continue;
+            }
+            let val = match which {
+                1 => v.pressure(),
+                2 => v.yy,
+                _ => v.deviatoric(),
+            };
+            rects.push((
+                cx - sp.dx / 2.0,
+                cy - sp.dy / 2.0,
+                cx + sp.dx / 2.0,
+                cy + sp.dy / 2.0,
+                val,
+            ));
+        }
+    }
+    let vmin = rects.iter().map(|r| r.4).fold(f64::INFINITY, f64::min);
+    let vmax = rects.iter().map(|r| r.4).fold(f64::NEG_INFINITY, f64::max);
+    let (vmin, vmax) = if vmin.is_finite() && vmax > vmin {
+        (vmin, vmax)
+    } else {
+        (0.0, 1.0)
+    };
+    let (ylo, yhi) = safe_range(frame.y_floor(), frame.y_top());
+    let (xlo, xhi) = safe_range(0.0, frame.width);
+    let mut chart = t!(ChartBuilder::on(&left)
+        .caption(&title, font(18.0))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(xlo..xhi, ylo..yhi));
+    t!(chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .label_style(font(12.0))
+        .axis_desc_style(font(14.0))
+        .draw());
+    t!(chart.draw_series(rects.iter().map(|&(x0, y0, x1, y1, v)| {
+        Rectangle::new(
+            [(x0, y0), (x1, y1)],
+            colormap((v - vmin) / (vmax - vmin)).filled(),
+        )
+    })));
+    let mut bar = t!(ChartBuilder::on(&right)
+        .margin_top(50)
+        .margin_bottom(50)
+        .margin_right(10)
+        .y_label_area_size(90)
+        .build_cartesian_2d(0.0..1.0, vmin..vmax));
+    t!(bar
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(8)
+        .y_label_formatter(&|v| format!("{v:.3e}"))
+        .label_style(font(12.0))
+        .draw());
+    let n = 100;
+    t!(bar.draw_series((0..n).map(|k| {
+        let (t0, t1) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+        let (v0, v1) = (vmin + t0 * (vmax - vmin), vmin + t1 * (vmax - vmin));
+        Rectangle::new([(0.0, v0), (1.0, v1)], colormap(0.5 * (t0 + t1)).filled())
+    })));
+    Ok(())
+}
+
+/// P(f) with its four fits on linear (left) and logarithmic (right) axes.
+pub fn draw_pf<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+) -> Result<(), String> {
+    t!(root.fill(&WHITE));
+    let (w, _) = root.dim_in_pixel();
+    let (l, r) = root.split_horizontally(w / 2);
+    let pf = &a.pf;
+    let pts: Vec<(f64, f64)> = pf.histogram.iter().map(|b| (b.f_center, b.p)).collect();
+    let fmax = pf.histogram.last().map_or(1.0, |b| b.f_hi);
+    let pmax = pts.iter().map(|p| p.1).fold(0.0, f64::max).max(1e-6);
+    let pmin = pts
+        .iter()
+        .map(|p| p.1)
+        .filter(|p| *p > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let pmin = if pmin.is_finite() {
+        pmin / 3.0
+    } else {
+        pmax / 1000.0
+    };
+    let fmax = safe_range(0.0, fmax).1;
+    type Curve = (&'static str, RGBColor, Box<dyn Fn(f64) -> f64>);
+    let mut curves: Vec<Curve> = Vec::new();
+    if let Some(f) = &pf.fit_least_squares {
+        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
+        curves.push((
+            "k f^a e^(-bf), least squares",
+            RGBColor(200, 30, 30),
+            Box::new(move |x| power_exp(x, k, al, be)),
+        ));
+    }
+    if let Some(f) = &pf.fit_mle {
+        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
+        curves.push((
+            "Gamma law, max. likelihood",
+            RGBColor(30, 90, 200),
+            Box::new(move |x| power_exp(x, k, al, be)),
+        ));
+    }
+    if let Some(f) = &pf.fit_radjai {
+        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
+        curves.push((
+            "Radjai 1996",
+            RGBColor(30, 150, 60),
+            Box::new(move |x| radjai(x, k, al, be)),
+        ));
+    }
+    if let Some(f) = &pf.fit_mueth {
+        let (aa, b, be) = (f.get("a"), f.get("b"), f.get("beta"));
+        curves.push((
+            "Mueth 1998",
+            RGBColor(200, 120, 0),
+            Box::new(move |x| mueth(x, aa, b, be)),
+        ));
+    }
+    let xs: Vec<f64> = (1..=400).map(|k| k as f64 * fmax / 400.0).collect();
+    {
+        let mut chart = t!(ChartBuilder::on(&l)
+            .caption("P(f), linear axes", font(18.0))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..fmax, 0.0..pmax * 1.15));
+        t!(chart
+            .configure_mesh()
+            .x_desc("f = |F|/<|F|>")
+            .y_desc("P(f)")
+            .label_style(font(12.0))
+            .axis_desc_style(font(14.0))
+            .draw());
+        t!(chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, 3, BLACK.filled())))
+            .map(|s| s.label("histogram").legend(|(x, y)| Circle::new(
+                (x + 10, y),
+                3,
+                BLACK.filled()
+            ))));
+        for (name, color, c) in &curves {
+            let color = *color;
+            let line: Vec<(f64, f64)> = xs
+                .iter()
+                .map(|&x| (x, c(x)))
+                .filter(|p| p.1.is_finite() && p.1 <= pmax * 1.15)
+                .collect();
+            t!(chart
+                .draw_series(LineSeries::new(line, color.stroke_width(2)))
+                .map(|s| s.label(*name).legend(move |(x, y)| PathElement::new(
+                    vec![(x, y), (x + 20, y)],
+                    color.stroke_width(2)
+                ))));
+        }
+        t!(chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .label_font(font(12.0))
+            .draw());
+    }
+    {
+        let mut chart = t!(ChartBuilder::on(&r)
+            .caption("P(f), logarithmic P axis", font(18.0))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..fmax, (pmin..pmax * 3.0).log_scale()));
+        t!(chart
+            .configure_mesh()
+            .x_desc("f = |F|/<|F|>")
+            .y_desc("P(f)")
+            .label_style(font(12.0))
+            .axis_desc_style(font(14.0))
+            .draw());
+        t!(
+            chart.draw_series(pts.iter().filter(|p| p.1 > 0.0).map(|&p| Circle::new(
+                p,
+                3,
+                BLACK.filled()
+            )))
+        );
+        for (_, color, c) in &curves {
+            let line: Vec<(f64, f64)> = xs
+                .iter()
+                .map(|&x| (x, c(x)))
+                .filter(|p| p.1.is_finite() && p.1 >= pmin && p.1 <= pmax * 3.0)
+                .collect();
+            t!(chart.draw_series(LineSeries::new(line, color.stroke_width(2))));
+        }
+    }
+    Ok(())
+}
+
+/// L(f) with its fit A e^{−λf}.
+pub fn draw_chain_length<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+) -> Result<(), String> {
+    t!(root.fill(&WHITE));
+    let cl = &a.chain_length;
+    let pts: Vec<(f64, f64)> = cl
+        .bins
+        .iter()
+        .map(|b| (b.f_center, b.sum_length_m))
+        .collect();
+    let fmax = safe_range(0.0, cl.bins.last().map_or(1.0, |b| b.f_hi)).1;
+    let ymax = pts.iter().map(|p| p.1).fold(0.0, f64::max).max(1e-12);
+    let mut chart = t!(ChartBuilder::on(root)
+        .caption("chain length L(f) = sum |r_ij| per f-bin", font(18.0))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(0.0..fmax, 0.0..ymax * 1.15));
+    t!(chart
+        .configure_mesh()
+        .x_desc("f = |F|/<|F|>")
+        .y_desc("L (m)")
+        .y_label_formatter(&|v| format!("{v:.2e}"))
+        .label_style(font(12.0))
+        .axis_desc_style(font(14.0))
+        .draw());
+    t!(chart
+        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, BLACK.filled())))
+        .map(|s| s.label("L per bin").legend(|(x, y)| Circle::new(
+            (x + 10, y),
+            4,
+            BLACK.filled()
+        ))));
+    if let Some(fit) = &cl.fit {
+        let (aa, lam) = (fit.get("A"), fit.get("lambda"));
+        let line: Vec<(f64, f64)> = (0..=300)
+            .map(|k| k as f64 * fmax / 300.0)
+            .map(|x| (x, aa * (-lam * x).exp()))
+            .filter(|p| p.1.is_finite() && p.1 <= ymax * 1.15)
+            .collect();
+        let label = format!("A exp(-lambda f), lambda = {lam:.3}");
+        t!(chart
+            .draw_series(LineSeries::new(line, RED.stroke_width(2)))
+            .map(|s| s.label(label).legend(|(x, y)| PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                RED.stroke_width(2)
+            ))));
+    }
+    t!(chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(font(12.0))
+        .draw());
+    Ok(())
+}
+
+/// θ(f) of the branch vector and of the force, with the fits θ = π/4 + k f (degrees).
+pub fn draw_angle<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+) -> Result<(), String> {
+    t!(root.fill(&WHITE));
+    let fmax = safe_range(0.0, a.angle.branch.bins.last().map_or(1.0, |b| b.f_hi)).1;
+    let mut chart = t!(ChartBuilder::on(root)
+        .caption("mean angle to gravity per f-bin", font(18.0))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..fmax, 0.0..90.0));
+    t!(chart
+        .configure_mesh()
+        .x_desc("f = |F|/<|F|>")
+        .y_desc("theta (deg)")
+        .label_style(font(12.0))
+        .axis_desc_style(font(14.0))
+        .draw());
+    // Branch vector: large blue discs; force: small red discs on top (both visible when equal).
+    for (curve, color, size) in [
+        (&a.angle.branch, RGBColor(30, 90, 200), 6),
+        (&a.angle.force, RGBColor(200, 30, 30), 3),
+    ] {
+        let pts: Vec<(f64, f64)> = curve
+            .bins
+            .iter()
+            .filter_map(|b| b.mean_theta_deg.map(|t| (b.f_center, t)))
+            .collect();
+        let name = curve.direction.clone();
+        t!(chart
+            .draw_series(pts.iter().map(|&p| Circle::new(p, size, color.filled())))
+            .map(|s| s.label(name).legend(move |(x, y)| Circle::new(
+                (x + 10, y),
+                4,
+                color.filled()
+            ))));
+        if let Some(k) = curve.fit_k_deg {
+            let line: Vec<(f64, f64)> = (0..=100)
+                .map(|i| i as f64 * fmax / 100.0)
+                .map(|x| (x, 45.0 + k * x))
+                .filter(|p| (0.0..=90.0).contains(&p.1))
+                .collect();
+            let label = format!("45 deg + k f, k = {k:.2} deg");
+            t!(chart
+                .draw_series(LineSeries::new(line, color.stroke_width(2)))
+                .map(|s| s.label(label).legend(move |(x, y)| PathElement::new(
+                    vec![(x, y), (x + 20, y)],
+                    color.stroke_width(2)
+                ))));
+        }
+    }
+    t!(chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(font(12.0))
+        .draw());
+    Ok(())
+}
+
+/// Coordination histogram with and without rattlers.
+pub fn draw_coordination<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+) -> Result<(), String> {
+    t!(root.fill(&WHITE));
+    let c = &a.coordination;
+    let zmax = c
+        .histogram
+        .len()
+        .max(c.histogram_without_rattlers.len())
+        .max(1) as f64;
+    let fmax = c
+        .histogram
+        .iter()
+        .chain(&c.histogram_without_rattlers)
+        .map(|b| b.fraction)
+        .fold(0.0, f64::max)
+        .max(1e-6);
+    let title = format!(
+        "coordination: mean {:.2} (without rattlers {:.2}), rattlers {:.1} %",
+        c.mean,
+        c.mean_without_rattlers,
+        100.0 * c.rattler_fraction
+    );
+    let mut chart = t!(ChartBuilder::on(root)
+        .caption(&title, font(18.0))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(-0.5..zmax - 0.5, 0.0..fmax * 1.15));
+    t!(chart
+        .configure_mesh()
+        .x_desc("contacts per grain z")
+        .y_desc("fraction of grains")
+        .label_style(font(12.0))
+        .axis_desc_style(font(14.0))
+        .draw());
+    let all = RGBColor(120, 120, 200);
+    let kept = RGBColor(220, 120, 60);
+    t!(chart
+        .draw_series(c.histogram.iter().map(|b| {
+            let z = b.z as f64;
+            Rectangle::new([(z - 0.4, 0.0), (z, b.fraction)], all.filled())
+        }))
+        .map(|s| s
+            .label("all grains")
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], all.filled()))));
+    t!(chart
+        .draw_series(c.histogram_without_rattlers.iter().map(|b| {
+            let z = b.z as f64;
+            Rectangle::new([(z, 0.0), (z + 0.4, b.fraction)], kept.filled())
+        }))
+        .map(|s| s
+            .label("without rattlers")
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], kept.filled()))));
+    t!(chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(font(12.0))
+        .draw());
+    Ok(())
+}

@@ -1,0 +1,94 @@
+//! `forcechain analyze` on a pile made by `forcechain run`: the contract keys of
+//! analysis.json, the figures, and a clear error for a bad run directory.
+
+mod common;
+
+use common::{bin, run_ok, write_config};
+
+#[test]
+fn analyze_a_small_pile() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "p.toml",
+        "[grains]\ncount = 500\n[domain]\nwidth = 0.05\n[time]\nstop = \"max_time\"\nmax_time = 0.3\n",
+    );
+    let run_dir = dir.path().join("run");
+    run_ok(&cfg, &run_dir, &[]);
+    let out = dir.path().join("an");
+    let o = bin()
+        .arg("analyze")
+        .arg(&run_dir)
+        .arg("-o")
+        .arg(&out)
+        .arg("--quiet")
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let a: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap();
+    for path in [
+        "/mean_force_N",
+        "/packing_fraction",
+        "/coordination/mean",
+        "/coordination/peak",
+        "/coordination/mean_without_rattlers",
+        "/coordination/rattler_fraction",
+        "/coordination/histogram",
+        "/pf/peak_f",
+        "/pf/histogram",
+        "/pf/fit_least_squares/k",
+        "/pf/fit_least_squares/alpha",
+        "/pf/fit_least_squares/beta",
+        "/pf/fit_least_squares/stderr",
+        "/pf/fit_least_squares/r2",
+        "/pf/fit_mle/k",
+        "/pf/fit_mle/alpha",
+        "/pf/fit_mle/beta",
+        "/pf/fit_mle/stderr",
+        "/chain_length/bins",
+        "/chain_length/fit/A",
+        "/chain_length/fit/lambda",
+        "/angle/branch/bins",
+        "/angle/branch/fit_k",
+        "/angle/force/bins",
+        "/angle/force/fit_k",
+        "/stress/cell_size_m",
+        "/stress/range_ratio",
+        "/chains/count",
+        "/chains/length_histogram",
+    ] {
+        assert!(a.pointer(path).is_some(), "analysis.json lacks {path}");
+    }
+    let phi = a["packing_fraction"].as_f64().unwrap();
+    assert!(phi > 0.6 && phi < 0.92, "packing fraction {phi}");
+    for f in [
+        "force_network.png",
+        "force_network.svg",
+        "pf.png",
+        "stress_cg_pressure.png",
+    ] {
+        assert!(
+            std::fs::metadata(out.join(f)).unwrap().len() > 1000,
+            "{f} missing or empty"
+        );
+    }
+}
+
+#[test]
+fn analyze_refuses_a_missing_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = bin()
+        .arg("analyze")
+        .arg(dir.path().join("nothing"))
+        .arg("-o")
+        .arg(dir.path().join("o"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("nothing") && !err.contains("panicked"),
+        "{err}"
+    );
+}
