@@ -6,4 +6,5 @@ pub mod checkpoint;
 pub mod config;
 pub mod error;
 pub mod output;
+pub mod paper;
 pub mod run;

@@ -66,6 +66,30 @@ enum Command {
         #[arg(short, long)]
         quiet: bool,
     },
+    /// The paper's friction sweep end to end: runs, analyses, summary and an HTML report.
+    Paper {
+        /// Output directory (reused: finished piles are not recomputed).
+        #[arg(short, long)]
+        out: PathBuf,
+        /// Grains per pile.
+        #[arg(long, default_value_t = 12000)]
+        grains: usize,
+        /// Friction values, comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = forcechain::paper::DEFAULT_FRICTION)]
+        friction: Vec<f64>,
+        /// Seeds per μ (an ensemble, reported as mean ± spread).
+        #[arg(long, default_value_t = 1)]
+        seeds: u64,
+        /// Tangential law.
+        #[arg(long, default_value = "mindlin-deresiewicz")]
+        tangential: String,
+        /// Piles run at once (threads are shared among them).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// No progress on stderr.
+        #[arg(short, long)]
+        quiet: bool,
+    },
     /// Throughput on a dense pile (built once from a seed, then cached); prints one JSON line.
     Bench {
         /// Grains (above 12000: whole copies of the 12000-grain base pile, tiled in x).
@@ -246,6 +270,56 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                     fmt3(&v["pf"]["peak_f"]),
                     out.join("analysis.json").display()
                 );
+            }
+            Ok(())
+        }
+        Command::Paper {
+            out,
+            grains,
+            friction,
+            seeds,
+            tangential,
+            jobs,
+            quiet,
+        } => {
+            let bad = |key: &str, message: String| CliError::Invalid {
+                path: format!("--{key}").into(),
+                key: key.into(),
+                message,
+            };
+            if grains < 50 {
+                return Err(bad("grains", format!("expected at least 50, got {grains}")));
+            }
+            if friction.is_empty() || friction.iter().any(|m| !(m.is_finite() && *m >= 0.0)) {
+                return Err(bad(
+                    "friction",
+                    format!("expected friction values ≥ 0, got {friction:?}"),
+                ));
+            }
+            if seeds < 1 || jobs < 1 {
+                return Err(bad("seeds", "seeds and jobs must be at least 1".into()));
+            }
+            if !forcechain::config::LAWS.contains(&tangential.as_str()) {
+                return Err(bad(
+                    "tangential",
+                    format!(
+                        "expected one of {:?}, got {tangential}",
+                        forcechain::config::LAWS
+                    ),
+                ));
+            }
+            let args = forcechain::paper::PaperArgs {
+                out: out.clone(),
+                grains,
+                friction,
+                seeds,
+                tangential,
+                jobs,
+                quiet,
+            };
+            forcechain::paper::paper(&args)?;
+            if !quiet {
+                eprintln!("report: {}", out.join("report/index.html").display());
             }
             Ok(())
         }

@@ -1,0 +1,260 @@
+//! `forcechain paper`: the friction sweep of Sun & Wang (2008) from one command —
+//! runs, analyses, `summary.json`, `summary.csv` and `report/index.html`.
+//!
+//! Work already done in DIR is reused: a run whose `run.json` records the same
+//! resolved configuration is not recomputed, an interrupted run resumes from
+//! its checkpoint, and an analysis newer than its run is kept.
+
+pub mod report;
+pub mod svgplot;
+
+use crate::checkpoint;
+use crate::config::{RunSpec, DEFAULT_TOML};
+use crate::error::CliError;
+use crate::run::{run, RunOptions};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde::Serialize;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The paper's friction sweep.
+pub const DEFAULT_FRICTION: [f64; 6] = [0.0, 0.15, 0.3, 0.45, 0.6, 0.75];
+
+/// Settings of a sweep.
+#[derive(Clone, Debug, Serialize)]
+pub struct PaperArgs {
+    /// Output directory.
+    pub out: PathBuf,
+    /// Grains per pile.
+    pub grains: usize,
+    /// Friction values.
+    pub friction: Vec<f64>,
+    /// Seeds per μ (1, 2, …, seeds).
+    pub seeds: u64,
+    /// Tangential law.
+    pub tangential: String,
+    /// Piles run at once.
+    pub jobs: usize,
+    /// No progress on stderr.
+    #[serde(skip)]
+    pub quiet: bool,
+}
+
+/// One finished (μ, seed).
+#[derive(Clone, Debug, Serialize)]
+pub struct RunEntry {
+    /// Friction.
+    pub mu: f64,
+    /// Seed.
+    pub seed: u64,
+    /// run.json.
+    pub run: Value,
+    /// analysis.json.
+    pub analysis: Value,
+    /// The run's directory, relative to DIR.
+    pub dir: String,
+}
+
+/// The pile of the paper at `grains` grains and friction `mu`: the default
+/// configuration with the box width scaled as √(N/12000) (100 d at full size),
+/// so that reduced piles keep the full pile's aspect ratio.
+pub fn spec(grains: usize, mu: f64, seed: u64, law: &str) -> Result<RunSpec, CliError> {
+    let width = 0.25 * (grains as f64 / 12000.0).sqrt();
+    let text = DEFAULT_TOML
+        .replace("count = 12000 ", &format!("count = {grains} "))
+        .replace("seed = 1 ", &format!("seed = {seed} "))
+        .replace("friction = 0.5 ", &format!("friction = {mu} "))
+        .replace(
+            "tangential = \"mindlin-deresiewicz\"",
+            &format!("tangential = \"{law}\""),
+        )
+        .replace("width = 0.25 ", &format!("width = {width} "));
+    RunSpec::from_str(&text, Path::new("<paper pile>"))
+}
+
+/// Directory of one run, relative to DIR.
+pub fn run_dir_name(law: &str, mu: f64, seed: u64) -> String {
+    format!("runs/{law}/mu{mu:.3}-seed{seed}")
+}
+
+fn read_json(p: &Path) -> Option<Value> {
+    serde_json::from_str(&std::fs::read_to_string(p).ok()?).ok()
+}
+
+fn newer(a: &Path, b: &Path) -> bool {
+    match (
+        std::fs::metadata(a).and_then(|m| m.modified()),
+        std::fs::metadata(b).and_then(|m| m.modified()),
+    ) {
+        (Ok(x), Ok(y)) => x >= y,
+        _ => false,
+    }
+}
+
+/// Runs (or reuses) one pile and its analysis.
+fn one(args: &PaperArgs, mu: f64, seed: u64, bar: &ProgressBar) -> Result<RunEntry, CliError> {
+    let spec = spec(args.grains, mu, seed, &args.tangential)?;
+    let rel = run_dir_name(&args.tangential, mu, seed);
+    let dir = args.out.join(&rel);
+    let run_json = dir.join("run.json");
+    let done = read_json(&run_json)
+        .is_some_and(|r| r["config"] == serde_json::to_value(&spec).unwrap_or_default());
+    if !done {
+        let resume = checkpoint::path(&dir).exists();
+        bar.println(format!(
+            "μ = {mu}, seed {seed}: {} ({} grains)",
+            if resume {
+                "resuming from its checkpoint"
+            } else {
+                "settling"
+            },
+            spec.grains.count
+        ));
+        let opts = |resume| RunOptions {
+            out: dir.clone(),
+            resume,
+            quiet: true,
+            stop_after_steps: None,
+        };
+        match run(&spec, &opts(resume)) {
+            Err(CliError::Checkpoint { .. }) if resume => run(&spec, &opts(false))?,
+            r => r?,
+        };
+    }
+    let an_dir = dir.join("analysis");
+    let an_json = an_dir.join("analysis.json");
+    if !(an_json.exists() && newer(&an_json, &run_json)) {
+        bar.println(format!("μ = {mu}, seed {seed}: analysing"));
+        forcechain_analysis::analyze_dir(&dir, &an_dir, &Default::default())
+            .map_err(|e| CliError::Analysis(e.to_string()))?;
+    }
+    Ok(RunEntry {
+        mu,
+        seed,
+        run: read_json(&run_json).unwrap_or_default(),
+        analysis: read_json(&an_json).unwrap_or_default(),
+        dir: rel,
+    })
+}
+
+/// Runs the sweep and writes summary.json, summary.csv and report/index.html.
+pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
+    std::fs::create_dir_all(&args.out).map_err(|e| CliError::write(&args.out, e))?;
+    let tasks: Vec<(f64, u64)> = args
+        .friction
+        .iter()
+        .flat_map(|&mu| (1..=args.seeds).map(move |s| (mu, s)))
+        .collect();
+    let bar = if args.quiet {
+        ProgressBar::with_draw_target(Some(tasks.len() as u64), ProgressDrawTarget::hidden())
+    } else {
+        ProgressBar::new(tasks.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "paper [{elapsed_precise} ETA {eta_precise}] {bar:30} {pos}/{len} piles  {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.tick();
+    let queue = Mutex::new(tasks.iter().copied().enumerate().collect::<Vec<_>>());
+    let results: Mutex<Vec<(usize, Result<RunEntry, CliError>)>> = Mutex::new(Vec::new());
+    let jobs = args.jobs.max(1).min(tasks.len().max(1));
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let per_job = (cores / jobs).max(1);
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(per_job).build();
+                loop {
+                    let next = queue.lock().ok().and_then(|mut q| {
+                        if q.is_empty() {
+                            None
+                        } else {
+                            Some(q.remove(0))
+                        }
+                    });
+                    let Some((k, (mu, seed))) = next else { break };
+                    bar.set_message(format!("running μ = {mu} seed {seed}"));
+                    let r = match &pool {
+                        Ok(p) => p.install(|| one(args, mu, seed, &bar)),
+                        Err(_) => one(args, mu, seed, &bar),
+                    };
+                    bar.inc(1);
+                    if let Ok(mut v) = results.lock() {
+                        v.push((k, r));
+                    }
+                }
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let mut results = results.into_inner().unwrap_or_default();
+    results.sort_by_key(|r| r.0);
+    let mut entries = Vec::new();
+    for (_, r) in results {
+        entries.push(r?);
+    }
+    write_summary(args, &entries)?;
+    report::write(args, &entries)?;
+    Ok(entries)
+}
+
+fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError> {
+    let summary = serde_json::json!({
+        "settings": args,
+        "version": env!("CARGO_PKG_VERSION"),
+        "runs": entries.iter().map(|e| serde_json::json!({
+            "mu": e.mu, "seed": e.seed, "run": e.run, "analysis": e.analysis, "dir": e.dir,
+        })).collect::<Vec<_>>(),
+    });
+    let p = args.out.join("summary.json");
+    std::fs::write(
+        &p,
+        serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n",
+    )
+    .map_err(|e| CliError::write(&p, e))?;
+    let mut csv = String::from(
+        "mu,seed,static_reached,steps,sim_time_s,wall_time_s,grain_steps_per_s,contacts,packing_fraction,\
+coordination_mean,coordination_peak,coordination_mean_without_rattlers,pf_peak_f,k,alpha,beta,\
+k_mle,alpha_mle,beta_mle,chain_length_lambda,theta_branch_k,theta_force_k,stress_range_ratio,chains\n",
+    );
+    for e in entries {
+        let r = &e.run;
+        let a = &e.analysis;
+        let f = |v: &Value| v.as_f64().map(|x| x.to_string()).unwrap_or_default();
+        let row = [
+            e.mu.to_string(),
+            e.seed.to_string(),
+            r["static_reached"].to_string(),
+            f(&r["steps"]),
+            f(&r["sim_time_s"]),
+            f(&r["wall_time_s"]),
+            f(&r["grain_steps_per_s"]),
+            f(&r["contacts"]),
+            f(&a["packing_fraction"]),
+            f(&a["coordination"]["mean"]),
+            f(&a["coordination"]["peak"]),
+            f(&a["coordination"]["mean_without_rattlers"]),
+            f(&a["pf"]["peak_f"]),
+            f(&a["pf"]["fit_least_squares"]["k"]),
+            f(&a["pf"]["fit_least_squares"]["alpha"]),
+            f(&a["pf"]["fit_least_squares"]["beta"]),
+            f(&a["pf"]["fit_mle"]["k"]),
+            f(&a["pf"]["fit_mle"]["alpha"]),
+            f(&a["pf"]["fit_mle"]["beta"]),
+            f(&a["chain_length"]["fit"]["lambda"]),
+            f(&a["angle"]["branch"]["fit_k"]),
+            f(&a["angle"]["force"]["fit_k"]),
+            f(&a["stress"]["range_ratio"]),
+            f(&a["chains"]["count"]),
+        ];
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    let p = args.out.join("summary.csv");
+    std::fs::write(&p, csv).map_err(|e| CliError::write(&p, e))
+}

@@ -1,0 +1,231 @@
+//! Small inline-SVG line plots for the report (the browser renders the text,
+//! so no font is embedded), with linear or logarithmic y axes.
+
+use std::fmt::Write as _;
+
+/// One curve: label, colour, points, and optional symmetric error bars.
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// CSS colour.
+    pub color: String,
+    /// (x, y) points; non-finite points are skipped (and y ≤ 0 on a log axis).
+    pub points: Vec<(f64, f64)>,
+    /// ± error per point (same length as `points`), or empty.
+    pub errors: Vec<f64>,
+    /// Draw markers (trends) rather than only a line.
+    pub markers: bool,
+}
+
+/// A plot.
+pub struct Plot<'a> {
+    /// Title above the plot.
+    pub title: &'a str,
+    /// x-axis label.
+    pub xlabel: &'a str,
+    /// y-axis label.
+    pub ylabel: &'a str,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+    /// Curves.
+    pub series: Vec<Series>,
+}
+
+/// A palette of distinguishable colours, one per μ.
+pub fn color(k: usize) -> String {
+    const C: [&str; 8] = [
+        "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+    ];
+    C[k % C.len()].to_string()
+}
+
+fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let span = (hi - lo).max(1e-300);
+    let raw = span / n as f64;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * mag);
+    let mut t = (lo / step).ceil() * step;
+    let mut out = Vec::new();
+    while t <= hi + 1e-9 * span {
+        out.push(t);
+        t += step;
+    }
+    out
+}
+
+fn fmt_tick(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if v.abs() >= 1e4 || v.abs() < 1e-3 {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+impl Plot<'_> {
+    /// The plot as an `<svg>` element, `w` × `h` pixels.
+    pub fn svg(&self, w: f64, h: f64) -> String {
+        let (ml, mr, mt, mb) = (62.0, 12.0, 28.0, 44.0);
+        let (pw, ph) = (w - ml - mr, h - mt - mb);
+        let ty = |y: f64| if self.log_y { y.log10() } else { y };
+        let pts: Vec<(f64, f64)> = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .filter(|&(x, y)| x.is_finite() && y.is_finite() && (!self.log_y || y > 0.0))
+            .collect();
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="11">"#
+        );
+        let _ = write!(
+            s,
+            r#"<text x="{}" y="16" text-anchor="middle" font-size="13">{}</text>"#,
+            w / 2.0,
+            esc(self.title)
+        );
+        if pts.is_empty() {
+            s.push_str(r#"<text x="50%" y="50%" text-anchor="middle">no data</text></svg>"#);
+            return s;
+        }
+        let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.0), a.1.max(p.0))
+        });
+        let (mut y0, mut y1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(ty(p.1)), a.1.max(ty(p.1)))
+        });
+        if x1 <= x0 {
+            x0 -= 0.5;
+            x1 += 0.5;
+        }
+        if y1 <= y0 {
+            y0 -= 0.5;
+            y1 += 0.5;
+        }
+        if !self.log_y && y0 > 0.0 && y0 < 0.5 * y1 {
+            y0 = 0.0;
+        }
+        let pad = 0.05 * (y1 - y0);
+        let (y0, y1) = (y0 - if y0 == 0.0 { 0.0 } else { pad }, y1 + pad);
+        let sx = |x: f64| ml + (x - x0) / (x1 - x0) * pw;
+        let sy = |y: f64| mt + ph - (ty(y) - y0) / (y1 - y0) * ph;
+        let syt = |t: f64| mt + ph - (t - y0) / (y1 - y0) * ph;
+        let _ = write!(
+            s,
+            r##"<rect x="{ml}" y="{mt}" width="{pw}" height="{ph}" fill="none" stroke="#444"/>"##
+        );
+        for t in nice_ticks(x0, x1, 6) {
+            let x = sx(t);
+            let _ = write!(
+                s,
+                r##"<line x1="{x}" y1="{mt}" x2="{x}" y2="{}" stroke="#ddd"/><text x="{x}" y="{}" text-anchor="middle">{}</text>"##,
+                mt + ph,
+                mt + ph + 14.0,
+                fmt_tick(t)
+            );
+        }
+        let yt = if self.log_y {
+            (y0.ceil() as i32..=y1.floor() as i32)
+                .map(f64::from)
+                .collect()
+        } else {
+            nice_ticks(y0, y1, 5)
+        };
+        for t in yt {
+            let y = syt(t);
+            let label = if self.log_y {
+                fmt_tick(10f64.powf(t))
+            } else {
+                fmt_tick(t)
+            };
+            let _ = write!(
+                s,
+                r##"<line x1="{ml}" y1="{y}" x2="{}" y2="{y}" stroke="#ddd"/><text x="{}" y="{}" text-anchor="end">{}</text>"##,
+                ml + pw,
+                ml - 4.0,
+                y + 4.0,
+                label
+            );
+        }
+        let _ = write!(
+            s,
+            r#"<text x="{}" y="{}" text-anchor="middle">{}</text><text transform="translate(14 {}) rotate(-90)" text-anchor="middle">{}</text>"#,
+            ml + pw / 2.0,
+            h - 8.0,
+            esc(self.xlabel),
+            mt + ph / 2.0,
+            esc(self.ylabel)
+        );
+        for (k, se) in self.series.iter().enumerate() {
+            let ok: Vec<(usize, (f64, f64))> = se
+                .points
+                .iter()
+                .copied()
+                .enumerate()
+                .filter(|&(_, (x, y))| x.is_finite() && y.is_finite() && (!self.log_y || y > 0.0))
+                .collect();
+            let path: Vec<String> = ok
+                .iter()
+                .map(|(_, (x, y))| format!("{:.1},{:.1}", sx(*x), sy(*y)))
+                .collect();
+            if path.len() > 1 {
+                let _ = write!(
+                    s,
+                    r#"<polyline fill="none" stroke="{}" stroke-width="1.8" points="{}"/>"#,
+                    se.color,
+                    path.join(" ")
+                );
+            }
+            for (idx, (x, y)) in &ok {
+                if se.markers || path.len() == 1 {
+                    let _ = write!(
+                        s,
+                        r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{}"/>"#,
+                        sx(*x),
+                        sy(*y),
+                        se.color
+                    );
+                }
+                if let Some(e) = se.errors.get(*idx).filter(|e| e.is_finite() && **e > 0.0) {
+                    let (a, b) = (y - e, y + e);
+                    if !self.log_y || a > 0.0 {
+                        let _ = write!(
+                            s,
+                            r#"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="{3}"/>"#,
+                            sx(*x),
+                            sy(a),
+                            sy(b),
+                            se.color
+                        );
+                    }
+                }
+            }
+            let ly = mt + 12.0 + 14.0 * k as f64;
+            let lx = ml + pw - 120.0;
+            let _ = write!(
+                s,
+                r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{}" stroke-width="2"/><text x="{}" y="{}">{}</text>"#,
+                lx + 16.0,
+                se.color,
+                lx + 20.0,
+                ly + 4.0,
+                esc(&se.label)
+            );
+        }
+        s.push_str("</svg>");
+        s
+    }
+}
