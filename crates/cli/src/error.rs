@@ -6,6 +6,10 @@ use std::path::PathBuf;
 pub const EXIT_BAD_INPUT: i32 = 2;
 /// Exit code for a run that failed while running (I/O during a run).
 pub const EXIT_RUNTIME: i32 = 1;
+/// Exit code for a numerically unstable run (NaN, runaway overlap).
+pub const EXIT_UNSTABLE: i32 = 3;
+/// Exit code for a run stopped by SIGINT or SIGTERM after writing its checkpoint.
+pub const EXIT_INTERRUPTED: i32 = 130;
 
 /// What went wrong, with the file and key that caused it.
 #[derive(Debug, thiserror::Error)]
@@ -62,6 +66,12 @@ pub enum CliError {
         /// The cause.
         source: std::io::Error,
     },
+    /// The run blew up numerically; the last good checkpoint is kept.
+    #[error("{0}")]
+    Unstable(String),
+    /// SIGINT or SIGTERM: the checkpoint is written, the run can resume.
+    #[error("{0}")]
+    Interrupted(String),
     /// The analysis failed.
     #[error("{0}")]
     Analysis(String),
@@ -72,6 +82,8 @@ impl CliError {
     pub fn exit_code(&self) -> i32 {
         match self {
             CliError::Write { .. } => EXIT_RUNTIME,
+            CliError::Unstable(_) => EXIT_UNSTABLE,
+            CliError::Interrupted(_) => EXIT_INTERRUPTED,
             _ => EXIT_BAD_INPUT,
         }
     }

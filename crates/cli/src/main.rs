@@ -139,6 +139,7 @@ enum ConfigCommand {
 }
 
 fn main() -> ExitCode {
+    forcechain::run::install_signal_handlers();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

@@ -23,6 +23,65 @@ use std::time::Instant;
 /// Fewest steps per fastest expected collision before a warning.
 pub const MIN_STEPS_PER_COLLISION: f64 = 30.0;
 
+/// Largest overlap, as a fraction of the smaller radius, before a run is declared unstable.
+pub const MAX_OVERLAP_FRACTION: f64 = 0.1;
+
+static STOP_REQUESTED: std::sync::LazyLock<std::sync::Arc<std::sync::atomic::AtomicBool>> =
+    std::sync::LazyLock::new(Default::default);
+
+/// Makes SIGINT and SIGTERM request a clean stop (finish the step, write the
+/// checkpoint, exit with a message) instead of killing the process; a second
+/// signal while the first is pending exits at once (code 1).
+pub fn install_signal_handlers() {
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        let flag = STOP_REQUESTED.clone();
+        let _ = signal_hook::flag::register_conditional_shutdown(sig, 1, flag.clone());
+        let _ = signal_hook::flag::register(sig, flag);
+    }
+}
+
+fn stop_requested() -> bool {
+    STOP_REQUESTED.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// The diagnostic of an unstable run: what, where, when, and the likely cause.
+fn instability_message(
+    i: &forcechain_core::Instability,
+    step: u64,
+    t: f64,
+    timing: &Timing,
+    spec: &RunSpec,
+    dir: &Path,
+) -> String {
+    let what = match i {
+        forcechain_core::Instability::NonFinite { grain, quantity } => {
+            format!("grain {grain} has a non-finite {quantity}")
+        }
+        forcechain_core::Instability::Overlap {
+            grain,
+            other,
+            fraction,
+        } => format!(
+            "grain {grain} overlaps {} by {:.1} % of its radius (limit {:.0} %)",
+            if *other < 0 {
+                "the floor".to_string()
+            } else {
+                format!("grain {other}")
+            },
+            100.0 * fraction,
+            100.0 * MAX_OVERLAP_FRACTION
+        ),
+    };
+    format!(
+        "unstable at step {step} (t = {t:.6} s): {what}. Likely cause: the time step is too large for the          collisions — Δt = {:.3e} s = {} T_R resolves the fastest expected collision ({:.2} m/s) by {:.1} steps;          reduce time.step_fraction (≤ 0.2 is usual), or check material.youngs_modulus and the initial velocities.          The last good checkpoint in {} is kept; outputs were not written.",
+        timing.dt,
+        spec.time.step_fraction,
+        timing.v_max,
+        timing.steps_per_collision,
+        dir.display()
+    )
+}
+
 /// How to run.
 #[derive(Clone, Debug)]
 pub struct RunOptions {
@@ -383,7 +442,39 @@ fn run_law<L: TangentialLaw>(
         if let Some(t) = &mut trace {
             t.record(&world).map_err(|e| CliError::write(dir, e))?;
         }
+        if stop_requested() {
+            world.check_stability(MAX_OVERLAP_FRACTION).map_err(|i| {
+                CliError::Unstable(instability_message(
+                    &i,
+                    world.step,
+                    world.time(),
+                    &timing,
+                    spec,
+                    dir,
+                ))
+            })?;
+            save(&world, &tracker, &mut trace, None)?;
+            bar.finish_and_clear();
+            return Err(CliError::Interrupted(format!(
+                "interrupted at step {} (t = {:.6} s); checkpoint written to {}. Continue with: forcechain run CONFIG -o {} --resume",
+                world.step,
+                world.time(),
+                checkpoint::path(dir).display(),
+                dir.display()
+            )));
+        }
         if world.step % check_every == 0 {
+            if let Err(i) = world.check_stability(MAX_OVERLAP_FRACTION) {
+                bar.finish_and_clear();
+                return Err(CliError::Unstable(instability_message(
+                    &i,
+                    world.step,
+                    world.time(),
+                    &timing,
+                    spec,
+                    dir,
+                )));
+            }
             let d = world.diagnostics();
             if spec.time.stop == "static" && tracker.record(&rule, &d, world.time()) {
                 stop_reason = Some("static".into());
@@ -418,6 +509,16 @@ fn run_law<L: TangentialLaw>(
         }
     }
     bar.finish_and_clear();
+    world.check_stability(MAX_OVERLAP_FRACTION).map_err(|i| {
+        CliError::Unstable(instability_message(
+            &i,
+            world.step,
+            world.time(),
+            &timing,
+            spec,
+            dir,
+        ))
+    })?;
     let reason = stop_reason.unwrap_or_default();
     save(&world, &tracker, &mut trace, Some(&reason))?;
 

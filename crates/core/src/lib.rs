@@ -27,4 +27,4 @@ pub use contact::tangential::{
 pub use domain::{Domain, Floor};
 pub use material::{Body, Material, PairParams};
 pub use particles::{GrainInit, Particles};
-pub use world::{Diagnostics, Settings, World, WorldState};
+pub use world::{Diagnostics, Instability, Settings, World, WorldState};

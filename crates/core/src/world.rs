@@ -102,6 +102,27 @@ pub struct Diagnostics {
     pub contacts: usize,
 }
 
+/// What made a state unusable.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Instability {
+    /// A grain's position, velocity or angular velocity is NaN or infinite.
+    NonFinite {
+        /// The grain.
+        grain: usize,
+        /// Which quantity.
+        quantity: &'static str,
+    },
+    /// Two bodies overlap by more than the safe fraction of the smaller radius.
+    Overlap {
+        /// The grain.
+        grain: usize,
+        /// The other grain, or −1 for the floor.
+        other: i64,
+        /// Overlap / smaller radius.
+        fraction: f64,
+    },
+}
+
 /// Everything that determines the future of a world, for checkpoints.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WorldState<H> {
@@ -536,6 +557,46 @@ impl<L: TangentialLaw> World<L> {
             .filter(|&i| p.is_mobile(i))
             .map(|i| p.mass[i] * self.domain.gravity * p.y[i])
             .sum()
+    }
+
+    /// The first sign of a numerical blow-up, if any: a non-finite grain state, or
+    /// an overlap beyond `max_overlap` × the smaller radius (a sound Hertz contact
+    /// stays below a few per cent).
+    pub fn check_stability(&self, max_overlap: f64) -> Result<(), Instability> {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            for (quantity, v) in [
+                ("x", p.x[i]),
+                ("y", p.y[i]),
+                ("vx", p.vx[i]),
+                ("vy", p.vy[i]),
+                ("omega", p.omega[i]),
+            ] {
+                if !v.is_finite() {
+                    return Err(Instability::NonFinite { grain: i, quantity });
+                }
+            }
+        }
+        for (&(i, j), f) in self.pairs.pairs.iter().zip(&self.pairs.force) {
+            let r = p.radius[i as usize].min(p.radius[j as usize]);
+            if f.overlap > max_overlap * r {
+                return Err(Instability::Overlap {
+                    grain: i as usize,
+                    other: j as i64,
+                    fraction: f.overlap / r,
+                });
+            }
+        }
+        for (i, f) in self.wall_force.iter().enumerate() {
+            if f.overlap > max_overlap * p.radius[i] {
+                return Err(Instability::Overlap {
+                    grain: i,
+                    other: -1,
+                    fraction: f.overlap / p.radius[i],
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Kinetic energy, unbalanced force ratio and contact count of the current state.

@@ -1,0 +1,185 @@
+//! Crash safety, clean interruption and instability diagnostics (issue 7).
+
+mod common;
+
+use common::{bin, run_ok, write_config};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+fn config(max_time: f64) -> String {
+    format!(
+        "[grains]\ncount = 400\nseed = 5\n[domain]\nwidth = 0.04\n[time]\nstop = \"max_time\"\nmax_time = {max_time}\n\
+         check_every = 10\n[output]\ncheckpoint_every = 0.001\n"
+    )
+}
+
+fn same_outputs(a: &Path, b: &Path) {
+    for f in ["grains.csv", "contacts.csv"] {
+        assert!(
+            std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
+            "{f} differs after interruptions"
+        );
+    }
+}
+
+/// Issue 7, test 1: SIGKILL at several pseudo-random moments — with a checkpoint
+/// written every 10 steps, many kills land during a write — then resume; the end
+/// is byte-identical to an uninterrupted run.
+#[test]
+fn sigkill_at_random_moments_then_resume_is_byte_identical() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "k.toml", &config(0.12));
+    let reference = dir.path().join("ref");
+    run_ok(&cfg, &reference, &[]);
+    let out = dir.path().join("killed");
+    let mut rng: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut kills = 0;
+    for round in 0..6 {
+        let mut cmd = bin();
+        cmd.arg("run").arg(&cfg).arg("-o").arg(&out).arg("--quiet");
+        if out.join("checkpoint.bin").exists() {
+            cmd.arg("--resume");
+        }
+        let mut child = cmd.spawn().unwrap();
+        rng = rng
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let wait = Duration::from_millis(60 + (rng >> 33) % 400);
+        let t0 = Instant::now();
+        while t0.elapsed() < wait && child.try_wait().unwrap().is_none() {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        if child.try_wait().unwrap().is_none() {
+            child.kill().unwrap();
+            kills += 1;
+        }
+        let status = child.wait().unwrap();
+        if status.success() {
+            break; // finished before the kill
+        }
+        assert!(round < 5 || kills > 0);
+    }
+    assert!(kills >= 3, "only {kills} kills landed; lengthen the run");
+    let o = common::run(&cfg, &out, &["--resume"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    same_outputs(&reference, &out);
+}
+
+/// SIGTERM: the step is finished, a checkpoint written, exit code 130 with a
+/// message saying how to resume; resuming ends where an uninterrupted run ends.
+#[test]
+fn sigterm_checkpoints_and_says_how_to_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "t.toml", &config(0.1));
+    let reference = dir.path().join("ref");
+    run_ok(&cfg, &reference, &[]);
+    let out = dir.path().join("term");
+    let child = bin()
+        .arg("run")
+        .arg(&cfg)
+        .arg("-o")
+        .arg(&out)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !out.join("checkpoint.bin").exists() && t0.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    std::thread::sleep(Duration::from_millis(100));
+    let st = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(
+        err.contains("--resume") && err.contains("interrupted at step"),
+        "{err}"
+    );
+    let o = common::run(&cfg, &out, &["--resume"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    same_outputs(&reference, &out);
+}
+
+/// Issue 7, test 2: a deliberately too-large time step ends with exit code 3 and a
+/// diagnostic naming the grain, the step and the likely cause; no NaN-filled output.
+#[test]
+fn too_large_time_step_is_diagnosed() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "big.toml",
+        "[domain]\nperiodic = false\nfloor = \"none\"\ngravity = 0.0\n[material]\nrestitution = 1.0\n\
+         [time]\nstep_fraction = 1.0\nstop = \"max_time\"\nmax_time = 0.01\ncheck_every = 1\n\
+         [[grain]]\nx = 0.01\ny = 0.01\nvx = 40.0\n[[grain]]\nx = 0.0126\ny = 0.01\nvx = -40.0\n",
+    );
+    let out = dir.path().join("out");
+    let o = common::run(&cfg, &out, &[]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("unstable at step") && err.contains("grain 0"),
+        "{err}"
+    );
+    assert!(
+        err.contains("time.step_fraction"),
+        "the likely cause must be named: {err}"
+    );
+    assert!(
+        !out.join("grains.csv").exists(),
+        "no output from an unstable state"
+    );
+    assert!(!err.contains("panicked"));
+}
+
+/// A damaged or foreign checkpoint is refused with a message, never half-read.
+#[test]
+fn damaged_or_foreign_checkpoints_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "c.toml", &config(0.01));
+    let out = dir.path().join("out");
+    run_ok(&cfg, &out, &["--stop-after-steps", "200"]);
+    let ck = out.join("checkpoint.bin");
+    let good = std::fs::read(&ck).unwrap();
+    let cases: Vec<(Vec<u8>, &str)> = vec![
+        (b"not a checkpoint".to_vec(), "not a forcechain checkpoint"),
+        (good[..good.len() / 2].to_vec(), "truncated"),
+        (
+            {
+                let mut b = good.clone();
+                let k = b.len() - 10;
+                b[k] ^= 0xff;
+                b
+            },
+            "checksum",
+        ),
+        (
+            {
+                let mut b = good.clone();
+                b[8] = 99;
+                b
+            },
+            "version",
+        ),
+    ];
+    for (bytes, expect) in cases {
+        std::fs::write(&ck, bytes).unwrap();
+        let o = common::run(&cfg, &out, &["--resume"]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(expect), "expected `{expect}`: {err}");
+    }
+    // a checkpoint of another configuration
+    std::fs::write(&ck, &good).unwrap();
+    let other = write_config(
+        dir.path(),
+        "other.toml",
+        &config(0.01).replace("seed = 5", "seed = 6"),
+    );
+    let o = common::run(&other, &out, &["--resume"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different configuration"));
+}
