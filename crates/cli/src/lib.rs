@@ -5,6 +5,7 @@ pub mod bench;
 pub mod checkpoint;
 pub mod config;
 pub mod error;
+pub mod lammps;
 pub mod output;
 pub mod paper;
 pub mod run;

@@ -40,10 +40,19 @@ enum Command {
         #[arg(long, hide = true)]
         stop_after_steps: Option<u64>,
     },
-    /// Force-chain statistics, stress maps and figures of a saved pile (RUN_DIR of `run`).
+    /// Force-chain statistics, stress maps and figures of a saved pile (RUN_DIR of `run`,
+    /// or LAMMPS dumps with --lammps-atoms and --lammps-pairs).
     Analyze {
         /// A run directory with grains.csv, contacts.csv and run.json.
-        run_dir: PathBuf,
+        #[arg(required_unless_present = "lammps_atoms")]
+        run_dir: Option<PathBuf>,
+        /// LAMMPS `dump custom` of atoms with columns id x y radius (box x bounds = periodic width).
+        #[arg(long, requires = "lammps_pairs", conflicts_with = "run_dir")]
+        lammps_atoms: Option<PathBuf>,
+        /// LAMMPS `dump local` of pairs: two atom-id columns (property/local patom1 patom2),
+        /// then fx fy of compute pair/local (force on the first atom).
+        #[arg(long, requires = "lammps_atoms")]
+        lammps_pairs: Option<PathBuf>,
         /// Output directory (analysis.json, CSVs, PNG and SVG figures).
         #[arg(short, long)]
         out: PathBuf,
@@ -89,6 +98,14 @@ enum Command {
         /// No progress on stderr.
         #[arg(short, long)]
         quiet: bool,
+    },
+    /// Export a pile as a LAMMPS data file and an equivalent input script.
+    ExportLammps {
+        /// A run directory of `forcechain run`.
+        run_dir: PathBuf,
+        /// Output directory (pile.data, in.forcechain).
+        #[arg(short, long)]
+        out: PathBuf,
     },
     /// Throughput on a dense pile (built once from a seed, then cached); prints one JSON line.
     Bench {
@@ -234,8 +251,19 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             }
             Ok(())
         }
+        Command::ExportLammps { run_dir, out } => {
+            forcechain::lammps::export(&run_dir, &out)?;
+            eprintln!(
+                "{}: pile.data and in.forcechain written; run with: cd {} && lmp -in in.forcechain [-var nsteps N]",
+                out.display(),
+                out.display()
+            );
+            Ok(())
+        }
         Command::Analyze {
             run_dir,
+            lammps_atoms,
+            lammps_pairs,
             out,
             normal_only,
             bins,
@@ -259,8 +287,25 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 figures: !no_figures,
                 ..Default::default()
             };
-            let a = forcechain_analysis::analyze_dir(&run_dir, &out, &opts)
-                .map_err(|e| CliError::Analysis(e.to_string()))?;
+            let a = match (run_dir, lammps_atoms, lammps_pairs) {
+                (Some(dir), _, _) => forcechain_analysis::analyze_dir(&dir, &out, &opts)
+                    .map_err(|e| CliError::Analysis(e.to_string()))?,
+                (None, Some(atoms), Some(pairs)) => {
+                    let frame = forcechain::lammps::read_frame(&atoms, &pairs)?;
+                    let a = forcechain_analysis::analyze(&frame, &opts);
+                    forcechain_analysis::write_outputs(&a, &frame, &out)
+                        .map_err(|e| CliError::Analysis(e.to_string()))?;
+                    a
+                }
+                _ => {
+                    return Err(CliError::Invalid {
+                        path: "analyze".into(),
+                        key: "RUN_DIR".into(),
+                        message: "give a run directory, or --lammps-atoms and --lammps-pairs"
+                            .into(),
+                    })
+                }
+            };
             if !quiet {
                 let v = serde_json::to_value(&a).unwrap_or_default();
                 eprintln!(

@@ -1,0 +1,457 @@
+//! LAMMPS interoperability: export a pile as a LAMMPS data file with an
+//! equivalent input script, and read LAMMPS dumps (`dump custom` of atoms,
+//! `dump local` of pair forces) into a frame for `forcechain analyze`.
+//!
+//! # Equivalence and its limits (LAMMPS 29 Sep 2021, Debian's `lammps` 20220106)
+//!
+//! * Normal: `hertz/material E e ν` gives E* = E/(2(1−ν²)) and F = (4/3)E*√R*α^{3/2},
+//!   exactly ours for equal grains.
+//! * Damping: LAMMPS 2022 `damping tsuji` uses η = α_T(e_L)√(m* k_n) with Tsuji's
+//!   polynomial α_T and no √2; ours is η = α_e √(2 m* k_n) with α_e solved for an
+//!   exact restitution under the no-attraction clamp. The exporter solves
+//!   α_T(e_L) = √2 α_e for the e_L it writes, and adds `limit_damping` (the clamp),
+//!   so the damping coefficients are the same. (Newer LAMMPS multiplies by √2
+//!   itself: there, e_L must solve α_T(e_L) = α_e; the script prints both.)
+//! * Tangential: LAMMPS `mindlin` is the no-slip stiffness 8G*a with a Coulomb cap
+//!   on the total displacement: our `mindlin-no-slip` without the unloading
+//!   rescale. It is **not** the Mindlin–Deresiewicz scheme (micro-slip, memory):
+//!   only `forcechain run` with `mindlin-deresiewicz` has that. Tangential
+//!   damping is written as `xgt` = our `tangential_damping`.
+//! * Floor: `fix wall/gran granular` in that version computes E*_wall = E_in/(2(1−ν))
+//!   and, with an explicit k, k_t = k·a; the exporter passes E_in = 2(1−ν)E*_wall
+//!   and k = 8G*_wall of our floor, which reproduces our floor contact (the
+//!   LAMMPS peer's README measured these formulas).
+//! * Mass: `set density ρ` after `read_data` gives the sphere mass ρπd³/6 in this
+//!   2d build (verified by the peer); inertia 0.4 m r² with `fix nve/sphere`.
+//! * A rough floor's fixed grains become type 2, excluded from integration and
+//!   from interacting with each other.
+
+use crate::error::CliError;
+use forcechain_analysis::{Contact, Frame, Grain};
+use forcechain_core::contact::damping::{clamped_restitution_alpha, tsuji_alpha};
+use forcechain_core::{Body, Material, PairParams};
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// e_L with α_T(e_L) = `target` (Tsuji's polynomial is decreasing on [0, 1]).
+pub fn tsuji_inverse(target: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if tsuji_alpha(mid) > target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+fn read(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn bad(path: &Path, line: usize, message: String) -> CliError {
+    CliError::Data {
+        path: path.to_path_buf(),
+        line,
+        message,
+    }
+}
+
+/// Writes DIR/pile.data and DIR/in.forcechain for the run in `run_dir`.
+pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
+    let run_json = run_dir.join("run.json");
+    let run: Value = serde_json::from_str(&read(&run_json)?).map_err(|e| CliError::Parse {
+        path: run_json.clone(),
+        message: e.to_string(),
+    })?;
+    let c = &run["config"];
+    let num = |v: &Value, key: &str| -> Result<f64, CliError> {
+        v.as_f64().ok_or_else(|| CliError::Invalid {
+            path: run_json.clone(),
+            key: key.into(),
+            message: "expected a number".into(),
+        })
+    };
+    let rho = num(&c["material"]["density"], "config.material.density")?;
+    let e_mod = num(
+        &c["material"]["youngs_modulus"],
+        "config.material.youngs_modulus",
+    )?;
+    let nu = num(
+        &c["material"]["poisson_ratio"],
+        "config.material.poisson_ratio",
+    )?;
+    let mu = num(&c["material"]["friction"], "config.material.friction")?;
+    let e = num(&c["material"]["restitution"], "config.material.restitution")?;
+    let width = num(&c["domain"]["width"], "config.domain.width")?;
+    let g = num(&c["domain"]["gravity"], "config.domain.gravity")?;
+    let dt = num(&run["dt_s"], "dt_s")?;
+    let xgt = c["contact"]["tangential_damping"].as_f64().unwrap_or(0.0);
+    let floor = c["domain"]["floor"].as_str().unwrap_or("flat");
+    let law = c["contact"]["tangential"].as_str().unwrap_or("?");
+
+    let grains_csv = run_dir.join("grains.csv");
+    let text = read(&grains_csv)?;
+    let mut rows = Vec::new();
+    for (n, line) in text.lines().enumerate().skip(1) {
+        let f: Vec<f64> = line
+            .split(',')
+            .map(|v| v.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| {
+                bad(
+                    &grains_csv,
+                    n + 1,
+                    "expected numbers id,x,y,vx,vy,omega,radius,mass".into(),
+                )
+            })?;
+        if f.len() != 8 {
+            return Err(bad(
+                &grains_csv,
+                n + 1,
+                format!("expected 8 fields, got {}", f.len()),
+            ));
+        }
+        rows.push(f);
+    }
+    let d_mean = if rows.is_empty() {
+        2.5e-3
+    } else {
+        2.0 * rows.iter().map(|r| r[6]).sum::<f64>() / rows.len() as f64
+    };
+    let n_fixed = if floor == "rough" {
+        ((width / d_mean).floor() as usize).max(1)
+    } else {
+        0
+    };
+    let r_max = rows.iter().map(|r| r[6]).fold(0.0, f64::max);
+    let y_top = rows.iter().map(|r| r[2] + r[6]).fold(0.0, f64::max);
+
+    std::fs::create_dir_all(out).map_err(|e| CliError::write(out, e))?;
+    let mut data = String::new();
+    let _ = writeln!(
+        data,
+        "LAMMPS data file written by forcechain {} from {}\n",
+        env!("CARGO_PKG_VERSION"),
+        run_dir.display()
+    );
+    let _ = writeln!(
+        data,
+        "{} atoms\n{} atom types\n",
+        rows.len(),
+        if n_fixed > 0 { 2 } else { 1 }
+    );
+    let _ = writeln!(
+        data,
+        "0 {width} xlo xhi\n0 {} ylo yhi\n{} {} zlo zhi\n",
+        2.0 * y_top + 10.0 * r_max,
+        -r_max,
+        r_max
+    );
+    data.push_str("Atoms # sphere\n\n");
+    for (k, r) in rows.iter().enumerate() {
+        let ty = if k < n_fixed { 2 } else { 1 };
+        let _ = writeln!(
+            data,
+            "{} {ty} {} {rho} {} {} 0",
+            k + 1,
+            2.0 * r[6],
+            r[1],
+            r[2]
+        );
+    }
+    data.push_str("\nVelocities\n\n");
+    for (k, r) in rows.iter().enumerate() {
+        let _ = writeln!(data, "{} {} {} 0 0 0 {}", k + 1, r[3], r[4], r[5]);
+    }
+    let p = out.join("pile.data");
+    std::fs::write(&p, data).map_err(|e| CliError::write(&p, e))?;
+
+    // Damping: α_T(e_L) = √2 α_e for LAMMPS 2022, α_T(e_L) = α_e for newer builds.
+    let alpha_e = if e >= 1.0 {
+        0.0
+    } else {
+        clamped_restitution_alpha(e)
+    };
+    let (e_2022, e_new) = if e >= 1.0 {
+        (1.0, 1.0)
+    } else {
+        (
+            tsuji_inverse(std::f64::consts::SQRT_2 * alpha_e),
+            tsuji_inverse(alpha_e),
+        )
+    };
+    // Floor: E_in = 2(1 − ν)E*_wall, k = 8G*_wall.
+    let grain = Material {
+        density: rho,
+        youngs_modulus: e_mod,
+        poisson_ratio: nu,
+        friction: mu,
+    };
+    let fm = &c["floor"];
+    let floor_mat = Material {
+        density: rho,
+        youngs_modulus: if fm["rigid"].as_bool().unwrap_or(false) {
+            f64::INFINITY
+        } else {
+            fm["youngs_modulus"].as_f64().unwrap_or(e_mod)
+        },
+        poisson_ratio: fm["poisson_ratio"].as_f64().unwrap_or(nu),
+        friction: fm["friction"].as_f64().unwrap_or(mu),
+    };
+    let wp = PairParams::mix(
+        &Body::sphere(d_mean / 2.0, grain),
+        &Body::flat_wall(floor_mat),
+        floor_mat.friction,
+    );
+    let e_in = 2.0 * (1.0 - nu) * wp.e_star;
+    let k_in = 8.0 * wp.g_star;
+
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# LAMMPS input equivalent to the forcechain run in {}",
+        run_dir.display()
+    );
+    let _ = writeln!(
+        s,
+        "# written by forcechain {} export-lammps; see the notes at the end.",
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        s,
+        "# forcechain law: {law}; LAMMPS `mindlin` = no-slip 8G*a + Coulomb (not M-D)."
+    );
+    s.push_str("variable nsteps index 0\nvariable zero_velocities index 0\n");
+    s.push_str("units si\ndimension 2\natom_style sphere\natom_modify map array\nboundary p f p\nnewton off\ncomm_modify vel yes\n");
+    s.push_str("read_data pile.data\n");
+    let _ = writeln!(
+        s,
+        "set group all density {rho}   # sphere mass rho*pi*d^3/6 in this 2d build"
+    );
+    s.push_str("group mobile type 1\n");
+    if n_fixed > 0 {
+        s.push_str("group fixed type 2\nneigh_modify exclude group fixed fixed\n");
+    }
+    s.push_str("if \"${zero_velocities} == 1\" then \"velocity all set 0 0 0\" \"set group all omega 0 0 0\"\n");
+    let _ = writeln!(s, "pair_style granular");
+    let _ = writeln!(
+        s,
+        "pair_coeff * * hertz/material {e_mod} {e_2022} {nu} tangential mindlin NULL {xgt} {mu} damping tsuji limit_damping"
+    );
+    if floor == "flat" {
+        let _ = writeln!(
+            s,
+            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential mindlin {k_in} {xgt} {} damping tsuji limit_damping yplane 0.0 NULL",
+            floor_mat.friction
+        );
+    }
+    let _ = writeln!(s, "fix grav mobile gravity {g} vector 0 -1 0\nfix integrate mobile nve/sphere\nfix flat all enforce2d");
+    let _ = writeln!(
+        s,
+        "timestep {dt}\nneighbor {} bin\nneigh_modify delay 0 every 1 check yes",
+        0.1 * d_mean
+    );
+    s.push_str(
+        "compute ids all property/local patom1 patom2\ncompute pf all pair/local dist fx fy fz\n",
+    );
+    s.push_str("thermo 1000\nrun ${nsteps}\n");
+    s.push_str("# the final state: atoms and pair forces (fx fy fz = force on the first atom)\n");
+    s.push_str("dump atoms all custom 1 atoms.dump id type x y radius vx vy omegaz\ndump_modify atoms format float %.17g\n");
+    s.push_str("dump pairs all local 1 pairs.dump c_ids[1] c_ids[2] c_pf[1] c_pf[2] c_pf[3] c_pf[4]\ndump_modify pairs format float %.17g\n");
+    s.push_str("run 0\nundump atoms\nundump pairs\n");
+    let _ = writeln!(
+        s,
+        "# Notes: damping e_L = {e_2022} solves alpha_T(e_L) = sqrt(2)*{alpha_e} for LAMMPS 2022 (no sqrt 2 in its tsuji);\n\
+         # for a LAMMPS that multiplies by sqrt(2) itself use e_L = {e_new}. Floor: E_in = 2(1-nu)E*_wall = {e_in},\n\
+         # k = 8G*_wall = {k_in} (this version's wall/gran formulas). forcechain's requested e = {e}."
+    );
+    let p = out.join("in.forcechain");
+    std::fs::write(&p, s).map_err(|e| CliError::write(&p, e))
+}
+
+/// Columns of a LAMMPS dump section, by name.
+fn columns(header: &str) -> Vec<String> {
+    header
+        .split_whitespace()
+        .skip(2)
+        .map(String::from)
+        .collect()
+}
+
+/// Reads a LAMMPS `dump custom` of atoms (`id x y radius`, optionally `vx vy omegaz`)
+/// and a `dump local` of pairs — columns `patom1 patom2 fx fy [fz]` or
+/// `patom1 patom2 dist fx fy fz` (as `export-lammps` writes), fx fy being the force
+/// on the first atom from the second (compute pair/local) — into a frame. The
+/// box's x extent is the periodic width. Floor contacts (fix wall/gran) are not
+/// in a pair dump.
+pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
+    let text = read(atoms)?;
+    let lines: Vec<&str> = text.lines().collect();
+    let find = |p: &str| lines.iter().position(|l| l.starts_with(p));
+    let bounds =
+        find("ITEM: BOX BOUNDS").ok_or_else(|| bad(atoms, 1, "no ITEM: BOX BOUNDS".into()))?;
+    let xline = lines
+        .get(bounds + 1)
+        .ok_or_else(|| bad(atoms, bounds + 2, "missing x bounds".into()))?;
+    let xb: Vec<f64> = xline
+        .split_whitespace()
+        .filter_map(|v| v.parse().ok())
+        .collect();
+    if xb.len() < 2 || !(xb[1] > xb[0]) {
+        return Err(bad(atoms, bounds + 2, format!("bad x bounds \"{xline}\"")));
+    }
+    let (x0, width) = (xb[0], xb[1] - xb[0]);
+    let at = find("ITEM: ATOMS").ok_or_else(|| bad(atoms, 1, "no ITEM: ATOMS".into()))?;
+    let cols = columns(lines[at]);
+    let col = |n: &str| cols.iter().position(|c| c == n);
+    let (ci, cx, cy, cr) = match (col("id"), col("x"), col("y"), col("radius")) {
+        (Some(a), Some(b), Some(c), Some(d)) => (a, b, c, d),
+        _ => {
+            return Err(bad(
+                atoms,
+                at + 1,
+                format!("need columns id x y radius, got {cols:?}"),
+            ))
+        }
+    };
+    let (cvx, cvy, cw) = (col("vx"), col("vy"), col("omegaz"));
+    let mut by_id: Vec<(i64, Grain)> = Vec::new();
+    for (n, l) in lines.iter().enumerate().skip(at + 1) {
+        if l.starts_with("ITEM:") {
+            break;
+        }
+        let f: Vec<&str> = l.split_whitespace().collect();
+        if f.len() != cols.len() {
+            return Err(bad(
+                atoms,
+                n + 1,
+                format!("expected {} fields, got {}", cols.len(), f.len()),
+            ));
+        }
+        let v = |k: usize| {
+            f[k].parse::<f64>().map_err(|_| {
+                bad(
+                    atoms,
+                    n + 1,
+                    format!("column {}: not a number: {}", cols[k], f[k]),
+                )
+            })
+        };
+        let o = |k: Option<usize>| k.map(v).transpose().map(|x| x.unwrap_or(0.0));
+        let id = f[ci]
+            .parse::<i64>()
+            .map_err(|_| bad(atoms, n + 1, format!("bad id {}", f[ci])))?;
+        let r = v(cr)?;
+        let x = v(cx)? - x0;
+        by_id.push((
+            id,
+            Grain {
+                id: 0,
+                x: x - width * (x / width).floor(),
+                y: v(cy)?,
+                vx: o(cvx)?,
+                vy: o(cvy)?,
+                omega: o(cw)?,
+                radius: r,
+                mass: 0.0,
+            },
+        ));
+    }
+    by_id.sort_by_key(|g| g.0);
+    let index: std::collections::BTreeMap<i64, usize> =
+        by_id.iter().enumerate().map(|(k, g)| (g.0, k)).collect();
+    let grains: Vec<Grain> = by_id
+        .into_iter()
+        .enumerate()
+        .map(|(k, (_, mut g))| {
+            g.id = k;
+            g
+        })
+        .collect();
+
+    let text = read(pairs)?;
+    let lines: Vec<&str> = text.lines().collect();
+    let en = lines
+        .iter()
+        .position(|l| l.starts_with("ITEM: ENTRIES"))
+        .ok_or_else(|| bad(pairs, 1, "no ITEM: ENTRIES".into()))?;
+    let cols = columns(lines[en]);
+    // two atom ids, then fx fy [fz] — or dist fx fy fz, as `export-lammps` writes
+    let fcol = match cols.len() {
+        4 | 5 => 2,
+        6 => 3,
+        _ => {
+            return Err(bad(
+                pairs,
+                en + 1,
+                format!("expected columns `patom1 patom2 [dist] fx fy [fz]`, got {cols:?}"),
+            ))
+        }
+    };
+    let mut contacts = Vec::new();
+    for (n, l) in lines.iter().enumerate().skip(en + 1) {
+        if l.starts_with("ITEM:") {
+            break;
+        }
+        let f: Vec<f64> = l
+            .split_whitespace()
+            .map(|v| v.parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad(pairs, n + 1, "expected numbers".into()))?;
+        if f.len() != cols.len() {
+            return Err(bad(
+                pairs,
+                n + 1,
+                format!("expected {} fields, got {}", cols.len(), f.len()),
+            ));
+        }
+        let (a, b) = (f[0] as i64, f[1] as i64);
+        let (Some(&i), Some(&j)) = (index.get(&a), index.get(&b)) else {
+            return Err(bad(
+                pairs,
+                n + 1,
+                format!("atom id {a} or {b} not in {}", atoms.display()),
+            ));
+        };
+        let (gi, gj) = (&grains[i], &grains[j]);
+        let mut dx = gj.x - gi.x;
+        if dx > 0.5 * width {
+            dx -= width;
+        } else if dx < -0.5 * width {
+            dx += width;
+        }
+        let dy = gj.y - gi.y;
+        let r = dx.hypot(dy);
+        if !(r > 0.0) {
+            continue;
+        }
+        let (nx, ny) = (dx / r, dy / r);
+        // pair/local fx, fy: force on the first atom; the force on j from i is its opposite
+        let (fx, fy) = (-f[fcol], -f[fcol + 1]);
+        let overlap = gi.radius + gj.radius - r;
+        let li = gi.radius - 0.5 * overlap;
+        contacts.push(Contact {
+            i,
+            j: Some(j),
+            fn_: fx * nx + fy * ny,
+            ft: -fx * ny + fy * nx,
+            nx,
+            ny,
+            cx: {
+                let c = gi.x + li * nx;
+                c - width * (c / width).floor()
+            },
+            cy: gi.y + li * ny,
+            overlap,
+            sliding: false,
+        });
+    }
+    Frame::new(grains, contacts, width).map_err(|e| CliError::Analysis(e.to_string()))
+}

@@ -1,0 +1,173 @@
+//! LAMMPS interoperability (issue 7, test 4): a pile exported to LAMMPS and
+//! evaluated by LAMMPS at step 0 gives the same normal force on every contact
+//! within 1e-9 relative, and analysing LAMMPS's dump of that pile gives the same
+//! analysis.json numbers as ours. Needs `lmp` (Debian package `lammps`, which
+//! .ci/run installs); without it the test says so and passes without checking.
+
+mod common;
+
+use common::{bin, run_ok, write_config};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+fn lammps() -> Option<&'static str> {
+    std::process::Command::new("lmp")
+        .arg("-h")
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|_| "lmp")
+}
+
+fn analysis(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("analysis.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn exported_pile_has_the_same_forces_in_lammps_and_the_same_analysis() {
+    let Some(lmp) = lammps() else {
+        eprintln!(
+            "SKIPPED: LAMMPS (`lmp`) is not installed; apt-get install lammps to run this test"
+        );
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "pile.toml",
+        "[grains]\ncount = 500\nseed = 9\n[domain]\nwidth = 0.05\nfloor = \"rough\"\n[time]\nmax_time = 20.0\n",
+    );
+    let run = dir.path().join("run");
+    run_ok(&cfg, &run, &[]);
+    let exp = dir.path().join("lammps");
+    let o = bin()
+        .arg("export-lammps")
+        .arg(&run)
+        .arg("-o")
+        .arg(&exp)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    // Step 0 in LAMMPS with the velocities zeroed: elastic normal forces only.
+    let o = std::process::Command::new(lmp)
+        .current_dir(&exp)
+        .args([
+            "-in",
+            "in.forcechain",
+            "-var",
+            "zero_velocities",
+            "1",
+            "-log",
+            "none",
+            "-screen",
+            "none",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "lmp failed: {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let (_, contacts) = common::read_csv(&run.join("contacts.csv"));
+    let (e, nu, r) = (100e6_f64, 0.3_f64, 1.25e-3_f64);
+    let e_star = e / (2.0 * (1.0 - nu * nu));
+    let ours: BTreeMap<(usize, usize), f64> = contacts
+        .iter()
+        .filter(|c| c[1] >= 0.0)
+        .map(|c| {
+            (
+                (c[0] as usize, c[1] as usize),
+                4.0 / 3.0 * e_star * (0.5 * r).sqrt() * c[8].powf(1.5),
+            )
+        })
+        .collect();
+    let dump = std::fs::read_to_string(exp.join("pairs.dump")).unwrap();
+    let start = dump
+        .lines()
+        .position(|l| l.starts_with("ITEM: ENTRIES"))
+        .unwrap();
+    let mut seen = 0;
+    let mut worst: f64 = 0.0;
+    for l in dump.lines().skip(start + 1) {
+        let f: Vec<f64> = l.split_whitespace().map(|v| v.parse().unwrap()).collect();
+        let (a, b) = (f[0] as usize - 1, f[1] as usize - 1);
+        let key = (a.min(b), a.max(b));
+        let want = ours
+            .get(&key)
+            .unwrap_or_else(|| panic!("LAMMPS contact {key:?} is not one of ours"));
+        worst = worst.max((f[3].hypot(f[4]) - want).abs() / want);
+        seen += 1;
+    }
+    assert_eq!(
+        seen,
+        ours.len(),
+        "LAMMPS has {seen} contacts, we have {}",
+        ours.len()
+    );
+    assert!(worst < 1e-9, "normal forces differ by {worst:e} relative");
+
+    // Step 0 with the velocities kept; analyse LAMMPS's dump and our run, normal force only.
+    let o = std::process::Command::new(lmp)
+        .current_dir(&exp)
+        .args(["-in", "in.forcechain", "-log", "none", "-screen", "none"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let (ours_dir, theirs_dir) = (dir.path().join("an-ours"), dir.path().join("an-lammps"));
+    let o = bin()
+        .arg("analyze")
+        .arg(&run)
+        .arg("-o")
+        .arg(&ours_dir)
+        .args(["--normal-only", "--no-figures", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let o = bin()
+        .arg("analyze")
+        .arg("--lammps-atoms")
+        .arg(exp.join("atoms.dump"))
+        .arg("--lammps-pairs")
+        .arg(exp.join("pairs.dump"))
+        .arg("-o")
+        .arg(&theirs_dir)
+        .args(["--normal-only", "--no-figures", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (analysis(&ours_dir), analysis(&theirs_dir));
+    // geometry: identical
+    for p in [
+        "/packing_fraction",
+        "/coordination/mean",
+        "/coordination/peak",
+        "/coordination/rattler_fraction",
+        "/n_grain_grain_contacts",
+    ] {
+        let (x, y) = (
+            a.pointer(p).unwrap().as_f64().unwrap(),
+            b.pointer(p).unwrap().as_f64().unwrap(),
+        );
+        assert!(
+            (x - y).abs() <= 1e-12 * x.abs().max(1.0),
+            "{p}: ours {x}, LAMMPS {y}"
+        );
+    }
+    // forces: the static pile's damping terms differ only through half- vs full-step velocities
+    for p in [
+        "/mean_force_N",
+        "/pf/fit_mle/alpha",
+        "/pf/fit_mle/beta",
+        "/pf/fit_least_squares/k",
+        "/chain_length/fit/lambda",
+        "/stress/range_ratio",
+    ] {
+        let (x, y) = (
+            a.pointer(p).unwrap().as_f64().unwrap(),
+            b.pointer(p).unwrap().as_f64().unwrap(),
+        );
+        assert!((x - y).abs() <= 1e-4 * x.abs(), "{p}: ours {x}, LAMMPS {y}");
+    }
+}
