@@ -304,7 +304,8 @@ pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
         .split_whitespace()
         .filter_map(|v| v.parse().ok())
         .collect();
-    if xb.len() < 2 || !(xb[1] > xb[0]) {
+    let ordered = xb.len() >= 2 && xb[1] > xb[0];
+    if !ordered {
         return Err(bad(atoms, bounds + 2, format!("bad x bounds \"{xline}\"")));
     }
     let (x0, width) = (xb[0], xb[1] - xb[0]);
@@ -429,7 +430,7 @@ pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
         }
         let dy = gj.y - gi.y;
         let r = dx.hypot(dy);
-        if !(r > 0.0) {
+        if r.is_nan() || r <= 0.0 {
             continue;
         }
         let (nx, ny) = (dx / r, dy / r);
