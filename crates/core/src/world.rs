@@ -319,7 +319,8 @@ impl<L: TangentialLaw> World<L> {
         }
     }
 
-    fn kick(&mut self, h: f64) {
+    /// Half of the velocity-Verlet kick: v ← v + h (F/m − g ŷ), ω ← ω + h τ/I (mobile grains).
+    pub fn kick(&mut self, h: f64) {
         let g = self.domain.gravity;
         let p = &mut self.particles;
         if rayon::current_num_threads() == 1 {
@@ -352,7 +353,8 @@ impl<L: TangentialLaw> World<L> {
             });
     }
 
-    fn drift(&mut self, dt: f64) {
+    /// The drift: x ← x + Δt v, wrapped into [0, W) (mobile grains).
+    pub fn drift(&mut self, dt: f64) {
         let d = self.domain;
         let p = &mut self.particles;
         if rayon::current_num_threads() == 1 {
