@@ -1,6 +1,6 @@
 //! Arbitrary input never panics (issue 7, test 3): configuration text, grain CSV
-//! files, run directories for the analysis, and checkpoint bytes. Bounded: a few
-//! hundred cases each.
+//! files, run directories for the analysis, LAMMPS dumps, and checkpoint bytes.
+//! Bounded: a few hundred cases each.
 
 use forcechain::config::{read_grain_csv, RunSpec};
 use proptest::prelude::*;
@@ -108,6 +108,30 @@ proptest! {
             let opts = forcechain_analysis::AnalyzeOptions { figures: false, ..Default::default() };
             let _ = forcechain_analysis::analyze(&frame, &opts);
         }
+    }
+
+    #[test]
+    fn lammps_dump_readers_never_panic(
+        atoms in prop::collection::vec(prop_oneof![
+            Just("ITEM: BOX BOUNDS pp ff pp".to_string()),
+            Just("0 0.05".to_string()),
+            Just("ITEM: ATOMS id x y radius".to_string()),
+            Just("ITEM: ATOMS id type x y radius vx vy omegaz".to_string()),
+            "[0-9 .e-]{0,40}",
+            ".{0,30}",
+        ], 0..10),
+        pairs in prop::collection::vec(prop_oneof![
+            Just("ITEM: ENTRIES c_ids[1] c_ids[2] c_pf[1] c_pf[2] c_pf[3] c_pf[4]".to_string()),
+            Just("ITEM: ENTRIES a b fx fy".to_string()),
+            "[0-9 .e-]{0,40}",
+            ".{0,30}",
+        ], 0..10),
+    ) {
+        let dir = tempfile::tempdir().unwrap();
+        let (a, p) = (dir.path().join("atoms.dump"), dir.path().join("pairs.dump"));
+        std::fs::write(&a, atoms.join("\n")).unwrap();
+        std::fs::write(&p, pairs.join("\n")).unwrap();
+        let _ = forcechain::lammps::read_frame(&a, &p);
     }
 
     #[test]
