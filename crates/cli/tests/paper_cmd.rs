@@ -128,6 +128,17 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
     assert_eq!(r[0]["mu"], 0.0);
     let phi = |a: &serde_json::Value| a["packing_fraction"].as_f64().unwrap();
     let z = |a: &serde_json::Value| a["coordination"]["mean"].as_f64().unwrap();
+    for (mu, a) in [(0.0, a0), (0.75, a75)] {
+        eprintln!(
+            "mu = {mu}: packing fraction {:.4}, mean coordination {:.3}, P(f) peak {:.3}, k {:.3}, alpha {:.3}, beta {:.3}",
+            phi(a),
+            z(a),
+            a["pf"]["peak_f"].as_f64().unwrap_or(f64::NAN),
+            a["pf"]["fit_least_squares"]["k"].as_f64().unwrap_or(f64::NAN),
+            a["pf"]["fit_least_squares"]["alpha"].as_f64().unwrap_or(f64::NAN),
+            a["pf"]["fit_least_squares"]["beta"].as_f64().unwrap_or(f64::NAN),
+        );
+    }
     assert!(
         phi(a0) > phi(a75),
         "packing fraction must fall with μ: {} → {}",

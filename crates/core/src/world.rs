@@ -671,10 +671,11 @@ fn pair_force<L: TangentialLaw>(
         };
     }
     let r = r2.sqrt();
-    let (nx, ny) = (dx / r, dy / r);
+    let inv_r = 1.0 / r;
+    let (nx, ny) = (dx * inv_r, dy * inv_r);
     let overlap = sum - r;
-    let r_star = ri * rj / sum;
-    let m_star = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+    let (imi, imj) = (p.inv_mass[i], p.inv_mass[j]);
+    let (r_star, m_star) = (ri * rj / sum, 1.0 / (imi + imj));
     let pp = mixed.pair(r_star, m_star);
     let nf = hertz(&pp, overlap);
     let (dvx, dvy) = (p.vx[j] - p.vx[i], p.vy[j] - p.vy[i]);
