@@ -207,18 +207,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             stop_after_steps,
         } => {
             let spec = RunSpec::from_file(&config)?;
-            if let Some(n) = threads {
-                if n == 0 {
-                    return Err(CliError::Invalid {
-                        path: "--threads".into(),
-                        key: "threads".into(),
-                        message: "expected at least 1".into(),
-                    });
-                }
-                let _ = rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build_global();
-            }
+            set_threads(threads)?;
             let r = run(
                 &spec,
                 &RunOptions {

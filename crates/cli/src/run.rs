@@ -397,6 +397,9 @@ fn run_law<L: TangentialLaw>(
     let steps_at_start = world.step;
     let mut stop_reason = finished;
     let check_every = spec.time.check_every;
+    let unstable = |i: &forcechain_core::Instability, w: &World<L>| {
+        CliError::Unstable(instability_message(i, w.step, w.time(), &timing, spec, dir))
+    };
     let save = |world: &World<L>,
                 tracker: &StaticTracker,
                 trace: &mut Option<Trace>,
@@ -431,11 +434,12 @@ fn run_law<L: TangentialLaw>(
         {
             save(&world, &tracker, &mut trace, None)?;
             bar.finish_and_clear();
-            return Ok(interrupted_record(
+            return Ok(record(
                 spec,
                 &world,
                 &timing,
                 wall_before + start.elapsed().as_secs_f64(),
+                "interrupted",
             ));
         }
         world.step();
@@ -443,16 +447,9 @@ fn run_law<L: TangentialLaw>(
             t.record(&world).map_err(|e| CliError::write(dir, e))?;
         }
         if stop_requested() {
-            world.check_stability(MAX_OVERLAP_FRACTION).map_err(|i| {
-                CliError::Unstable(instability_message(
-                    &i,
-                    world.step,
-                    world.time(),
-                    &timing,
-                    spec,
-                    dir,
-                ))
-            })?;
+            world
+                .check_stability(MAX_OVERLAP_FRACTION)
+                .map_err(|i| unstable(&i, &world))?;
             save(&world, &tracker, &mut trace, None)?;
             bar.finish_and_clear();
             return Err(CliError::Interrupted(format!(
@@ -466,14 +463,7 @@ fn run_law<L: TangentialLaw>(
         if world.step % check_every == 0 {
             if let Err(i) = world.check_stability(MAX_OVERLAP_FRACTION) {
                 bar.finish_and_clear();
-                return Err(CliError::Unstable(instability_message(
-                    &i,
-                    world.step,
-                    world.time(),
-                    &timing,
-                    spec,
-                    dir,
-                )));
+                return Err(unstable(&i, &world));
             }
             let d = world.diagnostics();
             if spec.time.stop == "static" && tracker.record(&rule, &d, world.time()) {
@@ -509,54 +499,30 @@ fn run_law<L: TangentialLaw>(
         }
     }
     bar.finish_and_clear();
-    world.check_stability(MAX_OVERLAP_FRACTION).map_err(|i| {
-        CliError::Unstable(instability_message(
-            &i,
-            world.step,
-            world.time(),
-            &timing,
-            spec,
-            dir,
-        ))
-    })?;
+    world
+        .check_stability(MAX_OVERLAP_FRACTION)
+        .map_err(|i| unstable(&i, &world))?;
     let reason = stop_reason.unwrap_or_default();
     save(&world, &tracker, &mut trace, Some(&reason))?;
 
-    let d = world.diagnostics();
-    let wall = wall_before + start.elapsed().as_secs_f64();
-    let mobile = world.particles.mobile_count() as f64;
-    let record = RunRecord {
-        steps: world.step,
-        sim_time_s: world.time(),
-        wall_time_s: wall,
-        dt_s: timing.dt,
-        rayleigh_time_s: timing.rayleigh,
-        static_reached: reason == "static",
-        stop_reason: reason,
-        kinetic_energy_j: d.kinetic_energy,
-        kinetic_per_grain_mgd: d.kinetic_per_grain_mgd,
-        unbalanced_force_ratio: d.unbalanced_force_ratio,
-        max_imbalance_mg: d.max_imbalance_mg,
-        grains: world.particles.len(),
-        contacts: d.contacts,
-        seed: spec.grains.seed,
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        grain_steps_per_s: mobile * world.step as f64 / wall.max(1e-9),
-        fastest_collision_speed_m_s: timing.v_max,
-        steps_per_fastest_collision: timing.steps_per_collision,
-        threads: rayon::current_num_threads(),
-        config: spec.clone(),
-    };
+    let record = record(
+        spec,
+        &world,
+        &timing,
+        wall_before + start.elapsed().as_secs_f64(),
+        &reason,
+    );
     write_outputs(dir, &world, &record)?;
     Ok(record)
 }
 
-/// The record of a run stopped before its end (outputs are not written).
-fn interrupted_record<L: TangentialLaw>(
+/// The run record of the current state of `world`.
+fn record<L: TangentialLaw>(
     spec: &RunSpec,
     world: &World<L>,
     timing: &Timing,
     wall: f64,
+    stop_reason: &str,
 ) -> RunRecord {
     let d = world.diagnostics();
     RunRecord {
@@ -565,8 +531,8 @@ fn interrupted_record<L: TangentialLaw>(
         wall_time_s: wall,
         dt_s: timing.dt,
         rayleigh_time_s: timing.rayleigh,
-        static_reached: false,
-        stop_reason: "interrupted".into(),
+        static_reached: stop_reason == "static",
+        stop_reason: stop_reason.to_string(),
         kinetic_energy_j: d.kinetic_energy,
         kinetic_per_grain_mgd: d.kinetic_per_grain_mgd,
         unbalanced_force_ratio: d.unbalanced_force_ratio,
@@ -575,7 +541,8 @@ fn interrupted_record<L: TangentialLaw>(
         contacts: d.contacts,
         seed: spec.grains.seed,
         version: env!("CARGO_PKG_VERSION").to_string(),
-        grain_steps_per_s: 0.0,
+        grain_steps_per_s: world.particles.mobile_count() as f64 * world.step as f64
+            / wall.max(1e-9),
         fastest_collision_speed_m_s: timing.v_max,
         steps_per_fastest_collision: timing.steps_per_collision,
         threads: rayon::current_num_threads(),
