@@ -100,7 +100,9 @@ pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, CliError> {
 pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
     let spec = base_spec(args)?;
     let dir = args.cache.join(format!("pile-{:08x}", spec.fingerprint()));
-    let ready = dir.join("run.json").exists() && checkpoint::path(&dir).exists();
+    // a pile cached by an older checkpoint format is rebuilt
+    let ready =
+        dir.join("run.json").exists() && checkpoint::version(&dir) == Some(checkpoint::VERSION);
     if !ready {
         if args.verbose {
             eprintln!(
@@ -147,8 +149,7 @@ pub fn tile<H: Copy + Default + PartialEq>(
     let mut out = WorldState {
         particles: Default::default(),
         pairs: Default::default(),
-        wall_history: Vec::with_capacity(n * copies),
-        wall_force: Vec::with_capacity(n * copies),
+        walls: Default::default(),
         step: s.step,
     };
     let p = &s.particles;
@@ -167,37 +168,52 @@ pub fn tile<H: Copy + Default + PartialEq>(
         q.fx.extend_from_slice(&p.fx);
         q.fy.extend_from_slice(&p.fy);
         q.torque.extend_from_slice(&p.torque);
-        out.wall_history.extend_from_slice(&s.wall_history);
-        out.wall_force.extend_from_slice(&s.wall_force);
+        out.walls
+            .keys
+            .extend(s.walls.keys.iter().map(|&i| i + (c * n) as u32));
+        out.walls.history.extend_from_slice(&s.walls.history);
+        out.walls.force.extend_from_slice(&s.walls.force);
     }
     // Pairs: a pair closer through the seam connects to the neighbouring copy.
-    // Swapping i and j keeps the history valid (n and t both flip).
-    let mut entries = Vec::with_capacity(s.pairs.pairs.len() * copies);
-    for c in 0..copies {
-        for (k, &(i, j)) in s.pairs.pairs.iter().enumerate() {
-            let dx = p.x[j as usize] - p.x[i as usize];
-            let cj = if dx > 0.5 * width {
-                (c + copies - 1) % copies
-            } else if dx < -0.5 * width {
-                (c + 1) % copies
-            } else {
-                c
-            };
-            let (a, b) = ((c * n) as u32 + i, (cj * n) as u32 + j);
-            let key = if a < b { (a, b) } else { (b, a) };
-            let mut f = s.pairs.force[k];
-            if a > b {
+    // Swapping i and j keeps the history valid (n and t both flip). Keys are
+    // sorted through an index, so that no second copy of the table is held.
+    let m = s.pairs.keys.len();
+    let key_of = |e: usize| -> ((u32, u32), bool) {
+        let (c, k) = (e / m, e % m);
+        let (i, j) = s.pairs.keys[k];
+        let dx = p.x[j as usize] - p.x[i as usize];
+        let cj = if dx > 0.5 * width {
+            (c + copies - 1) % copies
+        } else if dx < -0.5 * width {
+            (c + 1) % copies
+        } else {
+            c
+        };
+        let (a, b) = ((c * n) as u32 + i, (cj * n) as u32 + j);
+        if a < b {
+            ((a, b), false)
+        } else {
+            ((b, a), true)
+        }
+    };
+    let mut order: Vec<u32> = (0..(m * copies) as u32).collect();
+    order.sort_unstable_by_key(|&e| key_of(e as usize).0);
+    out.pairs.keys = order.iter().map(|&e| key_of(e as usize).0).collect();
+    out.pairs.history = order
+        .iter()
+        .map(|&e| s.pairs.history[e as usize % m])
+        .collect();
+    out.pairs.force = order
+        .iter()
+        .map(|&e| {
+            let mut f = s.pairs.force[e as usize % m];
+            if key_of(e as usize).1 {
                 f.nx = -f.nx;
                 f.ny = -f.ny;
             }
-            entries.push((key, s.pairs.history[k], f));
-        }
-    }
-    entries.sort_by_key(|e| e.0);
-    entries.dedup_by_key(|e| e.0);
-    out.pairs.pairs = entries.iter().map(|e| e.0).collect();
-    out.pairs.history = entries.iter().map(|e| e.1).collect();
-    out.pairs.force = entries.iter().map(|e| e.2).collect();
+            f
+        })
+        .collect();
     out
 }
 

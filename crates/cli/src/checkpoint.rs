@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 1;
+pub const VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 4 + 8 + 4;
 
 /// What a checkpoint holds.
@@ -67,6 +67,13 @@ pub fn write<H: Serialize>(
     drop(f);
     std::fs::rename(&tmp, &fin).map_err(|e| CliError::write(&fin, e))?;
     Ok(())
+}
+
+/// The format version of the checkpoint in `dir`, if it is a forcechain checkpoint.
+pub fn version(dir: &Path) -> Option<u32> {
+    let bytes = std::fs::read(path(dir)).ok()?;
+    (bytes.len() >= 12 && &bytes[..8] == MAGIC)
+        .then(|| u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]))
 }
 
 /// Reads the checkpoint of `dir`, checking magic, version, checksum and fingerprint.

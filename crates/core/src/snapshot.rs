@@ -84,7 +84,7 @@ impl<L: TangentialLaw> World<L> {
     pub fn contact_rows(&self) -> Vec<ContactRow> {
         let p = &self.particles;
         let mut out = Vec::new();
-        for (&(i, j), f) in self.pairs.pairs.iter().zip(&self.pairs.force) {
+        for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
             if !f.active() {
                 continue;
             }
@@ -103,7 +103,8 @@ impl<L: TangentialLaw> World<L> {
                 sliding: f.sliding,
             });
         }
-        for (i, f) in self.wall_force.iter().enumerate() {
+        for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
+            let i = i as usize;
             if f.active() {
                 out.push(ContactRow {
                     i,

@@ -130,10 +130,8 @@ pub struct WorldState<H> {
     pub particles: Particles,
     /// Grain–grain contact table.
     pub pairs: ContactTable<H>,
-    /// Floor-contact history of each grain.
-    pub wall_history: Vec<H>,
-    /// Floor-contact force of each grain.
-    pub wall_force: Vec<PairForce>,
+    /// Floor contacts of the grains near the floor, keyed by grain id.
+    pub walls: ContactTable<H, u32>,
     /// Steps taken.
     pub step: u64,
 }
@@ -151,10 +149,9 @@ pub struct World<L: TangentialLaw> {
     pub particles: Particles,
     /// Grain–grain contact table.
     pub pairs: ContactTable<L::History>,
-    /// Floor-contact history per grain.
-    pub wall_history: Vec<L::History>,
-    /// Floor-contact force per grain.
-    pub wall_force: Vec<PairForce>,
+    /// Floor contacts of the mobile grains within a skin of the floor at the last
+    /// rebuild (a grain moves less than skin/2 before the next), keyed by grain id.
+    pub walls: ContactTable<L::History, u32>,
     /// Steps taken.
     pub step: u64,
     /// Neighbour-list rebuilds so far (in this process).
@@ -166,8 +163,7 @@ pub struct World<L: TangentialLaw> {
     ref_y: Vec<f64>,
     pair_buf: Vec<(u32, u32)>,
     contact_count: Vec<u32>,
-    /// Mobile grains within a skin of the floor at the last rebuild, by id.
-    wall_candidates: Vec<u32>,
+    wall_buf: Vec<u32>,
     /// Per grain, the pairs it belongs to (CSR over `incidence`), in pair order.
     incidence_start: Vec<u32>,
     /// Pair index × 2, + 1 when the grain is the pair's j.
@@ -177,10 +173,7 @@ pub struct World<L: TangentialLaw> {
 impl<L: TangentialLaw> World<L> {
     /// Builds a world and evaluates the initial forces (no tangential displacement).
     pub fn new(law: L, domain: Domain, settings: Settings, particles: Particles) -> Self {
-        let n = particles.len();
         let mut w = Self::empty(law, domain, settings, particles);
-        w.wall_history = vec![L::History::default(); n];
-        w.wall_force = vec![PairForce::default(); n];
         w.rebuild();
         w.compute_forces(0.0);
         w
@@ -195,8 +188,7 @@ impl<L: TangentialLaw> World<L> {
     ) -> Self {
         let mut w = Self::empty(law, domain, settings, s.particles);
         w.pairs = s.pairs;
-        w.wall_history = s.wall_history;
-        w.wall_force = s.wall_force;
+        w.walls = s.walls;
         w.step = s.step;
         w.rebuild();
         w
@@ -214,8 +206,7 @@ impl<L: TangentialLaw> World<L> {
             settings,
             particles,
             pairs: ContactTable::default(),
-            wall_history: Vec::new(),
-            wall_force: Vec::new(),
+            walls: ContactTable::default(),
             step: 0,
             rebuilds: 0,
             grain_pair: Mixed::of(&m, &m, m.friction),
@@ -225,7 +216,7 @@ impl<L: TangentialLaw> World<L> {
             ref_y: Vec::new(),
             pair_buf: Vec::new(),
             contact_count: Vec::new(),
-            wall_candidates: Vec::new(),
+            wall_buf: Vec::new(),
             incidence_start: Vec::new(),
             incidence: Vec::new(),
         }
@@ -236,8 +227,7 @@ impl<L: TangentialLaw> World<L> {
         WorldState {
             particles: self.particles.clone(),
             pairs: self.pairs.clone(),
-            wall_history: self.wall_history.clone(),
-            wall_force: self.wall_force.clone(),
+            walls: self.walls.clone(),
             step: self.step,
         }
     }
@@ -256,18 +246,18 @@ impl<L: TangentialLaw> World<L> {
         self.pair_buf = buf;
         self.build_incidence();
         // Floor candidates: a grain moves less than skin/2 before the next rebuild.
-        self.wall_candidates.clear();
+        let mut wb = std::mem::take(&mut self.wall_buf);
+        wb.clear();
         if self.wall_pair.is_some() {
             let p = &self.particles;
-            for i in 0..p.len() {
-                if p.is_mobile(i) && p.y[i] - p.radius[i] < self.settings.skin {
-                    self.wall_candidates.push(i as u32);
-                } else if i < self.wall_force.len() {
-                    self.wall_force[i] = PairForce::default();
-                    self.wall_history[i] = L::History::default();
-                }
-            }
+            wb.extend(
+                (0..p.len())
+                    .filter(|&i| p.is_mobile(i) && p.y[i] - p.radius[i] < self.settings.skin)
+                    .map(|i| i as u32),
+            );
         }
+        self.walls.merge(&wb);
+        self.wall_buf = wb;
         self.ref_x.clone_from(&self.particles.x);
         self.ref_y.clone_from(&self.particles.y);
         self.rebuilds += 1;
@@ -280,7 +270,7 @@ impl<L: TangentialLaw> World<L> {
         let n = self.particles.len();
         self.incidence_start.clear();
         self.incidence_start.resize(n + 1, 0);
-        for &(i, j) in &self.pairs.pairs {
+        for &(i, j) in &self.pairs.keys {
             self.incidence_start[i as usize + 1] += 1;
             self.incidence_start[j as usize + 1] += 1;
         }
@@ -290,7 +280,7 @@ impl<L: TangentialLaw> World<L> {
         self.incidence.clear();
         self.incidence.resize(self.incidence_start[n] as usize, 0);
         let mut fill: Vec<u32> = self.incidence_start[..n].to_vec();
-        for (k, &(i, j)) in self.pairs.pairs.iter().enumerate() {
+        for (k, &(i, j)) in self.pairs.keys.iter().enumerate() {
             let k = k as u32;
             self.incidence[fill[i as usize] as usize] = 2 * k;
             fill[i as usize] += 1;
@@ -401,12 +391,11 @@ impl<L: TangentialLaw> World<L> {
         let s = &self.settings;
         let gp = self.grain_pair;
         let ContactTable {
-            pairs,
+            keys,
             history,
             force,
         } = &mut self.pairs;
-        pairs
-            .par_iter()
+        keys.par_iter()
             .zip(history.par_iter_mut())
             .zip(force.par_iter_mut())
             .with_min_len(MIN_CHUNK)
@@ -414,9 +403,13 @@ impl<L: TangentialLaw> World<L> {
                 *f = pair_force(&law, p, d, s, &gp, i as usize, j as usize, h, dt);
             });
         if let Some(wp) = self.wall_pair {
-            for &i in &self.wall_candidates {
-                let i = i as usize;
-                self.wall_force[i] = wall_force(&law, p, s, &wp, i, &mut self.wall_history[i], dt);
+            let ContactTable {
+                keys,
+                history,
+                force,
+            } = &mut self.walls;
+            for ((&i, h), f) in keys.iter().zip(history.iter_mut()).zip(force.iter_mut()) {
+                *f = wall_force(&law, p, s, &wp, i as usize, h, dt);
             }
         }
         self.reduce();
@@ -442,7 +435,7 @@ impl<L: TangentialLaw> World<L> {
         p.torque.iter_mut().for_each(|v| *v = 0.0);
         self.contact_count.clear();
         self.contact_count.resize(n, 0);
-        for (&(i, j), f) in self.pairs.pairs.iter().zip(&self.pairs.force) {
+        for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
             if !f.active() {
                 continue;
             }
@@ -459,9 +452,8 @@ impl<L: TangentialLaw> World<L> {
             self.contact_count[i] += 1;
             self.contact_count[j] += 1;
         }
-        for &i in &self.wall_candidates {
+        for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
             let i = i as usize;
-            let f = &self.wall_force[i];
             if f.active() {
                 p.fx[i] += f.ft * f.ny;
                 p.fy[i] -= f.fn_ * f.ny;
@@ -479,8 +471,6 @@ impl<L: TangentialLaw> World<L> {
         let start = &self.incidence_start;
         let inc = &self.incidence;
         let radius = &p.radius;
-        let wall = &self.wall_force;
-        let has_wall = self.wall_pair.is_some();
         p.fx.par_iter_mut()
             .zip(p.fy.par_iter_mut())
             .zip(p.torque.par_iter_mut())
@@ -508,21 +498,22 @@ impl<L: TangentialLaw> World<L> {
                     t -= (r - 0.5 * f.overlap) * f.ft;
                     c += 1;
                 }
-                if has_wall {
-                    let f = &wall[g];
-                    if f.active() {
-                        // the floor is j with n = (0, −1): force on the grain is −(F_n n + F_t t)
-                        fx += f.ft * f.ny;
-                        fy -= f.fn_ * f.ny;
-                        t -= (r - f.overlap) * f.ft;
-                        c += 1;
-                    }
-                }
                 *fxg = fx;
                 *fyg = fy;
                 *tg = t;
                 *cg = c;
             });
+        // floor contacts last, as the serial reduction adds them
+        for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
+            let i = i as usize;
+            if f.active() {
+                // the floor is j with n = (0, −1): force on the grain is −(F_n n + F_t t)
+                p.fx[i] += f.ft * f.ny;
+                p.fy[i] -= f.fn_ * f.ny;
+                p.torque[i] -= (p.radius[i] - f.overlap) * f.ft;
+                self.contact_count[i] += 1;
+            }
+        }
     }
 
     /// Contacts (grain–grain and floor) of each grain at the last evaluation.
@@ -535,7 +526,7 @@ impl<L: TangentialLaw> World<L> {
     pub fn normal_elastic_energy(&self) -> f64 {
         let p = &self.particles;
         let mut u = 0.0;
-        for (&(i, j), f) in self.pairs.pairs.iter().zip(&self.pairs.force) {
+        for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
             if f.active() {
                 let (ri, rj) = (p.radius[i as usize], p.radius[j as usize]);
                 let k = 4.0 / 3.0 * self.grain_pair.e_star * (ri * rj / (ri + rj)).sqrt();
@@ -543,7 +534,8 @@ impl<L: TangentialLaw> World<L> {
             }
         }
         if let Some(wp) = self.wall_pair {
-            for (i, f) in self.wall_force.iter().enumerate() {
+            for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
+                let i = i as usize;
                 if f.active() {
                     u += 0.4 * 4.0 / 3.0 * wp.e_star * p.radius[i].sqrt() * f.overlap.powf(2.5);
                 }
@@ -579,7 +571,7 @@ impl<L: TangentialLaw> World<L> {
                 }
             }
         }
-        for (&(i, j), f) in self.pairs.pairs.iter().zip(&self.pairs.force) {
+        for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
             let r = p.radius[i as usize].min(p.radius[j as usize]);
             if f.overlap > max_overlap * r {
                 return Err(Instability::Overlap {
@@ -589,7 +581,8 @@ impl<L: TangentialLaw> World<L> {
                 });
             }
         }
-        for (i, f) in self.wall_force.iter().enumerate() {
+        for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
+            let i = i as usize;
             if f.overlap > max_overlap * p.radius[i] {
                 return Err(Instability::Overlap {
                     grain: i,
@@ -623,7 +616,7 @@ impl<L: TangentialLaw> World<L> {
             }
         }
         let (mut fsum, mut nc) = (0.0, 0usize);
-        for f in self.pairs.force.iter().chain(&self.wall_force) {
+        for f in self.pairs.force.iter().chain(&self.walls.force) {
             if f.active() {
                 fsum += (f.fn_ * f.fn_ + f.ft * f.ft).sqrt();
                 nc += 1;

@@ -1,5 +1,6 @@
-//! The contact table: candidate pairs from the neighbour search, each with the
-//! history of its tangential law and the force of the last evaluation.
+//! The contact table: candidate contacts (pairs from the neighbour search, or
+//! grains near the floor), each with the history of its tangential law and the
+//! force of the last evaluation.
 //!
 //! Histories are carried across neighbour rebuilds by a merge of the sorted
 //! pair keys: O(n), deterministic, no hash map. A pair that leaves the list was
@@ -33,29 +34,43 @@ impl PairForce {
     }
 }
 
-/// Candidate pairs with their histories and forces, sorted by (i, j).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct ContactTable<H> {
-    /// Pair keys (i, j), i < j, sorted.
-    pub pairs: Vec<(u32, u32)>,
+/// Candidate contacts with their histories and forces, sorted by key: pairs
+/// (i, j) with i < j for grain–grain contacts, grain ids for floor contacts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactTable<H, K = (u32, u32)> {
+    /// Keys, sorted.
+    pub keys: Vec<K>,
     /// Tangential history of each pair.
     pub history: Vec<H>,
     /// Force of each pair at the last evaluation.
     pub force: Vec<PairForce>,
 }
 
-impl<H: Copy + Default + PartialEq> ContactTable<H> {
-    /// Replaces the pair list by `new_pairs` (sorted), keeping the history and
-    /// force of every pair present in both lists.
-    pub fn merge(&mut self, new_pairs: &[(u32, u32)]) {
+impl<H, K> Default for ContactTable<H, K> {
+    fn default() -> Self {
+        ContactTable {
+            keys: Vec::new(),
+            history: Vec::new(),
+            force: Vec::new(),
+        }
+    }
+}
+
+impl<H: Copy + Default + PartialEq, K: Copy + Ord> ContactTable<H, K> {
+    /// Replaces the key list by `new_pairs` (sorted), keeping the history and
+    /// force of every key present in both lists (in place when the list is unchanged).
+    pub fn merge(&mut self, new_pairs: &[K]) {
+        if self.keys == new_pairs {
+            return;
+        }
         let mut history = Vec::with_capacity(new_pairs.len());
         let mut force = Vec::with_capacity(new_pairs.len());
         let mut k = 0;
         for key in new_pairs {
-            while k < self.pairs.len() && self.pairs[k] < *key {
+            while k < self.keys.len() && self.keys[k] < *key {
                 k += 1;
             }
-            if k < self.pairs.len() && self.pairs[k] == *key {
+            if k < self.keys.len() && self.keys[k] == *key {
                 history.push(self.history[k]);
                 force.push(self.force[k]);
             } else {
@@ -63,8 +78,8 @@ impl<H: Copy + Default + PartialEq> ContactTable<H> {
                 force.push(PairForce::default());
             }
         }
-        self.pairs.clear();
-        self.pairs.extend_from_slice(new_pairs);
+        self.keys.clear();
+        self.keys.extend_from_slice(new_pairs);
         self.history = history;
         self.force = force;
     }
@@ -82,12 +97,12 @@ mod tests {
     #[test]
     fn merge_keeps_common_histories() {
         let mut t = ContactTable::<u32> {
-            pairs: vec![(0, 1), (0, 3), (2, 5)],
+            keys: vec![(0, 1), (0, 3), (2, 5)],
             history: vec![7, 8, 9],
             force: vec![PairForce::default(); 3],
         };
         t.merge(&[(0, 1), (1, 2), (2, 5), (3, 4)]);
-        assert_eq!(t.pairs, vec![(0, 1), (1, 2), (2, 5), (3, 4)]);
+        assert_eq!(t.keys, vec![(0, 1), (1, 2), (2, 5), (3, 4)]);
         assert_eq!(t.history, vec![7, 0, 9, 0]);
     }
 }
