@@ -73,6 +73,10 @@ pub struct BenchResult {
     pub dt_s: f64,
     /// Peak resident memory of the process divided by the grains (bytes).
     pub peak_rss_bytes_per_grain: f64,
+    /// Resident memory after the timed steps divided by the grains (bytes).
+    pub rss_bytes_per_grain: f64,
+    /// Candidate pairs (within the skin) per grain.
+    pub candidate_pairs_per_grain: f64,
 }
 
 /// The base pile's configuration.
@@ -150,10 +154,30 @@ pub fn tile<H: Copy + Default + PartialEq>(
         particles: Default::default(),
         pairs: Default::default(),
         walls: Default::default(),
+        ref_x: Vec::with_capacity(n * copies),
+        ref_y: Vec::with_capacity(n * copies),
         step: s.step,
     };
     let p = &s.particles;
     let q = &mut out.particles;
+    // exact capacities: growing by doubling would briefly hold two copies
+    let total = n * copies;
+    for col in [
+        &mut q.x,
+        &mut q.y,
+        &mut q.vx,
+        &mut q.vy,
+        &mut q.omega,
+        &mut q.radius,
+        &mut q.mass,
+        &mut q.inv_mass,
+        &mut q.inv_inertia,
+        &mut q.fx,
+        &mut q.fy,
+        &mut q.torque,
+    ] {
+        col.reserve_exact(total);
+    }
     for c in 0..copies {
         let shift = c as f64 * width;
         q.x.extend(p.x.iter().map(|x| x + shift));
@@ -168,6 +192,8 @@ pub fn tile<H: Copy + Default + PartialEq>(
         q.fx.extend_from_slice(&p.fx);
         q.fy.extend_from_slice(&p.fy);
         q.torque.extend_from_slice(&p.torque);
+        out.ref_x.extend(s.ref_x.iter().map(|x| x + shift));
+        out.ref_y.extend_from_slice(&s.ref_y);
         out.walls
             .keys
             .extend(s.walls.keys.iter().map(|&i| i + (c * n) as u32));
@@ -256,16 +282,18 @@ fn time_law<L: TangentialLaw>(
         law: L::NAME.to_string(),
         friction: args.friction,
         dt_s: settings.dt,
-        peak_rss_bytes_per_grain: peak_rss_bytes() as f64 / world.particles.len() as f64,
+        peak_rss_bytes_per_grain: proc_status_bytes("VmHWM:") as f64 / world.particles.len() as f64,
+        rss_bytes_per_grain: proc_status_bytes("VmRSS:") as f64 / world.particles.len() as f64,
+        candidate_pairs_per_grain: world.pairs.keys.len() as f64 / world.particles.len() as f64,
     })
 }
 
-/// Peak resident set size of this process (bytes), from /proc/self/status; 0 if unknown.
-pub fn peak_rss_bytes() -> u64 {
+/// A memory line of /proc/self/status (`VmHWM:` peak, `VmRSS:` current) in bytes; 0 if unknown.
+pub fn proc_status_bytes(key: &str) -> u64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
         .and_then(|s| {
-            s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| {
+            s.lines().find(|l| l.starts_with(key)).and_then(|l| {
                 l.split_whitespace()
                     .nth(1)
                     .and_then(|v| v.parse::<u64>().ok())

@@ -28,13 +28,13 @@ fn same_outputs(a: &Path, b: &Path) {
 #[test]
 fn sigkill_at_random_moments_then_resume_is_byte_identical() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "k.toml", &config(0.12));
+    let cfg = write_config(dir.path(), "k.toml", &config(0.3));
     let reference = dir.path().join("ref");
     run_ok(&cfg, &reference, &[]);
     let out = dir.path().join("killed");
     let mut rng: u64 = 0x9e37_79b9_7f4a_7c15;
     let mut kills = 0;
-    for round in 0..6 {
+    for round in 0..8 {
         let mut cmd = bin();
         cmd.arg("run").arg(&cfg).arg("-o").arg(&out).arg("--quiet");
         if out.join("checkpoint.bin").exists() {
@@ -44,7 +44,7 @@ fn sigkill_at_random_moments_then_resume_is_byte_identical() {
         rng = rng
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
-        let wait = Duration::from_millis(60 + (rng >> 33) % 400);
+        let wait = Duration::from_millis(40 + (rng >> 33) % 200);
         let t0 = Instant::now();
         while t0.elapsed() < wait && child.try_wait().unwrap().is_none() {
             std::thread::sleep(Duration::from_millis(2));
@@ -57,7 +57,10 @@ fn sigkill_at_random_moments_then_resume_is_byte_identical() {
         if status.success() {
             break; // finished before the kill
         }
-        assert!(round < 5 || kills > 0);
+        assert!(round < 7 || kills > 0);
+        if kills >= 5 {
+            break;
+        }
     }
     assert!(kills >= 3, "only {kills} kills landed; lengthen the run");
     let o = common::run(&cfg, &out, &["--resume"]);

@@ -132,6 +132,11 @@ pub struct WorldState<H> {
     pub pairs: ContactTable<H>,
     /// Floor contacts of the grains near the floor, keyed by grain id.
     pub walls: ContactTable<H, u32>,
+    /// Positions at the last neighbour rebuild: with them the saved lists stay
+    /// valid on load and the rebuild schedule is that of an uninterrupted run.
+    pub ref_x: Vec<f64>,
+    /// See `ref_x`.
+    pub ref_y: Vec<f64>,
     /// Steps taken.
     pub step: u64,
 }
@@ -190,7 +195,14 @@ impl<L: TangentialLaw> World<L> {
         w.pairs = s.pairs;
         w.walls = s.walls;
         w.step = s.step;
-        w.rebuild();
+        if s.ref_x.len() == w.particles.len() && s.ref_y.len() == w.particles.len() {
+            // the saved candidate lists are still a valid Verlet list for these positions
+            w.ref_x = s.ref_x;
+            w.ref_y = s.ref_y;
+            w.build_incidence();
+        } else {
+            w.rebuild();
+        }
         w
     }
 
@@ -228,6 +240,8 @@ impl<L: TangentialLaw> World<L> {
             particles: self.particles.clone(),
             pairs: self.pairs.clone(),
             walls: self.walls.clone(),
+            ref_x: self.ref_x.clone(),
+            ref_y: self.ref_y.clone(),
             step: self.step,
         }
     }
