@@ -230,6 +230,7 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
     );
     s.push_str("variable nsteps index 0\nvariable zero_velocities index 0\n");
     s.push_str("units si\ndimension 2\natom_style sphere\natom_modify map array\nboundary p f p\nnewton off\ncomm_modify vel yes\n");
+    s.push_str("processors * 1 1   # MPI ranks split the periodic x only: the pile fills the bottom of the box\n");
     s.push_str("read_data pile.data\n");
     let _ = writeln!(
         s,
