@@ -92,6 +92,19 @@ fn newer(a: &Path, b: &Path) -> bool {
     }
 }
 
+/// A progress line: above the bar on a terminal, a plain line otherwise (the bar
+/// is hidden there), nothing with --quiet.
+fn say(bar: &ProgressBar, args: &PaperArgs, line: String) {
+    if args.quiet {
+        return;
+    }
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        bar.println(line);
+    } else {
+        eprintln!("{line}");
+    }
+}
+
 /// Runs (or reuses) one pile and its analysis.
 fn one(args: &PaperArgs, mu: f64, seed: u64, bar: &ProgressBar) -> Result<RunEntry, CliError> {
     let spec = spec(args.grains, mu, seed, &args.tangential)?;
@@ -102,15 +115,19 @@ fn one(args: &PaperArgs, mu: f64, seed: u64, bar: &ProgressBar) -> Result<RunEnt
         .is_some_and(|r| r["config"] == serde_json::to_value(&spec).unwrap_or_default());
     if !done {
         let resume = checkpoint::path(&dir).exists();
-        bar.println(format!(
-            "μ = {mu}, seed {seed}: {} ({} grains)",
-            if resume {
-                "resuming from its checkpoint"
-            } else {
-                "settling"
-            },
-            spec.grains.count
-        ));
+        say(
+            bar,
+            args,
+            format!(
+                "μ = {mu}, seed {seed}: {} ({} grains)",
+                if resume {
+                    "resuming from its checkpoint"
+                } else {
+                    "settling"
+                },
+                spec.grains.count
+            ),
+        );
         let opts = |resume| RunOptions {
             out: dir.clone(),
             resume,
@@ -125,7 +142,7 @@ fn one(args: &PaperArgs, mu: f64, seed: u64, bar: &ProgressBar) -> Result<RunEnt
     let an_dir = dir.join("analysis");
     let an_json = an_dir.join("analysis.json");
     if !(an_json.exists() && newer(&an_json, &run_json)) {
-        bar.println(format!("μ = {mu}, seed {seed}: analysing"));
+        say(bar, args, format!("μ = {mu}, seed {seed}: analysing"));
         forcechain_analysis::analyze_dir(&dir, &an_dir, &Default::default())
             .map_err(|e| CliError::Analysis(e.to_string()))?;
     }
@@ -184,6 +201,16 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
                         Err(_) => one(args, mu, seed, &bar),
                     };
                     bar.inc(1);
+                    if let Ok(e) = &r {
+                        let a = &e.analysis;
+                        say(&bar, args, format!(
+                            "μ = {mu}, seed {seed}: {} after {} steps; packing fraction {}, mean coordination {}",
+                            e.run["stop_reason"].as_str().unwrap_or("?"),
+                            e.run["steps"],
+                            a["packing_fraction"].as_f64().map(|v| format!("{v:.3}")).unwrap_or("n/a".into()),
+                            a["coordination"]["mean"].as_f64().map(|v| format!("{v:.2}")).unwrap_or("n/a".into()),
+                        ));
+                    }
                     if let Ok(mut v) = results.lock() {
                         v.push((k, r));
                     }
