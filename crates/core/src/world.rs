@@ -35,7 +35,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Smallest number of items a parallel task gets (below it the work stays on one thread).
-const MIN_CHUNK: usize = 2048;
+const MIN_CHUNK: usize = 512;
 
 /// Numerical and dissipation settings of a world.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
