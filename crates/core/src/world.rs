@@ -466,9 +466,16 @@ impl<L: TangentialLaw> World<L> {
             self.contact_count[i] += 1;
             self.contact_count[j] += 1;
         }
+        self.add_floor_forces();
+    }
+
+    /// Adds the floor contacts to their grains (after the pairs, in both reductions).
+    fn add_floor_forces(&mut self) {
+        let p = &mut self.particles;
         for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
             let i = i as usize;
             if f.active() {
+                // the floor is j with n = (0, −1): force on the grain is −(F_n n + F_t t)
                 p.fx[i] += f.ft * f.ny;
                 p.fy[i] -= f.fn_ * f.ny;
                 p.torque[i] -= (p.radius[i] - f.overlap) * f.ft;
@@ -518,16 +525,7 @@ impl<L: TangentialLaw> World<L> {
                 *cg = c;
             });
         // floor contacts last, as the serial reduction adds them
-        for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
-            let i = i as usize;
-            if f.active() {
-                // the floor is j with n = (0, −1): force on the grain is −(F_n n + F_t t)
-                p.fx[i] += f.ft * f.ny;
-                p.fy[i] -= f.fn_ * f.ny;
-                p.torque[i] -= (p.radius[i] - f.overlap) * f.ft;
-                self.contact_count[i] += 1;
-            }
-        }
+        self.add_floor_forces();
     }
 
     /// Contacts (grain–grain and floor) of each grain at the last evaluation.
