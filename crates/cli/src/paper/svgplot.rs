@@ -48,13 +48,12 @@ fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .map(|m| m * mag)
         .find(|s| *s >= raw)
         .unwrap_or(10.0 * mag);
-    let mut t = (lo / step).ceil() * step;
-    let mut out = Vec::new();
-    while t <= hi + 1e-9 * span {
-        out.push(t);
-        t += step;
-    }
-    out
+    // integer multiples of the step, so that a tick near zero is exactly zero
+    let (k0, k1) = (
+        (lo / step).ceil() as i64,
+        ((hi + 1e-9 * span) / step).floor() as i64,
+    );
+    (k0..=k1.max(k0)).map(|k| k as f64 * step).collect()
 }
 
 fn fmt_tick(v: f64) -> String {
