@@ -124,6 +124,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
                 resume: false,
                 quiet: !args.verbose,
                 stop_after_steps: None,
+                checkpoint_every: None,
             },
         )?;
     }

@@ -95,6 +95,9 @@ enum Command {
         /// Piles run at once (threads are shared among them).
         #[arg(long, default_value_t = 1)]
         jobs: usize,
+        /// Wall-clock seconds between checkpoints of each pile.
+        #[arg(long, default_value_t = 60.0)]
+        checkpoint_every: f64,
         /// No progress on stderr.
         #[arg(short, long)]
         quiet: bool,
@@ -215,6 +218,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                     resume,
                     quiet,
                     stop_after_steps,
+                    checkpoint_every: None,
                 },
             )?;
             if r.stop_reason == "interrupted" {
@@ -315,6 +319,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             seeds,
             tangential,
             jobs,
+            checkpoint_every,
             quiet,
         } => {
             let bad = |key: &str, message: String| CliError::Invalid {
@@ -329,6 +334,12 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 return Err(bad(
                     "friction",
                     format!("expected friction values ≥ 0, got {friction:?}"),
+                ));
+            }
+            if !(checkpoint_every.is_finite() && checkpoint_every > 0.0) {
+                return Err(bad(
+                    "checkpoint-every",
+                    format!("expected seconds > 0, got {checkpoint_every}"),
                 ));
             }
             if seeds < 1 || jobs < 1 {
@@ -350,6 +361,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 seeds,
                 tangential,
                 jobs,
+                checkpoint_every,
                 quiet,
             };
             forcechain::paper::paper(&args)?;

@@ -94,6 +94,9 @@ pub struct RunOptions {
     /// Stop (as if interrupted, checkpoint written) after this many steps in this
     /// session: a testing aid, never changes the physics.
     pub stop_after_steps: Option<u64>,
+    /// Wall-clock seconds between checkpoints, overriding `output.checkpoint_every`
+    /// (the physics and the run record's config are unchanged).
+    pub checkpoint_every: Option<f64>,
 }
 
 /// DIR/run.json.
@@ -391,6 +394,9 @@ fn run_law<L: TangentialLaw>(
 
     let start = Instant::now();
     let mut last_ckpt = Instant::now();
+    let checkpoint_every = opts
+        .checkpoint_every
+        .unwrap_or(spec.output.checkpoint_every);
     // Without a terminal the bar is hidden: log a plain line every 30 s instead.
     let plain_log = !opts.quiet && !std::io::stderr().is_terminal();
     let mut last_log = Instant::now();
@@ -492,7 +498,7 @@ fn run_law<L: TangentialLaw>(
                 rule.unbalanced,
                 (world.step - steps_at_start) as f64 / secs
             ));
-            if last_ckpt.elapsed().as_secs_f64() >= spec.output.checkpoint_every {
+            if last_ckpt.elapsed().as_secs_f64() >= checkpoint_every {
                 save(&world, &tracker, &mut trace, None)?;
                 last_ckpt = Instant::now();
             }

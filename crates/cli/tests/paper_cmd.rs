@@ -67,6 +67,12 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
         GRAINS,
         "--friction",
         "0,0.75",
+        // one pile at a time and a checkpoint every 0.2 s, so that the kill below
+        // lands while μ = 0.75 is settling, however fast the machine
+        "--jobs",
+        "1",
+        "--checkpoint-every",
+        "0.2",
         "--quiet",
         "-o",
     ];
@@ -90,7 +96,10 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
     }
     child.kill().unwrap();
     child.wait().unwrap();
-    assert!(!mu75.join("run.json").exists());
+    assert!(
+        !mu75.join("run.json").exists(),
+        "μ = 0.75 finished before the kill: the test did not interrupt anything"
+    );
     let finished = mtime(&mu0.join("run.json"));
 
     // 2. The same command again finishes the sweep without recomputing μ = 0.

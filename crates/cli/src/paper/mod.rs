@@ -36,6 +36,8 @@ pub struct PaperArgs {
     pub tangential: String,
     /// Piles run at once.
     pub jobs: usize,
+    /// Wall-clock seconds between checkpoints of each pile.
+    pub checkpoint_every: f64,
     /// No progress on stderr.
     #[serde(skip)]
     pub quiet: bool,
@@ -133,6 +135,7 @@ fn one(args: &PaperArgs, mu: f64, seed: u64, bar: &ProgressBar) -> Result<RunEnt
             resume,
             quiet: true,
             stop_after_steps: None,
+            checkpoint_every: Some(args.checkpoint_every),
         };
         match run(&spec, &opts(resume)) {
             Err(CliError::Checkpoint { .. }) if resume => run(&spec, &opts(false))?,
