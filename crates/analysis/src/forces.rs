@@ -60,6 +60,54 @@ pub fn contact_forces(frame: &Frame, normal_only: bool) -> ContactForces {
     }
 }
 
+/// f normalised by depth: f_ℓ = |F|/⟨|F|⟩_ℓ, the mean taken over the contacts whose contact point
+/// lies in the same horizontal layer ℓ = ⌊(y − y_min)/h⌋ of height `layer` (m).
+///
+/// Under gravity the mean force grows with depth (p ≈ ρ g φ (H − y)), so the global f of
+/// [`contact_forces`] mixes distributions of different scales; f_ℓ removes that gradient. A top
+/// layer holding fewer than half as many contacts as the mean layer is merged into the one below
+/// it (the free surface would otherwise make a few-contact layer). Returns one value per input.
+pub fn layer_normalised(magnitudes: &[f64], ys: &[f64], layer: f64) -> Vec<f64> {
+    let n = magnitudes.len().min(ys.len());
+    if n == 0 || !(layer > 0.0 && layer.is_finite()) {
+        return vec![0.0; n];
+    }
+    let y_min = ys[..n].iter().copied().fold(f64::INFINITY, f64::min);
+    let index = |y: f64| (((y - y_min) / layer).floor().max(0.0)) as usize;
+    let top = ys[..n].iter().map(|&y| index(y)).max().unwrap_or(0);
+    let mut count = vec![0usize; top + 1];
+    for &y in &ys[..n] {
+        count[index(y)] += 1;
+    }
+    let merge_top = top > 0 && 2 * count[top] * (top + 1) < n;
+    let layer_of = |y: f64| {
+        let k = index(y);
+        if merge_top && k == top {
+            top - 1
+        } else {
+            k
+        }
+    };
+    let mut sum = vec![0.0; top + 1];
+    let mut cnt = vec![0usize; top + 1];
+    for k in 0..n {
+        let l = layer_of(ys[k]);
+        sum[l] += magnitudes[k];
+        cnt[l] += 1;
+    }
+    (0..n)
+        .map(|k| {
+            let l = layer_of(ys[k]);
+            let mean = sum[l] / cnt[l] as f64;
+            if mean > 0.0 {
+                magnitudes[k] / mean
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
 /// θ = arccos(|v̂·ĝ|) with ĝ = (0, −1): the angle between the line of `v` and gravity, folded into
 /// [0, π/2] (a vector and its opposite give the same angle). 0 for a zero vector.
 pub fn angle_to_gravity(v: [f64; 2]) -> f64 {

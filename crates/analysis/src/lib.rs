@@ -57,6 +57,8 @@ pub struct AnalyzeOptions {
     pub cg_cutoff: f64,
     /// Gauss–Legendre points along each branch vector (1..=5).
     pub cg_quad_points: usize,
+    /// Layer height for the depth-normalised P(f), `pf_layer` (d).
+    pub pf_layer_d: f64,
     /// Peters alignment threshold (deg).
     pub chain_angle_deg: f64,
     /// Minimum grains per Peters chain.
@@ -80,6 +82,7 @@ impl Default for AnalyzeOptions {
             cg_spacing_d: 1.0,
             cg_cutoff: 4.0,
             cg_quad_points: 5,
+            pf_layer_d: 10.0,
             chain_angle_deg: 45.0,
             chain_min_grains: 3,
             figure_width_px: 1200,
@@ -145,6 +148,16 @@ pub struct StressSummary {
     pub coarse_grained: CgSummary,
 }
 
+/// The depth-normalised P(f): f_ℓ = |F|/⟨|F|⟩ of the contacts in the same horizontal layer.
+#[derive(Debug, Clone, Serialize)]
+pub struct PfLayer {
+    /// Layer height (m).
+    pub layer_height_m: f64,
+    /// The distribution of f_ℓ and its fits, as for `pf`.
+    #[serde(flatten)]
+    pub pf: PfAnalysis,
+}
+
 /// A figure written by [`write_outputs`]: both formats share the pixel size.
 #[derive(Debug, Clone, Serialize)]
 pub struct FigureInfo {
@@ -190,6 +203,9 @@ pub struct Analysis {
     pub coordination: Coordination,
     /// P(f) and its fits.
     pub pf: PfAnalysis,
+    /// P(f) with f normalised by the mean force of its horizontal layer (removes the growth of the
+    /// mean force with depth under gravity); same fits.
+    pub pf_layer: PfLayer,
     /// L(f) and its fit.
     pub chain_length: ChainLengthAnalysis,
     /// θ(f).
@@ -285,6 +301,18 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
     }
 
     let pf = forces::pf_analysis(&fs, &bins);
+    let pf_layer = {
+        let layer = opts.pf_layer_d * d;
+        let mags: Vec<f64> = gg.iter().map(|&k| forces.magnitude_n[k]).collect();
+        let ys: Vec<f64> = gg.iter().map(|&k| frame.contacts[k].cy).collect();
+        let fl = forces::layer_normalised(&mags, &ys, layer);
+        let top = fl.iter().copied().fold(0.0, f64::max);
+        let lbins = FBins::new(opts.bins, if top > 0.0 { top } else { 1.0 });
+        PfLayer {
+            layer_height_m: layer,
+            pf: forces::pf_analysis(&fl, &lbins),
+        }
+    };
     let chain_length = forces::chain_length(&fs, &lengths, &bins);
     let angle = Angles {
         reference: "theta = arccos(|v.g|/|v|), g = (0,-1), folded into [0, pi/2]".into(),
@@ -409,6 +437,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         packing,
         coordination,
         pf,
+        pf_layer,
         chain_length,
         angle,
         stress,

@@ -22,7 +22,8 @@ fn curve(fit: &Option<FitReport>, f: f64, which: u8) -> Option<f64> {
 
 /// Writes into `out_dir` (created if needed):
 /// - analysis.json: the serialised [`Analysis`];
-/// - pf.csv (P(f) and the fitted curves per bin), chain_length.csv, angle.csv, coordination.csv,
+/// - pf.csv (P(f) and the fitted curves per bin), pf_layer.csv (the same for the
+///   depth-normalised f), chain_length.csv, angle.csv, coordination.csv,
 ///   chain_lengths.csv, chains.csv, stress_grid.csv, stress_cg.csv, contacts_f.csv;
 /// - the figures of `analysis.figures` as PNG and SVG (unless options.figures is false).
 pub fn write_outputs(
@@ -50,25 +51,30 @@ pub fn write_outputs(
     })?;
     put("analysis.json", json)?;
 
-    let pf = &analysis.pf;
-    let mut s = String::from("f_lo,f_hi,f_center,count,p,p_least_squares,p_mle,p_radjai,p_mueth\n");
-    for b in &pf.histogram {
-        let f = b.f_center;
-        let _ = writeln!(
-            s,
-            "{:e},{:e},{:e},{},{:e},{},{},{},{}",
-            b.f_lo,
-            b.f_hi,
-            f,
-            b.count,
-            b.p,
-            opt(curve(&pf.fit_least_squares, f, 0)),
-            opt(curve(&pf.fit_mle, f, 0)),
-            opt(curve(&pf.fit_radjai, f, 1)),
-            opt(curve(&pf.fit_mueth, f, 2))
-        );
+    for (name, pf) in [
+        ("pf.csv", &analysis.pf),
+        ("pf_layer.csv", &analysis.pf_layer.pf),
+    ] {
+        let mut s =
+            String::from("f_lo,f_hi,f_center,count,p,p_least_squares,p_mle,p_radjai,p_mueth\n");
+        for b in &pf.histogram {
+            let f = b.f_center;
+            let _ = writeln!(
+                s,
+                "{:e},{:e},{:e},{},{:e},{},{},{},{}",
+                b.f_lo,
+                b.f_hi,
+                f,
+                b.count,
+                b.p,
+                opt(curve(&pf.fit_least_squares, f, 0)),
+                opt(curve(&pf.fit_mle, f, 0)),
+                opt(curve(&pf.fit_radjai, f, 1)),
+                opt(curve(&pf.fit_mueth, f, 2))
+            );
+        }
+        put(name, s)?;
     }
-    put("pf.csv", s)?;
 
     let cl = &analysis.chain_length;
     let mut s = String::from("f_lo,f_hi,f_center,count,sum_length_m,fit_m\n");

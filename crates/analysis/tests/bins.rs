@@ -139,3 +139,37 @@ fn analysis_is_deterministic() {
     let b = serde_json::to_string(&analyze(&frame, &opts)).unwrap();
     assert_eq!(a, b);
 }
+
+/// A force that grows linearly with depth, the same within each layer: the global f spreads over
+/// [0.1, 1.9] but the depth-normalised f_ℓ is exactly 1 (tolerance 1e-12); a sparse top layer is
+/// merged into the one below it.
+#[test]
+fn layer_normalisation_removes_a_depth_gradient() {
+    use forcechain_analysis::forces::layer_normalised;
+    let h = 0.1;
+    // layers count from the lowest contact point: one at y = 0 carrying layer 0's force
+    let (mut mags, mut ys) = (vec![10.0], vec![0.0]);
+    for layer in 0..10 {
+        for k in 0..50 {
+            ys.push(h * (layer as f64 + 0.3 + 0.4 * k as f64 / 50.0));
+            mags.push(10.0 - layer as f64);
+        }
+    }
+    let fl = layer_normalised(&mags, &ys, h);
+    assert!(fl.iter().all(|&f| (f - 1.0).abs() < 1e-12), "{fl:?}");
+
+    // one contact alone in an 11th layer, carrying 3 N: merged with layer 9 (1 N × 50)
+    mags.push(3.0);
+    ys.push(h * 10.5);
+    let fl = layer_normalised(&mags, &ys, h);
+    let mean9 = (50.0 * 1.0 + 3.0) / 51.0;
+    assert!((fl[fl.len() - 1] - 3.0 / mean9).abs() < 1e-12);
+    assert!((fl[fl.len() - 2] - 1.0 / mean9).abs() < 1e-12);
+    assert!((fl[0] - 1.0).abs() < 1e-12 && (fl[1] - 1.0).abs() < 1e-12);
+    // degenerate inputs give zeros, never NaN
+    assert_eq!(
+        layer_normalised(&[1.0, 2.0], &[0.0, 1.0], 0.0),
+        vec![0.0, 0.0]
+    );
+    assert_eq!(layer_normalised(&[0.0], &[0.0], 1.0), vec![0.0]);
+}

@@ -68,6 +68,9 @@ enum Command {
         /// Stress cell size in mean diameters.
         #[arg(long, default_value_t = 10.0)]
         cell_size: f64,
+        /// Layer height for the depth-normalised P(f) (pf_layer), in mean diameters.
+        #[arg(long, default_value_t = 10.0)]
+        pf_layer: f64,
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
@@ -262,9 +265,19 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             bins,
             f_max,
             cell_size,
+            pf_layer,
             no_figures,
             quiet,
         } => {
+            for (key, v) in [("cell-size", cell_size), ("pf-layer", pf_layer)] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(CliError::Invalid {
+                        path: format!("--{key}").into(),
+                        key: key.into(),
+                        message: format!("expected a length in diameters > 0, got {v}"),
+                    });
+                }
+            }
             if bins < 2 {
                 return Err(CliError::Invalid {
                     path: "--bins".into(),
@@ -277,6 +290,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 bins,
                 f_max,
                 cell_size_d: cell_size,
+                pf_layer_d: pf_layer,
                 figures: !no_figures,
                 ..Default::default()
             };

@@ -46,6 +46,9 @@ fn analyze_a_small_pile() {
         "/pf/fit_mle/alpha",
         "/pf/fit_mle/beta",
         "/pf/fit_mle/stderr",
+        "/pf_layer/layer_height_m",
+        "/pf_layer/peak_f",
+        "/pf_layer/histogram",
         "/chain_length/bins",
         "/chain_length/fit/A",
         "/chain_length/fit/lambda",
@@ -60,6 +63,16 @@ fn analyze_a_small_pile() {
     ] {
         assert!(a.pointer(path).is_some(), "analysis.json lacks {path}");
     }
+    // the depth-normalised P(f) is a density too: Σ P Δf = 1 (tolerance 1e-9)
+    let sum: f64 = a["pf_layer"]["histogram"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| {
+            b["p"].as_f64().unwrap() * (b["f_hi"].as_f64().unwrap() - b["f_lo"].as_f64().unwrap())
+        })
+        .sum();
+    assert!((sum - 1.0).abs() < 1e-9, "pf_layer integrates to {sum}");
     let phi = a["packing_fraction"].as_f64().unwrap();
     assert!(phi > 0.6 && phi < 0.92, "packing fraction {phi}");
     for f in [

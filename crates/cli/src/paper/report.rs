@@ -53,6 +53,13 @@ fn published() -> Vec<Published> {
             note: "histogram maximum",
         },
         Published {
+            name: "P(f) peak, f per 10 d layer",
+            key: |a| num(&a["pf_layer"]["peak_f"]),
+            at0: Some(1.1),
+            at075: Some(1.1),
+            note: "f normalised by the mean force of its depth layer (ours, beyond the paper)",
+        },
+        Published {
             name: "k (P = k f^α e^−βf, least squares)",
             key: |a| num(&a["pf"]["fit_least_squares"]["k"]),
             at0: Some(1.859),
@@ -283,6 +290,9 @@ Forces are f = |F|/⟨|F|⟩ over grain–grain contacts (resultant).</p>",
     fn pf(a: &Value) -> Option<&Vec<Value>> {
         a["pf"]["histogram"].as_array()
     }
+    fn pfl(a: &Value) -> Option<&Vec<Value>> {
+        a["pf_layer"]["histogram"].as_array()
+    }
     fn cl(a: &Value) -> Option<&Vec<Value>> {
         a["chain_length"]["bins"].as_array()
     }
@@ -305,6 +315,13 @@ Forces are f = |F|/⟨|F|⟩ over grain–grain contacts (resultant).</p>",
             false,
         ),
         ("P(f), logarithmic", "P(f)", pf, "p", true),
+        (
+            "P(f), f normalised per 10 d depth layer",
+            "P(f_ℓ)",
+            pfl,
+            "p",
+            false,
+        ),
         (
             "L(f) = Σ|r_ij| per bin (Fig. 6)",
             "L (m)",
@@ -480,7 +497,18 @@ fn notes(entries: &[RunEntry], args: &PaperArgs) -> String {
         .iter()
         .any(|e| e.analysis["pf"]["peak_f"].as_f64().is_some_and(|p| p < 0.5));
     if peak_low {
-        n.push("Where our P(f) peaks near f = 0 rather than at 1.1: f is normalised by the mean over the whole pile, and with periodic side boundaries the pressure grows linearly with depth (no Janssen saturation), so P(f) is a mixture over depths of distributions whose scale is ∝ depth; such a mixture decreases monotonically whatever the local distribution. The paper does not say how it normalised; a depth-resolved normalisation would restore a peak if the local distributions have one.".to_string());
+        n.push("Where our P(f) peaks near f = 0 rather than at 1.1: f is normalised by the mean over the whole pile, and with periodic side boundaries the pressure grows linearly with depth (no Janssen saturation), so P(f) is a mixture over depths of distributions whose scale is ∝ depth; such a mixture decreases monotonically whatever the local distribution. The paper does not say how it normalised.".to_string());
+    }
+    let layer: Vec<String> = entries
+        .iter()
+        .filter_map(|e| {
+            e.analysis["pf_layer"]["peak_f"]
+                .as_f64()
+                .map(|p| format!("{p:.2} at μ = {}", e.mu))
+        })
+        .collect();
+    if !layer.is_empty() {
+        n.push(format!("Normalising f by the mean force of its own 10 d depth layer instead (the row and the plot marked \"per 10 d layer\") removes that gradient: the P(f) peak is then {}. Where it still sits in the first bins, the frictional pile carries many contacts far weaker than their neighbours (the weak network of Radjai et al. 1996, whose P(f) is flat or slowly decreasing below f = 1 in frictional 2D packings): that is physics of these piles, not normalisation.", layer.join(", ")));
     }
     if args.grains != 12000 {
         n.push(format!("These piles have {} grains, not the paper's 12000: finite-size effects (a thinner bulk window, fewer strong chains) are expected.", args.grains));
