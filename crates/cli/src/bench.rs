@@ -125,6 +125,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
                 quiet: !args.verbose,
                 stop_after_steps: None,
                 checkpoint_every: None,
+                progress: None,
             },
         )?;
     }

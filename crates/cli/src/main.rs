@@ -101,6 +101,9 @@ enum Command {
         /// Wall-clock seconds between checkpoints of each pile.
         #[arg(long, default_value_t = 60.0)]
         checkpoint_every: f64,
+        /// Recompute every analysis (settled piles are still reused), e.g. after an upgrade.
+        #[arg(long)]
+        reanalyze: bool,
         /// No progress on stderr.
         #[arg(short, long)]
         quiet: bool,
@@ -222,6 +225,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                     quiet,
                     stop_after_steps,
                     checkpoint_every: None,
+                    progress: None,
                 },
             )?;
             if r.stop_reason == "interrupted" {
@@ -334,6 +338,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             tangential,
             jobs,
             checkpoint_every,
+            reanalyze,
             quiet,
         } => {
             let bad = |key: &str, message: String| CliError::Invalid {
@@ -376,6 +381,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 tangential,
                 jobs,
                 checkpoint_every,
+                reanalyze,
                 quiet,
             };
             forcechain::paper::paper(&args)?;

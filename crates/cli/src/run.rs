@@ -97,6 +97,37 @@ pub struct RunOptions {
     /// Wall-clock seconds between checkpoints, overriding `output.checkpoint_every`
     /// (the physics and the run record's config are unchanged).
     pub checkpoint_every: Option<f64>,
+    /// Called at every check of the stop rule (every `time.check_every` steps).
+    pub progress: Option<ProgressHook>,
+}
+
+/// The state of a run at a check of its stop rule, for callers that show progress.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunProgress {
+    /// Steps taken.
+    pub step: u64,
+    /// Simulated time (s).
+    pub sim_time_s: f64,
+    /// Mean kinetic energy per grain / (m g d), and its stop threshold.
+    pub kinetic_per_grain_mgd: f64,
+    /// Threshold of `kinetic_per_grain_mgd`.
+    pub kinetic_threshold: f64,
+    /// Unbalanced force ratio.
+    pub unbalanced_force_ratio: f64,
+    /// Threshold of `unbalanced_force_ratio`.
+    pub unbalanced_threshold: f64,
+    /// Steps per wall-clock second in this session.
+    pub steps_per_s: f64,
+}
+
+/// A progress callback (shared, callable from the run's thread).
+#[derive(Clone)]
+pub struct ProgressHook(pub std::sync::Arc<dyn Fn(&RunProgress) + Send + Sync>);
+
+impl std::fmt::Debug for ProgressHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressHook")
+    }
 }
 
 /// DIR/run.json.
@@ -476,6 +507,17 @@ fn run_law<L: TangentialLaw>(
                 stop_reason = Some("static".into());
             }
             let secs = start.elapsed().as_secs_f64().max(1e-9);
+            if let Some(hook) = &opts.progress {
+                (hook.0)(&RunProgress {
+                    step: world.step,
+                    sim_time_s: world.time(),
+                    kinetic_per_grain_mgd: d.kinetic_per_grain_mgd,
+                    kinetic_threshold: rule.kinetic,
+                    unbalanced_force_ratio: d.unbalanced_force_ratio,
+                    unbalanced_threshold: rule.unbalanced,
+                    steps_per_s: (world.step - steps_at_start) as f64 / secs,
+                });
+            }
             bar.set_position(world.step);
             if plain_log && last_log.elapsed().as_secs_f64() >= 30.0 {
                 eprintln!(

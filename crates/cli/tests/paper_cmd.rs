@@ -120,6 +120,21 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
         t.elapsed()
     );
 
+    // --reanalyze recomputes the analyses and nothing else
+    let (run_before, an_before) = (
+        mtime(&mu0.join("run.json")),
+        mtime(&mu0.join("analysis/analysis.json")),
+    );
+    let o = bin()
+        .args(args)
+        .arg(&out)
+        .arg("--reanalyze")
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert_eq!(mtime(&mu0.join("run.json")), run_before);
+    assert!(mtime(&mu0.join("analysis/analysis.json")) > an_before);
+
     // 3. summary.json / summary.csv and physical sense.
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

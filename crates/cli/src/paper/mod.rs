@@ -11,12 +11,13 @@ pub mod svgplot;
 use crate::checkpoint;
 use crate::config::{RunSpec, DEFAULT_TOML};
 use crate::error::CliError;
-use crate::run::{run, RunOptions};
+use crate::run::{run, ProgressHook, RunOptions, RunProgress};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
 
 /// The paper's friction sweep.
 pub const DEFAULT_FRICTION: [f64; 6] = [0.0, 0.15, 0.3, 0.45, 0.6, 0.75];
@@ -38,6 +39,8 @@ pub struct PaperArgs {
     pub jobs: usize,
     /// Wall-clock seconds between checkpoints of each pile.
     pub checkpoint_every: f64,
+    /// Recompute every analysis (the settled piles are still reused).
+    pub reanalyze: bool,
     /// No progress on stderr.
     #[serde(skip)]
     pub quiet: bool,
@@ -107,8 +110,76 @@ fn say(bar: &ProgressBar, args: &PaperArgs, line: String) {
     }
 }
 
+/// What every pile being settled reported last, shown on the sweep's bar (and, without a
+/// terminal, as a plain line every minute).
+#[derive(Default)]
+struct SweepStatus {
+    piles: std::collections::BTreeMap<usize, (f64, u64, RunProgress)>,
+    last_line: Option<Instant>,
+}
+
+impl SweepStatus {
+    fn line(&self) -> String {
+        self.piles
+            .values()
+            .map(|(mu, seed, p)| {
+                format!(
+                    "μ = {mu} s{seed}: t = {:.2} s, KE {:.1e} (< {:.0e}), unbalanced {:.1e} (< {:.0e}), {:.0} steps/s",
+                    p.sim_time_s,
+                    p.kinetic_per_grain_mgd,
+                    p.kinetic_threshold,
+                    p.unbalanced_force_ratio,
+                    p.unbalanced_threshold,
+                    p.steps_per_s
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(" | ")
+    }
+}
+
+/// A hook that records pile `k`'s progress in `status` and shows it.
+fn progress_hook(
+    status: &Arc<Mutex<SweepStatus>>,
+    bar: &ProgressBar,
+    quiet: bool,
+    k: usize,
+    mu: f64,
+    seed: u64,
+) -> ProgressHook {
+    let (status, bar) = (Arc::clone(status), bar.clone());
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    ProgressHook(Arc::new(move |p: &RunProgress| {
+        if quiet {
+            return;
+        }
+        let Ok(mut st) = status.lock() else { return };
+        st.piles.insert(k, (mu, seed, *p));
+        let line = st.line();
+        if terminal {
+            bar.set_message(line);
+        } else if st
+            .last_line
+            .is_none_or(|t| t.elapsed().as_secs_f64() >= 60.0)
+        {
+            st.last_line = Some(Instant::now());
+            eprintln!(
+                "[{}/{} piles done] {line}",
+                bar.position(),
+                bar.length().unwrap_or(0)
+            );
+        }
+    }))
+}
+
 /// Runs (or reuses) one pile and its analysis.
-fn one(args: &PaperArgs, mu: f64, seed: u64, bar: &ProgressBar) -> Result<RunEntry, CliError> {
+fn one(
+    args: &PaperArgs,
+    mu: f64,
+    seed: u64,
+    bar: &ProgressBar,
+    hook: ProgressHook,
+) -> Result<RunEntry, CliError> {
     let spec = spec(args.grains, mu, seed, &args.tangential)?;
     let rel = run_dir_name(&args.tangential, mu, seed);
     let dir = args.out.join(&rel);
@@ -136,6 +207,7 @@ fn one(args: &PaperArgs, mu: f64, seed: u64, bar: &ProgressBar) -> Result<RunEnt
             quiet: true,
             stop_after_steps: None,
             checkpoint_every: Some(args.checkpoint_every),
+            progress: Some(hook.clone()),
         };
         match run(&spec, &opts(resume)) {
             Err(CliError::Checkpoint { .. }) if resume => run(&spec, &opts(false))?,
@@ -144,7 +216,7 @@ fn one(args: &PaperArgs, mu: f64, seed: u64, bar: &ProgressBar) -> Result<RunEnt
     }
     let an_dir = dir.join("analysis");
     let an_json = an_dir.join("analysis.json");
-    if !(an_json.exists() && newer(&an_json, &run_json)) {
+    if args.reanalyze || !(an_json.exists() && newer(&an_json, &run_json)) {
         say(bar, args, format!("μ = {mu}, seed {seed}: analysing"));
         forcechain_analysis::analyze_dir(&dir, &an_dir, &Default::default())
             .map_err(|e| CliError::Analysis(e.to_string()))?;
@@ -180,6 +252,7 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     bar.tick();
     let queue = Mutex::new(tasks.iter().copied().enumerate().collect::<Vec<_>>());
     let results: Mutex<Vec<(usize, Result<RunEntry, CliError>)>> = Mutex::new(Vec::new());
+    let status = Arc::new(Mutex::new(SweepStatus::default()));
     let jobs = args.jobs.max(1).min(tasks.len().max(1));
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
@@ -199,10 +272,14 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
                     });
                     let Some((k, (mu, seed))) = next else { break };
                     bar.set_message(format!("running μ = {mu} seed {seed}"));
+                    let hook = progress_hook(&status, &bar, args.quiet, k, mu, seed);
                     let r = match &pool {
-                        Ok(p) => p.install(|| one(args, mu, seed, &bar)),
-                        Err(_) => one(args, mu, seed, &bar),
+                        Ok(p) => p.install(|| one(args, mu, seed, &bar, hook)),
+                        Err(_) => one(args, mu, seed, &bar, hook),
                     };
+                    if let Ok(mut st) = status.lock() {
+                        st.piles.remove(&k);
+                    }
                     bar.inc(1);
                     if let Ok(e) = &r {
                         let a = &e.analysis;
@@ -250,7 +327,8 @@ fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError>
     let mut csv = String::from(
         "mu,seed,static_reached,steps,sim_time_s,wall_time_s,grain_steps_per_s,contacts,packing_fraction,\
 coordination_mean,coordination_peak,coordination_mean_without_rattlers,pf_peak_f,k,alpha,beta,\
-k_mle,alpha_mle,beta_mle,chain_length_lambda,theta_branch_k,theta_force_k,stress_range_ratio,chains\n",
+k_mle,alpha_mle,beta_mle,chain_length_lambda,theta_branch_k,theta_force_k,stress_range_ratio,chains,\
+pf_layer_peak_f\n",
     );
     for e in entries {
         let r = &e.run;
@@ -281,6 +359,7 @@ k_mle,alpha_mle,beta_mle,chain_length_lambda,theta_branch_k,theta_force_k,stress
             f(&a["angle"]["force"]["fit_k"]),
             f(&a["stress"]["range_ratio"]),
             f(&a["chains"]["count"]),
+            f(&a["pf_layer"]["peak_f"]),
         ];
         csv.push_str(&row.join(","));
         csv.push('\n');
