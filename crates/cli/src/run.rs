@@ -40,7 +40,8 @@ pub fn install_signal_handlers() {
     }
 }
 
-fn stop_requested() -> bool {
+/// Whether SIGINT or SIGTERM asked for a clean stop.
+pub fn stop_requested() -> bool {
     STOP_REQUESTED.load(std::sync::atomic::Ordering::Relaxed)
 }
 

@@ -271,6 +271,9 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
                         }
                     });
                     let Some((k, (mu, seed))) = next else { break };
+                    if crate::run::stop_requested() {
+                        break; // interrupted: start no further pile
+                    }
                     bar.set_message(format!("running μ = {mu} seed {seed}"));
                     let hook = progress_hook(&status, &bar, args.quiet, k, mu, seed);
                     let r = match &pool {
@@ -301,6 +304,19 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     bar.finish_and_clear();
     let mut results = results.into_inner().unwrap_or_default();
     results.sort_by_key(|r| r.0);
+    if crate::run::stop_requested()
+        || results
+            .iter()
+            .any(|r| matches!(r.1, Err(CliError::Interrupted(_))))
+    {
+        return Err(CliError::Interrupted(format!(
+            "the sweep was interrupted: {} of {} piles finished, the others have checkpoints in {}. \
+             Run the same `forcechain paper` command again to continue.",
+            results.iter().filter(|r| r.1.is_ok()).count(),
+            tasks.len(),
+            args.out.display()
+        )));
+    }
     let mut entries = Vec::new();
     for (_, r) in results {
         entries.push(r?);
