@@ -189,14 +189,19 @@ fn fmt3(v: &serde_json::Value) -> String {
         .unwrap_or_else(|| "n/a".into())
 }
 
+/// The error for a command-line flag `--key` with a bad value (exit code 2).
+fn bad_flag(key: &str, message: String) -> CliError {
+    CliError::Invalid {
+        path: format!("--{key}").into(),
+        key: key.into(),
+        message,
+    }
+}
+
 fn set_threads(threads: Option<usize>) -> Result<(), CliError> {
     if let Some(n) = threads {
         if n == 0 {
-            return Err(CliError::Invalid {
-                path: "--threads".into(),
-                key: "threads".into(),
-                message: "expected at least 1".into(),
-            });
+            return Err(bad_flag("threads", "expected at least 1".into()));
         }
         let _ = rayon::ThreadPoolBuilder::new()
             .num_threads(n)
@@ -275,19 +280,17 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         } => {
             for (key, v) in [("cell-size", cell_size), ("pf-layer", pf_layer)] {
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(CliError::Invalid {
-                        path: format!("--{key}").into(),
-                        key: key.into(),
-                        message: format!("expected a length in diameters > 0, got {v}"),
-                    });
+                    return Err(bad_flag(
+                        key,
+                        format!("expected a length in diameters > 0, got {v}"),
+                    ));
                 }
             }
             if bins < 2 {
-                return Err(CliError::Invalid {
-                    path: "--bins".into(),
-                    key: "bins".into(),
-                    message: format!("expected at least 2 bins, got {bins}"),
-                });
+                return Err(bad_flag(
+                    "bins",
+                    format!("expected at least 2 bins, got {bins}"),
+                ));
             }
             let opts = forcechain_analysis::AnalyzeOptions {
                 normal_only,
@@ -341,11 +344,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             reanalyze,
             quiet,
         } => {
-            let bad = |key: &str, message: String| CliError::Invalid {
-                path: format!("--{key}").into(),
-                key: key.into(),
-                message,
-            };
+            let bad = bad_flag;
             if grains < 50 {
                 return Err(bad("grains", format!("expected at least 50, got {grains}")));
             }

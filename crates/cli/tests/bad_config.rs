@@ -82,6 +82,28 @@ fn missing_config_file_and_bad_arguments() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("without --resume"));
+    // out-of-range flags are named, exit code 2, before any work is done
+    for (args, key) in [
+        (&["analyze", "x", "--pf-layer", "0"][..], "pf-layer"),
+        (&["analyze", "x", "--cell-size=-1"][..], "cell-size"),
+        (&["analyze", "x", "--bins", "1"][..], "bins"),
+        (
+            &["paper", "--checkpoint-every", "0"][..],
+            "checkpoint-every",
+        ),
+        (&["paper", "--friction=-0.1"][..], "friction"),
+        (&["paper", "--grains", "3"][..], "grains"),
+    ] {
+        let o = bin()
+            .args(args)
+            .arg("-o")
+            .arg(dir.path().join("flags"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(&format!("--{key}")), "{args:?}: {err}");
+    }
 }
 
 #[test]
