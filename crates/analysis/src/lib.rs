@@ -171,6 +171,44 @@ pub struct FigureInfo {
     pub height_px: u32,
 }
 
+/// JSON pointers that every analysis.json has: the interface other tools rely on (issue 4's
+/// contract, extended by `pf_layer`). Extend this list; never rename an entry.
+pub const CONTRACT_KEYS: &[&str] = &[
+    "/units",
+    "/mean_force_N",
+    "/packing_fraction",
+    "/coordination/mean",
+    "/coordination/peak",
+    "/coordination/mean_without_rattlers",
+    "/coordination/rattler_fraction",
+    "/coordination/histogram",
+    "/pf/peak_f",
+    "/pf/histogram",
+    "/pf/fit_least_squares/k",
+    "/pf/fit_least_squares/alpha",
+    "/pf/fit_least_squares/beta",
+    "/pf/fit_least_squares/stderr",
+    "/pf/fit_least_squares/r2",
+    "/pf/fit_mle/k",
+    "/pf/fit_mle/alpha",
+    "/pf/fit_mle/beta",
+    "/pf/fit_mle/stderr",
+    "/pf_layer/layer_height_m",
+    "/pf_layer/peak_f",
+    "/pf_layer/histogram",
+    "/chain_length/bins",
+    "/chain_length/fit/A",
+    "/chain_length/fit/lambda",
+    "/angle/branch/bins",
+    "/angle/branch/fit_k",
+    "/angle/force/bins",
+    "/angle/force/fit_k",
+    "/stress/cell_size_m",
+    "/stress/range_ratio",
+    "/chains/count",
+    "/chains/length_histogram",
+];
+
 /// Everything [`analyze`] computes; serialises to OUT/analysis.json.
 #[derive(Debug, Clone, Serialize)]
 pub struct Analysis {

@@ -109,38 +109,7 @@ fn analysis_json_has_contract_keys_and_csvs() {
     forcechain_analysis::analyze_dir(&run, &out, &opts).unwrap();
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap();
-    for path in [
-        "/mean_force_N",
-        "/packing_fraction",
-        "/coordination/mean",
-        "/coordination/peak",
-        "/coordination/mean_without_rattlers",
-        "/coordination/rattler_fraction",
-        "/coordination/histogram",
-        "/pf/peak_f",
-        "/pf/histogram",
-        "/pf/fit_least_squares/k",
-        "/pf/fit_least_squares/alpha",
-        "/pf/fit_least_squares/beta",
-        "/pf/fit_least_squares/stderr",
-        "/pf/fit_least_squares/r2",
-        "/pf/fit_mle/k",
-        "/pf/fit_mle/alpha",
-        "/pf/fit_mle/beta",
-        "/pf/fit_mle/stderr",
-        "/chain_length/bins",
-        "/chain_length/fit/A",
-        "/chain_length/fit/lambda",
-        "/angle/branch/bins",
-        "/angle/branch/fit_k",
-        "/angle/force/bins",
-        "/angle/force/fit_k",
-        "/stress/cell_size_m",
-        "/stress/range_ratio",
-        "/chains/count",
-        "/chains/length_histogram",
-        "/units",
-    ] {
+    for path in forcechain_analysis::CONTRACT_KEYS {
         assert!(v.pointer(path).is_some(), "missing {path}");
     }
     for csv in [
