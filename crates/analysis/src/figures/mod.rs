@@ -104,6 +104,12 @@ pub fn plan(frame: &Frame, opts: &AnalyzeOptions) -> Vec<FigureInfo> {
         f("stress_cg_sigma_yy", "coarse-grained sigma_yy (N/m)", sw, sh),
         f("stress_cg_deviatoric", "coarse-grained deviatoric stress (N/m)", sw, sh),
         f("pf", "P(f) with fits, linear and log axes", 1400, 600),
+        f(
+            "pf_layer",
+            "P(f) with f normalised by the mean force of its depth layer, with fits",
+            1400,
+            600,
+        ),
         f("chain_length", "L(f) = sum |r_ij| per f-bin with fit A exp(-lambda f)", 900, 600),
         f("angle", "mean angle to gravity per f-bin, branch vector and force, fits pi/4 + k f", 900, 600),
         f("coordination", "coordination number histogram with and without rattlers", 900, 600),
@@ -118,6 +124,8 @@ pub enum Figure<'a> {
     Stress(&'a Analysis, &'a Frame, u8),
     /// P(f) on linear and log axes.
     Pf(&'a Analysis),
+    /// The depth-normalised P(f) on linear and log axes.
+    PfLayer(&'a Analysis),
     /// L(f).
     ChainLength(&'a Analysis),
     /// θ(f).
@@ -132,7 +140,15 @@ impl Figure<'_> {
         match self {
             Figure::Network(a, f) => network::draw_network(root, a, f),
             Figure::Stress(a, f, k) => plots::draw_stress(root, a, f, *k),
-            Figure::Pf(a) => plots::draw_pf(root, a),
+            Figure::Pf(a) => plots::draw_pf(root, &a.pf, "f = |F|/<|F|>"),
+            Figure::PfLayer(a) => plots::draw_pf(
+                root,
+                &a.pf_layer.pf,
+                &format!(
+                    "f = |F|/<|F|> of its {:.0} d depth layer",
+                    a.options.pf_layer_d
+                ),
+            ),
             Figure::ChainLength(a) => plots::draw_chain_length(root, a),
             Figure::Angle(a) => plots::draw_angle(root, a),
             Figure::Coordination(a) => plots::draw_coordination(root, a),
@@ -201,6 +217,7 @@ pub fn render_all(
             "stress_cg_sigma_yy" => Figure::Stress(analysis, frame, 2),
             "stress_cg_deviatoric" => Figure::Stress(analysis, frame, 3),
             "pf" => Figure::Pf(analysis),
+            "pf_layer" => Figure::PfLayer(analysis),
             "chain_length" => Figure::ChainLength(analysis),
             "angle" => Figure::Angle(analysis),
             "coordination" => Figure::Coordination(analysis),

@@ -145,15 +145,16 @@ pub fn draw_stress<DB: DrawingBackend>(
     Ok(())
 }
 
-/// P(f) with its four fits on linear (left) and logarithmic (right) axes.
+/// P(f) with its four fits on linear (left) and logarithmic (right) axes; `f_label` names the
+/// normalisation on the f axis (the whole-pile mean, or the depth layer's for `pf_layer`).
 pub fn draw_pf<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
-    a: &Analysis,
+    pf: &crate::forces::PfAnalysis,
+    f_label: &str,
 ) -> Result<(), String> {
     t!(root.fill(&WHITE));
     let (w, _) = root.dim_in_pixel();
     let (l, r) = root.split_horizontally(w / 2);
-    let pf = &a.pf;
     let pts: Vec<(f64, f64)> = pf.histogram.iter().map(|b| (b.f_center, b.p)).collect();
     let fmax = pf.histogram.last().map_or(1.0, |b| b.f_hi);
     let pmax = pts.iter().map(|p| p.1).fold(0.0, f64::max).max(1e-6);
@@ -212,7 +213,7 @@ pub fn draw_pf<DB: DrawingBackend>(
             .build_cartesian_2d(0.0..fmax, 0.0..pmax * 1.15));
         t!(chart
             .configure_mesh()
-            .x_desc("f = |F|/<|F|>")
+            .x_desc(f_label)
             .y_desc("P(f)")
             .label_style(font(12.0))
             .axis_desc_style(font(14.0))
@@ -254,7 +255,7 @@ pub fn draw_pf<DB: DrawingBackend>(
             .build_cartesian_2d(0.0..fmax, (pmin..pmax * 3.0).log_scale()));
         t!(chart
             .configure_mesh()
-            .x_desc("f = |F|/<|F|>")
+            .x_desc(f_label)
             .y_desc("P(f)")
             .label_style(font(12.0))
             .axis_desc_style(font(14.0))
