@@ -109,7 +109,7 @@ pub struct RunProgress {
     pub step: u64,
     /// Simulated time (s).
     pub sim_time_s: f64,
-    /// Mean kinetic energy per grain / (m g d), and its stop threshold.
+    /// Mean kinetic energy per grain / (m g d).
     pub kinetic_per_grain_mgd: f64,
     /// Threshold of `kinetic_per_grain_mgd`.
     pub kinetic_threshold: f64,
