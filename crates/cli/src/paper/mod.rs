@@ -40,6 +40,7 @@ pub struct PaperArgs {
     /// Wall-clock seconds between checkpoints of each pile.
     pub checkpoint_every: f64,
     /// Recompute every analysis (the settled piles are still reused).
+    #[serde(skip)]
     pub reanalyze: bool,
     /// No progress on stderr.
     #[serde(skip)]
