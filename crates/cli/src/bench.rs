@@ -77,6 +77,9 @@ pub struct BenchResult {
     pub rss_bytes_per_grain: f64,
     /// Candidate pairs (within the skin) per grain.
     pub candidate_pairs_per_grain: f64,
+    /// Instruction set of the lane-parallel M-D update on this CPU (`avx512`,
+    /// `avx2` or `baseline`; the same bits on each).
+    pub simd: String,
 }
 
 /// The base pile's configuration.
@@ -287,6 +290,7 @@ fn time_law<L: TangentialLaw>(
         peak_rss_bytes_per_grain: proc_status_bytes("VmHWM:") as f64 / world.particles.len() as f64,
         rss_bytes_per_grain: proc_status_bytes("VmRSS:") as f64 / world.particles.len() as f64,
         candidate_pairs_per_grain: world.pairs.keys.len() as f64 / world.particles.len() as f64,
+        simd: forcechain_core::contact::tangential::md_batch_isa().to_string(),
     })
 }
 

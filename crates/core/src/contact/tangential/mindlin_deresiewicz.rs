@@ -26,7 +26,7 @@
 //! Choices where the literature is silent: θ³ is clamped to [0, 1] before the
 //! cube root, and T*, T** are kept within ±μN.
 
-use super::{coulomb, positive, TangentialForce, TangentialInput, TangentialLaw};
+use super::{TangentialBatch, TangentialForce, TangentialInput, TangentialLaw};
 
 /// The `mindlin-deresiewicz` law (no parameters beyond the pair's).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -68,6 +68,241 @@ impl TangentialLaw for MindlinDeresiewicz {
 
     #[inline]
     fn update(&self, h: &mut MdHistory, input: &TangentialInput) -> TangentialForce {
+        let (st, force, sliding) = advance(
+            Lane::from(*h),
+            input.normal_force,
+            input.contact_radius,
+            input.g_star,
+            input.friction,
+            input.displacement,
+        );
+        *h = st.into();
+        TangentialForce {
+            force,
+            sliding: sliding != 0.0,
+        }
+    }
+
+    fn update_batch(&self, h: &mut [MdHistory], batch: &mut TangentialBatch<'_>) {
+        super::batch::md_update_batch(h, batch);
+    }
+
+    #[inline]
+    fn force(h: &MdHistory) -> f64 {
+        h.force
+    }
+}
+
+/// One contact's [`MdHistory`] with every field an `f64` (branch 0, 1, 2;
+/// direction −1, 0, +1), the form [`advance`] works on, so that a block of
+/// contacts can be advanced in SIMD lanes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Lane {
+    pub force: f64,
+    pub t_star: f64,
+    pub t_2star: f64,
+    pub normal_prev: f64,
+    pub branch: f64,
+    pub direction: f64,
+}
+
+impl From<MdHistory> for Lane {
+    #[inline]
+    fn from(h: MdHistory) -> Self {
+        Lane {
+            force: h.force,
+            t_star: h.t_star,
+            t_2star: h.t_2star,
+            normal_prev: h.normal_prev,
+            branch: f64::from(h.branch as u8),
+            direction: f64::from(h.direction),
+        }
+    }
+}
+
+impl From<Lane> for MdHistory {
+    #[inline]
+    fn from(l: Lane) -> Self {
+        MdHistory {
+            force: l.force,
+            t_star: l.t_star,
+            t_2star: l.t_2star,
+            normal_prev: l.normal_prev,
+            branch: if l.branch == 1.0 {
+                Branch::Unloading
+            } else if l.branch == 2.0 {
+                Branch::Reloading
+            } else {
+                Branch::Loading
+            },
+            direction: if l.direction > 0.0 {
+                1
+            } else if l.direction < 0.0 {
+                -1
+            } else {
+                0
+            },
+        }
+    }
+}
+
+/// `if c { a } else { b }`, written so that the compiler emits a select, not a branch.
+#[inline(always)]
+fn sel(c: bool, a: f64, b: f64) -> f64 {
+    if c {
+        a
+    } else {
+        b
+    }
+}
+
+/// `x.clamp(lo, hi)` without its `lo ≤ hi` assertion (lanes that are discarded may
+/// have lo > hi); the same result whenever lo ≤ hi.
+#[inline(always)]
+fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = sel(x < lo, lo, x);
+    sel(x > hi, hi, x)
+}
+
+/// One step of the law for one contact, without a single data-dependent branch:
+/// every branch of the scheme (module doc) is computed and the right one selected,
+/// so the same code runs contact by contact or in SIMD lanes with the same bits.
+///
+/// Inputs: total normal force N, contact radius a, G*, μ and the increment Δδ.
+/// Returns the new state, T (signed like the displacement) and 1.0 when sliding.
+#[inline(always)]
+pub(crate) fn advance(
+    st: Lane,
+    n: f64,
+    a: f64,
+    g_star: f64,
+    mu: f64,
+    disp: f64,
+) -> (Lane, f64, f64) {
+    let mu_n = mu * n;
+    // μ = 0, an open contact or non-finite input: no tangential force, fresh memory
+    // (keeping N so that ΔN stays right if the contact carries on).
+    let valid = mu_n > 0.0 && a > 0.0;
+    let reset_np = sel(n.is_finite(), n.max(0.0), 0.0);
+
+    let mu_dn = mu * (n - st.normal_prev);
+    // a virgin contact (T = 0, no direction) starts loading in the direction of Δδ;
+    // with Δδ = 0 it stays virgin
+    let virgin = st.direction == 0.0;
+    let hold = virgin && disp == 0.0;
+    let s = sel(virgin, sel(disp > 0.0, 1.0, -1.0), st.direction);
+    let branch = sel(virgin, 0.0, st.branch);
+    let t_star = sel(virgin, 0.0, st.t_star);
+    let t_2star = sel(virgin, 0.0, st.t_2star);
+
+    let t = s * st.force;
+    let dd = s * disp;
+
+    // Turning points follow the normal load.
+    let t_star = clamp(t_star + mu_dn, -mu_n, mu_n);
+    let t_2star = clamp(t_2star - mu_dn, -mu_n, mu_n);
+
+    // Reversals of the displacement: loading or reloading → unloading (T* ← T),
+    // unloading → reloading (T** ← T).
+    let to_unloading = (branch == 0.0 || branch == 2.0) && dd < 0.0;
+    let to_reloading = branch == 1.0 && dd > 0.0;
+    let t_star = sel(to_unloading, t, t_star);
+    let t_2star = sel(to_reloading, t, t_2star);
+    let branch = sel(to_unloading, 1.0, sel(to_reloading, 2.0, branch));
+
+    let kt = 8.0 * g_star * a;
+    let trial = kt * dd;
+    let inv = 1.0 / mu_n;
+    let loading = branch == 0.0;
+    let unloading = branch == 1.0;
+    let theta3 = sel(
+        loading,
+        1.0 - (t + mu_dn) * inv,
+        sel(
+            unloading,
+            1.0 - (t_star - t + 2.0 * mu_dn) * (0.5 * inv),
+            1.0 - (t - t_2star + 2.0 * mu_dn) * (0.5 * inv),
+        ),
+    );
+    let sign = sel(unloading, -1.0, 1.0);
+    let theta = cbrt_unit(clamp(theta3, 0.0, 1.0));
+    let micro = kt * theta * dd + sign * mu_dn * (1.0 - theta);
+    // θ = 1 (no micro-slip) while the elastic increment is below μΔN
+    let t = t + sel(trial.abs() < mu_dn, trial, micro);
+
+    // Reloading that reaches T* rejoins the loading curve; unloading that passes
+    // −T* (T* > 0), or loading that crosses zero, loads in the other direction.
+    let rejoin = branch == 2.0 && t >= t_star;
+    let passes = unloading && t_star > 0.0 && t <= -t_star;
+    let flip = passes || (loading && t < 0.0);
+    let s = sel(flip, -s, s);
+    let t = sel(flip, -t, t);
+    let branch = sel(rejoin || passes, 0.0, branch);
+
+    // Coulomb: gross sliding erases the memory and loads in the sliding direction.
+    let above = t >= mu_n;
+    let below = t <= -mu_n;
+    let sliding = above || below;
+    let capped = sel(above, mu_n, sel(below, -mu_n, t));
+    let branch = sel(sliding, 0.0, branch);
+    let s_out = sel(sliding && capped < 0.0, -s, s);
+    let force = sel(sliding, s_out * mu_n, s * capped);
+    let direction = sel(s_out > 0.0, 1.0, -1.0);
+
+    let live = valid && !hold;
+    let out = Lane {
+        force: sel(live, force, sel(valid, st.force, 0.0)),
+        t_star: sel(live, t_star, sel(valid, st.t_star, 0.0)),
+        t_2star: sel(live, t_2star, sel(valid, st.t_2star, 0.0)),
+        normal_prev: sel(valid, n, reset_np),
+        branch: sel(live, branch, sel(valid, st.branch, 0.0)),
+        direction: sel(live, direction, sel(valid, st.direction, 0.0)),
+    };
+    (out, sel(live, force, 0.0), sel(live && sliding, 1.0, 0.0))
+}
+
+/// Cube root of x ∈ [0, 1], within a few ulp of `f64::cbrt`, without a libm call.
+///
+/// An exponent-division bit trick gives a first guess within ~6 %; three Halley
+/// steps y ← y (y³ + 2x)/(2y³ + x) (cubic convergence) then reach full double
+/// precision. Pure arithmetic, hence the same bits on every machine; the libm
+/// call it replaces was 21 % of a pile's step time.
+#[inline(always)]
+pub fn cbrt_unit(x: f64) -> f64 {
+    // a third of the exponent, bias kept: bits(x^{1/3}) ≈ (bits(x) + 2 B)/3, B = bits(1.0)
+    const B: u64 = 0x3FF0_0000_0000_0000;
+    let mut y = f64::from_bits(x.to_bits().wrapping_add(2 * B) / 3);
+    for _ in 0..3 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+    }
+    // x ≤ 0 (and the lanes of a batch that are discarded) give 0, selected rather
+    // than branched to, so that a block of contacts runs in SIMD lanes
+    sel(x <= 0.0, 0.0, y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    use crate::contact::tangential::{coulomb, positive};
+
+    fn reference_cbrt(x: f64) -> f64 {
+        if x <= 0.0 {
+            return 0.0;
+        }
+        const B: u64 = 0x3FF0_0000_0000_0000;
+        let mut y = f64::from_bits((x.to_bits() + 2 * B) / 3);
+        for _ in 0..3 {
+            let y3 = y * y * y;
+            y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
+        }
+        y
+    }
+
+    /// The law as first written, branch by branch (the reference the branch-free
+    /// [`advance`] must reproduce bit for bit).
+    pub(crate) fn reference(h: &mut MdHistory, input: &TangentialInput) -> TangentialForce {
         let n = input.normal_force;
         let a = input.contact_radius;
         let mu_n = input.friction * n;
@@ -128,7 +363,7 @@ impl TangentialLaw for MindlinDeresiewicz {
                 Branch::Unloading => (1.0 - (h.t_star - t + 2.0 * mu_dn) * (0.5 * inv), -1.0),
                 Branch::Reloading => (1.0 - (t - h.t_2star + 2.0 * mu_dn) * (0.5 * inv), 1.0),
             };
-            let theta = cbrt_unit(theta3.clamp(0.0, 1.0));
+            let theta = reference_cbrt(theta3.clamp(0.0, 1.0));
             kt * theta * dd + sign * mu_dn * (1.0 - theta)
         };
         t += dt;
@@ -165,37 +400,6 @@ impl TangentialLaw for MindlinDeresiewicz {
         }
     }
 
-    #[inline]
-    fn force(h: &MdHistory) -> f64 {
-        h.force
-    }
-}
-
-/// Cube root of x ∈ [0, 1], within a few ulp of `f64::cbrt`, without a libm call.
-///
-/// An exponent-division bit trick gives a first guess within ~6 %; three Halley
-/// steps y ← y (y³ + 2x)/(2y³ + x) (cubic convergence) then reach full double
-/// precision. Pure arithmetic, hence the same bits on every machine; the libm
-/// call it replaces was 21 % of a pile's step time.
-#[inline]
-pub fn cbrt_unit(x: f64) -> f64 {
-    if x <= 0.0 {
-        return 0.0;
-    }
-    // a third of the exponent, bias kept: bits(x^{1/3}) ≈ (bits(x) + 2 B)/3, B = bits(1.0)
-    const B: u64 = 0x3FF0_0000_0000_0000;
-    let mut y = f64::from_bits((x.to_bits() + 2 * B) / 3);
-    for _ in 0..3 {
-        let y3 = y * y * y;
-        y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
-    }
-    y
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
     #[test]
     fn cbrt_unit_matches_std() {
         let mut worst: f64 = 0.0;
@@ -212,5 +416,134 @@ mod tests {
     #[test]
     fn history_is_forty_bytes() {
         assert_eq!(std::mem::size_of::<MdHistory>(), 40);
+    }
+
+    fn bits(h: &MdHistory) -> [u64; 6] {
+        [
+            h.force.to_bits(),
+            h.t_star.to_bits(),
+            h.t_2star.to_bits(),
+            h.normal_prev.to_bits(),
+            h.branch as u64,
+            h.direction as u64,
+        ]
+    }
+
+    /// Drives the branch-free law and the reference through the same inputs;
+    /// every state and output must agree bit for bit.
+    fn same_as_reference(inputs: &[(f64, f64, f64)], mu: f64) -> Result<(), String> {
+        let (mut a, mut b) = (MdHistory::default(), MdHistory::default());
+        let g_star = 1.2e10;
+        for (k, &(n, radius, disp)) in inputs.iter().enumerate() {
+            let input = TangentialInput {
+                normal_force: n,
+                contact_radius: radius,
+                g_star,
+                r_star: 5e-4,
+                friction: mu,
+                displacement: disp,
+            };
+            let fa = MindlinDeresiewicz.update(&mut a, &input);
+            let fb = reference(&mut b, &input);
+            if bits(&a) != bits(&b)
+                || fa.force.to_bits() != fb.force.to_bits()
+                || fa.sliding != fb.sliding
+            {
+                return Err(format!(
+                    "step {k}: {input:?}\n branch-free {a:?} {fa:?}\n reference {b:?} {fb:?}"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(400))]
+        /// Random loading paths: N rising, falling, vanishing; Δδ of either sign or 0.
+        #[test]
+        fn branch_free_matches_reference(
+            mu in proptest::sample::select(vec![0.0, 0.15, 0.5, 0.75]),
+            steps in proptest::collection::vec(
+                (0u8..8, -3e-8f64..3e-8, 0u8..6),
+                1..200,
+            ),
+        ) {
+            let mut n: f64 = 0.05;
+            let inputs: Vec<(f64, f64, f64)> = steps
+                .iter()
+                .map(|&(kind, d, nk)| {
+                    n = match nk {
+                        0 => n * 1.01,
+                        1 => n * 0.99,
+                        2 if kind == 0 => 0.0,
+                        3 => n + 0.002,
+                        _ => n,
+                    };
+                    let disp = if kind == 1 { 0.0 } else { d };
+                    let a = if n > 0.0 { 1e-5 * (n / 0.05).cbrt() } else { 0.0 };
+                    (n, a, disp)
+                })
+                .collect();
+            if let Err(e) = same_as_reference(&inputs, mu) {
+                return Err(proptest::test_runner::TestCaseError::fail(e));
+            }
+        }
+    }
+
+    /// Through the batch: blocks of lanes (with a ragged last block) give the
+    /// scalar law's bits for every contact.
+    #[test]
+    fn batch_matches_scalar() {
+        use crate::contact::tangential::TangentialBatch;
+        let count = 53; // 6 full blocks of 8 and a ragged one
+        let mut hb = vec![MdHistory::default(); count];
+        let mut hs = hb.clone();
+        let index: Vec<u32> = (0..count as u32).rev().collect();
+        for step in 0..400 {
+            let ph = step as f64 * 0.07;
+            let n: Vec<f64> = (0..count)
+                .map(|c| {
+                    (0.05 * (1.0 + 0.5 * (ph + c as f64).sin())).max(0.0)
+                        * ((c % 11 != 0) as u8 as f64)
+                })
+                .collect();
+            let a: Vec<f64> = n.iter().map(|&n| 1e-5 * (n / 0.05).cbrt()).collect();
+            let r = vec![5e-4; count];
+            let disp: Vec<f64> = (0..count)
+                .map(|c| {
+                    if c % 7 == 0 {
+                        0.0
+                    } else {
+                        2e-8 * (3.0 * ph + 0.3 * c as f64).cos()
+                    }
+                })
+                .collect();
+            let (mut fb, mut sb) = (vec![0.0; count], vec![false; count]);
+            let mut batch = TangentialBatch {
+                index: &index,
+                normal_force: &n,
+                contact_radius: &a,
+                r_star: &r,
+                displacement: &disp,
+                g_star: 1.2e10,
+                friction: 0.5,
+                force: &mut fb,
+                sliding: &mut sb,
+            };
+            MindlinDeresiewicz.update_batch(&mut hb, &mut batch);
+            let inputs: Vec<TangentialInput> = (0..count).map(|k| batch.input(k)).collect();
+            for (k, input) in inputs.iter().enumerate() {
+                let out = reference(&mut hs[index[k] as usize], input);
+                assert_eq!(
+                    out.force.to_bits(),
+                    fb[k].to_bits(),
+                    "step {step}, contact {k}"
+                );
+                assert_eq!(out.sliding, sb[k], "step {step}, contact {k}");
+            }
+            for (x, y) in hb.iter().zip(&hs) {
+                assert_eq!(bits(x), bits(y), "step {step}");
+            }
+        }
     }
 }

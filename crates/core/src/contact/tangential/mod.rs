@@ -16,10 +16,12 @@
 //! Every law obeys |T| ≤ μN, gives T = 0 for μ = 0 or N = 0 (a contact that
 //! just opened resets its history), and never produces NaN for α ≥ 0.
 
+mod batch;
 mod linear_coulomb;
 mod mindlin_deresiewicz;
 mod mindlin_no_slip;
 
+pub use batch::{md_batch_isa, update_each, TangentialBatch, LANES};
 pub use linear_coulomb::{LinearCoulomb, LinearHistory, LinearStiffness};
 pub use mindlin_deresiewicz::{Branch, MdHistory, MindlinDeresiewicz};
 pub use mindlin_no_slip::{MindlinNoSlip, NoSlipHistory};
@@ -85,6 +87,13 @@ pub trait TangentialLaw: Copy + Send + Sync + std::fmt::Debug + 'static {
 
     /// Advances `h` by one increment and returns the new tangential force.
     fn update(&self, h: &mut Self::History, input: &TangentialInput) -> TangentialForce;
+
+    /// Advances every contact of `batch` (contact k updates `h[batch.index[k]]`),
+    /// writing T and the sliding flag into the batch. The default calls
+    /// [`update`](Self::update) per contact; an override must give the same bits.
+    fn update_batch(&self, h: &mut [Self::History], batch: &mut TangentialBatch<'_>) {
+        update_each(self, h, batch)
+    }
 
     /// The tangential force T stored in a history (N).
     fn force(h: &Self::History) -> f64;

@@ -1,0 +1,296 @@
+//! Tangential updates for many contacts at once.
+//!
+//! The engine gathers the touching pairs of a chunk into a [`TangentialBatch`]
+//! (structure of arrays) and hands it to [`TangentialLaw::update_batch`]. A law
+//! may override the default (one [`TangentialLaw::update`] per contact) with a
+//! lane-parallel version; it must give the same bits as the default.
+//!
+//! `mindlin-deresiewicz` does: its step ([`advance`]) is written without
+//! data-dependent branches, and blocks of [`LANES`] contacts run through it as
+//! arrays, which the compiler turns into SIMD code. The block loop is compiled
+//! three times (AVX-512, AVX2, baseline) and the best the CPU supports is chosen
+//! at run time. IEEE arithmetic is exact per lane and Rust never fuses a
+//! multiply–add on its own, so every variant gives the same bits.
+
+use super::mindlin_deresiewicz::{advance, Lane};
+use super::{MdHistory, TangentialInput, TangentialLaw};
+
+/// Contacts advanced together by the lane-parallel M-D update.
+pub const LANES: usize = 8;
+
+/// The tangential inputs of a set of contacts (structure of arrays), and room for
+/// the results. All slices have the length of `index`.
+#[derive(Debug)]
+pub struct TangentialBatch<'a> {
+    /// Entry of the history slice each contact advances.
+    pub index: &'a [u32],
+    /// Total normal force N (N).
+    pub normal_force: &'a [f64],
+    /// Contact radius a (m).
+    pub contact_radius: &'a [f64],
+    /// Effective radius R* (m).
+    pub r_star: &'a [f64],
+    /// Increment of the relative tangential displacement Δδ (m).
+    pub displacement: &'a [f64],
+    /// Effective shear modulus G* shared by the batch (Pa).
+    pub g_star: f64,
+    /// Friction coefficient μ shared by the batch.
+    pub friction: f64,
+    /// Out: T, signed like the displacement (N).
+    pub force: &'a mut [f64],
+    /// Out: whether the contact slides.
+    pub sliding: &'a mut [bool],
+}
+
+impl TangentialBatch<'_> {
+    /// Number of contacts.
+    pub fn len(&self) -> usize {
+        self.index.len()
+    }
+
+    /// `true` for an empty batch.
+    pub fn is_empty(&self) -> bool {
+        self.index.is_empty()
+    }
+
+    /// The scalar input of contact `k`.
+    #[inline]
+    pub fn input(&self, k: usize) -> TangentialInput {
+        TangentialInput {
+            normal_force: self.normal_force[k],
+            contact_radius: self.contact_radius[k],
+            g_star: self.g_star,
+            r_star: self.r_star[k],
+            friction: self.friction,
+            displacement: self.displacement[k],
+        }
+    }
+}
+
+/// The default batch update: one scalar update per contact, in order.
+pub fn update_each<L: TangentialLaw>(law: &L, h: &mut [L::History], b: &mut TangentialBatch<'_>) {
+    for k in 0..b.len() {
+        let out = law.update(&mut h[b.index[k] as usize], &b.input(k));
+        b.force[k] = out.force;
+        b.sliding[k] = out.sliding;
+    }
+}
+
+/// M-D state of a block of contacts, one array per field.
+#[derive(Clone, Copy, Default)]
+struct Block {
+    force: [f64; LANES],
+    t_star: [f64; LANES],
+    t_2star: [f64; LANES],
+    normal_prev: [f64; LANES],
+    branch: [f64; LANES],
+    direction: [f64; LANES],
+    n: [f64; LANES],
+    a: [f64; LANES],
+    disp: [f64; LANES],
+    out_force: [f64; LANES],
+    out_sliding: [f64; LANES],
+}
+
+/// Advances every lane of a block (unused lanes hold zeros: an open contact).
+#[inline(always)]
+fn advance_block(b: &mut Block, g_star: f64, mu: f64) {
+    for l in 0..LANES {
+        let st = Lane {
+            force: b.force[l],
+            t_star: b.t_star[l],
+            t_2star: b.t_2star[l],
+            normal_prev: b.normal_prev[l],
+            branch: b.branch[l],
+            direction: b.direction[l],
+        };
+        let (st, f, s) = advance(st, b.n[l], b.a[l], g_star, mu, b.disp[l]);
+        b.force[l] = st.force;
+        b.t_star[l] = st.t_star;
+        b.t_2star[l] = st.t_2star;
+        b.normal_prev[l] = st.normal_prev;
+        b.branch[l] = st.branch;
+        b.direction[l] = st.direction;
+        b.out_force[l] = f;
+        b.out_sliding[l] = s;
+    }
+}
+
+/// The M-D batch: gather a block, advance its lanes, scatter it back.
+#[inline(always)]
+fn md_batch_body(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
+    let len = tb.len();
+    let mut k = 0;
+    while k < len {
+        let m = (len - k).min(LANES);
+        let mut b = Block::default();
+        for l in 0..m {
+            let st = Lane::from(h[tb.index[k + l] as usize]);
+            b.force[l] = st.force;
+            b.t_star[l] = st.t_star;
+            b.t_2star[l] = st.t_2star;
+            b.normal_prev[l] = st.normal_prev;
+            b.branch[l] = st.branch;
+            b.direction[l] = st.direction;
+            b.n[l] = tb.normal_force[k + l];
+            b.a[l] = tb.contact_radius[k + l];
+            b.disp[l] = tb.displacement[k + l];
+        }
+        advance_block(&mut b, tb.g_star, tb.friction);
+        for l in 0..m {
+            h[tb.index[k + l] as usize] = Lane {
+                force: b.force[l],
+                t_star: b.t_star[l],
+                t_2star: b.t_2star[l],
+                normal_prev: b.normal_prev[l],
+                branch: b.branch[l],
+                direction: b.direction[l],
+            }
+            .into();
+            tb.force[k + l] = b.out_force[l];
+            tb.sliding[k + l] = b.out_sliding[l] != 0.0;
+        }
+        k += m;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+fn md_batch_avx512(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
+    md_batch_body(h, tb)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn md_batch_avx2(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
+    md_batch_body(h, tb)
+}
+
+/// Instruction set of the lane-parallel M-D update chosen on this CPU.
+pub fn md_batch_isa() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl")
+        {
+            return "avx512";
+        }
+        if std::is_x86_feature_detected!("avx2") {
+            return "avx2";
+        }
+    }
+    "baseline"
+}
+
+/// The lane-parallel M-D batch update, on the best instruction set of this CPU.
+#[allow(unsafe_code)]
+pub(crate) fn md_update_batch(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl")
+        {
+            // SAFETY: the CPU supports the features this variant is compiled for.
+            return unsafe { md_batch_avx512(h, tb) };
+        }
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: as above.
+            return unsafe { md_batch_avx2(h, tb) };
+        }
+    }
+    md_batch_body(h, tb)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type Variant = fn(&mut [MdHistory], &mut TangentialBatch<'_>);
+
+    /// Every compiled variant the CPU can run (baseline always).
+    #[allow(unsafe_code)]
+    fn variants() -> Vec<(&'static str, Variant)> {
+        let mut v: Vec<(&'static str, Variant)> = vec![("baseline", md_batch_body)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: feature detected just above.
+                v.push(("avx2", |h, b| unsafe { md_batch_avx2(h, b) }));
+            }
+            if std::is_x86_feature_detected!("avx512f")
+                && std::is_x86_feature_detected!("avx512dq")
+                && std::is_x86_feature_detected!("avx512vl")
+            {
+                // SAFETY: as above.
+                v.push(("avx512", |h, b| unsafe { md_batch_avx512(h, b) }));
+            }
+        }
+        v
+    }
+
+    /// The baseline, AVX2 and AVX-512 builds of the block loop give the same bits
+    /// on contacts in every branch (driven through reversals, micro-slip, sliding,
+    /// opening and virgin Δδ = 0).
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let count = 37;
+        let index: Vec<u32> = (0..count as u32).collect();
+        let runs: Vec<(&str, Vec<MdHistory>, Vec<u64>)> = variants()
+            .into_iter()
+            .map(|(name, f)| {
+                let mut h = vec![MdHistory::default(); count];
+                let mut trace = Vec::new();
+                for step in 0..300 {
+                    let ph = step as f64 * 0.11;
+                    let n: Vec<f64> = (0..count)
+                        .map(|c| {
+                            let open = (c + step) % 13 == 0;
+                            if open {
+                                0.0
+                            } else {
+                                0.05 * (1.0 + 0.6 * (ph + c as f64).sin())
+                            }
+                        })
+                        .collect();
+                    let a: Vec<f64> = n.iter().map(|&n| 1e-5 * (n / 0.05).cbrt()).collect();
+                    let r = vec![5e-4; count];
+                    let disp: Vec<f64> = (0..count)
+                        .map(|c| {
+                            if c % 5 == 0 {
+                                0.0
+                            } else {
+                                (1.0 + c as f64 * 0.1) * 2e-8 * (2.0 * ph + c as f64).cos()
+                            }
+                        })
+                        .collect();
+                    let (mut fo, mut so) = (vec![0.0; count], vec![false; count]);
+                    f(
+                        &mut h,
+                        &mut TangentialBatch {
+                            index: &index,
+                            normal_force: &n,
+                            contact_radius: &a,
+                            r_star: &r,
+                            displacement: &disp,
+                            g_star: 1.2e10,
+                            friction: 0.4,
+                            force: &mut fo,
+                            sliding: &mut so,
+                        },
+                    );
+                    trace.extend(fo.iter().map(|x| x.to_bits()));
+                    trace.extend(so.iter().map(|&s| s as u64));
+                }
+                (name, h, trace)
+            })
+            .collect();
+        let sliding = runs[0].2.iter().filter(|&&x| x == 1).count();
+        assert!(sliding > 0, "the drive never reached gross sliding");
+        for (name, h, trace) in &runs[1..] {
+            assert_eq!(h, &runs[0].1, "{name} histories differ from baseline");
+            assert!(trace == &runs[0].2, "{name} forces differ from baseline");
+        }
+    }
+}
