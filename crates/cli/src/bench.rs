@@ -290,7 +290,9 @@ fn time_law<L: TangentialLaw>(
         peak_rss_bytes_per_grain: proc_status_bytes("VmHWM:") as f64 / world.particles.len() as f64,
         rss_bytes_per_grain: proc_status_bytes("VmRSS:") as f64 / world.particles.len() as f64,
         candidate_pairs_per_grain: world.pairs.keys.len() as f64 / world.particles.len() as f64,
-        simd: forcechain_core::contact::tangential::md_batch_isa().to_string(),
+        simd: forcechain_core::contact::tangential::Isa::detect()
+            .name()
+            .to_string(),
     })
 }
 

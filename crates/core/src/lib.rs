@@ -13,6 +13,7 @@ pub mod deposit;
 pub mod domain;
 pub mod material;
 pub mod neighbor;
+mod pair_kernel;
 pub mod particles;
 pub mod snapshot;
 pub mod stop;

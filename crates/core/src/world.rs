@@ -24,20 +24,18 @@
 //! instead, the oblique-impact spin of physics.md §7 came out 6 % low.
 
 use crate::contact::damping::NormalDamping;
-use crate::contact::table::{ContactTable, PairForce};
-use crate::contact::tangential::{TangentialBatch, TangentialInput, TangentialLaw};
+use crate::contact::table::ContactTable;
+use crate::contact::tangential::TangentialLaw;
 use crate::domain::{Domain, Floor};
 use crate::material::{Material, PairParams};
 use crate::neighbor::CellGrid;
-use crate::normal::hertz;
+use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, FORCE_CHUNK};
 use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Smallest number of items a parallel task gets (below it the work stays on one thread).
 const MIN_CHUNK: usize = 512;
-/// Pairs per chunk of the pair loop (the unit of the batched tangential update).
-const FORCE_CHUNK: usize = 256;
 
 /// Numerical and dissipation settings of a world.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -56,10 +54,10 @@ pub struct Settings {
 
 /// Elastic constants of a kind of pair, mixed once.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Mixed {
-    e_star: f64,
-    g_star: f64,
-    friction: f64,
+pub(crate) struct Mixed {
+    pub(crate) e_star: f64,
+    pub(crate) g_star: f64,
+    pub(crate) friction: f64,
 }
 
 impl Mixed {
@@ -77,7 +75,7 @@ impl Mixed {
     }
 
     #[inline]
-    fn pair(&self, r_star: f64, m_star: f64) -> PairParams {
+    pub(crate) fn pair(&self, r_star: f64, m_star: f64) -> PairParams {
         PairParams {
             r_star,
             e_star: self.e_star,
@@ -164,6 +162,8 @@ pub struct World<L: TangentialLaw> {
     /// Neighbour-list rebuilds so far (in this process).
     pub rebuilds: u64,
     grain_pair: Mixed,
+    /// Working arrays of the pair kernel, one per chunk of pairs (no state).
+    scratch: Vec<ChunkScratch>,
     wall_pair: Option<Mixed>,
     grid: CellGrid,
     ref_x: Vec<f64>,
@@ -224,6 +224,7 @@ impl<L: TangentialLaw> World<L> {
             step: 0,
             rebuilds: 0,
             grain_pair: Mixed::of(&m, &m, m.friction),
+            scratch: Vec::new(),
             wall_pair,
             grid: CellGrid::default(),
             ref_x: Vec::new(),
@@ -411,11 +412,14 @@ impl<L: TangentialLaw> World<L> {
             history,
             force,
         } = &mut self.pairs;
+        self.scratch
+            .resize_with(keys.len().div_ceil(FORCE_CHUNK), ChunkScratch::default);
         keys.par_chunks(FORCE_CHUNK)
             .zip(history.par_chunks_mut(FORCE_CHUNK))
             .zip(force.par_chunks_mut(FORCE_CHUNK))
+            .zip(self.scratch.par_iter_mut())
             .with_min_len(MIN_CHUNK.div_ceil(FORCE_CHUNK))
-            .for_each(|((k, h), f)| pair_chunk(&law, p, d, s, &gp, k, h, f, dt));
+            .for_each(|(((k, h), f), sc)| pair_chunk(&law, p, d, s, &gp, k, h, f, sc, dt));
         if let Some(wp) = self.wall_pair {
             let ContactTable {
                 keys,
@@ -646,187 +650,5 @@ impl<L: TangentialLaw> World<L> {
             max_imbalance_mg: worst,
             contacts: nc,
         }
-    }
-}
-
-/// Forces of a chunk of pairs, in three passes: geometry and normal force pair by
-/// pair (a pair that does not touch gets its history reset), the tangential law
-/// over the touching pairs at once ([`TangentialLaw::update_batch`]), then the
-/// tangential damping and the Coulomb cap. Each pair's result is the same bits
-/// as [`contact_force`] would give it, whatever the chunking.
-#[allow(clippy::too_many_arguments)]
-fn pair_chunk<L: TangentialLaw>(
-    law: &L,
-    p: &Particles,
-    d: &Domain,
-    s: &Settings,
-    mixed: &Mixed,
-    keys: &[(u32, u32)],
-    h: &mut [L::History],
-    out: &mut [PairForce],
-    dt: f64,
-) {
-    let mut index = [0u32; FORCE_CHUNK];
-    let mut normal = [0.0; FORCE_CHUNK];
-    let mut radius = [0.0; FORCE_CHUNK];
-    let mut r_stars = [0.0; FORCE_CHUNK];
-    let mut disp = [0.0; FORCE_CHUNK];
-    let mut eta_v = [(0.0, 0.0); FORCE_CHUNK];
-    let mut m = 0;
-    for (k, &(i, j)) in keys.iter().enumerate() {
-        let (i, j) = (i as usize, j as usize);
-        let dx = d.min_image_dx(p.x[j] - p.x[i]);
-        let dy = p.y[j] - p.y[i];
-        let (ri, rj) = (p.radius[i], p.radius[j]);
-        let sum = ri + rj;
-        let r2 = dx * dx + dy * dy;
-        if r2 >= sum * sum {
-            h[k] = L::History::default();
-            out[k] = PairForce {
-                overlap: sum - r2.sqrt(),
-                ..PairForce::default()
-            };
-            continue;
-        }
-        let r = r2.sqrt();
-        let inv_r = 1.0 / r;
-        let (nx, ny) = (dx * inv_r, dy * inv_r);
-        let overlap = sum - r;
-        let (imi, imj) = (p.inv_mass[i], p.inv_mass[j]);
-        let (r_star, m_star) = (ri * rj / sum, 1.0 / (imi + imj));
-        let pp = mixed.pair(r_star, m_star);
-        let nf = hertz(&pp, overlap);
-        let (dvx, dvy) = (p.vx[j] - p.vx[i], p.vy[j] - p.vy[i]);
-        let v_n = dvx * nx + dvy * ny;
-        let half = 0.5 * overlap;
-        let v_t = -dvx * ny + dvy * nx - p.omega[i] * (ri - half) - p.omega[j] * (rj - half);
-        let eta = s.damping.coefficient(&pp, nf.contact_radius);
-        let fn_ = (nf.elastic - eta * v_n).max(0.0);
-        out[k] = PairForce {
-            fn_,
-            ft: 0.0,
-            nx,
-            ny,
-            overlap,
-            sliding: false,
-        };
-        index[m] = k as u32;
-        normal[m] = fn_;
-        radius[m] = nf.contact_radius;
-        r_stars[m] = r_star;
-        disp[m] = v_t * dt;
-        eta_v[m] = (eta, v_t);
-        m += 1;
-    }
-    let mut tforce = [0.0; FORCE_CHUNK];
-    let mut tslide = [false; FORCE_CHUNK];
-    law.update_batch(
-        h,
-        &mut TangentialBatch {
-            index: &index[..m],
-            normal_force: &normal[..m],
-            contact_radius: &radius[..m],
-            r_star: &r_stars[..m],
-            displacement: &disp[..m],
-            g_star: mixed.g_star,
-            friction: mixed.friction,
-            force: &mut tforce[..m],
-            sliding: &mut tslide[..m],
-        },
-    );
-    for q in 0..m {
-        let (tt, sliding) = damp_and_cap(
-            s,
-            mixed.friction * normal[q],
-            tforce[q],
-            tslide[q],
-            eta_v[q],
-        );
-        let f = &mut out[index[q] as usize];
-        f.ft = -tt;
-        f.sliding = sliding;
-    }
-}
-
-/// Adds the tangential damping γ_t η v_t to the law's T and caps the sum at the
-/// Coulomb limit μN (physics.md §3).
-#[inline]
-fn damp_and_cap(
-    s: &Settings,
-    limit: f64,
-    t: f64,
-    sliding: bool,
-    (eta, v_t): (f64, f64),
-) -> (f64, bool) {
-    let (mut tt, mut sliding) = (t, sliding);
-    if s.tangential_damping > 0.0 {
-        tt += s.tangential_damping * eta * v_t;
-        if tt.abs() > limit {
-            tt = limit.copysign(tt);
-            sliding = true;
-        }
-    }
-    (tt, sliding)
-}
-
-/// Force of grain i on the flat floor (body j = −1, n = (0, −1)).
-#[inline]
-fn wall_force<L: TangentialLaw>(
-    law: &L,
-    p: &Particles,
-    s: &Settings,
-    mixed: &Mixed,
-    i: usize,
-    h: &mut L::History,
-    dt: f64,
-) -> PairForce {
-    let overlap = p.radius[i] - p.y[i];
-    if overlap.is_nan() || overlap <= 0.0 || p.inv_mass[i] == 0.0 {
-        *h = L::History::default();
-        return PairForce {
-            overlap: overlap.min(0.0),
-            ..PairForce::default()
-        };
-    }
-    let pp = mixed.pair(p.radius[i], p.mass[i]);
-    let nf = hertz(&pp, overlap);
-    // j is the wall at rest: v_rel = −v_i; n = (0, −1), t = (1, 0); lever arm R − α
-    let v_n = p.vy[i];
-    let v_t = -p.vx[i] - p.omega[i] * (p.radius[i] - overlap);
-    contact_force(law, s, &pp, &nf, v_n, v_t, h, dt, 0.0, -1.0, overlap)
-}
-
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn contact_force<L: TangentialLaw>(
-    law: &L,
-    s: &Settings,
-    pp: &PairParams,
-    nf: &crate::NormalForce,
-    v_n: f64,
-    v_t: f64,
-    h: &mut L::History,
-    dt: f64,
-    nx: f64,
-    ny: f64,
-    overlap: f64,
-) -> PairForce {
-    let eta = s.damping.coefficient(pp, nf.contact_radius);
-    let fn_ = (nf.elastic - eta * v_n).max(0.0);
-    // The tangential law sees the total normal force (damping included), so that
-    // Coulomb's limit is μ times the force actually pressing the surfaces together.
-    let total = crate::NormalForce {
-        elastic: fn_,
-        contact_radius: nf.contact_radius,
-    };
-    let t = law.update(h, &TangentialInput::new(pp, &total, v_t * dt));
-    let (tt, sliding) = damp_and_cap(s, pp.friction * fn_, t.force, t.sliding, (eta, v_t));
-    PairForce {
-        fn_,
-        ft: -tt,
-        nx,
-        ny,
-        overlap,
-        sliding,
     }
 }

@@ -76,8 +76,8 @@ pub fn update_each<L: TangentialLaw>(law: &L, h: &mut [L::History], b: &mut Tang
     }
 }
 
-/// M-D state of a block of contacts, one array per field.
-#[derive(Clone, Copy, Default)]
+/// M-D state and inputs of a block of contacts, one array per field.
+#[derive(Clone, Copy)]
 struct Block {
     force: [f64; LANES],
     t_star: [f64; LANES],
@@ -85,16 +85,21 @@ struct Block {
     normal_prev: [f64; LANES],
     branch: [f64; LANES],
     direction: [f64; LANES],
-    n: [f64; LANES],
-    a: [f64; LANES],
-    disp: [f64; LANES],
-    out_force: [f64; LANES],
-    out_sliding: [f64; LANES],
 }
 
-/// Advances every lane of a block (unused lanes hold zeros: an open contact).
+/// Advances every lane of a block; returns the new state, T and the sliding flags.
 #[inline(always)]
-fn advance_block(b: &mut Block, g_star: f64, mu: f64) {
+fn advance_block(
+    b: &Block,
+    n: &[f64; LANES],
+    a: &[f64; LANES],
+    disp: &[f64; LANES],
+    g_star: f64,
+    mu: f64,
+) -> (Block, [f64; LANES], [f64; LANES]) {
+    let mut o = *b;
+    let mut force = [0.0; LANES];
+    let mut sliding = [0.0; LANES];
     for l in 0..LANES {
         let st = Lane {
             force: b.force[l],
@@ -104,51 +109,56 @@ fn advance_block(b: &mut Block, g_star: f64, mu: f64) {
             branch: b.branch[l],
             direction: b.direction[l],
         };
-        let (st, f, s) = advance(st, b.n[l], b.a[l], g_star, mu, b.disp[l]);
-        b.force[l] = st.force;
-        b.t_star[l] = st.t_star;
-        b.t_2star[l] = st.t_2star;
-        b.normal_prev[l] = st.normal_prev;
-        b.branch[l] = st.branch;
-        b.direction[l] = st.direction;
-        b.out_force[l] = f;
-        b.out_sliding[l] = s;
+        let (st, f, s) = advance(st, n[l], a[l], g_star, mu, disp[l]);
+        o.force[l] = st.force;
+        o.t_star[l] = st.t_star;
+        o.t_2star[l] = st.t_2star;
+        o.normal_prev[l] = st.normal_prev;
+        o.branch[l] = st.branch;
+        o.direction[l] = st.direction;
+        force[l] = f;
+        sliding[l] = s;
     }
+    (o, force, sliding)
 }
 
-/// The M-D batch: gather a block, advance its lanes, scatter it back.
+/// The M-D batch: gather a block, advance its lanes, scatter it back. The arrays
+/// are built element by element from the loads (`from_fn`) rather than stored
+/// into a zeroed block, which would stall the vector loads that follow; lanes
+/// past the end repeat the last contact and are not written back.
 #[inline(always)]
 fn md_batch_body(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
+    use std::array::from_fn;
     let len = tb.len();
     let mut k = 0;
     while k < len {
         let m = (len - k).min(LANES);
-        let mut b = Block::default();
-        for l in 0..m {
-            let st = Lane::from(h[tb.index[k + l] as usize]);
-            b.force[l] = st.force;
-            b.t_star[l] = st.t_star;
-            b.t_2star[l] = st.t_2star;
-            b.normal_prev[l] = st.normal_prev;
-            b.branch[l] = st.branch;
-            b.direction[l] = st.direction;
-            b.n[l] = tb.normal_force[k + l];
-            b.a[l] = tb.contact_radius[k + l];
-            b.disp[l] = tb.displacement[k + l];
-        }
-        advance_block(&mut b, tb.g_star, tb.friction);
+        let at = |l: usize| k + l.min(m - 1);
+        let lanes: [Lane; LANES] = from_fn(|l| Lane::from(h[tb.index[at(l)] as usize]));
+        let b = Block {
+            force: from_fn(|l| lanes[l].force),
+            t_star: from_fn(|l| lanes[l].t_star),
+            t_2star: from_fn(|l| lanes[l].t_2star),
+            normal_prev: from_fn(|l| lanes[l].normal_prev),
+            branch: from_fn(|l| lanes[l].branch),
+            direction: from_fn(|l| lanes[l].direction),
+        };
+        let n: [f64; LANES] = from_fn(|l| tb.normal_force[at(l)]);
+        let a: [f64; LANES] = from_fn(|l| tb.contact_radius[at(l)]);
+        let disp: [f64; LANES] = from_fn(|l| tb.displacement[at(l)]);
+        let (o, force, sliding) = advance_block(&b, &n, &a, &disp, tb.g_star, tb.friction);
         for l in 0..m {
             h[tb.index[k + l] as usize] = Lane {
-                force: b.force[l],
-                t_star: b.t_star[l],
-                t_2star: b.t_2star[l],
-                normal_prev: b.normal_prev[l],
-                branch: b.branch[l],
-                direction: b.direction[l],
+                force: o.force[l],
+                t_star: o.t_star[l],
+                t_2star: o.t_2star[l],
+                normal_prev: o.normal_prev[l],
+                branch: o.branch[l],
+                direction: o.direction[l],
             }
             .into();
-            tb.force[k + l] = b.out_force[l];
-            tb.sliding[k + l] = b.out_sliding[l] != 0.0;
+            tb.force[k + l] = force[l];
+            tb.sliding[k + l] = sliding[l] != 0.0;
         }
         k += m;
     }
@@ -166,39 +176,58 @@ fn md_batch_avx2(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     md_batch_body(h, tb)
 }
 
-/// Instruction set of the lane-parallel M-D update chosen on this CPU.
-pub fn md_batch_isa() -> &'static str {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512dq")
-            && std::is_x86_feature_detected!("avx512vl")
-        {
-            return "avx512";
-        }
-        if std::is_x86_feature_detected!("avx2") {
-            return "avx2";
+/// Instruction sets the lane-parallel kernels are compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// AVX-512 F, DQ and VL (8 f64 lanes per register).
+    Avx512,
+    /// AVX2 (4 f64 lanes).
+    Avx2,
+    /// The target's baseline (SSE2 on x86-64).
+    Baseline,
+}
+
+impl Isa {
+    /// The best of them this CPU supports (detected once).
+    pub fn detect() -> Isa {
+        static ISA: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *ISA.get_or_init(|| {
+            #[cfg(target_arch = "x86_64")]
+            {
+                if std::is_x86_feature_detected!("avx512f")
+                    && std::is_x86_feature_detected!("avx512dq")
+                    && std::is_x86_feature_detected!("avx512vl")
+                {
+                    return Isa::Avx512;
+                }
+                if std::is_x86_feature_detected!("avx2") {
+                    return Isa::Avx2;
+                }
+            }
+            Isa::Baseline
+        })
+    }
+
+    /// Lower-case name (`avx512`, `avx2`, `baseline`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Avx512 => "avx512",
+            Isa::Avx2 => "avx2",
+            Isa::Baseline => "baseline",
         }
     }
-    "baseline"
 }
 
 /// The lane-parallel M-D batch update, on the best instruction set of this CPU.
 #[allow(unsafe_code)]
 pub(crate) fn md_update_batch(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512dq")
-            && std::is_x86_feature_detected!("avx512vl")
-        {
-            // SAFETY: the CPU supports the features this variant is compiled for.
-            return unsafe { md_batch_avx512(h, tb) };
-        }
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: as above.
-            return unsafe { md_batch_avx2(h, tb) };
-        }
+    match Isa::detect() {
+        // SAFETY: Isa::detect reports only features detected on this CPU.
+        Isa::Avx512 => return unsafe { md_batch_avx512(h, tb) },
+        // SAFETY: as above.
+        Isa::Avx2 => return unsafe { md_batch_avx2(h, tb) },
+        Isa::Baseline => {}
     }
     md_batch_body(h, tb)
 }

@@ -21,7 +21,7 @@ mod linear_coulomb;
 mod mindlin_deresiewicz;
 mod mindlin_no_slip;
 
-pub use batch::{md_batch_isa, update_each, TangentialBatch, LANES};
+pub use batch::{update_each, Isa, TangentialBatch, LANES};
 pub use linear_coulomb::{LinearCoulomb, LinearHistory, LinearStiffness};
 pub use mindlin_deresiewicz::{Branch, MdHistory, MindlinDeresiewicz};
 pub use mindlin_no_slip::{MindlinNoSlip, NoSlipHistory};

@@ -1,0 +1,403 @@
+//! The pair kernel: the forces of the candidate pairs, chunk by chunk.
+//!
+//! A chunk of [`FORCE_CHUNK`] pairs goes through three passes: geometry, Hertz
+//! force and normal damping in blocks of [`LANES`] pairs computed without
+//! branches ([`pair_block`], SIMD lanes); the tangential law over the chunk's
+//! touching pairs at once ([`TangentialLaw::update_batch`]); then the tangential
+//! damping and the Coulomb cap. The chunk function is compiled for AVX-512, AVX2
+//! and the baseline and chosen at run time; every variant, and the pair-by-pair
+//! [`contact_force`] used for the floor, give the same bits.
+
+use crate::contact::damping::NormalDamping;
+use crate::contact::table::PairForce;
+use crate::contact::tangential::{Isa, TangentialBatch, TangentialInput, TangentialLaw, LANES};
+use crate::domain::Domain;
+use crate::material::PairParams;
+use crate::normal::hertz;
+use crate::particles::Particles;
+use crate::world::{Mixed, Settings};
+
+/// Pairs per chunk of the pair loop (the unit of the batched tangential update).
+pub(crate) const FORCE_CHUNK: usize = 256;
+
+/// Working arrays of one chunk: its touching pairs, compacted, with the inputs and
+/// outputs of the tangential law. Kept by the world between steps, because
+/// zeroing them on the stack every step cost about 2 % of a step.
+#[derive(Clone, Debug)]
+pub(crate) struct ChunkScratch {
+    index: [u32; FORCE_CHUNK],
+    normal: [f64; FORCE_CHUNK],
+    radius: [f64; FORCE_CHUNK],
+    r_star: [f64; FORCE_CHUNK],
+    disp: [f64; FORCE_CHUNK],
+    eta: [f64; FORCE_CHUNK],
+    v_t: [f64; FORCE_CHUNK],
+    force: [f64; FORCE_CHUNK],
+    sliding: [bool; FORCE_CHUNK],
+}
+
+impl Default for ChunkScratch {
+    fn default() -> Self {
+        ChunkScratch {
+            index: [0; FORCE_CHUNK],
+            normal: [0.0; FORCE_CHUNK],
+            radius: [0.0; FORCE_CHUNK],
+            r_star: [0.0; FORCE_CHUNK],
+            disp: [0.0; FORCE_CHUNK],
+            eta: [0.0; FORCE_CHUNK],
+            v_t: [0.0; FORCE_CHUNK],
+            force: [0.0; FORCE_CHUNK],
+            sliding: [false; FORCE_CHUNK],
+        }
+    }
+}
+
+/// Geometry, normal force and relative velocity of a block of up to [`LANES`]
+/// pairs, one array per quantity, computed for every lane without branches (so
+/// the block runs in SIMD lanes); lanes past the block's pairs are padding.
+#[repr(align(64))]
+struct PairBlock {
+    overlap: [f64; LANES],
+    nx: [f64; LANES],
+    ny: [f64; LANES],
+    fn_: [f64; LANES],
+    radius: [f64; LANES],
+    r_star: [f64; LANES],
+    eta: [f64; LANES],
+    v_t: [f64; LANES],
+    touching: [bool; LANES],
+}
+
+/// Per lane, exactly the operations of the pair-by-pair formulas (same bits):
+/// α = R_i + R_j − |r_ij|, n = r_ij/|r_ij|, Hertz F = (4/3)E* a α with
+/// a = √(R*α), F_n = max(0, F − η v_n), v_t = v_rel·t − ω_i(R_i − α/2) − ω_j(R_j − α/2).
+// one index into many arrays is the SIMD lane; the negated comparison keeps NaN
+#[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+#[inline(always)]
+fn pair_block(
+    p: &Particles,
+    d: &Domain,
+    s: &Settings,
+    mixed: &Mixed,
+    keys: &[(u32, u32)],
+) -> PairBlock {
+    // the grains' state gathered lane by lane first, so that the arithmetic
+    // below runs on plain arrays (in SIMD lanes)
+    let ii: [usize; LANES] = std::array::from_fn(|l| keys[l.min(keys.len() - 1)].0 as usize);
+    let jj: [usize; LANES] = std::array::from_fn(|l| keys[l.min(keys.len() - 1)].1 as usize);
+    let at =
+        |v: &[f64], idx: &[usize; LANES]| -> [f64; LANES] { std::array::from_fn(|l| v[idx[l]]) };
+    let g = [
+        at(&p.x, &ii),
+        at(&p.x, &jj),
+        at(&p.y, &ii),
+        at(&p.y, &jj),
+        at(&p.vx, &ii),
+        at(&p.vx, &jj),
+        at(&p.vy, &ii),
+        at(&p.vy, &jj),
+        at(&p.omega, &ii),
+        at(&p.omega, &jj),
+        at(&p.radius, &ii),
+        at(&p.radius, &jj),
+        at(&p.inv_mass, &ii),
+        at(&p.inv_mass, &jj),
+    ];
+    let (periodic, w) = match d.width {
+        Some(w) => (true, w),
+        None => (false, 0.0),
+    };
+    // Tsuji η = α √(c m* (4/3) E* a) with c = 2 (particle-mass convention) or 1
+    let (damped, alpha, two) = match s.damping {
+        NormalDamping::None => (false, 0.0, false),
+        NormalDamping::Tsuji { alpha } => (true, alpha, true),
+        NormalDamping::TsujiReducedMass { alpha } => (true, alpha, false),
+    };
+    let (e_star, k43) = (mixed.e_star, 4.0 / 3.0);
+    // every element is written below, so these zeros cost nothing once compiled
+    let mut b = PairBlock {
+        overlap: [0.0; LANES],
+        nx: [0.0; LANES],
+        ny: [0.0; LANES],
+        fn_: [0.0; LANES],
+        radius: [0.0; LANES],
+        r_star: [0.0; LANES],
+        eta: [0.0; LANES],
+        v_t: [0.0; LANES],
+        touching: [false; LANES],
+    };
+    for l in 0..LANES {
+        let raw = g[1][l] - g[0][l];
+        let wrapped = sel(raw >= 0.5 * w, raw - w, sel(raw < -0.5 * w, raw + w, raw));
+        let dx = sel(periodic, wrapped, raw);
+        let dy = g[3][l] - g[2][l];
+        let (ri, rj) = (g[10][l], g[11][l]);
+        let sum = ri + rj;
+        let r2 = dx * dx + dy * dy;
+        let r = r2.sqrt();
+        let inv_r = 1.0 / r;
+        let (nx, ny) = (dx * inv_r, dy * inv_r);
+        let overlap = sum - r;
+        let (r_star, m_star) = (ri * rj / sum, 1.0 / (g[12][l] + g[13][l]));
+        // Hertz (contact::normal::hertz)
+        let pos = overlap > 0.0;
+        let a_raw = (r_star * overlap).sqrt();
+        let a = sel(pos, a_raw, 0.0);
+        let elastic = sel(pos, k43 * e_star * a_raw * overlap, 0.0);
+        let (dvx, dvy) = (g[5][l] - g[4][l], g[7][l] - g[6][l]);
+        let v_n = dvx * nx + dvy * ny;
+        let half = 0.5 * overlap;
+        let v_t = -dvx * ny + dvy * nx - g[8][l] * (ri - half) - g[9][l] * (rj - half);
+        // NormalDamping::coefficient
+        let c = sel(two, 2.0 * m_star, m_star);
+        let eta = sel(damped, alpha * (c * k43 * e_star * a).sqrt(), 0.0);
+        // written as the negation so that NaN counts as touching, as before
+        b.touching[l] = !(r2 >= sum * sum);
+        b.overlap[l] = overlap;
+        b.nx[l] = nx;
+        b.ny[l] = ny;
+        b.fn_[l] = (elastic - eta * v_n).max(0.0);
+        b.radius[l] = a;
+        b.r_star[l] = r_star;
+        b.eta[l] = eta;
+        b.v_t[l] = v_t;
+    }
+    b
+}
+
+/// `if c { a } else { b }` as a select.
+#[inline(always)]
+fn sel(c: bool, a: f64, b: f64) -> f64 {
+    if c {
+        a
+    } else {
+        b
+    }
+}
+
+/// Forces of a chunk of pairs, in three passes: geometry and normal force in
+/// blocks of lanes ([`pair_block`]; a pair that does not touch gets its history
+/// reset), the tangential law over the touching pairs at once
+/// ([`TangentialLaw::update_batch`]), then the tangential damping and the
+/// Coulomb cap. Each pair's result is the same bits as [`contact_force`] would
+/// give it, whatever the chunking or the instruction set.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn pair_chunk_body<L: TangentialLaw>(
+    law: &L,
+    p: &Particles,
+    d: &Domain,
+    s: &Settings,
+    mixed: &Mixed,
+    keys: &[(u32, u32)],
+    h: &mut [L::History],
+    out: &mut [PairForce],
+    scratch: &mut ChunkScratch,
+    dt: f64,
+) {
+    let ChunkScratch {
+        index,
+        normal,
+        radius,
+        r_star: r_stars,
+        disp,
+        eta,
+        v_t,
+        force: tforce,
+        sliding: tslide,
+    } = scratch;
+    let mut m = 0;
+    for (block, kb) in keys.chunks(LANES).enumerate() {
+        let b = pair_block(p, d, s, mixed, kb);
+        for l in 0..kb.len() {
+            let k = block * LANES + l;
+            if !b.touching[l] {
+                h[k] = L::History::default();
+                out[k] = PairForce {
+                    overlap: b.overlap[l],
+                    ..PairForce::default()
+                };
+                continue;
+            }
+            out[k] = PairForce {
+                fn_: b.fn_[l],
+                ft: 0.0,
+                nx: b.nx[l],
+                ny: b.ny[l],
+                overlap: b.overlap[l],
+                sliding: false,
+            };
+            index[m] = k as u32;
+            normal[m] = b.fn_[l];
+            radius[m] = b.radius[l];
+            r_stars[m] = b.r_star[l];
+            disp[m] = b.v_t[l] * dt;
+            eta[m] = b.eta[l];
+            v_t[m] = b.v_t[l];
+            m += 1;
+        }
+    }
+    law.update_batch(
+        h,
+        &mut TangentialBatch {
+            index: &index[..m],
+            normal_force: &normal[..m],
+            contact_radius: &radius[..m],
+            r_star: &r_stars[..m],
+            displacement: &disp[..m],
+            g_star: mixed.g_star,
+            friction: mixed.friction,
+            force: &mut tforce[..m],
+            sliding: &mut tslide[..m],
+        },
+    );
+    for q in 0..m {
+        let (tt, sliding) = damp_and_cap(
+            s,
+            mixed.friction * normal[q],
+            tforce[q],
+            tslide[q],
+            (eta[q], v_t[q]),
+        );
+        let f = &mut out[index[q] as usize];
+        f.ft = -tt;
+        f.sliding = sliding;
+    }
+}
+
+macro_rules! pair_chunk_variant {
+    ($name:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        #[allow(clippy::too_many_arguments)]
+        fn $name<L: TangentialLaw>(
+            law: &L,
+            p: &Particles,
+            d: &Domain,
+            s: &Settings,
+            mixed: &Mixed,
+            keys: &[(u32, u32)],
+            h: &mut [L::History],
+            out: &mut [PairForce],
+            scratch: &mut ChunkScratch,
+            dt: f64,
+        ) {
+            pair_chunk_body(law, p, d, s, mixed, keys, h, out, scratch, dt)
+        }
+    };
+}
+pair_chunk_variant!(pair_chunk_avx512, "avx512f,avx512dq,avx512vl");
+pair_chunk_variant!(pair_chunk_avx2, "avx2");
+
+/// [`pair_chunk_body`] compiled for the best instruction set of this CPU (see
+/// [`Isa::detect`]); every variant gives the same bits.
+#[allow(clippy::too_many_arguments, unsafe_code)]
+pub(crate) fn pair_chunk<L: TangentialLaw>(
+    law: &L,
+    p: &Particles,
+    d: &Domain,
+    s: &Settings,
+    mixed: &Mixed,
+    keys: &[(u32, u32)],
+    h: &mut [L::History],
+    out: &mut [PairForce],
+    scratch: &mut ChunkScratch,
+    dt: f64,
+) {
+    #[cfg(target_arch = "x86_64")]
+    match Isa::detect() {
+        // SAFETY: Isa::detect reports only features detected on this CPU.
+        Isa::Avx512 => {
+            return unsafe { pair_chunk_avx512(law, p, d, s, mixed, keys, h, out, scratch, dt) }
+        }
+        // SAFETY: as above.
+        Isa::Avx2 => {
+            return unsafe { pair_chunk_avx2(law, p, d, s, mixed, keys, h, out, scratch, dt) }
+        }
+        Isa::Baseline => {}
+    }
+    pair_chunk_body(law, p, d, s, mixed, keys, h, out, scratch, dt)
+}
+
+/// Adds the tangential damping γ_t η v_t to the law's T and caps the sum at the
+/// Coulomb limit μN (physics.md §3).
+#[inline]
+fn damp_and_cap(
+    s: &Settings,
+    limit: f64,
+    t: f64,
+    sliding: bool,
+    (eta, v_t): (f64, f64),
+) -> (f64, bool) {
+    let (mut tt, mut sliding) = (t, sliding);
+    if s.tangential_damping > 0.0 {
+        tt += s.tangential_damping * eta * v_t;
+        if tt.abs() > limit {
+            tt = limit.copysign(tt);
+            sliding = true;
+        }
+    }
+    (tt, sliding)
+}
+
+/// Force of grain i on the flat floor (body j = −1, n = (0, −1)).
+#[inline]
+pub(crate) fn wall_force<L: TangentialLaw>(
+    law: &L,
+    p: &Particles,
+    s: &Settings,
+    mixed: &Mixed,
+    i: usize,
+    h: &mut L::History,
+    dt: f64,
+) -> PairForce {
+    let overlap = p.radius[i] - p.y[i];
+    if overlap.is_nan() || overlap <= 0.0 || p.inv_mass[i] == 0.0 {
+        *h = L::History::default();
+        return PairForce {
+            overlap: overlap.min(0.0),
+            ..PairForce::default()
+        };
+    }
+    let pp = mixed.pair(p.radius[i], p.mass[i]);
+    let nf = hertz(&pp, overlap);
+    // j is the wall at rest: v_rel = −v_i; n = (0, −1), t = (1, 0); lever arm R − α
+    let v_n = p.vy[i];
+    let v_t = -p.vx[i] - p.omega[i] * (p.radius[i] - overlap);
+    contact_force(law, s, &pp, &nf, v_n, v_t, h, dt, 0.0, -1.0, overlap)
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn contact_force<L: TangentialLaw>(
+    law: &L,
+    s: &Settings,
+    pp: &PairParams,
+    nf: &crate::NormalForce,
+    v_n: f64,
+    v_t: f64,
+    h: &mut L::History,
+    dt: f64,
+    nx: f64,
+    ny: f64,
+    overlap: f64,
+) -> PairForce {
+    let eta = s.damping.coefficient(pp, nf.contact_radius);
+    let fn_ = (nf.elastic - eta * v_n).max(0.0);
+    // The tangential law sees the total normal force (damping included), so that
+    // Coulomb's limit is μ times the force actually pressing the surfaces together.
+    let total = crate::NormalForce {
+        elastic: fn_,
+        contact_radius: nf.contact_radius,
+    };
+    let t = law.update(h, &TangentialInput::new(pp, &total, v_t * dt));
+    let (tt, sliding) = damp_and_cap(s, pp.friction * fn_, t.force, t.sliding, (eta, v_t));
+    PairForce {
+        fn_,
+        ft: -tt,
+        nx,
+        ny,
+        overlap,
+        sliding,
+    }
+}
