@@ -21,8 +21,8 @@ use crate::world::{Mixed, Settings};
 pub(crate) const FORCE_CHUNK: usize = 256;
 
 /// Working arrays of one chunk: its touching pairs, compacted, with the inputs and
-/// outputs of the tangential law. Kept by the world between steps, because
-/// zeroing them on the stack every step cost about 2 % of a step.
+/// outputs of the tangential law. One per rayon job, reused across its chunks
+/// (zeroing them on the stack for every chunk cost about 2 % of a step).
 #[derive(Clone, Debug)]
 pub(crate) struct ChunkScratch {
     index: [u32; FORCE_CHUNK],

@@ -162,8 +162,6 @@ pub struct World<L: TangentialLaw> {
     /// Neighbour-list rebuilds so far (in this process).
     pub rebuilds: u64,
     grain_pair: Mixed,
-    /// Working arrays of the pair kernel, one per chunk of pairs (no state).
-    scratch: Vec<ChunkScratch>,
     wall_pair: Option<Mixed>,
     grid: CellGrid,
     ref_x: Vec<f64>,
@@ -175,6 +173,8 @@ pub struct World<L: TangentialLaw> {
     incidence_start: Vec<u32>,
     /// Pair index × 2, + 1 when the grain is the pair's j.
     incidence: Vec<u32>,
+    /// Index of each grain's floor contact in `walls`, or `u32::MAX` (rebuilt with the incidence).
+    floor_slot: Vec<u32>,
 }
 
 impl<L: TangentialLaw> World<L> {
@@ -224,7 +224,6 @@ impl<L: TangentialLaw> World<L> {
             step: 0,
             rebuilds: 0,
             grain_pair: Mixed::of(&m, &m, m.friction),
-            scratch: Vec::new(),
             wall_pair,
             grid: CellGrid::default(),
             ref_x: Vec::new(),
@@ -234,6 +233,7 @@ impl<L: TangentialLaw> World<L> {
             wall_buf: Vec::new(),
             incidence_start: Vec::new(),
             incidence: Vec::new(),
+            floor_slot: Vec::new(),
         }
     }
 
@@ -261,7 +261,6 @@ impl<L: TangentialLaw> World<L> {
             .pairs(&self.domain, &self.particles, self.settings.skin, &mut buf);
         self.pairs.merge(&buf);
         self.pair_buf = buf;
-        self.build_incidence();
         // Floor candidates: a grain moves less than skin/2 before the next rebuild.
         let mut wb = std::mem::take(&mut self.wall_buf);
         wb.clear();
@@ -275,6 +274,7 @@ impl<L: TangentialLaw> World<L> {
         }
         self.walls.merge(&wb);
         self.wall_buf = wb;
+        self.build_incidence();
         self.ref_x.clone_from(&self.particles.x);
         self.ref_y.clone_from(&self.particles.y);
         self.rebuilds += 1;
@@ -304,25 +304,10 @@ impl<L: TangentialLaw> World<L> {
             self.incidence[fill[j as usize] as usize] = 2 * k + 1;
             fill[j as usize] += 1;
         }
-    }
-
-    fn needs_rebuild(&self) -> bool {
-        let half = 0.5 * self.settings.skin;
-        let lim = half * half;
-        let p = &self.particles;
-        let d = &self.domain;
-        let moved = |i: usize| {
-            let dx = d.min_image_dx(p.x[i] - self.ref_x[i]);
-            let dy = p.y[i] - self.ref_y[i];
-            dx * dx + dy * dy > lim
-        };
-        if rayon::current_num_threads() == 1 {
-            (0..p.len()).any(moved)
-        } else {
-            (0..p.len())
-                .into_par_iter()
-                .with_min_len(MIN_CHUNK)
-                .any(moved)
+        self.floor_slot.clear();
+        self.floor_slot.resize(n, u32::MAX);
+        for (k, &i) in self.walls.keys.iter().enumerate() {
+            self.floor_slot[i as usize] = k as u32;
         }
     }
 
@@ -386,22 +371,99 @@ impl<L: TangentialLaw> World<L> {
             });
     }
 
+    /// The first half kick and the drift in one pass over the grains (the same
+    /// operations per grain as [`kick`](Self::kick) then [`drift`](Self::drift)),
+    /// reporting whether any grain moved more than skin/2 since the last rebuild.
+    fn kick_drift(&mut self, h: f64, dt: f64) -> bool {
+        let g = self.domain.gravity;
+        let d = self.domain;
+        let half = 0.5 * self.settings.skin;
+        let lim = half * half;
+        let p = &mut self.particles;
+        let n = p.len();
+        if self.ref_x.len() != n || self.ref_y.len() != n {
+            self.kick(h);
+            self.drift(dt);
+            return true;
+        }
+        #[allow(clippy::too_many_arguments)]
+        let pass = |x: &mut [f64],
+                    y: &mut [f64],
+                    vx: &mut [f64],
+                    vy: &mut [f64],
+                    w: &mut [f64],
+                    (fx, fy, t): (&[f64], &[f64], &[f64]),
+                    (im, ii): (&[f64], &[f64]),
+                    (rx, ry): (&[f64], &[f64])| {
+            let mut moved = false;
+            for k in 0..x.len() {
+                if im[k] > 0.0 {
+                    vx[k] += h * fx[k] * im[k];
+                    vy[k] += h * (fy[k] * im[k] - g);
+                    w[k] += h * t[k] * ii[k];
+                    x[k] = d.wrap_x(x[k] + dt * vx[k]);
+                    y[k] += dt * vy[k];
+                }
+                let ex = d.min_image_dx(x[k] - rx[k]);
+                let ey = y[k] - ry[k];
+                moved |= ex * ex + ey * ey > lim;
+            }
+            moved
+        };
+        if rayon::current_num_threads() == 1 {
+            return pass(
+                &mut p.x,
+                &mut p.y,
+                &mut p.vx,
+                &mut p.vy,
+                &mut p.omega,
+                (&p.fx, &p.fy, &p.torque),
+                (&p.inv_mass, &p.inv_inertia),
+                (&self.ref_x, &self.ref_y),
+            );
+        }
+        let c = MIN_CHUNK;
+        (
+            p.x.par_chunks_mut(c),
+            p.y.par_chunks_mut(c),
+            p.vx.par_chunks_mut(c),
+            p.vy.par_chunks_mut(c),
+            p.omega.par_chunks_mut(c),
+            p.fx.par_chunks(c),
+            p.fy.par_chunks(c),
+            p.torque.par_chunks(c),
+            p.inv_mass.par_chunks(c),
+            p.inv_inertia.par_chunks(c),
+            self.ref_x.par_chunks(c),
+            self.ref_y.par_chunks(c),
+        )
+            .into_par_iter()
+            .map(|(x, y, vx, vy, w, fx, fy, t, im, ii, rx, ry)| {
+                pass(x, y, vx, vy, w, (fx, fy, t), (im, ii), (rx, ry))
+            })
+            .reduce(|| false, |a, b| a || b)
+    }
+
     /// Advances the world by one step.
     pub fn step(&mut self) {
         let dt = self.settings.dt;
-        self.kick(0.5 * dt);
-        self.drift(dt);
-        if self.needs_rebuild() {
+        if self.kick_drift(0.5 * dt, dt) {
             self.rebuild();
         }
-        self.compute_forces(dt);
-        self.kick(0.5 * dt);
+        self.forces(dt, Some(0.5 * dt));
         self.step += 1;
     }
 
     /// Evaluates every contact force with tangential increments Δδ = v_t `dt`,
     /// then reduces them per grain in a fixed order.
     pub fn compute_forces(&mut self, dt: f64) {
+        self.forces(dt, None);
+    }
+
+    /// [`compute_forces`](Self::compute_forces), then, with `kick = Some(h)`, the
+    /// half kick by h — fused into the per-grain gather on more than one thread
+    /// (one pass over the grains fewer, the same operations per grain).
+    fn forces(&mut self, dt: f64, kick: Option<f64>) {
         let law = self.law;
         let p = &self.particles;
         let d = &self.domain;
@@ -412,14 +474,14 @@ impl<L: TangentialLaw> World<L> {
             history,
             force,
         } = &mut self.pairs;
-        self.scratch
-            .resize_with(keys.len().div_ceil(FORCE_CHUNK), ChunkScratch::default);
+        // one scratch per rayon job (not per chunk: memory stays O(threads))
         keys.par_chunks(FORCE_CHUNK)
             .zip(history.par_chunks_mut(FORCE_CHUNK))
             .zip(force.par_chunks_mut(FORCE_CHUNK))
-            .zip(self.scratch.par_iter_mut())
             .with_min_len(MIN_CHUNK.div_ceil(FORCE_CHUNK))
-            .for_each(|(((k, h), f), sc)| pair_chunk(&law, p, d, s, &gp, k, h, f, sc, dt));
+            .for_each_init(Box::<ChunkScratch>::default, |sc, ((k, h), f)| {
+                pair_chunk(&law, p, d, s, &gp, k, h, f, sc, dt)
+            });
         if let Some(wp) = self.wall_pair {
             let ContactTable {
                 keys,
@@ -430,18 +492,21 @@ impl<L: TangentialLaw> World<L> {
                 *f = wall_force(&law, p, s, &wp, i as usize, h, dt);
             }
         }
-        self.reduce();
+        self.reduce(kick);
     }
 
     /// Sums the contact forces per grain. On one thread: a scatter over the
     /// sorted pairs, then the floor contacts. On more: a parallel gather over each
     /// grain's pairs in increasing pair order, then its floor contact — the same
     /// additions in the same order, hence the same bits.
-    fn reduce(&mut self) {
+    fn reduce(&mut self, kick: Option<f64>) {
         if rayon::current_num_threads() == 1 {
-            self.reduce_serial()
+            self.reduce_serial();
+            if let Some(h) = kick {
+                self.kick(h);
+            }
         } else {
-            self.reduce_parallel()
+            self.reduce_parallel(kick)
         }
     }
 
@@ -488,24 +553,42 @@ impl<L: TangentialLaw> World<L> {
         }
     }
 
-    fn reduce_parallel(&mut self) {
+    fn reduce_parallel(&mut self, kick: Option<f64>) {
         let p = &mut self.particles;
         let n = p.len();
         self.contact_count.resize(n, 0);
+        if self.floor_slot.len() != n {
+            self.floor_slot.clear();
+            self.floor_slot.resize(n, u32::MAX);
+            for (k, &i) in self.walls.keys.iter().enumerate() {
+                self.floor_slot[i as usize] = k as u32;
+            }
+        }
         let force = &self.pairs.force;
+        let floor = &self.walls.force;
+        let slot = &self.floor_slot;
         let start = &self.incidence_start;
         let inc = &self.incidence;
         let radius = &p.radius;
-        p.fx.par_iter_mut()
-            .zip(p.fy.par_iter_mut())
-            .zip(p.torque.par_iter_mut())
-            .zip(self.contact_count.par_iter_mut())
+        let g = self.domain.gravity;
+        (
+            p.fx.par_iter_mut(),
+            p.fy.par_iter_mut(),
+            p.torque.par_iter_mut(),
+            self.contact_count.par_iter_mut(),
+            p.vx.par_iter_mut(),
+            p.vy.par_iter_mut(),
+            p.omega.par_iter_mut(),
+            p.inv_mass.par_iter(),
+            p.inv_inertia.par_iter(),
+        )
+            .into_par_iter()
             .enumerate()
             .with_min_len(MIN_CHUNK)
-            .for_each(|(g, (((fxg, fyg), tg), cg))| {
+            .for_each(|(gr, (fxg, fyg, tg, cg, vx, vy, w, im, ii))| {
                 let (mut fx, mut fy, mut t, mut c) = (0.0, 0.0, 0.0, 0u32);
-                let r = radius[g];
-                for &e in &inc[start[g] as usize..start[g + 1] as usize] {
+                let r = radius[gr];
+                for &e in &inc[start[gr] as usize..start[gr + 1] as usize] {
                     let f = &force[(e >> 1) as usize];
                     if !f.active() {
                         continue;
@@ -523,13 +606,28 @@ impl<L: TangentialLaw> World<L> {
                     t -= (r - 0.5 * f.overlap) * f.ft;
                     c += 1;
                 }
+                // the floor contact last, as in add_floor_forces
+                if let Some(f) = floor.get(slot[gr] as usize) {
+                    if f.active() {
+                        fx += f.ft * f.ny;
+                        fy -= f.fn_ * f.ny;
+                        t -= (r - f.overlap) * f.ft;
+                        c += 1;
+                    }
+                }
                 *fxg = fx;
                 *fyg = fy;
                 *tg = t;
                 *cg = c;
+                if let Some(h) = kick {
+                    // as kick()
+                    if *im > 0.0 {
+                        *vx += h * fx * im;
+                        *vy += h * (fy * im - g);
+                        *w += h * t * ii;
+                    }
+                }
             });
-        // floor contacts last, as the serial reduction adds them
-        self.add_floor_forces();
     }
 
     /// Contacts (grain–grain and floor) of each grain at the last evaluation.
