@@ -126,6 +126,40 @@ fn same_outputs(a: &Path, b: &Path) {
     }
 }
 
+/// The SIMD kernels (AVX-512, AVX2) and the baseline build give the same bits:
+/// the same pile run on each instruction set this CPU has (`FORCECHAIN_ISA`).
+#[test]
+fn same_bits_on_every_instruction_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "isa.toml",
+        &pile_config(0.5, "stop = \"max_time\"\n").replace("max_time = 20.0", "max_time = 0.12"),
+    );
+    let mut outs = Vec::new();
+    for isa in ["baseline", "avx2", "avx512"] {
+        let out = dir.path().join(isa);
+        let o = bin()
+            .env("FORCECHAIN_ISA", isa)
+            .arg("run")
+            .arg(&cfg)
+            .arg("-o")
+            .arg(&out)
+            .arg("--quiet")
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{isa}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        outs.push(out);
+    }
+    assert!(run_json(&outs[0])["contacts"].as_u64().unwrap() > 100);
+    same_outputs(&outs[0], &outs[1]);
+    same_outputs(&outs[0], &outs[2]);
+}
+
 #[test]
 fn same_bits_twice_on_any_thread_count_and_after_interruptions() {
     let dir = tempfile::tempdir().unwrap();

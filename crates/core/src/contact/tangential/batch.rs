@@ -8,8 +8,8 @@
 //! `mindlin-deresiewicz` does: its step ([`advance`]) is written without
 //! data-dependent branches, and blocks of [`LANES`] contacts run through it as
 //! arrays, which the compiler turns into SIMD code. The block loop is compiled
-//! three times (AVX-512, AVX2, baseline) and the best the CPU supports is chosen
-//! at run time. IEEE arithmetic is exact per lane and Rust never fuses a
+//! for AVX-512 and AVX2 and the best the CPU supports is chosen at run time
+//! ([`Isa::detect`]); without either, the branchy law runs contact by contact. IEEE arithmetic is exact per lane and Rust never fuses a
 //! multiply–add on its own, so every variant gives the same bits.
 
 use super::mindlin_deresiewicz::{advance, Lane};
@@ -188,24 +188,56 @@ pub enum Isa {
 }
 
 impl Isa {
-    /// The best of them this CPU supports (detected once).
+    /// The instruction set the kernels run on (decided once per process): the
+    /// best this CPU supports, or a lower one named by the environment variable
+    /// `FORCECHAIN_ISA` (`avx512`, `avx2`, `baseline`) — to compare their speed,
+    /// or to check that they give the same bits. A name the CPU cannot run, or an
+    /// unknown one, falls back to the best supported.
     pub fn detect() -> Isa {
         static ISA: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
         *ISA.get_or_init(|| {
-            #[cfg(target_arch = "x86_64")]
+            let best = Isa::best_supported();
+            let rank = |i: Isa| match i {
+                Isa::Baseline => 0,
+                Isa::Avx2 => 1,
+                Isa::Avx512 => 2,
+            };
+            match std::env::var("FORCECHAIN_ISA")
+                .ok()
+                .as_deref()
+                .and_then(Isa::parse)
             {
-                if std::is_x86_feature_detected!("avx512f")
-                    && std::is_x86_feature_detected!("avx512dq")
-                    && std::is_x86_feature_detected!("avx512vl")
-                {
-                    return Isa::Avx512;
-                }
-                if std::is_x86_feature_detected!("avx2") {
-                    return Isa::Avx2;
-                }
+                Some(wanted) if rank(wanted) <= rank(best) => wanted,
+                _ => best,
             }
-            Isa::Baseline
         })
+    }
+
+    /// The best instruction set this CPU supports.
+    pub fn best_supported() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f")
+                && std::is_x86_feature_detected!("avx512dq")
+                && std::is_x86_feature_detected!("avx512vl")
+            {
+                return Isa::Avx512;
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Baseline
+    }
+
+    /// The instruction set of a lower-case name (`avx512`, `avx2`, `baseline`).
+    pub fn parse(name: &str) -> Option<Isa> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "avx512" => Some(Isa::Avx512),
+            "avx2" => Some(Isa::Avx2),
+            "baseline" => Some(Isa::Baseline),
+            _ => None,
+        }
     }
 
     /// Lower-case name (`avx512`, `avx2`, `baseline`).
@@ -229,7 +261,10 @@ pub(crate) fn md_update_batch(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>)
         Isa::Avx2 => return unsafe { md_batch_avx2(h, tb) },
         Isa::Baseline => {}
     }
-    md_batch_body(h, tb)
+    // two lanes or none: the branchy law contact by contact is faster (the block
+    // loop in SSE2 gave 5.8e6 grain-steps/s on the 12000-grain bench pile, this
+    // 8.6-9.0e6), with the same bits
+    update_each(&super::MindlinDeresiewicz, h, tb)
 }
 
 #[cfg(test)]
@@ -241,7 +276,12 @@ mod tests {
     /// Every compiled variant the CPU can run (baseline always).
     #[allow(unsafe_code)]
     fn variants() -> Vec<(&'static str, Variant)> {
-        let mut v: Vec<(&'static str, Variant)> = vec![("baseline", md_batch_body)];
+        let mut v: Vec<(&'static str, Variant)> = vec![
+            ("scalar", |h, b| {
+                update_each(&super::super::MindlinDeresiewicz, h, b)
+            }),
+            ("baseline", md_batch_body),
+        ];
         #[cfg(target_arch = "x86_64")]
         {
             if std::is_x86_feature_detected!("avx2") {
@@ -259,7 +299,8 @@ mod tests {
         v
     }
 
-    /// The baseline, AVX2 and AVX-512 builds of the block loop give the same bits
+    /// The branchy scalar law and the baseline, AVX2 and AVX-512 builds of the
+    /// block loop give the same bits
     /// on contacts in every branch (driven through reversals, micro-slip, sliding,
     /// opening and virgin Δδ = 0).
     #[test]
@@ -318,8 +359,11 @@ mod tests {
         let sliding = runs[0].2.iter().filter(|&&x| x == 1).count();
         assert!(sliding > 0, "the drive never reached gross sliding");
         for (name, h, trace) in &runs[1..] {
-            assert_eq!(h, &runs[0].1, "{name} histories differ from baseline");
-            assert!(trace == &runs[0].2, "{name} forces differ from baseline");
+            assert_eq!(h, &runs[0].1, "{name} histories differ from the scalar law");
+            assert!(
+                trace == &runs[0].2,
+                "{name} forces differ from the scalar law"
+            );
         }
     }
 }

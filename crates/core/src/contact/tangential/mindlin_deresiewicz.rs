@@ -26,7 +26,7 @@
 //! Choices where the literature is silent: θ³ is clamped to [0, 1] before the
 //! cube root, and T*, T** are kept within ±μN.
 
-use super::{TangentialBatch, TangentialForce, TangentialInput, TangentialLaw};
+use super::{coulomb, positive, TangentialBatch, TangentialForce, TangentialInput, TangentialLaw};
 
 /// The `mindlin-deresiewicz` law (no parameters beyond the pair's).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -66,20 +66,104 @@ impl TangentialLaw for MindlinDeresiewicz {
     type History = MdHistory;
     const NAME: &'static str = "mindlin-deresiewicz";
 
+    /// The scheme branch by branch (the fastest form contact by contact); the
+    /// batch update runs the branch-free [`advance`] instead, with the same bits.
     #[inline]
     fn update(&self, h: &mut MdHistory, input: &TangentialInput) -> TangentialForce {
-        let (st, force, sliding) = advance(
-            Lane::from(*h),
-            input.normal_force,
-            input.contact_radius,
-            input.g_star,
-            input.friction,
-            input.displacement,
-        );
-        *h = st.into();
+        let n = input.normal_force;
+        let a = input.contact_radius;
+        let mu_n = input.friction * n;
+        if !positive(mu_n) || !positive(a) {
+            // μ = 0, an open contact or non-finite input: no tangential force, fresh memory
+            // (keeping N so that ΔN stays right if the contact carries on).
+            *h = MdHistory {
+                normal_prev: if n.is_finite() { n.max(0.0) } else { 0.0 },
+                ..MdHistory::default()
+            };
+            return TangentialForce::default();
+        }
+        let mu_dn = input.friction * (n - h.normal_prev);
+        h.normal_prev = n;
+
+        if h.direction == 0 {
+            if input.displacement == 0.0 {
+                return TangentialForce::default();
+            }
+            h.direction = if input.displacement > 0.0 { 1 } else { -1 };
+            h.branch = Branch::Loading;
+            h.t_star = 0.0;
+            h.t_2star = 0.0;
+        }
+        let mut s = f64::from(h.direction);
+        let mut t = s * h.force;
+        let dd = s * input.displacement;
+
+        // Turning points follow the normal load.
+        h.t_star = (h.t_star + mu_dn).clamp(-mu_n, mu_n);
+        h.t_2star = (h.t_2star - mu_dn).clamp(-mu_n, mu_n);
+
+        // Reversals of the displacement.
+        match h.branch {
+            Branch::Loading if dd < 0.0 => {
+                h.t_star = t;
+                h.branch = Branch::Unloading;
+            }
+            Branch::Unloading if dd > 0.0 => {
+                h.t_2star = t;
+                h.branch = Branch::Reloading;
+            }
+            Branch::Reloading if dd < 0.0 => {
+                h.t_star = t;
+                h.branch = Branch::Unloading;
+            }
+            _ => {}
+        }
+
+        let kt = 8.0 * input.g_star * a;
+        let trial = kt * dd;
+        let dt = if trial.abs() < mu_dn {
+            trial
+        } else {
+            let inv = 1.0 / mu_n;
+            let (theta3, sign) = match h.branch {
+                Branch::Loading => (1.0 - (t + mu_dn) * inv, 1.0),
+                Branch::Unloading => (1.0 - (h.t_star - t + 2.0 * mu_dn) * (0.5 * inv), -1.0),
+                Branch::Reloading => (1.0 - (t - h.t_2star + 2.0 * mu_dn) * (0.5 * inv), 1.0),
+            };
+            let theta = cbrt_unit(theta3.clamp(0.0, 1.0));
+            kt * theta * dd + sign * mu_dn * (1.0 - theta)
+        };
+        t += dt;
+
+        match h.branch {
+            Branch::Reloading if t >= h.t_star => h.branch = Branch::Loading,
+            Branch::Unloading if h.t_star > 0.0 && t <= -h.t_star => {
+                s = -s;
+                t = -t;
+                h.branch = Branch::Loading;
+            }
+            Branch::Loading if t < 0.0 => {
+                s = -s;
+                t = -t;
+            }
+            _ => {}
+        }
+
+        let out = coulomb(t, mu_n);
+        if out.sliding {
+            // Gross sliding: the memory is wiped; the contact loads in the sliding direction.
+            h.branch = Branch::Loading;
+            if out.force < 0.0 {
+                s = -s;
+            }
+            h.force = s * mu_n;
+        } else {
+            h.force = s * out.force;
+        }
+        h.direction = if s > 0.0 { 1 } else { -1 };
         TangentialForce {
-            force,
-            sliding: sliding != 0.0,
+            force: h.force,
+            sliding: out.sliding,
         }
     }
 
@@ -285,118 +369,20 @@ pub fn cbrt_unit(x: f64) -> f64 {
 mod tests {
     use super::*;
 
-    use crate::contact::tangential::{coulomb, positive};
-
-    fn reference_cbrt(x: f64) -> f64 {
-        if x <= 0.0 {
-            return 0.0;
-        }
-        const B: u64 = 0x3FF0_0000_0000_0000;
-        let mut y = f64::from_bits((x.to_bits() + 2 * B) / 3);
-        for _ in 0..3 {
-            let y3 = y * y * y;
-            y *= (y3 + 2.0 * x) / (2.0 * y3 + x);
-        }
-        y
-    }
-
-    /// The law as first written, branch by branch (the reference the branch-free
-    /// [`advance`] must reproduce bit for bit).
-    pub(crate) fn reference(h: &mut MdHistory, input: &TangentialInput) -> TangentialForce {
-        let n = input.normal_force;
-        let a = input.contact_radius;
-        let mu_n = input.friction * n;
-        if !positive(mu_n) || !positive(a) {
-            // μ = 0, an open contact or non-finite input: no tangential force, fresh memory
-            // (keeping N so that ΔN stays right if the contact carries on).
-            *h = MdHistory {
-                normal_prev: if n.is_finite() { n.max(0.0) } else { 0.0 },
-                ..MdHistory::default()
-            };
-            return TangentialForce::default();
-        }
-        let mu_dn = input.friction * (n - h.normal_prev);
-        h.normal_prev = n;
-
-        if h.direction == 0 {
-            if input.displacement == 0.0 {
-                return TangentialForce::default();
-            }
-            h.direction = if input.displacement > 0.0 { 1 } else { -1 };
-            h.branch = Branch::Loading;
-            h.t_star = 0.0;
-            h.t_2star = 0.0;
-        }
-        let mut s = f64::from(h.direction);
-        let mut t = s * h.force;
-        let dd = s * input.displacement;
-
-        // Turning points follow the normal load.
-        h.t_star = (h.t_star + mu_dn).clamp(-mu_n, mu_n);
-        h.t_2star = (h.t_2star - mu_dn).clamp(-mu_n, mu_n);
-
-        // Reversals of the displacement.
-        match h.branch {
-            Branch::Loading if dd < 0.0 => {
-                h.t_star = t;
-                h.branch = Branch::Unloading;
-            }
-            Branch::Unloading if dd > 0.0 => {
-                h.t_2star = t;
-                h.branch = Branch::Reloading;
-            }
-            Branch::Reloading if dd < 0.0 => {
-                h.t_star = t;
-                h.branch = Branch::Unloading;
-            }
-            _ => {}
-        }
-
-        let kt = 8.0 * input.g_star * a;
-        let trial = kt * dd;
-        let dt = if trial.abs() < mu_dn {
-            trial
-        } else {
-            let inv = 1.0 / mu_n;
-            let (theta3, sign) = match h.branch {
-                Branch::Loading => (1.0 - (t + mu_dn) * inv, 1.0),
-                Branch::Unloading => (1.0 - (h.t_star - t + 2.0 * mu_dn) * (0.5 * inv), -1.0),
-                Branch::Reloading => (1.0 - (t - h.t_2star + 2.0 * mu_dn) * (0.5 * inv), 1.0),
-            };
-            let theta = reference_cbrt(theta3.clamp(0.0, 1.0));
-            kt * theta * dd + sign * mu_dn * (1.0 - theta)
-        };
-        t += dt;
-
-        match h.branch {
-            Branch::Reloading if t >= h.t_star => h.branch = Branch::Loading,
-            Branch::Unloading if h.t_star > 0.0 && t <= -h.t_star => {
-                s = -s;
-                t = -t;
-                h.branch = Branch::Loading;
-            }
-            Branch::Loading if t < 0.0 => {
-                s = -s;
-                t = -t;
-            }
-            _ => {}
-        }
-
-        let out = coulomb(t, mu_n);
-        if out.sliding {
-            // Gross sliding: the memory is wiped; the contact loads in the sliding direction.
-            h.branch = Branch::Loading;
-            if out.force < 0.0 {
-                s = -s;
-            }
-            h.force = s * mu_n;
-        } else {
-            h.force = s * out.force;
-        }
-        h.direction = if s > 0.0 { 1 } else { -1 };
+    /// One contact through the branch-free [`advance`].
+    fn update_lane(h: &mut MdHistory, input: &TangentialInput) -> TangentialForce {
+        let (st, force, sliding) = advance(
+            Lane::from(*h),
+            input.normal_force,
+            input.contact_radius,
+            input.g_star,
+            input.friction,
+            input.displacement,
+        );
+        *h = st.into();
         TangentialForce {
-            force: h.force,
-            sliding: out.sliding,
+            force,
+            sliding: sliding != 0.0,
         }
     }
 
@@ -429,7 +415,7 @@ mod tests {
         ]
     }
 
-    /// Drives the branch-free law and the reference through the same inputs;
+    /// Drives the branch-free step and the branchy law through the same inputs;
     /// every state and output must agree bit for bit.
     fn same_as_reference(inputs: &[(f64, f64, f64)], mu: f64) -> Result<(), String> {
         let (mut a, mut b) = (MdHistory::default(), MdHistory::default());
@@ -443,8 +429,8 @@ mod tests {
                 friction: mu,
                 displacement: disp,
             };
-            let fa = MindlinDeresiewicz.update(&mut a, &input);
-            let fb = reference(&mut b, &input);
+            let fa = update_lane(&mut a, &input);
+            let fb = MindlinDeresiewicz.update(&mut b, &input);
             if bits(&a) != bits(&b)
                 || fa.force.to_bits() != fb.force.to_bits()
                 || fa.sliding != fb.sliding
@@ -533,7 +519,7 @@ mod tests {
             MindlinDeresiewicz.update_batch(&mut hb, &mut batch);
             let inputs: Vec<TangentialInput> = (0..count).map(|k| batch.input(k)).collect();
             for (k, input) in inputs.iter().enumerate() {
-                let out = reference(&mut hs[index[k] as usize], input);
+                let out = MindlinDeresiewicz.update(&mut hs[index[k] as usize], input);
                 assert_eq!(
                     out.force.to_bits(),
                     fb[k].to_bits(),
