@@ -9,7 +9,8 @@
 //! data-dependent branches, and blocks of [`LANES`] contacts run through it as
 //! arrays, which the compiler turns into SIMD code. The block loop is compiled
 //! for AVX-512 and AVX2 and the best the CPU supports is chosen at run time
-//! ([`Isa::detect`]); without either, the branchy law runs contact by contact. IEEE arithmetic is exact per lane and Rust never fuses a
+//! ([`Isa::detect`]); without either, the branchy law runs contact by contact.
+//! IEEE arithmetic is exact per lane and Rust never fuses a
 //! multiply–add on its own, so every variant gives the same bits.
 
 use super::mindlin_deresiewicz::{advance, Lane};
