@@ -24,7 +24,7 @@
 //! instead, the oblique-impact spin of physics.md §7 came out 6 % low.
 
 use crate::contact::damping::NormalDamping;
-use crate::contact::table::ContactTable;
+use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
 use crate::domain::{Domain, Floor};
 use crate::material::{Material, PairParams};
@@ -173,6 +173,8 @@ pub struct World<L: TangentialLaw> {
     incidence_start: Vec<u32>,
     /// Pair index × 2, + 1 when the grain is the pair's j.
     incidence: Vec<u32>,
+    /// Per-grain sums of the serial scatter (scratch, no state).
+    acc: Accumulator,
     /// Index of each grain's floor contact in `walls`, or `u32::MAX` (rebuilt with the incidence).
     floor_slot: Vec<u32>,
 }
@@ -234,6 +236,7 @@ impl<L: TangentialLaw> World<L> {
             incidence_start: Vec::new(),
             incidence: Vec::new(),
             floor_slot: Vec::new(),
+            acc: Accumulator::default(),
         }
     }
 
@@ -474,14 +477,32 @@ impl<L: TangentialLaw> World<L> {
             history,
             force,
         } = &mut self.pairs;
-        // one scratch per rayon job (not per chunk: memory stays O(threads))
-        keys.par_chunks(FORCE_CHUNK)
-            .zip(history.par_chunks_mut(FORCE_CHUNK))
-            .zip(force.par_chunks_mut(FORCE_CHUNK))
-            .with_min_len(MIN_CHUNK.div_ceil(FORCE_CHUNK))
-            .for_each_init(Box::<ChunkScratch>::default, |sc, ((k, h), f)| {
-                pair_chunk(&law, p, d, s, &gp, k, h, f, sc, dt)
-            });
+        let serial = rayon::current_num_threads() == 1;
+        if serial {
+            // one thread: each chunk's forces are scattered to the grains while they
+            // are still in cache (the order of the scatter over all sorted pairs)
+            let mut acc = std::mem::take(&mut self.acc);
+            acc.reset(p.len());
+            let mut sc = Box::<ChunkScratch>::default();
+            for ((k, h), f) in keys
+                .chunks(FORCE_CHUNK)
+                .zip(history.chunks_mut(FORCE_CHUNK))
+                .zip(force.chunks_mut(FORCE_CHUNK))
+            {
+                pair_chunk(&law, p, d, s, &gp, k, h, f, &mut sc, dt);
+                acc.scatter(&p.radius, k, f);
+            }
+            self.acc = acc;
+        } else {
+            // one scratch per rayon job (not per chunk: memory stays O(threads))
+            keys.par_chunks(FORCE_CHUNK)
+                .zip(history.par_chunks_mut(FORCE_CHUNK))
+                .zip(force.par_chunks_mut(FORCE_CHUNK))
+                .with_min_len(MIN_CHUNK.div_ceil(FORCE_CHUNK))
+                .for_each_init(Box::<ChunkScratch>::default, |sc, ((k, h), f)| {
+                    pair_chunk(&law, p, d, s, &gp, k, h, f, sc, dt)
+                });
+        }
         if let Some(wp) = self.wall_pair {
             let ContactTable {
                 keys,
@@ -492,50 +513,20 @@ impl<L: TangentialLaw> World<L> {
                 *f = wall_force(&law, p, s, &wp, i as usize, h, dt);
             }
         }
-        self.reduce(kick);
-    }
-
-    /// Sums the contact forces per grain. On one thread: a scatter over the
-    /// sorted pairs, then the floor contacts. On more: a parallel gather over each
-    /// grain's pairs in increasing pair order, then its floor contact — the same
-    /// additions in the same order, hence the same bits.
-    fn reduce(&mut self, kick: Option<f64>) {
-        if rayon::current_num_threads() == 1 {
-            self.reduce_serial();
+        if serial {
+            // the sums become the grains' forces; the old arrays are the next scratch
+            let p = &mut self.particles;
+            std::mem::swap(&mut p.fx, &mut self.acc.fx);
+            std::mem::swap(&mut p.fy, &mut self.acc.fy);
+            std::mem::swap(&mut p.torque, &mut self.acc.torque);
+            std::mem::swap(&mut self.contact_count, &mut self.acc.count);
+            self.add_floor_forces();
             if let Some(h) = kick {
                 self.kick(h);
             }
         } else {
-            self.reduce_parallel(kick)
+            self.reduce_parallel(kick);
         }
-    }
-
-    fn reduce_serial(&mut self) {
-        let p = &mut self.particles;
-        let n = p.len();
-        p.fx.iter_mut().for_each(|v| *v = 0.0);
-        p.fy.iter_mut().for_each(|v| *v = 0.0);
-        p.torque.iter_mut().for_each(|v| *v = 0.0);
-        self.contact_count.clear();
-        self.contact_count.resize(n, 0);
-        for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
-            if !f.active() {
-                continue;
-            }
-            let (i, j) = (i as usize, j as usize);
-            let ax = f.fn_ * f.nx - f.ft * f.ny;
-            let ay = f.fn_ * f.ny + f.ft * f.nx;
-            p.fx[j] += ax;
-            p.fy[j] += ay;
-            p.fx[i] -= ax;
-            p.fy[i] -= ay;
-            let half = 0.5 * f.overlap;
-            p.torque[i] -= (p.radius[i] - half) * f.ft;
-            p.torque[j] -= (p.radius[j] - half) * f.ft;
-            self.contact_count[i] += 1;
-            self.contact_count[j] += 1;
-        }
-        self.add_floor_forces();
     }
 
     /// Adds the floor contacts to their grains (after the pairs, in both reductions).
@@ -747,6 +738,49 @@ impl<L: TangentialLaw> World<L> {
             },
             max_imbalance_mg: worst,
             contacts: nc,
+        }
+    }
+}
+
+/// Force, torque and contact count per grain, summed by a scatter over the pairs in
+/// their sorted order (the one-thread reduction).
+#[derive(Clone, Debug, Default)]
+struct Accumulator {
+    fx: Vec<f64>,
+    fy: Vec<f64>,
+    torque: Vec<f64>,
+    count: Vec<u32>,
+}
+
+impl Accumulator {
+    fn reset(&mut self, n: usize) {
+        for v in [&mut self.fx, &mut self.fy, &mut self.torque] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        self.count.clear();
+        self.count.resize(n, 0);
+    }
+
+    /// Adds the forces of consecutive pairs: on j F_n n + F_t t with t = (−n_y, n_x),
+    /// on i its opposite; torques −(R − α/2) F_t on both.
+    fn scatter(&mut self, radius: &[f64], keys: &[(u32, u32)], force: &[PairForce]) {
+        for (&(i, j), f) in keys.iter().zip(force) {
+            if !f.active() {
+                continue;
+            }
+            let (i, j) = (i as usize, j as usize);
+            let ax = f.fn_ * f.nx - f.ft * f.ny;
+            let ay = f.fn_ * f.ny + f.ft * f.nx;
+            self.fx[j] += ax;
+            self.fy[j] += ay;
+            self.fx[i] -= ax;
+            self.fy[i] -= ay;
+            let half = 0.5 * f.overlap;
+            self.torque[i] -= (radius[i] - half) * f.ft;
+            self.torque[j] -= (radius[j] - half) * f.ft;
+            self.count[i] += 1;
+            self.count[j] += 1;
         }
     }
 }
