@@ -175,6 +175,11 @@ pub struct World<L: TangentialLaw> {
     incidence: Vec<u32>,
     /// Per-grain sums of the serial scatter (scratch, no state).
     acc: Accumulator,
+    /// Per-thread range sums of the parallel scatter, and each grain's owning range (scratch).
+    ranges: Vec<RangeSums>,
+    owner: Vec<u32>,
+    /// (rebuilds, ranges, pairs) the owners were computed for.
+    owner_key: (u64, usize, usize),
     /// Index of each grain's floor contact in `walls`, or `u32::MAX` (rebuilt with the incidence).
     floor_slot: Vec<u32>,
 }
@@ -237,6 +242,9 @@ impl<L: TangentialLaw> World<L> {
             incidence: Vec::new(),
             floor_slot: Vec::new(),
             acc: Accumulator::default(),
+            ranges: Vec::new(),
+            owner: Vec::new(),
+            owner_key: (0, 0, 0),
         }
     }
 
@@ -283,9 +291,9 @@ impl<L: TangentialLaw> World<L> {
         self.rebuilds += 1;
     }
 
-    /// Per-grain lists of pair indices in increasing pair order, so that the
-    /// parallel gather adds each grain's forces in exactly the order of a serial
-    /// scatter over the sorted pairs (same bits on any thread count).
+    /// Per-grain lists of pair indices in increasing pair order (the first one
+    /// decides which range of the parallel scatter owns the grain), and each
+    /// grain's floor slot.
     fn build_incidence(&mut self) {
         let n = self.particles.len();
         self.incidence_start.clear();
@@ -494,13 +502,59 @@ impl<L: TangentialLaw> World<L> {
             }
             self.acc = acc;
         } else {
-            // one scratch per rayon job (not per chunk: memory stays O(threads))
-            keys.par_chunks(FORCE_CHUNK)
-                .zip(history.par_chunks_mut(FORCE_CHUNK))
-                .zip(force.par_chunks_mut(FORCE_CHUNK))
-                .with_min_len(MIN_CHUNK.div_ceil(FORCE_CHUNK))
-                .for_each_init(Box::<ChunkScratch>::default, |sc, ((k, h), f)| {
-                    pair_chunk(&law, p, d, s, &gp, k, h, f, sc, dt)
+            // more threads: the pairs cut into one contiguous range of chunks per
+            // thread; each range computes its chunks and scatters them while in
+            // cache, into its own sums for the grains it owns (those whose first
+            // pair lies in it) and into a deferred list for the others, which are
+            // added afterwards in range order — the serial scatter's order per grain
+            let nchunks = keys.len().div_ceil(FORCE_CHUNK);
+            let r = rayon::current_num_threads().min(nchunks).max(1);
+            let bounds: Vec<usize> = (0..=r)
+                .map(|t| ((t * nchunks / r) * FORCE_CHUNK).min(keys.len()))
+                .collect();
+            let n = p.len();
+            // the owners change only with the pair list (a rebuild) or the thread count
+            let key = (self.rebuilds, r, keys.len());
+            if self.owner.len() != n || self.owner_key != key {
+                let (start, inc) = (&self.incidence_start, &self.incidence);
+                self.owner.clear();
+                self.owner.extend((0..n).map(|g| {
+                    if start[g] < start[g + 1] {
+                        let first = (inc[start[g] as usize] >> 1) as usize;
+                        (bounds.partition_point(|&b| b <= first) - 1) as u32
+                    } else {
+                        u32::MAX
+                    }
+                }));
+                self.owner_key = key;
+            }
+            self.ranges.resize_with(r, RangeSums::default);
+            let mut parts = Vec::with_capacity(r);
+            let (mut hs, mut fs) = (&mut history[..], &mut force[..]);
+            for t in 0..r {
+                let len = bounds[t + 1] - bounds[t];
+                let (h0, h1) = std::mem::take(&mut hs).split_at_mut(len);
+                let (f0, f1) = std::mem::take(&mut fs).split_at_mut(len);
+                parts.push((&keys[bounds[t]..bounds[t + 1]], h0, f0));
+                hs = h1;
+                fs = f1;
+            }
+            let owner = &self.owner;
+            parts
+                .into_par_iter()
+                .zip(self.ranges.par_iter_mut())
+                .enumerate()
+                .for_each(|(t, ((k, h, f), acc))| {
+                    acc.reset(k);
+                    let mut sc = Box::<ChunkScratch>::default();
+                    for ((kc, hc), fc) in k
+                        .chunks(FORCE_CHUNK)
+                        .zip(h.chunks_mut(FORCE_CHUNK))
+                        .zip(f.chunks_mut(FORCE_CHUNK))
+                    {
+                        pair_chunk(&law, p, d, s, &gp, kc, hc, fc, &mut sc, dt);
+                        acc.scatter(&p.radius, owner, t as u32, kc, fc);
+                    }
                 });
         }
         if let Some(wp) = self.wall_pair {
@@ -525,8 +579,91 @@ impl<L: TangentialLaw> World<L> {
                 self.kick(h);
             }
         } else {
-            self.reduce_parallel(kick);
+            self.merge_ranges(kick);
         }
+    }
+
+    /// The grains' forces from the range sums: the deferred contributions are added
+    /// to their owners' sums range by range (serially: they are few), then each
+    /// grain takes its owner's sums, adds its floor contact and gets its half kick,
+    /// in one parallel pass.
+    fn merge_ranges(&mut self, kick: Option<f64>) {
+        let owner = &self.owner;
+        for t in 1..self.ranges.len() {
+            let (before, after) = self.ranges.split_at_mut(t);
+            for e in &after[0].deferred {
+                let g = e.grain as usize;
+                let a = &mut before[owner[g] as usize];
+                let k = g - a.lo;
+                if e.plus {
+                    a.fx[k] += e.ax;
+                    a.fy[k] += e.ay;
+                } else {
+                    a.fx[k] -= e.ax;
+                    a.fy[k] -= e.ay;
+                }
+                a.torque[k] -= e.torque;
+                a.count[k] += 1;
+            }
+        }
+        let p = &mut self.particles;
+        let n = p.len();
+        self.contact_count.resize(n, 0);
+        if self.floor_slot.len() != n {
+            self.floor_slot.clear();
+            self.floor_slot.resize(n, u32::MAX);
+            for (k, &i) in self.walls.keys.iter().enumerate() {
+                self.floor_slot[i as usize] = k as u32;
+            }
+        }
+        let ranges = &self.ranges;
+        let (floor, slot) = (&self.walls.force, &self.floor_slot);
+        let radius = &p.radius;
+        let g_acc = self.domain.gravity;
+        (
+            p.fx.par_iter_mut(),
+            p.fy.par_iter_mut(),
+            p.torque.par_iter_mut(),
+            self.contact_count.par_iter_mut(),
+            p.vx.par_iter_mut(),
+            p.vy.par_iter_mut(),
+            p.omega.par_iter_mut(),
+            p.inv_mass.par_iter(),
+            p.inv_inertia.par_iter(),
+        )
+            .into_par_iter()
+            .enumerate()
+            .with_min_len(MIN_CHUNK)
+            .for_each(|(g, (fxg, fyg, tg, cg, vx, vy, w, im, ii))| {
+                let (mut fx, mut fy, mut t, mut c) = match ranges.get(owner[g] as usize) {
+                    Some(a) => {
+                        let k = g - a.lo;
+                        (a.fx[k], a.fy[k], a.torque[k], a.count[k])
+                    }
+                    None => (0.0, 0.0, 0.0, 0),
+                };
+                // the floor contact last, as in add_floor_forces
+                if let Some(f) = floor.get(slot[g] as usize) {
+                    if f.active() {
+                        fx += f.ft * f.ny;
+                        fy -= f.fn_ * f.ny;
+                        t -= (radius[g] - f.overlap) * f.ft;
+                        c += 1;
+                    }
+                }
+                *fxg = fx;
+                *fyg = fy;
+                *tg = t;
+                *cg = c;
+                if let Some(h) = kick {
+                    // as kick()
+                    if *im > 0.0 {
+                        *vx += h * fx * im;
+                        *vy += h * (fy * im - g_acc);
+                        *w += h * t * ii;
+                    }
+                }
+            });
     }
 
     /// Adds the floor contacts to their grains (after the pairs, in both reductions).
@@ -542,83 +679,6 @@ impl<L: TangentialLaw> World<L> {
                 self.contact_count[i] += 1;
             }
         }
-    }
-
-    fn reduce_parallel(&mut self, kick: Option<f64>) {
-        let p = &mut self.particles;
-        let n = p.len();
-        self.contact_count.resize(n, 0);
-        if self.floor_slot.len() != n {
-            self.floor_slot.clear();
-            self.floor_slot.resize(n, u32::MAX);
-            for (k, &i) in self.walls.keys.iter().enumerate() {
-                self.floor_slot[i as usize] = k as u32;
-            }
-        }
-        let force = &self.pairs.force;
-        let floor = &self.walls.force;
-        let slot = &self.floor_slot;
-        let start = &self.incidence_start;
-        let inc = &self.incidence;
-        let radius = &p.radius;
-        let g = self.domain.gravity;
-        (
-            p.fx.par_iter_mut(),
-            p.fy.par_iter_mut(),
-            p.torque.par_iter_mut(),
-            self.contact_count.par_iter_mut(),
-            p.vx.par_iter_mut(),
-            p.vy.par_iter_mut(),
-            p.omega.par_iter_mut(),
-            p.inv_mass.par_iter(),
-            p.inv_inertia.par_iter(),
-        )
-            .into_par_iter()
-            .enumerate()
-            .with_min_len(MIN_CHUNK)
-            .for_each(|(gr, (fxg, fyg, tg, cg, vx, vy, w, im, ii))| {
-                let (mut fx, mut fy, mut t, mut c) = (0.0, 0.0, 0.0, 0u32);
-                let r = radius[gr];
-                for &e in &inc[start[gr] as usize..start[gr + 1] as usize] {
-                    let f = &force[(e >> 1) as usize];
-                    if !f.active() {
-                        continue;
-                    }
-                    // force on j: F_n n + F_t t, t = (−n_y, n_x); on i its opposite
-                    let ax = f.fn_ * f.nx - f.ft * f.ny;
-                    let ay = f.fn_ * f.ny + f.ft * f.nx;
-                    if e & 1 == 1 {
-                        fx += ax;
-                        fy += ay;
-                    } else {
-                        fx -= ax;
-                        fy -= ay;
-                    }
-                    t -= (r - 0.5 * f.overlap) * f.ft;
-                    c += 1;
-                }
-                // the floor contact last, as in add_floor_forces
-                if let Some(f) = floor.get(slot[gr] as usize) {
-                    if f.active() {
-                        fx += f.ft * f.ny;
-                        fy -= f.fn_ * f.ny;
-                        t -= (r - f.overlap) * f.ft;
-                        c += 1;
-                    }
-                }
-                *fxg = fx;
-                *fyg = fy;
-                *tg = t;
-                *cg = c;
-                if let Some(h) = kick {
-                    // as kick()
-                    if *im > 0.0 {
-                        *vx += h * fx * im;
-                        *vy += h * (fy * im - g);
-                        *w += h * t * ii;
-                    }
-                }
-            });
     }
 
     /// Contacts (grain–grain and floor) of each grain at the last evaluation.
@@ -781,6 +841,92 @@ impl Accumulator {
             self.torque[j] -= (radius[j] - half) * f.ft;
             self.count[i] += 1;
             self.count[j] += 1;
+        }
+    }
+}
+
+/// A grain's contribution from a pair, kept to be added after the sums of the
+/// ranges before (the grain's owner and any between).
+#[derive(Clone, Copy, Debug)]
+struct Deferred {
+    grain: u32,
+    /// `true` for j (F added), `false` for i (F subtracted).
+    plus: bool,
+    ax: f64,
+    ay: f64,
+    /// (R − α/2) F_t, subtracted from the torque.
+    torque: f64,
+}
+
+/// The sums of one range of pairs over the grains it owns, indexed from `lo` (the
+/// first grain of its first pair), and its contributions to grains it does not own.
+#[derive(Clone, Debug, Default)]
+struct RangeSums {
+    lo: usize,
+    fx: Vec<f64>,
+    fy: Vec<f64>,
+    torque: Vec<f64>,
+    count: Vec<u32>,
+    deferred: Vec<Deferred>,
+}
+
+impl RangeSums {
+    /// Empties the sums for the grains the pairs `keys` can reach.
+    fn reset(&mut self, keys: &[(u32, u32)]) {
+        let lo = keys.first().map_or(0, |k| k.0 as usize);
+        let hi = keys.iter().map(|k| k.1 as usize + 1).max().unwrap_or(lo);
+        let len = hi.saturating_sub(lo);
+        self.lo = lo;
+        for v in [&mut self.fx, &mut self.fy, &mut self.torque] {
+            v.clear();
+            v.resize(len, 0.0);
+        }
+        self.count.clear();
+        self.count.resize(len, 0);
+        self.deferred.clear();
+    }
+
+    /// As [`Accumulator::scatter`], for grains owned by range `me`; the rest deferred.
+    fn scatter(
+        &mut self,
+        radius: &[f64],
+        owner: &[u32],
+        me: u32,
+        keys: &[(u32, u32)],
+        force: &[PairForce],
+    ) {
+        for (&(i, j), f) in keys.iter().zip(force) {
+            if !f.active() {
+                continue;
+            }
+            let (i, j) = (i as usize, j as usize);
+            let ax = f.fn_ * f.nx - f.ft * f.ny;
+            let ay = f.fn_ * f.ny + f.ft * f.nx;
+            let half = 0.5 * f.overlap;
+            let ti = (radius[i] - half) * f.ft;
+            let tj = (radius[j] - half) * f.ft;
+            for (g, plus, tq) in [(j, true, tj), (i, false, ti)] {
+                if owner[g] == me {
+                    let k = g - self.lo;
+                    if plus {
+                        self.fx[k] += ax;
+                        self.fy[k] += ay;
+                    } else {
+                        self.fx[k] -= ax;
+                        self.fy[k] -= ay;
+                    }
+                    self.torque[k] -= tq;
+                    self.count[k] += 1;
+                } else {
+                    self.deferred.push(Deferred {
+                        grain: g as u32,
+                        plus,
+                        ax,
+                        ay,
+                        torque: tq,
+                    });
+                }
+            }
         }
     }
 }
