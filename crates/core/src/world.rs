@@ -173,8 +173,6 @@ pub struct World<L: TangentialLaw> {
     incidence_start: Vec<u32>,
     /// Pair index × 2, + 1 when the grain is the pair's j.
     incidence: Vec<u32>,
-    /// Per-grain sums of the serial scatter (scratch, no state).
-    acc: Accumulator,
     /// Per-thread range sums of the parallel scatter, and each grain's owning range (scratch).
     ranges: Vec<RangeSums>,
     owner: Vec<u32>,
@@ -241,7 +239,6 @@ impl<L: TangentialLaw> World<L> {
             incidence_start: Vec::new(),
             incidence: Vec::new(),
             floor_slot: Vec::new(),
-            acc: Accumulator::default(),
             ranges: Vec::new(),
             owner: Vec::new(),
             owner_key: (0, 0, 0),
@@ -315,8 +312,13 @@ impl<L: TangentialLaw> World<L> {
             self.incidence[fill[j as usize] as usize] = 2 * k + 1;
             fill[j as usize] += 1;
         }
+        self.fill_floor_slots();
+    }
+
+    /// `floor_slot` from the floor contacts' grain ids.
+    fn fill_floor_slots(&mut self) {
         self.floor_slot.clear();
-        self.floor_slot.resize(n, u32::MAX);
+        self.floor_slot.resize(self.particles.len(), u32::MAX);
         for (k, &i) in self.walls.keys.iter().enumerate() {
             self.floor_slot[i as usize] = k as u32;
         }
@@ -485,25 +487,9 @@ impl<L: TangentialLaw> World<L> {
             history,
             force,
         } = &mut self.pairs;
-        let serial = rayon::current_num_threads() == 1;
-        if serial {
-            // one thread: each chunk's forces are scattered to the grains while they
-            // are still in cache (the order of the scatter over all sorted pairs)
-            let mut acc = std::mem::take(&mut self.acc);
-            acc.reset(p.len());
-            let mut sc = Box::<ChunkScratch>::default();
-            for ((k, h), f) in keys
-                .chunks(FORCE_CHUNK)
-                .zip(history.chunks_mut(FORCE_CHUNK))
-                .zip(force.chunks_mut(FORCE_CHUNK))
-            {
-                pair_chunk(&law, p, d, s, &gp, k, h, f, &mut sc, dt);
-                acc.scatter(&p.radius, k, f);
-            }
-            self.acc = acc;
-        } else {
-            // more threads: the pairs cut into one contiguous range of chunks per
-            // thread; each range computes its chunks and scatters them while in
+        {
+            // the pairs cut into one contiguous range of chunks per thread (one on
+            // one thread); each range computes its chunks and scatters them while in
             // cache, into its own sums for the grains it owns (those whose first
             // pair lies in it) and into a deferred list for the others, which are
             // added afterwards in range order — the serial scatter's order per grain
@@ -567,20 +553,7 @@ impl<L: TangentialLaw> World<L> {
                 *f = wall_force(&law, p, s, &wp, i as usize, h, dt);
             }
         }
-        if serial {
-            // the sums become the grains' forces; the old arrays are the next scratch
-            let p = &mut self.particles;
-            std::mem::swap(&mut p.fx, &mut self.acc.fx);
-            std::mem::swap(&mut p.fy, &mut self.acc.fy);
-            std::mem::swap(&mut p.torque, &mut self.acc.torque);
-            std::mem::swap(&mut self.contact_count, &mut self.acc.count);
-            self.add_floor_forces();
-            if let Some(h) = kick {
-                self.kick(h);
-            }
-        } else {
-            self.merge_ranges(kick);
-        }
+        self.merge_ranges(kick);
     }
 
     /// The grains' forces from the range sums: the deferred contributions are added
@@ -588,6 +561,9 @@ impl<L: TangentialLaw> World<L> {
     /// grain takes its owner's sums, adds its floor contact and gets its half kick,
     /// in one parallel pass.
     fn merge_ranges(&mut self, kick: Option<f64>) {
+        if self.floor_slot.len() != self.particles.len() {
+            self.fill_floor_slots();
+        }
         let owner = &self.owner;
         for t in 1..self.ranges.len() {
             let (before, after) = self.ranges.split_at_mut(t);
@@ -607,15 +583,7 @@ impl<L: TangentialLaw> World<L> {
             }
         }
         let p = &mut self.particles;
-        let n = p.len();
-        self.contact_count.resize(n, 0);
-        if self.floor_slot.len() != n {
-            self.floor_slot.clear();
-            self.floor_slot.resize(n, u32::MAX);
-            for (k, &i) in self.walls.keys.iter().enumerate() {
-                self.floor_slot[i as usize] = k as u32;
-            }
-        }
+        self.contact_count.resize(p.len(), 0);
         let ranges = &self.ranges;
         let (floor, slot) = (&self.walls.force, &self.floor_slot);
         let radius = &p.radius;
@@ -642,7 +610,8 @@ impl<L: TangentialLaw> World<L> {
                     }
                     None => (0.0, 0.0, 0.0, 0),
                 };
-                // the floor contact last, as in add_floor_forces
+                // the floor contact last: the floor is j with n = (0, −1), so the force
+                // on the grain is −(F_n n + F_t t)
                 if let Some(f) = floor.get(slot[g] as usize) {
                     if f.active() {
                         fx += f.ft * f.ny;
@@ -664,21 +633,6 @@ impl<L: TangentialLaw> World<L> {
                     }
                 }
             });
-    }
-
-    /// Adds the floor contacts to their grains (after the pairs, in both reductions).
-    fn add_floor_forces(&mut self) {
-        let p = &mut self.particles;
-        for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
-            let i = i as usize;
-            if f.active() {
-                // the floor is j with n = (0, −1): force on the grain is −(F_n n + F_t t)
-                p.fx[i] += f.ft * f.ny;
-                p.fy[i] -= f.fn_ * f.ny;
-                p.torque[i] -= (p.radius[i] - f.overlap) * f.ft;
-                self.contact_count[i] += 1;
-            }
-        }
     }
 
     /// Contacts (grain–grain and floor) of each grain at the last evaluation.
@@ -802,49 +756,6 @@ impl<L: TangentialLaw> World<L> {
     }
 }
 
-/// Force, torque and contact count per grain, summed by a scatter over the pairs in
-/// their sorted order (the one-thread reduction).
-#[derive(Clone, Debug, Default)]
-struct Accumulator {
-    fx: Vec<f64>,
-    fy: Vec<f64>,
-    torque: Vec<f64>,
-    count: Vec<u32>,
-}
-
-impl Accumulator {
-    fn reset(&mut self, n: usize) {
-        for v in [&mut self.fx, &mut self.fy, &mut self.torque] {
-            v.clear();
-            v.resize(n, 0.0);
-        }
-        self.count.clear();
-        self.count.resize(n, 0);
-    }
-
-    /// Adds the forces of consecutive pairs: on j F_n n + F_t t with t = (−n_y, n_x),
-    /// on i its opposite; torques −(R − α/2) F_t on both.
-    fn scatter(&mut self, radius: &[f64], keys: &[(u32, u32)], force: &[PairForce]) {
-        for (&(i, j), f) in keys.iter().zip(force) {
-            if !f.active() {
-                continue;
-            }
-            let (i, j) = (i as usize, j as usize);
-            let ax = f.fn_ * f.nx - f.ft * f.ny;
-            let ay = f.fn_ * f.ny + f.ft * f.nx;
-            self.fx[j] += ax;
-            self.fy[j] += ay;
-            self.fx[i] -= ax;
-            self.fy[i] -= ay;
-            let half = 0.5 * f.overlap;
-            self.torque[i] -= (radius[i] - half) * f.ft;
-            self.torque[j] -= (radius[j] - half) * f.ft;
-            self.count[i] += 1;
-            self.count[j] += 1;
-        }
-    }
-}
-
 /// A grain's contribution from a pair, kept to be added after the sums of the
 /// ranges before (the grain's owner and any between).
 #[derive(Clone, Copy, Debug)]
@@ -886,7 +797,9 @@ impl RangeSums {
         self.deferred.clear();
     }
 
-    /// As [`Accumulator::scatter`], for grains owned by range `me`; the rest deferred.
+    /// Adds the forces of consecutive pairs to the grains owned by range `me` (on j
+    /// F_n n + F_t t with t = (−n_y, n_x), on i its opposite, torques −(R − α/2) F_t),
+    /// in pair order; contributions to other grains are deferred.
     fn scatter(
         &mut self,
         radius: &[f64],
