@@ -270,9 +270,7 @@ fn time_law<L: TangentialLaw>(
     let contacts = world.diagnostics().contacts;
     let rebuilds0 = world.rebuilds;
     let t0 = Instant::now();
-    for _ in 0..args.steps {
-        world.step();
-    }
+    world.advance(args.steps);
     let wall = t0.elapsed().as_secs_f64();
     let grains = world.particles.mobile_count();
     Ok(BenchResult {

@@ -480,7 +480,16 @@ fn run_law<L: TangentialLaw>(
                 "interrupted",
             ));
         }
-        world.step();
+        // up to the next check of the stop rule in one call (the second half kick of
+        // each step fused with the first of the next; the same bits as single steps)
+        let mut chunk = (check_every - world.step % check_every).min(max_steps - world.step);
+        if let Some(n) = opts.stop_after_steps {
+            chunk = chunk.min((steps_at_start + n).saturating_sub(world.step).max(1));
+        }
+        if trace.is_some() {
+            chunk = 1;
+        }
+        world.advance(chunk);
         if let Some(t) = &mut trace {
             t.record(&world).map_err(|e| CliError::write(dir, e))?;
         }

@@ -14,8 +14,21 @@ use crate::contact::tangential::{Isa, TangentialBatch, TangentialInput, Tangenti
 use crate::domain::Domain;
 use crate::material::PairParams;
 use crate::normal::hertz;
-use crate::particles::Particles;
 use crate::world::{Mixed, Settings};
+
+/// The grain columns the pair kernel reads (borrowed from [`Particles`](crate::particles::Particles), so that
+/// the force columns can be written while the kernel runs).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Kinematics<'a> {
+    pub(crate) x: &'a [f64],
+    pub(crate) y: &'a [f64],
+    pub(crate) vx: &'a [f64],
+    pub(crate) vy: &'a [f64],
+    pub(crate) omega: &'a [f64],
+    pub(crate) radius: &'a [f64],
+    pub(crate) mass: &'a [f64],
+    pub(crate) inv_mass: &'a [f64],
+}
 
 /// Pairs per chunk of the pair loop (the unit of the batched tangential update).
 pub(crate) const FORCE_CHUNK: usize = 256;
@@ -75,7 +88,7 @@ struct PairBlock {
 #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 #[inline(always)]
 fn pair_block(
-    p: &Particles,
+    p: &Kinematics<'_>,
     d: &Domain,
     s: &Settings,
     mixed: &Mixed,
@@ -88,20 +101,20 @@ fn pair_block(
     let at =
         |v: &[f64], idx: &[usize; LANES]| -> [f64; LANES] { std::array::from_fn(|l| v[idx[l]]) };
     let g = [
-        at(&p.x, &ii),
-        at(&p.x, &jj),
-        at(&p.y, &ii),
-        at(&p.y, &jj),
-        at(&p.vx, &ii),
-        at(&p.vx, &jj),
-        at(&p.vy, &ii),
-        at(&p.vy, &jj),
-        at(&p.omega, &ii),
-        at(&p.omega, &jj),
-        at(&p.radius, &ii),
-        at(&p.radius, &jj),
-        at(&p.inv_mass, &ii),
-        at(&p.inv_mass, &jj),
+        at(p.x, &ii),
+        at(p.x, &jj),
+        at(p.y, &ii),
+        at(p.y, &jj),
+        at(p.vx, &ii),
+        at(p.vx, &jj),
+        at(p.vy, &ii),
+        at(p.vy, &jj),
+        at(p.omega, &ii),
+        at(p.omega, &jj),
+        at(p.radius, &ii),
+        at(p.radius, &jj),
+        at(p.inv_mass, &ii),
+        at(p.inv_mass, &jj),
     ];
     let (periodic, w) = match d.width {
         Some(w) => (true, w),
@@ -185,7 +198,7 @@ fn sel(c: bool, a: f64, b: f64) -> f64 {
 #[inline(always)]
 fn pair_chunk_body<L: TangentialLaw>(
     law: &L,
-    p: &Particles,
+    p: &Kinematics<'_>,
     d: &Domain,
     s: &Settings,
     mixed: &Mixed,
@@ -272,7 +285,7 @@ macro_rules! pair_chunk_variant {
         #[allow(clippy::too_many_arguments)]
         fn $name<L: TangentialLaw>(
             law: &L,
-            p: &Particles,
+            p: &Kinematics<'_>,
             d: &Domain,
             s: &Settings,
             mixed: &Mixed,
@@ -294,7 +307,7 @@ pair_chunk_variant!(pair_chunk_avx2, "avx2");
 #[allow(clippy::too_many_arguments, unsafe_code)]
 pub(crate) fn pair_chunk<L: TangentialLaw>(
     law: &L,
-    p: &Particles,
+    p: &Kinematics<'_>,
     d: &Domain,
     s: &Settings,
     mixed: &Mixed,
@@ -344,7 +357,7 @@ fn damp_and_cap(
 #[inline]
 pub(crate) fn wall_force<L: TangentialLaw>(
     law: &L,
-    p: &Particles,
+    p: &Kinematics<'_>,
     s: &Settings,
     mixed: &Mixed,
     i: usize,

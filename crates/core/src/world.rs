@@ -5,11 +5,13 @@
 //! 1. v ← v + ½Δt (F/m − g ŷ), ω ← ω + ½Δt τ/I;  x ← x + Δt v (x wrapped into [0, W))
 //! 2. if some grain moved more than skin/2 since the last rebuild: new neighbour
 //!    list, histories merged;
-//! 3. forces: each pair (in parallel, each writing its own slot), each grain on
-//!    the floor; Δδ = v_t Δt with the half-step velocities;
-//! 4. reduction per grain in the fixed order of the sorted pair list (same bits
-//!    on any thread count);
-//! 5. v ← v + ½Δt (F/m − g ŷ), ω ← ω + ½Δt τ/I.
+//! 3. forces: each pair and each floor contact, Δδ = v_t Δt with the half-step
+//!    velocities, summed per grain in the fixed order of the sorted pair list,
+//!    the floor last (same bits on any thread count; see `BlockPlan`);
+//! 4. v ← v + ½Δt (F/m − g ŷ), ω ← ω + ½Δt τ/I.
+//!
+//! [`World::advance`] runs several steps with stage 4 of one step and stage 1 of
+//! the next in the same pass over the grains; two parallel regions per step.
 //!
 //! Contact kinematics for the pair (i, j), n from i to j, t = (−n_y, n_x):
 //! lever arms l = R − α/2, v_t = (v_j − v_i)·t − ω_i l_i − ω_j l_j.
@@ -29,7 +31,7 @@ use crate::contact::tangential::TangentialLaw;
 use crate::domain::{Domain, Floor};
 use crate::material::{Material, PairParams};
 use crate::neighbor::CellGrid;
-use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, FORCE_CHUNK};
+use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, Kinematics, FORCE_CHUNK};
 use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -173,11 +175,10 @@ pub struct World<L: TangentialLaw> {
     incidence_start: Vec<u32>,
     /// Pair index × 2, + 1 when the grain is the pair's j.
     incidence: Vec<u32>,
-    /// Per-thread range sums of the parallel scatter, and each grain's owning range (scratch).
-    ranges: Vec<RangeSums>,
-    owner: Vec<u32>,
-    /// (rebuilds, ranges, pairs) the owners were computed for.
-    owner_key: (u64, usize, usize),
+    /// How the pairs and grains are cut into ranges for the parallel force loop.
+    plan: BlockPlan,
+    /// Per range, its contributions to grains of earlier blocks (scratch).
+    deferred: Vec<Vec<Deferred>>,
     /// Index of each grain's floor contact in `walls`, or `u32::MAX` (rebuilt with the incidence).
     floor_slot: Vec<u32>,
 }
@@ -239,9 +240,8 @@ impl<L: TangentialLaw> World<L> {
             incidence_start: Vec::new(),
             incidence: Vec::new(),
             floor_slot: Vec::new(),
-            ranges: Vec::new(),
-            owner: Vec::new(),
-            owner_key: (0, 0, 0),
+            plan: BlockPlan::default(),
+            deferred: Vec::new(),
         }
     }
 
@@ -313,6 +313,7 @@ impl<L: TangentialLaw> World<L> {
             fill[j as usize] += 1;
         }
         self.fill_floor_slots();
+        self.plan.ranges = 0;
     }
 
     /// `floor_slot` from the floor contacts' grain ids.
@@ -385,9 +386,11 @@ impl<L: TangentialLaw> World<L> {
     }
 
     /// The first half kick and the drift in one pass over the grains (the same
-    /// operations per grain as [`kick`](Self::kick) then [`drift`](Self::drift)),
-    /// reporting whether any grain moved more than skin/2 since the last rebuild.
-    fn kick_drift(&mut self, h: f64, dt: f64) -> bool {
+    /// operations per grain as [`kick`](Self::kick) then [`drift`](Self::drift);
+    /// with `pending`, the previous step's second half kick comes first, as a
+    /// separate kick by h), reporting whether any grain moved more than skin/2
+    /// since the last rebuild.
+    fn kick_drift(&mut self, h: f64, dt: f64, pending: bool) -> bool {
         let g = self.domain.gravity;
         let d = self.domain;
         let half = 0.5 * self.settings.skin;
@@ -395,6 +398,9 @@ impl<L: TangentialLaw> World<L> {
         let p = &mut self.particles;
         let n = p.len();
         if self.ref_x.len() != n || self.ref_y.len() != n {
+            if pending {
+                self.kick(h);
+            }
             self.kick(h);
             self.drift(dt);
             return true;
@@ -411,6 +417,11 @@ impl<L: TangentialLaw> World<L> {
             let mut moved = false;
             for k in 0..x.len() {
                 if im[k] > 0.0 {
+                    if pending {
+                        vx[k] += h * fx[k] * im[k];
+                        vy[k] += h * (fy[k] * im[k] - g);
+                        w[k] += h * t[k] * ii[k];
+                    }
                     vx[k] += h * fx[k] * im[k];
                     vy[k] += h * (fy[k] * im[k] - g);
                     w[k] += h * t[k] * ii[k];
@@ -459,180 +470,237 @@ impl<L: TangentialLaw> World<L> {
 
     /// Advances the world by one step.
     pub fn step(&mut self) {
+        self.advance(1);
+    }
+
+    /// Advances the world by `steps` steps, with the same bits as as many calls
+    /// of [`step`](Self::step). Between two of these steps the second half kick of
+    /// the one and the first half kick of the next are applied in the same pass
+    /// over the grains (one after the other, the same operations), which saves a
+    /// pass and a parallel region per step; only the state after the last step
+    /// is observable.
+    pub fn advance(&mut self, steps: u64) {
         let dt = self.settings.dt;
-        if self.kick_drift(0.5 * dt, dt) {
-            self.rebuild();
+        for s in 0..steps {
+            // the previous step's second half kick, still pending
+            let pending = s > 0;
+            if self.kick_drift(0.5 * dt, dt, pending) {
+                self.rebuild();
+            }
+            self.forces(dt);
+            self.step += 1;
         }
-        self.forces(dt, Some(0.5 * dt));
-        self.step += 1;
+        if steps > 0 {
+            self.kick(0.5 * dt);
+        }
     }
 
     /// Evaluates every contact force with tangential increments Δδ = v_t `dt`,
     /// then reduces them per grain in a fixed order.
     pub fn compute_forces(&mut self, dt: f64) {
-        self.forces(dt, None);
+        self.forces(dt);
     }
 
-    /// [`compute_forces`](Self::compute_forces), then, with `kick = Some(h)`, the
-    /// half kick by h — fused into the per-grain gather on more than one thread
-    /// (one pass over the grains fewer, the same operations per grain).
-    fn forces(&mut self, dt: f64, kick: Option<f64>) {
+    /// Cuts the pairs into `r` contiguous ranges of whole chunks and the grains into
+    /// `r` contiguous blocks such that no range before t touches a grain of block t
+    /// (see [`BlockPlan`]).
+    fn plan_blocks(&mut self, r: usize) {
+        let keys = &self.pairs.keys;
+        let n = self.particles.len();
+        let nchunks = keys.len().div_ceil(FORCE_CHUNK);
+        let plan = &mut self.plan;
+        plan.pair_bounds.clear();
+        plan.pair_bounds
+            .extend((0..=r).map(|t| ((t * nchunks / r) * FORCE_CHUNK).min(keys.len())));
+        let range_of = |k: u32| plan.pair_bounds.partition_point(|&b| b <= k as usize) - 1;
+        let (start, inc) = (&self.incidence_start, &self.incidence);
+        // block(g) = min over g' ≥ g of the range of g''s first pair: non-decreasing
+        // in g, and never after the range of g's first pair
+        let mut block = vec![0u32; n];
+        let mut run = r - 1;
+        for g in (0..n).rev() {
+            if start[g] < start[g + 1] {
+                run = run.min(range_of(inc[start[g] as usize] >> 1));
+            }
+            block[g] = run as u32;
+        }
+        plan.grain_bounds.clear();
+        plan.grain_bounds
+            .extend((0..=r).map(|t| block.partition_point(|&b| (b as usize) < t)));
+        plan.grain_bounds[r] = n;
+        // a grain is late when a range after its block has one of its pairs
+        plan.late.clear();
+        plan.late.extend((0..n).filter_map(|g| {
+            let (a, b) = (start[g] as usize, start[g + 1] as usize);
+            (a < b && range_of(inc[b - 1] >> 1) > block[g] as usize).then_some(g as u32)
+        }));
+        plan.is_late.clear();
+        plan.is_late.resize(n, false);
+        for &g in &plan.late {
+            plan.is_late[g as usize] = true;
+        }
+        let walls = &self.walls.keys;
+        plan.wall_bounds.clear();
+        plan.wall_bounds.extend(
+            plan.grain_bounds
+                .iter()
+                .map(|&g| walls.partition_point(|&w| (w as usize) < g)),
+        );
+        plan.ranges = r;
+        plan.pairs = keys.len();
+        plan.walls = walls.len();
+        plan.grains = n;
+    }
+
+    /// The forces of every pair and floor contact and their sums per grain, in one
+    /// parallel region: range t computes its chunks of pairs and scatters each
+    /// while in cache straight into the force columns of its block of grains,
+    /// deferring its contributions to grains of earlier blocks, then computes the
+    /// floor contacts of its block; the deferred contributions are then added range
+    /// by range, in pair order. Per grain this is the serial order of additions
+    /// (pairs in order, the floor last), so the bits do not depend on the thread
+    /// count.
+    fn forces(&mut self, dt: f64) {
+        let nchunks = self.pairs.keys.len().div_ceil(FORCE_CHUNK);
+        let r = rayon::current_num_threads().min(nchunks).max(1);
+        let n = self.particles.len();
+        let plan = &self.plan;
+        if plan.ranges != r
+            || plan.pairs != self.pairs.keys.len()
+            || plan.walls != self.walls.keys.len()
+            || plan.grains != n
+            || self.incidence_start.len() != n + 1
+        {
+            if self.incidence_start.len() != n + 1 {
+                self.build_incidence();
+            }
+            self.plan_blocks(r);
+        }
+        if self.floor_slot.len() != n {
+            self.fill_floor_slots();
+        }
+        self.contact_count.resize(n, 0);
+        self.deferred.resize_with(r, Vec::new);
         let law = self.law;
-        let p = &self.particles;
         let d = &self.domain;
         let s = &self.settings;
         let gp = self.grain_pair;
+        let wp = self.wall_pair;
+        let plan = &self.plan;
+        let Particles {
+            x,
+            y,
+            vx,
+            vy,
+            omega,
+            radius,
+            mass,
+            inv_mass,
+            fx,
+            fy,
+            torque,
+            ..
+        } = &mut self.particles;
+        let kin = Kinematics {
+            x,
+            y,
+            vx,
+            vy,
+            omega,
+            radius,
+            mass,
+            inv_mass,
+        };
         let ContactTable {
             keys,
             history,
             force,
         } = &mut self.pairs;
-        {
-            // the pairs cut into one contiguous range of chunks per thread (one on
-            // one thread); each range computes its chunks and scatters them while in
-            // cache, into its own sums for the grains it owns (those whose first
-            // pair lies in it) and into a deferred list for the others, which are
-            // added afterwards in range order — the serial scatter's order per grain
-            let nchunks = keys.len().div_ceil(FORCE_CHUNK);
-            let r = rayon::current_num_threads().min(nchunks).max(1);
-            let bounds: Vec<usize> = (0..=r)
-                .map(|t| ((t * nchunks / r) * FORCE_CHUNK).min(keys.len()))
-                .collect();
-            let n = p.len();
-            // the owners change only with the pair list (a rebuild) or the thread count
-            let key = (self.rebuilds, r, keys.len());
-            if self.owner.len() != n || self.owner_key != key {
-                let (start, inc) = (&self.incidence_start, &self.incidence);
-                self.owner.clear();
-                self.owner.extend((0..n).map(|g| {
-                    if start[g] < start[g + 1] {
-                        let first = (inc[start[g] as usize] >> 1) as usize;
-                        (bounds.partition_point(|&b| b <= first) - 1) as u32
-                    } else {
-                        u32::MAX
-                    }
-                }));
-                self.owner_key = key;
-            }
-            self.ranges.resize_with(r, RangeSums::default);
-            let mut parts = Vec::with_capacity(r);
-            let (mut hs, mut fs) = (&mut history[..], &mut force[..]);
-            for t in 0..r {
-                let len = bounds[t + 1] - bounds[t];
-                let (h0, h1) = std::mem::take(&mut hs).split_at_mut(len);
-                let (f0, f1) = std::mem::take(&mut fs).split_at_mut(len);
-                parts.push((&keys[bounds[t]..bounds[t + 1]], h0, f0));
-                hs = h1;
-                fs = f1;
-            }
-            let owner = &self.owner;
-            parts
-                .into_par_iter()
-                .zip(self.ranges.par_iter_mut())
-                .enumerate()
-                .for_each(|(t, ((k, h, f), acc))| {
-                    acc.reset(k);
-                    let mut sc = Box::<ChunkScratch>::default();
-                    for ((kc, hc), fc) in k
-                        .chunks(FORCE_CHUNK)
-                        .zip(h.chunks_mut(FORCE_CHUNK))
-                        .zip(f.chunks_mut(FORCE_CHUNK))
-                    {
-                        pair_chunk(&law, p, d, s, &gp, kc, hc, fc, &mut sc, dt);
-                        acc.scatter(&p.radius, owner, t as u32, kc, fc);
-                    }
-                });
-        }
-        if let Some(wp) = self.wall_pair {
-            let ContactTable {
-                keys,
-                history,
-                force,
-            } = &mut self.walls;
-            for ((&i, h), f) in keys.iter().zip(history.iter_mut()).zip(force.iter_mut()) {
-                *f = wall_force(&law, p, s, &wp, i as usize, h, dt);
-            }
-        }
-        self.merge_ranges(kick);
-    }
-
-    /// The grains' forces from the range sums: the deferred contributions are added
-    /// to their owners' sums range by range (serially: they are few), then each
-    /// grain takes its owner's sums, adds its floor contact and gets its half kick,
-    /// in one parallel pass.
-    fn merge_ranges(&mut self, kick: Option<f64>) {
-        if self.floor_slot.len() != self.particles.len() {
-            self.fill_floor_slots();
-        }
-        let owner = &self.owner;
-        for t in 1..self.ranges.len() {
-            let (before, after) = self.ranges.split_at_mut(t);
-            for e in &after[0].deferred {
-                let g = e.grain as usize;
-                let a = &mut before[owner[g] as usize];
-                let k = g - a.lo;
-                if e.plus {
-                    a.fx[k] += e.ax;
-                    a.fy[k] += e.ay;
-                } else {
-                    a.fx[k] -= e.ax;
-                    a.fy[k] -= e.ay;
-                }
-                a.torque[k] -= e.torque;
-                a.count[k] += 1;
-            }
-        }
-        let p = &mut self.particles;
-        self.contact_count.resize(p.len(), 0);
-        let ranges = &self.ranges;
-        let (floor, slot) = (&self.walls.force, &self.floor_slot);
-        let radius = &p.radius;
-        let g_acc = self.domain.gravity;
-        (
-            p.fx.par_iter_mut(),
-            p.fy.par_iter_mut(),
-            p.torque.par_iter_mut(),
-            self.contact_count.par_iter_mut(),
-            p.vx.par_iter_mut(),
-            p.vy.par_iter_mut(),
-            p.omega.par_iter_mut(),
-            p.inv_mass.par_iter(),
-            p.inv_inertia.par_iter(),
-        )
-            .into_par_iter()
+        let walls = &mut self.walls;
+        let pb = &plan.pair_bounds;
+        let gb = &plan.grain_bounds;
+        let wb = &plan.wall_bounds;
+        let jobs = (
+            split_by(&mut history[..], pb),
+            split_by(&mut force[..], pb),
+            split_by(&mut fx[..], gb),
+            split_by(&mut fy[..], gb),
+            split_by(&mut torque[..], gb),
+            split_by(&mut self.contact_count[..], gb),
+            split_by(&mut walls.history[..], wb),
+            split_by(&mut walls.force[..], wb),
+        );
+        let is_late = &plan.is_late;
+        let wall_keys = &walls.keys;
+        jobs.into_par_iter()
+            .zip(self.deferred.par_iter_mut())
             .enumerate()
-            .with_min_len(MIN_CHUNK)
-            .for_each(|(g, (fxg, fyg, tg, cg, vx, vy, w, im, ii))| {
-                let (mut fx, mut fy, mut t, mut c) = match ranges.get(owner[g] as usize) {
-                    Some(a) => {
-                        let k = g - a.lo;
-                        (a.fx[k], a.fy[k], a.torque[k], a.count[k])
-                    }
-                    None => (0.0, 0.0, 0.0, 0),
-                };
-                // the floor contact last: the floor is j with n = (0, −1), so the force
-                // on the grain is −(F_n n + F_t t)
-                if let Some(f) = floor.get(slot[g] as usize) {
-                    if f.active() {
-                        fx += f.ft * f.ny;
-                        fy -= f.fn_ * f.ny;
-                        t -= (radius[g] - f.overlap) * f.ft;
-                        c += 1;
-                    }
+            .for_each(|(t, ((h, f, bfx, bfy, btq, bc, wh, wf), deferred))| {
+                let lo = gb[t];
+                bfx.fill(0.0);
+                bfy.fill(0.0);
+                btq.fill(0.0);
+                bc.fill(0);
+                deferred.clear();
+                let k = &keys[pb[t]..pb[t + 1]];
+                let mut sc = Box::<ChunkScratch>::default();
+                for ((kc, hc), fc) in k
+                    .chunks(FORCE_CHUNK)
+                    .zip(h.chunks_mut(FORCE_CHUNK))
+                    .zip(f.chunks_mut(FORCE_CHUNK))
+                {
+                    pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut sc, dt);
+                    scatter(lo, kin.radius, kc, fc, (bfx, bfy, btq, bc), deferred);
                 }
-                *fxg = fx;
-                *fyg = fy;
-                *tg = t;
-                *cg = c;
-                if let Some(h) = kick {
-                    // as kick()
-                    if *im > 0.0 {
-                        *vx += h * fx * im;
-                        *vy += h * (fy * im - g_acc);
-                        *w += h * t * ii;
+                if let Some(wp) = wp {
+                    let wk = &wall_keys[wb[t]..wb[t + 1]];
+                    for ((&i, h), f) in wk.iter().zip(wh.iter_mut()).zip(wf.iter_mut()) {
+                        let i = i as usize;
+                        *f = wall_force(&law, &kin, s, &wp, i, h, dt);
+                        if !is_late[i] {
+                            let k = i - lo;
+                            add_floor(
+                                (&mut bfx[k], &mut bfy[k], &mut btq[k], &mut bc[k]),
+                                kin.radius[i],
+                                f,
+                            );
+                        }
                     }
                 }
             });
+        // the deferred contributions in range order, then the late grains' floor contacts
+        let p = &mut self.particles;
+        for t in 1..r {
+            for e in &self.deferred[t] {
+                let g = e.grain as usize;
+                if e.plus {
+                    p.fx[g] += e.ax;
+                    p.fy[g] += e.ay;
+                } else {
+                    p.fx[g] -= e.ax;
+                    p.fy[g] -= e.ay;
+                }
+                p.torque[g] -= e.torque;
+                self.contact_count[g] += 1;
+            }
+        }
+        if self.wall_pair.is_some() {
+            for &g in &self.plan.late {
+                let g = g as usize;
+                if let Some(f) = self.walls.force.get(self.floor_slot[g] as usize) {
+                    add_floor(
+                        (
+                            &mut p.fx[g],
+                            &mut p.fy[g],
+                            &mut p.torque[g],
+                            &mut self.contact_count[g],
+                        ),
+                        p.radius[g],
+                        f,
+                    );
+                }
+            }
+        }
     }
 
     /// Contacts (grain–grain and floor) of each grain at the last evaluation.
@@ -756,8 +824,8 @@ impl<L: TangentialLaw> World<L> {
     }
 }
 
-/// A grain's contribution from a pair, kept to be added after the sums of the
-/// ranges before (the grain's owner and any between).
+/// A grain's contribution from a pair, kept to be added after the forces of the
+/// ranges before (the grain's block and any between).
 #[derive(Clone, Copy, Debug)]
 struct Deferred {
     grain: u32,
@@ -769,77 +837,110 @@ struct Deferred {
     torque: f64,
 }
 
-/// The sums of one range of pairs over the grains it owns, indexed from `lo` (the
-/// first grain of its first pair), and its contributions to grains it does not own.
+/// How the parallel force loop cuts its work, fixed between neighbour rebuilds.
+///
+/// The pairs, sorted, are cut into `ranges` contiguous ranges of whole chunks of
+/// equal length; the grains into as many contiguous blocks, block t being the
+/// grains g whose every later grain g' ≥ g has its first pair in range t or after
+/// (so the block of a grain never comes after the range of its first pair, and no
+/// range before t has a pair with a grain of block t). Range t writes the force
+/// sums of its block; its contributions to grains of earlier blocks are deferred
+/// and added after the parallel loop in range order. Each grain's sum therefore
+/// starts from zero in its block and adds its pairs in pair order, then its floor
+/// contact, as the serial loop does. A grain is late when a range after its block
+/// has one of its pairs: its floor contact waits for the deferred sums.
 #[derive(Clone, Debug, Default)]
-struct RangeSums {
+struct BlockPlan {
+    /// Ranges planned for; 0 when the plan must be made again.
+    ranges: usize,
+    /// Pairs, floor contacts and grains planned for.
+    pairs: usize,
+    walls: usize,
+    grains: usize,
+    /// Range t is the pairs pair_bounds[t]..pair_bounds[t + 1].
+    pair_bounds: Vec<usize>,
+    /// Block t is the grains grain_bounds[t]..grain_bounds[t + 1].
+    grain_bounds: Vec<usize>,
+    /// The floor contacts of block t are wall_bounds[t]..wall_bounds[t + 1].
+    wall_bounds: Vec<usize>,
+    /// The late grains, in increasing order, and a flag per grain.
+    late: Vec<u32>,
+    is_late: Vec<bool>,
+}
+
+/// `v` cut at `bounds` (bounds[0] = 0, increasing, the last at most `v.len()`).
+fn split_by<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
+    let mut out = Vec::with_capacity(bounds.len().saturating_sub(1));
+    for w in bounds.windows(2) {
+        let (a, b) = std::mem::take(&mut v).split_at_mut(w[1] - w[0]);
+        out.push(a);
+        v = b;
+    }
+    out
+}
+
+/// Adds the forces of consecutive pairs to the sums of the block of grains that
+/// starts at `lo` (on j F_n n + F_t t with t = (−n_y, n_x), on i its opposite,
+/// torques −(R − α/2) F_t), in pair order; contributions to grains before `lo`
+/// are deferred.
+fn scatter(
     lo: usize,
-    fx: Vec<f64>,
-    fy: Vec<f64>,
-    torque: Vec<f64>,
-    count: Vec<u32>,
-    deferred: Vec<Deferred>,
-}
-
-impl RangeSums {
-    /// Empties the sums for the grains the pairs `keys` can reach.
-    fn reset(&mut self, keys: &[(u32, u32)]) {
-        let lo = keys.first().map_or(0, |k| k.0 as usize);
-        let hi = keys.iter().map(|k| k.1 as usize + 1).max().unwrap_or(lo);
-        let len = hi.saturating_sub(lo);
-        self.lo = lo;
-        for v in [&mut self.fx, &mut self.fy, &mut self.torque] {
-            v.clear();
-            v.resize(len, 0.0);
+    radius: &[f64],
+    keys: &[(u32, u32)],
+    force: &[PairForce],
+    (fx, fy, torque, count): (&mut [f64], &mut [f64], &mut [f64], &mut [u32]),
+    deferred: &mut Vec<Deferred>,
+) {
+    for (&(i, j), f) in keys.iter().zip(force) {
+        if !f.active() {
+            continue;
         }
-        self.count.clear();
-        self.count.resize(len, 0);
-        self.deferred.clear();
-    }
-
-    /// Adds the forces of consecutive pairs to the grains owned by range `me` (on j
-    /// F_n n + F_t t with t = (−n_y, n_x), on i its opposite, torques −(R − α/2) F_t),
-    /// in pair order; contributions to other grains are deferred.
-    fn scatter(
-        &mut self,
-        radius: &[f64],
-        owner: &[u32],
-        me: u32,
-        keys: &[(u32, u32)],
-        force: &[PairForce],
-    ) {
-        for (&(i, j), f) in keys.iter().zip(force) {
-            if !f.active() {
-                continue;
-            }
-            let (i, j) = (i as usize, j as usize);
-            let ax = f.fn_ * f.nx - f.ft * f.ny;
-            let ay = f.fn_ * f.ny + f.ft * f.nx;
-            let half = 0.5 * f.overlap;
-            let ti = (radius[i] - half) * f.ft;
-            let tj = (radius[j] - half) * f.ft;
-            for (g, plus, tq) in [(j, true, tj), (i, false, ti)] {
-                if owner[g] == me {
-                    let k = g - self.lo;
-                    if plus {
-                        self.fx[k] += ax;
-                        self.fy[k] += ay;
-                    } else {
-                        self.fx[k] -= ax;
-                        self.fy[k] -= ay;
-                    }
-                    self.torque[k] -= tq;
-                    self.count[k] += 1;
+        let (i, j) = (i as usize, j as usize);
+        let ax = f.fn_ * f.nx - f.ft * f.ny;
+        let ay = f.fn_ * f.ny + f.ft * f.nx;
+        let half = 0.5 * f.overlap;
+        let ti = (radius[i] - half) * f.ft;
+        let tj = (radius[j] - half) * f.ft;
+        for (g, plus, tq) in [(j, true, tj), (i, false, ti)] {
+            if g >= lo {
+                let k = g - lo;
+                if plus {
+                    fx[k] += ax;
+                    fy[k] += ay;
                 } else {
-                    self.deferred.push(Deferred {
-                        grain: g as u32,
-                        plus,
-                        ax,
-                        ay,
-                        torque: tq,
-                    });
+                    fx[k] -= ax;
+                    fy[k] -= ay;
                 }
+                torque[k] -= tq;
+                count[k] += 1;
+            } else {
+                deferred.push(Deferred {
+                    grain: g as u32,
+                    plus,
+                    ax,
+                    ay,
+                    torque: tq,
+                });
             }
         }
     }
 }
+
+/// Adds a grain's floor contact to its sums: the floor is j with n = (0, −1), so
+/// the force on the grain is −(F_n n + F_t t) and its torque −(R − α) F_t.
+#[inline]
+fn add_floor(
+    (fx, fy, torque, count): (&mut f64, &mut f64, &mut f64, &mut u32),
+    radius: f64,
+    f: &PairForce,
+) {
+    if f.active() {
+        *fx += f.ft * f.ny;
+        *fy -= f.fn_ * f.ny;
+        *torque -= (radius - f.overlap) * f.ft;
+        *count += 1;
+    }
+}
+
+#[cfg(test)]
+mod thread_tests;

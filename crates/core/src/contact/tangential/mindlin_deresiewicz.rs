@@ -67,7 +67,7 @@ impl TangentialLaw for MindlinDeresiewicz {
     const NAME: &'static str = "mindlin-deresiewicz";
 
     /// The scheme branch by branch (the fastest form contact by contact); the
-    /// batch update runs the branch-free [`advance`] instead, with the same bits.
+    /// batch update runs the branch-free `advance` instead, with the same bits.
     #[inline]
     fn update(&self, h: &mut MdHistory, input: &TangentialInput) -> TangentialForce {
         let n = input.normal_force;

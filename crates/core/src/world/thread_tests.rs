@@ -1,0 +1,144 @@
+//! The parallel force loop against the serial one: same bits on any thread count
+//! and for any split of a run into `advance` calls, on piles whose grain order
+//! makes the block plan defer many contributions, floor contacts included.
+
+use super::*;
+use crate::deposit;
+use crate::{GrainInit, Material, MindlinDeresiewicz};
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+
+const D: f64 = 2.5e-3;
+
+/// 900 grains packed close above a flat floor with random velocities; `shuffle` scrambles the
+/// grain order (so that the pairs of a grain spread over every range).
+fn world(shuffle: bool) -> World<MindlinDeresiewicz> {
+    let width = 30.0 * D;
+    // a lattice 2.5 % wider than a grain, the lowest row just above the floor
+    let mut g: Vec<GrainInit> = deposit::lattice(900, 0.82 * D, width, -0.01 * D, 0.01, 3);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+    for x in &mut g {
+        x.radius = 0.5 * D;
+        x.vx = 0.3 * rng.random_range(-1.0..1.0);
+        x.vy = 0.3 * rng.random_range(-1.0..1.0) - 0.2;
+        x.omega = 0.3 / x.radius * rng.random_range(-1.0..1.0);
+    }
+    if shuffle {
+        g.shuffle(&mut rng);
+    }
+    let m = Material {
+        friction: 0.5,
+        ..Material::PAPER_SAND
+    };
+    let settings = Settings {
+        dt: 0.2 * crate::timestep::rayleigh_time(0.5 * D, &m),
+        skin: 0.1 * D,
+        damping: NormalDamping::from_restitution(0.5),
+        tangential_damping: 0.0,
+        material: m,
+    };
+    let domain = Domain {
+        width: Some(width),
+        floor: Floor::Flat(m),
+        gravity: 9.81,
+    };
+    World::new(
+        MindlinDeresiewicz,
+        domain,
+        settings,
+        Particles::from_grains(&g, 2650.0),
+    )
+}
+
+fn in_pool<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("thread pool")
+        .install(f)
+}
+
+/// Every bit of the grain state, forces and contact table.
+fn bits(w: &World<MindlinDeresiewicz>) -> Vec<u64> {
+    let p = &w.particles;
+    let mut out: Vec<u64> = [&p.x, &p.y, &p.vx, &p.vy, &p.omega, &p.fx, &p.fy, &p.torque]
+        .iter()
+        .flat_map(|c| c.iter().map(|v| v.to_bits()))
+        .collect();
+    for f in w.pairs.force.iter().chain(&w.walls.force) {
+        out.extend([f.fn_, f.ft, f.overlap].map(f64::to_bits));
+    }
+    for h in w.pairs.history.iter().chain(&w.walls.history) {
+        // Debug prints each f64 so that it reads back to the same bits
+        out.extend(format!("{h:?}").bytes().map(u64::from));
+    }
+    out.extend(w.contact_counts().iter().map(|&c| u64::from(c)));
+    out
+}
+
+fn check(shuffle: bool) {
+    const STEPS: u64 = 600;
+    let reference = in_pool(1, || {
+        let mut w = world(shuffle);
+        for _ in 0..STEPS {
+            w.step();
+        }
+        w
+    });
+    assert!(
+        reference.pairs.active_count() > 200,
+        "the grains must collide: {} contacts",
+        reference.pairs.active_count()
+    );
+    let floor = reference.walls.force.iter().filter(|f| f.active()).count();
+    assert!(floor > 10, "grains must rest on the floor: {floor}");
+    assert!(
+        reference.pairs.keys.len() >= 3 * FORCE_CHUNK,
+        "three ranges need three chunks"
+    );
+    let want = bits(&reference);
+    for (threads, splits) in [
+        (2, vec![STEPS]),
+        (3, vec![1, 250, 349]),
+        (2, vec![STEPS / 2; 2]),
+    ] {
+        let (got, late_on_floor) = in_pool(threads, || {
+            let mut w = world(shuffle);
+            for &k in &splits {
+                w.advance(k);
+            }
+            let late_on_floor = w
+                .plan
+                .late
+                .iter()
+                .filter(|&&g| {
+                    w.walls
+                        .force
+                        .get(w.floor_slot[g as usize] as usize)
+                        .is_some_and(|f| f.active())
+                })
+                .count();
+            (bits(&w), late_on_floor)
+        });
+        assert!(
+            got == want,
+            "{threads} threads, steps {splits:?}: state differs from 1 thread"
+        );
+        if shuffle {
+            assert!(
+                late_on_floor > 0,
+                "the shuffled pile must have late grains on the floor"
+            );
+        }
+    }
+}
+
+#[test]
+fn same_bits_on_any_thread_count() {
+    check(false);
+}
+
+#[test]
+fn same_bits_when_every_grain_is_spread_over_the_ranges() {
+    check(true);
+}
