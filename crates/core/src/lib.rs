@@ -11,6 +11,7 @@
 pub mod contact;
 pub mod deposit;
 pub mod domain;
+mod integrate;
 pub mod material;
 pub mod neighbor;
 mod pair_kernel;

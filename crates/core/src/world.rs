@@ -29,6 +29,7 @@ use crate::contact::damping::NormalDamping;
 use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
 use crate::domain::{Domain, Floor};
+use crate::integrate::{kick_drift, GrainRun, KickDrift};
 use crate::material::{Material, PairParams};
 use crate::neighbor::CellGrid;
 use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, Kinematics, FORCE_CHUNK};
@@ -177,8 +178,8 @@ pub struct World<L: TangentialLaw> {
     incidence: Vec<u32>,
     /// How the pairs and grains are cut into ranges for the parallel force loop.
     plan: BlockPlan,
-    /// Per range, its contributions to grains of earlier blocks (scratch).
-    deferred: Vec<Vec<Deferred>>,
+    /// Per range, its outliers' sums and deferred contributions (scratch).
+    scratch: Vec<RangeScratch>,
     /// Index of each grain's floor contact in `walls`, or `u32::MAX` (rebuilt with the incidence).
     floor_slot: Vec<u32>,
 }
@@ -241,7 +242,7 @@ impl<L: TangentialLaw> World<L> {
             incidence: Vec::new(),
             floor_slot: Vec::new(),
             plan: BlockPlan::default(),
-            deferred: Vec::new(),
+            scratch: Vec::new(),
         }
     }
 
@@ -405,45 +406,31 @@ impl<L: TangentialLaw> World<L> {
             self.drift(dt);
             return true;
         }
-        #[allow(clippy::too_many_arguments)]
-        let pass = |x: &mut [f64],
-                    y: &mut [f64],
-                    vx: &mut [f64],
-                    vy: &mut [f64],
-                    w: &mut [f64],
-                    (fx, fy, t): (&[f64], &[f64], &[f64]),
-                    (im, ii): (&[f64], &[f64]),
-                    (rx, ry): (&[f64], &[f64])| {
-            let mut moved = false;
-            for k in 0..x.len() {
-                if im[k] > 0.0 {
-                    if pending {
-                        vx[k] += h * fx[k] * im[k];
-                        vy[k] += h * (fy[k] * im[k] - g);
-                        w[k] += h * t[k] * ii[k];
-                    }
-                    vx[k] += h * fx[k] * im[k];
-                    vy[k] += h * (fy[k] * im[k] - g);
-                    w[k] += h * t[k] * ii[k];
-                    x[k] = d.wrap_x(x[k] + dt * vx[k]);
-                    y[k] += dt * vy[k];
-                }
-                let ex = d.min_image_dx(x[k] - rx[k]);
-                let ey = y[k] - ry[k];
-                moved |= ex * ex + ey * ey > lim;
-            }
-            moved
+        let k = KickDrift {
+            h,
+            dt,
+            gravity: g,
+            limit: lim,
+            pending,
         };
         if rayon::current_num_threads() == 1 {
-            return pass(
-                &mut p.x,
-                &mut p.y,
-                &mut p.vx,
-                &mut p.vy,
-                &mut p.omega,
-                (&p.fx, &p.fy, &p.torque),
-                (&p.inv_mass, &p.inv_inertia),
-                (&self.ref_x, &self.ref_y),
+            return kick_drift(
+                GrainRun {
+                    x: &mut p.x,
+                    y: &mut p.y,
+                    vx: &mut p.vx,
+                    vy: &mut p.vy,
+                    omega: &mut p.omega,
+                    fx: &p.fx,
+                    fy: &p.fy,
+                    torque: &p.torque,
+                    inv_mass: &p.inv_mass,
+                    inv_inertia: &p.inv_inertia,
+                    ref_x: &self.ref_x,
+                    ref_y: &self.ref_y,
+                },
+                &k,
+                &d,
             );
         }
         let c = MIN_CHUNK;
@@ -462,9 +449,28 @@ impl<L: TangentialLaw> World<L> {
             self.ref_y.par_chunks(c),
         )
             .into_par_iter()
-            .map(|(x, y, vx, vy, w, fx, fy, t, im, ii, rx, ry)| {
-                pass(x, y, vx, vy, w, (fx, fy, t), (im, ii), (rx, ry))
-            })
+            .map(
+                |(x, y, vx, vy, omega, fx, fy, torque, inv_mass, inv_inertia, ref_x, ref_y)| {
+                    kick_drift(
+                        GrainRun {
+                            x,
+                            y,
+                            vx,
+                            vy,
+                            omega,
+                            fx,
+                            fy,
+                            torque,
+                            inv_mass,
+                            inv_inertia,
+                            ref_x,
+                            ref_y,
+                        },
+                        &k,
+                        &d,
+                    )
+                },
+            )
             .reduce(|| false, |a, b| a || b)
     }
 
@@ -502,8 +508,7 @@ impl<L: TangentialLaw> World<L> {
     }
 
     /// Cuts the pairs into `r` contiguous ranges of whole chunks and the grains into
-    /// `r` contiguous blocks such that no range before t touches a grain of block t
-    /// (see [`BlockPlan`]).
+    /// `r` contiguous blocks, and finds each grain's owning range (see [`BlockPlan`]).
     fn plan_blocks(&mut self, r: usize) {
         let keys = &self.pairs.keys;
         let n = self.particles.len();
@@ -512,38 +517,53 @@ impl<L: TangentialLaw> World<L> {
         plan.pair_bounds.clear();
         plan.pair_bounds
             .extend((0..=r).map(|t| ((t * nchunks / r) * FORCE_CHUNK).min(keys.len())));
-        let range_of = |k: u32| plan.pair_bounds.partition_point(|&b| b <= k as usize) - 1;
-        let (start, inc) = (&self.incidence_start, &self.incidence);
-        // block(g) = min over g' ≥ g of the range of g''s first pair: non-decreasing
-        // in g, and never after the range of g's first pair
-        let mut block = vec![0u32; n];
-        let mut run = r - 1;
-        for g in (0..n).rev() {
-            if start[g] < start[g + 1] {
-                run = run.min(range_of(inc[start[g] as usize] >> 1));
-            }
-            block[g] = run as u32;
-        }
+        let pb = &plan.pair_bounds;
+        let range_of = |k: u32| pb.partition_point(|&b| b <= k as usize) - 1;
+        // block t starts at the first grain of range t's first pair
         plan.grain_bounds.clear();
-        plan.grain_bounds
-            .extend((0..=r).map(|t| block.partition_point(|&b| (b as usize) < t)));
-        plan.grain_bounds[r] = n;
-        // a grain is late when a range after its block has one of its pairs
+        plan.grain_bounds.push(0);
+        for t in 1..r {
+            let g = keys.get(pb[t]).map_or(n, |k| k.0 as usize);
+            let prev = plan.grain_bounds[t - 1];
+            plan.grain_bounds.push(g.max(prev));
+        }
+        plan.grain_bounds.push(n);
+        let gb = &plan.grain_bounds;
+        let (start, inc) = (&self.incidence_start, &self.incidence);
+        plan.owner.clear();
+        plan.slot.clear();
+        plan.slot.resize(n, u32::MAX);
+        plan.outliers.clear();
+        plan.outliers.resize_with(r, Vec::new);
         plan.late.clear();
-        plan.late.extend((0..n).filter_map(|g| {
-            let (a, b) = (start[g] as usize, start[g + 1] as usize);
-            (a < b && range_of(inc[b - 1] >> 1) > block[g] as usize).then_some(g as u32)
-        }));
         plan.is_late.clear();
         plan.is_late.resize(n, false);
-        for &g in &plan.late {
-            plan.is_late[g as usize] = true;
+        let mut block = 0;
+        for g in 0..n {
+            while g >= gb[block + 1] {
+                block += 1;
+            }
+            let (a, b) = (start[g] as usize, start[g + 1] as usize);
+            if a == b {
+                plan.owner.push(u32::MAX);
+                continue;
+            }
+            let owner = range_of(inc[a] >> 1);
+            plan.owner.push(owner as u32);
+            let outlier = owner != block;
+            if outlier {
+                plan.slot[g] = plan.outliers[owner].len() as u32;
+                plan.outliers[owner].push(g as u32);
+            }
+            if outlier || range_of(inc[b - 1] >> 1) > owner {
+                plan.late.push(g as u32);
+                plan.is_late[g] = true;
+            }
         }
         let walls = &self.walls.keys;
         plan.wall_bounds.clear();
         plan.wall_bounds.extend(
-            plan.grain_bounds
-                .iter()
+            gb.iter()
                 .map(|&g| walls.partition_point(|&w| (w as usize) < g)),
         );
         plan.ranges = r;
@@ -554,10 +574,12 @@ impl<L: TangentialLaw> World<L> {
 
     /// The forces of every pair and floor contact and their sums per grain, in one
     /// parallel region: range t computes its chunks of pairs and scatters each
-    /// while in cache straight into the force columns of its block of grains,
-    /// deferring its contributions to grains of earlier blocks, then computes the
-    /// floor contacts of its block; the deferred contributions are then added range
-    /// by range, in pair order. Per grain this is the serial order of additions
+    /// while in cache into the grains it owns — straight into the force columns
+    /// for those of its block, into its side sums for its outliers — and defers
+    /// its contributions to grains owned by earlier ranges; then it computes the
+    /// floor contacts of its block. After the loop the side sums are copied out
+    /// and the deferred contributions added range by range, then the late grains
+    /// take their floor contacts. Per grain this is the serial order of additions
     /// (pairs in order, the floor last), so the bits do not depend on the thread
     /// count.
     fn forces(&mut self, dt: f64) {
@@ -580,7 +602,7 @@ impl<L: TangentialLaw> World<L> {
             self.fill_floor_slots();
         }
         self.contact_count.resize(n, 0);
-        self.deferred.resize_with(r, Vec::new);
+        self.scratch.resize_with(r, RangeScratch::default);
         let law = self.law;
         let d = &self.domain;
         let s = &self.settings;
@@ -630,35 +652,43 @@ impl<L: TangentialLaw> World<L> {
             split_by(&mut walls.history[..], wb),
             split_by(&mut walls.force[..], wb),
         );
-        let is_late = &plan.is_late;
         let wall_keys = &walls.keys;
         jobs.into_par_iter()
-            .zip(self.deferred.par_iter_mut())
+            .zip(self.scratch.par_iter_mut())
             .enumerate()
-            .for_each(|(t, ((h, f, bfx, bfy, btq, bc, wh, wf), deferred))| {
-                let lo = gb[t];
+            .for_each(|(t, ((h, f, bfx, bfy, btq, bc, wh, wf), sc))| {
                 bfx.fill(0.0);
                 bfy.fill(0.0);
                 btq.fill(0.0);
                 bc.fill(0);
-                deferred.clear();
+                sc.reset(plan.outliers[t].len());
+                let mut sums = Sums {
+                    me: t as u32,
+                    lo: gb[t],
+                    owner: &plan.owner,
+                    slot: &plan.slot,
+                    block: (bfx, bfy, btq, bc),
+                    side: &mut sc.side,
+                    deferred: &mut sc.deferred,
+                };
                 let k = &keys[pb[t]..pb[t + 1]];
-                let mut sc = Box::<ChunkScratch>::default();
+                let mut chunk = Box::<ChunkScratch>::default();
                 for ((kc, hc), fc) in k
                     .chunks(FORCE_CHUNK)
                     .zip(h.chunks_mut(FORCE_CHUNK))
                     .zip(f.chunks_mut(FORCE_CHUNK))
                 {
-                    pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut sc, dt);
-                    scatter(lo, kin.radius, kc, fc, (bfx, bfy, btq, bc), deferred);
+                    pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
+                    sums.scatter(kin.radius, kc, fc);
                 }
                 if let Some(wp) = wp {
                     let wk = &wall_keys[wb[t]..wb[t + 1]];
+                    let (bfx, bfy, btq, bc) = sums.block;
                     for ((&i, h), f) in wk.iter().zip(wh.iter_mut()).zip(wf.iter_mut()) {
                         let i = i as usize;
                         *f = wall_force(&law, &kin, s, &wp, i, h, dt);
-                        if !is_late[i] {
-                            let k = i - lo;
+                        if !plan.is_late[i] {
+                            let k = i - gb[t];
                             add_floor(
                                 (&mut bfx[k], &mut bfy[k], &mut btq[k], &mut bc[k]),
                                 kin.radius[i],
@@ -668,10 +698,21 @@ impl<L: TangentialLaw> World<L> {
                     }
                 }
             });
-        // the deferred contributions in range order, then the late grains' floor contacts
+        // the outliers' sums from their owners, the deferred contributions in range
+        // order, then the late grains' floor contacts
         let p = &mut self.particles;
-        for t in 1..r {
-            for e in &self.deferred[t] {
+        let counts = &mut self.contact_count;
+        for (sc, grains) in self.scratch.iter().zip(&self.plan.outliers) {
+            for (k, &g) in grains.iter().enumerate() {
+                let g = g as usize;
+                p.fx[g] = sc.side.fx[k];
+                p.fy[g] = sc.side.fy[k];
+                p.torque[g] = sc.side.torque[k];
+                counts[g] = sc.side.count[k];
+            }
+        }
+        for sc in &self.scratch[1..] {
+            for e in &sc.deferred {
                 let g = e.grain as usize;
                 if e.plus {
                     p.fx[g] += e.ax;
@@ -681,7 +722,7 @@ impl<L: TangentialLaw> World<L> {
                     p.fy[g] -= e.ay;
                 }
                 p.torque[g] -= e.torque;
-                self.contact_count[g] += 1;
+                counts[g] += 1;
             }
         }
         if self.wall_pair.is_some() {
@@ -689,12 +730,7 @@ impl<L: TangentialLaw> World<L> {
                 let g = g as usize;
                 if let Some(f) = self.walls.force.get(self.floor_slot[g] as usize) {
                     add_floor(
-                        (
-                            &mut p.fx[g],
-                            &mut p.fy[g],
-                            &mut p.torque[g],
-                            &mut self.contact_count[g],
-                        ),
+                        (&mut p.fx[g], &mut p.fy[g], &mut p.torque[g], &mut counts[g]),
                         p.radius[g],
                         f,
                     );
@@ -840,15 +876,16 @@ struct Deferred {
 /// How the parallel force loop cuts its work, fixed between neighbour rebuilds.
 ///
 /// The pairs, sorted, are cut into `ranges` contiguous ranges of whole chunks of
-/// equal length; the grains into as many contiguous blocks, block t being the
-/// grains g whose every later grain g' ≥ g has its first pair in range t or after
-/// (so the block of a grain never comes after the range of its first pair, and no
-/// range before t has a pair with a grain of block t). Range t writes the force
-/// sums of its block; its contributions to grains of earlier blocks are deferred
-/// and added after the parallel loop in range order. Each grain's sum therefore
-/// starts from zero in its block and adds its pairs in pair order, then its floor
-/// contact, as the serial loop does. A grain is late when a range after its block
-/// has one of its pairs: its floor contact waits for the deferred sums.
+/// equal length, and the grains into as many contiguous blocks, block t starting
+/// at the first grain of range t's first pair. A grain is owned by the range of
+/// its first pair: that range starts its sum from zero, in the force columns if
+/// the grain is in its block, else in its side sums (the grain is then an
+/// outlier: a periodic or tiled neighbour, or any grain of an unsorted pile).
+/// Later ranges defer their contributions to it; they are added after the loop
+/// in range order. Each grain's sum therefore adds its pairs in pair order, then
+/// its floor contact, as the serial loop does. A grain is late when it is an
+/// outlier or a range after its owner has one of its pairs: its floor contact
+/// waits until its sum is complete.
 #[derive(Clone, Debug, Default)]
 struct BlockPlan {
     /// Ranges planned for; 0 when the plan must be made again.
@@ -863,9 +900,115 @@ struct BlockPlan {
     grain_bounds: Vec<usize>,
     /// The floor contacts of block t are wall_bounds[t]..wall_bounds[t + 1].
     wall_bounds: Vec<usize>,
+    /// Each grain's owning range (`u32::MAX` for a grain without pairs).
+    owner: Vec<u32>,
+    /// Per range, the outliers it owns; per grain, its index there (or `u32::MAX`).
+    outliers: Vec<Vec<u32>>,
+    slot: Vec<u32>,
     /// The late grains, in increasing order, and a flag per grain.
     late: Vec<u32>,
     is_late: Vec<bool>,
+}
+
+/// Force sums of some grains, one column per quantity.
+#[derive(Clone, Debug, Default)]
+struct SideSums {
+    fx: Vec<f64>,
+    fy: Vec<f64>,
+    torque: Vec<f64>,
+    count: Vec<u32>,
+}
+
+/// Working memory of one range of the force loop.
+#[derive(Clone, Debug, Default)]
+struct RangeScratch {
+    /// The sums of the outliers the range owns.
+    side: SideSums,
+    /// Its contributions to grains owned by earlier ranges.
+    deferred: Vec<Deferred>,
+}
+
+impl RangeScratch {
+    fn reset(&mut self, outliers: usize) {
+        for v in [&mut self.side.fx, &mut self.side.fy, &mut self.side.torque] {
+            v.clear();
+            v.resize(outliers, 0.0);
+        }
+        self.side.count.clear();
+        self.side.count.resize(outliers, 0);
+        self.deferred.clear();
+    }
+}
+
+/// Where range `me` adds the forces of its pairs.
+struct Sums<'a> {
+    me: u32,
+    /// First grain of the block.
+    lo: usize,
+    owner: &'a [u32],
+    slot: &'a [u32],
+    /// fx, fy, torque and contact count of the block's grains.
+    block: (&'a mut [f64], &'a mut [f64], &'a mut [f64], &'a mut [u32]),
+    side: &'a mut SideSums,
+    deferred: &'a mut Vec<Deferred>,
+}
+
+impl Sums<'_> {
+    /// Adds the forces of consecutive pairs to the grains the range owns (on j
+    /// F_n n + F_t t with t = (−n_y, n_x), on i its opposite, torques
+    /// −(R − α/2) F_t), in pair order; contributions to other grains are deferred.
+    fn scatter(&mut self, radius: &[f64], keys: &[(u32, u32)], force: &[PairForce]) {
+        let (fx, fy, torque, count) = &mut self.block;
+        for (&(i, j), f) in keys.iter().zip(force) {
+            if !f.active() {
+                continue;
+            }
+            let (i, j) = (i as usize, j as usize);
+            let ax = f.fn_ * f.nx - f.ft * f.ny;
+            let ay = f.fn_ * f.ny + f.ft * f.nx;
+            let half = 0.5 * f.overlap;
+            let ti = (radius[i] - half) * f.ft;
+            let tj = (radius[j] - half) * f.ft;
+            for (g, plus, tq) in [(j, true, tj), (i, false, ti)] {
+                if self.owner[g] != self.me {
+                    self.deferred.push(Deferred {
+                        grain: g as u32,
+                        plus,
+                        ax,
+                        ay,
+                        torque: tq,
+                    });
+                    continue;
+                }
+                let (sx, sy, st, sc) = match fx.get_mut(g.wrapping_sub(self.lo)) {
+                    // in the block and owned here: not an outlier
+                    Some(sx) => {
+                        let k = g - self.lo;
+                        (sx, &mut fy[k], &mut torque[k], &mut count[k])
+                    }
+                    _ => {
+                        let k = self.slot[g] as usize;
+                        let side = &mut *self.side;
+                        (
+                            &mut side.fx[k],
+                            &mut side.fy[k],
+                            &mut side.torque[k],
+                            &mut side.count[k],
+                        )
+                    }
+                };
+                if plus {
+                    *sx += ax;
+                    *sy += ay;
+                } else {
+                    *sx -= ax;
+                    *sy -= ay;
+                }
+                *st -= tq;
+                *sc += 1;
+            }
+        }
+    }
 }
 
 /// `v` cut at `bounds` (bounds[0] = 0, increasing, the last at most `v.len()`).
@@ -877,53 +1020,6 @@ fn split_by<'a, T>(mut v: &'a mut [T], bounds: &[usize]) -> Vec<&'a mut [T]> {
         v = b;
     }
     out
-}
-
-/// Adds the forces of consecutive pairs to the sums of the block of grains that
-/// starts at `lo` (on j F_n n + F_t t with t = (−n_y, n_x), on i its opposite,
-/// torques −(R − α/2) F_t), in pair order; contributions to grains before `lo`
-/// are deferred.
-fn scatter(
-    lo: usize,
-    radius: &[f64],
-    keys: &[(u32, u32)],
-    force: &[PairForce],
-    (fx, fy, torque, count): (&mut [f64], &mut [f64], &mut [f64], &mut [u32]),
-    deferred: &mut Vec<Deferred>,
-) {
-    for (&(i, j), f) in keys.iter().zip(force) {
-        if !f.active() {
-            continue;
-        }
-        let (i, j) = (i as usize, j as usize);
-        let ax = f.fn_ * f.nx - f.ft * f.ny;
-        let ay = f.fn_ * f.ny + f.ft * f.nx;
-        let half = 0.5 * f.overlap;
-        let ti = (radius[i] - half) * f.ft;
-        let tj = (radius[j] - half) * f.ft;
-        for (g, plus, tq) in [(j, true, tj), (i, false, ti)] {
-            if g >= lo {
-                let k = g - lo;
-                if plus {
-                    fx[k] += ax;
-                    fy[k] += ay;
-                } else {
-                    fx[k] -= ax;
-                    fy[k] -= ay;
-                }
-                torque[k] -= tq;
-                count[k] += 1;
-            } else {
-                deferred.push(Deferred {
-                    grain: g as u32,
-                    plus,
-                    ax,
-                    ay,
-                    torque: tq,
-                });
-            }
-        }
-    }
 }
 
 /// Adds a grain's floor contact to its sums: the floor is j with n = (0, −1), so

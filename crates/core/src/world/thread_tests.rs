@@ -102,7 +102,7 @@ fn check(shuffle: bool) {
         (3, vec![1, 250, 349]),
         (2, vec![STEPS / 2; 2]),
     ] {
-        let (got, late_on_floor) = in_pool(threads, || {
+        let (got, late_on_floor, outliers) = in_pool(threads, || {
             let mut w = world(shuffle);
             for &k in &splits {
                 w.advance(k);
@@ -118,7 +118,8 @@ fn check(shuffle: bool) {
                         .is_some_and(|f| f.active())
                 })
                 .count();
-            (bits(&w), late_on_floor)
+            let outliers: usize = w.plan.outliers.iter().map(Vec::len).sum();
+            (bits(&w), late_on_floor, outliers)
         });
         assert!(
             got == want,
@@ -129,6 +130,7 @@ fn check(shuffle: bool) {
                 late_on_floor > 0,
                 "the shuffled pile must have late grains on the floor"
             );
+            assert!(outliers > 0, "the shuffled pile must have outliers");
         }
     }
 }
