@@ -522,9 +522,9 @@ impl<L: TangentialLaw> World<L> {
         // block t starts at the first grain of range t's first pair
         plan.grain_bounds.clear();
         plan.grain_bounds.push(0);
-        for t in 1..r {
-            let g = keys.get(pb[t]).map_or(n, |k| k.0 as usize);
-            let prev = plan.grain_bounds[t - 1];
+        for &b in &pb[1..r] {
+            let g = keys.get(b).map_or(n, |k| k.0 as usize);
+            let prev = plan.grain_bounds[plan.grain_bounds.len() - 1];
             plan.grain_bounds.push(g.max(prev));
         }
         plan.grain_bounds.push(n);
