@@ -487,24 +487,30 @@ impl<L: TangentialLaw> World<L> {
     /// is observable.
     pub fn advance(&mut self, steps: u64) {
         let dt = self.settings.dt;
-        for s in 0..steps {
-            // the previous step's second half kick, still pending
-            let pending = s > 0;
-            if self.kick_drift(0.5 * dt, dt, pending) {
-                self.rebuild();
+        // the steps run on a worker thread of the pool, so that each parallel
+        // region below is a cheap join rather than a job injected from outside
+        // and waited for on a lock
+        rayon::scope(|_| {
+            for s in 0..steps {
+                // the previous step's second half kick, still pending
+                let pending = s > 0;
+                if self.kick_drift(0.5 * dt, dt, pending) {
+                    self.rebuild();
+                }
+                // only the last step's pair forces can be observed
+                self.forces(dt, s + 1 == steps);
+                self.step += 1;
             }
-            self.forces(dt);
-            self.step += 1;
-        }
-        if steps > 0 {
-            self.kick(0.5 * dt);
-        }
+            if steps > 0 {
+                self.kick(0.5 * dt);
+            }
+        });
     }
 
     /// Evaluates every contact force with tangential increments Δδ = v_t `dt`,
     /// then reduces them per grain in a fixed order.
     pub fn compute_forces(&mut self, dt: f64) {
-        self.forces(dt);
+        self.forces(dt, true);
     }
 
     /// Cuts the pairs into `r` contiguous ranges of whole chunks and the grains into
@@ -582,7 +588,13 @@ impl<L: TangentialLaw> World<L> {
     /// take their floor contacts. Per grain this is the serial order of additions
     /// (pairs in order, the floor last), so the bits do not depend on the thread
     /// count.
-    fn forces(&mut self, dt: f64) {
+    ///
+    /// With `record` false the pairs' force records are kept only while their
+    /// chunk is scattered, not written to the contact table (whose `force` then
+    /// holds those of an earlier evaluation): in a run of steps only the last
+    /// step's are observable, and writing them every step was a third of the
+    /// memory traffic of a step at 10⁶ grains.
+    fn forces(&mut self, dt: f64, record: bool) {
         let nchunks = self.pairs.keys.len().div_ceil(FORCE_CHUNK);
         let r = rayon::current_num_threads().min(nchunks).max(1);
         let n = self.particles.len();
@@ -662,14 +674,19 @@ impl<L: TangentialLaw> World<L> {
                 btq.fill(0.0);
                 bc.fill(0);
                 sc.reset(plan.outliers[t].len());
+                let RangeScratch {
+                    side,
+                    deferred,
+                    forces: local,
+                } = sc;
                 let mut sums = Sums {
                     me: t as u32,
                     lo: gb[t],
                     owner: &plan.owner,
                     slot: &plan.slot,
                     block: (bfx, bfy, btq, bc),
-                    side: &mut sc.side,
-                    deferred: &mut sc.deferred,
+                    side,
+                    deferred,
                 };
                 let k = &keys[pb[t]..pb[t + 1]];
                 let mut chunk = Box::<ChunkScratch>::default();
@@ -678,6 +695,11 @@ impl<L: TangentialLaw> World<L> {
                     .zip(h.chunks_mut(FORCE_CHUNK))
                     .zip(f.chunks_mut(FORCE_CHUNK))
                 {
+                    let fc = if record {
+                        fc
+                    } else {
+                        &mut local[..kc.len()]
+                    };
                     pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
                     sums.scatter(kin.radius, kc, fc);
                 }
@@ -926,6 +948,8 @@ struct RangeScratch {
     side: SideSums,
     /// Its contributions to grains owned by earlier ranges.
     deferred: Vec<Deferred>,
+    /// The force records of the chunk in hand when they are not recorded.
+    forces: Vec<PairForce>,
 }
 
 impl RangeScratch {
@@ -937,6 +961,7 @@ impl RangeScratch {
         self.side.count.clear();
         self.side.count.resize(outliers, 0);
         self.deferred.clear();
+        self.forces.resize(FORCE_CHUNK, PairForce::default());
     }
 }
 
