@@ -591,9 +591,8 @@ impl<L: TangentialLaw> World<L> {
     ///
     /// With `record` false the pairs' force records are kept only while their
     /// chunk is scattered, not written to the contact table (whose `force` then
-    /// holds those of an earlier evaluation): in a run of steps only the last
-    /// step's are observable, and writing them every step was a third of the
-    /// memory traffic of a step at 10⁶ grains.
+    /// holds those of an earlier evaluation), and the contact counts are not
+    /// kept: in a run of steps only the last step's are observable.
     fn forces(&mut self, dt: f64, record: bool) {
         let nchunks = self.pairs.keys.len().div_ceil(FORCE_CHUNK);
         let r = rayon::current_num_threads().min(nchunks).max(1);
@@ -672,7 +671,9 @@ impl<L: TangentialLaw> World<L> {
                 bfx.fill(0.0);
                 bfy.fill(0.0);
                 btq.fill(0.0);
-                bc.fill(0);
+                if record {
+                    bc.fill(0);
+                }
                 sc.reset(plan.outliers[t].len());
                 let RangeScratch {
                     side,
@@ -695,13 +696,13 @@ impl<L: TangentialLaw> World<L> {
                     .zip(h.chunks_mut(FORCE_CHUNK))
                     .zip(f.chunks_mut(FORCE_CHUNK))
                 {
-                    let fc = if record {
-                        fc
-                    } else {
-                        &mut local[..kc.len()]
-                    };
+                    let fc = if record { fc } else { &mut local[..kc.len()] };
                     pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
-                    sums.scatter(kin.radius, kc, fc);
+                    if record {
+                        sums.scatter::<true>(kin.radius, kc, fc);
+                    } else {
+                        sums.scatter::<false>(kin.radius, kc, fc);
+                    }
                 }
                 if let Some(wp) = wp {
                     let wk = &wall_keys[wb[t]..wb[t + 1]];
@@ -715,6 +716,7 @@ impl<L: TangentialLaw> World<L> {
                                 (&mut bfx[k], &mut bfy[k], &mut btq[k], &mut bc[k]),
                                 kin.radius[i],
                                 f,
+                                record,
                             );
                         }
                     }
@@ -744,7 +746,9 @@ impl<L: TangentialLaw> World<L> {
                     p.fy[g] -= e.ay;
                 }
                 p.torque[g] -= e.torque;
-                counts[g] += 1;
+                if record {
+                    counts[g] += 1;
+                }
             }
         }
         if self.wall_pair.is_some() {
@@ -755,6 +759,7 @@ impl<L: TangentialLaw> World<L> {
                         (&mut p.fx[g], &mut p.fy[g], &mut p.torque[g], &mut counts[g]),
                         p.radius[g],
                         f,
+                        record,
                     );
                 }
             }
@@ -982,7 +987,14 @@ impl Sums<'_> {
     /// Adds the forces of consecutive pairs to the grains the range owns (on j
     /// F_n n + F_t t with t = (−n_y, n_x), on i its opposite, torques
     /// −(R − α/2) F_t), in pair order; contributions to other grains are deferred.
-    fn scatter(&mut self, radius: &[f64], keys: &[(u32, u32)], force: &[PairForce]) {
+    /// Contact counts are kept only with `COUNT` (they are observable only after
+    /// the last step of an advance).
+    fn scatter<const COUNT: bool>(
+        &mut self,
+        radius: &[f64],
+        keys: &[(u32, u32)],
+        force: &[PairForce],
+    ) {
         let (fx, fy, torque, count) = &mut self.block;
         for (&(i, j), f) in keys.iter().zip(force) {
             if !f.active() {
@@ -1030,7 +1042,9 @@ impl Sums<'_> {
                     *sy -= ay;
                 }
                 *st -= tq;
-                *sc += 1;
+                if COUNT {
+                    *sc += 1;
+                }
             }
         }
     }
@@ -1054,12 +1068,15 @@ fn add_floor(
     (fx, fy, torque, count): (&mut f64, &mut f64, &mut f64, &mut u32),
     radius: f64,
     f: &PairForce,
+    counting: bool,
 ) {
     if f.active() {
         *fx += f.ft * f.ny;
         *fy -= f.fn_ * f.ny;
         *torque -= (radius - f.overlap) * f.ft;
-        *count += 1;
+        if counting {
+            *count += 1;
+        }
     }
 }
 
