@@ -58,36 +58,68 @@ impl<H, K> Default for ContactTable<H, K> {
 
 impl<H: Copy + Default + PartialEq, K: Copy + Ord> ContactTable<H, K> {
     /// Replaces the key list by `new_pairs` (sorted), keeping the history and
-    /// force of every key present in both lists (in place when the list is unchanged).
+    /// force of every key present in both lists. The columns are rewritten in
+    /// place (see [`merge_in_place`]), so that a rebuild of a large pile needs
+    /// little more memory than the table itself.
     pub fn merge(&mut self, new_pairs: &[K]) {
         if self.keys == new_pairs {
             return;
         }
-        let mut history = Vec::with_capacity(new_pairs.len());
-        let mut force = Vec::with_capacity(new_pairs.len());
-        let mut k = 0;
-        for key in new_pairs {
-            while k < self.keys.len() && self.keys[k] < *key {
-                k += 1;
-            }
-            if k < self.keys.len() && self.keys[k] == *key {
-                history.push(self.history[k]);
-                force.push(self.force[k]);
-            } else {
-                history.push(H::default());
-                force.push(PairForce::default());
-            }
-        }
+        merge_in_place(&self.keys, &mut self.history, new_pairs, H::default());
+        merge_in_place(&self.keys, &mut self.force, new_pairs, PairForce::default());
         self.keys.clear();
         self.keys.extend_from_slice(new_pairs);
-        self.history = history;
-        self.force = force;
     }
 
     /// Number of pairs in contact at the last evaluation.
     pub fn active_count(&self) -> usize {
         self.force.iter().filter(|f| f.active()).count()
     }
+}
+
+/// Rewrites `vals` (one value per key of `old`, both sorted) into one value per
+/// key of `new`: the old value where the key is in both lists, `fresh` where it
+/// is new. In place, front to back: an old value whose slot is overwritten
+/// before it is read waits in a queue, as long as the excess of new keys over
+/// dropped ones up to that point (small between two rebuilds of a pile).
+pub fn merge_in_place<K: Copy + Ord, T: Copy>(old: &[K], vals: &mut Vec<T>, new: &[K], fresh: T) {
+    debug_assert_eq!(old.len(), vals.len());
+    let m = old.len();
+    if new.len() > m {
+        vals.reserve_exact(new.len() - m);
+        vals.resize(new.len(), fresh);
+    }
+    // old values of indices p..saved are in the queue, in order; those from
+    // max(p, saved) on are still in place
+    let mut queue = std::collections::VecDeque::new();
+    let (mut p, mut saved) = (0, 0);
+    for (k, key) in new.iter().enumerate() {
+        while p < m && old[p] < *key {
+            if p < saved {
+                queue.pop_front();
+            }
+            p += 1;
+        }
+        let v = if p < m && old[p] == *key {
+            let v = if p < saved {
+                queue.pop_front().unwrap_or(fresh)
+            } else {
+                vals[p]
+            };
+            p += 1;
+            v
+        } else {
+            fresh
+        };
+        saved = saved.max(p);
+        // the old value in slot k is still to be read: keep it
+        if k < m && k >= saved {
+            queue.push_back(vals[k]);
+            saved = k + 1;
+        }
+        vals[k] = v;
+    }
+    vals.truncate(new.len());
 }
 
 #[cfg(test)]
@@ -104,5 +136,29 @@ mod tests {
         t.merge(&[(0, 1), (1, 2), (2, 5), (3, 4)]);
         assert_eq!(t.keys, vec![(0, 1), (1, 2), (2, 5), (3, 4)]);
         assert_eq!(t.history, vec![7, 0, 9, 0]);
+    }
+
+    /// The in-place merge against a plain two-list merge, on random key sets
+    /// (insertions and drops anywhere, the front included).
+    #[test]
+    fn merge_in_place_matches_copying_merge() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        for _ in 0..2000 {
+            let universe = rng.random_range(1..60u32);
+            let pick = |rng: &mut rand_chacha::ChaCha8Rng, p: f64| -> Vec<u32> {
+                (0..universe).filter(|_| rng.random_bool(p)).collect()
+            };
+            let (po, pn) = (rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+            let old = pick(&mut rng, po);
+            let new = pick(&mut rng, pn);
+            let mut vals: Vec<u64> = old.iter().map(|&k| 1000 + u64::from(k)).collect();
+            let want: Vec<u64> = new
+                .iter()
+                .map(|k| old.binary_search(k).map_or(0, |_| 1000 + u64::from(*k)))
+                .collect();
+            merge_in_place(&old, &mut vals, &new, 0);
+            assert_eq!(vals, want, "old {old:?} new {new:?}");
+        }
     }
 }
