@@ -212,20 +212,14 @@ impl From<Lane> for MdHistory {
             t_star: l.t_star,
             t_2star: l.t_2star,
             normal_prev: l.normal_prev,
-            branch: if l.branch == 1.0 {
-                Branch::Unloading
-            } else if l.branch == 2.0 {
-                Branch::Reloading
-            } else {
-                Branch::Loading
+            // a lane holds exactly 0, 1 or 2 and −1, 0 or +1: float-to-int casts
+            // (which saturate and send NaN to 0) read them without compares
+            branch: match l.branch as u8 {
+                1 => Branch::Unloading,
+                2 => Branch::Reloading,
+                _ => Branch::Loading,
             },
-            direction: if l.direction > 0.0 {
-                1
-            } else if l.direction < 0.0 {
-                -1
-            } else {
-                0
-            },
+            direction: l.direction as i8,
         }
     }
 }
