@@ -88,6 +88,14 @@ fn stages(c: &mut Criterion) {
     let mut w = pile(MindlinDeresiewicz);
     grp.bench_function("full_step/mindlin-deresiewicz", |b| b.iter(|| w.step()));
     grp.finish();
+    // a run of steps as `forcechain run` takes them between two stop-rule checks
+    let mut grp = c.benchmark_group("advance");
+    grp.throughput(Throughput::Elements(100 * n));
+    grp.sample_size(10);
+    grp.bench_function("100_steps/mindlin-deresiewicz", |b| {
+        b.iter(|| w.advance(100))
+    });
+    grp.finish();
     println!(
         "contacts in the bench pile: {}",
         pile(MindlinDeresiewicz).diagnostics().contacts
