@@ -11,6 +11,7 @@
 
 use crate::contact::tangential::Isa;
 use crate::domain::Domain;
+use crate::simd::sel;
 
 /// The columns one pass reads and writes, for a run of consecutive grains.
 pub(crate) struct GrainRun<'a> {
@@ -41,15 +42,6 @@ pub(crate) struct KickDrift {
     pub(crate) limit: f64,
     /// Whether the previous step's second half kick is still to be applied.
     pub(crate) pending: bool,
-}
-
-#[inline(always)]
-fn sel(c: bool, a: f64, b: f64) -> f64 {
-    if c {
-        a
-    } else {
-        b
-    }
 }
 
 // one index into many columns is the SIMD lane

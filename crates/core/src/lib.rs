@@ -16,6 +16,7 @@ pub mod material;
 pub mod neighbor;
 mod pair_kernel;
 pub mod particles;
+mod simd;
 pub mod snapshot;
 pub mod stop;
 pub mod timestep;

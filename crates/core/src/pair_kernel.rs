@@ -14,6 +14,7 @@ use crate::contact::tangential::{Isa, TangentialBatch, TangentialInput, Tangenti
 use crate::domain::Domain;
 use crate::material::PairParams;
 use crate::normal::hertz;
+use crate::simd::sel;
 use crate::world::{Mixed, Settings};
 
 /// The grain columns the pair kernel reads (borrowed from [`Particles`](crate::particles::Particles), so that
@@ -176,16 +177,6 @@ fn pair_block(
         b.v_t[l] = v_t;
     }
     b
-}
-
-/// `if c { a } else { b }` as a select.
-#[inline(always)]
-fn sel(c: bool, a: f64, b: f64) -> f64 {
-    if c {
-        a
-    } else {
-        b
-    }
 }
 
 /// Forces of a chunk of pairs, in three passes: geometry and normal force in

@@ -27,6 +27,7 @@
 //! cube root, and T*, T** are kept within ±μN.
 
 use super::{coulomb, positive, TangentialBatch, TangentialForce, TangentialInput, TangentialLaw};
+use crate::simd::sel;
 
 /// The `mindlin-deresiewicz` law (no parameters beyond the pair's).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -221,16 +222,6 @@ impl From<Lane> for MdHistory {
             },
             direction: l.direction as i8,
         }
-    }
-}
-
-/// `if c { a } else { b }`, written so that the compiler emits a select, not a branch.
-#[inline(always)]
-fn sel(c: bool, a: f64, b: f64) -> f64 {
-    if c {
-        a
-    } else {
-        b
     }
 }
 
