@@ -44,6 +44,11 @@ pub struct BenchArgs {
     pub cache: PathBuf,
     /// Print progress of the pile build.
     pub verbose: bool,
+    /// Timed rounds (the result is the median round; with LAMMPS, each round
+    /// times forcechain then LAMMPS).
+    pub rounds: usize,
+    /// LAMMPS binary to time on the identical pile in the same rounds.
+    pub lammps: Option<String>,
 }
 
 /// One JSON line of results.
@@ -80,6 +85,31 @@ pub struct BenchResult {
     /// Instruction set of the lane-parallel M-D update on this CPU (`avx512`,
     /// `avx2` or `baseline`; the same bits on each).
     pub simd: String,
+    /// Timed rounds; the other fields are those of the median round.
+    pub rounds: usize,
+    /// `grain_steps_per_s` of every round, in order.
+    pub grain_steps_per_s_rounds: Vec<f64>,
+    /// LAMMPS on the identical pile in the same rounds (with `--lammps`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lammps: Option<LammpsSide>,
+}
+
+/// LAMMPS timed beside forcechain.
+#[derive(Clone, Debug, Serialize)]
+pub struct LammpsSide {
+    /// The binary run.
+    pub command: String,
+    /// MPI processes (1) and OpenMP threads (1) of the LAMMPS runs.
+    pub processes: u64,
+    /// Median over the rounds of LAMMPS's atom-steps per second.
+    pub grain_steps_per_s: f64,
+    /// Every round's LAMMPS throughput, in order.
+    pub grain_steps_per_s_rounds: Vec<f64>,
+    /// Median over the rounds of forcechain's throughput divided by LAMMPS's in
+    /// the same round.
+    pub ratio: f64,
+    /// What is compared.
+    pub note: String,
 }
 
 /// The base pile's configuration.
@@ -105,6 +135,14 @@ pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, CliError> {
 
 /// Runs the bench.
 pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
+    if args.lammps.is_some() && args.grains > BASE_GRAINS {
+        return Err(CliError::Usage(format!(
+            "--lammps times the base pile only: --grains must be at most {BASE_GRAINS} (asked \
+             {}), since larger piles are tiled in memory and never written; to time LAMMPS on \
+             a larger pile, export a run with `forcechain export-lammps`",
+            args.grains
+        )));
+    }
     let spec = base_spec(args)?;
     let dir = args.cache.join(format!("pile-{:08x}", spec.fingerprint()));
     // a pile cached by an older checkpoint format is rebuilt
@@ -132,19 +170,66 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
             },
         )?;
     }
+    let lammps = match &args.lammps {
+        Some(cmd) => Some((cmd.as_str(), crate::bench_lammps::prepare(&dir)?)),
+        None => None,
+    };
+    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    for _ in 0..args.rounds.max(1) {
+        ours.push(time_once(&spec, &dir, args)?);
+        if let Some((cmd, lmp_dir)) = &lammps {
+            theirs.push(crate::bench_lammps::time(cmd, lmp_dir, args.steps)?);
+        }
+    }
+    let rates: Vec<f64> = ours.iter().map(|r| r.grain_steps_per_s).collect();
+    let mut order: Vec<usize> = (0..ours.len()).collect();
+    order.sort_by(|&a, &b| rates[a].total_cmp(&rates[b]));
+    let mut result = ours.swap_remove(order[order.len() / 2]);
+    result.rounds = rates.len();
+    result.lammps = lammps.map(|(cmd, _)| {
+        let l: Vec<f64> = theirs.iter().map(|t| t.grain_steps_per_s).collect();
+        let ratios: Vec<f64> = rates.iter().zip(&l).map(|(a, b)| a / b).collect();
+        LammpsSide {
+            command: cmd.to_string(),
+            processes: theirs.first().map_or(1, |t| t.processes),
+            grain_steps_per_s: median(&l),
+            grain_steps_per_s_rounds: l,
+            ratio: median(&ratios),
+            note: format!(
+                "forcechain {} on {} thread(s) against LAMMPS pair granular hertz/material + \
+                 tangential mindlin (no-slip, no M-D memory) + damping tsuji on 1 process, \
+                 identical pile and time step",
+                args.law,
+                rayon::current_num_threads()
+            ),
+        }
+    });
+    result.grain_steps_per_s_rounds = rates;
+    Ok(result)
+}
+
+/// The median of `v` (the upper one of an even count); 0 for none.
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s.get(s.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// One timed round of the chosen law.
+fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult, CliError> {
     match args.law.as_str() {
-        "mindlin-no-slip" => time_law(MindlinNoSlip, &spec, &dir, args),
+        "mindlin-no-slip" => time_law(MindlinNoSlip, spec, dir, args),
         "linear-coulomb" => time_law(
             LinearCoulomb {
                 stiffness: forcechain_core::contact::tangential::LinearStiffness::HertzAtOverlap(
                     spec.contact.linear_reference_overlap,
                 ),
             },
-            &spec,
-            &dir,
+            spec,
+            dir,
             args,
         ),
-        _ => time_law(MindlinDeresiewicz, &spec, &dir, args),
+        _ => time_law(MindlinDeresiewicz, spec, dir, args),
     }
 }
 
@@ -291,6 +376,9 @@ fn time_law<L: TangentialLaw>(
         simd: forcechain_core::contact::tangential::Isa::detect()
             .name()
             .to_string(),
+        rounds: 1,
+        grain_steps_per_s_rounds: Vec::new(),
+        lammps: None,
     })
 }
 

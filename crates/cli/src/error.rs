@@ -75,6 +75,10 @@ pub enum CliError {
     /// The analysis failed.
     #[error("{0}")]
     Analysis(String),
+    /// Options that do not go together, or an external program the options name
+    /// that cannot be run.
+    #[error("{0}")]
+    Usage(String),
 }
 
 impl CliError {

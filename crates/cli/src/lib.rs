@@ -2,6 +2,7 @@
 //! checkpoints and writers, so that commands can call each other in-process.
 
 pub mod bench;
+pub mod bench_lammps;
 pub mod checkpoint;
 pub mod config;
 pub mod error;

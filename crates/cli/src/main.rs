@@ -145,6 +145,16 @@ enum Command {
         /// Report the pile build on stderr.
         #[arg(short, long)]
         verbose: bool,
+        /// Timed rounds; the JSON line reports the median round and every round's throughput.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+        rounds: u64,
+        /// Also time LAMMPS (1 process) on the identical pile in the same rounds
+        /// (base pile only, at most 12000 grains); adds "lammps" with the ratio.
+        #[arg(long)]
+        lammps: bool,
+        /// The LAMMPS binary for --lammps.
+        #[arg(long, default_value = "lmp")]
+        lammps_cmd: String,
     },
     /// Configuration helpers.
     Config {
@@ -399,6 +409,9 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             settle_time,
             cache,
             verbose,
+            rounds,
+            lammps,
+            lammps_cmd,
         } => {
             set_threads(threads)?;
             let cache = cache.unwrap_or_else(|| {
@@ -416,6 +429,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 settle_time,
                 cache,
                 verbose,
+                rounds: rounds as usize,
+                lammps: lammps.then_some(lammps_cmd),
             })?;
             println!("{}", serde_json::to_string(&r).unwrap_or_default());
             Ok(())

@@ -1,0 +1,127 @@
+//! `forcechain bench`: the JSON line, rounds, and LAMMPS timed on the identical
+//! pile in the same rounds (`--lammps`; the LAMMPS part needs `lmp`, which
+//! .ci/run installs, and says SKIPPED without it).
+
+mod common;
+
+use common::bin;
+use std::path::Path;
+
+fn has_lammps() -> bool {
+    std::process::Command::new("lmp")
+        .arg("-h")
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+/// `forcechain bench` on a small, briefly settled pile cached in `cache`.
+fn bench(cache: &Path, extra: &[&str]) -> std::process::Output {
+    bin()
+        .args([
+            "bench",
+            "--grains",
+            "600",
+            "--steps",
+            "40",
+            "--settle-time",
+            "0.03",
+        ])
+        .arg("--cache")
+        .arg(cache)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn json(o: &std::process::Output) -> serde_json::Value {
+    assert!(
+        o.status.success(),
+        "bench failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("one JSON line")
+}
+
+#[test]
+fn rounds_are_reported_with_their_median() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&bench(dir.path(), &["--rounds", "3", "--threads", "1"]));
+    let rounds: Vec<f64> = v["grain_steps_per_s_rounds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(v["rounds"], 3);
+    assert_eq!(rounds.len(), 3);
+    assert!(rounds.iter().all(|&r| r > 0.0), "{rounds:?}");
+    let mut sorted = rounds.clone();
+    sorted.sort_by(f64::total_cmp);
+    assert_eq!(v["grain_steps_per_s"].as_f64().unwrap(), sorted[1]);
+    assert_eq!(v["grains"], 600);
+    assert_eq!(v["threads"], 1);
+    assert!(v["contacts"].as_u64().unwrap() > 0);
+    assert!(v.get("lammps").is_none());
+}
+
+#[test]
+fn lammps_is_timed_on_the_same_pile_in_the_same_rounds() {
+    if !has_lammps() {
+        eprintln!(
+            "SKIPPED: LAMMPS (`lmp`) is not installed; apt-get install lammps to run this test"
+        );
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&bench(dir.path(), &["--rounds", "2", "--lammps"]));
+    let l = &v["lammps"];
+    let ours: Vec<f64> = v["grain_steps_per_s_rounds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let theirs: Vec<f64> = l["grain_steps_per_s_rounds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(theirs.len(), 2);
+    assert!(theirs.iter().all(|&r| r > 0.0), "{theirs:?}");
+    assert_eq!(l["processes"], 1);
+    // the ratio is the median (upper of two) of the per-round ratios
+    let mut ratios: Vec<f64> = ours.iter().zip(&theirs).map(|(a, b)| a / b).collect();
+    ratios.sort_by(f64::total_cmp);
+    assert_eq!(l["ratio"].as_f64().unwrap(), ratios[1]);
+}
+
+#[test]
+fn lammps_on_a_tiled_pile_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = bin()
+        .args(["bench", "--grains", "20000", "--lammps", "--cache"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--grains must be at most 12000"), "{err}");
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "no pile built"
+    );
+}
+
+#[test]
+fn a_missing_lammps_binary_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = bench(
+        dir.path(),
+        &["--lammps", "--lammps-cmd", "/nonexistent/lmp"],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("cannot run `/nonexistent/lmp`"), "{err}");
+}
