@@ -143,6 +143,9 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
             args.grains
         )));
     }
+    if let Some(cmd) = &args.lammps {
+        crate::bench_lammps::check(cmd)?;
+    }
     let spec = base_spec(args)?;
     let dir = args.cache.join(format!("pile-{:08x}", spec.fingerprint()));
     // a pile cached by an older checkpoint format is rebuilt

@@ -23,18 +23,37 @@ pub struct LammpsTiming {
     pub processes: u64,
 }
 
-/// Exports the pile of `run_dir` for LAMMPS into `run_dir/lammps`, unless done.
+/// Exports the pile of `run_dir` for LAMMPS into `run_dir/lammps` (again at
+/// every bench, so that the input always comes from this version's exporter).
 pub fn prepare(run_dir: &Path) -> Result<PathBuf, CliError> {
     let out = run_dir.join("lammps");
-    if !out.join("in.forcechain").exists() || !out.join("pile.data").exists() {
-        crate::lammps::export(run_dir, &out)?;
-    }
+    crate::lammps::export(run_dir, &out)?;
     Ok(out)
+}
+
+/// Fails early, with the reason, when `command` cannot be started.
+pub fn check(command: &str) -> Result<(), CliError> {
+    Command::new(command)
+        .arg("-h")
+        .output()
+        .map(|_| ())
+        .map_err(|e| cannot_run(command, &e))
+}
+
+fn cannot_run(command: &str, e: &std::io::Error) -> CliError {
+    CliError::Usage(format!(
+        "--lammps: cannot run `{command}`: {e} (install LAMMPS, e.g. the Debian package \
+         `lammps`, or name its binary with --lammps-cmd)"
+    ))
 }
 
 /// Runs `command` on the exported pile in `dir` for `steps` steps.
 pub fn time(command: &str, dir: &Path, steps: u64) -> Result<LammpsTiming, CliError> {
     let log = dir.join("bench.log");
+    // a log left by an earlier run must not be read as this one's
+    if log.exists() {
+        std::fs::remove_file(&log).map_err(|e| CliError::write(&log, e))?;
+    }
     let output = Command::new(command)
         .current_dir(dir)
         .env("OMP_NUM_THREADS", "1")
@@ -43,12 +62,7 @@ pub fn time(command: &str, dir: &Path, steps: u64) -> Result<LammpsTiming, CliEr
         // relative to current_dir
         .args(["-screen", "none", "-log", "bench.log"])
         .output()
-        .map_err(|e| {
-            CliError::Usage(format!(
-                "--lammps: cannot run `{command}`: {e} (install LAMMPS, e.g. the Debian package \
-                 `lammps`, or name its binary with --lammps-cmd)"
-            ))
-        })?;
+        .map_err(|e| cannot_run(command, &e))?;
     let text = std::fs::read_to_string(&log).unwrap_or_default();
     if !output.status.success() {
         let tail: Vec<&str> = text.lines().rev().take(5).collect();

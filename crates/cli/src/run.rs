@@ -435,6 +435,8 @@ fn run_law<L: TangentialLaw>(
     let steps_at_start = world.step;
     let mut stop_reason = finished;
     let check_every = spec.time.check_every;
+    // steps per `advance` call, adapted to keep each call near 0.5 s of wall time at most
+    let mut chunk_cap = 1u64;
     let unstable = |i: &forcechain_core::Instability, w: &World<L>| {
         CliError::Unstable(instability_message(i, w.step, w.time(), &timing, spec, dir))
     };
@@ -486,10 +488,16 @@ fn run_law<L: TangentialLaw>(
         if let Some(n) = opts.stop_after_steps {
             chunk = chunk.min((steps_at_start + n).saturating_sub(world.step).max(1));
         }
+        // and at most about 0.5 s of work, so that an interrupt is answered promptly
+        // on large piles (the split changes no bit)
+        chunk = chunk.min(chunk_cap);
         if trace.is_some() {
             chunk = 1;
         }
+        let t_chunk = Instant::now();
         world.advance(chunk);
+        let per_step = t_chunk.elapsed().as_secs_f64() / chunk as f64;
+        chunk_cap = ((0.5 / per_step.max(1e-9)) as u64).clamp(1, check_every);
         if let Some(t) = &mut trace {
             t.record(&world).map_err(|e| CliError::write(dir, e))?;
         }
