@@ -33,6 +33,15 @@ fn bench(cache: &Path, extra: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// A JSON array of numbers.
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
 fn json(o: &std::process::Output) -> serde_json::Value {
     assert!(
         o.status.success(),
@@ -46,12 +55,7 @@ fn json(o: &std::process::Output) -> serde_json::Value {
 fn rounds_are_reported_with_their_median() {
     let dir = tempfile::tempdir().unwrap();
     let v = json(&bench(dir.path(), &["--rounds", "3", "--threads", "1"]));
-    let rounds: Vec<f64> = v["grain_steps_per_s_rounds"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let rounds: Vec<f64> = floats(&v["grain_steps_per_s_rounds"]);
     assert_eq!(v["rounds"], 3);
     assert_eq!(rounds.len(), 3);
     assert!(rounds.iter().all(|&r| r > 0.0), "{rounds:?}");
@@ -75,18 +79,8 @@ fn lammps_is_timed_on_the_same_pile_in_the_same_rounds() {
     let dir = tempfile::tempdir().unwrap();
     let v = json(&bench(dir.path(), &["--rounds", "2", "--lammps"]));
     let l = &v["lammps"];
-    let ours: Vec<f64> = v["grain_steps_per_s_rounds"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    let theirs: Vec<f64> = l["grain_steps_per_s_rounds"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let ours: Vec<f64> = floats(&v["grain_steps_per_s_rounds"]);
+    let theirs: Vec<f64> = floats(&l["grain_steps_per_s_rounds"]);
     assert_eq!(theirs.len(), 2);
     assert!(theirs.iter().all(|&r| r > 0.0), "{theirs:?}");
     assert_eq!(l["processes"], 1);
