@@ -84,10 +84,15 @@ fn lammps_is_timed_on_the_same_pile_in_the_same_rounds() {
     assert_eq!(theirs.len(), 2);
     assert!(theirs.iter().all(|&r| r > 0.0), "{theirs:?}");
     assert_eq!(l["processes"], 1);
-    // the ratio is the median (upper of two) of the per-round ratios
+    // the ratio is the median (upper of two) of the per-round ratios; within 1e-12
+    // because serde_json's default float parsing may be an ulp off the printed value
     let mut ratios: Vec<f64> = ours.iter().zip(&theirs).map(|(a, b)| a / b).collect();
     ratios.sort_by(f64::total_cmp);
-    assert_eq!(l["ratio"].as_f64().unwrap(), ratios[1]);
+    let got = l["ratio"].as_f64().unwrap();
+    assert!(
+        (got - ratios[1]).abs() <= 1e-12 * ratios[1],
+        "ratio {got} against the median of {ratios:?}"
+    );
 }
 
 #[test]
