@@ -413,27 +413,12 @@ impl<L: TangentialLaw> World<L> {
             limit: lim,
             pending,
         };
-        if rayon::current_num_threads() == 1 {
-            return kick_drift(
-                GrainRun {
-                    x: &mut p.x,
-                    y: &mut p.y,
-                    vx: &mut p.vx,
-                    vy: &mut p.vy,
-                    omega: &mut p.omega,
-                    fx: &p.fx,
-                    fy: &p.fy,
-                    torque: &p.torque,
-                    inv_mass: &p.inv_mass,
-                    inv_inertia: &p.inv_inertia,
-                    ref_x: &self.ref_x,
-                    ref_y: &self.ref_y,
-                },
-                &k,
-                &d,
-            );
-        }
-        let c = MIN_CHUNK;
+        // on one thread one run of all grains (no splitting), else runs of MIN_CHUNK
+        let c = if rayon::current_num_threads() == 1 {
+            n.max(1)
+        } else {
+            MIN_CHUNK
+        };
         (
             p.x.par_chunks_mut(c),
             p.y.par_chunks_mut(c),
