@@ -29,6 +29,30 @@ pub(crate) struct Kinematics<'a> {
     pub(crate) radius: &'a [f64],
     pub(crate) mass: &'a [f64],
     pub(crate) inv_mass: &'a [f64],
+    /// The radius and 1/m every grain shares, when they all do (the paper's equal
+    /// grains): the kernel then reads them as constants instead of gathering them.
+    pub(crate) uniform: Option<Uniform>,
+}
+
+/// Radius R (m) and inverse mass 1/m (1/kg) shared by every grain of a pile.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Uniform {
+    pub(crate) radius: f64,
+    pub(crate) inv_mass: f64,
+}
+
+impl Uniform {
+    /// The shared radius and inverse mass, if every grain has the same bits of
+    /// both (a comparison of bits, so the kernel's arithmetic on the constants is
+    /// the arithmetic it would do on the gathered values: the same bits).
+    pub(crate) fn of(radius: &[f64], inv_mass: &[f64]) -> Option<Uniform> {
+        let (&r, &im) = (radius.first()?, inv_mass.first()?);
+        let same = |v: &[f64], x: f64| v.iter().all(|y| y.to_bits() == x.to_bits());
+        (same(radius, r) && same(inv_mass, im)).then_some(Uniform {
+            radius: r,
+            inv_mass: im,
+        })
+    }
 }
 
 /// Pairs per chunk of the pair loop (the unit of the batched tangential update).
@@ -88,8 +112,9 @@ struct PairBlock {
 // one index into many arrays is the SIMD lane; the negated comparison keeps NaN
 #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 #[inline(always)]
-fn pair_block(
+fn pair_block<const U: bool>(
     p: &Kinematics<'_>,
+    u: Uniform,
     d: &Domain,
     s: &Settings,
     mixed: &Mixed,
@@ -112,11 +137,24 @@ fn pair_block(
         at(p.vy, &jj),
         at(p.omega, &ii),
         at(p.omega, &jj),
-        at(p.radius, &ii),
-        at(p.radius, &jj),
-        at(p.inv_mass, &ii),
-        at(p.inv_mass, &jj),
     ];
+    // with equal grains R and 1/m are constants (no gathers, and R*, m* and the
+    // damping prefactor are the same for every pair)
+    let [rad_i, rad_j, im_i, im_j] = if U {
+        [
+            [u.radius; LANES],
+            [u.radius; LANES],
+            [u.inv_mass; LANES],
+            [u.inv_mass; LANES],
+        ]
+    } else {
+        [
+            at(p.radius, &ii),
+            at(p.radius, &jj),
+            at(p.inv_mass, &ii),
+            at(p.inv_mass, &jj),
+        ]
+    };
     let (periodic, w) = match d.width {
         Some(w) => (true, w),
         None => (false, 0.0),
@@ -145,14 +183,14 @@ fn pair_block(
         let wrapped = sel(raw >= 0.5 * w, raw - w, sel(raw < -0.5 * w, raw + w, raw));
         let dx = sel(periodic, wrapped, raw);
         let dy = g[3][l] - g[2][l];
-        let (ri, rj) = (g[10][l], g[11][l]);
+        let (ri, rj) = (rad_i[l], rad_j[l]);
         let sum = ri + rj;
         let r2 = dx * dx + dy * dy;
         let r = r2.sqrt();
         let inv_r = 1.0 / r;
         let (nx, ny) = (dx * inv_r, dy * inv_r);
         let overlap = sum - r;
-        let (r_star, m_star) = (ri * rj / sum, 1.0 / (g[12][l] + g[13][l]));
+        let (r_star, m_star) = (ri * rj / sum, 1.0 / (im_i[l] + im_j[l]));
         // Hertz (contact::normal::hertz)
         let pos = overlap > 0.0;
         let a_raw = (r_star * overlap).sqrt();
@@ -199,6 +237,40 @@ fn pair_chunk_body<L: TangentialLaw>(
     scratch: &mut ChunkScratch,
     dt: f64,
 ) {
+    match p.uniform {
+        Some(u) => chunk_passes::<L, true>(law, p, u, d, s, mixed, keys, h, out, scratch, dt),
+        None => chunk_passes::<L, false>(
+            law,
+            p,
+            Uniform::default(),
+            d,
+            s,
+            mixed,
+            keys,
+            h,
+            out,
+            scratch,
+            dt,
+        ),
+    }
+}
+
+/// [`pair_chunk_body`] for equal grains (`U`, R and 1/m from `u`) or any.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn chunk_passes<L: TangentialLaw, const U: bool>(
+    law: &L,
+    p: &Kinematics<'_>,
+    u: Uniform,
+    d: &Domain,
+    s: &Settings,
+    mixed: &Mixed,
+    keys: &[(u32, u32)],
+    h: &mut [L::History],
+    out: &mut [PairForce],
+    scratch: &mut ChunkScratch,
+    dt: f64,
+) {
     let ChunkScratch {
         index,
         normal,
@@ -212,7 +284,7 @@ fn pair_chunk_body<L: TangentialLaw>(
     } = scratch;
     let mut m = 0;
     for (block, kb) in keys.chunks(LANES).enumerate() {
-        let b = pair_block(p, d, s, mixed, kb);
+        let b = pair_block::<U>(p, u, d, s, mixed, kb);
         for l in 0..kb.len() {
             let k = block * LANES + l;
             if !b.touching[l] {

@@ -32,7 +32,7 @@ use crate::domain::{Domain, Floor};
 use crate::integrate::{kick_drift, GrainRun, KickDrift};
 use crate::material::{Material, PairParams};
 use crate::neighbor::CellGrid;
-use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, Kinematics, FORCE_CHUNK};
+use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, Kinematics, Uniform, FORCE_CHUNK};
 use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -182,6 +182,9 @@ pub struct World<L: TangentialLaw> {
     scratch: Vec<RangeScratch>,
     /// Index of each grain's floor contact in `walls`, or `u32::MAX` (rebuilt with the incidence).
     floor_slot: Vec<u32>,
+    /// R and 1/m shared by every grain, if they are (checked at each
+    /// [`advance`](Self::advance), as `particles` is public).
+    uniform: Option<Uniform>,
 }
 
 impl<L: TangentialLaw> World<L> {
@@ -243,6 +246,7 @@ impl<L: TangentialLaw> World<L> {
             floor_slot: Vec::new(),
             plan: BlockPlan::default(),
             scratch: Vec::new(),
+            uniform: None,
         }
     }
 
@@ -472,6 +476,7 @@ impl<L: TangentialLaw> World<L> {
     /// is observable.
     pub fn advance(&mut self, steps: u64) {
         let dt = self.settings.dt;
+        self.uniform = Uniform::of(&self.particles.radius, &self.particles.inv_mass);
         // the steps run on a worker thread of the pool, so that each parallel
         // region below is a cheap join rather than a job injected from outside
         // and waited for on a lock
@@ -495,6 +500,7 @@ impl<L: TangentialLaw> World<L> {
     /// Evaluates every contact force with tangential increments Δδ = v_t `dt`,
     /// then reduces them per grain in a fixed order.
     pub fn compute_forces(&mut self, dt: f64) {
+        self.uniform = Uniform::of(&self.particles.radius, &self.particles.inv_mass);
         self.forces(dt, true);
     }
 
@@ -628,6 +634,7 @@ impl<L: TangentialLaw> World<L> {
             radius,
             mass,
             inv_mass,
+            uniform: self.uniform,
         };
         let ContactTable {
             keys,
@@ -649,6 +656,7 @@ impl<L: TangentialLaw> World<L> {
             split_by(&mut walls.force[..], wb),
         );
         let wall_keys = &walls.keys;
+        let ur = kin.uniform.map(|u| u.radius);
         jobs.into_par_iter()
             .zip(self.scratch.par_iter_mut())
             .enumerate()
@@ -684,9 +692,9 @@ impl<L: TangentialLaw> World<L> {
                     let fc = if record { fc } else { &mut local[..kc.len()] };
                     pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
                     if record {
-                        sums.scatter::<true>(kin.radius, kc, fc);
+                        sums.scatter::<true>(kin.radius, ur, kc, fc);
                     } else {
-                        sums.scatter::<false>(kin.radius, kc, fc);
+                        sums.scatter::<false>(kin.radius, ur, kc, fc);
                     }
                 }
                 if let Some(wp) = wp {
@@ -977,6 +985,7 @@ impl Sums<'_> {
     fn scatter<const COUNT: bool>(
         &mut self,
         radius: &[f64],
+        uniform_radius: Option<f64>,
         keys: &[(u32, u32)],
         force: &[PairForce],
     ) {
@@ -989,8 +998,13 @@ impl Sums<'_> {
             let ax = f.fn_ * f.nx - f.ft * f.ny;
             let ay = f.fn_ * f.ny + f.ft * f.nx;
             let half = 0.5 * f.overlap;
-            let ti = (radius[i] - half) * f.ft;
-            let tj = (radius[j] - half) * f.ft;
+            // equal grains: R without the two loads
+            let (ri, rj) = match uniform_radius {
+                Some(r) => (r, r),
+                None => (radius[i], radius[j]),
+            };
+            let ti = (ri - half) * f.ft;
+            let tj = (rj - half) * f.ft;
             for (g, plus, tq) in [(j, true, tj), (i, false, ti)] {
                 if self.owner[g] != self.me {
                     self.deferred.push(Deferred {

@@ -13,6 +13,11 @@ const D: f64 = 2.5e-3;
 /// 900 grains packed close above a flat floor with random velocities; `shuffle` scrambles the
 /// grain order (so that the pairs of a grain spread over every range).
 fn world(shuffle: bool) -> World<MindlinDeresiewicz> {
+    world_with(shuffle, None)
+}
+
+/// [`world`], plus one grain of radius `extra` far above the pile (touching nothing).
+fn world_with(shuffle: bool, extra: Option<f64>) -> World<MindlinDeresiewicz> {
     let width = 30.0 * D;
     // a lattice 2.5 % wider than a grain, the lowest row just above the floor
     let mut g: Vec<GrainInit> = deposit::lattice(900, 0.82 * D, width, -0.01 * D, 0.01, 3);
@@ -25,6 +30,14 @@ fn world(shuffle: bool) -> World<MindlinDeresiewicz> {
     }
     if shuffle {
         g.shuffle(&mut rng);
+    }
+    if let Some(radius) = extra {
+        g.push(GrainInit {
+            x: 0.5 * width,
+            y: 20.0 * width,
+            radius,
+            ..g[0]
+        });
     }
     let m = Material {
         friction: 0.5,
@@ -143,4 +156,40 @@ fn same_bits_on_any_thread_count() {
 #[test]
 fn same_bits_when_every_grain_is_spread_over_the_ranges() {
     check(true);
+}
+
+/// Equal grains take the kernel's constant-R, constant-1/m path; one grain of another
+/// radius, far from the rest, sends the same pile down the gathering path. Every
+/// other grain must come out with the same bits.
+#[test]
+fn equal_grains_path_gives_the_bits_of_the_gathering_path() {
+    const STEPS: u64 = 400;
+    let run = |extra: Option<f64>| {
+        in_pool(1, || {
+            let mut w = world_with(false, extra);
+            w.advance(STEPS);
+            w
+        })
+    };
+    let (equal, mixed) = (run(None), run(Some(0.3 * D)));
+    let p = &equal.particles;
+    assert!(Uniform::of(&p.radius, &p.inv_mass).is_some());
+    let q = &mixed.particles;
+    assert!(Uniform::of(&q.radius, &q.inv_mass).is_none());
+    assert!(equal.pairs.active_count() > 200, "the grains must collide");
+    let n = p.len();
+    assert_eq!(q.len(), n + 1);
+    for (name, a, b) in [
+        ("x", &p.x, &q.x),
+        ("y", &p.y, &q.y),
+        ("vx", &p.vx, &q.vx),
+        ("omega", &p.omega, &q.omega),
+        ("fx", &p.fx, &q.fx),
+        ("torque", &p.torque, &q.torque),
+    ] {
+        let differ = (0..n).filter(|&i| a[i].to_bits() != b[i].to_bits()).count();
+        assert_eq!(differ, 0, "{name}: {differ} grains differ");
+    }
+    assert_eq!(equal.pairs.keys, mixed.pairs.keys);
+    assert_eq!(equal.pairs.history, mixed.pairs.history);
 }
