@@ -237,40 +237,6 @@ fn pair_chunk_body<L: TangentialLaw>(
     scratch: &mut ChunkScratch,
     dt: f64,
 ) {
-    match p.uniform {
-        Some(u) => chunk_passes::<L, true>(law, p, u, d, s, mixed, keys, h, out, scratch, dt),
-        None => chunk_passes::<L, false>(
-            law,
-            p,
-            Uniform::default(),
-            d,
-            s,
-            mixed,
-            keys,
-            h,
-            out,
-            scratch,
-            dt,
-        ),
-    }
-}
-
-/// [`pair_chunk_body`] for equal grains (`U`, R and 1/m from `u`) or any.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn chunk_passes<L: TangentialLaw, const U: bool>(
-    law: &L,
-    p: &Kinematics<'_>,
-    u: Uniform,
-    d: &Domain,
-    s: &Settings,
-    mixed: &Mixed,
-    keys: &[(u32, u32)],
-    h: &mut [L::History],
-    out: &mut [PairForce],
-    scratch: &mut ChunkScratch,
-    dt: f64,
-) {
     let ChunkScratch {
         index,
         normal,
@@ -284,7 +250,11 @@ fn chunk_passes<L: TangentialLaw, const U: bool>(
     } = scratch;
     let mut m = 0;
     for (block, kb) in keys.chunks(LANES).enumerate() {
-        let b = pair_block::<U>(p, u, d, s, mixed, kb);
+        // equal grains: R and 1/m as constants (a loop-invariant branch)
+        let b = match p.uniform {
+            Some(u) => pair_block::<true>(p, u, d, s, mixed, kb),
+            None => pair_block::<false>(p, Uniform::default(), d, s, mixed, kb),
+        };
         for l in 0..kb.len() {
             let k = block * LANES + l;
             if !b.touching[l] {
