@@ -182,9 +182,6 @@ pub struct World<L: TangentialLaw> {
     scratch: Vec<RangeScratch>,
     /// Index of each grain's floor contact in `walls`, or `u32::MAX` (rebuilt with the incidence).
     floor_slot: Vec<u32>,
-    /// R and 1/m shared by every grain, if they are (checked at each
-    /// [`advance`](Self::advance), as `particles` is public).
-    uniform: Option<Uniform>,
 }
 
 impl<L: TangentialLaw> World<L> {
@@ -246,7 +243,6 @@ impl<L: TangentialLaw> World<L> {
             floor_slot: Vec::new(),
             plan: BlockPlan::default(),
             scratch: Vec::new(),
-            uniform: None,
         }
     }
 
@@ -476,7 +472,9 @@ impl<L: TangentialLaw> World<L> {
     /// is observable.
     pub fn advance(&mut self, steps: u64) {
         let dt = self.settings.dt;
-        self.uniform = Uniform::of(&self.particles.radius, &self.particles.inv_mass);
+        // R and 1/m do not change within an advance (checked at each one, as
+        // `particles` is public)
+        let uniform = self.uniform_grains();
         // the steps run on a worker thread of the pool, so that each parallel
         // region below is a cheap join rather than a job injected from outside
         // and waited for on a lock
@@ -488,7 +486,7 @@ impl<L: TangentialLaw> World<L> {
                     self.rebuild();
                 }
                 // only the last step's pair forces can be observed
-                self.forces(dt, s + 1 == steps);
+                self.forces(dt, s + 1 == steps, uniform);
                 self.step += 1;
             }
             if steps > 0 {
@@ -497,11 +495,16 @@ impl<L: TangentialLaw> World<L> {
         });
     }
 
+    /// R and 1/m shared by every grain, if they are (the pair kernel then reads
+    /// them as constants).
+    fn uniform_grains(&self) -> Option<Uniform> {
+        Uniform::of(&self.particles.radius, &self.particles.inv_mass)
+    }
+
     /// Evaluates every contact force with tangential increments Δδ = v_t `dt`,
     /// then reduces them per grain in a fixed order.
     pub fn compute_forces(&mut self, dt: f64) {
-        self.uniform = Uniform::of(&self.particles.radius, &self.particles.inv_mass);
-        self.forces(dt, true);
+        self.forces(dt, true, self.uniform_grains());
     }
 
     /// Cuts the pairs into `r` contiguous ranges of whole chunks and the grains into
@@ -583,8 +586,9 @@ impl<L: TangentialLaw> World<L> {
     /// With `record` false the pairs' force records are kept only while their
     /// chunk is scattered, not written to the contact table (whose `force` then
     /// holds those of an earlier evaluation), and the contact counts are not
-    /// kept: in a run of steps only the last step's are observable.
-    fn forces(&mut self, dt: f64, record: bool) {
+    /// kept: in a run of steps only the last step's are observable. `uniform` is
+    /// [`uniform_grains`](Self::uniform_grains), found once per advance.
+    fn forces(&mut self, dt: f64, record: bool, uniform: Option<Uniform>) {
         let nchunks = self.pairs.keys.len().div_ceil(FORCE_CHUNK);
         let r = rayon::current_num_threads().min(nchunks).max(1);
         let n = self.particles.len();
@@ -634,7 +638,7 @@ impl<L: TangentialLaw> World<L> {
             radius,
             mass,
             inv_mass,
-            uniform: self.uniform,
+            uniform,
         };
         let ContactTable {
             keys,
