@@ -118,19 +118,50 @@ pub fn angle_to_gravity(v: [f64; 2]) -> f64 {
     (v[1].abs() / l).min(1.0).acos()
 }
 
-/// Equal-width bins of f on [0, f_max]; the last bin is closed so that f = f_max falls in it.
+/// How the f-bins of the densities are spaced (`--pf-bins`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BinScale {
+    /// Equal widths Δf = f_max/n on [0, f_max] (the default, and the paper's reading).
+    #[default]
+    Linear,
+    /// Bin 0 = [0, f_max·10^−[`LOG_DECADES`]], the other n − 1 bins equal in ln f up to f_max.
+    Log,
+}
+
+impl BinScale {
+    /// Parses "linear" or "log"; `None` for anything else.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "linear" => Some(BinScale::Linear),
+            "log" => Some(BinScale::Log),
+            _ => None,
+        }
+    }
+}
+
+/// Decades of f spanned by the log-spaced bins below f_max (their first bin holds the rest down to 0).
+pub const LOG_DECADES: f64 = 3.0;
+
+/// Bins of f on [0, f_max]: equal widths ([`FBins::new`]) or log-spaced ([`FBins::log`]); the last
+/// bin is closed so that f = f_max falls in it.
 #[derive(Debug, Clone, Serialize)]
 pub struct FBins {
     /// Number of bins.
     pub n: usize,
     /// Upper edge of the last bin.
     pub f_max: f64,
-    /// Bin width Δf = f_max / n.
+    /// Bin width Δf = f_max / n (linear bins; for log bins see [`FBins::width_of`]).
     pub width: f64,
+    /// The spacing.
+    pub scale: BinScale,
+    /// The n + 1 edges of log-spaced bins (empty for linear bins, whose edges are k·Δf).
+    #[serde(skip)]
+    log_edges: Vec<f64>,
 }
 
 impl FBins {
-    /// `n` bins over [0, f_max] (n ≥ 1, f_max > 0 enforced).
+    /// `n` equal bins over [0, f_max] (n ≥ 1, f_max > 0 enforced).
     pub fn new(n: usize, f_max: f64) -> Self {
         let n = n.max(1);
         let f_max = if f_max > 0.0 && f_max.is_finite() {
@@ -142,6 +173,34 @@ impl FBins {
             n,
             f_max,
             width: f_max / n as f64,
+            scale: BinScale::Linear,
+            log_edges: Vec::new(),
+        }
+    }
+
+    /// `n` bins over [0, f_max] (n ≥ 2 enforced): edges e₀ = 0 and
+    /// e_k = f_max·10^{−D (n−k)/(n−1)} for k = 1..n, D = [`LOG_DECADES`]; so bin 0 is
+    /// [0, f_max·10^−D] and bins 1..n−1 have equal ratios e_{k+1}/e_k = 10^{D/(n−1)}.
+    pub fn log(n: usize, f_max: f64) -> Self {
+        let lin = FBins::new(n.max(2), f_max);
+        let (n, top) = (lin.n, lin.f_max);
+        let mut edges = vec![0.0];
+        edges.extend(
+            (1..=n).map(|k| top * 10f64.powf(-LOG_DECADES * (n - k) as f64 / (n - 1) as f64)),
+        );
+        edges[n] = top;
+        FBins {
+            scale: BinScale::Log,
+            log_edges: edges,
+            ..lin
+        }
+    }
+
+    /// Bins of the given spacing (see [`FBins::new`], [`FBins::log`]).
+    pub fn with_scale(scale: BinScale, n: usize, f_max: f64) -> Self {
+        match scale {
+            BinScale::Linear => FBins::new(n, f_max),
+            BinScale::Log => FBins::log(n, f_max),
         }
     }
 
@@ -150,13 +209,50 @@ impl FBins {
         if !(f >= 0.0 && f <= self.f_max) {
             return None;
         }
-        Some(((f / self.width) as usize).min(self.n - 1))
+        if self.log_edges.is_empty() {
+            return Some(((f / self.width) as usize).min(self.n - 1));
+        }
+        let above = self.log_edges.partition_point(|&e| e <= f);
+        Some(above.saturating_sub(1).min(self.n - 1))
     }
 
-    /// (lower edge, upper edge, centre) of bin k.
+    /// (lower edge, upper edge, centre) of bin k; the centre is the arithmetic midpoint for both
+    /// spacings (where a bin's mean density is met to second order in its width).
     pub fn edges(&self, k: usize) -> (f64, f64, f64) {
-        let lo = k as f64 * self.width;
-        (lo, lo + self.width, lo + 0.5 * self.width)
+        if self.log_edges.is_empty() {
+            let lo = k as f64 * self.width;
+            return (lo, lo + self.width, lo + 0.5 * self.width);
+        }
+        let (lo, hi) = (self.log_edges[k], self.log_edges[k + 1]);
+        (lo, hi, 0.5 * (lo + hi))
+    }
+
+    /// Width f_hi − f_lo of bin k (Δf for linear bins).
+    pub fn width_of(&self, k: usize) -> f64 {
+        if self.log_edges.is_empty() {
+            self.width
+        } else {
+            self.log_edges[k + 1] - self.log_edges[k]
+        }
+    }
+
+    /// Δf for linear bins, `None` for log bins (whose widths vary: f_hi − f_lo per bin).
+    pub fn uniform_width(&self) -> Option<f64> {
+        self.log_edges.is_empty().then_some(self.width)
+    }
+
+    /// What p means on these bins, for the `notes` of a density.
+    pub fn density_note(&self, what: &str) -> Option<String> {
+        (self.scale == BinScale::Log).then(|| {
+            format!(
+                "log-spaced bins (bin 0 = [0, {:.3e}], then {} bins equal in ln f up to {:.4}): \
+                 p of {what} is a density per unit f, p = share / (f_hi - f_lo), so that the fits \
+                 use the same k f^alpha exp(-beta f) as on linear bins; the density per unit ln f is f p",
+                self.edges(0).1,
+                self.n - 1,
+                self.f_max
+            )
+        })
     }
 }
 
@@ -324,7 +420,7 @@ fn names(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
 }
 
-fn report_from(
+pub(crate) fn report_from(
     formula: &str,
     pnames: &[&str],
     (params, stderr): (&[f64], &[f64]),
@@ -359,10 +455,12 @@ fn report_from(
 /// P(f) with its four fits.
 #[derive(Debug, Clone, Serialize)]
 pub struct PfAnalysis {
-    /// Peak of the histogram: centre of the fullest bin.
+    /// Peak of the histogram: centre of the bin of largest p (the fullest bin on linear bins).
     pub peak_f: Option<f64>,
-    /// Bin width Δf.
-    pub bin_width: f64,
+    /// Bin width Δf (linear bins; `null` for log bins, whose widths are f_hi − f_lo).
+    pub bin_width: Option<f64>,
+    /// "linear" or "log" (see [`BinScale`]).
+    pub bin_scale: BinScale,
     /// Contacts with f above the last bin (0 with the default range).
     pub overflow: usize,
     /// The normalised histogram, Σ P Δf = 1.
@@ -395,7 +493,7 @@ pub fn pf_analysis(fs: &[f64], bins: &FBins) -> PfAnalysis {
         .map(|k| {
             let (lo, hi, c) = bins.edges(k);
             let p = if n > 0 {
-                counts[k] as f64 / (n as f64 * bins.width)
+                counts[k] as f64 / (n as f64 * bins.width_of(k))
             } else {
                 0.0
             };
@@ -411,12 +509,13 @@ pub fn pf_analysis(fs: &[f64], bins: &FBins) -> PfAnalysis {
     let peak_f = if n == 0 {
         None
     } else {
-        let kmax = (0..bins.n).fold(0, |b, k| if counts[k] > counts[b] { k } else { b });
+        let p = |k: usize| histogram[k].p;
+        let kmax = (0..bins.n).fold(0, |b, k| if p(k) > p(b) { k } else { b });
         Some(histogram[kmax].f_center)
     };
     let xs: Vec<f64> = histogram.iter().map(|b| b.f_center).collect();
     let ys: Vec<f64> = histogram.iter().map(|b| b.p).collect();
-    let mut notes = Vec::new();
+    let mut notes: Vec<String> = bins.density_note("P(f)").into_iter().collect();
 
     let mle = gamma_mle(fs);
     let fit_mle = mle.as_ref().map(|m| {
@@ -537,7 +636,8 @@ pub fn pf_analysis(fs: &[f64], bins: &FBins) -> PfAnalysis {
     }
     PfAnalysis {
         peak_f,
-        bin_width: bins.width,
+        bin_width: bins.uniform_width(),
+        bin_scale: bins.scale,
         overflow,
         histogram,
         fit_least_squares: fit_ls,

@@ -64,6 +64,18 @@ fn read_run_json(path: &Path) -> Result<(f64, Option<f64>), AnalysisError> {
     Ok((width, gravity))
 }
 
+/// The friction coefficient `config.material.friction` of a run.json, if the file and the key
+/// exist (it only chooses the paper's curve on a figure, so a missing or bad value is `None`).
+pub fn read_friction(path: &Path) -> Option<f64> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    v.get("config")?
+        .get("material")?
+        .get("friction")?
+        .as_f64()
+        .filter(|m| m.is_finite())
+}
+
 /// A CSV table with named columns, read record by record with line numbers.
 struct Table {
     file: PathBuf,

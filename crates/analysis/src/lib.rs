@@ -21,6 +21,7 @@ pub mod frame;
 pub mod io;
 mod output;
 pub mod packing;
+pub mod pf_weighted;
 pub mod stress;
 
 pub use error::AnalysisError;
@@ -30,8 +31,9 @@ pub use output::write_outputs;
 
 use chains::Chains;
 use coordination::Coordination;
-use forces::{AngleCurve, ChainLengthAnalysis, ContactForces, FBins, PfAnalysis};
+use forces::{AngleCurve, BinScale, ChainLengthAnalysis, ContactForces, FBins, PfAnalysis};
 use packing::Packing;
+use pf_weighted::PfWeighted;
 use stress::{CgField, CgSpec, GridSpec, StressGrid, Tensor2};
 
 /// Options of [`analyze`]. Lengths given in mean diameters d carry the suffix `_d`.
@@ -43,6 +45,12 @@ pub struct AnalyzeOptions {
     pub bins: usize,
     /// Upper edge of the f-bins; `None`: the largest f (nothing overflows).
     pub f_max: Option<f64>,
+    /// Spacing of the bins of the densities `pf`, `pf_weighted` and `pw` (L(f), θ(f) and
+    /// `pf_layer` keep linear bins).
+    pub pf_bins: BinScale,
+    /// Friction coefficient μ of the pile, for the paper's fitted curve on the pf_weighted figure;
+    /// `None`: [`analyze_dir`] reads `config.material.friction` from run.json.
+    pub friction: Option<f64>,
     /// Packing window margin above the floor and below the top (d).
     pub packing_margin_d: f64,
     /// Explicit packing window [y₀, y₁] (m), overriding the margins.
@@ -75,6 +83,8 @@ impl Default for AnalyzeOptions {
             normal_only: false,
             bins: 40,
             f_max: None,
+            pf_bins: BinScale::Linear,
+            friction: None,
             packing_margin_d: 10.0,
             packing_window_m: None,
             cell_size_d: 10.0,
@@ -193,6 +203,20 @@ pub const CONTRACT_KEYS: &[&str] = &[
     "/pf/fit_mle/alpha",
     "/pf/fit_mle/beta",
     "/pf/fit_mle/stderr",
+    "/pf_weighted/peak_f",
+    "/pf_weighted/peak_bin_f",
+    "/pf_weighted/bin_width",
+    "/pf_weighted/histogram",
+    "/pf_weighted/fit_least_squares/k",
+    "/pf_weighted/fit_least_squares/alpha",
+    "/pf_weighted/fit_least_squares/beta",
+    "/pf_weighted/fit_least_squares/stderr",
+    "/pf_weighted/fit_least_squares/r2",
+    "/pf_weighted/fit_mle/k",
+    "/pf_weighted/fit_mle/alpha",
+    "/pf_weighted/fit_mle/beta",
+    "/pf_weighted/mean_f",
+    "/pf_weighted/notes",
     "/pf_layer/layer_height_m",
     "/pf_layer/peak_f",
     "/pf_layer/histogram",
@@ -241,6 +265,8 @@ pub struct Analysis {
     pub coordination: Coordination,
     /// P(f) and its fits.
     pub pf: PfAnalysis,
+    /// The force-weighted density p_w(f) = f P(f) on the same bins and the same f, with fits.
+    pub pf_weighted: PfWeighted,
     /// P(f) with f normalised by the mean force of its horizontal layer (removes the growth of the
     /// mean force with depth under gravity); same fits.
     pub pf_layer: PfLayer,
@@ -338,7 +364,9 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         notes.push("no grain-grain contacts: force statistics are empty".into());
     }
 
-    let pf = forces::pf_analysis(&fs, &bins);
+    let pbins = FBins::with_scale(opts.pf_bins, bins.n, bins.f_max);
+    let pf = forces::pf_analysis(&fs, &pbins);
+    let pf_weighted = pf_weighted::pf_weighted(&fs, &pbins);
     let pf_layer = {
         let layer = opts.pf_layer_d * d;
         let mags: Vec<f64> = gg.iter().map(|&k| forces.magnitude_n[k]).collect();
@@ -475,6 +503,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         packing,
         coordination,
         pf,
+        pf_weighted,
         pf_layer,
         chain_length,
         angle,
@@ -494,7 +523,11 @@ pub fn analyze_dir(
     opts: &AnalyzeOptions,
 ) -> Result<Analysis, AnalysisError> {
     let frame = read_run_dir(run_dir)?;
-    let analysis = analyze(&frame, opts);
+    let mut opts = opts.clone();
+    if opts.friction.is_none() {
+        opts.friction = io::read_friction(&run_dir.join("run.json"));
+    }
+    let analysis = analyze(&frame, &opts);
     write_outputs(&analysis, &frame, out_dir)?;
     Ok(analysis)
 }

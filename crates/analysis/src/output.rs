@@ -23,7 +23,7 @@ fn curve(fit: &Option<FitReport>, f: f64, which: u8) -> Option<f64> {
 /// Writes into `out_dir` (created if needed):
 /// - analysis.json: the serialised [`Analysis`];
 /// - pf.csv (P(f) and the fitted curves per bin), pf_layer.csv (the same for the
-///   depth-normalised f), chain_length.csv, angle.csv, coordination.csv,
+///   depth-normalised f), pf_weighted.csv (the force-weighted density and its fits), chain_length.csv, angle.csv, coordination.csv,
 ///   chain_lengths.csv, chains.csv, stress_grid.csv, stress_cg.csv, contacts_f.csv;
 /// - the figures of `analysis.figures` as PNG and SVG (unless options.figures is false).
 pub fn write_outputs(
@@ -75,6 +75,25 @@ pub fn write_outputs(
         }
         put(name, s)?;
     }
+
+    let pw = &analysis.pf_weighted;
+    let mut s = String::from("f_lo,f_hi,f_center,count,sum_f,p,p_least_squares,p_mle\n");
+    for b in &pw.histogram {
+        let f = b.f_center;
+        let _ = writeln!(
+            s,
+            "{:e},{:e},{:e},{},{:e},{:e},{},{}",
+            b.f_lo,
+            b.f_hi,
+            f,
+            b.count,
+            b.sum_f,
+            b.p,
+            opt(curve(&pw.fit_least_squares, f, 0)),
+            opt(curve(&pw.fit_mle, f, 0))
+        );
+    }
+    put("pf_weighted.csv", s)?;
 
     let cl = &analysis.chain_length;
     let mut s = String::from("f_lo,f_hi,f_center,count,sum_length_m,fit_m\n");

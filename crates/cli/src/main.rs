@@ -71,6 +71,14 @@ enum Command {
         /// Layer height for the depth-normalised P(f) (pf_layer), in mean diameters.
         #[arg(long, default_value_t = 10.0)]
         pf_layer: f64,
+        /// Spacing of the bins of P(f), the force-weighted P(f) and the per-grain force
+        /// (log: bin 0 = [0, 10⁻³ f_max], the others equal in ln f; p stays a density per unit f).
+        #[arg(long, default_value = "linear", value_parser = ["linear", "log"])]
+        pf_bins: String,
+        /// μ of the pile, for the paper's curve on the pf_weighted figure (default: run.json's
+        /// config.material.friction).
+        #[arg(long)]
+        friction: Option<f64>,
         /// Skip the figures.
         #[arg(long)]
         no_figures: bool,
@@ -285,6 +293,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             f_max,
             cell_size,
             pf_layer,
+            pf_bins,
+            friction,
             no_figures,
             quiet,
         } => {
@@ -302,10 +312,22 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                     format!("expected at least 2 bins, got {bins}"),
                 ));
             }
+            if let Some(mu) = friction.filter(|m| !(m.is_finite() && *m >= 0.0)) {
+                return Err(bad_flag(
+                    "friction",
+                    format!("expected a friction coefficient >= 0, got {mu}"),
+                ));
+            }
+            let pf_bins =
+                forcechain_analysis::forces::BinScale::parse(&pf_bins).ok_or_else(|| {
+                    bad_flag("pf-bins", format!("expected linear or log, got {pf_bins}"))
+                })?;
             let opts = forcechain_analysis::AnalyzeOptions {
                 normal_only,
                 bins,
                 f_max,
+                pf_bins,
+                friction,
                 cell_size_d: cell_size,
                 pf_layer_d: pf_layer,
                 figures: !no_figures,

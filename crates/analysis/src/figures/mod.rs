@@ -110,6 +110,12 @@ pub fn plan(frame: &Frame, opts: &AnalyzeOptions) -> Vec<FigureInfo> {
             1400,
             600,
         ),
+        f(
+            "pf_weighted",
+            "force-weighted p_w(f) = f P(f) with fits, and the paper's fitted curve where mu is 0 or 0.75",
+            1400,
+            600,
+        ),
         f("chain_length", "L(f) = sum |r_ij| per f-bin with fit A exp(-lambda f)", 900, 600),
         f("angle", "mean angle to gravity per f-bin, branch vector and force, fits pi/4 + k f", 900, 600),
         f("coordination", "coordination number histogram with and without rattlers", 900, 600),
@@ -126,6 +132,8 @@ pub enum Figure<'a> {
     Pf(&'a Analysis),
     /// The depth-normalised P(f) on linear and log axes.
     PfLayer(&'a Analysis),
+    /// The force-weighted p_w(f) on linear and log axes, with the paper's curve where μ is its.
+    PfWeighted(&'a Analysis),
     /// L(f).
     ChainLength(&'a Analysis),
     /// θ(f).
@@ -149,6 +157,7 @@ impl Figure<'_> {
                     a.options.pf_layer_d
                 ),
             ),
+            Figure::PfWeighted(a) => plots::draw_pf_weighted(root, a),
             Figure::ChainLength(a) => plots::draw_chain_length(root, a),
             Figure::Angle(a) => plots::draw_angle(root, a),
             Figure::Coordination(a) => plots::draw_coordination(root, a),
@@ -218,6 +227,7 @@ pub fn render_all(
             "stress_cg_deviatoric" => Figure::Stress(analysis, frame, 3),
             "pf" => Figure::Pf(analysis),
             "pf_layer" => Figure::PfLayer(analysis),
+            "pf_weighted" => Figure::PfWeighted(analysis),
             "chain_length" => Figure::ChainLength(analysis),
             "angle" => Figure::Angle(analysis),
             "coordination" => Figure::Coordination(analysis),

@@ -152,11 +152,60 @@ pub fn draw_pf<DB: DrawingBackend>(
     pf: &crate::forces::PfAnalysis,
     f_label: &str,
 ) -> Result<(), String> {
+    let pts: Vec<(f64, f64)> = pf.histogram.iter().map(|b| (b.f_center, b.p)).collect();
+    let fmax = pf.histogram.last().map_or(1.0, |b| b.f_hi);
+    let mut curves: Vec<Curve> = Vec::new();
+    if let Some(f) = &pf.fit_least_squares {
+        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
+        curves.push((
+            "k f^a e^(-bf), least squares".into(),
+            RGBColor(200, 30, 30),
+            Box::new(move |x| power_exp(x, k, al, be)),
+        ));
+    }
+    if let Some(f) = &pf.fit_mle {
+        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
+        curves.push((
+            "Gamma law, max. likelihood".into(),
+            RGBColor(30, 90, 200),
+            Box::new(move |x| power_exp(x, k, al, be)),
+        ));
+    }
+    if let Some(f) = &pf.fit_radjai {
+        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
+        curves.push((
+            "Radjai 1996".into(),
+            RGBColor(30, 150, 60),
+            Box::new(move |x| radjai(x, k, al, be)),
+        ));
+    }
+    if let Some(f) = &pf.fit_mueth {
+        let (aa, b, be) = (f.get("a"), f.get("b"), f.get("beta"));
+        curves.push((
+            "Mueth 1998".into(),
+            RGBColor(200, 120, 0),
+            Box::new(move |x| mueth(x, aa, b, be)),
+        ));
+    }
+    draw_density(root, "P(f)", f_label, &pts, fmax, &curves)
+}
+
+/// A fitted curve on a density figure: legend, colour, the curve.
+pub type Curve = (String, RGBColor, Box<dyn Fn(f64) -> f64>);
+
+/// A binned density `pts` (f, p) on [0, fmax] with `curves`, on linear (left) and logarithmic
+/// (right) axes; `name` labels the density ("P(f)").
+pub fn draw_density<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    name: &str,
+    f_label: &str,
+    pts: &[(f64, f64)],
+    fmax: f64,
+    curves: &[Curve],
+) -> Result<(), String> {
     t!(root.fill(&WHITE));
     let (w, _) = root.dim_in_pixel();
     let (l, r) = root.split_horizontally(w / 2);
-    let pts: Vec<(f64, f64)> = pf.histogram.iter().map(|b| (b.f_center, b.p)).collect();
-    let fmax = pf.histogram.last().map_or(1.0, |b| b.f_hi);
     let pmax = pts.iter().map(|p| p.1).fold(0.0, f64::max).max(1e-6);
     let pmin = pts
         .iter()
@@ -169,44 +218,10 @@ pub fn draw_pf<DB: DrawingBackend>(
         pmax / 1000.0
     };
     let fmax = safe_range(0.0, fmax).1;
-    type Curve = (&'static str, RGBColor, Box<dyn Fn(f64) -> f64>);
-    let mut curves: Vec<Curve> = Vec::new();
-    if let Some(f) = &pf.fit_least_squares {
-        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
-        curves.push((
-            "k f^a e^(-bf), least squares",
-            RGBColor(200, 30, 30),
-            Box::new(move |x| power_exp(x, k, al, be)),
-        ));
-    }
-    if let Some(f) = &pf.fit_mle {
-        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
-        curves.push((
-            "Gamma law, max. likelihood",
-            RGBColor(30, 90, 200),
-            Box::new(move |x| power_exp(x, k, al, be)),
-        ));
-    }
-    if let Some(f) = &pf.fit_radjai {
-        let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
-        curves.push((
-            "Radjai 1996",
-            RGBColor(30, 150, 60),
-            Box::new(move |x| radjai(x, k, al, be)),
-        ));
-    }
-    if let Some(f) = &pf.fit_mueth {
-        let (aa, b, be) = (f.get("a"), f.get("b"), f.get("beta"));
-        curves.push((
-            "Mueth 1998",
-            RGBColor(200, 120, 0),
-            Box::new(move |x| mueth(x, aa, b, be)),
-        ));
-    }
     let xs: Vec<f64> = (1..=400).map(|k| k as f64 * fmax / 400.0).collect();
     {
         let mut chart = t!(ChartBuilder::on(&l)
-            .caption("P(f), linear axes", font(18.0))
+            .caption(format!("{name}, linear axes"), font(18.0))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)
@@ -214,7 +229,7 @@ pub fn draw_pf<DB: DrawingBackend>(
         t!(chart
             .configure_mesh()
             .x_desc(f_label)
-            .y_desc("P(f)")
+            .y_desc(name)
             .label_style(font(12.0))
             .axis_desc_style(font(14.0))
             .draw());
@@ -225,7 +240,7 @@ pub fn draw_pf<DB: DrawingBackend>(
                 3,
                 BLACK.filled()
             ))));
-        for (name, color, c) in &curves {
+        for (label, color, c) in curves {
             let color = *color;
             let line: Vec<(f64, f64)> = xs
                 .iter()
@@ -234,10 +249,12 @@ pub fn draw_pf<DB: DrawingBackend>(
                 .collect();
             t!(chart
                 .draw_series(LineSeries::new(line, color.stroke_width(2)))
-                .map(|s| s.label(*name).legend(move |(x, y)| PathElement::new(
-                    vec![(x, y), (x + 20, y)],
-                    color.stroke_width(2)
-                ))));
+                .map(|s| s
+                    .label(label.as_str())
+                    .legend(move |(x, y)| PathElement::new(
+                        vec![(x, y), (x + 20, y)],
+                        color.stroke_width(2)
+                    ))));
         }
         t!(chart
             .configure_series_labels()
@@ -248,7 +265,7 @@ pub fn draw_pf<DB: DrawingBackend>(
     }
     {
         let mut chart = t!(ChartBuilder::on(&r)
-            .caption("P(f), logarithmic P axis", font(18.0))
+            .caption(format!("{name}, logarithmic axis"), font(18.0))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(60)
@@ -256,7 +273,7 @@ pub fn draw_pf<DB: DrawingBackend>(
         t!(chart
             .configure_mesh()
             .x_desc(f_label)
-            .y_desc("P(f)")
+            .y_desc(name)
             .label_style(font(12.0))
             .axis_desc_style(font(14.0))
             .draw());
@@ -267,7 +284,7 @@ pub fn draw_pf<DB: DrawingBackend>(
                 BLACK.filled()
             )))
         );
-        for (_, color, c) in &curves {
+        for (_, color, c) in curves {
             let line: Vec<(f64, f64)> = xs
                 .iter()
                 .map(|&x| (x, c(x)))
@@ -277,6 +294,56 @@ pub fn draw_pf<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// The force-weighted p_w(f) with its least-squares and maximum-likelihood curves, and the
+/// paper's fitted curve when the pile's μ is one of the paper's (0 or 0.75).
+pub fn draw_pf_weighted<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Analysis,
+) -> Result<(), String> {
+    let pw = &a.pf_weighted;
+    let pts: Vec<(f64, f64)> = pw.histogram.iter().map(|b| (b.f_center, b.p)).collect();
+    let fmax = pw.histogram.last().map_or(1.0, |b| b.f_hi);
+    let mut curves: Vec<Curve> = Vec::new();
+    for (fit, label, color) in [
+        (
+            &pw.fit_least_squares,
+            "k f^a e^(-bf), least squares",
+            RGBColor(200, 30, 30),
+        ),
+        (
+            &pw.fit_mle,
+            "size-biased Gamma law, max. likelihood",
+            RGBColor(30, 90, 200),
+        ),
+    ] {
+        if let Some(f) = fit {
+            let (k, al, be) = (f.get("k"), f.get("alpha"), f.get("beta"));
+            curves.push((
+                label.into(),
+                color,
+                Box::new(move |x| power_exp(x, k, al, be)),
+            ));
+        }
+    }
+    if let Some(mu) = a.options.friction {
+        if let Some((k, al, be)) = crate::pf_weighted::paper_fit(mu) {
+            curves.push((
+                format!("paper's fit (Sun & Wang 2008), mu = {mu}"),
+                RGBColor(90, 90, 90),
+                Box::new(move |x| power_exp(x, k, al, be)),
+            ));
+        }
+    }
+    draw_density(
+        root,
+        "p_w(f) = f P(f)",
+        "f = |F|/<|F|>",
+        &pts,
+        fmax,
+        &curves,
+    )
 }
 
 /// L(f) with its fit A e^{−λf}.

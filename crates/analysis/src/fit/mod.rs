@@ -5,7 +5,7 @@ pub mod gamma;
 pub mod lm;
 pub mod special;
 
-pub use gamma::{gamma_mle, GammaMle};
+pub use gamma::{gamma_mle, gamma_mle_weighted, GammaMle};
 pub use lm::{levenberg_marquardt, LmFit};
 
 /// Solves the small dense system A x = b by Gaussian elimination with partial pivoting;
