@@ -4,6 +4,10 @@ use serde::Serialize;
 
 use crate::frame::Frame;
 
+pub mod by_gap;
+
+pub use by_gap::{ByGap, GAP_LEVELS_D};
+
 /// The rattler rule, stated in the output.
 pub const RATTLER_RULE: &str =
     "a grain with fewer than 2 contacts is a rattler; rattlers are removed \
@@ -42,6 +46,8 @@ pub struct Coordination {
     pub histogram_without_rattlers: Vec<ZBin>,
     /// The rattler rule.
     pub rule: String,
+    /// z counting the pairs whose surface gap is below 0, 10⁻³ d and 10⁻² d (from positions).
+    pub by_gap: ByGap,
     /// Per grain, whether it is a rattler (not serialised).
     #[serde(skip)]
     pub rattler: Vec<bool>,
@@ -71,27 +77,14 @@ fn histogram(zs: &[usize]) -> (Vec<ZBin>, usize, f64) {
     (bins, peak, mean)
 }
 
-/// Counts contacts per grain and removes rattlers iteratively ([`RATTLER_RULE`]).
-pub fn coordination(frame: &Frame) -> Coordination {
-    let n = frame.grains.len();
-    let mut z = vec![0usize; n];
-    for c in &frame.contacts {
-        z[c.i] += 1;
-        if let Some(j) = c.j {
-            z[j] += 1;
-        }
-    }
-    let mut zr = z.clone();
+/// The iterative rattler removal of [`RATTLER_RULE`]: from the contact counts `z` (floor
+/// contacts included) and the grain neighbours `nbrs`, returns each grain's count among
+/// non-rattlers and whether it is a rattler.
+pub fn remove_rattlers(z: &[usize], nbrs: &[Vec<usize>]) -> (Vec<usize>, Vec<bool>) {
+    let n = z.len();
+    let mut zr = z.to_vec();
     let mut rattler = vec![false; n];
     let mut queue: Vec<usize> = (0..n).filter(|&k| zr[k] < 2).collect();
-    // Neighbour lists for the iterative removal.
-    let mut nbrs: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for c in &frame.contacts {
-        if let Some(j) = c.j {
-            nbrs[c.i].push(j);
-            nbrs[j].push(c.i);
-        }
-    }
     while let Some(k) = queue.pop() {
         if rattler[k] {
             continue;
@@ -106,6 +99,28 @@ pub fn coordination(frame: &Frame) -> Coordination {
             }
         }
     }
+    (zr, rattler)
+}
+
+/// Counts contacts per grain and removes rattlers iteratively ([`RATTLER_RULE`]).
+pub fn coordination(frame: &Frame) -> Coordination {
+    let n = frame.grains.len();
+    let mut z = vec![0usize; n];
+    for c in &frame.contacts {
+        z[c.i] += 1;
+        if let Some(j) = c.j {
+            z[j] += 1;
+        }
+    }
+    // Neighbour lists for the iterative removal.
+    let mut nbrs: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for c in &frame.contacts {
+        if let Some(j) = c.j {
+            nbrs[c.i].push(j);
+            nbrs[j].push(c.i);
+        }
+    }
+    let (zr, rattler) = remove_rattlers(&z, &nbrs);
     let kept: Vec<usize> = (0..n).filter(|&k| !rattler[k]).map(|k| zr[k]).collect();
     let n_rattlers = n - kept.len();
     let (h, peak, mean) = histogram(&z);
@@ -124,6 +139,7 @@ pub fn coordination(frame: &Frame) -> Coordination {
         histogram: h,
         histogram_without_rattlers: h2,
         rule: RATTLER_RULE.into(),
+        by_gap: by_gap::by_gap(frame, &GAP_LEVELS_D),
         rattler,
         z,
     }

@@ -6,6 +6,7 @@ use std::f64::consts::FRAC_PI_4;
 
 use serde::Serialize;
 
+use crate::angle_fits::{angle_fits, AngleFits};
 use crate::fit::{gamma_mle, levenberg_marquardt, special::ln_gamma};
 use crate::frame::Frame;
 
@@ -737,6 +738,12 @@ pub struct AngleCurve {
     pub fit_k_deg: Option<f64>,
     /// r² of the fit against the bin means.
     pub r2: Option<f64>,
+    /// The fixed-intercept, count-weighted and free-intercept lines with θ_fit(0) and θ_fit(8).
+    pub fits: AngleFits,
+    /// Mean θ (degrees) of the contacts with f ≥ 5 (each contact once, not per bin).
+    pub mean_theta_f_ge_5_deg: Option<f64>,
+    /// Contacts with f ≥ 5.
+    pub n_f_ge_5: usize,
 }
 
 /// Mean angle to gravity per f-bin and the one-parameter fit θ = π/4 + k f,
@@ -782,12 +789,22 @@ pub fn angle_curve(direction: &str, fs: &[f64], thetas: &[f64], bins: &FBins) ->
     } else {
         (None, None, None)
     };
+    let strong: Vec<f64> = fs
+        .iter()
+        .zip(thetas)
+        .filter(|(&f, _)| f >= 5.0)
+        .map(|(_, &t)| t)
+        .collect();
     AngleCurve {
         direction: direction.into(),
+        fits: angle_fits(&bins_out),
         bins: bins_out,
         fit_k,
         fit_k_stderr,
         fit_k_deg: fit_k.map(f64::to_degrees),
         r2,
+        mean_theta_f_ge_5_deg: (!strong.is_empty())
+            .then(|| (strong.iter().sum::<f64>() / strong.len() as f64).to_degrees()),
+        n_f_ge_5: strong.len(),
     }
 }

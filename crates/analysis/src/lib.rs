@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+pub mod angle_fits;
 pub mod chains;
 pub mod coordination;
 mod error;
@@ -18,6 +19,7 @@ pub mod figures;
 pub mod fit;
 pub mod forces;
 pub mod frame;
+pub mod grain_force;
 pub mod io;
 mod output;
 pub mod packing;
@@ -32,6 +34,7 @@ pub use output::write_outputs;
 use chains::Chains;
 use coordination::Coordination;
 use forces::{AngleCurve, BinScale, ChainLengthAnalysis, ContactForces, FBins, PfAnalysis};
+use grain_force::GrainForce;
 use packing::Packing;
 use pf_weighted::PfWeighted;
 use stress::{CgField, CgSpec, GridSpec, StressGrid, Tensor2};
@@ -192,6 +195,8 @@ pub const CONTRACT_KEYS: &[&str] = &[
     "/coordination/mean_without_rattlers",
     "/coordination/rattler_fraction",
     "/coordination/histogram",
+    "/coordination/by_gap/rule",
+    "/coordination/by_gap/levels",
     "/pf/peak_f",
     "/pf/histogram",
     "/pf/fit_least_squares/k",
@@ -217,6 +222,11 @@ pub const CONTRACT_KEYS: &[&str] = &[
     "/pf_weighted/fit_mle/beta",
     "/pf_weighted/mean_f",
     "/pf_weighted/notes",
+    "/pw/rule",
+    "/pw/peak_f",
+    "/pw/histogram",
+    "/pw/fit_least_squares/alpha",
+    "/pw/fit_mle/alpha",
     "/pf_layer/layer_height_m",
     "/pf_layer/peak_f",
     "/pf_layer/histogram",
@@ -227,6 +237,14 @@ pub const CONTRACT_KEYS: &[&str] = &[
     "/angle/branch/fit_k",
     "/angle/force/bins",
     "/angle/force/fit_k",
+    "/angle/branch/fits/fixed_intercept",
+    "/angle/branch/fits/count_weighted",
+    "/angle/branch/fits/free_intercept",
+    "/angle/branch/mean_theta_f_ge_5_deg",
+    "/angle/force/fits/fixed_intercept",
+    "/angle/force/fits/count_weighted",
+    "/angle/force/fits/free_intercept",
+    "/angle/force/mean_theta_f_ge_5_deg",
     "/stress/cell_size_m",
     "/stress/range_ratio",
     "/chains/count",
@@ -267,6 +285,8 @@ pub struct Analysis {
     pub pf: PfAnalysis,
     /// The force-weighted density p_w(f) = f P(f) on the same bins and the same f, with fits.
     pub pf_weighted: PfWeighted,
+    /// The per-grain force w = Σ|F| over a grain's contacts / its mean, with the fits of `pf`.
+    pub pw: GrainForce,
     /// P(f) with f normalised by the mean force of its horizontal layer (removes the growth of the
     /// mean force with depth under gravity); same fits.
     pub pf_layer: PfLayer,
@@ -367,6 +387,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
     let pbins = FBins::with_scale(opts.pf_bins, bins.n, bins.f_max);
     let pf = forces::pf_analysis(&fs, &pbins);
     let pf_weighted = pf_weighted::pf_weighted(&fs, &pbins);
+    let pw = grain_force::grain_force(frame, &forces.magnitude_n, opts.bins, opts.pf_bins);
     let pf_layer = {
         let layer = opts.pf_layer_d * d;
         let mags: Vec<f64> = gg.iter().map(|&k| forces.magnitude_n[k]).collect();
@@ -504,6 +525,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         coordination,
         pf,
         pf_weighted,
+        pw,
         pf_layer,
         chain_length,
         angle,

@@ -114,6 +114,7 @@ fn analysis_json_has_contract_keys_and_csvs() {
     }
     for csv in [
         "pf.csv",
+        "pf_weighted.csv",
         "chain_length.csv",
         "angle.csv",
         "coordination.csv",
