@@ -141,8 +141,12 @@ impl BinScale {
     }
 }
 
-/// Decades of f spanned by the log-spaced bins below f_max (their first bin holds the rest down to 0).
-pub const LOG_DECADES: f64 = 3.0;
+/// Decades of f spanned by the log-spaced bins below f_max (their first bin holds the rest down
+/// to 0). Two, not three: with 40 bins and f_max ≈ 8, a third decade puts bins of width ~0.002
+/// at f ~ 0.01 that expect well under one contact each on a 1500-grain pile, and the
+/// least-squares fits of the number densities then chase those bins (on the 1500-grain μ = 0.75
+/// pile P(f) gave β = 8.6 with three decades, 0.40 with two; 0.49 on linear bins).
+pub const LOG_DECADES: f64 = 2.0;
 
 /// Bins of f on [0, f_max]: equal widths ([`FBins::new`]) or log-spaced ([`FBins::log`]); the last
 /// bin is closed so that f = f_max falls in it.

@@ -6,7 +6,7 @@
 mod common;
 
 use forcechain_analysis::fit::gamma_mle_weighted;
-use forcechain_analysis::forces::{BinScale, FBins};
+use forcechain_analysis::forces::{BinScale, FBins, LOG_DECADES};
 use forcechain_analysis::pf_weighted::{paper_fit, pf_weighted};
 
 /// Gamma(shape, rate) for any shape > 0: Marsaglia–Tsang for shape ≥ 1, else the boost
@@ -107,15 +107,15 @@ fn log_bins_cover_zero_to_f_max_without_gaps() {
     assert_eq!(b.uniform_width(), None);
     let (lo0, hi0, _) = b.edges(0);
     assert_eq!(lo0, 0.0);
-    assert!((hi0 - 8e-3).abs() < 1e-15);
+    assert!((hi0 - 8.0 * 10f64.powf(-LOG_DECADES)).abs() < 1e-15);
     assert_eq!(b.edges(39).1, 8.0);
     for k in 1..39 {
         assert_eq!(b.edges(k).1, b.edges(k + 1).0);
-        // Equal ratios 10^(3/39) (tolerance 1e-12 relative).
+        // Equal ratios 10^(D/39) (tolerance 1e-12 relative).
         let r = b.edges(k).1 / b.edges(k).0;
-        assert!((r / 10f64.powf(3.0 / 39.0) - 1.0).abs() < 1e-12);
+        assert!((r / 10f64.powf(LOG_DECADES / 39.0) - 1.0).abs() < 1e-12);
     }
-    for f in [0.0, 1e-4, 8e-3, 0.05, 1.0, 7.99, 8.0] {
+    for f in [0.0, 1e-4, 8e-3, 0.08, 0.05, 1.0, 7.99, 8.0] {
         let k = b.index(f).unwrap();
         let (lo, hi, _) = b.edges(k);
         assert!(

@@ -72,7 +72,7 @@ enum Command {
         #[arg(long, default_value_t = 10.0)]
         pf_layer: f64,
         /// Spacing of the bins of P(f), the force-weighted P(f) and the per-grain force
-        /// (log: bin 0 = [0, 10⁻³ f_max], the others equal in ln f; p stays a density per unit f).
+        /// (log: bin 0 = [0, 10⁻² f_max], the others equal in ln f; p stays a density per unit f).
         #[arg(long, default_value = "linear", value_parser = ["linear", "log"])]
         pf_bins: String,
         /// μ of the pile, for the paper's curve on the pf_weighted figure (default: run.json's
