@@ -117,7 +117,12 @@ pub fn plan(frame: &Frame, opts: &AnalyzeOptions) -> Vec<FigureInfo> {
             600,
         ),
         f("chain_length", "L(f) = sum |r_ij| per f-bin with fit A exp(-lambda f)", 900, 600),
-        f("angle", "mean angle to gravity per f-bin, branch vector and force, fits pi/4 + k f", 900, 600),
+        f(
+            "angle",
+            "mean angle to gravity per f-bin, branch vector and force, fits pi/4 + k f; branch count-weighted and free-intercept lines; the paper's 45 -> 26 deg at mu = 0.75",
+            900,
+            600,
+        ),
         f("coordination", "coordination number histogram with and without rattlers", 900, 600),
     ]
 }

@@ -405,7 +405,40 @@ pub fn draw_chain_length<DB: DrawingBackend>(
     Ok(())
 }
 
-/// θ(f) of the branch vector and of the force, with the fits θ = π/4 + k f (degrees).
+type AngleChart<'a, 'b, DB> = ChartContext<
+    'a,
+    DB,
+    plotters::coord::cartesian::Cartesian2d<
+        plotters::coord::types::RangedCoordf64,
+        plotters::coord::types::RangedCoordf64,
+    >,
+>;
+
+/// Draws θ = θ₀ + k f (degrees) over [0, fmax] with a legend entry.
+fn draw_theta_line<DB: DrawingBackend>(
+    chart: &mut AngleChart<'_, '_, DB>,
+    fmax: f64,
+    (theta0, k): (f64, f64),
+    (color, width): (RGBColor, u32),
+    label: String,
+) -> Result<(), String> {
+    let line: Vec<(f64, f64)> = (0..=100)
+        .map(|i| i as f64 * fmax / 100.0)
+        .map(|x| (x, theta0 + k * x))
+        .filter(|p| (0.0..=90.0).contains(&p.1))
+        .collect();
+    t!(chart
+        .draw_series(LineSeries::new(line, color.stroke_width(width)))
+        .map(|s| s.label(label).legend(move |(x, y)| PathElement::new(
+            vec![(x, y), (x + 20, y)],
+            color.stroke_width(width)
+        ))));
+    Ok(())
+}
+
+/// θ(f) for the branch vector and the force with the fits θ = π/4 + k f; for the branch vector
+/// also the count-weighted and free-intercept lines, and at μ = 0.75 the paper's 45° → 26° over
+/// f ∈ [0, 8].
 pub fn draw_angle<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     a: &Analysis,
@@ -444,19 +477,47 @@ pub fn draw_angle<DB: DrawingBackend>(
                 color.filled()
             ))));
         if let Some(k) = curve.fit_k_deg {
-            let line: Vec<(f64, f64)> = (0..=100)
-                .map(|i| i as f64 * fmax / 100.0)
-                .map(|x| (x, 45.0 + k * x))
-                .filter(|p| (0.0..=90.0).contains(&p.1))
-                .collect();
             let label = format!("45 deg + k f, k = {k:.2} deg");
-            t!(chart
-                .draw_series(LineSeries::new(line, color.stroke_width(2)))
-                .map(|s| s.label(label).legend(move |(x, y)| PathElement::new(
-                    vec![(x, y), (x + 20, y)],
-                    color.stroke_width(2)
-                ))));
+            draw_theta_line(&mut chart, fmax, (45.0, k), (color, 2), label)?;
         }
+    }
+    let fits = &a.angle.branch.fits;
+    for (fit, name, color) in [
+        (
+            &fits.count_weighted,
+            "branch, count-weighted",
+            RGBColor(120, 170, 240),
+        ),
+        (
+            &fits.free_intercept,
+            "branch, free intercept",
+            RGBColor(20, 40, 110),
+        ),
+    ] {
+        if let Some(f) = fit {
+            let label = format!(
+                "{name}: {:.1} -> {:.1} deg at f = 8",
+                f.theta_at_0_deg, f.theta_at_8_deg
+            );
+            draw_theta_line(
+                &mut chart,
+                fmax,
+                (f.theta0_deg, f.k_deg_per_f),
+                (color, 1),
+                label,
+            )?;
+        }
+    }
+    if a.options.friction.is_some_and(|m| (m - 0.75).abs() < 1e-9) {
+        let k = (26.0 - 45.0) / crate::angle_fits::THETA_END_F;
+        let label = "paper (Sun & Wang 2008), mu = 0.75: 45 -> 26 deg over f in [0, 8]".to_string();
+        draw_theta_line(
+            &mut chart,
+            fmax.min(8.0),
+            (45.0, k),
+            (RGBColor(90, 90, 90), 2),
+            label,
+        )?;
     }
     t!(chart
         .configure_series_labels()
