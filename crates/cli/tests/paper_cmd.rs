@@ -1,6 +1,8 @@
-//! `forcechain paper` end to end at reduced size (issue 5): an interrupted
-//! sweep resumes without recomputing finished piles, the numbers make physical
-//! sense, and the report loads in headless Chromium with every figure present.
+//! `forcechain paper` end to end at reduced size (issues 5 and 13): an interrupted
+//! sweep resumes without recomputing finished piles; two seeds per μ give
+//! ensembles whose means show the paper's trends under the force-weighted
+//! reading; the report has sd, verdict columns and error bars, and loads in
+//! headless Chromium with every figure present.
 
 mod common;
 
@@ -67,6 +69,8 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
         GRAINS,
         "--friction",
         "0,0.75",
+        "--seeds",
+        "2",
         // one pile at a time and a checkpoint every 0.2 s, so that the kill below
         // lands while μ = 0.75 is settling, however fast the machine
         "--jobs",
@@ -135,57 +139,120 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
     assert_eq!(mtime(&mu0.join("run.json")), run_before);
     assert!(mtime(&mu0.join("analysis/analysis.json")) > an_before);
 
-    // 3. summary.json / summary.csv and physical sense.
+    // 3. summary.json / summary.csv and physical sense, on the means over two seeds.
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let r = s["runs"].as_array().unwrap();
-    assert_eq!(r.len(), 2);
+    assert_eq!(r.len(), 4);
     assert!(s["settings"]["grains"] == 1500 && s["version"].is_string());
     for e in r {
         assert_eq!(
             e["run"]["static_reached"], true,
-            "μ = {} did not reach static",
+            "μ = {} seed {} did not reach static",
+            e["mu"], e["seed"]
+        );
+    }
+    let ens = s["ensembles"].as_array().unwrap();
+    assert_eq!(ens.len(), 2);
+    let (e0, e75) = (&ens[0], &ens[1]);
+    assert_eq!(
+        (e0["mu"].as_f64(), e75["mu"].as_f64()),
+        (Some(0.0), Some(0.75))
+    );
+    let mean = |e: &serde_json::Value, k: &str| {
+        e["mean"][k]
+            .as_f64()
+            .unwrap_or_else(|| panic!("ensemble μ = {} has no mean of {k}", e["mu"]))
+    };
+    for e in ens {
+        assert_eq!(e["n_seeds"], 2);
+        // two different piles: every sd is a number (sample sd of two values)
+        assert!(e["sd"]["packing_fraction"]
+            .as_f64()
+            .is_some_and(|v| v > 0.0));
+        let keys = [
+            "packing_fraction",
+            "coordination_mean",
+            "pf_peak_f",
+            "pf_weighted_peak_f",
+            "pf_weighted_k",
+            "pf_weighted_alpha",
+            "pf_weighted_beta",
+            "theta_branch_fixed_drop_deg",
+        ];
+        let line: Vec<String> = keys
+            .iter()
+            .map(|k| {
+                format!(
+                    "{k} {:.3} ± {:.3}",
+                    mean(e, k),
+                    e["sd"][k].as_f64().unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        eprintln!("mu = {}: {}", e["mu"], line.join(", "));
+    }
+    let (phi0, phi75) = (mean(e0, "packing_fraction"), mean(e75, "packing_fraction"));
+    assert!(
+        phi0 > phi75,
+        "packing fraction must fall with μ: {phi0} → {phi75}"
+    );
+    let (z0, z75) = (
+        mean(e0, "coordination_mean"),
+        mean(e75, "coordination_mean"),
+    );
+    assert!(z0 > z75, "mean coordination must fall with μ: {z0} → {z75}");
+    // the number density's peak in [0.5, 1.5] holds for the frictionless pile only
+    let peak0 = mean(e0, "pf_peak_f");
+    assert!((0.5..=1.5).contains(&peak0), "μ = 0: P(f) peak at {peak0}");
+    // the force-weighted reading (issue 13): peak near 1 and α > 0 at every μ, and
+    // α, β fall from μ = 0 to μ = 0.75 as the paper's (1.590 → 0.861, 1.498 → 0.794)
+    for e in ens {
+        let (peak, alpha) = (mean(e, "pf_weighted_peak_f"), mean(e, "pf_weighted_alpha"));
+        assert!(
+            (0.8..=1.4).contains(&peak),
+            "μ = {}: force-weighted peak at {peak}",
             e["mu"]
         );
+        assert!(alpha > 0.0, "μ = {}: force-weighted α = {alpha}", e["mu"]);
     }
-    let (a0, a75) = (&r[0]["analysis"], &r[1]["analysis"]);
-    assert_eq!(r[0]["mu"], 0.0);
-    let phi = |a: &serde_json::Value| a["packing_fraction"].as_f64().unwrap();
-    let z = |a: &serde_json::Value| a["coordination"]["mean"].as_f64().unwrap();
-    for (mu, a) in [(0.0, a0), (0.75, a75)] {
-        eprintln!(
-            "mu = {mu}: packing fraction {:.4}, mean coordination {:.3}, P(f) peak {:.3}, k {:.3}, alpha {:.3}, beta {:.3}",
-            phi(a),
-            z(a),
-            a["pf"]["peak_f"].as_f64().unwrap_or(f64::NAN),
-            a["pf"]["fit_least_squares"]["k"].as_f64().unwrap_or(f64::NAN),
-            a["pf"]["fit_least_squares"]["alpha"].as_f64().unwrap_or(f64::NAN),
-            a["pf"]["fit_least_squares"]["beta"].as_f64().unwrap_or(f64::NAN),
-        );
+    for p in ["pf_weighted_alpha", "pf_weighted_beta"] {
+        let (a, b) = (mean(e0, p), mean(e75, p));
+        assert!(a > b, "{p} must fall with μ (the paper's trend): {a} → {b}");
     }
+    // θ_fit(0) − θ_fit(8) of the fixed-intercept branch fit: the paper's 45° − 26° = 19°, ± 8°
+    let drop = mean(e75, "theta_branch_fixed_drop_deg");
     assert!(
-        phi(a0) > phi(a75),
-        "packing fraction must fall with μ: {} → {}",
-        phi(a0),
-        phi(a75)
+        (drop - 19.0).abs() <= 8.0,
+        "μ = 0.75: θ drop {drop}° (paper 19°)"
     );
-    assert!(
-        z(a0) > z(a75),
-        "mean coordination must fall with μ: {} → {}",
-        z(a0),
-        z(a75)
-    );
-    // P(f)'s peak in [0.5, 1.5] holds for the frictionless pile; for μ = 0.75 it
-    // does not (see the report's notes), so it is not asserted there.
-    let peak0 = a0["pf"]["peak_f"].as_f64().unwrap();
-    assert!((0.5..=1.5).contains(&peak0), "μ = 0: P(f) peak at {peak0}");
     let csv = std::fs::read_to_string(out.join("summary.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 3);
+    assert_eq!(csv.lines().count(), 5, "one row per pile");
     assert!(csv.starts_with("mu,seed,static_reached,steps"));
+    assert!(csv.lines().next().unwrap().contains(",pf_weighted_alpha,"));
 
     // 4. The report loads with every figure present, and the check can fail.
     let page = out.join("report/index.html");
     let html = std::fs::read_to_string(&page).unwrap();
+    assert!(
+        html.contains("<p id=\"headline\"><b>"),
+        "the report opens with its count"
+    );
+    let table = &html[html
+        .find("<table id=\"comparison\">")
+        .expect("comparison table")..];
+    let table = &table[..table.find("</table>").unwrap()];
+    assert!(table.contains("<th>sd</th>") && table.contains("<th>verdict</th>"));
+    assert!(table.contains("<th>reading</th>"));
+    let verdicts = table.matches(">agrees (").count() + table.matches(">differs (").count();
+    assert!(verdicts >= 16, "{verdicts} verdicts in the table");
+    // sd cells are filled with two seeds: a row "…<td>mean</td><td>sd</td><td>2</td>"
+    assert!(
+        table.contains("</td><td>2</td><td>"),
+        "no row with two seeds"
+    );
+    let bars = html.matches("class=\"errbar\"").count();
+    assert!(bars >= 4, "{bars} error bars drawn in the trends");
     let n = html.matches("<img ").count();
     assert!(
         n >= 4,

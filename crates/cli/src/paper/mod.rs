@@ -5,6 +5,9 @@
 //! resolved configuration is not recomputed, an interrupted run resumes from
 //! its checkpoint, and an analysis newer than its run is kept.
 
+pub mod comparison;
+pub mod ensemble;
+pub mod readings;
 pub mod report;
 pub mod svgplot;
 
@@ -327,6 +330,9 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     Ok(entries)
 }
 
+/// summary.json (settings, every run with its analysis, and one ensemble per μ)
+/// and summary.csv (one row per pile: the run's columns, then every number of
+/// [`readings::numbers`]).
 fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError> {
     let summary = serde_json::json!({
         "settings": args,
@@ -334,6 +340,7 @@ fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError>
         "runs": entries.iter().map(|e| serde_json::json!({
             "mu": e.mu, "seed": e.seed, "run": e.run, "analysis": e.analysis, "dir": e.dir,
         })).collect::<Vec<_>>(),
+        "ensembles": ensemble::ensembles(entries),
     });
     let p = args.out.join("summary.json");
     std::fs::write(
@@ -341,46 +348,78 @@ fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError>
         serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n",
     )
     .map_err(|e| CliError::write(&p, e))?;
-    let mut csv = String::from(
-        "mu,seed,static_reached,steps,sim_time_s,wall_time_s,grain_steps_per_s,contacts,packing_fraction,\
-coordination_mean,coordination_peak,coordination_mean_without_rattlers,pf_peak_f,k,alpha,beta,\
-k_mle,alpha_mle,beta_mle,chain_length_lambda,theta_branch_k,theta_force_k,stress_range_ratio,chains,\
-pf_layer_peak_f\n",
-    );
+    let p = args.out.join("summary.csv");
+    std::fs::write(&p, summary_csv(entries)).map_err(|e| CliError::write(&p, e))
+}
+
+/// The columns of summary.csv that come from run.json, in order.
+const RUN_COLUMNS: [&str; 5] = [
+    "steps",
+    "sim_time_s",
+    "wall_time_s",
+    "grain_steps_per_s",
+    "contacts",
+];
+
+fn summary_csv(entries: &[RunEntry]) -> String {
+    let nums = readings::numbers();
+    let mut csv = String::from("mu,seed,static_reached");
+    for c in &RUN_COLUMNS {
+        csv.push(',');
+        csv.push_str(c);
+    }
+    for n in &nums {
+        csv.push(',');
+        csv.push_str(n.key);
+    }
+    csv.push('\n');
+    let f = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for e in entries {
-        let r = &e.run;
-        let a = &e.analysis;
-        let f = |v: &Value| v.as_f64().map(|x| x.to_string()).unwrap_or_default();
-        let row = [
+        let mut row = vec![
             e.mu.to_string(),
             e.seed.to_string(),
-            r["static_reached"].to_string(),
-            f(&r["steps"]),
-            f(&r["sim_time_s"]),
-            f(&r["wall_time_s"]),
-            f(&r["grain_steps_per_s"]),
-            f(&r["contacts"]),
-            f(&a["packing_fraction"]),
-            f(&a["coordination"]["mean"]),
-            f(&a["coordination"]["peak"]),
-            f(&a["coordination"]["mean_without_rattlers"]),
-            f(&a["pf"]["peak_f"]),
-            f(&a["pf"]["fit_least_squares"]["k"]),
-            f(&a["pf"]["fit_least_squares"]["alpha"]),
-            f(&a["pf"]["fit_least_squares"]["beta"]),
-            f(&a["pf"]["fit_mle"]["k"]),
-            f(&a["pf"]["fit_mle"]["alpha"]),
-            f(&a["pf"]["fit_mle"]["beta"]),
-            f(&a["chain_length"]["fit"]["lambda"]),
-            f(&a["angle"]["branch"]["fit_k"]),
-            f(&a["angle"]["force"]["fit_k"]),
-            f(&a["stress"]["range_ratio"]),
-            f(&a["chains"]["count"]),
-            f(&a["pf_layer"]["peak_f"]),
+            e.run["static_reached"].to_string(),
         ];
+        row.extend(RUN_COLUMNS.iter().map(|c| f(e.run[*c].as_f64())));
+        row.extend(nums.iter().map(|n| f((n.get)(&e.analysis))));
         csv.push_str(&row.join(","));
         csv.push('\n');
     }
-    let p = args.out.join("summary.csv");
-    std::fs::write(&p, csv).map_err(|e| CliError::write(&p, e))
+    csv
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summary_csv_keeps_its_columns_and_appends_new_ones() {
+        // the header of earlier versions (a contract): new columns only after it
+        const OLD: &str = "mu,seed,static_reached,steps,sim_time_s,wall_time_s,grain_steps_per_s,contacts,\
+packing_fraction,coordination_mean,coordination_peak,coordination_mean_without_rattlers,pf_peak_f,k,alpha,beta,\
+k_mle,alpha_mle,beta_mle,chain_length_lambda,theta_branch_k,theta_force_k,stress_range_ratio,chains,\
+pf_layer_peak_f,";
+        let e = RunEntry {
+            mu: 0.75,
+            seed: 2,
+            run: serde_json::json!({"static_reached": true, "steps": 10}),
+            analysis: serde_json::json!({"packing_fraction": 0.8, "pf_weighted": {"peak_f": 1.1}}),
+            dir: String::new(),
+        };
+        let csv = summary_csv(&[e]);
+        let mut lines = csv.lines();
+        let head = lines.next().unwrap();
+        assert!(head.starts_with(OLD), "{head}");
+        assert!(head.contains(",pf_weighted_peak_f,"));
+        let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let cols: Vec<&str> = head.split(',').collect();
+        assert_eq!(row.len(), cols.len());
+        let col = |name| row[cols.iter().position(|c| *c == name).unwrap()];
+        assert_eq!(
+            (col("mu"), col("seed"), col("static_reached")),
+            ("0.75", "2", "true")
+        );
+        assert_eq!((col("steps"), col("packing_fraction")), ("10", "0.8"));
+        assert_eq!((col("pf_weighted_peak_f"), col("k")), ("1.1", ""));
+    }
 }

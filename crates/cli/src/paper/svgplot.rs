@@ -82,7 +82,14 @@ impl Plot<'_> {
         let pts: Vec<(f64, f64)> = self
             .series
             .iter()
-            .flat_map(|s| s.points.iter().copied())
+            .flat_map(|s| {
+                // the ends of the error bars belong in the range too
+                let ends = s.points.iter().zip(&s.errors).flat_map(|(&(x, y), &e)| {
+                    let e = if e.is_finite() { e } else { 0.0 };
+                    [(x, y - e), (x, y + e)]
+                });
+                s.points.iter().copied().chain(ends)
+            })
             .filter(|&(x, y)| x.is_finite() && y.is_finite() && (!self.log_y || y > 0.0))
             .collect();
         let mut s = String::new();
@@ -201,13 +208,15 @@ impl Plot<'_> {
                 if let Some(e) = se.errors.get(*idx).filter(|e| e.is_finite() && **e > 0.0) {
                     let (a, b) = (y - e, y + e);
                     if !self.log_y || a > 0.0 {
+                        let (cx, c) = (sx(*x), &se.color);
                         let _ = write!(
                             s,
-                            r#"<line x1="{0:.1}" y1="{1:.1}" x2="{0:.1}" y2="{2:.1}" stroke="{3}"/>"#,
-                            sx(*x),
+                            r#"<path class="errbar" fill="none" stroke="{c}" d="M{0:.1},{1:.1}V{2:.1}M{3:.1},{1:.1}H{4:.1}M{3:.1},{2:.1}H{4:.1}"/>"#,
+                            cx,
                             sy(a),
                             sy(b),
-                            se.color
+                            cx - 3.0,
+                            cx + 3.0,
                         );
                     }
                 }
@@ -226,5 +235,47 @@ impl Plot<'_> {
         }
         s.push_str("</svg>");
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plot(errors: Vec<f64>) -> String {
+        Plot {
+            title: "t",
+            xlabel: "x",
+            ylabel: "y",
+            log_y: false,
+            series: vec![Series {
+                label: "s".into(),
+                color: color(0),
+                points: vec![(0.0, 1.0), (0.75, 2.0)],
+                errors,
+                markers: true,
+            }],
+        }
+        .svg(330.0, 230.0)
+    }
+
+    #[test]
+    fn error_bars_are_drawn_inside_the_frame_only_when_given() {
+        assert_eq!(plot(vec![]).matches("class=\"errbar\"").count(), 0);
+        assert_eq!(plot(vec![0.0, 0.0]).matches("class=\"errbar\"").count(), 0);
+        let s = plot(vec![0.5, 1.5]);
+        assert_eq!(s.matches("class=\"errbar\"").count(), 2);
+        // the frame spans y ∈ [28, 186] (230 − 44); every bar end lies within it
+        for bar in s.split("class=\"errbar\"").skip(1) {
+            let d = &bar[bar.find(" d=\"M").unwrap() + 5..];
+            let d = &d[..d.find('"').unwrap()];
+            let (top, bottom) = (d.split(',').nth(1).unwrap(), d.split('V').nth(1).unwrap());
+            let top: f64 = top.split('V').next().unwrap().parse().unwrap();
+            let bottom: f64 = bottom.split('M').next().unwrap().parse().unwrap();
+            assert!(
+                (28.0..=186.0).contains(&top) && (28.0..=186.0).contains(&bottom),
+                "{d}"
+            );
+        }
     }
 }

@@ -1,0 +1,307 @@
+//! The report's comparison with the paper: one row per (paper value, μ, reading)
+//! with our mean ± sd over seeds and a verdict, the headline count, and the
+//! "Why the numbers differ" notes written from the verdicts.
+
+use super::ensemble::{verdict, Ensemble, Verdict};
+use super::readings::{quantities, Quantity, Tolerance};
+use std::fmt::Write as _;
+
+/// One line of the comparison table.
+pub struct Row {
+    /// The paper's quantity.
+    pub quantity: &'static str,
+    /// Friction.
+    pub mu: f64,
+    /// The paper's value.
+    pub paper: f64,
+    /// The reading's label.
+    pub reading: &'static str,
+    /// The reading's number key.
+    pub key: &'static str,
+    /// Our (mean, sd, piles), None if no pile has it.
+    pub ours: Option<(f64, Option<f64>, usize)>,
+    /// Verdict tolerance.
+    pub tol: Tolerance,
+    /// Verdict and the allowance max(2 sd, tolerance) used; None without data.
+    pub verdict: Option<(Verdict, f64)>,
+    /// Computed from the paper's printed numbers rather than printed.
+    pub derived: bool,
+}
+
+/// Every row, for the μ values present among the ensembles (the paper's are 0 and 0.75).
+pub fn rows(ens: &[Ensemble]) -> Vec<Row> {
+    let mut out = Vec::new();
+    for q in quantities() {
+        for (i, mu) in [0.0, 0.75].into_iter().enumerate() {
+            let (Some(paper), Some(e)) = (q.paper[i], ens.iter().find(|e| e.mu == mu)) else {
+                continue;
+            };
+            out.extend(rows_of(&q, mu, paper, e));
+        }
+    }
+    out
+}
+
+fn rows_of<'a>(
+    q: &'a Quantity,
+    mu: f64,
+    paper: f64,
+    e: &'a Ensemble,
+) -> impl Iterator<Item = Row> + 'a {
+    q.readings.iter().map(move |rd| {
+        let ours = e.get(rd.key);
+        Row {
+            quantity: q.name,
+            mu,
+            paper,
+            reading: rd.label,
+            key: rd.key,
+            ours,
+            tol: q.tol,
+            verdict: ours.map(|(m, sd, _)| verdict(m, sd, paper, q.tol)),
+            derived: q.derived,
+        }
+    })
+}
+
+fn agrees(r: &Row) -> bool {
+    matches!(r.verdict, Some((Verdict::Agrees, _)))
+}
+
+/// The report's opening line: how many of the paper's (printed) numbers agree under at
+/// least one reading, and how many rows of each reading agree.
+pub fn headline(rows: &[Row]) -> String {
+    let printed: Vec<&Row> = rows.iter().filter(|r| !r.derived).collect();
+    let mut numbers: Vec<(&str, f64)> = printed.iter().map(|r| (r.quantity, r.mu)).collect();
+    numbers.dedup();
+    let reproduced = numbers
+        .iter()
+        .filter(|(q, mu)| {
+            printed
+                .iter()
+                .any(|r| r.quantity == *q && r.mu == *mu && agrees(r))
+        })
+        .count();
+    let mut labels: Vec<&str> = printed.iter().map(|r| r.reading).collect();
+    labels.sort_unstable();
+    labels.dedup();
+    let mut by: Vec<(usize, usize, &str)> = labels
+        .iter()
+        .map(|l| {
+            let of: Vec<&&Row> = printed
+                .iter()
+                .filter(|r| r.reading == *l && r.ours.is_some())
+                .collect();
+            (of.iter().filter(|r| agrees(r)).count(), of.len(), *l)
+        })
+        .filter(|(a, _, _)| *a > 0)
+        .collect();
+    by.sort_by(|x, y| y.0.cmp(&x.0).then(x.2.cmp(y.2)));
+    let under = if by.is_empty() {
+        "no reading".to_string()
+    } else {
+        by.iter()
+            .map(|(a, n, l)| format!("{l} ({a} of {n})"))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    format!(
+        "<p id=\"headline\"><b>{reproduced} of the paper's {} numbers are reproduced</b> (at μ = 0 and 0.75, \
+agreeing under at least one reading: |ours − paper| ≤ max(2 sd over seeds, tolerance)), under: {under}.</p>",
+        numbers.len()
+    )
+}
+
+/// Our value of a row as "m ± sd" for the notes.
+fn ours(r: &Row) -> String {
+    match r.ours {
+        Some((m, Some(sd), _)) => format!("{m:.3} ± {sd:.3}"),
+        Some((m, None, _)) => format!("{m:.3}"),
+        None => "—".into(),
+    }
+}
+
+/// "μ = 0: agrees under A, B; differs under C" for the rows of quantities whose name
+/// starts with one of `names`.
+fn verdicts_of(rows: &[Row], names: &[&str]) -> String {
+    let mut parts = Vec::new();
+    for mu in [0.0, 0.75] {
+        let sel: Vec<&Row> = rows
+            .iter()
+            .filter(|r| {
+                r.mu == mu && r.ours.is_some() && names.iter().any(|n| r.quantity.starts_with(n))
+            })
+            .collect();
+        if sel.is_empty() {
+            continue;
+        }
+        let mut labels: Vec<&str> = sel.iter().map(|r| r.reading).collect();
+        labels.dedup();
+        let tally: Vec<String> = labels
+            .iter()
+            .map(|l| {
+                let of: Vec<&&Row> = sel.iter().filter(|r| r.reading == *l).collect();
+                format!(
+                    "{l} {} of {}",
+                    of.iter().filter(|r| agrees(r)).count(),
+                    of.len()
+                )
+            })
+            .collect();
+        parts.push(format!("at μ = {mu}, agreeing: {}", tally.join(", ")));
+    }
+    if parts.is_empty() {
+        "(not measured in this sweep)".into()
+    } else {
+        parts.join("; ")
+    }
+}
+
+fn find<'a>(rows: &'a [Row], key: &str, mu: f64) -> Option<&'a Row> {
+    rows.iter().find(|r| r.key == key && r.mu == mu)
+}
+
+/// The paper's numbers that no reading reproduces.
+fn still_open(rows: &[Row]) -> Vec<String> {
+    let mut open: Vec<String> = Vec::new();
+    for r in rows.iter().filter(|r| !r.derived) {
+        let any = rows
+            .iter()
+            .any(|x| x.quantity == r.quantity && x.mu == r.mu && agrees(x));
+        let measured = rows
+            .iter()
+            .any(|x| x.quantity == r.quantity && x.mu == r.mu && x.ours.is_some());
+        let name = format!("{} at μ = {}", r.quantity, r.mu);
+        if !any && measured && !open.contains(&name) {
+            open.push(name);
+        }
+    }
+    open
+}
+
+/// "Why the numbers differ", written from the verdicts of `rows`.
+pub fn notes(rows: &[Row], grains: usize, seeds: u64) -> String {
+    let mut n = vec![
+        format!(
+            "<b>P(f): which density.</b> The paper's fitted curves k f^α e^−βf cannot be the number density of \
+f = F/⟨F⟩: any such density has mean 1 (and, with an exponential tail, peaks below 1), while the paper's curves \
+integrate to ≈ 1 with means (α+1)/β = 1.73 (μ = 0) and 2.34 (μ = 0.75) and peak above 1. The force-weighted \
+density p_w(f) = Σ_bin f / (Σ_all f · Δf) = f·P(f) — the share of the total force carried by each bin — has mean \
+⟨f²⟩ and peaks near 1 at any μ. Both are shown, with the size-biased Gamma MLE and the per-grain force w \
+(w = Σ|F| of a grain / its mean, what sensors under a pile measure) beside them. Peak, k, α, β: {}.",
+            verdicts_of(rows, &["P(f) peak", "k of", "α", "β"])
+        ),
+        "<b>Number density near f = 0.</b> f is normalised by the mean over the whole pile, and with periodic side \
+boundaries the pressure grows linearly with depth, so the number density is a mixture over depths whose scale ∝ \
+depth; such a mixture peaks at small f whatever the local law. Normalising per 10 d layer removes that gradient; \
+where the peak still sits in the first bins the frictional pile carries a weak network (Radjai et al. 1996)."
+            .to_string(),
+    ];
+    n.push(theta_note(rows));
+    n.push(format!(
+        "<b>Coordination.</b> The paper does not say how it counted contacts; counting pairs whose surface gap is \
+below 10⁻³ d or 10⁻² d as contacts raises z: {}.",
+        verdicts_of(rows, &["coordination z, mean"])
+    ));
+    let open = still_open(rows);
+    n.push(format!(
+        "<b>Still open.</b> {}. The packing fraction depends on the preparation protocol (here a jittered lattice \
+released at once; the paper does not describe its own): preparation protocols are a separate issue (issue 14). \
+The paper names no dissipation; forcechain uses Tsuji viscous normal damping tuned to e = 0.5.",
+        if open.is_empty() {
+            "Every measured number of the paper agrees under at least one reading".to_string()
+        } else {
+            format!("No reading reproduces: {}", open.join(", "))
+        }
+    ));
+    if grains != 12000 {
+        n.push(format!("These piles have {grains} grains, not the paper's 12000: finite-size effects (a thinner bulk window, fewer strong chains) are expected."));
+    }
+    if seeds < 2 {
+        n.push("One seed per μ: no sd, and the verdicts use the tolerances alone; run with --seeds 3 or more to see the scatter.".into());
+    }
+    let mut s = String::from("<h3>Why the numbers differ</h3><ul class=\"note\">");
+    for x in n {
+        let _ = write!(s, "<li>{x}</li>");
+    }
+    s.push_str("</ul>");
+    s
+}
+
+fn theta_note(rows: &[Row]) -> String {
+    let fixed = find(rows, "theta_branch_fixed_8_deg", 0.75);
+    let strongest = find(rows, "theta_branch_strongest_deg", 0.75);
+    format!(
+        "<b>θ(f).</b> θ is the angle of the branch vector (or of the force) to gravity, folded into [0°, 90°]. The \
+paper's 45° → 26° at μ = 0.75 is read as the end-points of its straight line over f ∈ [0, 8] (a slope of −0.042 rad \
+per unit f). Our fixed-intercept fit π/4 + k f gives θ_fit(8) = {}° ({}); the mean θ of the strongest 5 % of \
+contacts, which earlier reports compared with 26°, is {}° — a different quantity, kept beside it. Readings of \
+θ: {}.",
+        fixed.map(ours).unwrap_or("—".into()),
+        match fixed.and_then(|r| r.verdict) {
+            Some((Verdict::Agrees, _)) => "agrees",
+            Some((Verdict::Differs, _)) => "differs",
+            None => "not measured",
+        },
+        strongest.map(ours).unwrap_or("—".into()),
+        verdicts_of(rows, &["θ(f)"])
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::paper::ensemble::ensembles;
+    use crate::paper::RunEntry;
+
+    fn pile(mu: f64, seed: u64, a: serde_json::Value) -> RunEntry {
+        RunEntry {
+            mu,
+            seed,
+            run: serde_json::Value::Null,
+            analysis: a,
+            dir: String::new(),
+        }
+    }
+
+    #[test]
+    fn verdicts_and_headline_count_each_paper_number_once() {
+        let a0 = serde_json::json!({"packing_fraction": 0.81, "coordination": {"mean": 4.0}});
+        // μ = 0.75: φ 0.70 and 0.80 (mean 0.75, sd 0.0707: 2 sd = 0.141 covers 0.74)
+        let e = ensembles(&[
+            pile(0.0, 1, a0),
+            pile(0.75, 1, serde_json::json!({"packing_fraction": 0.70})),
+            pile(0.75, 2, serde_json::json!({"packing_fraction": 0.80})),
+        ]);
+        let rows = rows(&e);
+        let phi0 = find(&rows, "packing_fraction", 0.0).unwrap();
+        assert_eq!(
+            phi0.verdict.unwrap().0,
+            Verdict::Agrees,
+            "|0.81 − 0.82| ≤ 0.02"
+        );
+        let z0 = find(&rows, "coordination_mean", 0.0).unwrap();
+        assert_eq!(z0.verdict.unwrap().0, Verdict::Differs, "|4.0 − 5.2| > 0.2");
+        let phi75 = find(&rows, "packing_fraction", 0.75).unwrap();
+        let (v, allow) = phi75.verdict.unwrap();
+        assert_eq!(v, Verdict::Agrees);
+        assert!((allow - 2.0 * 0.005f64.sqrt()).abs() < 1e-12);
+        assert!(find(&rows, "pf_weighted_alpha", 0.75)
+            .unwrap()
+            .verdict
+            .is_none());
+        let h = headline(&rows);
+        // printed numbers: φ, z mean, z peak, peak, k, α, β at two μ + θ(0), θ(8) at 0.75 = 16
+        assert!(
+            h.contains("<b>2 of the paper's 16 numbers are reproduced</b>"),
+            "{h}"
+        );
+        assert!(
+            h.contains("bulk window 10 d from floor and surface (2 of 2)"),
+            "{h}"
+        );
+        let notes = notes(&rows, 1500, 2);
+        assert!(notes.contains("coordination z, mean at μ = 0"), "{notes}");
+        assert!(notes.contains("issue 14"));
+    }
+}
