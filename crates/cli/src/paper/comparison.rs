@@ -4,6 +4,7 @@
 
 use super::ensemble::{verdict, Ensemble, Verdict};
 use super::readings::{quantities, Quantity, Tolerance};
+use super::svgplot::esc;
 use std::fmt::Write as _;
 
 /// One line of the comparison table.
@@ -101,7 +102,7 @@ pub fn headline(rows: &[Row]) -> String {
         "no reading".to_string()
     } else {
         by.iter()
-            .map(|(a, n, l)| format!("{l} ({a} of {n})"))
+            .map(|(a, n, l)| format!("{} ({a} of {n})", esc(l)))
             .collect::<Vec<_>>()
             .join("; ")
     };
@@ -135,20 +136,25 @@ fn verdicts_of(rows: &[Row], names: &[&str]) -> String {
         if sel.is_empty() {
             continue;
         }
-        let mut labels: Vec<&str> = sel.iter().map(|r| r.reading).collect();
-        labels.dedup();
+        let mut labels: Vec<&str> = Vec::new();
+        for r in &sel {
+            if !labels.contains(&r.reading) {
+                labels.push(r.reading);
+            }
+        }
         let tally: Vec<String> = labels
             .iter()
             .map(|l| {
                 let of: Vec<&&Row> = sel.iter().filter(|r| r.reading == *l).collect();
                 format!(
-                    "{l} {} of {}",
+                    "{} {} of {}",
+                    esc(l),
                     of.iter().filter(|r| agrees(r)).count(),
                     of.len()
                 )
             })
             .collect();
-        parts.push(format!("at μ = {mu}, agreeing: {}", tally.join(", ")));
+        parts.push(format!("at μ = {mu}, agreeing: {}", tally.join("; ")));
     }
     if parts.is_empty() {
         "(not measured in this sweep)".into()
@@ -171,7 +177,7 @@ fn still_open(rows: &[Row]) -> Vec<String> {
         let measured = rows
             .iter()
             .any(|x| x.quantity == r.quantity && x.mu == r.mu && x.ours.is_some());
-        let name = format!("{} at μ = {}", r.quantity, r.mu);
+        let name = format!("{} at μ = {}", esc(r.quantity), r.mu);
         if !any && measured && !open.contains(&name) {
             open.push(name);
         }

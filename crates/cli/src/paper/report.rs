@@ -5,7 +5,7 @@
 
 use super::comparison::{self, Row};
 use super::ensemble::{ensembles, Ensemble, Verdict};
-use super::svgplot::{color, Plot, Series};
+use super::svgplot::{color, esc, Plot, Series};
 use super::{PaperArgs, RunEntry};
 use crate::error::CliError;
 use base64::Engine as _;
@@ -395,11 +395,11 @@ fn table(h: &mut String, rows: &[Row]) {
         let _ = write!(
             h,
             "<tr><td>{}{}</td><td>{}</td><td>{:.3}</td><td class=\"l\">{}</td><td>{mean}</td><td>{sd}</td><td>{n}</td><td>{diff}</td><td>{}</td>{verdict}</tr>",
-            r.quantity,
+            esc(r.quantity),
             if r.derived { " (derived from the paper's k, α, β)" } else { "" },
             r.mu,
             r.paper,
-            r.reading,
+            esc(r.reading),
             r.tol.label()
         );
     }

@@ -67,7 +67,8 @@ fn fmt_tick(v: f64) -> String {
     }
 }
 
-fn esc(s: &str) -> String {
+/// `s` with `&`, `<` and `>` escaped for HTML and SVG text.
+pub fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
