@@ -122,8 +122,8 @@ fn ours(r: &Row) -> String {
     }
 }
 
-/// "μ = 0: agrees under A, B; differs under C" for the rows of quantities whose name
-/// starts with one of `names`.
+/// "at μ = 0: A (2 of 3); B (1 of 3) — at μ = 0.75: none" — the readings that agree on
+/// at least one row of the quantities whose names start with one of `names`.
 fn verdicts_of(rows: &[Row], names: &[&str]) -> String {
     let mut parts = Vec::new();
     for mu in [0.0, 0.75] {
@@ -144,22 +144,23 @@ fn verdicts_of(rows: &[Row], names: &[&str]) -> String {
         }
         let tally: Vec<String> = labels
             .iter()
-            .map(|l| {
+            .filter_map(|l| {
                 let of: Vec<&&Row> = sel.iter().filter(|r| r.reading == *l).collect();
-                format!(
-                    "{} {} of {}",
-                    esc(l),
-                    of.iter().filter(|r| agrees(r)).count(),
-                    of.len()
-                )
+                let a = of.iter().filter(|r| agrees(r)).count();
+                (a > 0).then(|| format!("{} ({a} of {})", esc(l), of.len()))
             })
             .collect();
-        parts.push(format!("at μ = {mu}, agreeing: {}", tally.join("; ")));
+        let tally = if tally.is_empty() {
+            "none".to_string()
+        } else {
+            tally.join("; ")
+        };
+        parts.push(format!("at μ = {mu}: {tally}"));
     }
     if parts.is_empty() {
         "(not measured in this sweep)".into()
     } else {
-        parts.join("; ")
+        parts.join(" — ")
     }
 }
 
@@ -167,16 +168,21 @@ fn find<'a>(rows: &'a [Row], key: &str, mu: f64) -> Option<&'a Row> {
     rows.iter().find(|r| r.key == key && r.mu == mu)
 }
 
+/// Our values of `keys` at `mu`, joined by `sep` ("—" where absent), mean ± sd.
+fn values(rows: &[Row], keys: &[&str], mu: f64, sep: &str) -> String {
+    keys.iter()
+        .map(|k| find(rows, k, mu).map(ours).unwrap_or("—".into()))
+        .collect::<Vec<_>>()
+        .join(sep)
+}
+
 /// The paper's numbers that no reading reproduces.
 fn still_open(rows: &[Row]) -> Vec<String> {
     let mut open: Vec<String> = Vec::new();
     for r in rows.iter().filter(|r| !r.derived) {
-        let any = rows
-            .iter()
-            .any(|x| x.quantity == r.quantity && x.mu == r.mu && agrees(x));
-        let measured = rows
-            .iter()
-            .any(|x| x.quantity == r.quantity && x.mu == r.mu && x.ours.is_some());
+        let same = |x: &&Row| x.quantity == r.quantity && x.mu == r.mu;
+        let any = rows.iter().filter(same).any(agrees);
+        let measured = rows.iter().filter(same).any(|x| x.ours.is_some());
         let name = format!("{} at μ = {}", esc(r.quantity), r.mu);
         if !any && measured && !open.contains(&name) {
             open.push(name);
@@ -185,46 +191,91 @@ fn still_open(rows: &[Row]) -> Vec<String> {
     open
 }
 
-/// "Why the numbers differ", written from the verdicts of `rows`.
-pub fn notes(rows: &[Row], grains: usize, seeds: u64) -> String {
-    let mut n = vec![
-        format!(
-            "<b>P(f): which density.</b> The paper's fitted curves k f^α e^−βf cannot be the number density of \
+fn pf_note(rows: &[Row]) -> String {
+    let fw = ["pf_weighted_k", "pf_weighted_alpha", "pf_weighted_beta"];
+    format!(
+        "<b>P(f): which density.</b> The paper's fitted curves k f^α e^−βf cannot be the number density of \
 f = F/⟨F⟩: any such density has mean 1 (and, with an exponential tail, peaks below 1), while the paper's curves \
 integrate to ≈ 1 with means (α+1)/β = 1.73 (μ = 0) and 2.34 (μ = 0.75) and peak above 1. The force-weighted \
 density p_w(f) = Σ_bin f / (Σ_all f · Δf) = f·P(f) — the share of the total force carried by each bin — has mean \
-⟨f²⟩ and peaks near 1 at any μ. Both are shown, with the size-biased Gamma MLE and the per-grain force w \
-(w = Σ|F| of a grain / its mean, what sensors under a pile measure) beside them. Peak, k, α, β: {}.",
-            verdicts_of(rows, &["P(f) peak", "k of", "α", "β"])
+⟨f²⟩ and peaks near 1 at any μ. Its least-squares k, α, β are {} at μ = 0 (paper 1.859, 1.590, 1.498) and {} at \
+μ = 0.75 (paper 0.689, 0.861, 0.794); peak {} and {} (paper 1.1). The number density, the size-biased Gamma MLE \
+and the per-grain force w (w = Σ|F| of a grain / its mean, what sensors under a pile measure) are shown beside it. \
+Readings agreeing on peak, k, α, β: {}.",
+        values(rows, &fw, 0.0, ", "),
+        values(rows, &fw, 0.75, ", "),
+        values(rows, &["pf_weighted_peak_f"], 0.0, ""),
+        values(rows, &["pf_weighted_peak_f"], 0.75, ""),
+        verdicts_of(rows, &["P(f) peak", "k of", "α", "β"])
+    )
+}
+
+fn z_note(rows: &[Row]) -> String {
+    let keys = ["coordination_mean", "z_gap_1e-3", "z_gap_1e-2"];
+    format!(
+        "<b>Coordination.</b> The paper does not say how it counted contacts. Counting pairs whose surface gap is \
+below 0, 10⁻³ d and 10⁻² d as contacts gives z = {} at μ = 0 (paper 5.2) and {} at μ = 0.75 (paper 3.8). \
+Agreeing: {}.",
+        values(rows, &keys, 0.0, " → "),
+        values(rows, &keys, 0.75, " → "),
+        verdicts_of(rows, &["coordination z, mean"])
+    )
+}
+
+fn theta_note(rows: &[Row]) -> String {
+    format!(
+        "<b>θ(f).</b> θ is the angle of the branch vector (or of the force) to gravity, folded into [0°, 90°]. The \
+paper's 45° → 26° at μ = 0.75 is read as the end-points of its straight line over f ∈ [0, 8] (a slope of −0.042 rad \
+per unit f). Our fits give θ_fit(8) = {}° (fixed intercept π/4, count-weighted, free intercept; branch vector) and a \
+free intercept θ_fit(0) = {}°; the mean θ of the strongest 5 % of contacts, which earlier reports compared with \
+26°, is {}° — a mean over strong contacts, not an end-point, kept beside them. Agreeing: {}.",
+        values(
+            rows,
+            &["theta_branch_fixed_8_deg", "theta_branch_weighted_8_deg", "theta_branch_free_8_deg"],
+            0.75,
+            ", "
         ),
+        values(rows, &["theta_branch_free_0_deg"], 0.75, ""),
+        values(rows, &["theta_branch_strongest_deg"], 0.75, ""),
+        verdicts_of(rows, &["θ(f)"])
+    )
+}
+
+fn open_note(rows: &[Row]) -> String {
+    let open = still_open(rows);
+    format!(
+        "<b>Still open.</b> {}. The packing fraction depends on the preparation protocol (here a jittered lattice \
+released at once; the paper does not describe its own), and so may the μ = 0 pile's order and with it the width of \
+its force distribution (not tested here): preparation protocols are a separate issue (issue 14). The paper names \
+no dissipation; forcechain uses Tsuji viscous normal damping tuned to e = 0.5.",
+        if open.is_empty() {
+            "Every measured number of the paper agrees under at least one reading".to_string()
+        } else {
+            format!("No reading reproduces {}", open.join(", "))
+        }
+    )
+}
+
+/// "Why the numbers differ", written from the verdicts of `rows`.
+pub fn notes(rows: &[Row], grains: usize, seeds: u64) -> String {
+    let mut n = vec![
+        pf_note(rows),
         "<b>Number density near f = 0.</b> f is normalised by the mean over the whole pile, and with periodic side \
 boundaries the pressure grows linearly with depth, so the number density is a mixture over depths whose scale ∝ \
 depth; such a mixture peaks at small f whatever the local law. Normalising per 10 d layer removes that gradient; \
 where the peak still sits in the first bins the frictional pile carries a weak network (Radjai et al. 1996)."
             .to_string(),
+        theta_note(rows),
+        z_note(rows),
+        open_note(rows),
     ];
-    n.push(theta_note(rows));
-    n.push(format!(
-        "<b>Coordination.</b> The paper does not say how it counted contacts; counting pairs whose surface gap is \
-below 10⁻³ d or 10⁻² d as contacts raises z: {}.",
-        verdicts_of(rows, &["coordination z, mean"])
-    ));
-    let open = still_open(rows);
-    n.push(format!(
-        "<b>Still open.</b> {}. The packing fraction depends on the preparation protocol (here a jittered lattice \
-released at once; the paper does not describe its own): preparation protocols are a separate issue (issue 14). \
-The paper names no dissipation; forcechain uses Tsuji viscous normal damping tuned to e = 0.5.",
-        if open.is_empty() {
-            "Every measured number of the paper agrees under at least one reading".to_string()
-        } else {
-            format!("No reading reproduces: {}", open.join(", "))
-        }
-    ));
     if grains != 12000 {
         n.push(format!("These piles have {grains} grains, not the paper's 12000: finite-size effects (a thinner bulk window, fewer strong chains) are expected."));
     }
     if seeds < 2 {
         n.push("One seed per μ: no sd, and the verdicts use the tolerances alone; run with --seeds 3 or more to see the scatter.".into());
+    } else if seeds < 4 {
+        n.push(format!("{seeds} seeds per μ: the sd is itself uncertain (a sample sd of {seeds} values), and where it is large 2 sd, not the tolerance, sets the verdict (the allowance is in brackets)."));
     }
     let mut s = String::from("<h3>Why the numbers differ</h3><ul class=\"note\">");
     for x in n {
@@ -232,26 +283,6 @@ The paper names no dissipation; forcechain uses Tsuji viscous normal damping tun
     }
     s.push_str("</ul>");
     s
-}
-
-fn theta_note(rows: &[Row]) -> String {
-    let fixed = find(rows, "theta_branch_fixed_8_deg", 0.75);
-    let strongest = find(rows, "theta_branch_strongest_deg", 0.75);
-    format!(
-        "<b>θ(f).</b> θ is the angle of the branch vector (or of the force) to gravity, folded into [0°, 90°]. The \
-paper's 45° → 26° at μ = 0.75 is read as the end-points of its straight line over f ∈ [0, 8] (a slope of −0.042 rad \
-per unit f). Our fixed-intercept fit π/4 + k f gives θ_fit(8) = {}° ({}); the mean θ of the strongest 5 % of \
-contacts, which earlier reports compared with 26°, is {}° — a different quantity, kept beside it. Readings of \
-θ: {}.",
-        fixed.map(ours).unwrap_or("—".into()),
-        match fixed.and_then(|r| r.verdict) {
-            Some((Verdict::Agrees, _)) => "agrees",
-            Some((Verdict::Differs, _)) => "differs",
-            None => "not measured",
-        },
-        strongest.map(ours).unwrap_or("—".into()),
-        verdicts_of(rows, &["θ(f)"])
-    )
 }
 
 #[cfg(test)]
@@ -307,7 +338,14 @@ mod tests {
             "{h}"
         );
         let notes = notes(&rows, 1500, 2);
-        assert!(notes.contains("coordination z, mean at μ = 0"), "{notes}");
+        assert!(
+            notes.contains("No reading reproduces coordination z, mean at μ = 0"),
+            "{notes}"
+        );
+        assert!(
+            notes.contains("gives z = 4.000 → — → — at μ = 0"),
+            "{notes}"
+        );
         assert!(notes.contains("issue 14"));
     }
 }

@@ -22,10 +22,18 @@ fn at(a: &Value, pointer: &str) -> Option<f64> {
     a.pointer(pointer).and_then(Value::as_f64)
 }
 
-/// θ of the fixed-intercept fit θ = π/4 + k f at `f`, in degrees: 45° + k f (k from
-/// `angle.<dir>.fit_k`, rad per unit f).
-fn fixed_fit_deg(a: &Value, dir: &str, f: f64) -> Option<f64> {
-    at(a, &format!("/angle/{dir}/fit_k")).map(|k| 45.0 + (k * f).to_degrees())
+/// θ (degrees) at f = `f` (0 or 8) of the fit `fit` (`fixed_intercept`, `count_weighted`,
+/// `free_intercept`) of `angle.<dir>.fits`.
+fn fit_deg(a: &Value, dir: &str, fit: &str, f: u8) -> Option<f64> {
+    at(a, &format!("/angle/{dir}/fits/{fit}/theta_at_{f}_deg"))
+}
+
+/// θ of the fixed-intercept fit θ = π/4 + k f at f = 8, in degrees: 45° + 8 k. Read
+/// from `angle.<dir>.fits.fixed_intercept`, or, in analyses older than those fits, from
+/// `angle.<dir>.fit_k` (rad per unit f; the same line).
+fn fixed_8_deg(a: &Value, dir: &str) -> Option<f64> {
+    fit_deg(a, dir, "fixed_intercept", 8)
+        .or_else(|| at(a, &format!("/angle/{dir}/fit_k")).map(|k| 45.0 + (8.0 * k).to_degrees()))
 }
 
 /// Mean of the curve k f^α e^{−βf} read as a density: (α + 1)/β.
@@ -38,12 +46,16 @@ fn curve_mean(a: &Value, fit: &str) -> Option<f64> {
 }
 
 /// z counting pairs whose surface gap is below `gap` diameters, from
-/// `coordination.by_gap` (entries `{gap_d, mean, mean_without_rattlers}`).
+/// `coordination.by_gap.levels` (entries `{gap_below_d, mean, mean_without_rattlers, …}`).
 fn z_by_gap(a: &Value, gap: f64, field: &str) -> Option<f64> {
-    a.pointer("/coordination/by_gap")?
+    a.pointer("/coordination/by_gap/levels")?
         .as_array()?
         .iter()
-        .find(|e| e["gap_d"].as_f64().is_some_and(|g| (g - gap).abs() <= 1e-9))
+        .find(|e| {
+            e["gap_below_d"]
+                .as_f64()
+                .is_some_and(|g| (g - gap).abs() <= 1e-9 * gap.max(1e-300))
+        })
         .and_then(|e| e[field].as_f64())
 }
 
@@ -116,41 +128,52 @@ pub fn numbers() -> Vec<Number> {
         ptr!("pw_k", "/pw/fit_least_squares/k"),
         ptr!("pw_alpha", "/pw/fit_least_squares/alpha"),
         ptr!("pw_beta", "/pw/fit_least_squares/beta"),
+        ptr!("pw_k_mle", "/pw/fit_mle/k"),
+        ptr!("pw_alpha_mle", "/pw/fit_mle/alpha"),
+        ptr!("pw_beta_mle", "/pw/fit_mle/beta"),
         Number {
             key: "theta_branch_fixed_8_deg",
-            get: |a| fixed_fit_deg(a, "branch", 8.0),
+            get: |a| fixed_8_deg(a, "branch"),
         },
         Number {
             key: "theta_branch_fixed_drop_deg",
-            get: |a| fixed_fit_deg(a, "branch", 8.0).map(|t| 45.0 - t),
+            get: |a| fixed_8_deg(a, "branch").map(|t| 45.0 - t),
         },
         Number {
             key: "theta_force_fixed_8_deg",
-            get: |a| fixed_fit_deg(a, "force", 8.0),
+            get: |a| fixed_8_deg(a, "force"),
         },
-        ptr!(
-            "theta_branch_weighted_8_deg",
-            "/angle/branch/fit_weighted/theta_8_deg"
-        ),
-        ptr!(
-            "theta_branch_free_0_deg",
-            "/angle/branch/fit_free/theta_0_deg"
-        ),
-        ptr!(
-            "theta_branch_free_8_deg",
-            "/angle/branch/fit_free/theta_8_deg"
-        ),
-        ptr!(
-            "theta_force_free_0_deg",
-            "/angle/force/fit_free/theta_0_deg"
-        ),
-        ptr!(
-            "theta_force_free_8_deg",
-            "/angle/force/fit_free/theta_8_deg"
-        ),
+        Number {
+            key: "theta_branch_weighted_8_deg",
+            get: |a| fit_deg(a, "branch", "count_weighted", 8),
+        },
+        Number {
+            key: "theta_force_weighted_8_deg",
+            get: |a| fit_deg(a, "force", "count_weighted", 8),
+        },
+        Number {
+            key: "theta_branch_free_0_deg",
+            get: |a| fit_deg(a, "branch", "free_intercept", 0),
+        },
+        Number {
+            key: "theta_branch_free_8_deg",
+            get: |a| fit_deg(a, "branch", "free_intercept", 8),
+        },
+        Number {
+            key: "theta_force_free_0_deg",
+            get: |a| fit_deg(a, "force", "free_intercept", 0),
+        },
+        Number {
+            key: "theta_force_free_8_deg",
+            get: |a| fit_deg(a, "force", "free_intercept", 8),
+        },
         ptr!(
             "theta_branch_mean_f_ge_5_deg",
             "/angle/branch/mean_theta_f_ge_5_deg"
+        ),
+        ptr!(
+            "theta_force_mean_f_ge_5_deg",
+            "/angle/force/mean_theta_f_ge_5_deg"
         ),
         Number {
             key: "theta_branch_strongest_deg",
@@ -358,7 +381,7 @@ pub fn quantities() -> Vec<Quantity> {
             derived: false,
             readings: vec![
                 r(
-                    "branch vector, free-intercept fit θ = a + k f",
+                    "branch vector, free-intercept fit θ₀ + k f",
                     "theta_branch_free_0_deg",
                 ),
                 r(
@@ -382,7 +405,7 @@ pub fn quantities() -> Vec<Quantity> {
                     "theta_branch_weighted_8_deg",
                 ),
                 r(
-                    "branch vector, free-intercept fit",
+                    "branch vector, free-intercept fit θ₀ + k f",
                     "theta_branch_free_8_deg",
                 ),
                 r(
@@ -447,7 +470,7 @@ mod tests {
         let a = serde_json::json!({
             "angle": {"branch": {"fit_k": -0.04}},
             "pf_weighted": {"fit_least_squares": {"alpha": 0.861, "beta": 0.794}},
-            "coordination": {"by_gap": [{"gap_d": 0.0, "mean": 3.4}, {"gap_d": 0.01, "mean": 3.9}]},
+            "coordination": {"by_gap": {"levels": [{"gap_below_d": 0.0, "mean": 3.4}, {"gap_below_d": 0.01, "mean": 3.9}]}},
         });
         // θ(8) = 45° + 8 k (rad → deg): 45 − 18.335 = 26.665°, to 1e-9
         let t8 = value(&a, "theta_branch_fixed_8_deg").unwrap();
@@ -465,5 +488,18 @@ mod tests {
             "a missing key reads as absent"
         );
         assert_eq!(value(&a, "pf_weighted_k"), None);
+    }
+
+    #[test]
+    fn theta_end_points_come_from_the_fits_when_present() {
+        let a = serde_json::json!({"angle": {"branch": {"fit_k": -0.04, "fits": {
+            "fixed_intercept": {"theta_at_0_deg": 45.0, "theta_at_8_deg": 27.5},
+            "free_intercept": {"theta_at_0_deg": 43.0, "theta_at_8_deg": 25.0},
+        }}}});
+        assert_eq!(value(&a, "theta_branch_fixed_8_deg"), Some(27.5));
+        assert_eq!(value(&a, "theta_branch_fixed_drop_deg"), Some(17.5));
+        assert_eq!(value(&a, "theta_branch_free_0_deg"), Some(43.0));
+        assert_eq!(value(&a, "theta_branch_free_8_deg"), Some(25.0));
+        assert_eq!(value(&a, "theta_branch_weighted_8_deg"), None);
     }
 }
