@@ -24,8 +24,9 @@ pub mod world;
 
 pub use contact::normal::{self as normal, hertz, NormalForce};
 pub use contact::tangential::{
-    LinearCoulomb, LinearHistory, MdHistory, MindlinDeresiewicz, MindlinNoSlip, NoSlipHistory,
-    TangentialForce, TangentialInput, TangentialLaw,
+    ExactHistory, LinearCoulomb, LinearHistory, MdHistory, MindlinDeresiewicz,
+    MindlinDeresiewiczExact, MindlinNoSlip, NoSlipHistory, TangentialForce, TangentialInput,
+    TangentialLaw,
 };
 pub use domain::{Domain, Floor};
 pub use material::{Body, Material, PairParams};

@@ -6,6 +6,8 @@
 use forcechain_core::contact::damping::{damped_normal, NormalDamping};
 use forcechain_core::{hertz, PairParams, TangentialInput, TangentialLaw};
 
+pub mod mdr;
+
 /// Outcome of a head-on collision.
 #[derive(Debug)]
 pub struct Impact {

@@ -10,6 +10,7 @@
 //! | name | law | history |
 //! |---|---|---|
 //! | `mindlin-deresiewicz` | Thornton's incremental M-D scheme, micro-slip and memory | [`MdHistory`], 40 bytes |
+//! | `mindlin-deresiewicz-exact` | MDR spring row (Popov & Heß): exact for any N(t), δ(t) | [`ExactHistory`], 280 bytes |
 //! | `mindlin-no-slip` | k_t = 8G*a, Coulomb cap, T ← T·a/a_prev on unloading | [`NoSlipHistory`], 16 bytes |
 //! | `linear-coulomb` | constant k_t, Coulomb cap | [`LinearHistory`], 8 bytes |
 //!
@@ -19,11 +20,13 @@
 mod batch;
 mod linear_coulomb;
 mod mindlin_deresiewicz;
+mod mindlin_deresiewicz_exact;
 mod mindlin_no_slip;
 
 pub use batch::{update_each, Isa, TangentialBatch, LANES};
 pub use linear_coulomb::{LinearCoulomb, LinearHistory, LinearStiffness};
 pub use mindlin_deresiewicz::{Branch, MdHistory, MindlinDeresiewicz};
+pub use mindlin_deresiewicz_exact::{ExactHistory, MindlinDeresiewiczExact, MAX_POINTS};
 pub use mindlin_no_slip::{MindlinNoSlip, NoSlipHistory};
 
 /// What a tangential law needs from the contact at this step.

@@ -1,0 +1,176 @@
+//! `mindlin-deresiewicz` (Thornton's scheme) and `mindlin-deresiewicz-exact`
+//! against the MDR oracle (tests/common/mdr.rs, converged: see mdr_oracle.rs):
+//! (a) oblique impacts of Chung & Ooi's alumina sphere on a rigid wall, elastic
+//! Hertz normal, 1°–89°; (b) prescribed (α(t), δ(t)) histories.
+//!
+//! Run with `--nocapture` for the deviation tables.
+
+mod common;
+
+use common::mdr::{
+    alumina_on_wall, deviation, forces, history, law_force, max_overlap, oblique_impact, row_force,
+    History, Rebound, ALUMINA_SPEED,
+};
+use forcechain_core::{
+    Material, MindlinDeresiewicz, MindlinDeresiewiczExact, PairParams, TangentialLaw,
+};
+
+/// Steps per Hertz contact time in the impacts (the oracle is converged to 5
+/// digits at 1000 springs × 1000 steps, mdr_oracle.rs).
+const STEPS: f64 = 2000.0;
+const SPRINGS: usize = 2000;
+const ANGLES: [f64; 16] = [
+    1.0, 2.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 60.0, 70.0, 80.0, 89.0,
+];
+
+fn impact(theta: f64, f: impl FnMut(f64, f64) -> f64) -> Rebound {
+    let (p, m, r) = alumina_on_wall();
+    oblique_impact(&p, m, r, ALUMINA_SPEED, theta, STEPS, f)
+}
+
+fn oracle(theta: f64) -> Rebound {
+    let (p, m, _) = alumina_on_wall();
+    let width = 1.05 * p.contact_radius(max_overlap(&p, m, ALUMINA_SPEED));
+    impact(theta, row_force(p, width, SPRINGS))
+}
+
+fn rel(x: f64, y: f64) -> f64 {
+    (x - y).abs() / y.abs()
+}
+
+/// Per angle: (θ, oracle, relative deviation of e_t and of the spin) for `law`.
+fn impact_deviations<L: TangentialLaw>(law: L) -> Vec<(f64, Rebound, f64, f64)> {
+    let (p, _, _) = alumina_on_wall();
+    ANGLES
+        .iter()
+        .map(|&th| {
+            let o = oracle(th);
+            let x = impact(th, law_force(law, p));
+            (th, o, rel(x.e_t, o.e_t), rel(x.spin, o.spin))
+        })
+        .collect()
+}
+
+fn print_impacts(name: &str, rows: &[(f64, Rebound, f64, f64)]) {
+    println!("{name} against the MDR oracle, alumina on a rigid wall, 3.9 m/s");
+    println!(
+        "{:>5} | {:>9} {:>9} | {:>10} {:>10}",
+        "θ °", "e_t MDR", "spin MDR", "Δe_t/e_t", "Δspin/spin"
+    );
+    for (th, o, de, ds) in rows {
+        println!(
+            "{th:>5} | {:>9.5} {:>9.5} | {de:>10.2e} {ds:>10.2e}",
+            o.e_t, o.spin
+        );
+    }
+}
+
+/// Thornton's scheme: the deviation it actually has, by incidence. Measured at
+/// 2000 steps per contact time: the largest is at small incidence (stick
+/// dominated, the contact unloads while stuck), falling to rounding in gross
+/// sliding. The bounds below are those measurements rounded up.
+#[test]
+fn thornton_deviation_by_angle() {
+    let rows = impact_deviations(MindlinDeresiewicz);
+    print_impacts("mindlin-deresiewicz", &rows);
+    for &(th, _, de, ds) in &rows {
+        let (be, bs) = thornton_impact_bound(th);
+        assert!(
+            de < be && ds < bs,
+            "{th}°: Δe_t {de:e}, Δspin {ds:e} beyond ({be}, {bs})"
+        );
+    }
+    // and it is not exact where it is said to be approximate
+    let small = rows
+        .iter()
+        .filter(|r| r.0 <= 10.0)
+        .map(|r| r.3)
+        .fold(0.0, f64::max);
+    assert!(
+        small > 1e-3,
+        "Thornton's scheme unexpectedly exact at small angles: {small:e}"
+    );
+}
+
+/// The bounds of `thornton_deviation_by_angle` (relative, e_t and spin).
+fn thornton_impact_bound(theta: f64) -> (f64, f64) {
+    match theta {
+        t if t <= 2.0 => (0.15, 0.55),
+        t if t <= 5.0 => (0.08, 0.25),
+        t if t <= 10.0 => (0.02, 0.035),
+        t if t <= 25.0 => (2.5e-3, 3.5e-3),
+        // gross sliding from the start: Coulomb, as exact as the oracle
+        _ => (1e-6, 1e-6),
+    }
+}
+
+/// The exact law within 1 % of the oracle at every angle.
+#[test]
+fn exact_law_matches_oracle_impacts() {
+    let rows = impact_deviations(MindlinDeresiewiczExact);
+    print_impacts("mindlin-deresiewicz-exact", &rows);
+    for &(th, _, de, ds) in &rows {
+        assert!(de < 0.01 && ds < 0.01, "{th}°: Δe_t {de:e}, Δspin {ds:e}");
+    }
+}
+
+fn sand() -> PairParams {
+    PairParams::identical_spheres(1.25e-3, Material::PAPER_SAND)
+}
+
+const ALPHA_MAX: f64 = 2e-6;
+const SEEDS: [u64; 4] = [1, 2, 3, 4];
+const SEG_STEPS: usize = 400;
+
+/// Worst max|ΔT|/(μN_max) over the seeds, per history kind, for `law`.
+fn history_deviations<L: TangentialLaw>(law: L) -> Vec<(History, f64)> {
+    let p = sand();
+    let width = 1.05 * p.contact_radius(ALPHA_MAX);
+    History::ALL
+        .iter()
+        .map(|&kind| {
+            let worst = SEEDS
+                .iter()
+                .map(|&seed| {
+                    let path = history(kind, seed, &p, ALPHA_MAX, SEG_STEPS);
+                    let o = forces(&path, row_force(p, width, SPRINGS));
+                    let t = forces(&path, law_force(law, p));
+                    deviation(&p, &path, &t, &o)
+                })
+                .fold(0.0, f64::max);
+            println!(
+                "{:>28} {kind:>12?}: max |ΔT|/(μN_max) = {worst:.2e}",
+                L::NAME
+            );
+            (kind, worst)
+        })
+        .collect()
+}
+
+/// Thornton's scheme along the histories. At constant N it follows the closed
+/// forms of one loop (mindlin_deresiewicz.rs) but remembers one pair of turning
+/// points (T*, T**), not the stack nested reversals need: the `ConstantN`
+/// histories reverse inside earlier loops. Once N changes while the contact
+/// sticks, the released traction is a proportional share, not the one the
+/// shrinking edge carried.
+#[test]
+fn thornton_deviation_by_history() {
+    for (kind, dev) in history_deviations(MindlinDeresiewicz) {
+        // measured (seeds 1–4, 400 steps per segment): 4.19e-2, 8.90e-2, 9.86e-2, 1.36e-1
+        let bound = match kind {
+            History::UnloadStuck => 0.05,
+            History::ConstantN => 0.1,
+            History::Oblique => 0.11,
+            History::Random => 0.15,
+        };
+        assert!(dev < bound, "{kind:?}: {dev:e} ≥ {bound}");
+    }
+}
+
+/// The exact law within 1 % of μN_max of the oracle along every history.
+#[test]
+fn exact_law_matches_oracle_histories() {
+    for (kind, dev) in history_deviations(MindlinDeresiewiczExact) {
+        assert!(dev < 0.01, "{kind:?}: {dev:e}");
+    }
+}
