@@ -16,7 +16,8 @@ use crate::config::{RunSpec, DEFAULT_TOML};
 use crate::error::CliError;
 use crate::run::{build, run, RunOptions};
 use forcechain_core::{
-    LinearCoulomb, MindlinDeresiewicz, MindlinNoSlip, TangentialLaw, World, WorldState,
+    LinearCoulomb, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip, TangentialLaw,
+    World, WorldState,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -222,6 +223,7 @@ fn median(v: &[f64]) -> f64 {
 fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult, CliError> {
     match args.law.as_str() {
         "mindlin-no-slip" => time_law(MindlinNoSlip, spec, dir, args),
+        "mindlin-deresiewicz-exact" => time_law(MindlinDeresiewiczExact, spec, dir, args),
         "linear-coulomb" => time_law(
             LinearCoulomb {
                 stiffness: forcechain_core::contact::tangential::LinearStiffness::HertzAtOverlap(

@@ -10,8 +10,8 @@ use forcechain_core::contact::tangential::LinearStiffness;
 use forcechain_core::stop::{StaticRule, StaticTracker};
 use forcechain_core::timestep::{hertz_contact_time, rayleigh_time};
 use forcechain_core::{
-    Domain, Floor, LinearCoulomb, Material, MindlinDeresiewicz, MindlinNoSlip, PairParams,
-    Particles, Settings, TangentialLaw, World,
+    Domain, Floor, LinearCoulomb, Material, MindlinDeresiewicz, MindlinDeresiewiczExact,
+    MindlinNoSlip, PairParams, Particles, Settings, TangentialLaw, World,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -181,6 +181,7 @@ pub struct RunRecord {
 pub fn run(spec: &RunSpec, opts: &RunOptions) -> Result<RunRecord, CliError> {
     match spec.contact.tangential.as_str() {
         "mindlin-no-slip" => run_law(MindlinNoSlip, spec, opts),
+        "mindlin-deresiewicz-exact" => run_law(MindlinDeresiewiczExact, spec, opts),
         "linear-coulomb" => {
             let stiffness = match spec.contact.linear_stiffness {
                 Some(k) => LinearStiffness::Fixed(k),

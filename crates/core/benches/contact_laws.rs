@@ -6,8 +6,8 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use forcechain_core::contact::tangential::LinearStiffness;
 use forcechain_core::{
-    hertz, LinearCoulomb, Material, MindlinDeresiewicz, MindlinNoSlip, PairParams, TangentialInput,
-    TangentialLaw,
+    hertz, LinearCoulomb, Material, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip,
+    PairParams, TangentialInput, TangentialLaw,
 };
 use std::hint::black_box;
 
@@ -53,6 +53,7 @@ fn bench_law<L: TangentialLaw>(c: &mut Criterion, law: L) {
 
 fn laws(c: &mut Criterion) {
     bench_law(c, MindlinDeresiewicz);
+    bench_law(c, MindlinDeresiewiczExact);
     bench_law(c, MindlinNoSlip);
     bench_law(
         c,

@@ -6,8 +6,8 @@ mod common;
 use common::{drive, work};
 use forcechain_core::contact::tangential::LinearStiffness;
 use forcechain_core::{
-    hertz, LinearCoulomb, Material, MindlinDeresiewicz, MindlinNoSlip, PairParams, TangentialInput,
-    TangentialLaw,
+    hertz, LinearCoulomb, Material, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip,
+    PairParams, TangentialInput, TangentialLaw,
 };
 use proptest::prelude::*;
 
@@ -116,6 +116,7 @@ proptest! {
     fn coulomb_bound_and_finiteness(steps in path(), mu in prop_oneof![Just(0.0), 0.0f64..1.0]) {
         check_bounds(MindlinDeresiewicz, mu, &steps)?;
         check_bounds(MindlinNoSlip, mu, &steps)?;
+        check_bounds(MindlinDeresiewiczExact, mu, &steps)?;
         check_bounds(LINEAR, mu, &steps)?;
         check_bounds(LinearCoulomb { stiffness: LinearStiffness::Fixed(1e5) }, mu, &steps)?;
     }
@@ -126,6 +127,7 @@ proptest! {
     ) {
         check_dissipation(MindlinDeresiewicz, &steps)?;
         check_dissipation(MindlinNoSlip, &steps)?;
+        check_dissipation(MindlinDeresiewiczExact, &steps)?;
         check_dissipation(LINEAR, &steps)?;
     }
 }

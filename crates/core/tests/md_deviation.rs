@@ -174,3 +174,56 @@ fn exact_law_matches_oracle_histories() {
         assert!(dev < 0.01, "{kind:?}: {dev:e}");
     }
 }
+
+/// The exact law at constant N against the closed forms of physics.md §4:
+/// loading, unloading to −T*, reloading to T* (1e-3 μN at 4000 steps per
+/// branch), and the energy lost per cycle ΔW (1 %).
+#[test]
+fn exact_law_matches_constant_n_closed_forms() {
+    use common::{drive, ramp, work};
+    use forcechain_core::{hertz, ExactHistory};
+    let p = sand();
+    let law = MindlinDeresiewiczExact;
+    let nf = hertz(&p, ALPHA_MAX);
+    let mu_n = p.friction * nf.elastic;
+    let a = nf.contact_radius;
+    let ds = 3.0 * mu_n / (16.0 * p.g_star * a);
+    let load = |d: f64| mu_n * (1.0 - (1.0 - d / ds).powf(1.5));
+    let unload = |ts: f64, dm: f64, d: f64| {
+        ts - 2.0 * mu_n * (1.0 - (1.0 - (dm - d) / (2.0 * ds)).powf(1.5))
+    };
+    let t_frac: f64 = 0.8;
+    let dm = ds * (1.0 - (1.0 - t_frac).powf(2.0 / 3.0));
+    let t_star = t_frac * mu_n;
+    let steps = 4000;
+    let mut h = ExactHistory::default();
+    drive(&law, &p, &mut h, 0.0, &[(ALPHA_MAX, 0.0)]);
+    let l = drive(&law, &p, &mut h, 0.0, &ramp(ALPHA_MAX, 0.0, dm, steps));
+    let u = drive(&law, &p, &mut h, dm, &ramp(ALPHA_MAX, dm, -dm, 2 * steps));
+    let r = drive(&law, &p, &mut h, -dm, &ramp(ALPHA_MAX, -dm, dm, 2 * steps));
+    let worst = l
+        .iter()
+        .map(|x| (x.force - load(x.delta)).abs())
+        .chain(
+            u.iter()
+                .map(|x| (x.force - unload(t_star, dm, x.delta)).abs()),
+        )
+        .chain(
+            r.iter()
+                .map(|x| (x.force + unload(t_star, dm, -x.delta)).abs()),
+        )
+        .fold(0.0, f64::max)
+        / mu_n;
+    assert!(worst < 1e-3, "worst {worst:e} μN");
+    assert_eq!(h.lossy, 0, "a single loop must fit the store exactly");
+    let w = work(l.last().unwrap().force, dm, &u) + work(u.last().unwrap().force, -dm, &r);
+    let dw = 9.0 * mu_n * mu_n / (10.0 * a * p.g_star)
+        * (1.0
+            - (1.0 - t_frac).powf(5.0 / 3.0)
+            - 5.0 * t_frac / 6.0 * (1.0 + (1.0 - t_frac).powf(2.0 / 3.0)));
+    assert!((w - dw).abs() / dw < 0.01, "dissipated {w:e} vs ΔW {dw:e}");
+    // gross sliding: T = μN exactly, flagged
+    let s = drive(&law, &p, &mut h, dm, &ramp(ALPHA_MAX, dm, 3.0 * ds, steps));
+    let last = s.last().unwrap();
+    assert!(last.sliding && last.force == mu_n);
+}

@@ -14,7 +14,12 @@ use std::path::{Path, PathBuf};
 pub const DEFAULT_TOML: &str = include_str!("default.toml");
 
 /// Tangential law names accepted by `[contact] tangential`.
-pub const LAWS: [&str; 3] = ["mindlin-deresiewicz", "mindlin-no-slip", "linear-coulomb"];
+pub const LAWS: [&str; 4] = [
+    "mindlin-deresiewicz",
+    "mindlin-no-slip",
+    "linear-coulomb",
+    "mindlin-deresiewicz-exact",
+];
 
 /// `[grains]`, resolved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
