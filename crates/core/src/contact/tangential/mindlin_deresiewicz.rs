@@ -25,6 +25,26 @@
 //!
 //! Choices where the literature is silent: θ³ is clamped to [0, 1] before the
 //! cube root, and T*, T** are kept within ±μN.
+//!
+//! **Where it is approximate** (measured against the MDR oracle of
+//! `tests/common/mdr.rs`, `tests/md_deviation.rs`; `mindlin-deresiewicz-exact`
+//! is within 1 % everywhere):
+//!
+//! * a stuck contact whose N falls: the traction released at the shrinking edge
+//!   is a share μΔN(1 − θ), not the traction that edge carried. Oblique elastic
+//!   impacts of an alumina sphere on a rigid wall (Chung & Ooi 2011, Test 4,
+//!   3.9 m/s, μ = 0.092), relative deviation of the tangential restitution e_t
+//!   and of the rebound spin: 1° 14 % / 51 %, 2° 12 % / 44 %, 5° 7.4 % / 21 %,
+//!   10° 1.7 % / 3.1 %, 15° 0.20 % / 0.29 %, 20°–25° ≤ 0.04 %, and from 30°
+//!   (gross sliding throughout) rounding only;
+//! * nested reversals: one pair of turning points (T*, T**) is remembered, not
+//!   the stack of Masing loops, so a reversal inside an inner loop follows the
+//!   wrong branch — up to 8.9 % of μN on random constant-N reversal histories;
+//! * histories mixing both: up to 4.2 % (oblique load, unload while stuck,
+//!   reversal), 9.9 % (N and δ varying together), 13.6 % (random) of μN_max.
+//!
+//! It is exact (to step error) for one loading–unloading–reloading loop at
+//! constant N, for monotonic oblique loading with ΔT/ΔN < μ, and in gross sliding.
 
 use super::{coulomb, positive, TangentialBatch, TangentialForce, TangentialInput, TangentialLaw};
 use crate::simd::sel;

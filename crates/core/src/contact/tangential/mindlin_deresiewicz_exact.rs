@@ -46,15 +46,28 @@
 //! until the list fits — the law is then approximate by at most that change per
 //! removal, counted in [`ExactHistory::lossy`]. Gross sliding (the whole row on
 //! one limit line) is one segment and gives T = ±μN exactly.
+//!
+//! **Accuracy against the MDR oracle** (`tests/md_deviation.rs`, the oracle a
+//! spring row stepped spring by spring, `tests/common/mdr.rs`): on random
+//! (α, δ) histories (unloading while stuck, nested reversals at constant N, N and
+//! δ varying together, random) max|ΔT| ≤ 2.5e-7 μN_max, the oracle's own
+//! discretisation; on oblique elastic impacts of Chung & Ooi's alumina sphere
+//! on a rigid wall the rebound spin is within 3.4e-3 (1°), 2.6e-3 (2°), 1.3e-3
+//! (5°), 5e-6 (10°) and 1e-8 beyond, e_t within a third of that. The impacts
+//! at small incidence overflow the store (a growing contact whose δ̇/ȧ varies
+//! adds a breakpoint every step): the spin error at 1° is 6.8e-3, 3.4e-3,
+//! 1.7e-3 and 6.8e-4 with 12, 16, 20 and 30 points; 16 keeps it a third of
+//! the 1 % the law promises at 280 bytes per contact.
 
 use super::{positive, TangentialForce, TangentialInput, TangentialLaw};
 
 /// Breakpoints of the displacement field kept per contact (the edge excluded).
 pub const MAX_POINTS: usize = 16;
 
-/// Room for one step: the stored points, the old and new edge, and two
-/// crossings per segment.
-const WORK: usize = 3 * (MAX_POINTS + 2) + 1;
+/// Points of the shifted field: the stored ones, the old and the new edge.
+const SHIFTED: usize = MAX_POINTS + 2;
+/// Points of the clamped field: those, and two crossings per segment.
+const CLAMPED: usize = 3 * SHIFTED - 2;
 
 /// The `mindlin-deresiewicz-exact` law (no parameters beyond the pair's).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -114,15 +127,15 @@ const ZERO: Pt = Pt {
 };
 
 /// A fixed-capacity list of working points.
-struct Work {
-    p: [Pt; WORK],
+struct Work<const N: usize> {
+    p: [Pt; N],
     n: usize,
 }
 
-impl Work {
+impl<const N: usize> Work<N> {
     fn new() -> Self {
         Work {
-            p: [ZERO; WORK],
+            p: [ZERO; N],
             n: 0,
         }
     }
@@ -148,7 +161,7 @@ fn segment(x0: f64, u0: f64, x1: f64, u1: f64) -> f64 {
 
 /// The stored field shifted by Δδ and carried to the new edge `a`: extended by
 /// the springs entering during the step, or cut at `a` (linear in q).
-fn shifted(h: &ExactHistory, a: f64, d: f64) -> Work {
+fn shifted(h: &ExactHistory, a: f64, d: f64) -> Work<SHIFTED> {
     let mut w = Work::new();
     if h.len == 0 {
         w.push(0.0, d, On::Free);
@@ -204,7 +217,7 @@ fn clamp_point(p: Pt, lambda: f64, a2: f64) -> Pt {
 
 /// The field of `w` clamped to the limit lines, with a breakpoint wherever a
 /// segment crosses one (u and the lines are linear in q between points).
-fn clamped(w: &Work, lambda: f64, a2: f64) -> Work {
+fn clamped(w: &Work<SHIFTED>, lambda: f64, a2: f64) -> Work<CLAMPED> {
     let mut c = Work::new();
     let pts = w.pts();
     for (i, &p) in pts.iter().enumerate() {
@@ -236,7 +249,7 @@ fn clamped(w: &Work, lambda: f64, a2: f64) -> Work {
 }
 
 /// Drops the interior points of runs lying on one limit line (exact).
-fn merge_runs(c: &mut Work) {
+fn merge_runs(c: &mut Work<CLAMPED>) {
     let n = c.n;
     let mut k = 1;
     for i in 1..n {
@@ -253,21 +266,32 @@ fn merge_runs(c: &mut Work) {
 
 /// Removes interior points, least change of ∫u q^{−1/2}dq first, until at most
 /// `MAX_POINTS` remain besides the edge. Returns the number removed.
-fn fit(c: &mut Work) -> u16 {
+fn fit(c: &mut Work<CLAMPED>) -> u16 {
+    if c.n <= MAX_POINTS + 1 {
+        return 0;
+    }
+    // integrals of the segments (seg[i] from point i to i + 1), kept up to date
+    let mut seg = [0.0; CLAMPED];
+    for i in 0..c.n - 1 {
+        let (l, r) = (c.p[i], c.p[i + 1]);
+        seg[i] = segment(l.x, l.u, r.x, r.u);
+    }
     let mut removed = 0;
     while c.n > MAX_POINTS + 1 {
         let p = &c.p;
-        let mut best = (f64::INFINITY, 1);
+        let mut best = (f64::INFINITY, 1, 0.0);
         for i in 1..c.n - 1 {
-            let (l, m, r) = (p[i - 1], p[i], p[i + 1]);
-            let change = (segment(l.x, l.u, m.x, m.u) + segment(m.x, m.u, r.x, r.u)
-                - segment(l.x, l.u, r.x, r.u))
-            .abs();
+            let (l, r) = (p[i - 1], p[i + 1]);
+            let chord = segment(l.x, l.u, r.x, r.u);
+            let change = (seg[i - 1] + seg[i] - chord).abs();
             if change < best.0 {
-                best = (change, i);
+                best = (change, i, chord);
             }
         }
-        c.p.copy_within(best.1 + 1..c.n, best.1);
+        let (_, i, chord) = best;
+        c.p.copy_within(i + 1..c.n, i);
+        seg.copy_within(i + 1..c.n - 1, i);
+        seg[i - 1] = chord;
         c.n -= 1;
         removed += 1;
     }
