@@ -134,10 +134,7 @@ struct Work<const N: usize> {
 
 impl<const N: usize> Work<N> {
     fn new() -> Self {
-        Work {
-            p: [ZERO; N],
-            n: 0,
-        }
+        Work { p: [ZERO; N], n: 0 }
     }
 
     fn push(&mut self, x: f64, u: f64, on: On) {
@@ -272,9 +269,8 @@ fn fit(c: &mut Work<CLAMPED>) -> u16 {
     }
     // integrals of the segments (seg[i] from point i to i + 1), kept up to date
     let mut seg = [0.0; CLAMPED];
-    for i in 0..c.n - 1 {
-        let (l, r) = (c.p[i], c.p[i + 1]);
-        seg[i] = segment(l.x, l.u, r.x, r.u);
+    for (s, w) in seg.iter_mut().zip(c.pts().windows(2)) {
+        *s = segment(w[0].x, w[0].u, w[1].x, w[1].u);
     }
     let mut removed = 0;
     while c.n > MAX_POINTS + 1 {
