@@ -227,3 +227,30 @@ fn exact_law_matches_constant_n_closed_forms() {
     let last = s.last().unwrap();
     assert!(last.sliding && last.force == mu_n);
 }
+
+/// The 1° impact overflows the store (the contact grows while δ̇/ȧ varies): the
+/// lossy merges happen, and the rebound stays within 1 % of the oracle (checked
+/// in `exact_law_matches_oracle_impacts`); without merges it would be exact to
+/// the oracle's resolution, as the histories are.
+#[test]
+fn small_incidence_impact_overflows_the_store() {
+    use forcechain_core::{hertz, ExactHistory, TangentialInput};
+    let (p, _, _) = alumina_on_wall();
+    let mut h = ExactHistory::default();
+    let mut lossy = 0;
+    let mut most = 0;
+    let o = impact(1.0, |alpha, dd| {
+        let nf = hertz(&p, alpha);
+        let t = MindlinDeresiewiczExact.update(&mut h, &TangentialInput::new(&p, &nf, dd));
+        lossy = lossy.max(h.lossy);
+        most = most.max(h.len);
+        t.force
+    });
+    assert!(lossy > 100, "only {lossy} lossy merges");
+    assert_eq!(
+        most as usize,
+        forcechain_core::contact::tangential::MAX_POINTS
+    );
+    let r = oracle(1.0);
+    assert!(rel(o.spin, r.spin) < 0.01 && rel(o.e_t, r.e_t) < 0.01);
+}
