@@ -82,3 +82,35 @@ fn exact_law_same_bits_on_threads_and_after_resume() {
     same_outputs(&a, &c);
     assert_eq!(rec["steps"], run_json(&c)["steps"]);
 }
+
+/// `forcechain bench --tangential mindlin-deresiewicz-exact` times that law
+/// (the JSON names it) on a small, briefly settled pile.
+#[test]
+fn bench_accepts_the_exact_law() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = bin()
+        .args([
+            "bench",
+            "--grains",
+            "600",
+            "--steps",
+            "40",
+            "--settle-time",
+            "0.03",
+        ])
+        .args([
+            "--threads",
+            "1",
+            "--tangential",
+            "mindlin-deresiewicz-exact",
+            "--cache",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON line");
+    assert_eq!(v["law"], "mindlin-deresiewicz-exact");
+    assert!(v["grain_steps_per_s"].as_f64().unwrap() > 0.0);
+    assert!(v["contacts"].as_u64().unwrap() > 0);
+}

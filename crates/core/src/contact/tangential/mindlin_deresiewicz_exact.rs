@@ -58,6 +58,13 @@
 //! adds a breakpoint every step): the spin error at 1° is 6.8e-3, 3.4e-3,
 //! 1.7e-3 and 6.8e-4 with 12, 16, 20 and 30 points; 16 keeps it a third of
 //! the 1 % the law promises at 280 bytes per contact.
+//!
+//! **Cost.** Scalar (no SIMD batch), O(`MAX_POINTS`) per contact and step, a
+//! division per segment. `forcechain bench`, 12000-grain pile at μ = 0.5, 1
+//! thread, Intel Xeon (2 shared vCPUs), 1000 steps, three alternating rounds
+//! per law: 1.34–1.48e6 grain-steps/s (381–421 ns per contact and step, whole
+//! step) against 0.75–1.01e7 (56–76 ns) for `mindlin-deresiewicz`, about 6×
+//! slower (medians 1.43e6 and 8.45e6).
 
 use super::{positive, TangentialForce, TangentialInput, TangentialLaw};
 
