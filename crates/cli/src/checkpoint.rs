@@ -7,8 +7,16 @@
 //! `checkpoint.bin`, so a kill at any instant leaves either the old or the new
 //! checkpoint, never a torn one. A file with another magic, version, length,
 //! checksum or fingerprint is refused with a message, never half-read.
+//!
+//! Version 4 holds the protocol runner's state ([`RunnerState`]: the phase, its
+//! stop-rule tracker, the closed phases, a rain's insertion counter) where
+//! version 3 held only the tracker. A version-3 checkpoint is still read: it
+//! comes from a run of one undamped phase without rain, which is what a
+//! runner state made from its tracker alone describes (and its fingerprint
+//! matches only a configuration that uses none of the protocol keys).
 
 use crate::error::CliError;
+use forcechain_core::protocol::RunnerState;
 use forcechain_core::stop::StaticTracker;
 use forcechain_core::WorldState;
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
@@ -17,7 +25,9 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
+/// The older format version still read (no phases, no rain).
+pub const VERSION_3: u32 = 3;
 const HEADER: usize = 8 + 4 + 4 + 8 + 4;
 
 /// What a checkpoint holds.
@@ -27,8 +37,8 @@ pub struct Payload<H> {
     pub law: String,
     /// The world.
     pub world: WorldState<H>,
-    /// Stop-rule tracker.
-    pub tracker: StaticTracker,
+    /// The protocol runner: phase, stop-rule tracker, closed phases, rain counter.
+    pub runner: RunnerState,
     /// Wall time spent so far over all sessions (s).
     pub wall_time_s: f64,
     /// Bytes of trace_contacts.csv and trace_grains.csv covered by this state.
@@ -37,6 +47,35 @@ pub struct Payload<H> {
     pub finished: bool,
     /// Why it finished ("static", "max_time"), if it did.
     pub stop_reason: Option<String>,
+}
+
+/// The version-3 payload (the tracker where version 4 has the runner).
+#[derive(Deserialize)]
+struct PayloadV3<H> {
+    law: String,
+    world: WorldState<H>,
+    tracker: StaticTracker,
+    wall_time_s: f64,
+    trace_bytes: (u64, u64),
+    finished: bool,
+    stop_reason: Option<String>,
+}
+
+impl<H> From<PayloadV3<H>> for Payload<H> {
+    fn from(p: PayloadV3<H>) -> Self {
+        Payload {
+            law: p.law,
+            world: p.world,
+            runner: RunnerState {
+                tracker: p.tracker,
+                ..RunnerState::default()
+            },
+            wall_time_s: p.wall_time_s,
+            trace_bytes: p.trace_bytes,
+            finished: p.finished,
+            stop_reason: p.stop_reason,
+        }
+    }
 }
 
 /// The checkpoint file of a run directory.
@@ -93,7 +132,7 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().unwrap_or([0; 4]));
     let version = u32_at(8);
-    if version != VERSION {
+    if version != VERSION && version != VERSION_3 {
         return Err(refuse(format!(
             "checkpoint format version {version}, this forcechain reads version {VERSION}"
         )));
@@ -114,5 +153,11 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     if crc32fast::hash(body) != u32_at(24) {
         return Err(refuse("damaged: checksum mismatch".into()));
     }
-    postcard::from_bytes(body).map_err(|e| refuse(format!("damaged: {e}")))
+    let damaged = |e: postcard::Error| refuse(format!("damaged: {e}"));
+    if version == VERSION_3 {
+        return postcard::from_bytes::<PayloadV3<H>>(body)
+            .map(Payload::from)
+            .map_err(damaged);
+    }
+    postcard::from_bytes(body).map_err(damaged)
 }

@@ -7,7 +7,8 @@ use crate::error::CliError;
 use crate::output::{csv, vtp};
 use forcechain_core::contact::damping::{clamped_restitution_alpha, NormalDamping};
 use forcechain_core::contact::tangential::LinearStiffness;
-use forcechain_core::stop::{StaticRule, StaticTracker};
+use forcechain_core::protocol::{Phase, PhaseRecord, Runner, Verdict};
+use forcechain_core::stop::StaticRule;
 use forcechain_core::timestep::{hertz_contact_time, rayleigh_time};
 use forcechain_core::{
     Domain, Floor, LinearCoulomb, Material, MindlinDeresiewicz, MindlinNoSlip, PairParams,
@@ -173,6 +174,12 @@ pub struct RunRecord {
     pub steps_per_fastest_collision: f64,
     /// Threads of the force computation.
     pub threads: usize,
+    /// Each phase of the protocol: steps, simulated and wall time, γ.
+    #[serde(default)]
+    pub phases: Vec<PhaseRecord>,
+    /// Rain: the step at which the last grain entered.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rain_complete_step: Option<u64>,
     /// The resolved configuration.
     pub config: RunSpec,
 }
@@ -205,17 +212,26 @@ pub struct Timing {
 }
 
 /// Δt = step_fraction × T_R; the fastest collision is the largest initial speed
-/// plus free fall from the highest grain to the floor.
+/// plus free fall from the highest grain to the floor (for rain: the entry
+/// speed plus free fall from the drop height). T_R is that of the smallest
+/// grain, the rain's grains included (they are not there yet at the start).
 pub fn timing(spec: &RunSpec, p: &Particles) -> Timing {
     let m = spec.grain_material();
-    let r_min = p.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+    let r0 = match spec.rain() {
+        Some(r) => 0.5 * r.diameter,
+        None => f64::INFINITY,
+    };
+    let r_min = p.radius.iter().cloned().fold(r0, f64::min);
     let rayleigh = rayleigh_time(r_min, &m);
     let dt = spec.time.step_fraction * rayleigh;
     let y_top = p.y.iter().cloned().fold(0.0, f64::max);
     let v0 = (0..p.len())
         .map(|i| p.vx[i].hypot(p.vy[i]))
         .fold(0.0, f64::max);
-    let v_max = v0 + (2.0 * spec.domain.gravity * y_top.max(0.0)).sqrt();
+    let v_max = match spec.rain() {
+        Some(r) => r.entry_speed + (2.0 * spec.domain.gravity * r.drop_height * r.diameter).sqrt(),
+        None => v0 + (2.0 * spec.domain.gravity * y_top.max(0.0)).sqrt(),
+    };
     let pair = PairParams::identical_spheres(r_min, m);
     let steps_per_collision = if v_max > 0.0 {
         hertz_contact_time(&pair, v_max) / dt
@@ -326,6 +342,20 @@ impl Trace {
         })
     }
 
+    /// Opens the trace files (continuing at `resume_at`) and, on a fresh run,
+    /// records the initial state.
+    fn start<L: TangentialLaw>(
+        dir: &Path,
+        resume_at: Option<(u64, u64)>,
+        w: &World<L>,
+    ) -> Result<Trace, CliError> {
+        let mut t = Trace::open(dir, resume_at)?;
+        if resume_at.is_none() {
+            t.record(w).map_err(|e| CliError::write(dir, e))?;
+        }
+        Ok(t)
+    }
+
     fn record<L: TangentialLaw>(&mut self, w: &World<L>) -> std::io::Result<()> {
         let t = w.time();
         for c in w.contact_rows() {
@@ -356,42 +386,336 @@ impl Trace {
     }
 }
 
+/// A run in progress: the world, its protocol runner, and this session's
+/// bookkeeping (bar, clocks, trace, checkpoints). `run_law` is its stage list:
+/// open, then per cycle feed → advance → check, then finish.
+struct Session<'a, L: TangentialLaw> {
+    spec: &'a RunSpec,
+    opts: &'a RunOptions,
+    fingerprint: u32,
+    timing: Timing,
+    world: World<L>,
+    runner: Runner,
+    /// Wall time of the earlier sessions (s).
+    wall_before: f64,
+    start: Instant,
+    trace: Option<Trace>,
+    stop_reason: Option<String>,
+    bar: ProgressBar,
+    last_ckpt: Instant,
+    last_log: Instant,
+    plain_log: bool,
+    steps_at_start: u64,
+    max_steps: u64,
+    /// Steps per `advance` call, adapted to keep each call near 0.5 s of wall time at most.
+    chunk_cap: u64,
+}
+
+/// How a cycle of the loop ended the session early.
+enum Early {
+    /// `stop_after_steps` reached: checkpoint written, the record so far.
+    Paused(Box<RunRecord>),
+}
+
 fn run_law<L: TangentialLaw>(
     law: L,
     spec: &RunSpec,
     opts: &RunOptions,
 ) -> Result<RunRecord, CliError> {
-    let dir = &opts.out;
-    std::fs::create_dir_all(dir).map_err(|e| CliError::write(dir, e))?;
-    let fingerprint = spec.fingerprint();
-    let (domain, settings, particles0) = build(spec);
-    let timing = timing(spec, &particles0);
-    let rule = static_rule(spec);
+    let mut s = Session::open(law, spec, opts)?;
+    while s.stop_reason.is_none() {
+        if let Some(Early::Paused(r)) = s.cycle()? {
+            return Ok(*r);
+        }
+    }
+    s.finish()
+}
 
-    let (mut world, mut tracker, wall_before, trace_at, finished) = if opts.resume {
-        let c: Payload<L::History> = checkpoint::read(dir, fingerprint)?;
-        if c.law != L::NAME {
-            return Err(CliError::Checkpoint {
-                path: checkpoint::path(dir),
-                message: format!("written by law {}, configuration says {}", c.law, L::NAME),
+/// The protocol runner of a configuration: its phases, stop rule and rain.
+pub fn runner(spec: &RunSpec) -> Runner {
+    Runner::new(
+        Phase::settle(spec.settle.local_damping),
+        static_rule(spec),
+        spec.rain(),
+    )
+}
+
+impl<'a, L: TangentialLaw> Session<'a, L> {
+    /// A fresh world, or the one of the checkpoint with `--resume`.
+    fn open(law: L, spec: &'a RunSpec, opts: &'a RunOptions) -> Result<Self, CliError> {
+        let dir = &opts.out;
+        std::fs::create_dir_all(dir).map_err(|e| CliError::write(dir, e))?;
+        let fingerprint = spec.fingerprint();
+        let (domain, settings, particles0) = build(spec);
+        let timing = timing(spec, &particles0);
+        let mut runner = runner(spec);
+        let (world, wall_before, trace_at, finished) = if opts.resume {
+            let c: Payload<L::History> = checkpoint::read(dir, fingerprint)?;
+            if c.law != L::NAME {
+                return Err(CliError::Checkpoint {
+                    path: checkpoint::path(dir),
+                    message: format!("written by law {}, configuration says {}", c.law, L::NAME),
+                });
+            }
+            runner.state = c.runner;
+            let w = World::from_state(law, domain, settings, c.world);
+            let fin = c
+                .finished
+                .then(|| c.stop_reason.clone().unwrap_or_default());
+            (w, c.wall_time_s, Some(c.trace_bytes), fin)
+        } else {
+            let _ = std::fs::remove_file(checkpoint::path(dir));
+            (
+                World::new(law, domain, settings, particles0),
+                0.0,
+                None,
+                None,
+            )
+        };
+        let mut world = world;
+        runner.enter(&mut world);
+        warn_collision(spec, opts, &timing);
+        let trace = match spec.output.trace {
+            true => Some(Trace::start(dir, trace_at, &world)?),
+            false => None,
+        };
+        let max_steps = (spec.time.max_time / timing.dt).ceil() as u64;
+        let bar = progress_bar(opts.quiet, max_steps, world.step);
+        Ok(Session {
+            spec,
+            opts,
+            fingerprint,
+            timing,
+            steps_at_start: world.step,
+            world,
+            runner,
+            wall_before,
+            start: Instant::now(),
+            trace,
+            stop_reason: finished,
+            bar,
+            last_ckpt: Instant::now(),
+            last_log: Instant::now(),
+            // without a terminal the bar is hidden: log a plain line every 30 s instead
+            plain_log: !opts.quiet && !std::io::stderr().is_terminal(),
+            max_steps,
+            chunk_cap: 1,
+        })
+    }
+
+    /// Wall time over all sessions (s).
+    fn wall(&self) -> f64 {
+        self.wall_before + self.start.elapsed().as_secs_f64()
+    }
+
+    fn unstable(&self, i: &forcechain_core::Instability) -> CliError {
+        let w = &self.world;
+        CliError::Unstable(instability_message(
+            i,
+            w.step,
+            w.time(),
+            &self.timing,
+            self.spec,
+            &self.opts.out,
+        ))
+    }
+
+    /// Writes the checkpoint (`fin`: the run has finished, for that reason).
+    fn save(&mut self, fin: Option<&String>) -> Result<(), CliError> {
+        let dir = &self.opts.out;
+        let trace_bytes = match &mut self.trace {
+            Some(t) => t.flush().map_err(|e| CliError::write(dir, e))?,
+            None => (0, 0),
+        };
+        checkpoint::write(
+            dir,
+            self.fingerprint,
+            &Payload {
+                law: L::NAME.to_string(),
+                world: self.world.state(),
+                runner: self.runner.state.clone(),
+                wall_time_s: self.wall(),
+                trace_bytes,
+                finished: fin.is_some(),
+                stop_reason: fin.cloned(),
+            },
+        )
+    }
+
+    /// Steps of the next advance: up to the next check of the stop rule (the
+    /// second half kick of each step fused with the first of the next; the same
+    /// bits as single steps), and at most about 0.5 s of work, so that an
+    /// interrupt is answered promptly on large piles (the split changes no bit).
+    fn chunk(&self) -> u64 {
+        let (step, every) = (self.world.step, self.spec.time.check_every);
+        let mut chunk = (every - step % every).min(self.max_steps - step);
+        if let Some(n) = self.opts.stop_after_steps {
+            chunk = chunk.min((self.steps_at_start + n).saturating_sub(step).max(1));
+        }
+        chunk = chunk.min(self.chunk_cap);
+        if self.trace.is_some() {
+            chunk = 1;
+        }
+        chunk
+    }
+
+    /// One cycle: feed the rain (at a check), advance, trace, answer a stop
+    /// request, and at a check apply the stop rule.
+    fn cycle(&mut self) -> Result<Option<Early>, CliError> {
+        if self.world.step >= self.max_steps {
+            self.stop_reason = Some("max_time".into());
+            return Ok(None);
+        }
+        if self
+            .opts
+            .stop_after_steps
+            .is_some_and(|n| self.world.step - self.steps_at_start >= n)
+        {
+            self.save(None)?;
+            self.bar.finish_and_clear();
+            let wall = self.wall();
+            return Ok(Some(Early::Paused(Box::new(record(
+                self,
+                wall,
+                "interrupted",
+            )))));
+        }
+        if self.world.step % self.spec.time.check_every == 0 {
+            // grains enter only at checks, so that every split of the run feeds alike
+            self.runner.feed(&mut self.world);
+        }
+        let chunk = self.chunk();
+        let t_chunk = Instant::now();
+        self.world.advance(chunk);
+        let per_step = t_chunk.elapsed().as_secs_f64() / chunk as f64;
+        self.chunk_cap = ((0.5 / per_step.max(1e-9)) as u64).clamp(1, self.spec.time.check_every);
+        if let Some(t) = &mut self.trace {
+            t.record(&self.world)
+                .map_err(|e| CliError::write(&self.opts.out, e))?;
+        }
+        if stop_requested() {
+            return Err(self.interrupted());
+        }
+        if self.world.step % self.spec.time.check_every == 0 {
+            self.check()?;
+        }
+        Ok(None)
+    }
+
+    /// SIGINT/SIGTERM: checkpoint and the message to continue.
+    fn interrupted(&mut self) -> CliError {
+        if let Err(i) = self.world.check_stability(MAX_OVERLAP_FRACTION) {
+            return self.unstable(&i);
+        }
+        if let Err(e) = self.save(None) {
+            return e;
+        }
+        self.bar.finish_and_clear();
+        let (w, dir) = (&self.world, &self.opts.out);
+        CliError::Interrupted(format!(
+            "interrupted at step {} (t = {:.6} s); checkpoint written to {}. Continue with: forcechain run CONFIG -o {} --resume",
+            w.step,
+            w.time(),
+            checkpoint::path(dir).display(),
+            dir.display()
+        ))
+    }
+
+    /// At a check of the stop rule: stability, the runner's verdict (the next
+    /// phase, or static), progress, and a checkpoint when one is due.
+    fn check(&mut self) -> Result<(), CliError> {
+        if let Err(i) = self.world.check_stability(MAX_OVERLAP_FRACTION) {
+            self.bar.finish_and_clear();
+            return Err(self.unstable(&i));
+        }
+        let d = self.world.diagnostics();
+        if self.spec.time.stop == "static" {
+            let wall = self.wall();
+            match self.runner.check(&mut self.world, &d, wall) {
+                Verdict::Static => self.stop_reason = Some("static".into()),
+                Verdict::NextPhase(k) => {
+                    if self.plain_log {
+                        eprintln!(
+                            "step {}: phase \"{}\" static, phase \"{}\" begins",
+                            self.world.step,
+                            self.runner.phases[k - 1].name,
+                            self.runner.phases[k].name
+                        );
+                    }
+                }
+                Verdict::Continue => {}
+            }
+        }
+        self.report(&d);
+        if self.last_ckpt.elapsed().as_secs_f64()
+            >= self
+                .opts
+                .checkpoint_every
+                .unwrap_or(self.spec.output.checkpoint_every)
+        {
+            self.save(None)?;
+            self.last_ckpt = Instant::now();
+        }
+        Ok(())
+    }
+
+    /// Progress: the hook, the bar, and a plain line every 30 s without a terminal.
+    fn report(&mut self, d: &forcechain_core::Diagnostics) {
+        let rule = &self.runner.rule;
+        let w = &self.world;
+        let steps_per_s =
+            (w.step - self.steps_at_start) as f64 / self.start.elapsed().as_secs_f64().max(1e-9);
+        if let Some(hook) = &self.opts.progress {
+            (hook.0)(&RunProgress {
+                step: w.step,
+                sim_time_s: w.time(),
+                kinetic_per_grain_mgd: d.kinetic_per_grain_mgd,
+                kinetic_threshold: rule.kinetic,
+                unbalanced_force_ratio: d.unbalanced_force_ratio,
+                unbalanced_threshold: rule.unbalanced,
+                steps_per_s,
             });
         }
-        let w = World::from_state(law, domain, settings, c.world);
-        let fin = c
-            .finished
-            .then(|| c.stop_reason.clone().unwrap_or_default());
-        (w, c.tracker, c.wall_time_s, Some(c.trace_bytes), fin)
-    } else {
-        let _ = std::fs::remove_file(checkpoint::path(dir));
-        (
-            World::new(law, domain, settings, particles0),
-            StaticTracker::default(),
-            0.0,
-            None,
-            None,
-        )
-    };
+        self.bar.set_position(w.step);
+        let phase = &self.runner.phase().name;
+        if self.plain_log && self.last_log.elapsed().as_secs_f64() >= 30.0 {
+            eprintln!(
+                "step {} t = {:.4} s  [{phase}, {} grains]  KE/(N m g d) = {:.2e}  unbalanced = {:.2e}  contacts {}  {steps_per_s:.0} steps/s",
+                w.step,
+                w.time(),
+                w.particles.len(),
+                d.kinetic_per_grain_mgd,
+                d.unbalanced_force_ratio,
+                d.contacts,
+            );
+            self.last_log = Instant::now();
+        }
+        self.bar.set_message(format!(
+            "{:.4} s [{phase}]  KE/(N m g d) = {:.2e} (stop < {:.0e})  unbalanced = {:.2e} (stop < {:.0e})  {steps_per_s:.0} steps/s",
+            w.time(),
+            d.kinetic_per_grain_mgd,
+            rule.kinetic,
+            d.unbalanced_force_ratio,
+            rule.unbalanced,
+        ));
+    }
 
+    /// The end: final checkpoint, run record, output files.
+    fn finish(mut self) -> Result<RunRecord, CliError> {
+        self.bar.finish_and_clear();
+        if let Err(i) = self.world.check_stability(MAX_OVERLAP_FRACTION) {
+            return Err(self.unstable(&i));
+        }
+        let reason = self.stop_reason.clone().unwrap_or_default();
+        self.save(Some(&reason))?;
+        let rec = record(&self, self.wall(), &reason);
+        write_outputs(&self.opts.out, &self.world, &rec)?;
+        Ok(rec)
+    }
+}
+
+/// The warning for a fastest expected collision resolved by too few steps.
+fn warn_collision(spec: &RunSpec, opts: &RunOptions, timing: &Timing) {
     if !opts.quiet && timing.steps_per_collision < MIN_STEPS_PER_COLLISION {
         eprintln!(
             "warning: the fastest expected collision ({:.2} m/s) is resolved by only {:.1} steps \
@@ -399,19 +723,11 @@ fn run_law<L: TangentialLaw>(
             timing.v_max, timing.steps_per_collision, timing.dt, spec.time.step_fraction
         );
     }
+}
 
-    let mut trace = if spec.output.trace {
-        let mut t = Trace::open(dir, trace_at)?;
-        if trace_at.is_none() {
-            t.record(&world).map_err(|e| CliError::write(dir, e))?;
-        }
-        Some(t)
-    } else {
-        None
-    };
-
-    let max_steps = (spec.time.max_time / timing.dt).ceil() as u64;
-    let bar = if opts.quiet {
+/// The progress bar (hidden with `quiet`).
+fn progress_bar(quiet: bool, max_steps: u64, at: u64) -> ProgressBar {
+    let bar = if quiet {
         ProgressBar::with_draw_target(Some(max_steps), ProgressDrawTarget::hidden())
     } else {
         ProgressBar::new(max_steps)
@@ -422,174 +738,13 @@ fn run_law<L: TangentialLaw>(
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    bar.set_position(world.step);
-
-    let start = Instant::now();
-    let mut last_ckpt = Instant::now();
-    let checkpoint_every = opts
-        .checkpoint_every
-        .unwrap_or(spec.output.checkpoint_every);
-    // Without a terminal the bar is hidden: log a plain line every 30 s instead.
-    let plain_log = !opts.quiet && !std::io::stderr().is_terminal();
-    let mut last_log = Instant::now();
-    let steps_at_start = world.step;
-    let mut stop_reason = finished;
-    let check_every = spec.time.check_every;
-    // steps per `advance` call, adapted to keep each call near 0.5 s of wall time at most
-    let mut chunk_cap = 1u64;
-    let unstable = |i: &forcechain_core::Instability, w: &World<L>| {
-        CliError::Unstable(instability_message(i, w.step, w.time(), &timing, spec, dir))
-    };
-    let save = |world: &World<L>,
-                tracker: &StaticTracker,
-                trace: &mut Option<Trace>,
-                fin: Option<&String>| {
-        let trace_bytes = match trace {
-            Some(t) => t.flush().map_err(|e| CliError::write(dir, e))?,
-            None => (0, 0),
-        };
-        checkpoint::write(
-            dir,
-            fingerprint,
-            &Payload {
-                law: L::NAME.to_string(),
-                world: world.state(),
-                tracker: *tracker,
-                wall_time_s: wall_before + start.elapsed().as_secs_f64(),
-                trace_bytes,
-                finished: fin.is_some(),
-                stop_reason: fin.cloned(),
-            },
-        )
-    };
-
-    while stop_reason.is_none() {
-        if world.step >= max_steps {
-            stop_reason = Some("max_time".into());
-            break;
-        }
-        if opts
-            .stop_after_steps
-            .is_some_and(|n| world.step - steps_at_start >= n)
-        {
-            save(&world, &tracker, &mut trace, None)?;
-            bar.finish_and_clear();
-            return Ok(record(
-                spec,
-                &world,
-                &timing,
-                wall_before + start.elapsed().as_secs_f64(),
-                "interrupted",
-            ));
-        }
-        // up to the next check of the stop rule in one call (the second half kick of
-        // each step fused with the first of the next; the same bits as single steps)
-        let mut chunk = (check_every - world.step % check_every).min(max_steps - world.step);
-        if let Some(n) = opts.stop_after_steps {
-            chunk = chunk.min((steps_at_start + n).saturating_sub(world.step).max(1));
-        }
-        // and at most about 0.5 s of work, so that an interrupt is answered promptly
-        // on large piles (the split changes no bit)
-        chunk = chunk.min(chunk_cap);
-        if trace.is_some() {
-            chunk = 1;
-        }
-        let t_chunk = Instant::now();
-        world.advance(chunk);
-        let per_step = t_chunk.elapsed().as_secs_f64() / chunk as f64;
-        chunk_cap = ((0.5 / per_step.max(1e-9)) as u64).clamp(1, check_every);
-        if let Some(t) = &mut trace {
-            t.record(&world).map_err(|e| CliError::write(dir, e))?;
-        }
-        if stop_requested() {
-            world
-                .check_stability(MAX_OVERLAP_FRACTION)
-                .map_err(|i| unstable(&i, &world))?;
-            save(&world, &tracker, &mut trace, None)?;
-            bar.finish_and_clear();
-            return Err(CliError::Interrupted(format!(
-                "interrupted at step {} (t = {:.6} s); checkpoint written to {}. Continue with: forcechain run CONFIG -o {} --resume",
-                world.step,
-                world.time(),
-                checkpoint::path(dir).display(),
-                dir.display()
-            )));
-        }
-        if world.step % check_every == 0 {
-            if let Err(i) = world.check_stability(MAX_OVERLAP_FRACTION) {
-                bar.finish_and_clear();
-                return Err(unstable(&i, &world));
-            }
-            let d = world.diagnostics();
-            if spec.time.stop == "static" && tracker.record(&rule, &d, world.time()) {
-                stop_reason = Some("static".into());
-            }
-            let secs = start.elapsed().as_secs_f64().max(1e-9);
-            if let Some(hook) = &opts.progress {
-                (hook.0)(&RunProgress {
-                    step: world.step,
-                    sim_time_s: world.time(),
-                    kinetic_per_grain_mgd: d.kinetic_per_grain_mgd,
-                    kinetic_threshold: rule.kinetic,
-                    unbalanced_force_ratio: d.unbalanced_force_ratio,
-                    unbalanced_threshold: rule.unbalanced,
-                    steps_per_s: (world.step - steps_at_start) as f64 / secs,
-                });
-            }
-            bar.set_position(world.step);
-            if plain_log && last_log.elapsed().as_secs_f64() >= 30.0 {
-                eprintln!(
-                    "step {} t = {:.4} s  KE/(N m g d) = {:.2e}  unbalanced = {:.2e}  contacts {}  {:.0} steps/s",
-                    world.step,
-                    world.time(),
-                    d.kinetic_per_grain_mgd,
-                    d.unbalanced_force_ratio,
-                    d.contacts,
-                    (world.step - steps_at_start) as f64 / secs
-                );
-                last_log = Instant::now();
-            }
-            bar.set_message(format!(
-                "{:.4} s  KE/(N m g d) = {:.2e} (stop < {:.0e})  unbalanced = {:.2e} (stop < {:.0e})  {:.0} steps/s",
-                world.time(),
-                d.kinetic_per_grain_mgd,
-                rule.kinetic,
-                d.unbalanced_force_ratio,
-                rule.unbalanced,
-                (world.step - steps_at_start) as f64 / secs
-            ));
-            if last_ckpt.elapsed().as_secs_f64() >= checkpoint_every {
-                save(&world, &tracker, &mut trace, None)?;
-                last_ckpt = Instant::now();
-            }
-        }
-    }
-    bar.finish_and_clear();
-    world
-        .check_stability(MAX_OVERLAP_FRACTION)
-        .map_err(|i| unstable(&i, &world))?;
-    let reason = stop_reason.unwrap_or_default();
-    save(&world, &tracker, &mut trace, Some(&reason))?;
-
-    let record = record(
-        spec,
-        &world,
-        &timing,
-        wall_before + start.elapsed().as_secs_f64(),
-        &reason,
-    );
-    write_outputs(dir, &world, &record)?;
-    Ok(record)
+    bar.set_position(at);
+    bar
 }
 
-/// The run record of the current state of `world`.
-fn record<L: TangentialLaw>(
-    spec: &RunSpec,
-    world: &World<L>,
-    timing: &Timing,
-    wall: f64,
-    stop_reason: &str,
-) -> RunRecord {
+/// The run record of the current state of a session.
+fn record<L: TangentialLaw>(s: &Session<'_, L>, wall: f64, stop_reason: &str) -> RunRecord {
+    let (spec, world, timing) = (s.spec, &s.world, &s.timing);
     let d = world.diagnostics();
     RunRecord {
         steps: world.step,
@@ -612,6 +767,8 @@ fn record<L: TangentialLaw>(
         fastest_collision_speed_m_s: timing.v_max,
         steps_per_fastest_collision: timing.steps_per_collision,
         threads: rayon::current_num_threads(),
+        phases: s.runner.records(world, wall),
+        rain_complete_step: s.runner.state.rain.and_then(|r| r.complete_step),
         config: spec.clone(),
     }
 }

@@ -7,10 +7,21 @@
 //! peer (80 × 150 grains in a 100 d wide box for the paper's pile), so both
 //! programs start from statistically identical states. Released together, the
 //! grains fall as a block and collapse onto the floor from below.
+//!
+//! `gas`: random sequential addition (RSA) — grains placed one by one at uniform
+//! random positions in a box of the periodic width, each rejected and redrawn
+//! if it would overlap one already placed — up to an area fraction φ₀ =
+//! N π d²/4 / (W H), at rest, released at once (the box height H follows from
+//! φ₀). RSA of equal discs jams near φ ≈ 0.547, so φ₀ is kept ≤ 0.5.
+//!
+//! `rain`: see [`Rain`]; grains enter one by one during the run, between
+//! advances, each at a random x above the local top of the pile.
 
-use crate::particles::GrainInit;
+use crate::domain::Domain;
+use crate::particles::{GrainInit, Particles};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
 
 /// Lattice spacing in diameters.
 pub const SPACING: f64 = 1.25;
@@ -46,6 +57,245 @@ pub fn lattice(
             }
         })
         .collect()
+}
+
+/// `count` grains of diameter `d` by random sequential addition at area
+/// fraction `fraction` in [0, `width`) × [`y0`, `y0` + H), H = count π d²/4 /
+/// (fraction · width), x periodic, at rest. `None` if some grain found no free
+/// place in 10⁴ draws (the fraction is too close to RSA jamming).
+pub fn gas(
+    count: usize,
+    d: f64,
+    width: f64,
+    y0: f64,
+    fraction: f64,
+    seed: u64,
+) -> Option<Vec<GrainInit>> {
+    let height = count as f64 * std::f64::consts::PI * d * d / 4.0 / (fraction * width);
+    let (r, domain) = (0.5 * d, periodic(width));
+    let mut grid = Bins::new(width, d);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out: Vec<GrainInit> = Vec::with_capacity(count);
+    for _ in 0..count {
+        let placed = (0..10_000).find_map(|_| {
+            let x = rng.random_range(0.0..width);
+            let y = y0 + r + rng.random_range(0.0..1.0) * (height - d).max(0.0);
+            let free = grid.near(x).all(|k| !overlaps(&domain, &out[k], x, y, r));
+            free.then_some((x, y))
+        })?;
+        grid.add(placed.0, out.len());
+        out.push(at_rest(placed.0, placed.1, r, 0.0));
+    }
+    Some(out)
+}
+
+/// A grain of radius `r` at (x, y) with vertical speed `vy`, no spin.
+fn at_rest(x: f64, y: f64, r: f64, vy: f64) -> GrainInit {
+    GrainInit {
+        x,
+        y,
+        vx: 0.0,
+        vy,
+        omega: 0.0,
+        radius: r,
+        fixed: false,
+    }
+}
+
+/// A domain that only wraps x (for the geometry of the deposits).
+fn periodic(width: f64) -> Domain {
+    Domain {
+        width: Some(width),
+        floor: crate::domain::Floor::None,
+        gravity: 0.0,
+    }
+}
+
+/// Whether grain `g` and a disc of radius `r` at (x, y) overlap.
+fn overlaps(domain: &Domain, g: &GrainInit, x: f64, y: f64, r: f64) -> bool {
+    let dx = domain.min_image_dx(g.x - x);
+    let dy = g.y - y;
+    let s = g.radius + r;
+    dx * dx + dy * dy < s * s
+}
+
+/// Grain indices binned by x in columns at least `d_max` wide (periodic).
+struct Bins {
+    width: f64,
+    cols: Vec<Vec<usize>>,
+}
+
+impl Bins {
+    fn new(width: f64, d_max: f64) -> Self {
+        let n = ((width / d_max).floor() as usize).max(1);
+        Bins {
+            width,
+            cols: vec![Vec::new(); n],
+        }
+    }
+
+    fn col(&self, x: f64) -> usize {
+        let n = self.cols.len();
+        (((x / self.width) * n as f64).floor() as isize).rem_euclid(n as isize) as usize
+    }
+
+    fn add(&mut self, x: f64, k: usize) {
+        let c = self.col(x);
+        self.cols[c].push(k);
+    }
+
+    /// The indices in the column of `x` and its two neighbours (each once).
+    fn near(&self, x: f64) -> impl Iterator<Item = usize> + '_ {
+        let n = self.cols.len();
+        let c = self.col(x);
+        let mut cs = vec![c, (c + 1) % n, (c + n - 1) % n];
+        cs.sort_unstable();
+        cs.dedup();
+        cs.into_iter()
+            .flat_map(move |c| self.cols[c].iter().copied())
+    }
+}
+
+/// Rain: `count` grains of diameter `d` enter one by one, grain k at simulated
+/// time t_k = t₀ + k / (rate · W) (`rate` in grains per second per metre of
+/// width), at a uniformly random x, with its lowest point `drop_height` · d
+/// above the local top of the pile, vertical velocity −`entry_speed` and no
+/// spin. The local top at x is the highest y + R of the grains of the pile
+/// (those touching the floor, a fixed grain or another grain) whose column
+/// overlaps the new grain's (|Δx| < R + R_new), or the floor's top. An entering
+/// grain never overlaps another (grains in flight included): a position that
+/// would is redrawn, up to [`Rain::TRIES`] times per insertion attempt, after
+/// which the grain waits for the next attempt (the next call, a check later).
+///
+/// The random numbers of grain k's attempt a come from ChaCha8 seeded with
+/// (seed, k, a), so the generator's whole state is [`RainState`]: the insertion
+/// counter and the attempts of the waiting grain.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rain {
+    /// Grains to enter.
+    pub count: usize,
+    /// Grain diameter d (m).
+    pub diameter: f64,
+    /// Periodic width W (m).
+    pub width: f64,
+    /// Height of the entering grain's lowest point above the local top, in d.
+    pub drop_height: f64,
+    /// Downward entry speed (m/s).
+    pub entry_speed: f64,
+    /// Grains per second per metre of width.
+    pub rate: f64,
+    /// Top of the floor (0 for a flat floor, the rough floor's grains' top).
+    pub floor_top: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+/// Where a rain stands: what a checkpoint must hold to continue it bit for bit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RainState {
+    /// Grains entered so far.
+    pub inserted: usize,
+    /// Insertion attempts already spent on the next grain.
+    pub attempts: u64,
+    /// Step at which the last grain entered, once it has.
+    pub complete_step: Option<u64>,
+}
+
+impl Rain {
+    /// Positions drawn per insertion attempt before the grain waits.
+    pub const TRIES: u64 = 50;
+
+    /// Entry time of grain k after the start (s).
+    pub fn entry_time(&self, k: usize) -> f64 {
+        k as f64 / (self.rate * self.width)
+    }
+
+    /// Whether every grain has entered.
+    pub fn complete(&self, s: &RainState) -> bool {
+        s.inserted >= self.count
+    }
+
+    /// The grains due by time `t` (s since the start) that find a free place,
+    /// in order, given the current grains `p`; advances `s`.
+    pub fn enter(&self, s: &mut RainState, p: &Particles, t: f64) -> Vec<GrainInit> {
+        let domain = periodic(self.width);
+        let r = 0.5 * self.diameter;
+        let mut out = Vec::new();
+        if self.complete(s) || self.entry_time(s.inserted) > t {
+            return out;
+        }
+        let (pile, bins) = self.pile(p, &domain);
+        while !self.complete(s) && self.entry_time(s.inserted) <= t {
+            let Some(g) = self.place(s, p, &pile, &bins, &out, &domain, r) else {
+                break;
+            };
+            out.push(g);
+            s.inserted += 1;
+            s.attempts = 0;
+        }
+        out
+    }
+
+    /// One insertion attempt for the next grain: up to [`Self::TRIES`] positions.
+    #[allow(clippy::too_many_arguments)]
+    fn place(
+        &self,
+        s: &mut RainState,
+        p: &Particles,
+        pile: &[bool],
+        bins: &Bins,
+        batch: &[GrainInit],
+        domain: &Domain,
+        r: f64,
+    ) -> Option<GrainInit> {
+        let mut seed = [0u8; 32];
+        seed[..8].copy_from_slice(&self.seed.to_le_bytes());
+        seed[8..16].copy_from_slice(&(s.inserted as u64).to_le_bytes());
+        seed[16..24].copy_from_slice(&s.attempts.to_le_bytes());
+        seed[24..].copy_from_slice(b"fc-rain\0");
+        let mut rng = ChaCha8Rng::from_seed(seed);
+        s.attempts += 1;
+        (0..Self::TRIES).find_map(|_| {
+            let x = rng.random_range(0.0..self.width);
+            let mut top = self.floor_top;
+            for k in bins.near(x) {
+                let dx = domain.min_image_dx(p.x[k] - x);
+                if pile[k] && dx.abs() < p.radius[k] + r {
+                    top = top.max(p.y[k] + p.radius[k]);
+                }
+            }
+            let y = top + self.drop_height * self.diameter + r;
+            let g = at_rest(x, y, r, -self.entry_speed);
+            let free = (0..p.len()).all(|k| {
+                let q = at_rest(p.x[k], p.y[k], p.radius[k], 0.0);
+                !overlaps(domain, &q, x, y, r)
+            }) && batch.iter().all(|q| !overlaps(domain, q, x, y, r));
+            free.then_some(g)
+        })
+    }
+
+    /// Which grains belong to the pile (fixed, on the floor, or touching another
+    /// grain), and the grains binned by x.
+    fn pile(&self, p: &Particles, domain: &Domain) -> (Vec<bool>, Bins) {
+        let d_max = p.radius.iter().fold(self.diameter, |a, &r| a.max(2.0 * r));
+        let mut bins = Bins::new(self.width, d_max);
+        for k in 0..p.len() {
+            bins.add(p.x[k], k);
+        }
+        let mut pile: Vec<bool> = (0..p.len())
+            .map(|k| !p.is_mobile(k) || p.y[k] - p.radius[k] <= 0.0)
+            .collect();
+        for k in 0..p.len() {
+            if pile[k] {
+                continue;
+            }
+            let me = at_rest(p.x[k], p.y[k], p.radius[k], 0.0);
+            pile[k] = bins
+                .near(p.x[k])
+                .any(|q| q != k && overlaps(domain, &me, p.x[q], p.y[q], p.radius[q]));
+        }
+        (pile, bins)
+    }
 }
 
 /// A rough floor: one row of fixed grains of diameter `d` resting on y = 0,

@@ -11,7 +11,13 @@
 
 use crate::contact::tangential::Isa;
 use crate::domain::Domain;
+use crate::particles::Particles;
 use crate::simd::sel;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Smallest number of grains a parallel task of the separate passes gets.
+const MIN_CHUNK: usize = 512;
 
 /// The columns one pass reads and writes, for a run of consecutive grains.
 pub(crate) struct GrainRun<'a> {
@@ -112,4 +118,115 @@ pub(crate) fn kick_drift(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
         Isa::Baseline => {}
     }
     body(c, k, d)
+}
+
+/// Half of the velocity-Verlet kick on its own: v ← v + h (F/m − g ŷ),
+/// ω ← ω + h τ/I for the mobile grains (1/m > 0).
+pub(crate) fn kick(p: &mut Particles, h: f64, g: f64) {
+    if rayon::current_num_threads() == 1 {
+        for i in 0..p.len() {
+            let im = p.inv_mass[i];
+            if im > 0.0 {
+                p.vx[i] += h * p.fx[i] * im;
+                p.vy[i] += h * (p.fy[i] * im - g);
+                p.omega[i] += h * p.torque[i] * p.inv_inertia[i];
+            }
+        }
+        return;
+    }
+    p.vx.par_iter_mut()
+        .zip(p.vy.par_iter_mut())
+        .zip(p.omega.par_iter_mut())
+        .zip(
+            p.fx.par_iter()
+                .zip(p.fy.par_iter())
+                .zip(p.torque.par_iter()),
+        )
+        .zip(p.inv_mass.par_iter().zip(p.inv_inertia.par_iter()))
+        .with_min_len(MIN_CHUNK)
+        .for_each(|((((vx, vy), w), ((fx, fy), t)), (im, ii))| {
+            if *im > 0.0 {
+                *vx += h * fx * im;
+                *vy += h * (fy * im - g);
+                *w += h * t * ii;
+            }
+        });
+}
+
+/// The drift on its own: x ← x + Δt v, wrapped into [0, W) (mobile grains).
+pub(crate) fn drift(p: &mut Particles, dt: f64, d: &Domain) {
+    if rayon::current_num_threads() == 1 {
+        for i in 0..p.len() {
+            if p.inv_mass[i] > 0.0 {
+                p.x[i] = d.wrap_x(p.x[i] + dt * p.vx[i]);
+                p.y[i] += dt * p.vy[i];
+            }
+        }
+        return;
+    }
+    p.x.par_iter_mut()
+        .zip(p.y.par_iter_mut())
+        .zip(p.vx.par_iter().zip(p.vy.par_iter()))
+        .zip(p.inv_mass.par_iter())
+        .with_min_len(MIN_CHUNK)
+        .for_each(|(((x, y), (vx, vy)), im)| {
+            if *im > 0.0 {
+                *x = d.wrap_x(*x + dt * vx);
+                *y += dt * vy;
+            }
+        });
+}
+
+/// Cundall's non-viscous local damping, as in PFC and YADE's `NewtonIntegrator`
+/// (LAMMPS: `fix damping/cundall`): each component of each mobile grain's net
+/// force, gravity included, and its torque is reduced against the motion,
+///
+/// F_d = F_net − γ |F_net| sgn(v),   F_net = F − m g ŷ,
+/// τ_d = τ − γ |τ| sgn(ω),
+///
+/// with sgn(0) = 0 and 0 ≤ γ < 1. It removes a fraction of the work of the net
+/// force each time a grain's velocity component and its force agree in sign, and
+/// gives back the same fraction when they disagree: a grain accelerates more
+/// slowly and decelerates faster, but steady motion (F_net = 0) and a free fall's
+/// direction are not biased the way a viscous drag −c v biases them, and a grain
+/// at rest (v = 0) feels nothing.
+///
+/// The velocity is the half-step velocity v^{n+½} the forces of step n+1 were
+/// computed with (PFC's centred scheme and LAMMPS's `post_force` do the same);
+/// YADE instead tests the sign of F·(v^{n+½} + ½Δt F/m), an estimate of the
+/// on-step velocity. The damped force is applied once per step, after the force
+/// reduction: it replaces the stored contact force (F ← F_d + m g ŷ), so both
+/// half kicks that use that force see the damped one, and `advance(k)` still
+/// equals k single steps.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LocalDamping {
+    /// γ, the fraction of |F_net| removed (0 ≤ γ < 1); PFC's default is 0.7, YADE's 0.2.
+    pub gamma: f64,
+}
+
+impl LocalDamping {
+    /// Replaces each mobile grain's stored force and torque by the damped ones
+    /// (the net force's damping added to the contact force; the kick still
+    /// subtracts m g). Grain by grain independent, so the same bits on any
+    /// thread count.
+    pub(crate) fn apply(&self, p: &mut Particles, g: f64) {
+        let gamma = self.gamma;
+        let sgn = |v: f64| {
+            if v > 0.0 {
+                1.0
+            } else if v < 0.0 {
+                -1.0
+            } else {
+                0.0
+            }
+        };
+        for i in 0..p.len() {
+            if p.inv_mass[i] > 0.0 {
+                let net_y = p.fy[i] - p.mass[i] * g;
+                p.fx[i] -= gamma * p.fx[i].abs() * sgn(p.vx[i]);
+                p.fy[i] -= gamma * net_y.abs() * sgn(p.vy[i]);
+                p.torque[i] -= gamma * p.torque[i].abs() * sgn(p.omega[i]);
+            }
+        }
+    }
 }

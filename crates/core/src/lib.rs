@@ -16,6 +16,7 @@ pub mod material;
 pub mod neighbor;
 mod pair_kernel;
 pub mod particles;
+pub mod protocol;
 mod simd;
 pub mod snapshot;
 pub mod stop;
@@ -28,6 +29,7 @@ pub use contact::tangential::{
     TangentialForce, TangentialInput, TangentialLaw,
 };
 pub use domain::{Domain, Floor};
+pub use integrate::LocalDamping;
 pub use material::{Body, Material, PairParams};
 pub use particles::{GrainInit, Particles};
 pub use world::{Diagnostics, Instability, Settings, World, WorldState};

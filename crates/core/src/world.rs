@@ -29,7 +29,7 @@ use crate::contact::damping::NormalDamping;
 use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
 use crate::domain::{Domain, Floor};
-use crate::integrate::{kick_drift, GrainRun, KickDrift};
+use crate::integrate::{kick_drift, GrainRun, KickDrift, LocalDamping};
 use crate::material::{Material, PairParams};
 use crate::neighbor::CellGrid;
 use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, Kinematics, Uniform, FORCE_CHUNK};
@@ -164,6 +164,12 @@ pub struct World<L: TangentialLaw> {
     pub step: u64,
     /// Neighbour-list rebuilds so far (in this process).
     pub rebuilds: u64,
+    /// Cundall local damping applied after each step's force reduction, if any
+    /// (set between advances, e.g. by a protocol's phase).
+    pub local_damping: Option<LocalDamping>,
+    /// With local damping, the undamped contact forces of the last recorded
+    /// evaluation, for the diagnostics (the stored forces are the damped ones).
+    undamped: Option<Box<[Vec<f64>; 2]>>,
     grain_pair: Mixed,
     wall_pair: Option<Mixed>,
     grid: CellGrid,
@@ -230,6 +236,8 @@ impl<L: TangentialLaw> World<L> {
             walls: ContactTable::default(),
             step: 0,
             rebuilds: 0,
+            local_damping: None,
+            undamped: None,
             grain_pair: Mixed::of(&m, &m, m.friction),
             wall_pair,
             grid: CellGrid::default(),
@@ -328,62 +336,12 @@ impl<L: TangentialLaw> World<L> {
 
     /// Half of the velocity-Verlet kick: v ← v + h (F/m − g ŷ), ω ← ω + h τ/I (mobile grains).
     pub fn kick(&mut self, h: f64) {
-        let g = self.domain.gravity;
-        let p = &mut self.particles;
-        if rayon::current_num_threads() == 1 {
-            for i in 0..p.len() {
-                let im = p.inv_mass[i];
-                if im > 0.0 {
-                    p.vx[i] += h * p.fx[i] * im;
-                    p.vy[i] += h * (p.fy[i] * im - g);
-                    p.omega[i] += h * p.torque[i] * p.inv_inertia[i];
-                }
-            }
-            return;
-        }
-        p.vx.par_iter_mut()
-            .zip(p.vy.par_iter_mut())
-            .zip(p.omega.par_iter_mut())
-            .zip(
-                p.fx.par_iter()
-                    .zip(p.fy.par_iter())
-                    .zip(p.torque.par_iter()),
-            )
-            .zip(p.inv_mass.par_iter().zip(p.inv_inertia.par_iter()))
-            .with_min_len(MIN_CHUNK)
-            .for_each(|((((vx, vy), w), ((fx, fy), t)), (im, ii))| {
-                if *im > 0.0 {
-                    *vx += h * fx * im;
-                    *vy += h * (fy * im - g);
-                    *w += h * t * ii;
-                }
-            });
+        crate::integrate::kick(&mut self.particles, h, self.domain.gravity);
     }
 
     /// The drift: x ← x + Δt v, wrapped into [0, W) (mobile grains).
     pub fn drift(&mut self, dt: f64) {
-        let d = self.domain;
-        let p = &mut self.particles;
-        if rayon::current_num_threads() == 1 {
-            for i in 0..p.len() {
-                if p.inv_mass[i] > 0.0 {
-                    p.x[i] = d.wrap_x(p.x[i] + dt * p.vx[i]);
-                    p.y[i] += dt * p.vy[i];
-                }
-            }
-            return;
-        }
-        p.x.par_iter_mut()
-            .zip(p.y.par_iter_mut())
-            .zip(p.vx.par_iter().zip(p.vy.par_iter()))
-            .zip(p.inv_mass.par_iter())
-            .with_min_len(MIN_CHUNK)
-            .for_each(|(((x, y), (vx, vy)), im)| {
-                if *im > 0.0 {
-                    *x = d.wrap_x(*x + dt * vx);
-                    *y += dt * vy;
-                }
-            });
+        crate::integrate::drift(&mut self.particles, dt, &self.domain);
     }
 
     /// The first half kick and the drift in one pass over the grains (the same
@@ -486,13 +444,62 @@ impl<L: TangentialLaw> World<L> {
                     self.rebuild();
                 }
                 // only the last step's pair forces can be observed
-                self.forces(dt, s + 1 == steps, uniform);
+                let record = s + 1 == steps;
+                self.forces(dt, record, uniform);
+                self.damp(record);
                 self.step += 1;
             }
             if steps > 0 {
                 self.kick(0.5 * dt);
             }
         });
+    }
+
+    /// Local damping of the forces just reduced, if it is on; on the `record`
+    /// step the undamped forces are kept for [`diagnostics`](Self::diagnostics).
+    fn damp(&mut self, record: bool) {
+        let Some(c) = self.local_damping else {
+            if record {
+                self.undamped = None;
+            }
+            return;
+        };
+        if record {
+            let p = &self.particles;
+            self.undamped = Some(Box::new([p.fx.clone(), p.fy.clone()]));
+        }
+        c.apply(&mut self.particles, self.domain.gravity);
+    }
+
+    /// Appends grains (at rest or moving, never overlapping another: the caller's
+    /// duty) between advances, with their masses from the grains' density, and
+    /// rebuilds the neighbour lists. New grains take the next ids, so every pair
+    /// key (i, j) and every floor key stays valid and the histories carry over;
+    /// their forces are zero until the next step evaluates them.
+    pub fn insert(&mut self, grains: &[crate::GrainInit]) {
+        if grains.is_empty() {
+            return;
+        }
+        let add = Particles::from_grains(grains, self.settings.material.density);
+        let p = &mut self.particles;
+        for (col, new) in [
+            (&mut p.x, add.x),
+            (&mut p.y, add.y),
+            (&mut p.vx, add.vx),
+            (&mut p.vy, add.vy),
+            (&mut p.omega, add.omega),
+            (&mut p.radius, add.radius),
+            (&mut p.mass, add.mass),
+            (&mut p.inv_mass, add.inv_mass),
+            (&mut p.inv_inertia, add.inv_inertia),
+            (&mut p.fx, add.fx),
+            (&mut p.fy, add.fy),
+            (&mut p.torque, add.torque),
+        ] {
+            col.extend(new);
+        }
+        self.undamped = None;
+        self.rebuild();
     }
 
     /// R and 1/m shared by every grain, if they are (the pair kernel then reads
@@ -855,8 +862,12 @@ impl<L: TangentialLaw> World<L> {
             }
             m_sum += p.mass[i];
             d_sum += 2.0 * p.radius[i];
-            let fy = p.fy[i] - p.mass[i] * g;
-            let net = (p.fx[i] * p.fx[i] + fy * fy).sqrt();
+            let (fx, fy) = match &self.undamped {
+                Some(u) => (u[0][i], u[1][i]),
+                None => (p.fx[i], p.fy[i]),
+            };
+            let fy = fy - p.mass[i] * g;
+            let net = (fx * fx + fy * fy).sqrt();
             net_sum += net;
             if self.contact_count.get(i).copied().unwrap_or(0) >= 2 && g > 0.0 {
                 worst = worst.max(net / (p.mass[i] * g));

@@ -2,10 +2,12 @@
 //! validated, fully resolved configuration (every default filled in), which is
 //! what `run.json` records and what a checkpoint is tied to.
 
+pub mod protocol;
 pub mod raw;
 
 use crate::error::CliError;
 use forcechain_core::{deposit, GrainInit, Material};
+pub use protocol::{DepositSpec, SettleSpec};
 use raw::RawConfig;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -87,6 +89,9 @@ pub struct FloorSpec {
     pub poisson_ratio: f64,
     /// μ grain–floor.
     pub friction: f64,
+    /// Rough floor: its fixed grains' diameter in units of d (absent: 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness: Option<f64>,
 }
 
 /// `[time]`, resolved.
@@ -136,6 +141,12 @@ pub struct RunSpec {
     pub time: TimeSpec,
     /// Outputs.
     pub output: OutputSpec,
+    /// Deposition protocol (not serialized for the lattice deposit).
+    #[serde(default, skip_serializing_if = "DepositSpec::is_lattice")]
+    pub deposit: DepositSpec,
+    /// Settling aid (not serialized when off).
+    #[serde(default, skip_serializing_if = "SettleSpec::is_off")]
+    pub settle: SettleSpec,
     /// Explicit grains (from `[[grain]]` or the CSV file); not echoed in run.json.
     #[serde(skip)]
     pub explicit: Vec<GrainInit>,
@@ -290,6 +301,7 @@ impl RunSpec {
                 f.poisson_ratio.unwrap_or(material.poisson_ratio),
             )?,
             friction: c.non_negative("floor.friction", f.friction.unwrap_or(material.friction))?,
+            roughness: protocol::roughness(&c, f.roughness, &domain.floor)?,
         };
         let stop = c.choice(
             "time.stop",
@@ -381,6 +393,8 @@ impl RunSpec {
         if source != "lattice" && explicit.is_empty() {
             return Err(c.fail("grain", "no grains given".into()));
         }
+        let deposit = protocol::deposit(&c, raw.deposit, source == "lattice")?;
+        let settle = protocol::settle(&c, raw.settle, &time.stop)?;
         let spec = RunSpec {
             grains: GrainsSpec {
                 count,
@@ -396,6 +410,8 @@ impl RunSpec {
             floor,
             time,
             output,
+            deposit,
+            settle,
             explicit,
         };
         if spec.domain.periodic {
@@ -420,7 +436,51 @@ impl RunSpec {
                 ),
             ));
         }
+        if spec.deposit.protocol == "gas" && spec.gas().is_none() {
+            return Err(c.fail(
+                "deposit.gas_fraction",
+                "random sequential addition found no free place for some grain: expected a lower fraction".into(),
+            ));
+        }
         Ok(spec)
+    }
+
+    /// The top of the floor: 0, or the rough floor's grain diameter.
+    pub fn floor_top(&self) -> f64 {
+        if self.domain.floor == "rough" {
+            self.grains.diameter * self.floor.roughness.unwrap_or(1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The gas deposit's grains (random sequential addition), if it finds room.
+    fn gas(&self) -> Option<Vec<GrainInit>> {
+        deposit::gas(
+            self.grains.count,
+            self.grains.diameter,
+            self.domain.width,
+            self.floor_top(),
+            self.deposit.gas_fraction.unwrap_or(protocol::GAS_FRACTION),
+            self.grains.seed,
+        )
+    }
+
+    /// The rain of a rain deposit.
+    pub fn rain(&self) -> Option<deposit::Rain> {
+        (self.deposit.protocol == "rain").then(|| deposit::Rain {
+            count: self.grains.count,
+            diameter: self.grains.diameter,
+            width: self.domain.width,
+            drop_height: self
+                .deposit
+                .drop_height
+                .unwrap_or(protocol::RAIN_DROP_HEIGHT),
+            entry_speed: self.deposit.entry_speed.unwrap_or(0.0),
+            rate: self.deposit.rate.unwrap_or(protocol::RAIN_RATE),
+            floor_top: self.floor_top(),
+            seed: self.grains.seed,
+        })
     }
 
     /// The largest grain diameter (m).
@@ -450,12 +510,17 @@ impl RunSpec {
     pub fn initial_grains(&self) -> Vec<GrainInit> {
         let d = self.grains.diameter;
         let mut out = Vec::new();
-        let mut y0 = 0.0;
+        let y0 = self.floor_top();
         if self.domain.floor == "rough" {
-            out.extend(deposit::rough_floor(d, self.domain.width));
-            y0 = d;
+            out.extend(deposit::rough_floor(y0, self.domain.width));
         }
-        if self.grains.source == "lattice" {
+        if self.grains.source != "lattice" {
+            out.extend(self.explicit.iter().copied());
+        } else if self.deposit.protocol == "rain" {
+            // the rain's grains enter during the run
+        } else if self.deposit.protocol == "gas" {
+            out.extend(self.gas().unwrap_or_default());
+        } else {
             out.extend(deposit::lattice(
                 self.grains.count,
                 d,
@@ -464,8 +529,6 @@ impl RunSpec {
                 self.grains.jitter,
                 self.grains.seed,
             ));
-        } else {
-            out.extend(self.explicit.iter().copied());
         }
         out
     }

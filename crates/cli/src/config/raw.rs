@@ -23,6 +23,34 @@ pub struct RawConfig {
     pub time: Option<RawTime>,
     /// `[output]`
     pub output: Option<RawOutput>,
+    /// `[deposit]`
+    pub deposit: Option<RawDeposit>,
+    /// `[settle]`
+    pub settle: Option<RawSettle>,
+}
+
+/// `[deposit]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawDeposit {
+    /// "lattice", "rain" or "gas".
+    pub protocol: Option<String>,
+    /// Rain: entry height of a grain's lowest point above the local top (in d).
+    pub drop_height: Option<f64>,
+    /// Rain: downward entry speed (m/s).
+    pub entry_speed: Option<f64>,
+    /// Rain: grains per second per metre of width.
+    pub rate: Option<f64>,
+    /// Gas: initial area fraction.
+    pub gas_fraction: Option<f64>,
+}
+
+/// `[settle]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSettle {
+    /// Cundall local damping γ of the first phase (0 = none).
+    pub local_damping: Option<f64>,
 }
 
 /// `[grains]`
@@ -119,6 +147,8 @@ pub struct RawFloor {
     pub poisson_ratio: Option<f64>,
     /// μ grain–floor.
     pub friction: Option<f64>,
+    /// Rough floor: its fixed grains' diameter in units of d.
+    pub roughness: Option<f64>,
 }
 
 /// `[time]`

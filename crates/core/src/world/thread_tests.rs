@@ -193,3 +193,62 @@ fn equal_grains_path_gives_the_bits_of_the_gathering_path() {
     assert_eq!(equal.pairs.keys, mixed.pairs.keys);
     assert_eq!(equal.pairs.history, mixed.pairs.history);
 }
+
+/// Local damping on, and grains inserted between advances (forcing a rebuild):
+/// the same bits on 1, 2 and 3 threads and for any split of the run around the
+/// insertion, and the damping changes the run (so it is applied).
+#[test]
+fn damped_run_with_insertion_same_bits_on_any_thread_count() {
+    const STEPS: u64 = 600;
+    const AT: u64 = 300;
+    let drop = |w: &World<MindlinDeresiewicz>| {
+        let width = w.domain.width.unwrap();
+        (0..5)
+            .map(|k| GrainInit {
+                x: (k as f64 + 0.5) * width / 5.0,
+                y: 40.0 * D,
+                vx: 0.0,
+                vy: -0.1,
+                omega: 0.0,
+                radius: 0.5 * D,
+                fixed: false,
+            })
+            .collect::<Vec<_>>()
+    };
+    let run = |threads: usize, splits: &[u64], gamma: Option<f64>| {
+        in_pool(threads, || {
+            let mut w = world(false);
+            w.local_damping = gamma.map(|gamma| LocalDamping { gamma });
+            let mut done = 0;
+            for &k in splits {
+                if done == AT {
+                    let g = drop(&w);
+                    w.insert(&g);
+                }
+                w.advance(k);
+                done += k;
+            }
+            assert_eq!(done, STEPS);
+            w
+        })
+    };
+    let singles: Vec<u64> = vec![1; STEPS as usize];
+    let reference = run(1, &singles, Some(0.6));
+    assert_eq!(reference.particles.len(), 905);
+    let active = reference.pairs.active_count();
+    assert!(active > 50, "the grains must collide: {active} contacts");
+    let want = bits(&reference);
+    for (threads, splits) in [
+        (2, vec![AT, AT]),
+        (3, vec![1, 299, 100, 200]),
+        (1, vec![AT, AT]),
+    ] {
+        let got = bits(&run(threads, &splits, Some(0.6)));
+        assert!(
+            got == want,
+            "{threads} threads, steps {splits:?}: state differs"
+        );
+    }
+    let undamped = bits(&run(1, &[AT, AT], None));
+    assert!(undamped != want, "local damping must change the run");
+}

@@ -1,0 +1,179 @@
+//! `[deposit]`, `[settle]` and the rough floor's `roughness`: how the pile is
+//! prepared. Each section serializes to nothing at its default (the lattice
+//! deposit, no settling aid, the rough floor of grains of diameter d), so a
+//! configuration that uses none of these keys resolves, and is recorded in
+//! run.json, exactly as before they existed (and finished piles are reused).
+
+use super::raw::{RawDeposit, RawSettle};
+use super::Check;
+use crate::error::CliError;
+use serde::{Deserialize, Serialize};
+
+/// Deposition protocols accepted by `[deposit] protocol`.
+pub const PROTOCOLS: [&str; 3] = ["lattice", "rain", "gas"];
+
+/// `[deposit]`, resolved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DepositSpec {
+    /// "lattice", "rain" or "gas".
+    pub protocol: String,
+    /// Rain: height of an entering grain's lowest point above the local top (in d).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drop_height: Option<f64>,
+    /// Rain: downward entry speed (m/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub entry_speed: Option<f64>,
+    /// Rain: grains per second per metre of width.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
+    /// Gas: initial area fraction φ₀.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gas_fraction: Option<f64>,
+}
+
+impl Default for DepositSpec {
+    fn default() -> Self {
+        DepositSpec {
+            protocol: "lattice".into(),
+            drop_height: None,
+            entry_speed: None,
+            rate: None,
+            gas_fraction: None,
+        }
+    }
+}
+
+impl DepositSpec {
+    /// Whether this is today's lattice deposit (then it is not serialized).
+    pub fn is_lattice(&self) -> bool {
+        *self == DepositSpec::default()
+    }
+}
+
+/// `[settle]`, resolved.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SettleSpec {
+    /// Cundall local damping γ of the first phase; 0 = no damped phase.
+    pub local_damping: f64,
+}
+
+impl SettleSpec {
+    /// Whether there is no settling aid (then it is not serialized).
+    pub fn is_off(&self) -> bool {
+        self.local_damping == 0.0
+    }
+}
+
+/// Default rain entry height (in d above the local top).
+pub const RAIN_DROP_HEIGHT: f64 = 1.0;
+/// Default rain rate (grains per second per metre of width): 20 grains per
+/// second per d of width at d = 2.5 mm, about one grain per column every 0.05 s
+/// against a fall of 0.02 s from one diameter.
+pub const RAIN_RATE: f64 = 8000.0;
+/// Default gas area fraction (the LAMMPS peer's dilute gas).
+pub const GAS_FRACTION: f64 = 0.34;
+
+pub(super) fn deposit(
+    c: &Check<'_>,
+    raw: Option<RawDeposit>,
+    counted: bool,
+) -> Result<DepositSpec, CliError> {
+    let r = raw.unwrap_or_default();
+    let protocol = c.choice(
+        "deposit.protocol",
+        r.protocol.unwrap_or_else(|| "lattice".into()),
+        &PROTOCOLS,
+    )?;
+    if protocol != "lattice" && !counted {
+        return Err(c.fail(
+            "deposit.protocol",
+            format!("\"{protocol}\" deposits [grains] count grains: not used with explicit grains"),
+        ));
+    }
+    let only = |key: &str, given: bool, proto: &str| -> Result<(), CliError> {
+        if given && protocol != proto {
+            return Err(c.fail(
+                key,
+                format!("only used with deposit.protocol = \"{proto}\", not \"{protocol}\""),
+            ));
+        }
+        Ok(())
+    };
+    only("deposit.drop_height", r.drop_height.is_some(), "rain")?;
+    only("deposit.entry_speed", r.entry_speed.is_some(), "rain")?;
+    only("deposit.rate", r.rate.is_some(), "rain")?;
+    only("deposit.gas_fraction", r.gas_fraction.is_some(), "gas")?;
+    let rain = protocol == "rain";
+    let gas = protocol == "gas";
+    Ok(DepositSpec {
+        drop_height: rain
+            .then(|| {
+                c.non_negative(
+                    "deposit.drop_height",
+                    r.drop_height.unwrap_or(RAIN_DROP_HEIGHT),
+                )
+            })
+            .transpose()?,
+        entry_speed: rain
+            .then(|| c.non_negative("deposit.entry_speed", r.entry_speed.unwrap_or(0.0)))
+            .transpose()?,
+        rate: rain
+            .then(|| c.positive("deposit.rate", r.rate.unwrap_or(RAIN_RATE)))
+            .transpose()?,
+        gas_fraction: gas
+            .then(|| {
+                let f = r.gas_fraction.unwrap_or(GAS_FRACTION);
+                c.num(
+                    "deposit.gas_fraction",
+                    f,
+                    f > 0.0 && f <= 0.45,
+                    "an area fraction in (0, 0.45] (random sequential addition jams near 0.547)",
+                )
+            })
+            .transpose()?,
+        protocol,
+    })
+}
+
+pub(super) fn settle(
+    c: &Check<'_>,
+    raw: Option<RawSettle>,
+    stop: &str,
+) -> Result<SettleSpec, CliError> {
+    let g = raw.unwrap_or_default().local_damping.unwrap_or(0.0);
+    let local_damping = c.num(
+        "settle.local_damping",
+        g,
+        (0.0..1.0).contains(&g),
+        "a damping fraction γ in [0, 1)",
+    )?;
+    if local_damping > 0.0 && stop != "static" {
+        return Err(c.fail(
+            "settle.local_damping",
+            format!("the damped phase ends when the static rule holds: needs time.stop = \"static\", got \"{stop}\""),
+        ));
+    }
+    Ok(SettleSpec { local_damping })
+}
+
+pub(super) fn roughness(
+    c: &Check<'_>,
+    raw: Option<f64>,
+    floor: &str,
+) -> Result<Option<f64>, CliError> {
+    match raw {
+        None => Ok(None),
+        Some(_) if floor != "rough" => Err(c.fail(
+            "floor.roughness",
+            format!("only used with domain.floor = \"rough\", not \"{floor}\""),
+        )),
+        Some(v) => c
+            .num(
+                "floor.roughness",
+                v,
+                v > 0.0 && v <= 2.0,
+                "the rough floor's grain diameter in d, in (0, 2]",
+            )
+            .map(Some),
+    }
+}

@@ -1,0 +1,243 @@
+//! Preparation protocols as phases: what a run does between advances.
+//!
+//! A [`Runner`] drives a [`World`] through a list of [`Phase`]s. Each phase
+//! sets the world's local damping (none, or Cundall's with some γ, see
+//! [`LocalDamping`]) and ends when the `static` rule ([`StaticRule`]) has held
+//! over its window; the next phase then starts with a fresh tracker. The
+//! settling aid of `[settle] local_damping = γ` is two phases — "damped"
+//! (γ) then "undamped" — so every statistic is taken on a final state of the
+//! undamped laws; without it there is the one phase "undamped", the run of
+//! before. A rain deposit ([`Rain`]) feeds grains in between advances; while
+//! grains are still to enter, the stop rule is not applied (its tracker stays
+//! reset).
+//!
+//! The runner owns no grain state: its [`RunnerState`] (phase, tracker, the
+//! phases already closed, the rain's counter) is all a checkpoint needs beside
+//! the world's, so a resumed run continues with the same bits. The caller
+//! (the CLI, or another driver) keeps bars, signals and files, and calls
+//! [`Runner::feed`] before each advance and [`Runner::check`] at each check of
+//! the stop rule.
+
+use crate::contact::tangential::TangentialLaw;
+use crate::deposit::{Rain, RainState};
+use crate::integrate::LocalDamping;
+use crate::stop::{StaticRule, StaticTracker};
+use crate::world::{Diagnostics, World};
+use serde::{Deserialize, Serialize};
+
+/// One phase of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phase {
+    /// Name recorded in the run record ("damped", "undamped").
+    pub name: String,
+    /// Local damping during the phase, if any.
+    pub local_damping: Option<LocalDamping>,
+}
+
+impl Phase {
+    /// The phases of a run with local damping γ (γ = 0: the one undamped phase).
+    pub fn settle(gamma: f64) -> Vec<Phase> {
+        let undamped = Phase {
+            name: "undamped".into(),
+            local_damping: None,
+        };
+        if gamma > 0.0 {
+            vec![
+                Phase {
+                    name: "damped".into(),
+                    local_damping: Some(LocalDamping { gamma }),
+                },
+                undamped,
+            ]
+        } else {
+            vec![undamped]
+        }
+    }
+}
+
+/// What a closed (or the current) phase took.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PhaseRecord {
+    /// The phase's name.
+    pub name: String,
+    /// Its local damping γ (0 for none).
+    pub local_damping: f64,
+    /// Steps taken in the phase.
+    pub steps: u64,
+    /// Simulated time of the phase (s).
+    pub sim_time_s: f64,
+    /// Wall time of the phase over all sessions (s).
+    pub wall_time_s: f64,
+    /// Whether it ended because the static rule held.
+    pub static_reached: bool,
+}
+
+/// Everything of a runner that a checkpoint must hold.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RunnerState {
+    /// Index of the current phase.
+    pub phase: usize,
+    /// The stop rule's tracker in the current phase.
+    pub tracker: StaticTracker,
+    /// Step at which the current phase started.
+    pub phase_start_step: u64,
+    /// Wall time (over all sessions) at which the current phase started (s).
+    pub phase_start_wall_s: f64,
+    /// The phases closed so far.
+    pub closed: Vec<PhaseRecord>,
+    /// The rain's progress, for a rain deposit.
+    pub rain: Option<RainState>,
+}
+
+/// What a check of the stop rule decided.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Keep going in the same phase.
+    Continue,
+    /// The phase ended; the next one has started (its index).
+    NextPhase(usize),
+    /// The last phase ended: the run is static.
+    Static,
+}
+
+/// Drives a world through its phases.
+#[derive(Clone, Debug)]
+pub struct Runner {
+    /// The phases, in order (at least one).
+    pub phases: Vec<Phase>,
+    /// The stop rule that ends each phase.
+    pub rule: StaticRule,
+    /// The rain, for a rain deposit.
+    pub rain: Option<Rain>,
+    /// The state (checkpointed).
+    pub state: RunnerState,
+}
+
+impl Runner {
+    /// A runner at the start of its first phase.
+    pub fn new(phases: Vec<Phase>, rule: StaticRule, rain: Option<Rain>) -> Self {
+        assert!(!phases.is_empty(), "a run has at least one phase");
+        let state = RunnerState {
+            rain: rain.map(|_| RainState::default()),
+            ..RunnerState::default()
+        };
+        Runner {
+            phases,
+            rule,
+            rain,
+            state,
+        }
+    }
+
+    /// The current phase.
+    pub fn phase(&self) -> &Phase {
+        &self.phases[self.state.phase.min(self.phases.len() - 1)]
+    }
+
+    /// Sets the world up for the current phase (call after building or restoring it).
+    pub fn enter<L: TangentialLaw>(&self, world: &mut World<L>) {
+        world.local_damping = self.phase().local_damping;
+    }
+
+    /// Whether every grain of the deposit is in (always, without rain).
+    pub fn all_entered(&self) -> bool {
+        match (&self.rain, &self.state.rain) {
+            (Some(r), Some(s)) => r.complete(s),
+            _ => true,
+        }
+    }
+
+    /// Before an advance: inserts the rain's grains that are due. Returns how
+    /// many entered.
+    pub fn feed<L: TangentialLaw>(&mut self, world: &mut World<L>) -> usize {
+        let (Some(rain), Some(s)) = (&self.rain, &mut self.state.rain) else {
+            return 0;
+        };
+        let grains = rain.enter(s, &world.particles, world.time());
+        world.insert(&grains);
+        if rain.complete(s) && s.complete_step.is_none() {
+            s.complete_step = Some(world.step);
+        }
+        grains.len()
+    }
+
+    /// The steps until the next grain is due (`u64::MAX` when none is).
+    pub fn steps_to_next_entry<L: TangentialLaw>(&self, world: &World<L>) -> u64 {
+        match (&self.rain, &self.state.rain) {
+            (Some(r), Some(s)) if !r.complete(s) => {
+                let dt = world.settings.dt;
+                let due = (r.entry_time(s.inserted) / dt).ceil();
+                (due - world.step as f64).max(1.0) as u64
+            }
+            _ => u64::MAX,
+        }
+    }
+
+    /// At a check of the stop rule, with the diagnostics `d` of the current state
+    /// and the wall time so far `wall_s`: ends the phase when the rule has held for
+    /// its window (once every grain has entered) and starts the next one.
+    pub fn check<L: TangentialLaw>(
+        &mut self,
+        world: &mut World<L>,
+        d: &Diagnostics,
+        wall_s: f64,
+    ) -> Verdict {
+        if !self.all_entered() {
+            self.state.tracker = StaticTracker::default();
+            return Verdict::Continue;
+        }
+        if !self.state.tracker.record(&self.rule, d, world.time()) {
+            return Verdict::Continue;
+        }
+        self.close_phase(world, wall_s, true);
+        if self.state.phase + 1 >= self.phases.len() {
+            return Verdict::Static;
+        }
+        self.state.phase += 1;
+        self.state.tracker = StaticTracker::default();
+        self.state.phase_start_step = world.step;
+        self.state.phase_start_wall_s = wall_s;
+        self.enter(world);
+        Verdict::NextPhase(self.state.phase)
+    }
+
+    /// Appends the current phase's record (at the end of a phase or of the run).
+    pub fn close_phase<L: TangentialLaw>(
+        &mut self,
+        world: &World<L>,
+        wall_s: f64,
+        static_reached: bool,
+    ) {
+        let rec = self.current_record(world, wall_s, static_reached);
+        self.state.closed.push(rec);
+    }
+
+    /// The record of the current phase so far.
+    pub fn current_record<L: TangentialLaw>(
+        &self,
+        world: &World<L>,
+        wall_s: f64,
+        static_reached: bool,
+    ) -> PhaseRecord {
+        let p = self.phase();
+        let steps = world.step - self.state.phase_start_step;
+        PhaseRecord {
+            name: p.name.clone(),
+            local_damping: p.local_damping.map_or(0.0, |c| c.gamma),
+            steps,
+            sim_time_s: steps as f64 * world.settings.dt,
+            wall_time_s: wall_s - self.state.phase_start_wall_s,
+            static_reached,
+        }
+    }
+
+    /// The records of every phase: the closed ones, then the current one if the
+    /// run stopped inside it.
+    pub fn records<L: TangentialLaw>(&self, world: &World<L>, wall_s: f64) -> Vec<PhaseRecord> {
+        let mut out = self.state.closed.clone();
+        if out.len() < self.phases.len() && out.len() == self.state.phase {
+            out.push(self.current_record(world, wall_s, false));
+        }
+        out
+    }
+}

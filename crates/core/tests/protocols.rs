@@ -1,0 +1,327 @@
+//! Preparation protocols (issue 14): Cundall local damping against its closed
+//! form, the damped-then-undamped settling of a pile, the rain and gas deposits.
+
+use forcechain_core::contact::damping::NormalDamping;
+use forcechain_core::deposit::{self, Rain, RainState};
+use forcechain_core::protocol::{Phase, Runner, Verdict};
+use forcechain_core::stop::StaticRule;
+use forcechain_core::{
+    Domain, Floor, GrainInit, LocalDamping, Material, MindlinDeresiewicz, Particles, Settings,
+    World,
+};
+use proptest::prelude::*;
+
+const D: f64 = 2.5e-3;
+const G: f64 = 9.8;
+
+fn material(mu: f64) -> Material {
+    Material {
+        friction: mu,
+        ..Material::PAPER_SAND
+    }
+}
+
+fn settings(m: Material) -> Settings {
+    Settings {
+        dt: 0.2 * forcechain_core::timestep::rayleigh_time(0.5 * D, &m),
+        skin: 0.1 * D,
+        damping: NormalDamping::from_restitution(0.5),
+        tangential_damping: 0.0,
+        material: m,
+    }
+}
+
+fn world(grains: &[GrainInit], width: Option<f64>, floor: Floor) -> World<MindlinDeresiewicz> {
+    let m = material(0.5);
+    World::new(
+        MindlinDeresiewicz,
+        Domain {
+            width,
+            floor,
+            gravity: G,
+        },
+        settings(m),
+        Particles::from_grains(grains, m.density),
+    )
+}
+
+fn grain(x: f64, y: f64, vy: f64, omega: f64) -> GrainInit {
+    GrainInit {
+        x,
+        y,
+        vx: 0.0,
+        vy,
+        omega,
+        radius: 0.5 * D,
+        fixed: false,
+    }
+}
+
+/// A lone grain under gravity with local damping γ: the first half kick uses the
+/// undamped initial force (−m g), every later one the damped net force. Falling
+/// (v < 0) the net force −m g is reduced to −(1 − γ) m g, so after n steps
+/// v_n = −½Δt g − (n − ½) Δt (1 − γ) g; rising (v > 0) it grows to −(1 + γ) m g,
+/// v_n = v₀ − ½Δt g − (n − ½) Δt (1 + γ) g. A spin without torque is untouched
+/// (|τ| = 0). Tolerance 1e-12 relative (round-off of n additions).
+#[test]
+fn local_damping_of_a_free_grain_matches_the_closed_form() {
+    let gamma = 0.3;
+    for (v0, factor) in [(0.0, 1.0 - gamma), (1.0, 1.0 + gamma)] {
+        let mut w = world(&[grain(0.0, 1.0, v0, 7.0)], None, Floor::None);
+        w.local_damping = Some(LocalDamping { gamma });
+        let dt = w.settings.dt;
+        for n in 1..=50u64 {
+            w.step();
+            let want = v0 - 0.5 * dt * G - (n as f64 - 0.5) * dt * factor * G;
+            let got = w.particles.vy[0];
+            assert!(
+                ((got - want) / want).abs() < 1e-12,
+                "v0 = {v0}, step {n}: v = {got}, closed form {want}"
+            );
+        }
+        assert!(w.particles.vy[0] * v0 >= 0.0, "still moving the same way");
+        assert_eq!(w.particles.omega[0], 7.0);
+        // the diagnostics see the undamped force: a free grain's net force is m g
+        let d = w.diagnostics();
+        assert!(d.unbalanced_force_ratio.is_infinite() || d.contacts == 0);
+    }
+}
+
+/// A grain resting on the floor is in equilibrium with or without local damping:
+/// damping a balanced force changes nothing that matters (|F_net| ≈ 0).
+#[test]
+fn local_damping_leaves_a_resting_grain_at_rest() {
+    let m = material(0.5);
+    let mut w = world(&[grain(0.0, 0.5 * D, 0.0, 0.0)], None, Floor::Flat(m));
+    w.local_damping = Some(LocalDamping { gamma: 0.7 });
+    w.advance(20_000);
+    let d = w.diagnostics();
+    assert!(
+        d.kinetic_per_grain_mgd < 1e-12,
+        "KE {:e}",
+        d.kinetic_per_grain_mgd
+    );
+    let mg = w.particles.mass[0] * G;
+    assert!(
+        (w.particles.fy[0] - mg).abs() < 1e-9 * mg,
+        "floor carries m g"
+    );
+}
+
+/// Drives a world with a runner: feed at each check, advance to the next check,
+/// apply the rule. Returns the verdicts' phase changes and the final verdict.
+fn drive(
+    w: &mut World<MindlinDeresiewicz>,
+    r: &mut Runner,
+    max_steps: u64,
+    mut on_feed: impl FnMut(&World<MindlinDeresiewicz>, usize),
+) -> (Vec<u64>, Verdict) {
+    const CHECK: u64 = 100;
+    r.enter(w);
+    let mut changes = Vec::new();
+    let mut wall = 0.0;
+    while w.step < max_steps {
+        let before = w.particles.len();
+        let n = r.feed(w);
+        on_feed(w, before);
+        assert_eq!(w.particles.len(), before + n);
+        w.advance(CHECK);
+        wall += 1.0;
+        let d = w.diagnostics();
+        match r.check(w, &d, wall) {
+            Verdict::Static => return (changes, Verdict::Static),
+            Verdict::NextPhase(_) => changes.push(w.step),
+            Verdict::Continue => {}
+        }
+    }
+    (changes, Verdict::Continue)
+}
+
+/// Per grain with two or more contacts, |ΣF + m g| / (m g), computed from the
+/// contact rows (not from the engine's sums): the largest, and how many grains.
+fn worst_imbalance(w: &World<MindlinDeresiewicz>) -> (f64, usize) {
+    let p = &w.particles;
+    let n = p.len();
+    let mut f = vec![(0.0, 0.0); n];
+    let mut count = vec![0; n];
+    for c in w.contact_rows() {
+        let (fx, fy) = (c.fn_ * c.nx - c.ft * c.ny, c.fn_ * c.ny + c.ft * c.nx);
+        f[c.i].0 -= fx;
+        f[c.i].1 -= fy;
+        count[c.i] += 1;
+        if c.j >= 0 {
+            f[c.j as usize].0 += fx;
+            f[c.j as usize].1 += fy;
+            count[c.j as usize] += 1;
+        }
+    }
+    let mut worst: f64 = 0.0;
+    let mut checked = 0;
+    for k in (0..n).filter(|&k| p.is_mobile(k) && count[k] >= 2) {
+        let mg = p.mass[k] * G;
+        worst = worst.max(f[k].0.hypot(f[k].1 - mg) / mg);
+        checked += 1;
+    }
+    (worst, checked)
+}
+
+fn rule() -> StaticRule {
+    StaticRule {
+        kinetic: 1e-7,
+        unbalanced: 1e-3,
+        max_imbalance: Some(1e-3),
+        window: 0.05,
+    }
+}
+
+/// A 240-grain lattice pile with γ = 0.5: the damped phase reaches static, the
+/// undamped phase that follows reaches static again, and in the final state every
+/// grain with two or more contacts balances to 1e-3 m g, summed from the
+/// contact rows.
+#[test]
+fn damped_then_undamped_pile_reaches_static_in_both_phases_and_balances() {
+    let width = 12.0 * D;
+    let g = deposit::lattice(240, D, width, 0.0, 0.1, 5);
+    let m = material(0.5);
+    let mut w = world(&g, Some(width), Floor::Flat(m));
+    let mut r = Runner::new(Phase::settle(0.5), rule(), None);
+    let (changes, verdict) = drive(&mut w, &mut r, 400_000, |_, _| {});
+    assert_eq!(verdict, Verdict::Static, "static within the step limit");
+    assert_eq!(changes.len(), 1, "one change of phase");
+    assert!(w.local_damping.is_none(), "the last phase is undamped");
+    let recs = r.records(&w, 0.0);
+    assert_eq!(recs.len(), 2);
+    assert_eq!(
+        (recs[0].name.as_str(), recs[1].name.as_str()),
+        ("damped", "undamped")
+    );
+    assert!(recs.iter().all(|p| p.static_reached && p.steps > 0));
+    assert_eq!(recs[0].steps + recs[1].steps, w.step);
+    assert_eq!(recs[0].local_damping, 0.5);
+    let (worst, checked) = worst_imbalance(&w);
+    assert!(
+        checked > 200,
+        "only {checked} grains with two or more contacts"
+    );
+    assert!(worst < 1e-3, "worst |ΣF + mg| = {worst:e} m g");
+}
+
+/// Overlap of two grains, periodic in x.
+fn overlapping(width: f64, a: (f64, f64, f64), b: (f64, f64, f64)) -> bool {
+    let mut dx = (a.0 - b.0).abs() % width;
+    dx = dx.min(width - dx);
+    let s = a.2 + b.2;
+    dx * dx + (a.1 - b.1).powi(2) < s * s
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(6))]
+
+    /// A rain of N grains onto a flat or rough floor: exactly N grains enter,
+    /// each at rest in x and spin, at −entry_speed, and none overlaps any grain
+    /// present (in flight or in the pile) when it enters.
+    #[test]
+    fn rain_inserts_exactly_n_grains_none_overlapping(
+        n in 20usize..60,
+        seed in 0u64..1000,
+        drop_height in 0.0f64..3.0,
+        entry_speed in 0.0f64..0.3,
+        rough in any::<bool>(),
+        rate_per_d in 5.0f64..60.0,
+    ) {
+        let width = 8.0 * D;
+        let m = material(0.5);
+        let (floor_grains, floor, top) = if rough {
+            (deposit::rough_floor(D, width), Floor::Rough, D)
+        } else {
+            (Vec::new(), Floor::Flat(m), 0.0)
+        };
+        let fixed = floor_grains.len();
+        let mut w = world(&floor_grains, Some(width), floor);
+        let rain = Rain {
+            count: n,
+            diameter: D,
+            width,
+            drop_height,
+            entry_speed,
+            rate: rate_per_d / D,
+            floor_top: top,
+            seed,
+        };
+        let mut r = Runner::new(Phase::settle(0.0), rule(), Some(rain));
+        let mut bad = Vec::new();
+        let (_, verdict) = drive(&mut w, &mut r, 400_000, |w, before| {
+            let p = &w.particles;
+            for k in before..p.len() {
+                if p.vx[k] != 0.0 || p.omega[k] != 0.0 || p.vy[k] != -entry_speed {
+                    bad.push(format!("grain {k} entered moving wrongly"));
+                }
+                for q in 0..k {
+                    if overlapping(width, (p.x[k], p.y[k], p.radius[k]), (p.x[q], p.y[q], p.radius[q])) {
+                        bad.push(format!("grain {k} overlaps {q} on entry"));
+                    }
+                }
+                if p.y[k] - p.radius[k] < top + drop_height * D - 1e-12 {
+                    bad.push(format!("grain {k} entered below the drop height"));
+                }
+            }
+        });
+        prop_assert!(bad.is_empty(), "{:?}", bad);
+        prop_assert_eq!(w.particles.len(), fixed + n);
+        prop_assert!(r.all_entered());
+        prop_assert_eq!(r.state.rain.unwrap().inserted, n);
+        prop_assert_eq!(verdict, Verdict::Static);
+        // the stop rule applied only once the last grain was in
+        let done = r.state.rain.unwrap().complete_step.unwrap();
+        prop_assert!(w.step >= done + (0.05 / w.settings.dt) as u64);
+    }
+
+    /// The gas deposit: N grains, none overlapping (periodic x), inside the
+    /// box, at rest, at the requested area fraction of the box they fill.
+    #[test]
+    fn gas_deposit_places_n_grains_without_overlap(
+        n in 50usize..400,
+        fraction in 0.05f64..0.45,
+        seed in 0u64..1000,
+    ) {
+        let width = 10.0 * D;
+        let g = deposit::gas(n, D, width, 0.0, fraction, seed).expect("room below jamming");
+        prop_assert_eq!(g.len(), n);
+        let height = n as f64 * std::f64::consts::PI * D * D / 4.0 / (fraction * width);
+        for (k, a) in g.iter().enumerate() {
+            prop_assert!(a.x >= 0.0 && a.x < width);
+            prop_assert!(a.y >= 0.5 * D && a.y <= height - 0.5 * D + 1e-15);
+            prop_assert!(a.vx == 0.0 && a.vy == 0.0 && a.omega == 0.0);
+            for b in &g[..k] {
+                prop_assert!(!overlapping(width, (a.x, a.y, a.radius), (b.x, b.y, b.radius)));
+            }
+        }
+    }
+}
+
+/// A rain's state is its counter: entering the same grains from a state saved
+/// half-way gives the same grains (what a checkpoint relies on).
+#[test]
+fn rain_from_a_saved_state_enters_the_same_grains() {
+    let width = 8.0 * D;
+    let rain = Rain {
+        count: 30,
+        diameter: D,
+        width,
+        drop_height: 1.0,
+        entry_speed: 0.0,
+        rate: 20.0 / D,
+        floor_top: 0.0,
+        seed: 4,
+    };
+    let p = Particles::default();
+    let mut s = RainState::default();
+    let first = rain.enter(&mut s, &p, 0.05);
+    assert!(!first.is_empty() && first.len() < 30);
+    let saved = s;
+    let a = rain.enter(&mut s, &p, 10.0);
+    let mut t = saved;
+    let b = rain.enter(&mut t, &p, 10.0);
+    assert_eq!(a, b);
+    assert_eq!(s, t);
+}
