@@ -101,6 +101,12 @@ enum Command {
         /// Wall-clock seconds between checkpoints of each pile.
         #[arg(long, default_value_t = 60.0)]
         checkpoint_every: f64,
+        /// Deposition protocol: lattice, rain or gas (`[deposit] protocol`, its keys at their defaults).
+        #[arg(long, default_value = "lattice")]
+        protocol: String,
+        /// Cundall local damping γ of a first settling phase (`[settle] local_damping`; 0 = none).
+        #[arg(long, default_value_t = 0.0)]
+        local_damping: f64,
         /// Recompute every analysis (settled piles are still reused), e.g. after an upgrade.
         #[arg(long)]
         reanalyze: bool,
@@ -351,6 +357,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             tangential,
             jobs,
             checkpoint_every,
+            protocol,
+            local_damping,
             reanalyze,
             quiet,
         } => {
@@ -368,6 +376,21 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 return Err(bad(
                     "checkpoint-every",
                     format!("expected seconds > 0, got {checkpoint_every}"),
+                ));
+            }
+            if !forcechain::config::protocol::PROTOCOLS.contains(&protocol.as_str()) {
+                return Err(bad(
+                    "protocol",
+                    format!(
+                        "expected one of {:?}, got {protocol}",
+                        forcechain::config::protocol::PROTOCOLS
+                    ),
+                ));
+            }
+            if !(0.0..1.0).contains(&local_damping) {
+                return Err(bad(
+                    "local-damping",
+                    format!("expected a damping fraction γ in [0, 1), got {local_damping}"),
                 ));
             }
             if seeds < 1 || jobs < 1 {
@@ -390,6 +413,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 tangential,
                 jobs,
                 checkpoint_every,
+                protocol,
+                local_damping,
                 reanalyze,
                 quiet,
             };

@@ -561,6 +561,8 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
 
     /// One cycle: feed the rain (at a check), advance, trace, answer a stop
     /// request, and at a check apply the stop rule.
+    // `u64::is_multiple_of` is newer than the workspace's rust-version (1.85)
+    #[allow(clippy::manual_is_multiple_of)]
     fn cycle(&mut self) -> Result<Option<Early>, CliError> {
         if self.world.step >= self.max_steps {
             self.stop_reason = Some("max_time".into());
@@ -580,7 +582,8 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 "interrupted",
             )))));
         }
-        if self.world.step % self.spec.time.check_every == 0 {
+        let check_every = self.spec.time.check_every;
+        if self.world.step % check_every == 0 {
             // grains enter only at checks, so that every split of the run feeds alike
             self.runner.feed(&mut self.world);
         }
@@ -596,7 +599,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         if stop_requested() {
             return Err(self.interrupted());
         }
-        if self.world.step % self.spec.time.check_every == 0 {
+        if self.world.step % check_every == 0 {
             self.check()?;
         }
         Ok(None)

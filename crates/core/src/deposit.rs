@@ -285,12 +285,12 @@ impl Rain {
         let mut pile: Vec<bool> = (0..p.len())
             .map(|k| !p.is_mobile(k) || p.y[k] - p.radius[k] <= 0.0)
             .collect();
-        for k in 0..p.len() {
-            if pile[k] {
+        for (k, on) in pile.iter_mut().enumerate() {
+            if *on {
                 continue;
             }
             let me = at_rest(p.x[k], p.y[k], p.radius[k], 0.0);
-            pile[k] = bins
+            *on = bins
                 .near(p.x[k])
                 .any(|q| q != k && overlaps(domain, &me, p.x[q], p.y[q], p.radius[q]));
         }

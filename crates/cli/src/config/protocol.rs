@@ -177,3 +177,65 @@ pub(super) fn roughness(
             .map(Some),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::config::RunSpec;
+    use std::path::Path;
+
+    /// `run.json`'s "config" written by the binary before these keys existed
+    /// (commit 0cde287) for the configuration below.
+    const BEFORE: &str = r#"{"grains":{"count":400,"diameter":0.0025,"seed":3,"jitter":0.1,"source":"lattice","file":null},"material":{"density":2650.0,"youngs_modulus":100000000.0,"poisson_ratio":0.3,"friction":0.5,"restitution":0.5},"contact":{"tangential":"mindlin-deresiewicz","tangential_damping":0.0,"linear_stiffness":null,"linear_reference_overlap":2.5e-06,"damping":"tsuji"},"domain":{"width":0.05,"periodic":true,"floor":"flat","gravity":9.8},"floor":{"rigid":false,"youngs_modulus":100000000.0,"poisson_ratio":0.3,"friction":0.5},"time":{"step_fraction":0.2,"max_time":0.3,"stop":"static","static_kinetic":1e-07,"static_unbalanced":0.001,"static_window":0.05,"static_max_imbalance":null,"check_every":100},"output":{"checkpoint_every":60.0,"trace":false}}"#;
+
+    const CONFIG: &str = "[grains]\ncount = 400\nseed = 3\n[material]\nfriction = 0.5\n\
+                          [domain]\nwidth = 0.05\n[time]\nmax_time = 0.3\nstop = \"static\"\n";
+
+    fn config_json(text: &str) -> serde_json::Value {
+        let spec = RunSpec::from_str(text, Path::new("t.toml")).unwrap();
+        serde_json::to_value(&spec).unwrap()
+    }
+
+    /// A configuration without the protocol keys, or naming only their defaults,
+    /// serializes exactly as before they existed (so `paper` reuses finished
+    /// piles and checkpoints keep their fingerprints).
+    #[test]
+    fn configs_without_protocol_keys_serialize_as_before() {
+        let before: serde_json::Value = serde_json::from_str(BEFORE).unwrap();
+        assert_eq!(config_json(CONFIG), before);
+        let named =
+            format!("{CONFIG}[deposit]\nprotocol = \"lattice\"\n[settle]\nlocal_damping = 0\n");
+        assert_eq!(config_json(&named), before);
+        let a = RunSpec::from_str(CONFIG, Path::new("t.toml")).unwrap();
+        let b = RunSpec::from_str(&named, Path::new("t.toml")).unwrap();
+        assert_eq!(a.fingerprint(), b.fingerprint());
+        // the paper's pile has the same fields (values aside)
+        let paper =
+            serde_json::to_value(crate::paper::spec(1500, 0.3, 2, "mindlin-deresiewicz").unwrap())
+                .unwrap();
+        let keys = |v: &serde_json::Value| -> Vec<String> {
+            v.as_object()
+                .unwrap()
+                .iter()
+                .flat_map(|(k, s)| {
+                    s.as_object()
+                        .unwrap()
+                        .keys()
+                        .map(move |f| format!("{k}.{f}"))
+                })
+                .collect()
+        };
+        assert_eq!(keys(&paper), keys(&before));
+    }
+
+    /// The protocol keys appear in the record when used.
+    #[test]
+    fn protocol_keys_are_recorded_when_used() {
+        let rain = config_json(&format!("{CONFIG}[deposit]\nprotocol = \"rain\"\n"));
+        assert_eq!(rain["deposit"]["protocol"], "rain");
+        assert_eq!(rain["deposit"]["drop_height"], super::RAIN_DROP_HEIGHT);
+        assert_eq!(rain["deposit"]["rate"], super::RAIN_RATE);
+        assert!(rain["deposit"].get("gas_fraction").is_none());
+        let settle = config_json(&format!("{CONFIG}[settle]\nlocal_damping = 0.7\n"));
+        assert_eq!(settle["settle"]["local_damping"], 0.7);
+    }
+}

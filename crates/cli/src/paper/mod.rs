@@ -39,6 +39,10 @@ pub struct PaperArgs {
     pub jobs: usize,
     /// Wall-clock seconds between checkpoints of each pile.
     pub checkpoint_every: f64,
+    /// Deposition protocol (`[deposit] protocol`, its keys at their defaults).
+    pub protocol: String,
+    /// Cundall local damping γ of a first settling phase (`[settle]`; 0 = none).
+    pub local_damping: f64,
     /// Recompute every analysis (the settled piles are still reused).
     #[serde(skip)]
     pub reanalyze: bool,
@@ -66,8 +70,13 @@ pub struct RunEntry {
 /// configuration with the box width scaled as √(N/12000) (100 d at full size),
 /// so that reduced piles keep the full pile's aspect ratio.
 pub fn spec(grains: usize, mu: f64, seed: u64, law: &str) -> Result<RunSpec, CliError> {
+    RunSpec::from_str(&spec_text(grains, mu, seed, law), Path::new("<paper pile>"))
+}
+
+/// The configuration text of [`spec`].
+fn spec_text(grains: usize, mu: f64, seed: u64, law: &str) -> String {
     let width = 0.25 * (grains as f64 / 12000.0).sqrt();
-    let text = DEFAULT_TOML
+    DEFAULT_TOML
         .replace("count = 12000 ", &format!("count = {grains} "))
         .replace("seed = 1 ", &format!("seed = {seed} "))
         .replace("friction = 0.5 ", &format!("friction = {mu} "))
@@ -75,7 +84,20 @@ pub fn spec(grains: usize, mu: f64, seed: u64, law: &str) -> Result<RunSpec, Cli
             "tangential = \"mindlin-deresiewicz\"",
             &format!("tangential = \"{law}\""),
         )
-        .replace("width = 0.25 ", &format!("width = {width} "));
+        .replace("width = 0.25 ", &format!("width = {width} "))
+}
+
+/// [`spec`] with the sweep's preparation: `[deposit] protocol` and `[settle]
+/// local_damping` added when they differ from the defaults (so that the
+/// default sweep's piles keep their configuration and are reused).
+pub fn spec_with(args: &PaperArgs, mu: f64, seed: u64) -> Result<RunSpec, CliError> {
+    let mut text = spec_text(args.grains, mu, seed, &args.tangential);
+    if args.protocol != "lattice" {
+        text += &format!("\n[deposit]\nprotocol = \"{}\"\n", args.protocol);
+    }
+    if args.local_damping != 0.0 {
+        text += &format!("\n[settle]\nlocal_damping = {}\n", args.local_damping);
+    }
     RunSpec::from_str(&text, Path::new("<paper pile>"))
 }
 
@@ -181,7 +203,7 @@ fn one(
     bar: &ProgressBar,
     hook: ProgressHook,
 ) -> Result<RunEntry, CliError> {
-    let spec = spec(args.grains, mu, seed, &args.tangential)?;
+    let spec = spec_with(args, mu, seed)?;
     let rel = run_dir_name(&args.tangential, mu, seed);
     let dir = args.out.join(&rel);
     let run_json = dir.join("run.json");

@@ -1,0 +1,190 @@
+//! Preparation protocols through the command line (issue 14): a rain deposit
+//! with a damped then an undamped phase gives the same bits on 1 and 2 threads
+//! and after interruptions in the rain and in each phase; run.json records the
+//! phases; the gas deposit and the rough floor's roughness run.
+
+mod common;
+
+use common::{bin, run, run_json, run_ok, write_config};
+use std::path::Path;
+
+/// 120 grains raining into a 10 d box (rate 40 grains/s per d of width, from
+/// 1 d above the local top), then γ = 0.5 until static, then undamped.
+fn rain_config(extra: &str) -> String {
+    format!(
+        r#"
+[grains]
+count = 120
+seed = 7
+
+[domain]
+width = 0.025
+
+[deposit]
+protocol = "rain"
+drop_height = 1.0
+entry_speed = 0.05
+rate = 16000.0
+
+[settle]
+local_damping = 0.5
+
+[time]
+max_time = 20.0
+{extra}
+
+[output]
+checkpoint_every = 0.02
+"#
+    )
+}
+
+fn same_outputs(a: &Path, b: &Path) {
+    for f in ["grains.csv", "contacts.csv"] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+    let (ra, rb) = (run_json(a), run_json(b));
+    assert_eq!(ra["steps"], rb["steps"]);
+    for (pa, pb) in ra["phases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(rb["phases"].as_array().unwrap())
+    {
+        assert_eq!(pa["steps"], pb["steps"]);
+        assert_eq!(pa["name"], pb["name"]);
+    }
+}
+
+#[test]
+fn rain_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "rain.toml", &rain_config(""));
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    run_ok(&cfg, &a, &["--threads", "2"]);
+    run_ok(&cfg, &b, &["--threads", "1"]);
+    same_outputs(&a, &b);
+
+    let r = run_json(&a);
+    assert_eq!(r["stop_reason"], "static");
+    assert_eq!(r["grains"], 120);
+    let phases = r["phases"].as_array().unwrap();
+    assert_eq!(phases.len(), 2);
+    assert_eq!(phases[0]["name"], "damped");
+    assert_eq!(phases[0]["local_damping"], 0.5);
+    assert_eq!(phases[1]["name"], "undamped");
+    assert!(phases.iter().all(|p| p["static_reached"] == true));
+    let (rain_end, damped) = (
+        r["rain_complete_step"].as_u64().unwrap(),
+        phases[0]["steps"].as_u64().unwrap(),
+    );
+    let total = r["steps"].as_u64().unwrap();
+    assert_eq!(damped + phases[1]["steps"].as_u64().unwrap(), total);
+    assert!(
+        rain_end > 1000 && rain_end < damped,
+        "rain ends inside the damped phase"
+    );
+    assert_eq!(r["config"]["deposit"]["protocol"], "rain");
+    assert_eq!(r["config"]["settle"]["local_damping"], 0.5);
+
+    // stopped (checkpoint written) in the middle of the rain, after it inside the
+    // damped phase, and in the undamped phase; each time resumed
+    let c = dir.path().join("c");
+    let mid_rain = rain_end / 2 + 37;
+    let mid_damped = (rain_end + damped) / 2 - mid_rain;
+    let mid_undamped = damped + (total - damped) / 2 - mid_rain - mid_damped;
+    run_ok(&cfg, &c, &["--stop-after-steps", &mid_rain.to_string()]);
+    assert!(!c.join("grains.csv").exists());
+    for n in [mid_damped, mid_undamped] {
+        run_ok(
+            &cfg,
+            &c,
+            &["--resume", "--stop-after-steps", &n.to_string()],
+        );
+    }
+    run_ok(&cfg, &c, &["--resume", "--threads", "2"]);
+    same_outputs(&a, &c);
+
+    // SIGKILL after a checkpoint (during the rain), then resume
+    let k = dir.path().join("k");
+    let mut child = bin()
+        .arg("run")
+        .arg(&cfg)
+        .arg("-o")
+        .arg(&k)
+        .arg("--quiet")
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !k.join("checkpoint.bin").exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(100));
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    assert!(!status.success(), "the run ended before it could be killed");
+    let o = run(&cfg, &k, &["--resume"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    same_outputs(&a, &k);
+}
+
+/// The gas deposit on a rough floor of half-size grains runs to static; a
+/// configuration naming only today's defaults (lattice, γ = 0) records the same
+/// config as one naming nothing.
+#[test]
+fn gas_on_a_rough_floor_and_defaults_named_explicitly() {
+    let dir = tempfile::tempdir().unwrap();
+    let gas = write_config(
+        dir.path(),
+        "gas.toml",
+        r#"
+[grains]
+count = 150
+seed = 2
+[domain]
+width = 0.025
+floor = "rough"
+[floor]
+roughness = 0.5
+[deposit]
+protocol = "gas"
+gas_fraction = 0.3
+[time]
+max_time = 20.0
+"#,
+    );
+    let out = dir.path().join("gas");
+    run_ok(&gas, &out, &[]);
+    let r = run_json(&out);
+    assert_eq!(r["stop_reason"], "static");
+    assert_eq!(r["config"]["deposit"]["gas_fraction"], 0.3);
+    assert_eq!(r["config"]["floor"]["roughness"], 0.5);
+    // 10 d / 0.5 d = 20 fixed floor grains of diameter d/2 beside the 150
+    assert_eq!(r["grains"], 170);
+    let (_, grains) = common::read_csv(&out.join("grains.csv"));
+    let floor: Vec<_> = grains.iter().filter(|g| g[6] < 1.0e-3).collect();
+    assert_eq!(floor.len(), 20);
+
+    let base = "[grains]\ncount = 60\n[domain]\nwidth = 0.025\n[time]\nmax_time = 0.01\n";
+    let plain = write_config(dir.path(), "plain.toml", base);
+    let named = write_config(
+        dir.path(),
+        "named.toml",
+        &format!("{base}[deposit]\nprotocol = \"lattice\"\n[settle]\nlocal_damping = 0.0\n"),
+    );
+    let (p, n) = (dir.path().join("p"), dir.path().join("n"));
+    run_ok(&plain, &p, &[]);
+    run_ok(&named, &n, &[]);
+    assert_eq!(run_json(&p)["config"], run_json(&n)["config"]);
+    assert!(run_json(&p)["config"].get("deposit").is_none());
+    assert!(run_json(&p)["config"].get("settle").is_none());
+}
