@@ -50,7 +50,7 @@ pub struct Payload<H> {
 }
 
 /// The version-3 payload (the tracker where version 4 has the runner).
-#[derive(Deserialize)]
+#[derive(Serialize, Deserialize)]
 struct PayloadV3<H> {
     law: String,
     world: WorldState<H>,
@@ -134,7 +134,7 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     let version = u32_at(8);
     if version != VERSION && version != VERSION_3 {
         return Err(refuse(format!(
-            "checkpoint format version {version}, this forcechain reads version {VERSION}"
+            "checkpoint format version {version}, this forcechain reads versions {VERSION_3} and {VERSION}"
         )));
     }
     if u32_at(12) != fingerprint {
@@ -160,4 +160,67 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
             .map_err(damaged);
     }
     postcard::from_bytes(body).map_err(damaged)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use forcechain_core::{GrainInit, MdHistory, Particles};
+
+    /// A version-3 file (as the binary before the protocol runner wrote it) reads
+    /// back as a version-4 payload whose runner holds the old tracker, in the one
+    /// phase; a version-4 file reads back whole.
+    #[test]
+    fn version_3_checkpoints_are_read_with_their_tracker() {
+        let dir = tempfile::tempdir().unwrap();
+        let g = GrainInit {
+            x: 0.1,
+            y: 0.2,
+            vx: 0.0,
+            vy: -1.0,
+            omega: 0.0,
+            radius: 1e-3,
+            fixed: false,
+        };
+        let world = WorldState::<MdHistory> {
+            particles: Particles::from_grains(&[g], 2650.0),
+            pairs: Default::default(),
+            walls: Default::default(),
+            ref_x: vec![0.1],
+            ref_y: vec![0.2],
+            step: 4200,
+        };
+        let tracker = StaticTracker { since: Some(0.25) };
+        let old = PayloadV3 {
+            law: "mindlin-deresiewicz".into(),
+            world: world.clone(),
+            tracker,
+            wall_time_s: 3.5,
+            trace_bytes: (0, 0),
+            finished: false,
+            stop_reason: None,
+        };
+        let body = postcard::to_stdvec(&old).unwrap();
+        let mut bytes = MAGIC.to_vec();
+        bytes.extend_from_slice(&VERSION_3.to_le_bytes());
+        bytes.extend_from_slice(&7u32.to_le_bytes());
+        bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
+        bytes.extend_from_slice(&body);
+        std::fs::write(path(dir.path()), bytes).unwrap();
+        let p: Payload<MdHistory> = read(dir.path(), 7).unwrap();
+        assert_eq!(p.world, world);
+        assert_eq!(p.runner.tracker, tracker);
+        assert_eq!(p.runner.phase, 0);
+        assert!(p.runner.closed.is_empty() && p.runner.rain.is_none());
+        assert_eq!(p.wall_time_s, 3.5);
+
+        let mut new = p.clone();
+        new.runner.phase = 1;
+        write(dir.path(), 7, &new).unwrap();
+        assert_eq!(version(dir.path()), Some(VERSION));
+        let back: Payload<MdHistory> = read(dir.path(), 7).unwrap();
+        assert_eq!(back.runner, new.runner);
+        assert_eq!(back.world, world);
+    }
 }

@@ -188,3 +188,35 @@ max_time = 20.0
     assert!(run_json(&p)["config"].get("deposit").is_none());
     assert!(run_json(&p)["config"].get("settle").is_none());
 }
+
+/// `paper --protocol gas --local-damping 0.2` passes both into each pile's
+/// configuration and records them in summary.json; a bad name exits 2 naming
+/// the flag.
+#[test]
+fn paper_takes_the_protocol_and_records_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let o = bin()
+        .args(["paper", "--grains", "60", "--friction", "0.5", "--quiet"])
+        .args(["--protocol", "gas", "--local-damping", "0.2", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["settings"]["protocol"], "gas");
+    assert_eq!(s["settings"]["local_damping"], 0.2);
+    let run = &s["runs"][0]["run"];
+    assert_eq!(run["config"]["deposit"]["protocol"], "gas");
+    assert_eq!(run["config"]["settle"]["local_damping"], 0.2);
+    assert_eq!(run["phases"].as_array().unwrap().len(), 2);
+
+    let o = bin()
+        .args(["paper", "--grains", "60", "--protocol", "snow", "-o"])
+        .arg(dir.path().join("bad"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("protocol"));
+}
