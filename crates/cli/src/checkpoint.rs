@@ -7,8 +7,16 @@
 //! `checkpoint.bin`, so a kill at any instant leaves either the old or the new
 //! checkpoint, never a torn one. A file with another magic, version, length,
 //! checksum or fingerprint is refused with a message, never half-read.
+//!
+//! Version 4 holds the protocol runner's state ([`RunnerState`]: the phase, its
+//! stop-rule tracker, the closed phases, a rain's insertion counter) where
+//! version 3 held only the tracker. A version-3 checkpoint is still read: it
+//! comes from a run of one undamped phase without rain, which is what a
+//! runner state made from its tracker alone describes (and its fingerprint
+//! matches only a configuration that uses none of the protocol keys).
 
 use crate::error::CliError;
+use forcechain_core::protocol::RunnerState;
 use forcechain_core::stop::StaticTracker;
 use forcechain_core::WorldState;
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
@@ -17,7 +25,9 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 3;
+pub const VERSION: u32 = 4;
+/// The older format version still read (no phases, no rain).
+pub const VERSION_3: u32 = 3;
 const HEADER: usize = 8 + 4 + 4 + 8 + 4;
 
 /// What a checkpoint holds.
@@ -27,8 +37,8 @@ pub struct Payload<H> {
     pub law: String,
     /// The world.
     pub world: WorldState<H>,
-    /// Stop-rule tracker.
-    pub tracker: StaticTracker,
+    /// The protocol runner: phase, stop-rule tracker, closed phases, rain counter.
+    pub runner: RunnerState,
     /// Wall time spent so far over all sessions (s).
     pub wall_time_s: f64,
     /// Bytes of trace_contacts.csv and trace_grains.csv covered by this state.
@@ -37,6 +47,35 @@ pub struct Payload<H> {
     pub finished: bool,
     /// Why it finished ("static", "max_time"), if it did.
     pub stop_reason: Option<String>,
+}
+
+/// The version-3 payload (the tracker where version 4 has the runner).
+#[derive(Serialize, Deserialize)]
+struct PayloadV3<H> {
+    law: String,
+    world: WorldState<H>,
+    tracker: StaticTracker,
+    wall_time_s: f64,
+    trace_bytes: (u64, u64),
+    finished: bool,
+    stop_reason: Option<String>,
+}
+
+impl<H> From<PayloadV3<H>> for Payload<H> {
+    fn from(p: PayloadV3<H>) -> Self {
+        Payload {
+            law: p.law,
+            world: p.world,
+            runner: RunnerState {
+                tracker: p.tracker,
+                ..RunnerState::default()
+            },
+            wall_time_s: p.wall_time_s,
+            trace_bytes: p.trace_bytes,
+            finished: p.finished,
+            stop_reason: p.stop_reason,
+        }
+    }
 }
 
 /// The checkpoint file of a run directory.
@@ -93,9 +132,9 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().unwrap_or([0; 4]));
     let version = u32_at(8);
-    if version != VERSION {
+    if version != VERSION && version != VERSION_3 {
         return Err(refuse(format!(
-            "checkpoint format version {version}, this forcechain reads version {VERSION}"
+            "checkpoint format version {version}, this forcechain reads versions {VERSION_3} and {VERSION}"
         )));
     }
     if u32_at(12) != fingerprint {
@@ -114,5 +153,74 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     if crc32fast::hash(body) != u32_at(24) {
         return Err(refuse("damaged: checksum mismatch".into()));
     }
-    postcard::from_bytes(body).map_err(|e| refuse(format!("damaged: {e}")))
+    let damaged = |e: postcard::Error| refuse(format!("damaged: {e}"));
+    if version == VERSION_3 {
+        return postcard::from_bytes::<PayloadV3<H>>(body)
+            .map(Payload::from)
+            .map_err(damaged);
+    }
+    postcard::from_bytes(body).map_err(damaged)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use forcechain_core::{GrainInit, MdHistory, Particles};
+
+    /// A version-3 file (as the binary before the protocol runner wrote it) reads
+    /// back as a version-4 payload whose runner holds the old tracker, in the one
+    /// phase; a version-4 file reads back whole.
+    #[test]
+    fn version_3_checkpoints_are_read_with_their_tracker() {
+        let dir = tempfile::tempdir().unwrap();
+        let g = GrainInit {
+            x: 0.1,
+            y: 0.2,
+            vx: 0.0,
+            vy: -1.0,
+            omega: 0.0,
+            radius: 1e-3,
+            fixed: false,
+        };
+        let world = WorldState::<MdHistory> {
+            particles: Particles::from_grains(&[g], 2650.0),
+            pairs: Default::default(),
+            walls: Default::default(),
+            ref_x: vec![0.1],
+            ref_y: vec![0.2],
+            step: 4200,
+        };
+        let tracker = StaticTracker { since: Some(0.25) };
+        let old = PayloadV3 {
+            law: "mindlin-deresiewicz".into(),
+            world: world.clone(),
+            tracker,
+            wall_time_s: 3.5,
+            trace_bytes: (0, 0),
+            finished: false,
+            stop_reason: None,
+        };
+        let body = postcard::to_stdvec(&old).unwrap();
+        let mut bytes = MAGIC.to_vec();
+        bytes.extend_from_slice(&VERSION_3.to_le_bytes());
+        bytes.extend_from_slice(&7u32.to_le_bytes());
+        bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
+        bytes.extend_from_slice(&body);
+        std::fs::write(path(dir.path()), bytes).unwrap();
+        let p: Payload<MdHistory> = read(dir.path(), 7).unwrap();
+        assert_eq!(p.world, world);
+        assert_eq!(p.runner.tracker, tracker);
+        assert_eq!(p.runner.phase, 0);
+        assert!(p.runner.closed.is_empty() && p.runner.rain.is_none());
+        assert_eq!(p.wall_time_s, 3.5);
+
+        let mut new = p.clone();
+        new.runner.phase = 1;
+        write(dir.path(), 7, &new).unwrap();
+        assert_eq!(version(dir.path()), Some(VERSION));
+        let back: Payload<MdHistory> = read(dir.path(), 7).unwrap();
+        assert_eq!(back.runner, new.runner);
+        assert_eq!(back.world, world);
+    }
 }
