@@ -1,5 +1,23 @@
 //! The MDR oracle (tests/common/mdr.rs) against Hertz, the closed forms of
 //! physics.md §4 and §7, and its own refinement (the convergence table).
+//!
+//! Convergence (`oracle_converges -- --nocapture`), alumina sphere on a rigid
+//! wall at 3.9 m/s, e_t and spin ω'R/v_t:
+//!
+//! | springs | steps/t_c | e_t 2° | spin 2° | e_t 10° | spin 10° | e_t 45° | spin 45° |
+//! |---|---|---|---|---|---|---|---|
+//! | 250 | 2000 | 0.77886 | 0.55284 | 0.63995 | 0.90013 | 0.81600 | 0.46000 |
+//! | 1000–4000 | 2000 | 0.77886 | 0.55284 | 0.63995 | 0.90013 | 0.81600 | 0.46000 |
+//! | 2000 | 500 | 0.77887 | 0.55284 | 0.63995 | 0.90012 | 0.81600 | 0.46000 |
+//! | 2000 | 1000–4000 | 0.77886 | 0.55284 | 0.63995 | 0.90013 | 0.81600 | 0.46000 |
+//!
+//! so 5 digits are reached at 250 springs × 1000 steps per contact time; the
+//! comparisons use 2000 × 2000. Without the entering rule (a spring entering
+//! mid-step collects (1 − τ)Δδ) the spin at 2° converged only to first order in
+//! Δt. On the prescribed histories (sand, α ≤ 2 µm) the row's T at the ends of
+//! the linear segments does not depend on the steps per segment (the row is
+//! exact for a path linear within each step), and differs from 4000 springs by
+//! 3.3e-6, 4.2e-7, 1.2e-7 μN_max at 500, 1000, 2000 springs.
 
 mod common;
 
