@@ -11,7 +11,8 @@
 //! | 2000 | 500 | 0.77887 | 0.55284 | 0.63995 | 0.90012 | 0.81600 | 0.46000 |
 //! | 2000 | 1000–4000 | 0.77886 | 0.55284 | 0.63995 | 0.90013 | 0.81600 | 0.46000 |
 //!
-//! so 5 digits are reached at 250 springs × 1000 steps per contact time; the
+//! so 5 digits are reached from 250 springs (at 2000 steps) and from 1000 steps
+//! per contact time (at 2000 springs); the
 //! comparisons use 2000 × 2000. Without the entering rule (a spring entering
 //! mid-step collects (1 − τ)Δδ) the spin at 2° converged only to first order in
 //! Δt. On the prescribed histories (sand, α ≤ 2 µm) the row's T at the ends of
