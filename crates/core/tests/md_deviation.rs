@@ -254,3 +254,80 @@ fn small_incidence_impact_overflows_the_store() {
     let r = oracle(1.0);
     assert!(rel(o.spin, r.spin) < 0.01 && rel(o.e_t, r.e_t) < 0.01);
 }
+
+/// A contact loaded to T ≈ 0.66 μN, then vibrating for 20 000 steps as
+/// contacts in a settling pile do: N oscillating by ±1 % with δ held, δ
+/// jittering by random ±2e-3 δ_s per step at constant N, and both. Returns the
+/// deviations (exact law, Thornton) in μN_max, the oracle's and Thornton's
+/// final T/μN and the exact law's lossy merges.
+fn vibrate(n_amp: f64, d_amp: f64) -> (f64, f64, f64, f64, u16) {
+    use forcechain_core::{hertz, ExactHistory, TangentialInput};
+    use rand::{Rng, SeedableRng};
+    let p = sand();
+    let ds = p.friction * p.e_star * ALPHA_MAX / (4.0 * p.g_star);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let mut path: Vec<(f64, f64)> = vec![(0.3 * ALPHA_MAX, 0.0)];
+    path.extend((1..=400).map(|k| {
+        (
+            0.3 * ALPHA_MAX + 0.7 * ALPHA_MAX * k as f64 / 400.0,
+            0.5 * ds / 400.0,
+        )
+    }));
+    let mut phase: f64 = 0.0;
+    for _ in 0..20_000 {
+        phase += rng.random_range(0.0..0.6);
+        let alpha = ALPHA_MAX * (1.0 + n_amp * phase.sin());
+        path.push((alpha, d_amp * rng.random_range(-1.0..1.0) * ds));
+    }
+    let width = 1.05 * p.contact_radius(1.02 * ALPHA_MAX);
+    let o = forces(&path, row_force(p, width, SPRINGS));
+    let mut h = ExactHistory::default();
+    let t: Vec<f64> = path
+        .iter()
+        .map(|&(a, d)| {
+            let nf = hertz(&p, a);
+            MindlinDeresiewiczExact
+                .update(&mut h, &TangentialInput::new(&p, &nf, d))
+                .force
+        })
+        .collect();
+    let th = forces(&path, law_force(MindlinDeresiewicz, p));
+    let mu_n = p.friction * hertz(&p, path.last().unwrap().0).elastic;
+    (
+        deviation(&p, &path, &t, &o),
+        deviation(&p, &path, &th, &o),
+        o.last().unwrap() / mu_n,
+        th.last().unwrap() / mu_n,
+        h.lossy,
+    )
+}
+
+/// Vibrating contacts (see [`vibrate`]). The exact law's store saturates and
+/// merges, yet it stays within 1e-4 μN_max of the oracle. Thornton's scheme
+/// ratchets T towards zero where the oracle keeps it: with δ held, every fall
+/// of N takes μΔN(1 − θ) off T and no rise gives it back (θ = 1 there); with δ
+/// jittering, a reload reaching the last turning point rejoins the soft virgin
+/// curve instead of the outer loop. Measured: T/μN at the end 0.592 (oracle)
+/// against 0.003 (Thornton), 0.504 against 0.062, 0.496 against −0.037; max
+/// deviation 0.585, 0.442, 0.579 μN_max. The bounds are those, rounded up.
+#[test]
+fn vibrating_contacts_against_the_oracle() {
+    for (name, n_amp, d_amp, bound) in [
+        ("N ±1 %, δ held", 0.01, 0.0, 0.62),
+        ("δ jitter, N constant", 0.0, 2e-3, 0.47),
+        ("both", 0.01, 2e-3, 0.62),
+    ] {
+        let (de, dt, t_o, t_th, lossy) = vibrate(n_amp, d_amp);
+        println!(
+            "vibrating ({name}): exact {de:.2e}, Thornton {dt:.3} of μN_max; \
+             final T/μN oracle {t_o:.3}, Thornton {t_th:.3}; exact law lossy merges {lossy}"
+        );
+        assert!(
+            lossy > 300,
+            "{name}: the store must saturate ({lossy} merges)"
+        );
+        assert!(de < 1e-4, "{name}: exact law {de:e}");
+        assert!(dt < bound, "{name}: Thornton {dt:e}");
+        assert!(t_o > 0.4, "{name}: the oracle keeps T ({t_o})");
+    }
+}

@@ -41,7 +41,15 @@
 //!   the stack of Masing loops, so a reversal inside an inner loop follows the
 //!   wrong branch — up to 8.9 % of μN on random constant-N reversal histories;
 //! * histories mixing both: up to 4.2 % (oblique load, unload while stuck,
-//!   reversal), 9.9 % (N and δ varying together), 13.6 % (random) of μN_max.
+//!   reversal), 9.9 % (N and δ varying together), 13.6 % (random) of μN_max;
+//! * **vibration ratchets T away**: a contact at T ≈ 0.6 μN whose N oscillates
+//!   by ±1 % with δ held loses T to 0.003 μN in 20 000 steps (each fall of N
+//!   takes μΔN(1 − θ) off T, no rise gives it back since θ = 1 then), and at
+//!   constant N with δ jittering by ±2e-3 δ_s per step T falls to 0.06 μN (a
+//!   reload reaching the last turning point rejoins the soft virgin curve, not
+//!   the outer loop); the MDR row keeps 0.59 and 0.50 μN. Settling piles
+//!   vibrate like this, so this scheme may under-state the tangential forces
+//!   of a static pile.
 //!
 //! It is exact (to step error) for one loading–unloading–reloading loop at
 //! constant N, for monotonic oblique loading with ΔT/ΔN < μ, and in gross sliding.
