@@ -64,7 +64,9 @@
 //! thread, Intel Xeon (2 shared vCPUs), 1000 steps, three alternating rounds
 //! per law: 1.34–1.48e6 grain-steps/s (381–421 ns per contact and step, whole
 //! step) against 0.75–1.01e7 (56–76 ns) for `mindlin-deresiewicz`, about 6×
-//! slower (medians 1.43e6 and 8.45e6).
+//! slower (medians 1.43e6 and 8.45e6). A 1500-grain pile (default
+//! configuration, 35 d wide, μ = 0.5) settled to static in 366 300 steps and
+//! 863 s against 360 200 steps and 98 s (same machine, one after the other).
 
 use super::{positive, TangentialForce, TangentialInput, TangentialLaw};
 
