@@ -29,7 +29,8 @@ pub struct GrainsSpec {
     pub seed: u64,
     /// Lattice jitter (fraction of d).
     pub jitter: f64,
-    /// "lattice", "table" (`[[grain]]`) or "file".
+    /// "lattice" (`count` grains deposited, by the `[deposit] protocol`: lattice,
+    /// rain or gas; the name predates the protocols), "table" (`[[grain]]`) or "file".
     pub source: String,
     /// The CSV file, when `source = "file"`.
     pub file: Option<String>,
