@@ -161,18 +161,6 @@ impl Runner {
         grains.len()
     }
 
-    /// The steps until the next grain is due (`u64::MAX` when none is).
-    pub fn steps_to_next_entry<L: TangentialLaw>(&self, world: &World<L>) -> u64 {
-        match (&self.rain, &self.state.rain) {
-            (Some(r), Some(s)) if !r.complete(s) => {
-                let dt = world.settings.dt;
-                let due = (r.entry_time(s.inserted) / dt).ceil();
-                (due - world.step as f64).max(1.0) as u64
-            }
-            _ => u64::MAX,
-        }
-    }
-
     /// At a check of the stop rule, with the diagnostics `d` of the current state
     /// and the wall time so far `wall_s`: ends the phase when the rule has held for
     /// its window (once every grain has entered) and starts the next one.
