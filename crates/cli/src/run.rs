@@ -45,6 +45,18 @@ pub fn stop_requested() -> bool {
     STOP_REQUESTED.load(std::sync::atomic::Ordering::Relaxed)
 }
 
+/// Asks the running runs of this process for the clean stop a SIGINT gives (finish the
+/// step, write the checkpoint, return [`CliError::Interrupted`]), for embedders that
+/// handle signals themselves (the Python module).
+pub fn request_stop() {
+    STOP_REQUESTED.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Withdraws a stop request of [`request_stop`] (or of a signal), before a new run.
+pub fn clear_stop_request() {
+    STOP_REQUESTED.store(false, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// The diagnostic of an unstable run: what, where, when, and the likely cause.
 fn instability_message(
     i: &forcechain_core::Instability,

@@ -1,0 +1,258 @@
+"""forcechain from Python: settle static granular piles by DEM and analyse their force chains.
+
+The engine and the analysis are those of the ``forcechain`` command line (Rust, through the
+extension module ``forcechain._native``): a run from Python gives the same bits as
+``forcechain run`` with the same configuration, on any thread count.
+
+    >>> import forcechain
+    >>> cfg = forcechain.default_config()
+    >>> cfg["grains"]["count"] = 200; cfg["domain"]["width"] = 0.05
+    >>> run = forcechain.run(cfg, "pile")            # doctest: +SKIP
+    >>> run.grains["x"], run.contacts["fn"]          # numpy arrays   # doctest: +SKIP
+    >>> a = forcechain.analyze(run)                  # analysis.json as a dict   # doctest: +SKIP
+
+Errors: a bad configuration or bad input file raises ValueError (FileNotFoundError for a
+missing file) with the command line's message, naming the file and the key or line; a
+numerically unstable run raises UnstableError; Ctrl-C finishes the step, writes the
+checkpoint and raises KeyboardInterrupt, after which ``run(..., resume=True)`` continues.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any, Callable, Dict, Optional, Union
+
+import numpy as np
+
+from . import _native
+from ._native import UnstableError
+
+__all__ = [
+    "Run",
+    "UnstableError",
+    "analyze",
+    "check_config",
+    "default_config",
+    "default_toml",
+    "load",
+    "read_csv",
+    "run",
+]
+
+__version__ = _native.version()
+
+PathLike = Union[str, "os.PathLike[str]"]
+Config = Union[Dict[str, Any], str, "os.PathLike[str]"]
+
+
+def default_config() -> Dict[str, Any]:
+    """The default configuration (the paper's pile: 12000 grains, μ = 0.5) as a dict of the
+    TOML file's tables, ``{"grains": {"count": 12000, ...}, "material": {...}, ...}``.
+
+    Change entries and pass it to :func:`run`; the keys and their meaning are those of
+    ``forcechain config default`` (see :func:`default_toml` for the commented text).
+    """
+    return json.loads(_native.default_json())
+
+
+def default_toml() -> str:
+    """The commented default configuration as TOML text (``forcechain config default``)."""
+    return _native.default_toml()
+
+
+def _config_source(config: Config) -> tuple[str, str]:
+    """(text, kind) of a configuration given as a dict, a TOML string or a path."""
+    if isinstance(config, dict):
+        return json.dumps(config, allow_nan=False), "json"
+    if isinstance(config, os.PathLike):
+        return os.fspath(config), "path"
+    if isinstance(config, str):
+        # TOML text has a '=' or a table header; a file name has neither (nor a newline).
+        if "\n" in config or "=" in config or config.lstrip().startswith("["):
+            return config, "toml"
+        return config, "path"
+    raise TypeError(
+        f"config: expected a dict, a TOML string or a path, got {type(config).__name__}"
+    )
+
+
+def check_config(config: Config) -> Dict[str, Any]:
+    """Validates a configuration (dict, TOML string or path) and returns it fully resolved,
+    every default filled in, as ``forcechain config check`` prints it. Raises ValueError with
+    the command line's message for a bad one."""
+    text, kind = _config_source(config)
+    return json.loads(_native.check_config(text, kind))
+
+
+def read_csv(path: PathLike) -> Dict[str, np.ndarray]:
+    """A CSV file of a run or analysis directory as a dict of numpy arrays, one per column in
+    the file's order: ``id``, ``i``, ``j``, ``contact`` int64, ``sliding``/``fixed`` bool, the
+    rest float64. Numbers read back bit-identical to those the engine wrote. The arrays own
+    the memory the Rust parser filled (no copy)."""
+    return _native.read_csv(os.fspath(path))
+
+
+class Run:
+    """A saved pile: a run directory of ``forcechain run`` (or of :func:`run`).
+
+    Attributes:
+        dir: the run directory (``pathlib.Path``).
+        grains: dict of numpy arrays, the columns of grains.csv:
+            ``id, x, y, vx, vy, omega, radius, mass`` (SI).
+        contacts: dict of numpy arrays, the columns of contacts.csv:
+            ``i, j, fn, ft, nx, ny, cx, cy, overlap, sliding``; n points from i to j,
+            t = (−n_y, n_x), the force on j from i is fn·n + ft·t, j = −1 for the floor.
+        record: run.json as a dict (steps, stop_reason, dt_s, the resolved config, ...).
+    """
+
+    def __init__(self, dir: PathLike):
+        self.dir = Path(dir)
+        self.grains: Dict[str, np.ndarray] = read_csv(self.dir / "grains.csv")
+        self.contacts: Dict[str, np.ndarray] = read_csv(self.dir / "contacts.csv")
+        with open(self.dir / "run.json", encoding="utf-8") as f:
+            self.record: Dict[str, Any] = json.load(f)
+
+    def __repr__(self) -> str:
+        r = self.record
+        return (
+            f"Run({str(self.dir)!r}: {r.get('grains')} grains, {r.get('contacts')} contacts, "
+            f"{r.get('stop_reason')} after {r.get('steps')} steps)"
+        )
+
+    def to_pandas(self):
+        """``(grains, contacts)`` as two pandas DataFrames (needs pandas)."""
+        try:
+            import pandas as pd
+        except ImportError as e:  # pragma: no cover - depends on the environment
+            raise ImportError("Run.to_pandas() needs pandas: pip install pandas") from e
+        return pd.DataFrame(self.grains), pd.DataFrame(self.contacts)
+
+    def analyze(self, out: Optional[PathLike] = None, **options) -> Dict[str, Any]:
+        """:func:`analyze` of this run."""
+        return analyze(self, out, **options)
+
+
+def load(dir: PathLike) -> Run:
+    """The run directory ``dir`` (grains.csv, contacts.csv, run.json) as a :class:`Run`.
+    A missing file raises FileNotFoundError, a bad line ValueError naming file and line."""
+    return Run(dir)
+
+
+def run(
+    config: Config,
+    out: PathLike,
+    *,
+    threads: Optional[int] = None,
+    resume: bool = False,
+    progress: Optional[Callable[[Dict[str, Any]], Any]] = None,
+) -> Run:
+    """Settles a pile, as ``forcechain run CONFIG -o OUT [--resume] [--threads N]``, and
+    returns it loaded.
+
+    Args:
+        config: a dict of the TOML tables (see :func:`default_config`), TOML text, or the
+            path of a TOML file (relative ``grains.file`` names are taken relative to that
+            file, or to the working directory for a dict or a string).
+        out: the run directory; it receives run.json, grains.csv, contacts.csv, the VTP
+            files and checkpoint.bin, exactly as from the command line.
+        threads: threads of the force computation (default: all cores); the result does
+            not depend on it.
+        resume: continue from ``out/checkpoint.bin`` (after an interruption); ends with the
+            bits of an uninterrupted run.
+        progress: called as ``progress(p)`` at every check of the stop rule
+            (``time.check_every`` steps) with the progress bar's quantities: ``step``,
+            ``max_steps``, ``sim_time_s``, ``kinetic_per_grain_mgd``, ``kinetic_threshold``,
+            ``unbalanced_force_ratio``, ``unbalanced_threshold``, ``steps_per_s``.
+
+    The engine runs without the GIL. Ctrl-C (SIGINT) or an exception raised by ``progress``
+    finishes the step, writes the checkpoint and then raises (KeyboardInterrupt, or the
+    callback's exception); ``resume=True`` continues from there. Only one run per process
+    should be interrupted at a time: the stop request is process-wide, as for the CLI.
+
+    Raises:
+        ValueError: a bad configuration (the command line's message: file, key, expected).
+        FileNotFoundError: a configuration file or ``grains.file`` that does not exist.
+        UnstableError: the run blew up numerically (the grain, the step, the likely cause).
+        KeyboardInterrupt: interrupted; the checkpoint is written.
+    """
+    text, kind = _config_source(config)
+    _native.run(text, kind, os.fspath(out), threads, resume, progress)
+    return Run(out)
+
+
+def _columns(value: Any) -> Any:
+    """Lists of bin records (dicts of numbers) → dicts of numpy arrays, recursively."""
+    if isinstance(value, dict):
+        return {k: _columns(v) for k, v in value.items()}
+    if (
+        isinstance(value, list)
+        and value
+        and all(isinstance(r, dict) for r in value)
+        and all(r.keys() == value[0].keys() for r in value)
+        and all(
+            v is None or isinstance(v, (int, float)) for r in value for v in r.values()
+        )
+    ):
+        out = {}
+        for k in value[0]:
+            col = [r[k] for r in value]
+            if all(isinstance(v, bool) for v in col):
+                out[k] = np.array(col, dtype=bool)
+            elif all(isinstance(v, int) and not isinstance(v, bool) for v in col):
+                out[k] = np.array(col, dtype=np.int64)
+            else:
+                out[k] = np.array([np.nan if v is None else v for v in col], dtype=float)
+        return out
+    if isinstance(value, list):
+        return [_columns(v) for v in value]
+    return value
+
+
+def analyze(
+    run_or_dir: Union[Run, PathLike, None],
+    out: Optional[PathLike] = None,
+    *,
+    normal_only: bool = False,
+    bins: int = 40,
+    f_max: Optional[float] = None,
+    cell_size: float = 10.0,
+    pf_layer: float = 10.0,
+    no_figures: bool = False,
+    lammps_atoms: Optional[PathLike] = None,
+    lammps_pairs: Optional[PathLike] = None,
+) -> Dict[str, Any]:
+    """Statistics, fits, stress and force chains of a saved pile, as
+    ``forcechain analyze DIR [-o OUT] [--normal-only] [--bins N] [--f-max F]
+    [--cell-size D] [--pf-layer D] [--no-figures]`` (or of LAMMPS dumps with
+    ``run_or_dir=None, lammps_atoms=..., lammps_pairs=...``).
+
+    With ``out`` the command's files are written there (analysis.json, the CSVs and, unless
+    ``no_figures``, the PNG and SVG figures); without, nothing is written.
+
+    Returns analysis.json as a dict, with every list of bin records (the P(f) histograms, the
+    L(f), θ(f) and coordination bins, ...) turned into a dict of numpy arrays, one per field
+    (``None`` → NaN), plus ``"contacts_f"``: per contact, in contacts.csv order, the force
+    magnitude ``magnitude_N``, ``f`` = |F|/⟨|F|⟩ and the bool ``grain_grain``.
+    """
+    run_dir = None
+    if isinstance(run_or_dir, Run):
+        run_dir = os.fspath(run_or_dir.dir)
+    elif run_or_dir is not None:
+        run_dir = os.fspath(run_or_dir)
+    text, forces = _native.analyze(
+        run_dir,
+        None if out is None else os.fspath(out),
+        normal_only,
+        int(bins),
+        None if f_max is None else float(f_max),
+        float(cell_size),
+        float(pf_layer),
+        not no_figures,
+        None if lammps_atoms is None else os.fspath(lammps_atoms),
+        None if lammps_pairs is None else os.fspath(lammps_pairs),
+    )
+    result = _columns(json.loads(text))
+    result["contacts_f"] = forces
+    return result
