@@ -2,7 +2,7 @@
 //! Rust vector it was parsed into (no copy).
 //!
 //! Integer columns (`id`, `i`, `j`, `contact`) become int64, `sliding` and `fixed` bool, every
-//! other column float64. Numbers are parsed by Rust's correctly rounded parser, so the
+//! other column float64 (an empty field, as the analysis writes for "none", is NaN). Numbers are parsed by Rust's correctly rounded parser, so the
 //! shortest round-trip text of the writers gives back the same bits.
 
 use crate::errors;
@@ -39,6 +39,7 @@ impl Column {
     fn push(&mut self, text: &str) -> Result<(), String> {
         let t = text.trim();
         match self {
+            Column::Float(v) if t.is_empty() => v.push(f64::NAN),
             Column::Float(v) => v.push(
                 t.parse()
                     .map_err(|_| format!("expected a number, got {t:?}"))?,

@@ -1,0 +1,121 @@
+"""run → load equals the CSV files; a run from Python has the bits of `forcechain run`;
+bad input raises ValueError with the command line's message."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import forcechain
+from conftest import OUTPUTS, cli, same_files, tiny_config, to_toml
+
+INT_COLS = {"id", "i", "j"}
+
+
+def read_plain(path):
+    """The CSV file by Python's csv module and float()/int(): an independent reader."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    header, body = rows[0], rows[1:]
+    return {
+        h: [int(r[k]) if h in INT_COLS | {"sliding"} else float(r[k]) for r in body]
+        for k, h in enumerate(header)
+    }
+
+
+def test_load_equals_the_csv_files(pile):
+    _, run = pile
+    again = forcechain.load(run.dir)
+    for name, cols in [("grains.csv", again.grains), ("contacts.csv", again.contacts)]:
+        plain = read_plain(run.dir / name)
+        assert list(cols) == list(plain), name  # every column, in the file's order
+        for k, v in plain.items():
+            a = cols[k]
+            if k == "sliding":
+                assert a.dtype == np.bool_
+                assert a.tolist() == [bool(x) for x in v]
+            elif k in INT_COLS:
+                assert a.dtype == np.int64
+                assert a.tolist() == v
+            else:
+                assert a.dtype == np.float64
+                # the same bits, not merely close: compare the raw 64-bit patterns
+                assert np.array_equal(a.view(np.int64), np.array(v, dtype=np.float64).view(np.int64)), k
+    assert len(again.grains["x"]) == again.record["grains"] == 150
+    assert len(again.contacts["i"]) == again.record["contacts"] > 0
+    with open(run.dir / "run.json") as f:
+        assert again.record == json.load(f)
+    # the arrays own their memory (taken over from Rust), not views on a temporary
+    assert again.grains["x"].flags.owndata or again.grains["x"].base is not None
+
+
+def test_to_pandas(pile):
+    _, run = pile
+    grains, contacts = run.to_pandas()
+    assert list(grains.columns) == ["id", "x", "y", "vx", "vy", "omega", "radius", "mass"]
+    assert list(contacts.columns) == ["i", "j", "fn", "ft", "nx", "ny", "cx", "cy", "overlap", "sliding"]
+    assert len(grains) == 150 and len(contacts) == run.record["contacts"]
+    assert np.array_equal(grains["y"].to_numpy(), run.grains["y"])
+
+
+def test_python_run_has_the_bits_of_the_cli(pile, tmp_path):
+    """Must-show 3: the same configuration through the CLI (a TOML file written here, --threads 1)
+    and from Python as a dict (1 thread, the session pile), a TOML string and a path (2 threads)."""
+    cfg, run = pile
+    toml_path = tmp_path / "pile.toml"
+    toml_path.write_text(to_toml(cfg))
+    cli("run", toml_path, "-o", tmp_path / "cli", "--quiet", "--threads", "1")
+    same_files(run.dir, tmp_path / "cli", OUTPUTS)
+    from_text = forcechain.run(to_toml(cfg), tmp_path / "text", threads=2)
+    same_files(run.dir, tmp_path / "text", OUTPUTS)
+    from_path = forcechain.run(toml_path, tmp_path / "path", threads=2)
+    same_files(run.dir, tmp_path / "path", OUTPUTS)
+    with open(tmp_path / "cli" / "run.json") as f:
+        cli_record = json.load(f)
+    for r in (run.record, from_text.record, from_path.record):
+        for key in ("steps", "sim_time_s", "stop_reason", "kinetic_energy_J", "unbalanced_force_ratio", "config"):
+            assert r[key] == cli_record[key], key
+    assert from_path.record["threads"] == 2 and run.record["threads"] == 1
+
+
+def test_default_config_is_the_cli_default(tmp_path):
+    (tmp_path / "d.toml").write_text(cli("config", "default").stdout)
+    resolved = json.loads(cli("config", "check", tmp_path / "d.toml").stdout)
+    assert forcechain.check_config(forcechain.default_config()) == resolved
+    assert forcechain.check_config(forcechain.default_toml()) == resolved
+    assert forcechain.default_toml() == cli("config", "default").stdout
+
+
+def test_bad_value_raises_value_error_with_the_cli_message(tmp_path):
+    cfg = tiny_config()
+    cfg["material"]["poisson_ratio"] = 0.7
+    bad = tmp_path / "bad.toml"
+    bad.write_text(to_toml(cfg))
+    r = cli("run", bad, "-o", tmp_path / "o", check=False)
+    assert r.returncode == 2
+    with pytest.raises(ValueError) as e:
+        forcechain.run(bad, tmp_path / "o")
+    assert "error: " + str(e.value) == r.stderr.strip()
+    with pytest.raises(ValueError, match=r"key `material.poisson_ratio`"):
+        forcechain.run(cfg, tmp_path / "o")
+
+
+def test_other_bad_inputs(tmp_path):
+    cfg = tiny_config()
+    cfg["material"]["frixion"] = 0.5
+    with pytest.raises(ValueError, match="frixion"):
+        forcechain.run(cfg, tmp_path / "o")
+    with pytest.raises(ValueError, match="TOML"):
+        forcechain.run("[grains\ncount = 3", tmp_path / "o")
+    with pytest.raises(FileNotFoundError, match="no-such.toml"):
+        forcechain.run(tmp_path / "no-such.toml", tmp_path / "o")
+    with pytest.raises(ValueError, match="threads"):
+        forcechain.run(tiny_config(), tmp_path / "o", threads=0)
+    with pytest.raises(FileNotFoundError, match="grains.csv"):
+        forcechain.load(tmp_path)
+    (tmp_path / "grains.csv").write_text("id,x,y\n0,1.0,zz\n")
+    with pytest.raises(ValueError, match=r"grains.csv:2: column `y`: expected a number"):
+        forcechain.read_csv(tmp_path / "grains.csv")
+    with pytest.raises(TypeError):
+        forcechain.run(42, tmp_path / "o")
