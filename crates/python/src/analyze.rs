@@ -43,10 +43,7 @@ fn options(
 }
 
 /// The frame to analyse: a run directory, or LAMMPS dumps (atoms, pairs).
-fn frame_of(
-    run_dir: Option<PathBuf>,
-    lammps: Option<(PathBuf, PathBuf)>,
-) -> Result<Frame, PyErr> {
+fn frame_of(run_dir: Option<PathBuf>, lammps: Option<(PathBuf, PathBuf)>) -> Result<Frame, PyErr> {
     match (run_dir, lammps) {
         (Some(dir), None) => forcechain_analysis::read_run_dir(&dir).map_err(errors::analysis),
         (None, Some((atoms, pairs))) => {
@@ -96,8 +93,7 @@ pub fn analyze<'py>(
         if let Some(dir) = &out {
             forcechain_analysis::write_outputs(&a, &frame, dir).map_err(errors::analysis)?;
         }
-        let json =
-            serde_json::to_string(&a).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        let json = serde_json::to_string(&a).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         let mut gg = vec![false; a.forces.f.len()];
         for &k in &a.forces.grain_grain {
             gg[k] = true;

@@ -56,7 +56,7 @@ enum Msg {
     /// A check of the stop rule; the run waits for the reply.
     Progress(RunProgress, SyncSender<()>),
     /// The run returned.
-    Done(Result<RunRecord, CliError>),
+    Done(Box<Result<RunRecord, CliError>>),
 }
 
 /// The progress quantities as a dict (those of the command line's progress bar).
@@ -112,7 +112,7 @@ fn wait(
                 }
                 let _ = ack.send(());
             }
-            Ok(Msg::Done(r)) => return (r, pending),
+            Ok(Msg::Done(r)) => return (*r, pending),
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => {
                 let e = CliError::Usage("the run's thread ended without a result".into());
@@ -182,7 +182,7 @@ pub fn run(
             None => go(),
         };
         drop(opts);
-        let _ = tx.send(Msg::Done(r));
+        let _ = tx.send(Msg::Done(Box::new(r)));
     });
     let (result, pending) = wait(py, rx, progress.as_ref(), limit);
     let joined = py.detach(move || worker.join());
