@@ -66,6 +66,19 @@ pub fn write<H: Serialize>(
     f.sync_all().map_err(|e| CliError::write(&tmp, e))?;
     drop(f);
     std::fs::rename(&tmp, &fin).map_err(|e| CliError::write(&fin, e))?;
+    sync_dir(dir).map_err(|e| CliError::write(dir, e))
+}
+
+/// Flushes the directory entry of a rename to disk, so that a power cut after `write`
+/// returns cannot bring back the previous checkpoint (POSIX: fsync of the directory).
+#[cfg(unix)]
+fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    std::fs::File::open(dir)?.sync_all()
+}
+
+/// Directories cannot be opened as files here; the rename is left to the file system.
+#[cfg(not(unix))]
+fn sync_dir(_dir: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
