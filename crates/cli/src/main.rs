@@ -1,6 +1,7 @@
 //! forcechain: build static granular piles by DEM and study their force chains.
 
 use clap::{Parser, Subcommand};
+use forcechain::analyze_flags::{bad_flag, AnalyzeFlags};
 use forcechain::config::{RunSpec, DEFAULT_TOML};
 use forcechain::error::CliError;
 use forcechain::run::{run, RunOptions};
@@ -213,15 +214,6 @@ fn fmt3(v: &serde_json::Value) -> String {
         .unwrap_or_else(|| "n/a".into())
 }
 
-/// The error for a command-line flag `--key` with a bad value (exit code 2).
-fn bad_flag(key: &str, message: String) -> CliError {
-    CliError::Invalid {
-        path: format!("--{key}").into(),
-        key: key.into(),
-        message,
-    }
-}
-
 fn set_threads(threads: Option<usize>) -> Result<(), CliError> {
     if let Some(n) = threads {
         if n == 0 {
@@ -304,41 +296,17 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             no_figures,
             quiet,
         } => {
-            for (key, v) in [("cell-size", cell_size), ("pf-layer", pf_layer)] {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(bad_flag(
-                        key,
-                        format!("expected a length in diameters > 0, got {v}"),
-                    ));
-                }
-            }
-            if bins < 2 {
-                return Err(bad_flag(
-                    "bins",
-                    format!("expected at least 2 bins, got {bins}"),
-                ));
-            }
-            if let Some(mu) = friction.filter(|m| !(m.is_finite() && *m >= 0.0)) {
-                return Err(bad_flag(
-                    "friction",
-                    format!("expected a friction coefficient >= 0, got {mu}"),
-                ));
-            }
-            let pf_bins =
-                forcechain_analysis::forces::BinScale::parse(&pf_bins).ok_or_else(|| {
-                    bad_flag("pf-bins", format!("expected linear or log, got {pf_bins}"))
-                })?;
-            let opts = forcechain_analysis::AnalyzeOptions {
+            let opts = AnalyzeFlags {
                 normal_only,
                 bins,
                 f_max,
+                cell_size,
+                pf_layer,
                 pf_bins,
                 friction,
-                cell_size_d: cell_size,
-                pf_layer_d: pf_layer,
                 figures: !no_figures,
-                ..Default::default()
-            };
+            }
+            .options()?;
             let a = match (run_dir, lammps_atoms, lammps_pairs) {
                 (Some(dir), _, _) => forcechain_analysis::analyze_dir(&dir, &out, &opts)
                     .map_err(|e| CliError::Analysis(e.to_string()))?,

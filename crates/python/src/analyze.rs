@@ -1,46 +1,13 @@
 //! `analyze`: the statistics, fits, stress and chains of a saved pile, as `forcechain analyze`.
 
 use crate::errors;
-use forcechain_analysis::{AnalyzeOptions, Frame};
+use forcechain::analyze_flags::AnalyzeFlags;
+use forcechain_analysis::Frame;
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-
-/// Checks the options as `forcechain analyze` checks its flags (same messages).
-fn options(
-    normal_only: bool,
-    bins: usize,
-    f_max: Option<f64>,
-    cell_size: f64,
-    pf_layer: f64,
-    figures: bool,
-) -> PyResult<AnalyzeOptions> {
-    for (key, v) in [("cell_size", cell_size), ("pf_layer", pf_layer)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(errors::bad_argument(
-                key,
-                format!("expected a length in diameters > 0, got {v}"),
-            ));
-        }
-    }
-    if bins < 2 {
-        return Err(errors::bad_argument(
-            "bins",
-            format!("expected at least 2 bins, got {bins}"),
-        ));
-    }
-    Ok(AnalyzeOptions {
-        normal_only,
-        bins,
-        f_max,
-        cell_size_d: cell_size,
-        pf_layer_d: pf_layer,
-        figures,
-        ..Default::default()
-    })
-}
 
 /// The frame to analyse: a run directory, or LAMMPS dumps (atoms, pairs).
 fn frame_of(run_dir: Option<PathBuf>, lammps: Option<(PathBuf, PathBuf)>) -> Result<Frame, PyErr> {
@@ -61,7 +28,8 @@ fn frame_of(run_dir: Option<PathBuf>, lammps: Option<(PathBuf, PathBuf)>) -> Res
 /// forces (contacts_f.csv's `magnitude_N` and `f`, and which contacts are grain–grain).
 #[pyfunction]
 #[pyo3(signature = (run_dir, out=None, normal_only=false, bins=40, f_max=None, cell_size=10.0,
-    pf_layer=10.0, figures=true, lammps_atoms=None, lammps_pairs=None))]
+    pf_layer=10.0, pf_bins="linear".to_string(), friction=None, figures=true, lammps_atoms=None,
+    lammps_pairs=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn analyze<'py>(
     py: Python<'py>,
@@ -72,11 +40,28 @@ pub fn analyze<'py>(
     f_max: Option<f64>,
     cell_size: f64,
     pf_layer: f64,
+    pf_bins: String,
+    friction: Option<f64>,
     figures: bool,
     lammps_atoms: Option<PathBuf>,
     lammps_pairs: Option<PathBuf>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
-    let opts = options(normal_only, bins, f_max, cell_size, pf_layer, figures)?;
+    let mut opts = AnalyzeFlags {
+        normal_only,
+        bins,
+        f_max,
+        cell_size,
+        pf_layer,
+        pf_bins,
+        friction,
+        figures,
+    }
+    .options()
+    .map_err(errors::cli)?;
+    // As `forcechain analyze DIR`: μ from the run's record unless given.
+    if let (None, Some(dir)) = (opts.friction, &run_dir) {
+        opts.friction = forcechain_analysis::io::read_friction(&dir.join("run.json"));
+    }
     let lammps = match (lammps_atoms, lammps_pairs) {
         (Some(a), Some(p)) => Some((a, p)),
         (None, None) => None,

@@ -219,13 +219,15 @@ def analyze(
     f_max: Optional[float] = None,
     cell_size: float = 10.0,
     pf_layer: float = 10.0,
+    pf_bins: str = "linear",
+    friction: Optional[float] = None,
     no_figures: bool = False,
     lammps_atoms: Optional[PathLike] = None,
     lammps_pairs: Optional[PathLike] = None,
 ) -> Dict[str, Any]:
     """Statistics, fits, stress and force chains of a saved pile, as
     ``forcechain analyze DIR [-o OUT] [--normal-only] [--bins N] [--f-max F]
-    [--cell-size D] [--pf-layer D] [--no-figures]`` (or of LAMMPS dumps with
+    [--cell-size D] [--pf-layer D] [--pf-bins linear|log] [--friction MU] [--no-figures]`` (or of LAMMPS dumps with
     ``run_or_dir=None, lammps_atoms=..., lammps_pairs=...``).
 
     With ``out`` the command's files are written there (analysis.json, the CSVs and, unless
@@ -249,6 +251,8 @@ def analyze(
         None if f_max is None else float(f_max),
         float(cell_size),
         float(pf_layer),
+        str(pf_bins),
+        None if friction is None else float(friction),
         not no_figures,
         None if lammps_atoms is None else os.fspath(lammps_atoms),
         None if lammps_pairs is None else os.fspath(lammps_pairs),
