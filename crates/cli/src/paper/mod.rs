@@ -7,6 +7,7 @@
 
 pub mod comparison;
 pub mod ensemble;
+pub mod laws;
 pub mod readings;
 pub mod report;
 pub mod svgplot;
@@ -352,7 +353,8 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     Ok(entries)
 }
 
-/// summary.json (settings, every run with its analysis, and one ensemble per μ)
+/// summary.json (settings, every run with its analysis, one ensemble per μ, and
+/// [`laws::summary_json`]: the tangential laws run into the same DIR)
 /// and summary.csv (one row per pile: the run's columns, then every number of
 /// [`readings::numbers`]).
 fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError> {
@@ -363,6 +365,7 @@ fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError>
             "mu": e.mu, "seed": e.seed, "run": e.run, "analysis": e.analysis, "dir": e.dir,
         })).collect::<Vec<_>>(),
         "ensembles": ensemble::ensembles(entries),
+        "laws": laws::summary_json(args, entries),
     });
     let p = args.out.join("summary.json");
     std::fs::write(

@@ -1,7 +1,8 @@
 //! DIR/report/index.html: one self-contained page (figures embedded as data
 //! URIs, plots as inline SVG) with the paper's figures, the trends against μ
 //! with error bars over seeds, our values beside the published ones under each
-//! reading with a verdict, and the run metadata.
+//! reading with a verdict, the tangential laws run into the same DIR side by
+//! side, and the run metadata.
 
 use super::comparison::{self, Row};
 use super::ensemble::{ensembles, Ensemble, Verdict};
@@ -58,6 +59,7 @@ pub fn write(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError> {
     trends(&mut h, &ens);
     table(&mut h, &rows);
     h.push_str(&comparison::notes(&rows, args.grains, args.seeds));
+    h.push_str(&super::laws::section(args, entries));
     runs(&mut h, entries);
     h.push_str(SCRIPT);
     let p = dir.join("index.html");
