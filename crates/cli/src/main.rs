@@ -118,6 +118,24 @@ enum Command {
         /// Recompute every analysis (settled piles are still reused), e.g. after an upgrade.
         #[arg(long)]
         reanalyze: bool,
+        /// Threads per pile (default: the cores shared among the --jobs piles).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Print the sweep's cells (cell, mu, seed, law, protocol, dir; mu outer, seed inner) and exit.
+        #[arg(long, conflicts_with_all = ["cell", "gather", "emit_slurm"])]
+        list_cells: bool,
+        /// Run only cell K of --list-cells (its pile and analysis), into the same layout; no summary.
+        #[arg(long, value_name = "K", conflicts_with_all = ["gather", "emit_slurm"])]
+        cell: Option<usize>,
+        /// Only gather: summary.json, summary.csv and the report from finished cells; runs no pile.
+        #[arg(long, conflicts_with = "emit_slurm")]
+        gather: bool,
+        /// Write an sbatch script (a job array, one task per cell, and a gather job) to FILE and exit.
+        #[arg(long, value_name = "FILE")]
+        emit_slurm: Option<PathBuf>,
+        /// An sbatch option for --emit-slurm, KEY=VALUE (e.g. partition=short, time=02:00:00); repeatable.
+        #[arg(long, value_name = "KEY=VALUE", requires = "emit_slurm")]
+        slurm_opt: Vec<String>,
         /// No progress on stderr.
         #[arg(short, long)]
         quiet: bool,
@@ -220,6 +238,39 @@ fn bad_flag(key: &str, message: String) -> CliError {
         key: key.into(),
         message,
     }
+}
+
+/// `paper --emit-slurm FILE`: the sbatch script, with DIR made absolute (tasks
+/// may start in another directory) and the log directory DIR/slurm created.
+fn emit_slurm_script(
+    args: &forcechain::paper::PaperArgs,
+    file: &std::path::Path,
+    opts: &[String],
+) -> Result<(), CliError> {
+    use forcechain::paper::slurm;
+    let opts = opts
+        .iter()
+        .map(|o| slurm::parse_opt(o))
+        .collect::<Result<Vec<_>, _>>()?;
+    let logs = args.out.join("slurm");
+    std::fs::create_dir_all(&logs).map_err(|e| CliError::write(&logs, e))?;
+    let out = std::fs::canonicalize(&args.out).map_err(|e| CliError::Read {
+        path: args.out.clone(),
+        source: e,
+    })?;
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::Usage(format!("cannot locate forcechain itself: {e}")))?;
+    let text = slurm::script(args, &exe, &out, &opts);
+    std::fs::write(file, text).map_err(|e| CliError::write(file, e))?;
+    if !args.quiet {
+        eprintln!(
+            "{}: {} cells; submit with: bash {}",
+            file.display(),
+            forcechain::paper::cells::cells(args).len(),
+            file.display()
+        );
+    }
+    Ok(())
 }
 
 fn set_threads(threads: Option<usize>) -> Result<(), CliError> {
@@ -382,9 +433,18 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             protocol,
             local_damping,
             reanalyze,
+            threads,
+            list_cells,
+            cell,
+            gather,
+            emit_slurm,
+            slurm_opt,
             quiet,
         } => {
             let bad = bad_flag;
+            if threads == Some(0) {
+                return Err(bad("threads", "expected at least 1".into()));
+            }
             if grains < 50 {
                 return Err(bad("grains", format!("expected at least 50, got {grains}")));
             }
@@ -434,13 +494,29 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 seeds,
                 tangential,
                 jobs,
+                threads,
                 checkpoint_every,
                 protocol,
                 local_damping,
                 reanalyze,
                 quiet,
             };
-            forcechain::paper::paper(&args)?;
+            if list_cells {
+                print!("{}", forcechain::paper::cells::listing(&args));
+                return Ok(());
+            }
+            if let Some(file) = emit_slurm {
+                return emit_slurm_script(&args, &file, &slurm_opt);
+            }
+            if let Some(k) = cell {
+                forcechain::paper::run_cell(&args, k)?;
+                return Ok(());
+            }
+            if gather {
+                forcechain::paper::gather(&args)?;
+            } else {
+                forcechain::paper::paper(&args)?;
+            }
             if !quiet {
                 eprintln!("report: {}", out.join("report/index.html").display());
             }

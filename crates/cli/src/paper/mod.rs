@@ -5,10 +5,12 @@
 //! resolved configuration is not recomputed, an interrupted run resumes from
 //! its checkpoint, and an analysis newer than its run is kept.
 
+pub mod cells;
 pub mod comparison;
 pub mod ensemble;
 pub mod readings;
 pub mod report;
+pub mod slurm;
 pub mod svgplot;
 
 use crate::checkpoint;
@@ -40,6 +42,10 @@ pub struct PaperArgs {
     pub tangential: String,
     /// Piles run at once.
     pub jobs: usize,
+    /// Threads per pile (default: the cores shared among the `jobs` piles); the
+    /// results do not depend on it.
+    #[serde(skip)]
+    pub threads: Option<usize>,
     /// Wall-clock seconds between checkpoints of each pile.
     pub checkpoint_every: f64,
     /// Deposition protocol (`[deposit] protocol`, its keys at their defaults).
@@ -259,11 +265,7 @@ fn one(
 /// Runs the sweep and writes summary.json, summary.csv and report/index.html.
 pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     std::fs::create_dir_all(&args.out).map_err(|e| CliError::write(&args.out, e))?;
-    let tasks: Vec<(f64, u64)> = args
-        .friction
-        .iter()
-        .flat_map(|&mu| (1..=args.seeds).map(move |s| (mu, s)))
-        .collect();
+    let tasks: Vec<(f64, u64)> = cells::cells(args).iter().map(|c| (c.mu, c.seed)).collect();
     let bar = if args.quiet {
         ProgressBar::with_draw_target(Some(tasks.len() as u64), ProgressDrawTarget::hidden())
     } else {
@@ -283,7 +285,7 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
-    let per_job = (cores / jobs).max(1);
+    let per_job = args.threads.unwrap_or((cores / jobs).max(1));
     std::thread::scope(|s| {
         for _ in 0..jobs {
             s.spawn(|| {
@@ -346,6 +348,63 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     let mut entries = Vec::new();
     for (_, r) in results {
         entries.push(r?);
+    }
+    write_summary(args, &entries)?;
+    report::write(args, &entries)?;
+    Ok(entries)
+}
+
+/// Runs cell `k` of [`cells::cells`] only — its pile (resumed from its checkpoint
+/// if it has one) and its analysis — into the sweep's directory layout; no summary.
+pub fn run_cell(args: &PaperArgs, k: usize) -> Result<RunEntry, CliError> {
+    let all = cells::cells(args);
+    let cell = all.get(k).ok_or_else(|| CliError::Invalid {
+        path: "--cell".into(),
+        key: "cell".into(),
+        message: format!(
+            "expected a cell index in 0..={} (see --list-cells), got {k}",
+            all.len() - 1
+        ),
+    })?;
+    std::fs::create_dir_all(&args.out).map_err(|e| CliError::write(&args.out, e))?;
+    let bar = ProgressBar::with_draw_target(Some(1), ProgressDrawTarget::hidden());
+    let status = Arc::new(Mutex::new(SweepStatus::default()));
+    let hook = progress_hook(&status, &bar, args.quiet, k, cell.mu, cell.seed);
+    let threads = args.threads.unwrap_or(0); // 0: rayon's default, every core
+    match rayon::ThreadPoolBuilder::new().num_threads(threads).build() {
+        Ok(p) => p.install(|| one(args, cell.mu, cell.seed, &bar, hook)),
+        Err(_) => one(args, cell.mu, cell.seed, &bar, hook),
+    }
+}
+
+/// The gather step: summary.json, summary.csv and the report from the finished
+/// cells, running no pile. Fails (naming them) when cells are not finished.
+pub fn gather(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
+    let mut entries = Vec::new();
+    let mut missing = Vec::new();
+    for c in cells::cells(args) {
+        let dir = args.out.join(c.dir());
+        let run = read_json(&dir.join("run.json"));
+        let analysis = read_json(&dir.join("analysis/analysis.json"));
+        let spec = serde_json::to_value(spec_with(args, c.mu, c.seed)?).unwrap_or_default();
+        match (run, analysis) {
+            (Some(run), Some(analysis)) if run["config"] == spec => entries.push(RunEntry {
+                mu: c.mu,
+                seed: c.seed,
+                run,
+                analysis,
+                dir: c.dir(),
+            }),
+            _ => missing.push(c.index.to_string()),
+        }
+    }
+    if !missing.is_empty() {
+        return Err(CliError::Usage(format!(
+            "{}: --gather: cells {} are not finished (no run.json of this sweep's pile with its \
+             analysis); run them with --cell K, or run without --gather",
+            args.out.display(),
+            missing.join(", ")
+        )));
     }
     write_summary(args, &entries)?;
     report::write(args, &entries)?;
