@@ -304,6 +304,20 @@ fn sweep_on_a_real_single_node_slurm() {
         std::thread::sleep(Duration::from_millis(100));
     }
     must(cluster.cmd("scontrol").args(["requeue", &task]));
+    // Slurm holds a requeued job back for a while (its begin time is set ahead);
+    // once it is pending again, let it start at once
+    while !cluster.queue().contains(&format!("{task} PD")) {
+        assert!(
+            t.elapsed() < Duration::from_secs(300),
+            "{task} not requeued: {}",
+            cluster.queue()
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let _ = cluster
+        .cmd("scontrol")
+        .args(["update", &format!("JobId={task}"), "StartTime=now"])
+        .status();
     while !cluster.queue().trim().is_empty() {
         assert!(
             t.elapsed() < Duration::from_secs(900),

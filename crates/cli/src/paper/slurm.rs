@@ -22,7 +22,7 @@ use std::path::Path;
 /// pile ends after 1,844,600 steps (README); smaller piles take no more.
 const STEPS: f64 = 1.85e6;
 /// Grain-steps per second per thread assumed for the time limit: below the
-/// 1.38e7 measured on one thread of a shared 2-vCPU Xeon (README), for slower nodes.
+/// 1.0–1.4e7 measured on one thread in README.md (12000 to 10⁶ grains), for slower nodes.
 const RATE_PER_THREAD: f64 = 1.0e7;
 
 /// The time limit of one task in minutes:
