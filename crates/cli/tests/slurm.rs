@@ -5,7 +5,8 @@
 //! (Debian's slurm-wlm and munge; `.ci/run` installs them): munged, slurmctld and
 //! slurmd with a generated slurm.conf in a temporary directory, stopped by their
 //! pids at the end. It submits the emitted array for a 600-grain sweep of two μ,
-//! requeues the μ = 0.75 task while it runs (it resumes from its checkpoint), and
+//! signals the running μ = 0.75 task as Slurm does before its time limit (it
+//! checkpoints, requeues itself and resumes from its checkpoint), and
 //! asserts that every pile's grains.csv and contacts.csv are byte-identical to the
 //! same sweep run locally with `--jobs 2`, and summary.json equal but for the
 //! wall-clock fields and the output directory.
@@ -303,7 +304,9 @@ fn sweep_on_a_real_single_node_slurm() {
         );
         std::thread::sleep(Duration::from_millis(100));
     }
-    must(cluster.cmd("scontrol").args(["requeue", &task]));
+    // what Slurm sends 120 s before the time limit (--signal=B:USR1@120): the
+    // script stops forcechain (checkpoint, exit 130) and requeues the task itself
+    must(cluster.cmd("scancel").args(["--batch", "--signal=USR1", &task]));
     // Slurm holds a requeued job back for a while (its begin time is set ahead);
     // once it is pending again, let it start at once
     while !cluster.queue().contains(&format!("{task} PD")) {
