@@ -306,7 +306,11 @@ fn sweep_on_a_real_single_node_slurm() {
     }
     // what Slurm sends 120 s before the time limit (--signal=B:USR1@120): the
     // script stops forcechain (checkpoint, exit 130) and requeues the task itself
-    must(cluster.cmd("scancel").args(["--batch", "--signal=USR1", &task]));
+    must(
+        cluster
+            .cmd("scancel")
+            .args(["--batch", "--signal=USR1", &task]),
+    );
     // Slurm holds a requeued job back for a while (its begin time is set ahead);
     // once it is pending again, let it start at once
     while !cluster.queue().contains(&format!("{task} PD")) {

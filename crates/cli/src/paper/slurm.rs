@@ -92,13 +92,11 @@ fn paper_words(args: &PaperArgs, out: &Path) -> Vec<String> {
     .collect()
 }
 
-/// The sbatch script of the sweep. `exe` is the forcechain binary the tasks run;
-/// `opts` (from `--slurm-opt`) replace the script's own option of the same KEY
-/// and are added to the gather job too (e.g. partition, account).
-pub fn script(args: &PaperArgs, exe: &Path, out: &Path, opts: &[(String, String)]) -> String {
+/// The `#SBATCH` options of the array: ours, each replaced by the `--slurm-opt`
+/// of the same KEY, then the other `--slurm-opt`s.
+fn directives(args: &PaperArgs, logs: &Path, opts: &[(String, String)]) -> Vec<(String, String)> {
     let n = cells(args).len();
     let threads = args.threads.unwrap_or(1);
-    let logs = out.join("slurm");
     let minutes = time_limit_minutes(args.grains, threads);
     let mut own: Vec<(String, String)> = [
         ("job-name", "forcechain-paper".to_string()),
@@ -119,6 +117,16 @@ pub fn script(args: &PaperArgs, exe: &Path, out: &Path, opts: &[(String, String)
             None => own.push((k.clone(), v.clone())),
         }
     }
+    own
+}
+
+/// The sbatch script of the sweep. `exe` is the forcechain binary the tasks run;
+/// `opts` (from `--slurm-opt`) replace the script's own option of the same KEY
+/// and are added to the gather job too (e.g. partition, account).
+pub fn script(args: &PaperArgs, exe: &Path, out: &Path, opts: &[(String, String)]) -> String {
+    let n = cells(args).len();
+    let logs = out.join("slurm");
+    let own = directives(args, &logs, opts);
     let words = paper_words(args, out);
     let q = |w: &[String]| w.iter().map(|s| sh_quote(s)).collect::<Vec<_>>().join(" ");
     let exe_q = sh_quote(&exe.display().to_string());
