@@ -277,6 +277,7 @@ mod tests {
             seeds: 2,
             tangential: law.into(),
             jobs: 1,
+            threads: None,
             checkpoint_every: 60.0,
             protocol: "lattice".into(),
             local_damping: 0.0,
