@@ -26,6 +26,26 @@ pub struct AnalyzeFlags {
     pub figures: bool,
 }
 
+/// A bad analysis option: its name as a Python keyword (`cell_size`) and what was wrong.
+/// Into a [`CliError`] it becomes the command line's flag (`--cell-size`).
+#[derive(Debug, Clone)]
+pub struct BadOption {
+    /// The option's name, with underscores.
+    pub key: &'static str,
+    /// What was expected and what was given.
+    pub message: String,
+}
+
+impl From<BadOption> for CliError {
+    fn from(b: BadOption) -> Self {
+        bad_flag(&b.key.replace('_', "-"), b.message)
+    }
+}
+
+fn bad(key: &'static str, message: String) -> BadOption {
+    BadOption { key, message }
+}
+
 /// A bad option: exit code 2, naming the flag (`--key`, underscores as dashes).
 pub fn bad_flag(key: &str, message: String) -> CliError {
     CliError::Invalid {
@@ -37,30 +57,30 @@ pub fn bad_flag(key: &str, message: String) -> CliError {
 
 impl AnalyzeFlags {
     /// Checks every option and builds the analysis options (the rest at their defaults).
-    pub fn options(&self) -> Result<AnalyzeOptions, CliError> {
-        for (key, v) in [("cell-size", self.cell_size), ("pf-layer", self.pf_layer)] {
+    pub fn options(&self) -> Result<AnalyzeOptions, BadOption> {
+        for (key, v) in [("cell_size", self.cell_size), ("pf_layer", self.pf_layer)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(bad_flag(
+                return Err(bad(
                     key,
                     format!("expected a length in diameters > 0, got {v}"),
                 ));
             }
         }
         if self.bins < 2 {
-            return Err(bad_flag(
+            return Err(bad(
                 "bins",
                 format!("expected at least 2 bins, got {}", self.bins),
             ));
         }
         if let Some(mu) = self.friction.filter(|m| !(m.is_finite() && *m >= 0.0)) {
-            return Err(bad_flag(
+            return Err(bad(
                 "friction",
                 format!("expected a friction coefficient >= 0, got {mu}"),
             ));
         }
         let pf_bins = BinScale::parse(&self.pf_bins).ok_or_else(|| {
-            bad_flag(
-                "pf-bins",
+            bad(
+                "pf_bins",
                 format!("expected linear or log, got {}", self.pf_bins),
             )
         })?;

@@ -57,7 +57,7 @@ pub fn analyze<'py>(
         figures,
     }
     .options()
-    .map_err(errors::cli)?;
+    .map_err(|b| errors::bad_argument(b.key, b.message))?;
     // As `forcechain analyze DIR`: μ from the run's record unless given.
     if let (None, Some(dir)) = (opts.friction, &run_dir) {
         opts.friction = forcechain_analysis::io::read_friction(&dir.join("run.json"));
