@@ -425,6 +425,33 @@ fn names(v: &[&str]) -> Vec<String> {
     v.iter().map(|s| s.to_string()).collect()
 }
 
+/// The least-squares fit of k f^α e^{−βf} to histogram points (xs, ys) from `start`
+/// (Levenberg–Marquardt), reported with its curve's peak α/β (0 when α ≤ 0 or β ≤ 0).
+pub(crate) fn power_exp_least_squares(
+    formula: &str,
+    xs: &[f64],
+    ys: &[f64],
+    start: &[f64; 3],
+) -> Option<FitReport> {
+    let model = |f: f64, p: &[f64]| power_exp(f, p[0], p[1], p[2]);
+    levenberg_marquardt(&model, xs, ys, start).map(|fit| {
+        let p = fit.params.clone();
+        let curve = move |f: f64| power_exp(f, p[0], p[1], p[2]);
+        let mut r = report_from(
+            formula,
+            &["k", "alpha", "beta"],
+            (&fit.params, &fit.stderr),
+            fit.converged,
+            (xs, ys),
+            &curve,
+            true,
+        );
+        let (al, be) = (fit.params[1], fit.params[2]);
+        r.peak_f = Some(if al > 0.0 && be > 0.0 { al / be } else { 0.0 });
+        r
+    })
+}
+
 pub(crate) fn report_from(
     formula: &str,
     pnames: &[&str],
@@ -551,21 +578,14 @@ pub fn pf_analysis(fs: &[f64], bins: &FBins) -> PfAnalysis {
     let start = mle
         .as_ref()
         .map_or([1.0, 1.0, 2.0], |m| [m.k, m.shape - 1.0, m.rate]);
-    let model_pe = |f: f64, p: &[f64]| power_exp(f, p[0], p[1], p[2]);
-    let fit_ls = levenberg_marquardt(&model_pe, &xs, &ys, &start).map(|fit| {
-        let p = fit.params.clone();
-        let curve = move |f: f64| power_exp(f, p[0], p[1], p[2]);
-        let mut r = report_from(
-            "P(f) = k f^alpha exp(-beta f), nonlinear least squares on the histogram",
-            &["k", "alpha", "beta"],
-            (&fit.params, &fit.stderr),
-            fit.converged,
-            (&xs, &ys),
-            &curve,
-            true,
-        );
-        let (al, be) = (fit.params[1], fit.params[2]);
-        r.peak_f = Some(if al > 0.0 && be > 0.0 { al / be } else { 0.0 });
+    let fit_ls = power_exp_least_squares(
+        "P(f) = k f^alpha exp(-beta f), nonlinear least squares on the histogram",
+        &xs,
+        &ys,
+        &start,
+    )
+    .map(|mut r| {
+        let (al, be) = (r.params["alpha"], r.params["beta"]);
         // The normalisation the shape would need: β^{α+1}/Γ(α+1).
         if al > -1.0 && be > 0.0 {
             r.extra.insert(

@@ -7,8 +7,8 @@
 
 use serde::Serialize;
 
-use crate::fit::{gamma_mle_weighted, levenberg_marquardt};
-use crate::forces::{power_exp, report_from, BinScale, FBins, FitReport};
+use crate::fit::gamma_mle_weighted;
+use crate::forces::{power_exp, power_exp_least_squares, report_from, BinScale, FBins, FitReport};
 
 /// One bin of the force-weighted density.
 #[derive(Debug, Clone, Serialize)]
@@ -135,23 +135,13 @@ pub fn pf_weighted(fs: &[f64], bins: &FBins) -> PfWeighted {
     let start = mle
         .as_ref()
         .map_or([1.0, 1.0, 1.0], |m| [m.k, m.shape - 1.0, m.rate]);
-    let model = |f: f64, p: &[f64]| power_exp(f, p[0], p[1], p[2]);
-    let fit_ls = levenberg_marquardt(&model, &xs, &ys, &start).map(|fit| {
-        let p = fit.params.clone();
-        let curve = move |f: f64| power_exp(f, p[0], p[1], p[2]);
-        let mut r = report_from(
-            "p_w(f) = k f^alpha exp(-beta f), nonlinear least squares on the histogram",
-            &["k", "alpha", "beta"],
-            (&fit.params, &fit.stderr),
-            fit.converged,
-            (&xs, &ys),
-            &curve,
-            true,
-        );
-        let (al, be) = (fit.params[1], fit.params[2]);
-        r.peak_f = Some(if al > 0.0 && be > 0.0 { al / be } else { 0.0 });
-        check_mean(r, mean_f)
-    });
+    let fit_ls = power_exp_least_squares(
+        "p_w(f) = k f^alpha exp(-beta f), nonlinear least squares on the histogram",
+        &xs,
+        &ys,
+        &start,
+    )
+    .map(|r| check_mean(r, mean_f));
     let peak_f = fit_ls.as_ref().and_then(|r| r.peak_f);
     for (name, fit) in [("fit_least_squares", &fit_ls), ("fit_mle", &fit_mle)] {
         if let Some(fit) = fit {
