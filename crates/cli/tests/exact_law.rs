@@ -4,8 +4,7 @@
 
 mod common;
 
-use common::{bin, read_csv, run_json, run_ok, write_config};
-use std::path::Path;
+use common::{bin, read_csv, run_json, run_ok, same_outputs, write_config};
 
 const PILE: &str = r#"
 [grains]
@@ -28,21 +27,6 @@ stop = "max_time"
 [output]
 checkpoint_every = 0.05
 "#;
-
-fn same_outputs(a: &Path, b: &Path) {
-    for f in ["grains.csv", "contacts.csv"] {
-        let (x, y) = (
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-        );
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
-}
 
 #[test]
 fn exact_law_same_bits_on_threads_and_after_resume() {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bin, read_csv, run, run_json, run_ok, write_config};
+use common::{bin, read_csv, run, run_json, run_ok, same_outputs, write_config};
 use std::path::Path;
 
 /// A 500-grain pile: 16 columns × 32 rows of the lattice in a 20 d box.
@@ -108,21 +108,6 @@ fn pile_of_500_reaches_static_and_balances_frictionless_and_frictional() {
                     && s.trim_end().ends_with("</VTKFile>")
             );
         }
-    }
-}
-
-fn same_outputs(a: &Path, b: &Path) {
-    for f in ["grains.csv", "contacts.csv"] {
-        let (x, y) = (
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-        );
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
     }
 }
 

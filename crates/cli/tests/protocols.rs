@@ -40,18 +40,7 @@ checkpoint_every = 0.02
 }
 
 fn same_outputs(a: &Path, b: &Path) {
-    for f in ["grains.csv", "contacts.csv"] {
-        let (x, y) = (
-            std::fs::read(a.join(f)).unwrap(),
-            std::fs::read(b.join(f)).unwrap(),
-        );
-        assert!(
-            x == y,
-            "{f} differs between {} and {}",
-            a.display(),
-            b.display()
-        );
-    }
+    common::same_outputs(a, b);
     let (ra, rb) = (run_json(a), run_json(b));
     assert_eq!(ra["steps"], rb["steps"]);
     for (pa, pb) in ra["phases"]
