@@ -116,6 +116,24 @@ enum Command {
         /// Cundall local damping γ of a first settling phase (`[settle] local_damping`; 0 = none).
         #[arg(long, default_value_t = 0.0)]
         local_damping: f64,
+        /// Floor: flat, rough (a row of fixed grains) or none (`[domain] floor`; default flat).
+        #[arg(long)]
+        floor: Option<String>,
+        /// Rough floor's grain diameter in d (`[floor] roughness`; default 1).
+        #[arg(long)]
+        roughness: Option<f64>,
+        /// Rain: drop height above the pile's local top, in d (`[deposit] drop_height`; default 1).
+        #[arg(long)]
+        drop_height: Option<f64>,
+        /// Rain: entry speed downwards, m/s (`[deposit] entry_speed`; default 0).
+        #[arg(long)]
+        entry_speed: Option<f64>,
+        /// Rain: grains per second per metre of width (`[deposit] rate`; default 8000).
+        #[arg(long)]
+        rain_rate: Option<f64>,
+        /// Gas: initial area fraction (`[deposit] gas_fraction`; default 0.34).
+        #[arg(long)]
+        gas_fraction: Option<f64>,
         /// Recompute every analysis (settled piles are still reused), e.g. after an upgrade.
         #[arg(long)]
         reanalyze: bool,
@@ -400,6 +418,12 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             checkpoint_every,
             protocol,
             local_damping,
+            floor,
+            roughness,
+            drop_height,
+            entry_speed,
+            rain_rate,
+            gas_fraction,
             reanalyze,
             threads,
             list_cells,
@@ -466,9 +490,19 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 checkpoint_every,
                 protocol,
                 local_damping,
+                keys: forcechain::paper::preparation::ProtocolKeys {
+                    floor,
+                    roughness,
+                    drop_height,
+                    entry_speed,
+                    rain_rate,
+                    gas_fraction,
+                },
                 reanalyze,
                 quiet,
             };
+            // The configuration checks the protocol's keys (exit 2 naming the key).
+            forcechain::paper::spec_with(&args, args.friction[0], 1)?;
             if list_cells {
                 print!("{}", forcechain::paper::cells::listing(&args));
                 return Ok(());

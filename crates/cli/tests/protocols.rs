@@ -209,3 +209,72 @@ fn paper_takes_the_protocol_and_records_it() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("protocol"));
 }
+
+/// `paper` with the protocol's keys: every pile's configuration carries them,
+/// summary.json's settings and the report record them, and the same sweep
+/// rerun reuses its piles (their configuration is unchanged).
+#[test]
+fn paper_protocol_keys_reach_each_pile_summary_and_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    let sweep = |extra: &[&str]| {
+        let o = bin()
+            .args(["paper", "-q", "--grains", "60", "--friction", "0.5"])
+            .args([
+                "--protocol",
+                "rain",
+                "--rain-rate",
+                "40000",
+                "--drop-height",
+                "2",
+            ])
+            .args([
+                "--floor",
+                "rough",
+                "--roughness",
+                "1.5",
+                "--local-damping",
+                "0.2",
+            ])
+            .args(extra)
+            .arg("-o")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    sweep(&[]);
+    let pile = out.join("runs/mindlin-deresiewicz/mu0.500-seed1");
+    let r = run_json(&pile);
+    let c = &r["config"];
+    assert_eq!(c["deposit"]["protocol"], "rain", "{c}");
+    assert_eq!(c["deposit"]["rate"], 40000.0);
+    assert_eq!(c["deposit"]["drop_height"], 2.0);
+    assert_eq!(c["domain"]["floor"], "rough");
+    assert_eq!(c["floor"]["roughness"], 1.5);
+    assert_eq!(r["phases"].as_array().map(Vec::len), Some(2), "{r}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let set = &s["settings"];
+    assert_eq!(set["protocol"], "rain");
+    assert_eq!(set["floor"], "rough");
+    assert_eq!(set["rain_rate"], 40000.0);
+    assert_eq!(set["local_damping"], 0.2);
+    let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
+    assert!(
+        html.contains("rained in one by one"),
+        "report names the protocol"
+    );
+    assert!(html.contains("rough floor (a row of fixed grains of diameter 1.5 d)"));
+    assert!(html.contains("Cundall local damping γ = 0.2"));
+    let before = std::fs::metadata(pile.join("run.json"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    sweep(&[]);
+    let after = std::fs::metadata(pile.join("run.json"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    assert_eq!(before, after, "the same sweep reuses its finished pile");
+}

@@ -244,10 +244,11 @@ free intercept θ_fit(0) = {}°; the mean θ of the strongest 5 % of contacts, w
 fn open_note(rows: &[Row]) -> String {
     let open = still_open(rows);
     format!(
-        "<b>Still open.</b> {}. The packing fraction depends on the preparation protocol (here a jittered lattice \
-released at once; the paper does not describe its own), and so may the μ = 0 pile's order and with it the width of \
-its force distribution (not tested here): preparation protocols are a separate issue (issue 14). The paper names \
-no dissipation; forcechain uses Tsuji viscous normal damping tuned to e = 0.5.",
+        "<b>Still open.</b> {}. The packing fraction depends on the preparation protocol (this sweep's is described above; the paper does \
+not describe its own). docs/protocols.md measures how far the preparation moves φ and z at 3000 grains (jittered \
+lattice, Cundall local damping, rain, gas, rough floor; 3 seeds each): none of the preparations of equal discs \
+tried there reaches the paper's φ within 0.02, and it gives the measured reason. The paper names no dissipation; \
+forcechain uses Tsuji viscous normal damping tuned to e = 0.5.",
         if open.is_empty() {
             "Every measured number of the paper agrees under at least one reading".to_string()
         } else {
@@ -346,6 +347,6 @@ mod tests {
             notes.contains("gives z = 4.000 → — → — at μ = 0"),
             "{notes}"
         );
-        assert!(notes.contains("issue 14"));
+        assert!(notes.contains("docs/protocols.md"));
     }
 }

@@ -281,6 +281,7 @@ mod tests {
             checkpoint_every: 60.0,
             protocol: "lattice".into(),
             local_damping: 0.0,
+            keys: Default::default(),
             reanalyze: false,
             quiet: true,
         }

@@ -9,6 +9,7 @@ pub mod cells;
 pub mod comparison;
 pub mod ensemble;
 pub mod laws;
+pub mod preparation;
 pub mod readings;
 pub mod report;
 pub mod slurm;
@@ -53,6 +54,9 @@ pub struct PaperArgs {
     pub protocol: String,
     /// Cundall local damping γ of a first settling phase (`[settle]`; 0 = none).
     pub local_damping: f64,
+    /// The protocol's other keys and the floor (absent: the configuration's defaults).
+    #[serde(flatten)]
+    pub keys: preparation::ProtocolKeys,
     /// Recompute every analysis (the settled piles are still reused).
     #[serde(skip)]
     pub reanalyze: bool,
@@ -97,17 +101,16 @@ fn spec_text(grains: usize, mu: f64, seed: u64, law: &str) -> String {
         .replace("width = 0.25 ", &format!("width = {width} "))
 }
 
-/// [`spec`] with the sweep's preparation: `[deposit] protocol` and `[settle]
-/// local_damping` added when they differ from the defaults (so that the
-/// default sweep's piles keep their configuration and are reused).
+/// [`spec`] with the sweep's preparation ([`preparation::apply`]): the floor,
+/// `[deposit]` and `[settle]` changed only when they differ from the defaults (so
+/// that the default sweep's piles keep their configuration and are reused).
 pub fn spec_with(args: &PaperArgs, mu: f64, seed: u64) -> Result<RunSpec, CliError> {
-    let mut text = spec_text(args.grains, mu, seed, &args.tangential);
-    if args.protocol != "lattice" {
-        text += &format!("\n[deposit]\nprotocol = \"{}\"\n", args.protocol);
-    }
-    if args.local_damping != 0.0 {
-        text += &format!("\n[settle]\nlocal_damping = {}\n", args.local_damping);
-    }
+    let text = preparation::apply(
+        &spec_text(args.grains, mu, seed, &args.tangential),
+        &args.protocol,
+        args.local_damping,
+        &args.keys,
+    );
     RunSpec::from_str(&text, Path::new("<paper pile>"))
 }
 

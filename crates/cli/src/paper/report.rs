@@ -78,13 +78,15 @@ fn head(h: &mut String, args: &PaperArgs, entries: &[RunEntry], rows: &[Row]) {
         "<h1>Force distribution in static granular matter in two dimensions — reproduced by forcechain {}</h1>\
 <p>{} grains per pile (the paper: 12000), tangential law <b>{}</b>, μ ∈ {{{}}}, {} seed(s) per μ (numbers are \
 means over seeds ± sample sd). Each pile is the paper's sand (d = 2.5 mm, ρ = 2650 kg/m³, E = 100 MPa, ν = 0.3) \
-deposited on a jittered lattice, settled under gravity between periodic side boundaries onto a flat floor until \
-static, then analysed. Forces are f = |F|/⟨|F|⟩ over grain–grain contacts (resultant).</p>",
+between periodic side boundaries, <b>{}</b> (protocol <code>{}</code>; docs/protocols.md compares the protocols), \
+then analysed. Forces are f = |F|/⟨|F|⟩ over grain–grain contacts (resultant).</p>",
         env!("CARGO_PKG_VERSION"),
         args.grains,
         args.tangential,
         mus(entries).iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", "),
-        args.seeds
+        args.seeds,
+        super::preparation::describe(&args.protocol, args.local_damping, &args.keys),
+        args.protocol
     );
 }
 

@@ -89,7 +89,28 @@ fn paper_words(args: &PaperArgs, out: &Path) -> Vec<String> {
     ]
     .iter()
     .map(|s| s.to_string())
+    .chain(key_words(&args.keys))
     .collect()
+}
+
+/// The protocol-key flags of the sweep that were given (absent ones stay absent).
+fn key_words(k: &super::preparation::ProtocolKeys) -> Vec<String> {
+    let mut w = vec![];
+    if let Some(f) = &k.floor {
+        w.extend(["--floor".to_string(), f.clone()]);
+    }
+    for (flag, v) in [
+        ("--roughness", k.roughness),
+        ("--drop-height", k.drop_height),
+        ("--entry-speed", k.entry_speed),
+        ("--rain-rate", k.rain_rate),
+        ("--gas-fraction", k.gas_fraction),
+    ] {
+        if let Some(v) = v {
+            w.extend([flag.to_string(), v.to_string()]);
+        }
+    }
+    w
 }
 
 /// The `#SBATCH` options of the array: ours, each replaced by the `--slurm-opt`
