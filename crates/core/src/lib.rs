@@ -17,6 +17,7 @@ pub mod neighbor;
 mod pair_kernel;
 pub mod particles;
 pub mod protocol;
+pub mod settings;
 mod simd;
 pub mod snapshot;
 pub mod stop;

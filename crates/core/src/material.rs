@@ -147,6 +147,37 @@ impl PairParams {
     }
 }
 
+/// Elastic constants of a kind of pair, mixed once.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub(crate) struct Mixed {
+    pub(crate) e_star: f64,
+    pub(crate) g_star: f64,
+    pub(crate) friction: f64,
+}
+
+impl Mixed {
+    /// The constants of a pair of materials `a` and `b` with friction `friction`.
+    pub(crate) fn of(a: &Material, b: &Material, friction: f64) -> Self {
+        let p = PairParams::mix(&Body::sphere(1.0, *a), &Body::sphere(1.0, *b), friction);
+        Mixed {
+            e_star: p.e_star,
+            g_star: p.g_star,
+            friction,
+        }
+    }
+
+    #[inline]
+    pub(crate) fn pair(&self, r_star: f64, m_star: f64) -> PairParams {
+        PairParams {
+            r_star,
+            e_star: self.e_star,
+            g_star: self.g_star,
+            m_star,
+            friction: self.friction,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -12,10 +12,11 @@ use crate::contact::damping::NormalDamping;
 use crate::contact::table::PairForce;
 use crate::contact::tangential::{Isa, TangentialBatch, TangentialInput, TangentialLaw, LANES};
 use crate::domain::Domain;
+use crate::material::Mixed;
 use crate::material::PairParams;
 use crate::normal::hertz;
+use crate::settings::Settings;
 use crate::simd::sel;
-use crate::world::{Mixed, Settings};
 
 /// The grain columns the pair kernel reads (borrowed from [`Particles`](crate::particles::Particles), so that
 /// the force columns can be written while the kernel runs).

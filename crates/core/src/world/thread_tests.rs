@@ -3,7 +3,9 @@
 //! makes the block plan defer many contributions, floor contacts included.
 
 use super::*;
+use crate::contact::damping::NormalDamping;
 use crate::deposit;
+use crate::pair_kernel::FORCE_CHUNK;
 use crate::{GrainInit, Material, MindlinDeresiewicz};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};

@@ -1,0 +1,20 @@
+//! Numerical and dissipation settings of a world (time step, skin, damping, material).
+
+use crate::contact::damping::NormalDamping;
+use crate::material::Material;
+use serde::{Deserialize, Serialize};
+
+/// Numerical and dissipation settings of a world.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    /// Time step Δt (s).
+    pub dt: f64,
+    /// Verlet skin added to the contact distance in the neighbour list (m).
+    pub skin: f64,
+    /// Normal damping law.
+    pub damping: NormalDamping,
+    /// Tangential viscous damping as a ratio of the normal coefficient: η_t = γ_t η_n.
+    pub tangential_damping: f64,
+    /// The grains' material (all grains share it).
+    pub material: Material,
+}
