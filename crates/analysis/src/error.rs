@@ -25,13 +25,37 @@ pub enum AnalysisError {
         source: std::io::Error,
     },
     /// A CSV header lacks a required column.
-    #[error("{}:{line}: missing column `{column}` in the header", file.display())]
+    #[error("{}:{line}: missing column `{column}` in the header (expected columns: {expected})", file.display())]
     MissingColumn {
         /// The file.
         file: PathBuf,
         /// The header's line (1-based).
         line: u64,
         /// The required column.
+        column: String,
+        /// The columns the reader expects, in words.
+        expected: String,
+    },
+    /// A CSV header names a column the reader does not know.
+    #[error("{}:{line}: unknown column `{column}` in the header (expected columns: {expected})", file.display())]
+    UnknownColumn {
+        /// The file.
+        file: PathBuf,
+        /// The header's line (1-based).
+        line: u64,
+        /// The unknown column.
+        column: String,
+        /// The columns the reader expects, in words.
+        expected: String,
+    },
+    /// A CSV header names a column twice.
+    #[error("{}:{line}: column `{column}` appears twice in the header", file.display())]
+    DuplicateColumn {
+        /// The file.
+        file: PathBuf,
+        /// The header's line (1-based).
+        line: u64,
+        /// The repeated column.
         column: String,
     },
     /// A value could not be parsed or is out of range.

@@ -3,13 +3,16 @@
 use std::path::{Path, PathBuf};
 
 use crate::frame::{Contact, Frame, Grain};
+use crate::number::Shortest;
+use crate::table::{Columns, Table};
 use crate::AnalysisError;
 
 /// Reads RUN_DIR/grains.csv, RUN_DIR/contacts.csv and RUN_DIR/run.json into a [`Frame`].
 ///
 /// - grains.csv: header `id,x,y,vx,vy,omega,radius,mass`, id = row index.
 /// - contacts.csv: header `i,j,fn,ft,nx,ny,cx,cy,overlap,sliding`; j = −1 is the floor wall;
-///   sliding is 0/1 or true/false. Extra columns are ignored; column order is free.
+///   sliding is 0/1 or true/false. Column order is free; a missing or unknown column is an
+///   error naming it (the reader is [`Table`], the one of every table forcechain reads).
 /// - run.json: the periodic width is `config.domain.width`, else a top-level `domain_width_m`;
 ///   `config.domain.gravity` (a number or a vector) is recorded when present.
 ///
@@ -76,167 +79,49 @@ pub fn read_friction(path: &Path) -> Option<f64> {
         .filter(|m| m.is_finite())
 }
 
-/// A CSV table with named columns, read record by record with line numbers.
-struct Table {
-    file: PathBuf,
-    reader: csv::Reader<std::fs::File>,
-    columns: Vec<usize>,
-    names: &'static [&'static str],
-}
+/// The columns of grains.csv (SI): `id` is the row index.
+pub const GRAIN_COLUMNS: Columns = Columns {
+    required: &["id", "x", "y", "vx", "vy", "omega", "radius", "mass"],
+    optional: &[],
+    unused: &[],
+    others_allowed: false,
+};
 
-impl Table {
-    fn open(path: &Path, names: &'static [&'static str]) -> Result<Self, AnalysisError> {
-        let file = std::fs::File::open(path).map_err(|source| AnalysisError::Io {
-            file: path.to_path_buf(),
-            source,
-        })?;
-        let mut reader = csv::ReaderBuilder::new()
-            .flexible(true)
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(file);
-        let header = reader.headers().map_err(|e| csv_error(path, e))?.clone();
-        let line = header.position().map_or(1, |p| p.line());
-        let mut columns = Vec::with_capacity(names.len());
-        for name in names {
-            let k = header
-                .iter()
-                .position(|h| h.eq_ignore_ascii_case(name))
-                .ok_or_else(|| AnalysisError::MissingColumn {
-                    file: path.to_path_buf(),
-                    line,
-                    column: (*name).into(),
-                })?;
-            columns.push(k);
-        }
-        Ok(Table {
-            file: path.to_path_buf(),
-            reader,
-            columns,
-            names,
-        })
-    }
-
-    /// Calls `row` with (line, fields in the order of `names`) for every record.
-    fn for_each(
-        &mut self,
-        mut row: impl FnMut(&Row<'_>) -> Result<(), AnalysisError>,
-    ) -> Result<(), AnalysisError> {
-        let mut rec = csv::StringRecord::new();
-        loop {
-            match self.reader.read_record(&mut rec) {
-                Ok(false) => return Ok(()),
-                Ok(true) => {}
-                Err(e) => return Err(csv_error(&self.file, e)),
-            }
-            let line = rec.position().map_or(0, |p| p.line());
-            if rec.iter().all(|f| f.is_empty()) {
-                continue;
-            }
-            let mut fields = Vec::with_capacity(self.columns.len());
-            for (k, &col) in self.columns.iter().enumerate() {
-                match rec.get(col) {
-                    Some(f) => fields.push(f),
-                    None => {
-                        return Err(AnalysisError::Parse {
-                            file: self.file.clone(),
-                            line,
-                            column: self.names[k].into(),
-                            message: format!("missing value (record has {} fields)", rec.len()),
-                        })
-                    }
-                }
-            }
-            row(&Row {
-                file: &self.file,
-                line,
-                fields: &fields,
-                names: self.names,
-            })?;
-        }
-    }
-}
-
-struct Row<'a> {
-    file: &'a Path,
-    line: u64,
-    fields: &'a [&'a str],
-    names: &'static [&'static str],
-}
-
-impl Row<'_> {
-    fn err(&self, k: usize, message: String) -> AnalysisError {
-        AnalysisError::Parse {
-            file: self.file.to_path_buf(),
-            line: self.line,
-            column: self.names[k].into(),
-            message,
-        }
-    }
-
-    fn f64(&self, k: usize) -> Result<f64, AnalysisError> {
-        let s = self.fields[k];
-        match s.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            Ok(_) => Err(self.err(k, format!("non-finite number `{s}`"))),
-            Err(_) => Err(self.err(k, format!("not a number: `{s}`"))),
-        }
-    }
-
-    fn int(&self, k: usize) -> Result<i64, AnalysisError> {
-        let s = self.fields[k];
-        s.parse::<i64>()
-            .map_err(|_| self.err(k, format!("not an integer: `{s}`")))
-    }
-
-    fn bool(&self, k: usize) -> Result<bool, AnalysisError> {
-        match self.fields[k].to_ascii_lowercase().as_str() {
-            "0" | "false" => Ok(false),
-            "1" | "true" => Ok(true),
-            s => Err(self.err(k, format!("expected 0/1/true/false, found `{s}`"))),
-        }
-    }
-}
-
-fn csv_error(path: &Path, e: csv::Error) -> AnalysisError {
-    let line = e.position().map_or(0, |p| p.line());
-    AnalysisError::Csv {
-        file: path.to_path_buf(),
-        line,
-        message: e.to_string(),
-    }
-}
-
-const GRAIN_COLS: &[&str] = &["id", "x", "y", "vx", "vy", "omega", "radius", "mass"];
-const CONTACT_COLS: &[&str] = &[
-    "i", "j", "fn", "ft", "nx", "ny", "cx", "cy", "overlap", "sliding",
-];
+/// The columns of contacts.csv: j = −1 is the floor, sliding 0/1 (or false/true).
+pub const CONTACT_COLUMNS: Columns = Columns {
+    required: &[
+        "i", "j", "fn", "ft", "nx", "ny", "cx", "cy", "overlap", "sliding",
+    ],
+    optional: &[],
+    unused: &[],
+    others_allowed: false,
+};
 
 /// Reads grains.csv (see [`read_run_dir`]).
 pub fn read_grains(path: &Path) -> Result<Vec<Grain>, AnalysisError> {
-    let mut t = Table::open(path, GRAIN_COLS)?;
+    let mut t = Table::open(path, GRAIN_COLUMNS)?;
     let mut grains = Vec::new();
     t.for_each(|r| {
-        let id = r.int(0)?;
+        let id = r.int("id")?;
         if id != grains.len() as i64 {
             return Err(r.err(
-                0,
+                "id",
                 format!("id {id} should equal the row index {}", grains.len()),
             ));
         }
-        let radius = r.f64(6)?;
+        let radius = r.f64("radius")?;
         if radius <= 0.0 {
-            return Err(r.err(6, format!("radius {radius} must be positive")));
+            return Err(r.err("radius", format!("radius {radius} must be positive")));
         }
         grains.push(Grain {
             id: grains.len(),
-            x: r.f64(1)?,
-            y: r.f64(2)?,
-            vx: r.f64(3)?,
-            vy: r.f64(4)?,
-            omega: r.f64(5)?,
+            x: r.f64("x")?,
+            y: r.f64("y")?,
+            vx: r.f64("vx")?,
+            vy: r.f64("vy")?,
+            omega: r.f64("omega")?,
             radius,
-            mass: r.f64(7)?,
+            mass: r.f64("mass")?,
         });
         Ok(())
     })?;
@@ -245,40 +130,39 @@ pub fn read_grains(path: &Path) -> Result<Vec<Grain>, AnalysisError> {
 
 /// Reads contacts.csv (see [`read_run_dir`]); indices are checked against `n_grains`.
 pub fn read_contacts(path: &Path, n_grains: usize) -> Result<Vec<Contact>, AnalysisError> {
-    let mut t = Table::open(path, CONTACT_COLS)?;
+    let mut t = Table::open(path, CONTACT_COLUMNS)?;
     let mut contacts = Vec::new();
     t.for_each(|r| {
-        let i = r.int(0)?;
+        let i = r.int("i")?;
         if i < 0 || i as usize >= n_grains {
-            return Err(r.err(0, format!("grain index {i} out of range 0..{n_grains}")));
+            return Err(r.err("i", format!("grain index {i} out of range 0..{n_grains}")));
         }
-        let j = r.int(1)?;
-        let j = match j {
+        let j = match r.int("j")? {
             -1 => None,
             j if j >= 0 && (j as usize) < n_grains && j != i => Some(j as usize),
             j => {
                 return Err(r.err(
-                    1,
+                    "j",
                     format!("grain index {j} out of range (−1 = wall, 0..{n_grains}, ≠ i)"),
                 ))
             }
         };
-        let (nx, ny) = (r.f64(4)?, r.f64(5)?);
+        let (nx, ny) = (r.f64("nx")?, r.f64("ny")?);
         let l = (nx * nx + ny * ny).sqrt();
         if (l - 1.0).abs() > 1e-3 {
-            return Err(r.err(4, format!("normal ({nx}, {ny}) is not a unit vector")));
+            return Err(r.err("nx", format!("normal ({nx}, {ny}) is not a unit vector")));
         }
         contacts.push(Contact {
             i: i as usize,
             j,
-            fn_: r.f64(2)?,
-            ft: r.f64(3)?,
+            fn_: r.f64("fn")?,
+            ft: r.f64("ft")?,
             nx: nx / l,
             ny: ny / l,
-            cx: r.f64(6)?,
-            cy: r.f64(7)?,
-            overlap: r.f64(8)?,
-            sliding: r.bool(9)?,
+            cx: r.f64("cx")?,
+            cy: r.f64("cy")?,
+            overlap: r.f64("overlap")?,
+            sliding: r.bool("sliding")?,
         });
         Ok(())
     })?;
@@ -296,21 +180,37 @@ pub fn write_run_dir(frame: &Frame, dir: &Path) -> Result<(), AnalysisError> {
         }
     };
     std::fs::create_dir_all(dir).map_err(werr(dir.to_path_buf()))?;
-    let mut g = String::from("id,x,y,vx,vy,omega,radius,mass\n");
+    let mut g = GRAIN_COLUMNS.required.join(",") + "\n";
     for p in &frame.grains {
         let _ = writeln!(
             g,
-            "{},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-            p.id, p.x, p.y, p.vx, p.vy, p.omega, p.radius, p.mass
+            "{},{},{},{},{},{},{},{}",
+            p.id,
+            Shortest(p.x),
+            Shortest(p.y),
+            Shortest(p.vx),
+            Shortest(p.vy),
+            Shortest(p.omega),
+            Shortest(p.radius),
+            Shortest(p.mass)
         );
     }
-    let mut c = String::from("i,j,fn,ft,nx,ny,cx,cy,overlap,sliding\n");
+    let mut c = CONTACT_COLUMNS.required.join(",") + "\n";
     for k in &frame.contacts {
         let j = k.j.map_or(-1, |j| j as i64);
         let _ = writeln!(
             c,
-            "{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{}",
-            k.i, j, k.fn_, k.ft, k.nx, k.ny, k.cx, k.cy, k.overlap, k.sliding as u8
+            "{},{},{},{},{},{},{},{},{},{}",
+            k.i,
+            j,
+            Shortest(k.fn_),
+            Shortest(k.ft),
+            Shortest(k.nx),
+            Shortest(k.ny),
+            Shortest(k.cx),
+            Shortest(k.cy),
+            Shortest(k.overlap),
+            k.sliding as u8
         );
     }
     let run = serde_json::json!({ "config": { "domain": { "width": frame.width } } });

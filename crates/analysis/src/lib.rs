@@ -21,10 +21,12 @@ pub mod forces;
 pub mod frame;
 pub mod grain_force;
 pub mod io;
+pub mod number;
 mod output;
 pub mod packing;
 pub mod pf_weighted;
 pub mod stress;
+pub mod table;
 
 pub use error::AnalysisError;
 pub use frame::{Contact, Frame, Grain};

@@ -4,11 +4,11 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use crate::forces::{mueth, power_exp, radjai, FitReport};
+use crate::number::{shortest, Shortest};
 use crate::{figures, Analysis, AnalysisError, Frame, Written};
 
 fn opt(x: Option<f64>) -> String {
-    x.filter(|v| v.is_finite())
-        .map_or(String::new(), |v| format!("{v:e}"))
+    x.filter(|v| v.is_finite()).map_or(String::new(), shortest)
 }
 
 fn curve(fit: &Option<FitReport>, f: f64, which: u8) -> Option<f64> {
@@ -61,12 +61,12 @@ pub fn write_outputs(
             let f = b.f_center;
             let _ = writeln!(
                 s,
-                "{:e},{:e},{:e},{},{:e},{},{},{},{}",
-                b.f_lo,
-                b.f_hi,
-                f,
+                "{},{},{},{},{},{},{},{},{}",
+                Shortest(b.f_lo),
+                Shortest(b.f_hi),
+                Shortest(f),
                 b.count,
-                b.p,
+                Shortest(b.p),
                 opt(curve(&pf.fit_least_squares, f, 0)),
                 opt(curve(&pf.fit_mle, f, 0)),
                 opt(curve(&pf.fit_radjai, f, 1)),
@@ -82,13 +82,13 @@ pub fn write_outputs(
         let f = b.f_center;
         let _ = writeln!(
             s,
-            "{:e},{:e},{:e},{},{:e},{:e},{},{}",
-            b.f_lo,
-            b.f_hi,
-            f,
+            "{},{},{},{},{},{},{},{}",
+            Shortest(b.f_lo),
+            Shortest(b.f_hi),
+            Shortest(f),
             b.count,
-            b.sum_f,
-            b.p,
+            Shortest(b.sum_f),
+            Shortest(b.p),
             opt(curve(&pw.fit_least_squares, f, 0)),
             opt(curve(&pw.fit_mle, f, 0))
         );
@@ -104,12 +104,12 @@ pub fn write_outputs(
             .map(|fit| fit.get("A") * (-fit.get("lambda") * b.f_center).exp());
         let _ = writeln!(
             s,
-            "{:e},{:e},{:e},{},{:e},{}",
-            b.f_lo,
-            b.f_hi,
-            b.f_center,
+            "{},{},{},{},{},{}",
+            Shortest(b.f_lo),
+            Shortest(b.f_hi),
+            Shortest(b.f_center),
             b.count,
-            b.sum_length_m,
+            Shortest(b.sum_length_m),
             opt(fit)
         );
     }
@@ -123,10 +123,10 @@ pub fn write_outputs(
         let fit = |k: Option<f64>| k.map(|k| std::f64::consts::FRAC_PI_4 + k * b.f_center);
         let _ = writeln!(
             s,
-            "{:e},{:e},{:e},{},{},{},{},{}",
-            b.f_lo,
-            b.f_hi,
-            b.f_center,
+            "{},{},{},{},{},{},{},{}",
+            Shortest(b.f_lo),
+            Shortest(b.f_hi),
+            Shortest(b.f_center),
             b.count,
             opt(b.mean_theta_rad),
             opt(fit(br.fit_k)),
@@ -147,7 +147,15 @@ pub fn write_outputs(
             .histogram_without_rattlers
             .get(z)
             .map_or((0, 0.0), |b| (b.count, b.fraction));
-        let _ = writeln!(s, "{z},{},{:e},{},{:e}", a.0, a.1, b.0, b.1);
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{}",
+            z,
+            a.0,
+            Shortest(a.1),
+            b.0,
+            Shortest(b.1)
+        );
     }
     put("coordination.csv", s)?;
 
@@ -162,9 +170,10 @@ pub fn write_outputs(
         let ids: Vec<String> = chain.grains.iter().map(|g| g.to_string()).collect();
         let _ = writeln!(
             s,
-            "{k},{},{:e},{}",
+            "{},{},{},{}",
+            k,
             chain.grains.len(),
-            chain.angle_to_gravity_deg,
+            Shortest(chain.angle_to_gravity_deg),
             ids.join(" ")
         );
     }
@@ -177,19 +186,19 @@ pub fn write_outputs(
         let t = &cell.sigma;
         let _ = writeln!(
             s,
-            "{},{},{:e},{:e},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
             cell.ix,
             cell.iy,
-            cell.x_m,
-            cell.y_m,
+            Shortest(cell.x_m),
+            Shortest(cell.y_m),
             cell.n_contacts,
-            cell.solid_fraction,
-            t.xx,
-            t.xy,
-            t.yx,
-            t.yy,
-            cell.pressure,
-            cell.deviatoric,
+            Shortest(cell.solid_fraction),
+            Shortest(t.xx),
+            Shortest(t.xy),
+            Shortest(t.yx),
+            Shortest(t.yy),
+            Shortest(cell.pressure),
+            Shortest(cell.deviatoric),
             cell.interior as u8
         );
     }
@@ -202,13 +211,17 @@ pub fn write_outputs(
         let [x, y] = cg.spec.center(ix, iy);
         let _ = writeln!(
             s,
-            "{ix},{iy},{x:e},{y:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-            t.xx,
-            t.xy,
-            t.yx,
-            t.yy,
-            t.pressure(),
-            t.deviatoric()
+            "{},{},{},{},{},{},{},{},{},{}",
+            ix,
+            iy,
+            Shortest(x),
+            Shortest(y),
+            Shortest(t.xx),
+            Shortest(t.xy),
+            Shortest(t.yx),
+            Shortest(t.yy),
+            Shortest(t.pressure()),
+            Shortest(t.deviatoric())
         );
     }
     put("stress_cg.csv", s)?;
@@ -224,13 +237,15 @@ pub fn write_outputs(
         let tf = crate::forces::angle_to_gravity(c.force());
         let _ = writeln!(
             s,
-            "{k},{},{j},{:e},{:e},{},{},{:e}",
+            "{},{},{},{},{},{},{},{}",
+            k,
             c.i,
-            fc.magnitude_n.get(k).copied().unwrap_or(f64::NAN),
-            fc.f.get(k).copied().unwrap_or(f64::NAN),
+            j,
+            Shortest(fc.magnitude_n.get(k).copied().unwrap_or(f64::NAN)),
+            Shortest(fc.f.get(k).copied().unwrap_or(f64::NAN)),
             opt(len),
             opt(tb),
-            tf
+            Shortest(tf)
         );
     }
     put("contacts_f.csv", s)?;

@@ -160,3 +160,108 @@ fn missing_width_and_missing_file() {
     let msg = read_run_dir(&dir).unwrap_err().to_string();
     assert!(msg.contains("contacts.csv"), "{msg}");
 }
+
+#[test]
+fn column_order_is_free() {
+    let dir = run_dir("io_order");
+    let before = read_run_dir(&dir).unwrap();
+    // reverse the columns of both files, header and records alike
+    for file in ["grains.csv", "contacts.csv"] {
+        edit(&dir, file, |t| {
+            t.lines()
+                .map(|l| l.split(',').rev().collect::<Vec<_>>().join(","))
+                .collect::<Vec<_>>()
+                .join("\n")
+                + "\n"
+        });
+    }
+    let after = read_run_dir(&dir).unwrap();
+    assert_eq!(after, before);
+}
+
+#[test]
+fn unknown_and_repeated_columns_are_named() {
+    let dir = run_dir("io_unknown");
+    edit(&dir, "grains.csv", |t| {
+        t.lines()
+            .enumerate()
+            .map(|(k, l)| format!("{l},{}", if k == 0 { "colour" } else { "1" }))
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
+    let err = read_run_dir(&dir).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        matches!(err, AnalysisError::UnknownColumn { line: 1, .. }),
+        "{err:?}"
+    );
+    assert!(
+        msg.contains("grains.csv:1:") && msg.contains("`colour`") && msg.contains("radius"),
+        "{msg}"
+    );
+    // names match without regard to case, so `FN` repeats `fn`
+    let dir = run_dir("io_twice");
+    edit(&dir, "contacts.csv", |t| {
+        t.lines()
+            .enumerate()
+            .map(|(k, l)| format!("{l},{}", if k == 0 { "FN" } else { "1" }))
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
+    let msg = read_run_dir(&dir).unwrap_err().to_string();
+    assert!(
+        msg.contains("contacts.csv:1:") && msg.contains("`FN`") && msg.contains("twice"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn blank_separated_sections_keep_the_file_lines() {
+    use forcechain_analysis::table::{Columns, Separator, Table};
+    const COLS: Columns = Columns {
+        required: &["id", "x"],
+        optional: &["vx"],
+        unused: &[],
+        others_allowed: true,
+    };
+    // a section whose header stands at line 9 of its file; runs of blanks separate fields
+    let text = "type x  id\n1   0.5 3 \n\n2 zz 4\n";
+    let p = Path::new("atoms.dump");
+    let mut t = Table::from_text(p, text, Separator::Whitespace, 9, COLS).unwrap();
+    let mut seen = Vec::new();
+    let err = t
+        .for_each(|r| {
+            assert_eq!(r.get("vx"), None);
+            seen.push((r.line(), r.int("id")?, r.f64("x")?));
+            Ok(())
+        })
+        .unwrap_err()
+        .to_string();
+    assert_eq!(seen, vec![(10, 3, 0.5)]);
+    assert!(
+        err.contains("atoms.dump:12:") && err.contains("`x`") && err.contains("zz"),
+        "{err}"
+    );
+}
+
+#[test]
+fn line_numbers_count_blank_lines_comments_and_crlf() {
+    let dir = run_dir("io_lines");
+    // a comment before the header, CRLF line ends, a blank line, a comment, then a bad `y`
+    edit(&dir, "grains.csv", |t| {
+        let mut lines: Vec<String> = t.lines().map(String::from).collect();
+        let mut f: Vec<String> = lines[3].split(',').map(String::from).collect();
+        f[2] = "bad".into();
+        lines[3] = f.join(",");
+        lines.insert(2, String::new());
+        lines.insert(3, "# a comment".into());
+        lines.insert(0, "# written by hand".into());
+        lines.join("\r\n") + "\r\n"
+    });
+    let msg = read_run_dir(&dir).unwrap_err().to_string();
+    // the bad record: line 4 of the original file, plus the three inserted lines above it
+    assert!(
+        msg.contains("grains.csv:7:") && msg.contains("`y`") && msg.contains("bad"),
+        "{msg}"
+    );
+}

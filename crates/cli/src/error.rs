@@ -92,6 +92,18 @@ impl CliError {
         }
     }
 
+    /// A table reader's error ([`forcechain_analysis::table`]): a file that cannot be read
+    /// stays a `Read` error (FileNotFoundError in Python), any other is bad input (exit 2)
+    /// with the reader's message (file, line, column, what was expected).
+    pub fn from_table(e: forcechain_analysis::AnalysisError) -> Self {
+        match e {
+            forcechain_analysis::AnalysisError::Io { file, source } => {
+                CliError::Read { path: file, source }
+            }
+            e => CliError::Analysis(e.to_string()),
+        }
+    }
+
     /// A `CliError::Write` for `path`.
     pub fn write(path: &std::path::Path, source: std::io::Error) -> Self {
         CliError::Write {

@@ -27,6 +27,9 @@
 //!   from interacting with each other.
 
 use crate::error::CliError;
+use forcechain_analysis::io::read_grains;
+use forcechain_analysis::number::Shortest;
+use forcechain_analysis::table::{self, Columns, Separator, Table};
 use forcechain_analysis::{Contact, Frame, Grain};
 use forcechain_core::contact::damping::{clamped_restitution_alpha, tsuji_alpha};
 use forcechain_core::{Body, Material, PairParams};
@@ -96,42 +99,19 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
     let floor = c["domain"]["floor"].as_str().unwrap_or("flat");
     let law = c["contact"]["tangential"].as_str().unwrap_or("?");
 
-    let grains_csv = run_dir.join("grains.csv");
-    let text = read(&grains_csv)?;
-    let mut rows = Vec::new();
-    for (n, line) in text.lines().enumerate().skip(1) {
-        let f: Vec<f64> = line
-            .split(',')
-            .map(|v| v.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|_| {
-                bad(
-                    &grains_csv,
-                    n + 1,
-                    "expected numbers id,x,y,vx,vy,omega,radius,mass".into(),
-                )
-            })?;
-        if f.len() != 8 {
-            return Err(bad(
-                &grains_csv,
-                n + 1,
-                format!("expected 8 fields, got {}", f.len()),
-            ));
-        }
-        rows.push(f);
-    }
+    let rows = read_grains(&run_dir.join("grains.csv")).map_err(CliError::from_table)?;
     let d_mean = if rows.is_empty() {
         2.5e-3
     } else {
-        2.0 * rows.iter().map(|r| r[6]).sum::<f64>() / rows.len() as f64
+        2.0 * rows.iter().map(|r| r.radius).sum::<f64>() / rows.len() as f64
     };
     let n_fixed = if floor == "rough" {
         ((width / d_mean).floor() as usize).max(1)
     } else {
         0
     };
-    let r_max = rows.iter().map(|r| r[6]).fold(0.0, f64::max);
-    let y_top = rows.iter().map(|r| r[2] + r[6]).fold(0.0, f64::max);
+    let r_max = rows.iter().map(|r| r.radius).fold(0.0, f64::max);
+    let y_top = rows.iter().map(|r| r.y + r.radius).fold(0.0, f64::max);
 
     std::fs::create_dir_all(out).map_err(|e| CliError::write(out, e))?;
     let mut data = String::new();
@@ -149,26 +129,35 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
     );
     let _ = writeln!(
         data,
-        "0 {width} xlo xhi\n0 {} ylo yhi\n{} {} zlo zhi\n",
-        2.0 * y_top + 10.0 * r_max,
-        -r_max,
-        r_max
+        "0 {} xlo xhi\n0 {} ylo yhi\n{} {} zlo zhi\n",
+        Shortest(width),
+        Shortest(2.0 * y_top + 10.0 * r_max),
+        Shortest(-r_max),
+        Shortest(r_max)
     );
     data.push_str("Atoms # sphere\n\n");
     for (k, r) in rows.iter().enumerate() {
         let ty = if k < n_fixed { 2 } else { 1 };
         let _ = writeln!(
             data,
-            "{} {ty} {} {rho} {} {} 0",
+            "{} {ty} {} {} {} {} 0",
             k + 1,
-            2.0 * r[6],
-            r[1],
-            r[2]
+            Shortest(2.0 * r.radius),
+            Shortest(rho),
+            Shortest(r.x),
+            Shortest(r.y)
         );
     }
     data.push_str("\nVelocities\n\n");
     for (k, r) in rows.iter().enumerate() {
-        let _ = writeln!(data, "{} {} {} 0 0 0 {}", k + 1, r[3], r[4], r[5]);
+        let _ = writeln!(
+            data,
+            "{} {} {} 0 0 0 {}",
+            k + 1,
+            Shortest(r.vx),
+            Shortest(r.vy),
+            Shortest(r.omega)
+        );
     }
     let p = out.join("pile.data");
     std::fs::write(&p, data).map_err(|e| CliError::write(&p, e))?;
@@ -213,6 +202,25 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
     let e_in = 2.0 * (1.0 - nu) * wp.e_star;
     let k_in = 8.0 * wp.g_star;
 
+    // every number of the script in the one form of all writers (shortest round trip)
+    let [rho, e_mod, nu, mu, xgt, g, dt, e, alpha_e, e_2022, e_new, e_in, k_in, floor_mu, skin] = [
+        rho,
+        e_mod,
+        nu,
+        mu,
+        xgt,
+        g,
+        dt,
+        e,
+        alpha_e,
+        e_2022,
+        e_new,
+        e_in,
+        k_in,
+        floor_mat.friction,
+        0.1 * d_mean,
+    ]
+    .map(Shortest);
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -249,15 +257,13 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
     if floor == "flat" {
         let _ = writeln!(
             s,
-            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential mindlin {k_in} {xgt} {} damping tsuji limit_damping yplane 0.0 NULL",
-            floor_mat.friction
+            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential mindlin {k_in} {xgt} {floor_mu} damping tsuji limit_damping yplane 0.0 NULL"
         );
     }
     let _ = writeln!(s, "fix grav mobile gravity {g} vector 0 -1 0\nfix integrate mobile nve/sphere\nfix flat all enforce2d");
     let _ = writeln!(
         s,
-        "timestep {dt}\nneighbor {} bin\nneigh_modify delay 0 every 1 check yes",
-        0.1 * d_mean
+        "timestep {dt}\nneighbor {skin} bin\nneigh_modify delay 0 every 1 check yes"
     );
     s.push_str(
         "compute ids all property/local patom1 patom2\ncompute pf all pair/local dist fx fy fz\n",
@@ -277,99 +283,91 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
     std::fs::write(&p, s).map_err(|e| CliError::write(&p, e))
 }
 
-/// Columns of a LAMMPS dump section, by name.
-fn columns(header: &str) -> Vec<String> {
-    header
-        .split_whitespace()
-        .skip(2)
-        .map(String::from)
-        .collect()
+/// The columns read from a `dump custom` of atoms; any others (`type`, ...) are ignored.
+const ATOM_COLUMNS: Columns = Columns {
+    required: &["id", "x", "y", "radius"],
+    optional: &["vx", "vy", "omegaz"],
+    unused: &[],
+    others_allowed: true,
+};
+
+/// The section of a dump whose header line starts with `item` (`ITEM: ATOMS`, `ITEM:
+/// ENTRIES`) as a table of blank-separated columns named by the rest of that line, read by
+/// the one table reader ([`Table`]); its line numbers are those of the file.
+fn section(
+    path: &Path,
+    lines: &[&str],
+    item: &str,
+    columns: Columns,
+) -> Result<Table, CliError> {
+    let at = lines
+        .iter()
+        .position(|l| l.starts_with(item))
+        .ok_or_else(|| bad(path, 1, format!("no {item}")))?;
+    let names = lines[at][item.len()..].trim();
+    let end = lines[at + 1..]
+        .iter()
+        .position(|l| l.starts_with("ITEM:"))
+        .map_or(lines.len(), |k| at + 1 + k);
+    let mut text = String::from(names);
+    for l in &lines[at + 1..end] {
+        text.push('\n');
+        text.push_str(l);
+    }
+    Table::from_text(path, &text, Separator::Whitespace, at as u64 + 1, columns)
+        .map_err(CliError::from_table)
 }
 
-/// Reads a LAMMPS `dump custom` of atoms (`id x y radius`, optionally `vx vy omegaz`)
-/// and a `dump local` of pairs — columns `patom1 patom2 fx fy [fz]` or
-/// `patom1 patom2 dist fx fy fz` (as `export-lammps` writes), fx fy being the force
-/// on the first atom from the second (compute pair/local) — into a frame. The
-/// box's x extent is the periodic width. Floor contacts (fix wall/gran) are not
-/// in a pair dump.
-pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
-    let text = read(atoms)?;
-    let lines: Vec<&str> = text.lines().collect();
+/// The box's x bounds (lo, width) from `ITEM: BOX BOUNDS`.
+fn x_bounds(path: &Path, lines: &[&str]) -> Result<(f64, f64), CliError> {
     let find = |p: &str| lines.iter().position(|l| l.starts_with(p));
     let bounds =
-        find("ITEM: BOX BOUNDS").ok_or_else(|| bad(atoms, 1, "no ITEM: BOX BOUNDS".into()))?;
+        find("ITEM: BOX BOUNDS").ok_or_else(|| bad(path, 1, "no ITEM: BOX BOUNDS".into()))?;
     let xline = lines
         .get(bounds + 1)
-        .ok_or_else(|| bad(atoms, bounds + 2, "missing x bounds".into()))?;
+        .ok_or_else(|| bad(path, bounds + 2, "missing x bounds".into()))?;
     let xb: Vec<f64> = xline
         .split_whitespace()
         .filter_map(|v| v.parse().ok())
         .collect();
-    let ordered = xb.len() >= 2 && xb[1] > xb[0];
-    if !ordered {
-        return Err(bad(atoms, bounds + 2, format!("bad x bounds \"{xline}\"")));
+    if !(xb.len() >= 2 && xb[1] > xb[0] && (xb[1] - xb[0]).is_finite()) {
+        return Err(bad(
+            path,
+            bounds + 2,
+            format!("bad x bounds \"{xline}\": expected two numbers xlo < xhi"),
+        ));
     }
-    let (x0, width) = (xb[0], xb[1] - xb[0]);
-    let at = find("ITEM: ATOMS").ok_or_else(|| bad(atoms, 1, "no ITEM: ATOMS".into()))?;
-    let cols = columns(lines[at]);
-    let col = |n: &str| cols.iter().position(|c| c == n);
-    let (ci, cx, cy, cr) = match (col("id"), col("x"), col("y"), col("radius")) {
-        (Some(a), Some(b), Some(c), Some(d)) => (a, b, c, d),
-        _ => {
-            return Err(bad(
-                atoms,
-                at + 1,
-                format!("need columns id x y radius, got {cols:?}"),
-            ))
-        }
-    };
-    let (cvx, cvy, cw) = (col("vx"), col("vy"), col("omegaz"));
+    Ok((xb[0], xb[1] - xb[0]))
+}
+
+/// The grains of a `dump custom` of atoms, in the order of their ids, and the periodic width.
+fn read_atoms(atoms: &Path) -> Result<(Vec<Grain>, Vec<i64>, f64), CliError> {
+    let text = read(atoms)?;
+    let lines: Vec<&str> = text.lines().collect();
+    let (x0, width) = x_bounds(atoms, &lines)?;
+    let mut t = section(atoms, &lines, "ITEM: ATOMS", ATOM_COLUMNS)?;
     let mut by_id: Vec<(i64, Grain)> = Vec::new();
-    for (n, l) in lines.iter().enumerate().skip(at + 1) {
-        if l.starts_with("ITEM:") {
-            break;
-        }
-        let f: Vec<&str> = l.split_whitespace().collect();
-        if f.len() != cols.len() {
-            return Err(bad(
-                atoms,
-                n + 1,
-                format!("expected {} fields, got {}", cols.len(), f.len()),
-            ));
-        }
-        let v = |k: usize| {
-            f[k].parse::<f64>().map_err(|_| {
-                bad(
-                    atoms,
-                    n + 1,
-                    format!("column {}: not a number: {}", cols[k], f[k]),
-                )
-            })
-        };
-        let o = |k: Option<usize>| k.map(v).transpose().map(|x| x.unwrap_or(0.0));
-        let id = f[ci]
-            .parse::<i64>()
-            .map_err(|_| bad(atoms, n + 1, format!("bad id {}", f[ci])))?;
-        let r = v(cr)?;
-        let x = v(cx)? - x0;
+    t.for_each(|r| {
+        let x = r.f64("x")? - x0;
         by_id.push((
-            id,
+            r.int("id")?,
             Grain {
                 id: 0,
                 x: x - width * (x / width).floor(),
-                y: v(cy)?,
-                vx: o(cvx)?,
-                vy: o(cvy)?,
-                omega: o(cw)?,
-                radius: r,
+                y: r.f64("y")?,
+                vx: r.parse_or("vx", 0.0, table::finite)?,
+                vy: r.parse_or("vy", 0.0, table::finite)?,
+                omega: r.parse_or("omegaz", 0.0, table::finite)?,
+                radius: r.f64("radius")?,
                 mass: 0.0,
             },
         ));
-    }
+        Ok(())
+    })
+    .map_err(CliError::from_table)?;
     by_id.sort_by_key(|g| g.0);
-    let index: std::collections::BTreeMap<i64, usize> =
-        by_id.iter().enumerate().map(|(k, g)| (g.0, k)).collect();
-    let grains: Vec<Grain> = by_id
+    let ids = by_id.iter().map(|g| g.0).collect();
+    let grains = by_id
         .into_iter()
         .enumerate()
         .map(|(k, (_, mut g))| {
@@ -377,48 +375,78 @@ pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
             g
         })
         .collect();
+    Ok((grains, ids, width))
+}
 
+/// One line of a `dump local` of pairs.
+struct PairForce {
+    /// The line in the file.
+    line: u64,
+    /// The two atom ids.
+    ids: (i64, i64),
+    /// fx, fy: the force on the first atom from the second (N).
+    force: (f64, f64),
+}
+
+/// The pairs of a `dump local`.
+fn read_pairs(pairs: &Path) -> Result<Vec<PairForce>, CliError> {
     let text = read(pairs)?;
     let lines: Vec<&str> = text.lines().collect();
-    let en = lines
-        .iter()
-        .position(|l| l.starts_with("ITEM: ENTRIES"))
-        .ok_or_else(|| bad(pairs, 1, "no ITEM: ENTRIES".into()))?;
-    let cols = columns(lines[en]);
-    // two atom ids, then fx fy [fz] — or dist fx fy fz, as `export-lammps` writes
-    let fcol = match cols.len() {
+    let mut t = section(pairs, &lines, "ITEM: ENTRIES", Columns::ANY)?;
+    // two atom ids, then fx fy [fz] — or dist fx fy fz, as `export-lammps` writes; the
+    // columns are named after computes (c_pf[1], ...), so they are read by position
+    let fcol = match t.header().len() {
         4 | 5 => 2,
         6 => 3,
         _ => {
             return Err(bad(
                 pairs,
-                en + 1,
-                format!("expected columns `patom1 patom2 [dist] fx fy [fz]`, got {cols:?}"),
+                lines
+                    .iter()
+                    .position(|l| l.starts_with("ITEM: ENTRIES"))
+                    .map_or(1, |k| k + 1),
+                format!(
+                    "expected columns `patom1 patom2 [dist] fx fy [fz]`, got {:?}",
+                    t.header()
+                ),
             ))
         }
     };
+    let mut out = Vec::new();
+    t.for_each(|r| {
+        let field = |k: usize, parse: fn(&str) -> Result<f64, String>| {
+            parse(r.at(k).unwrap_or("")).map_err(|m| r.err_at(k, m))
+        };
+        let id = |k: usize| table::integer(r.at(k).unwrap_or("")).map_err(|m| r.err_at(k, m));
+        out.push(PairForce {
+            line: r.line(),
+            ids: (id(0)?, id(1)?),
+            force: (field(fcol, table::finite)?, field(fcol + 1, table::finite)?),
+        });
+        Ok(())
+    })
+    .map_err(CliError::from_table)?;
+    Ok(out)
+}
+
+/// Reads a LAMMPS `dump custom` of atoms (`id x y radius`, optionally `vx vy omegaz`)
+/// and a `dump local` of pairs — columns `patom1 patom2 fx fy [fz]` or
+/// `patom1 patom2 dist fx fy fz` (as `export-lammps` writes), fx fy being the force
+/// on the first atom from the second (compute pair/local) — into a frame. The
+/// box's x extent is the periodic width. Floor contacts (fix wall/gran) are not
+/// in a pair dump. Both sections are read by the one table reader ([`Table`]): atom
+/// columns by name in any order, errors naming file, line and column.
+pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
+    let (grains, ids, width) = read_atoms(atoms)?;
+    let index: std::collections::BTreeMap<i64, usize> =
+        ids.iter().enumerate().map(|(k, &id)| (id, k)).collect();
     let mut contacts = Vec::new();
-    for (n, l) in lines.iter().enumerate().skip(en + 1) {
-        if l.starts_with("ITEM:") {
-            break;
-        }
-        let f: Vec<f64> = l
-            .split_whitespace()
-            .map(|v| v.parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|_| bad(pairs, n + 1, "expected numbers".into()))?;
-        if f.len() != cols.len() {
-            return Err(bad(
-                pairs,
-                n + 1,
-                format!("expected {} fields, got {}", cols.len(), f.len()),
-            ));
-        }
-        let (a, b) = (f[0] as i64, f[1] as i64);
+    for p in read_pairs(pairs)? {
+        let (a, b) = p.ids;
         let (Some(&i), Some(&j)) = (index.get(&a), index.get(&b)) else {
             return Err(bad(
                 pairs,
-                n + 1,
+                p.line as usize,
                 format!("atom id {a} or {b} not in {}", atoms.display()),
             ));
         };
@@ -436,7 +464,7 @@ pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
         }
         let (nx, ny) = (dx / r, dy / r);
         // pair/local fx, fy: force on the first atom; the force on j from i is its opposite
-        let (fx, fy) = (-f[fcol], -f[fcol + 1]);
+        let (fx, fy) = (-p.force.0, -p.force.1);
         let overlap = gi.radius + gj.radius - r;
         let li = gi.radius - 0.5 * overlap;
         contacts.push(Contact {

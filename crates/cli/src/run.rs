@@ -5,6 +5,7 @@ use crate::checkpoint::{self, Payload};
 use crate::config::RunSpec;
 use crate::error::CliError;
 use crate::output::{csv, vtp};
+use forcechain_analysis::number::Shortest;
 use forcechain_core::contact::damping::{clamped_restitution_alpha, NormalDamping};
 use forcechain_core::contact::tangential::LinearStiffness;
 use forcechain_core::protocol::{Phase, PhaseRecord, Runner, Verdict};
@@ -374,16 +375,26 @@ impl Trace {
         for c in w.contact_rows() {
             writeln!(
                 self.contacts,
-                "{t},{},{},{},{},{}",
-                c.i, c.j, c.overlap, c.fn_, c.ft
+                "{},{},{},{},{},{}",
+                Shortest(t),
+                c.i,
+                c.j,
+                Shortest(c.overlap),
+                Shortest(c.fn_),
+                Shortest(c.ft)
             )?;
         }
         let p = &w.particles;
         for i in 0..p.len() {
             writeln!(
                 self.grains,
-                "{t},{i},{},{},{},{},{}",
-                p.x[i], p.y[i], p.vx[i], p.vy[i], p.omega[i]
+                "{},{i},{},{},{},{},{}",
+                Shortest(t),
+                Shortest(p.x[i]),
+                Shortest(p.y[i]),
+                Shortest(p.vx[i]),
+                Shortest(p.vy[i]),
+                Shortest(p.omega[i])
             )?;
         }
         Ok(())

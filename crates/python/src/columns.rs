@@ -7,6 +7,8 @@
 
 use crate::errors;
 use forcechain::error::CliError;
+use forcechain_analysis::io::{CONTACT_COLUMNS, GRAIN_COLUMNS};
+use forcechain_analysis::table::{self, Columns, Table};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -37,72 +39,38 @@ impl Column {
 
     /// Appends `text`, or says what was expected.
     fn push(&mut self, text: &str) -> Result<(), String> {
-        let t = text.trim();
         match self {
-            Column::Float(v) if t.is_empty() => v.push(f64::NAN),
-            Column::Float(v) => v.push(
-                t.parse()
-                    .map_err(|_| format!("expected a number, got {t:?}"))?,
-            ),
-            Column::Int(v) => v.push(
-                t.parse()
-                    .map_err(|_| format!("expected an integer, got {t:?}"))?,
-            ),
-            Column::Bool(v) => v.push(match t {
-                "0" | "false" => false,
-                "1" | "true" => true,
-                _ => return Err(format!("expected 0 or 1, got {t:?}")),
-            }),
+            Column::Float(v) if text.is_empty() => v.push(f64::NAN),
+            Column::Float(v) => v.push(table::number(text)?),
+            Column::Int(v) => v.push(table::integer(text)?),
+            Column::Bool(v) => v.push(table::boolean(text)?),
         }
         Ok(())
     }
 }
 
-/// The error for line `line` of `path`, in the command line's `FILE:LINE: message` form.
-fn data_error(path: &Path, line: usize, message: String) -> CliError {
-    CliError::Data {
-        path: path.to_path_buf(),
-        line,
-        message,
-    }
-}
-
-/// Parses the CSV file `path` (header line, then one record per line) into named columns.
-fn parse(path: &Path) -> Result<Vec<(String, Column)>, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .from_reader(text.as_bytes());
-    let headers = reader
-        .headers()
-        .map_err(|e| data_error(path, 1, format!("malformed header: {e}")))?
-        .clone();
-    if headers.is_empty() || headers.iter().all(|h| h.trim().is_empty()) {
-        return Err(data_error(path, 1, "empty file, expected a header".into()));
-    }
-    let mut cols: Vec<(String, Column)> = headers
+/// Parses the CSV file `path` into named columns with the analysis' table reader (the one
+/// reader of every table): with `columns`, the header must be exactly those (in any order).
+fn parse(path: &Path, columns: Columns) -> Result<Vec<(String, Column)>, CliError> {
+    let mut t = Table::open(path, columns).map_err(CliError::from_table)?;
+    let mut cols: Vec<(String, Column)> = t
+        .header()
         .iter()
-        .map(|h| (h.trim().to_string(), Column::for_name(h.trim())))
+        .map(|h| (h.clone(), Column::for_name(h)))
         .collect();
-    for (k, rec) in reader.records().enumerate() {
-        let line = k + 2;
-        let rec = rec.map_err(|e| data_error(path, line, format!("malformed record: {e}")))?;
-        for ((name, col), field) in cols.iter_mut().zip(rec.iter()) {
-            col.push(field)
-                .map_err(|m| data_error(path, line, format!("column `{name}`: {m}")))?;
+    t.for_each(|r| {
+        for (k, (name, col)) in cols.iter_mut().enumerate() {
+            col.push(r.at(k).unwrap_or(""))
+                .map_err(|m| r.err(name, m))?;
         }
-    }
+        Ok(())
+    })
+    .map_err(CliError::from_table)?;
     Ok(cols)
 }
 
-/// Reads a CSV file of a run directory (grains.csv, contacts.csv, the trace files, the
-/// analysis' CSVs) into a dict of numpy arrays, one per column, in the file's column order.
-#[pyfunction]
-pub fn read_csv<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
-    let cols = py.detach(|| parse(&path)).map_err(errors::cli)?;
+/// The columns as a dict of numpy arrays, in the file's order.
+fn to_dict(py: Python<'_>, cols: Vec<(String, Column)>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     for (name, col) in cols {
         match col {
@@ -112,4 +80,36 @@ pub fn read_csv<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
         }
     }
     Ok(d)
+}
+
+/// Reads a CSV file of a run directory (grains.csv, contacts.csv, the trace files, the
+/// analysis' CSVs) into a dict of numpy arrays, one per column, in the file's column order.
+#[pyfunction]
+pub fn read_csv<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDict>> {
+    let cols = py
+        .detach(|| parse(&path, Columns::ANY))
+        .map_err(errors::cli)?;
+    to_dict(py, cols)
+}
+
+/// Reads grains.csv (`kind = "grains"`) or contacts.csv (`"contacts"`) of a run directory,
+/// whose header must hold the contract's columns (in any order): a missing or unknown
+/// column raises ValueError naming the file and the column.
+#[pyfunction]
+pub fn read_run_csv<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    kind: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let columns = match kind {
+        "grains" => GRAIN_COLUMNS,
+        "contacts" => CONTACT_COLUMNS,
+        _ => {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "kind must be \"grains\" or \"contacts\", got {kind:?}"
+            )))
+        }
+    };
+    let cols = py.detach(|| parse(&path, columns)).map_err(errors::cli)?;
+    to_dict(py, cols)
 }

@@ -6,6 +6,7 @@ pub mod protocol;
 pub mod raw;
 
 use crate::error::CliError;
+use forcechain_analysis::table::{self, Columns, Table};
 use forcechain_core::{deposit, GrainInit, Material};
 pub use protocol::{DepositSpec, SettleSpec};
 use raw::RawConfig;
@@ -562,74 +563,41 @@ fn resolve(config: &Path, file: &str) -> PathBuf {
     }
 }
 
-/// Reads explicit grains from a CSV with a header naming at least `x,y,radius`
-/// (optionally `vx,vy,omega,fixed`; other columns, such as `id` or `mass`, are ignored).
+/// The columns of a `[grains] file`: `x,y,radius`, optionally `vx,vy,omega` (0 when absent)
+/// and `fixed` (0/1, false when absent), in any order; `id` and `mass` are accepted and not
+/// read, so that a run's grains.csv can start another run (the mass follows from the
+/// density). Any other column is an error naming it.
+pub const GRAIN_FILE_COLUMNS: Columns = Columns {
+    required: &["x", "y", "radius"],
+    optional: &["vx", "vy", "omega", "fixed"],
+    unused: &["id", "mass"],
+    others_allowed: false,
+};
+
+/// Reads explicit grains from a CSV file with the columns [`GRAIN_FILE_COLUMNS`], through the
+/// analysis' table reader (the one reader of grains.csv).
 pub fn read_grain_csv(path: &Path) -> Result<Vec<GrainInit>, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let bad = |line: usize, message: String| CliError::Data {
-        path: path.to_path_buf(),
-        line,
-        message,
-    };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines
-        .next()
-        .ok_or_else(|| bad(1, "empty file, expected a header".into()))?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    let col = |name: &str| cols.iter().position(|c| *c == name);
-    let (ix, iy, ir) = match (col("x"), col("y"), col("radius")) {
-        (Some(a), Some(b), Some(c)) => (a, b, c),
-        _ => {
-            return Err(bad(
-                1,
-                format!("header must name x, y and radius, got \"{header}\""),
-            ))
-        }
-    };
-    let (ivx, ivy, iw, ifx) = (col("vx"), col("vy"), col("omega"), col("fixed"));
+    let mut t = Table::open(path, GRAIN_FILE_COLUMNS).map_err(CliError::from_table)?;
     let mut out = Vec::new();
-    for (n, line) in lines {
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
-        if f.len() != cols.len() {
-            return Err(bad(
-                n + 1,
-                format!("expected {} fields, got {}", cols.len(), f.len()),
-            ));
-        }
-        let num = |k: usize| -> Result<f64, CliError> {
-            f[k].parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    bad(
-                        n + 1,
-                        format!("column {}: expected a number, got \"{}\"", cols[k], f[k]),
-                    )
-                })
-        };
-        let opt = |k: Option<usize>| k.map(num).transpose().map(|v| v.unwrap_or(0.0));
-        let radius = num(ir)?;
+    t.for_each(|r| {
+        let radius = r.f64("radius")?;
         if radius <= 0.0 {
-            return Err(bad(
-                n + 1,
-                format!("column radius: expected a positive number, got {radius}"),
+            return Err(r.err(
+                "radius",
+                format!("expected a positive number, found {radius}"),
             ));
         }
         out.push(GrainInit {
-            x: num(ix)?,
-            y: num(iy)?,
-            vx: opt(ivx)?,
-            vy: opt(ivy)?,
-            omega: opt(iw)?,
+            x: r.f64("x")?,
+            y: r.f64("y")?,
+            vx: r.parse_or("vx", 0.0, table::finite)?,
+            vy: r.parse_or("vy", 0.0, table::finite)?,
+            omega: r.parse_or("omega", 0.0, table::finite)?,
             radius,
-            fixed: ifx.map(|k| matches!(f[k], "1" | "true")).unwrap_or(false),
+            fixed: r.parse_or("fixed", false, table::boolean)?,
         });
-    }
+        Ok(())
+    })
+    .map_err(CliError::from_table)?;
     Ok(out)
 }

@@ -1,10 +1,13 @@
-//! CSV frames. Numbers are written in Rust's shortest round-trip form, so a
-//! value read back is bit-identical to the one written.
+//! CSV frames. Numbers are written by [`Shortest`] (the shortest round-trip form, with an
+//! exponent when that is shorter), so a value read back is bit-identical to the one written;
+//! the columns are those the analysis reads ([`forcechain_analysis::io::GRAIN_COLUMNS`],
+//! [`forcechain_analysis::io::CONTACT_COLUMNS`]).
 //!
 //! * grains.csv: `id,x,y,vx,vy,omega,radius,mass` (SI)
 //! * contacts.csv: `i,j,fn,ft,nx,ny,cx,cy,overlap,sliding`; n from i to j,
 //!   t = (−n_y, n_x), force on j from i = fn·n + ft·t, j = −1 for the floor.
 
+use forcechain_analysis::number::Shortest;
 use forcechain_core::snapshot::{ContactRow, GrainRow};
 use std::io::Write;
 
@@ -20,7 +23,14 @@ pub fn write_grains(w: &mut impl Write, rows: &[GrainRow]) -> std::io::Result<()
         writeln!(
             w,
             "{},{},{},{},{},{},{},{}",
-            g.id, g.x, g.y, g.vx, g.vy, g.omega, g.radius, g.mass
+            g.id,
+            Shortest(g.x),
+            Shortest(g.y),
+            Shortest(g.vx),
+            Shortest(g.vy),
+            Shortest(g.omega),
+            Shortest(g.radius),
+            Shortest(g.mass)
         )?;
     }
     Ok(())
@@ -33,8 +43,29 @@ pub fn write_contacts(w: &mut impl Write, rows: &[ContactRow]) -> std::io::Resul
         writeln!(
             w,
             "{},{},{},{},{},{},{},{},{},{}",
-            c.i, c.j, c.fn_, c.ft, c.nx, c.ny, c.cx, c.cy, c.overlap, c.sliding as u8
+            c.i,
+            c.j,
+            Shortest(c.fn_),
+            Shortest(c.ft),
+            Shortest(c.nx),
+            Shortest(c.ny),
+            Shortest(c.cx),
+            Shortest(c.cy),
+            Shortest(c.overlap),
+            c.sliding as u8
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use forcechain_analysis::io::{CONTACT_COLUMNS, GRAIN_COLUMNS};
+
+    #[test]
+    fn headers_are_the_columns_the_analysis_reads() {
+        assert_eq!(GRAINS_HEADER, GRAIN_COLUMNS.required.join(","));
+        assert_eq!(CONTACTS_HEADER, CONTACT_COLUMNS.required.join(","));
+    }
 }

@@ -1,4 +1,5 @@
-//! VTK XML PolyData (ASCII) that ParaView opens directly.
+//! VTK XML PolyData (ASCII) that ParaView opens directly; numbers as [`Shortest`] writes
+//! them (VTK's ASCII reader parses exponents).
 //!
 //! * grains.vtp: one vertex per grain with point data `radius`, `id`,
 //!   `velocity` (3 components), `omega`, `mass`. Use ParaView's Glyph filter
@@ -7,6 +8,7 @@
 //!   image of j, so lines never span the periodic box; to the contact point
 //!   for the floor), cell data `fn`, `ft`, `force` (= |F|) and `sliding`.
 
+use forcechain_analysis::number::Shortest;
 use forcechain_core::snapshot::{ContactRow, GrainRow};
 use std::fmt::Write as _;
 
@@ -16,7 +18,7 @@ fn data_array(out: &mut String, name: &str, comps: usize, values: impl Iterator<
         "<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"{comps}\" format=\"ascii\">"
     );
     for v in values {
-        let _ = write!(out, "{v} ");
+        let _ = write!(out, "{} ", Shortest(v));
     }
     out.push_str("</DataArray>\n");
 }

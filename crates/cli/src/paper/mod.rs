@@ -18,6 +18,7 @@ use crate::checkpoint;
 use crate::config::{RunSpec, DEFAULT_TOML};
 use crate::error::CliError;
 use crate::run::{run, ProgressHook, RunOptions, RunProgress};
+use forcechain_analysis::number::shortest;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use serde_json::Value;
@@ -457,10 +458,10 @@ fn summary_csv(entries: &[RunEntry]) -> String {
         csv.push_str(n.key);
     }
     csv.push('\n');
-    let f = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    let f = |v: Option<f64>| v.map(shortest).unwrap_or_default();
     for e in entries {
         let mut row = vec![
-            e.mu.to_string(),
+            shortest(e.mu),
             e.seed.to_string(),
             e.run["static_reached"].to_string(),
         ];

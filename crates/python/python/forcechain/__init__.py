@@ -109,8 +109,12 @@ class Run:
 
     def __init__(self, dir: PathLike):
         self.dir = Path(dir)
-        self.grains: Dict[str, np.ndarray] = read_csv(self.dir / "grains.csv")
-        self.contacts: Dict[str, np.ndarray] = read_csv(self.dir / "contacts.csv")
+        self.grains: Dict[str, np.ndarray] = _native.read_run_csv(
+            os.fspath(self.dir / "grains.csv"), "grains"
+        )
+        self.contacts: Dict[str, np.ndarray] = _native.read_run_csv(
+            os.fspath(self.dir / "contacts.csv"), "contacts"
+        )
         with open(self.dir / "run.json", encoding="utf-8") as f:
             self.record: Dict[str, Any] = json.load(f)
 
@@ -136,7 +140,8 @@ class Run:
 
 def load(dir: PathLike) -> Run:
     """The run directory ``dir`` (grains.csv, contacts.csv, run.json) as a :class:`Run`.
-    A missing file raises FileNotFoundError, a bad line ValueError naming file and line."""
+    A missing file raises FileNotFoundError; a bad line, or a missing or unknown column of
+    grains.csv / contacts.csv (column order is free), ValueError naming file, line and column."""
     return Run(dir)
 
 
