@@ -294,12 +294,7 @@ const ATOM_COLUMNS: Columns = Columns {
 /// The section of a dump whose header line starts with `item` (`ITEM: ATOMS`, `ITEM:
 /// ENTRIES`) as a table of blank-separated columns named by the rest of that line, read by
 /// the one table reader ([`Table`]); its line numbers are those of the file.
-fn section(
-    path: &Path,
-    lines: &[&str],
-    item: &str,
-    columns: Columns,
-) -> Result<Table, CliError> {
+fn section(path: &Path, lines: &[&str], item: &str, columns: Columns) -> Result<Table, CliError> {
     let at = lines
         .iter()
         .position(|l| l.starts_with(item))

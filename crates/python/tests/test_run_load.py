@@ -3,6 +3,7 @@ bad input raises ValueError with the command line's message."""
 
 import csv
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -119,3 +120,49 @@ def test_other_bad_inputs(tmp_path):
         forcechain.read_csv(tmp_path / "grains.csv")
     with pytest.raises(TypeError):
         forcechain.run(42, tmp_path / "o")
+
+
+def _write_columns(src, dst, order):
+    """The CSV file `src` with its columns (header and records) in the order `order`."""
+    with open(src, newline="") as f:
+        rows = list(csv.reader(f))
+    with open(dst, "w", newline="") as f:
+        csv.writer(f, lineterminator="\n").writerows([[r[k] for k in order] for r in rows])
+
+
+def test_load_reads_columns_by_name_and_names_bad_ones(pile, tmp_path):
+    """Column order is free (the contract); a missing or unknown column is a ValueError
+    naming the file and the column, as the command line's exit-2 message does."""
+    _, run = pile
+    d = tmp_path / "shuffled"
+    d.mkdir()
+    shutil.copy(run.dir / "run.json", d / "run.json")
+    _write_columns(run.dir / "grains.csv", d / "grains.csv", [7, 6, 5, 4, 3, 2, 1, 0])
+    _write_columns(run.dir / "contacts.csv", d / "contacts.csv", [9, 0, 8, 1, 7, 2, 6, 3, 5, 4])
+    again = forcechain.load(d)
+    for a, b in [(again.grains, run.grains), (again.contacts, run.contacts)]:
+        assert set(a) == set(b)
+        for k in b:
+            assert np.array_equal(a[k], b[k]), k
+    text = (d / "grains.csv").read_text()
+    (d / "grains.csv").write_text(text.replace("radius", "radius_m", 1))
+    with pytest.raises(ValueError, match=r"grains.csv:1: missing column `radius`"):
+        forcechain.load(d)
+    lines = text.splitlines()
+    (d / "grains.csv").write_text("\n".join([lines[0] + ",colour"] + [l + ",1" for l in lines[1:]]) + "\n")
+    with pytest.raises(ValueError, match=r"grains.csv:1: unknown column `colour`"):
+        forcechain.load(d)
+
+
+def test_grain_file_errors_raise_value_error_with_the_cli_message(tmp_path):
+    cfg = tiny_config()
+    del cfg["grains"]["count"]
+    (tmp_path / "g.csv").write_text("x,y,radius,omega_z\n0.01,0.01,0.001,0\n")
+    cfg["grains"]["file"] = str(tmp_path / "g.csv")
+    toml_path = tmp_path / "g.toml"
+    toml_path.write_text(to_toml(cfg))
+    r = cli("run", toml_path, "-o", tmp_path / "o", check=False)
+    assert r.returncode == 2
+    with pytest.raises(ValueError, match=r"g.csv:1: unknown column `omega_z`") as e:
+        forcechain.run(cfg, tmp_path / "o")
+    assert "error: " + str(e.value) == r.stderr.strip()
