@@ -376,7 +376,7 @@ impl Row<'_> {
     pub fn parse<T>(
         &self,
         name: &str,
-        parse: impl Fn(&str) -> Result<T, String>,
+        parse: impl FnOnce(&str) -> Result<T, String>,
     ) -> Result<T, AnalysisError> {
         let s = self
             .get(name)
@@ -384,12 +384,21 @@ impl Row<'_> {
         parse(s).map_err(|m| self.err(name, m))
     }
 
+    /// The field at position `k`, parsed by `parse` (for tables read by position).
+    pub fn parse_at<T>(
+        &self,
+        k: usize,
+        parse: impl FnOnce(&str) -> Result<T, String>,
+    ) -> Result<T, AnalysisError> {
+        parse(self.at(k).unwrap_or("")).map_err(|m| self.err_at(k, m))
+    }
+
     /// Like [`Row::parse`], or `default` when the header lacks the optional column `name`.
     pub fn parse_or<T>(
         &self,
         name: &str,
         default: T,
-        parse: impl Fn(&str) -> Result<T, String>,
+        parse: impl FnOnce(&str) -> Result<T, String>,
     ) -> Result<T, AnalysisError> {
         match self.get(name) {
             Some(s) => parse(s).map_err(|m| self.err(name, m)),

@@ -293,8 +293,14 @@ const ATOM_COLUMNS: Columns = Columns {
 
 /// The section of a dump whose header line starts with `item` (`ITEM: ATOMS`, `ITEM:
 /// ENTRIES`) as a table of blank-separated columns named by the rest of that line, read by
-/// the one table reader ([`Table`]); its line numbers are those of the file.
-fn section(path: &Path, lines: &[&str], item: &str, columns: Columns) -> Result<Table, CliError> {
+/// the one table reader ([`Table`]); its line numbers are those of the file. Also returns
+/// the header's line.
+fn section(
+    path: &Path,
+    lines: &[&str],
+    item: &str,
+    columns: Columns,
+) -> Result<(Table, usize), CliError> {
     let at = lines
         .iter()
         .position(|l| l.starts_with(item))
@@ -309,8 +315,9 @@ fn section(path: &Path, lines: &[&str], item: &str, columns: Columns) -> Result<
         text.push('\n');
         text.push_str(l);
     }
-    Table::from_text(path, &text, Separator::Whitespace, at as u64 + 1, columns)
-        .map_err(CliError::from_table)
+    let table = Table::from_text(path, &text, Separator::Whitespace, at as u64 + 1, columns)
+        .map_err(CliError::from_table)?;
+    Ok((table, at + 1))
 }
 
 /// The box's x bounds (lo, width) from `ITEM: BOX BOUNDS`.
@@ -340,7 +347,7 @@ fn read_atoms(atoms: &Path) -> Result<(Vec<Grain>, Vec<i64>, f64), CliError> {
     let text = read(atoms)?;
     let lines: Vec<&str> = text.lines().collect();
     let (x0, width) = x_bounds(atoms, &lines)?;
-    let mut t = section(atoms, &lines, "ITEM: ATOMS", ATOM_COLUMNS)?;
+    let (mut t, _) = section(atoms, &lines, "ITEM: ATOMS", ATOM_COLUMNS)?;
     let mut by_id: Vec<(i64, Grain)> = Vec::new();
     t.for_each(|r| {
         let x = r.f64("x")? - x0;
@@ -387,7 +394,7 @@ struct PairForce {
 fn read_pairs(pairs: &Path) -> Result<Vec<PairForce>, CliError> {
     let text = read(pairs)?;
     let lines: Vec<&str> = text.lines().collect();
-    let mut t = section(pairs, &lines, "ITEM: ENTRIES", Columns::ANY)?;
+    let (mut t, header_line) = section(pairs, &lines, "ITEM: ENTRIES", Columns::ANY)?;
     // two atom ids, then fx fy [fz] — or dist fx fy fz, as `export-lammps` writes; the
     // columns are named after computes (c_pf[1], ...), so they are read by position
     let fcol = match t.header().len() {
@@ -396,10 +403,7 @@ fn read_pairs(pairs: &Path) -> Result<Vec<PairForce>, CliError> {
         _ => {
             return Err(bad(
                 pairs,
-                lines
-                    .iter()
-                    .position(|l| l.starts_with("ITEM: ENTRIES"))
-                    .map_or(1, |k| k + 1),
+                header_line,
                 format!(
                     "expected columns `patom1 patom2 [dist] fx fy [fz]`, got {:?}",
                     t.header()
@@ -409,14 +413,16 @@ fn read_pairs(pairs: &Path) -> Result<Vec<PairForce>, CliError> {
     };
     let mut out = Vec::new();
     t.for_each(|r| {
-        let field = |k: usize, parse: fn(&str) -> Result<f64, String>| {
-            parse(r.at(k).unwrap_or("")).map_err(|m| r.err_at(k, m))
-        };
-        let id = |k: usize| table::integer(r.at(k).unwrap_or("")).map_err(|m| r.err_at(k, m));
         out.push(PairForce {
             line: r.line(),
-            ids: (id(0)?, id(1)?),
-            force: (field(fcol, table::finite)?, field(fcol + 1, table::finite)?),
+            ids: (
+                r.parse_at(0, table::integer)?,
+                r.parse_at(1, table::integer)?,
+            ),
+            force: (
+                r.parse_at(fcol, table::finite)?,
+                r.parse_at(fcol + 1, table::finite)?,
+            ),
         });
         Ok(())
     })

@@ -59,9 +59,8 @@ fn parse(path: &Path, columns: Columns) -> Result<Vec<(String, Column)>, CliErro
         .map(|h| (h.clone(), Column::for_name(h)))
         .collect();
     t.for_each(|r| {
-        for (k, (name, col)) in cols.iter_mut().enumerate() {
-            col.push(r.at(k).unwrap_or(""))
-                .map_err(|m| r.err(name, m))?;
+        for (k, (_, col)) in cols.iter_mut().enumerate() {
+            r.parse_at(k, |field| col.push(field))?;
         }
         Ok(())
     })
