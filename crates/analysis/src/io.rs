@@ -79,22 +79,25 @@ pub fn read_friction(path: &Path) -> Option<f64> {
         .filter(|m| m.is_finite())
 }
 
-/// The columns of grains.csv (SI): `id` is the row index.
+/// The columns of grains.csv (SI): `id` is the row index. Other columns are
+/// ignored: a later forcechain may add columns (the contract is extended, never
+/// renamed), and a file from another tool may carry its own.
 pub const GRAIN_COLUMNS: Columns = Columns {
     required: &["id", "x", "y", "vx", "vy", "omega", "radius", "mass"],
     optional: &[],
     unused: &[],
-    others_allowed: false,
+    others_allowed: true,
 };
 
 /// The columns of contacts.csv: j = −1 is the floor, sliding 0/1 (or false/true).
+/// Other columns are ignored, as in [`GRAIN_COLUMNS`].
 pub const CONTACT_COLUMNS: Columns = Columns {
     required: &[
         "i", "j", "fn", "ft", "nx", "ny", "cx", "cy", "overlap", "sliding",
     ],
     optional: &[],
     unused: &[],
-    others_allowed: false,
+    others_allowed: true,
 };
 
 /// Reads grains.csv (see [`read_run_dir`]).

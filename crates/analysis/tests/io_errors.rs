@@ -180,8 +180,9 @@ fn column_order_is_free() {
 }
 
 #[test]
-fn unknown_and_repeated_columns_are_named() {
+fn unknown_columns_are_ignored_and_repeated_ones_named() {
     let dir = run_dir("io_unknown");
+    let before = read_run_dir(&dir).unwrap();
     edit(&dir, "grains.csv", |t| {
         t.lines()
             .enumerate()
@@ -189,16 +190,8 @@ fn unknown_and_repeated_columns_are_named() {
             .collect::<Vec<_>>()
             .join("\n")
     });
-    let err = read_run_dir(&dir).unwrap_err();
-    let msg = err.to_string();
-    assert!(
-        matches!(err, AnalysisError::UnknownColumn { line: 1, .. }),
-        "{err:?}"
-    );
-    assert!(
-        msg.contains("grains.csv:1:") && msg.contains("`colour`") && msg.contains("radius"),
-        "{msg}"
-    );
+    // a column the contract does not name is skipped (a later version may add columns)
+    assert_eq!(read_run_dir(&dir).unwrap(), before);
     // names match without regard to case, so `FN` repeats `fn`
     let dir = run_dir("io_twice");
     edit(&dir, "contacts.csv", |t| {

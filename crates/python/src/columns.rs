@@ -92,8 +92,8 @@ pub fn read_csv<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
 }
 
 /// Reads grains.csv (`kind = "grains"`) or contacts.csv (`"contacts"`) of a run directory,
-/// whose header must hold the contract's columns (in any order): a missing or unknown
-/// column raises ValueError naming the file and the column.
+/// whose header must hold the contract's columns (in any order; other columns are
+/// carried): a missing column raises ValueError naming the file and the column.
 #[pyfunction]
 pub fn read_run_csv<'py>(
     py: Python<'py>,

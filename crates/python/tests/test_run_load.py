@@ -131,8 +131,8 @@ def _write_columns(src, dst, order):
 
 
 def test_load_reads_columns_by_name_and_names_bad_ones(pile, tmp_path):
-    """Column order is free (the contract); a missing or unknown column is a ValueError
-    naming the file and the column, as the command line's exit-2 message does."""
+    """Column order is free and other columns are carried (the contract); a missing column
+    is a ValueError naming the file and the column, as the command line's exit-2 message does."""
     _, run = pile
     d = tmp_path / "shuffled"
     d.mkdir()
@@ -150,8 +150,9 @@ def test_load_reads_columns_by_name_and_names_bad_ones(pile, tmp_path):
         forcechain.load(d)
     lines = text.splitlines()
     (d / "grains.csv").write_text("\n".join([lines[0] + ",colour"] + [l + ",1" for l in lines[1:]]) + "\n")
-    with pytest.raises(ValueError, match=r"grains.csv:1: unknown column `colour`"):
-        forcechain.load(d)
+    extra = forcechain.load(d)  # a column the contract does not name is carried, not refused
+    for k in run.grains:
+        assert np.array_equal(extra.grains[k], run.grains[k]), k
 
 
 def test_grain_file_errors_raise_value_error_with_the_cli_message(tmp_path):

@@ -140,8 +140,9 @@ class Run:
 
 def load(dir: PathLike) -> Run:
     """The run directory ``dir`` (grains.csv, contacts.csv, run.json) as a :class:`Run`.
-    A missing file raises FileNotFoundError; a bad line, or a missing or unknown column of
-    grains.csv / contacts.csv (column order is free), ValueError naming file, line and column."""
+    A missing file raises FileNotFoundError; a bad line, or a missing column of grains.csv /
+    contacts.csv (column order is free; other columns are carried), ValueError naming file,
+    line and column."""
     return Run(dir)
 
 
