@@ -5,15 +5,19 @@
 //! may override the default (one [`TangentialLaw::update`] per contact) with a
 //! lane-parallel version; it must give the same bits as the default.
 //!
-//! `mindlin-deresiewicz` does: its step ([`advance`]) is written without
-//! data-dependent branches, and blocks of [`LANES`] contacts run through it as
-//! arrays, which the compiler turns into SIMD code. The block loop is compiled
+//! `mindlin-deresiewicz` does: its step is written without data-dependent
+//! branches, in two halves around the cube root ([`theta_cubed`],
+//! [`advance_with_theta`]), and blocks of [`LANES`] contacts run through them as
+//! arrays, which the compiler turns into SIMD code; the cube roots of a group of
+//! blocks are taken in between, only for the contacts that use them. The block loop is compiled
 //! for AVX-512 and AVX2 and the best the CPU supports is chosen at run time
 //! ([`Isa::detect`]); without either, the branchy law runs contact by contact.
 //! IEEE arithmetic is exact per lane and Rust never fuses a
 //! multiply–add on its own, so every variant gives the same bits.
 
-use super::mindlin_deresiewicz::{advance, Lane};
+use super::mindlin_deresiewicz::{
+    advance_with_theta, cbrt_unit, cube_root_free, needs_cube_root, theta_cubed, Lane,
+};
 use super::{MdHistory, TangentialInput, TangentialLaw};
 
 /// Contacts advanced together by the lane-parallel M-D update.
@@ -77,8 +81,17 @@ pub fn update_each<L: TangentialLaw>(law: &L, h: &mut [L::History], b: &mut Tang
     }
 }
 
-/// M-D state and inputs of a block of contacts, one array per field.
-#[derive(Clone, Copy)]
+/// `[f(0), f(1), …, f(LANES − 1)]`, built element by element like
+/// `std::array::from_fn` but always inlined: an outlined `from_fn` is compiled
+/// without the caller's target features (its loop then ran in SSE2).
+#[inline(always)]
+fn by_lane<T, F: Fn(usize) -> T>(f: F) -> [T; LANES] {
+    const _: () = assert!(LANES == 8);
+    [f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7)]
+}
+
+/// M-D state of a block of contacts, one array per field.
+#[derive(Clone, Copy, Default)]
 struct Block {
     force: [f64; LANES],
     t_star: [f64; LANES],
@@ -88,13 +101,54 @@ struct Block {
     direction: [f64; LANES],
 }
 
-/// Advances every lane of a block; returns the new state, T and the sliding flags.
+impl Block {
+    /// Lane `l` as one contact's state.
+    #[inline(always)]
+    fn lane(&self, l: usize) -> Lane {
+        Lane {
+            force: self.force[l],
+            t_star: self.t_star[l],
+            t_2star: self.t_2star[l],
+            normal_prev: self.normal_prev[l],
+            branch: self.branch[l],
+            direction: self.direction[l],
+        }
+    }
+}
+
+/// The inputs N, a and Δδ of a block.
+struct BlockInput {
+    n: [f64; LANES],
+    a: [f64; LANES],
+    disp: [f64; LANES],
+}
+
+/// θ³ of every lane of a block ([`theta_cubed`]) and whether the lane needs its
+/// cube root ([`needs_cube_root`]).
 #[inline(always)]
-fn advance_block(
+fn theta_cubed_block(
     b: &Block,
-    n: &[f64; LANES],
-    a: &[f64; LANES],
-    disp: &[f64; LANES],
+    x: &BlockInput,
+    g_star: f64,
+    mu: f64,
+) -> ([f64; LANES], [bool; LANES]) {
+    let mut theta3 = [0.0; LANES];
+    let mut need = [false; LANES];
+    for l in 0..LANES {
+        let st = b.lane(l);
+        theta3[l] = theta_cubed(&st, x.n[l], x.a[l], g_star, mu, x.disp[l]);
+        need[l] = needs_cube_root(&st, x.n[l], x.a[l], g_star, mu, x.disp[l], theta3[l]);
+    }
+    (theta3, need)
+}
+
+/// Finishes every lane of a block given its θ ([`advance_with_theta`]); returns
+/// the new state, T and the sliding flags.
+#[inline(always)]
+fn finish_block(
+    b: &Block,
+    x: &BlockInput,
+    theta: &[f64; LANES],
     g_star: f64,
     mu: f64,
 ) -> (Block, [f64; LANES], [f64; LANES]) {
@@ -102,15 +156,8 @@ fn advance_block(
     let mut force = [0.0; LANES];
     let mut sliding = [0.0; LANES];
     for l in 0..LANES {
-        let st = Lane {
-            force: b.force[l],
-            t_star: b.t_star[l],
-            t_2star: b.t_2star[l],
-            normal_prev: b.normal_prev[l],
-            branch: b.branch[l],
-            direction: b.direction[l],
-        };
-        let (st, f, s) = advance(st, n[l], a[l], g_star, mu, disp[l]);
+        let (st, f, s) =
+            advance_with_theta(b.lane(l), x.n[l], x.a[l], g_star, mu, x.disp[l], theta[l]);
         o.force[l] = st.force;
         o.t_star[l] = st.t_star;
         o.t_2star[l] = st.t_2star;
@@ -123,45 +170,102 @@ fn advance_block(
     (o, force, sliding)
 }
 
-/// The M-D batch: gather a block, advance its lanes, scatter it back. The arrays
-/// are built element by element from the loads (`from_fn`) rather than stored
-/// into a zeroed block, which would stall the vector loads that follow; lanes
-/// past the end repeat the last contact and are not written back.
+/// Blocks of one group of the M-D batch (the unit of its three passes).
+const GROUP_BLOCKS: usize = 8;
+/// Contacts of one group.
+const GROUP: usize = GROUP_BLOCKS * LANES;
+
+/// The M-D batch, a group of [`GROUP`] contacts at a time.
 #[inline(always)]
 fn md_batch_body(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
-    use std::array::from_fn;
     let len = tb.len();
-    let mut k = 0;
-    while k < len {
-        let m = (len - k).min(LANES);
+    let mut start = 0;
+    while start < len {
+        let end = (start + GROUP).min(len);
+        md_group(h, tb, start, end);
+        start = end;
+    }
+}
+
+/// The inputs of the block starting at contact `k` of `tb` (`m` contacts; lanes
+/// past them repeat the last one).
+#[inline(always)]
+fn block_input(tb: &TangentialBatch<'_>, k: usize, m: usize) -> BlockInput {
+    let at = |l: usize| k + l.min(m - 1);
+    BlockInput {
+        n: by_lane(|l| tb.normal_force[at(l)]),
+        a: by_lane(|l| tb.contact_radius[at(l)]),
+        disp: by_lane(|l| tb.displacement[at(l)]),
+    }
+}
+
+/// One group in three passes, each the same operations per contact as
+/// [`advance`](super::mindlin_deresiewicz::advance), so the same bits:
+///
+/// 1. each block's histories gathered into lanes, θ³ computed, and the contacts
+///    that need a cube root listed (compacted, as the touching pairs are);
+/// 2. the cube roots of the listed contacts, [`LANES`] at a time: a short loop
+///    of independent iterations, so that the divisions of the Halley steps of
+///    several blocks are in flight at once instead of one block's chain stalling
+///    the step (it was the hot spot of the batch); the others take θ without it;
+/// 3. each block finished and scattered back.
+///
+/// The arrays are built element by element from the loads ([`by_lane`]) rather
+/// than stored into a zeroed block, which would stall the vector loads that
+/// follow; lanes past the end repeat the last contact and are not written back.
+#[inline(always)]
+fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end: usize) {
+    let (g_star, mu) = (tb.g_star, tb.friction);
+    let blocks = (end - start).div_ceil(LANES);
+    let mut states = [Block::default(); GROUP_BLOCKS];
+    let mut theta = [[0.0; LANES]; GROUP_BLOCKS];
+    let mut roots = [0.0; GROUP];
+    let mut slot = [0u8; GROUP];
+    let mut listed = 0;
+    for b in 0..blocks {
+        let k = start + b * LANES;
+        let m = (end - k).min(LANES);
         let at = |l: usize| k + l.min(m - 1);
-        let lanes: [Lane; LANES] = from_fn(|l| Lane::from(h[tb.index[at(l)] as usize]));
-        let b = Block {
-            force: from_fn(|l| lanes[l].force),
-            t_star: from_fn(|l| lanes[l].t_star),
-            t_2star: from_fn(|l| lanes[l].t_2star),
-            normal_prev: from_fn(|l| lanes[l].normal_prev),
-            branch: from_fn(|l| lanes[l].branch),
-            direction: from_fn(|l| lanes[l].direction),
+        let lanes: [Lane; LANES] = by_lane(|l| Lane::from(h[tb.index[at(l)] as usize]));
+        let state = Block {
+            force: by_lane(|l| lanes[l].force),
+            t_star: by_lane(|l| lanes[l].t_star),
+            t_2star: by_lane(|l| lanes[l].t_2star),
+            normal_prev: by_lane(|l| lanes[l].normal_prev),
+            branch: by_lane(|l| lanes[l].branch),
+            direction: by_lane(|l| lanes[l].direction),
         };
-        let n: [f64; LANES] = from_fn(|l| tb.normal_force[at(l)]);
-        let a: [f64; LANES] = from_fn(|l| tb.contact_radius[at(l)]);
-        let disp: [f64; LANES] = from_fn(|l| tb.displacement[at(l)]);
-        let (o, force, sliding) = advance_block(&b, &n, &a, &disp, tb.g_star, tb.friction);
+        // θ³ from the block in registers, before it is stored (a vector load of
+        // what was just stored lane by lane would wait for the stores)
+        let (theta3, need) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
+        states[b] = state;
+        theta[b] = by_lane(|l| cube_root_free(theta3[l]));
         for l in 0..m {
-            h[tb.index[k + l] as usize] = Lane {
-                force: o.force[l],
-                t_star: o.t_star[l],
-                t_2star: o.t_2star[l],
-                normal_prev: o.normal_prev[l],
-                branch: o.branch[l],
-                direction: o.direction[l],
-            }
-            .into();
+            // branch-free: every lane is written, the count moves on when listed
+            roots[listed] = theta3[l];
+            slot[listed] = (b * LANES + l) as u8;
+            listed += usize::from(need[l]);
+        }
+    }
+    let mut c = 0;
+    while c < listed {
+        let y: [f64; LANES] = by_lane(|l| cbrt_unit(roots[c + l]));
+        for (l, &y) in y.iter().enumerate().take(listed - c) {
+            let q = usize::from(slot[c + l]);
+            theta[q / LANES][q % LANES] = y;
+        }
+        c += LANES;
+    }
+    for b in 0..blocks {
+        let k = start + b * LANES;
+        let m = (end - k).min(LANES);
+        let (o, force, sliding) =
+            finish_block(&states[b], &block_input(tb, k, m), &theta[b], g_star, mu);
+        for l in 0..m {
+            h[tb.index[k + l] as usize] = o.lane(l).into();
             tb.force[k + l] = force[l];
             tb.sliding[k + l] = sliding[l] != 0.0;
         }
-        k += m;
     }
 }
 

@@ -261,21 +261,28 @@ fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
     sel(x > hi, hi, x)
 }
 
-/// One step of the law for one contact, without a single data-dependent branch:
-/// every branch of the scheme (module doc) is computed and the right one selected,
-/// so the same code runs contact by contact or in SIMD lanes with the same bits.
-///
-/// Inputs: total normal force N, contact radius a, G*, μ and the increment Δδ.
-/// Returns the new state, T (signed like the displacement) and 1.0 when sliding.
+/// The part of a step that precedes the cube root: the branch after the
+/// reversals, the signed force and displacement in the loading frame, the
+/// turning points after they followed N, and the guards.
+#[derive(Clone, Copy)]
+struct Prelude {
+    mu_n: f64,
+    mu_dn: f64,
+    valid: bool,
+    hold: bool,
+    reset_np: f64,
+    s: f64,
+    t: f64,
+    dd: f64,
+    t_star: f64,
+    t_2star: f64,
+    branch: f64,
+    kt: f64,
+    trial: f64,
+}
+
 #[inline(always)]
-pub(crate) fn advance(
-    st: Lane,
-    n: f64,
-    a: f64,
-    g_star: f64,
-    mu: f64,
-    disp: f64,
-) -> (Lane, f64, f64) {
+fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Prelude {
     let mu_n = mu * n;
     // μ = 0, an open contact or non-finite input: no tangential force, fresh memory
     // (keeping N so that ΔN stays right if the contact carries on).
@@ -309,20 +316,128 @@ pub(crate) fn advance(
 
     let kt = 8.0 * g_star * a;
     let trial = kt * dd;
-    let inv = 1.0 / mu_n;
-    let loading = branch == 0.0;
-    let unloading = branch == 1.0;
+    Prelude {
+        mu_n,
+        mu_dn,
+        valid,
+        hold,
+        reset_np,
+        s,
+        t,
+        dd,
+        t_star,
+        t_2star,
+        branch,
+        kt,
+        trial,
+    }
+}
+
+/// θ³ of the step, clamped to [0, 1]: the argument of the cube root (module doc,
+/// loading θ³ = 1 − (T + μΔN)/(μN), unloading and reloading with 2μN).
+#[inline(always)]
+fn theta_cubed_of(p: &Prelude) -> f64 {
+    let inv = 1.0 / p.mu_n;
     let theta3 = sel(
-        loading,
-        1.0 - (t + mu_dn) * inv,
+        p.branch == 0.0,
+        1.0 - (p.t + p.mu_dn) * inv,
         sel(
-            unloading,
-            1.0 - (t_star - t + 2.0 * mu_dn) * (0.5 * inv),
-            1.0 - (t - t_2star + 2.0 * mu_dn) * (0.5 * inv),
+            p.branch == 1.0,
+            1.0 - (p.t_star - p.t + 2.0 * p.mu_dn) * (0.5 * inv),
+            1.0 - (p.t - p.t_2star + 2.0 * p.mu_dn) * (0.5 * inv),
         ),
     );
+    clamp(theta3, 0.0, 1.0)
+}
+
+/// One step of the law for one contact, without a single data-dependent branch:
+/// every branch of the scheme (module doc) is computed and the right one selected,
+/// so the same code runs contact by contact or in SIMD lanes with the same bits.
+///
+/// Inputs: total normal force N, contact radius a, G*, μ and the increment Δδ.
+/// Returns the new state, T (signed like the displacement) and 1.0 when sliding.
+/// The batch runs its two halves with the cube roots of a group in between.
+#[cfg(test)]
+#[inline(always)]
+pub(crate) fn advance(
+    st: Lane,
+    n: f64,
+    a: f64,
+    g_star: f64,
+    mu: f64,
+    disp: f64,
+) -> (Lane, f64, f64) {
+    let theta = cbrt_unit(theta_cubed(&st, n, a, g_star, mu, disp));
+    advance_with_theta(st, n, a, g_star, mu, disp, theta)
+}
+
+/// The first half of [`advance`]: θ³ clamped to [0, 1], whose cube root
+/// [`advance_with_theta`] takes. A batch computes it for many contacts, takes
+/// their cube roots together (independent divisions in flight at once) and then
+/// finishes each contact: the same operations, so the same bits.
+#[inline(always)]
+pub(crate) fn theta_cubed(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> f64 {
+    theta_cubed_of(&prelude(st, n, a, g_star, mu, disp))
+}
+
+/// Whether the step of this contact uses its cube root: θ³ strictly inside
+/// (0, 1) (at 0 and 1 the root is the argument itself, as for NaN) and the
+/// elastic trial |8G*a Δδ| not below μΔN (then θ = 1 is taken without the root).
+/// A contact left unchanged (μN ≤ 0, a ≤ 0, a virgin contact with Δδ = 0) uses no θ
+/// either. Where this is false, `theta` = [`cube_root_free`]`(θ³)` gives
+/// [`advance_with_theta`] the bits it gets from `cbrt_unit(θ³)`, or a θ it does not use.
+// the negated comparison is the step's own `sel(trial.abs() < mu_dn, …)` (NaN included)
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+#[inline(always)]
+pub(crate) fn needs_cube_root(
+    st: &Lane,
+    n: f64,
+    a: f64,
+    g_star: f64,
+    mu: f64,
+    disp: f64,
+    theta3: f64,
+) -> bool {
+    let p = prelude(st, n, a, g_star, mu, disp);
+    p.valid && !p.hold && theta3 > 0.0 && theta3 < 1.0 && !(p.trial.abs() < p.mu_dn)
+}
+
+/// `cbrt_unit(x)` for x ≤ 0, x = 1 and NaN, without the root: 0, 1 and NaN.
+#[inline(always)]
+pub(crate) fn cube_root_free(x: f64) -> f64 {
+    sel(x <= 0.0, 0.0, x)
+}
+
+/// The second half of [`advance`], given θ = ∛θ³ (see [`theta_cubed`]): the
+/// micro-slip increment ΔT = 8G*aθΔδ ± μΔN(1 − θ), the branch changes, Coulomb.
+#[inline(always)]
+pub(crate) fn advance_with_theta(
+    st: Lane,
+    n: f64,
+    a: f64,
+    g_star: f64,
+    mu: f64,
+    disp: f64,
+    theta: f64,
+) -> (Lane, f64, f64) {
+    let Prelude {
+        mu_n,
+        mu_dn,
+        valid,
+        hold,
+        reset_np,
+        s,
+        t,
+        dd,
+        t_star,
+        t_2star,
+        branch,
+        kt,
+        trial,
+    } = prelude(&st, n, a, g_star, mu, disp);
+    let loading = branch == 0.0;
+    let unloading = branch == 1.0;
     let sign = sel(unloading, -1.0, 1.0);
-    let theta = cbrt_unit(clamp(theta3, 0.0, 1.0));
     let micro = kt * theta * dd + sign * mu_dn * (1.0 - theta);
     // θ = 1 (no micro-slip) while the elastic increment is below μΔN
     let t = t + sel(trial.abs() < mu_dn, trial, micro);
@@ -410,6 +525,84 @@ mod tests {
         assert!(worst < 5e-16, "worst relative error {worst:e}");
         assert_eq!(cbrt_unit(0.0), 0.0);
         assert_eq!(cbrt_unit(1.0), 1.0);
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(3000))]
+        /// Where [`needs_cube_root`] is false, the step with θ = `cube_root_free(θ³)`
+        /// has exactly the bits of the step with θ = `cbrt_unit(θ³)` (the batch's
+        /// fast lanes), over random states in every branch, clamped θ³ (0 and 1),
+        /// elastic trials below μΔN, open and virgin contacts and non-finite N.
+        #[test]
+        fn lanes_without_cube_root_keep_their_bits(
+            force in -0.06f64..0.06,
+            t_star in -0.06f64..0.06,
+            t_2star in -0.06f64..0.06,
+            normal_prev in proptest::sample::select(vec![0.0, 0.04, 0.05, 0.0501, 0.06]),
+            branch in 0u8..3,
+            direction in -1i8..=1,
+            n in proptest::sample::select(vec![0.0, 0.04, 0.0499, 0.05, 0.0502, 0.08, f64::NAN]),
+            disp in proptest::sample::select(vec![0.0, 1e-12, -1e-12, 1e-9, -1e-9, 3e-8, -3e-8]),
+            mu in proptest::sample::select(vec![0.0, 0.5]),
+        ) {
+            let st = Lane {
+                force,
+                t_star,
+                t_2star,
+                normal_prev,
+                branch: f64::from(branch),
+                direction: f64::from(direction),
+            };
+            let a = if n > 0.0 { 1e-5 * (n / 0.05).cbrt() } else { 0.0 };
+            let g = 1.2e10;
+            let x = theta_cubed(&st, n, a, g, mu, disp);
+            if !needs_cube_root(&st, n, a, g, mu, disp, x) {
+                let (s1, f1, l1) = advance_with_theta(st, n, a, g, mu, disp, cbrt_unit(x));
+                let (s2, f2, l2) = advance_with_theta(st, n, a, g, mu, disp, cube_root_free(x));
+                let b = |s: &Lane| [s.force, s.t_star, s.t_2star, s.normal_prev, s.branch, s.direction]
+                    .map(f64::to_bits);
+                proptest::prop_assert_eq!(b(&s1), b(&s2), "θ³ = {}", x);
+                proptest::prop_assert_eq!(f1.to_bits(), f2.to_bits());
+                proptest::prop_assert_eq!(l1.to_bits(), l2.to_bits());
+            }
+        }
+    }
+
+    /// The drive of `lanes_without_cube_root_keep_their_bits` reaches each kind of
+    /// lane that skips the root: θ³ clamped to 0 and to 1, and a trial below μΔN
+    /// with θ³ inside (0, 1); and lanes that need it.
+    #[test]
+    fn every_kind_of_lane_occurs() {
+        let g = 1.2e10;
+        let st = |force: f64, branch: f64, np: f64| Lane {
+            force,
+            t_star: 0.02,
+            t_2star: -0.01,
+            normal_prev: np,
+            branch,
+            direction: 1.0,
+        };
+        let a = 1e-5;
+        // loading with T + μΔN ≤ 0: θ³ = 1 exactly; T ≥ μN: θ³ = 0
+        assert_eq!(
+            theta_cubed(&st(-0.03, 0.0, 0.05), 0.05, a, g, 0.5, 1e-9),
+            1.0
+        );
+        assert_eq!(
+            theta_cubed(&st(0.03, 0.0, 0.05), 0.05, a, g, 0.5, 1e-9),
+            0.0
+        );
+        // rising N with a tiny Δδ: the trial is below μΔN, θ³ inside (0, 1)
+        let s = st(0.01, 0.0, 0.05);
+        let x = theta_cubed(&s, 0.0502, a, g, 0.5, 1e-12);
+        assert!(x > 0.0 && x < 1.0);
+        assert!(!needs_cube_root(&s, 0.0502, a, g, 0.5, 1e-12, x));
+        // the same with a larger Δδ needs the root
+        let x = theta_cubed(&s, 0.0502, a, g, 0.5, 1e-9);
+        assert!(needs_cube_root(&s, 0.0502, a, g, 0.5, 1e-9, x));
+        assert_eq!(cube_root_free(0.0), cbrt_unit(0.0));
+        assert_eq!(cube_root_free(1.0), cbrt_unit(1.0));
+        assert!(cube_root_free(f64::NAN).is_nan() && cbrt_unit(f64::NAN).is_nan());
     }
 
     #[test]
