@@ -69,6 +69,13 @@ pub struct BenchResult {
     pub steps: u64,
     /// Wall time of the timed steps (s).
     pub wall_s: f64,
+    /// CPU time of the process's threads during the timed steps (s), from
+    /// /proc/self/task/*/schedstat (0 where unavailable): on a shared machine
+    /// `grains × steps / cpu_s` on one thread is less disturbed by other
+    /// processes than the wall-clock rate.
+    pub cpu_s: f64,
+    /// Mobile grain-steps per CPU second of the process (all threads).
+    pub grain_steps_per_cpu_s: f64,
     /// Neighbour-list rebuilds during the timed steps.
     pub rebuilds: u64,
     /// Law benched.
@@ -359,9 +366,11 @@ fn time_law<L: TangentialLaw>(
     world.compute_forces(0.0);
     let contacts = world.diagnostics().contacts;
     let rebuilds0 = world.rebuilds;
+    let cpu0 = process_cpu_ns();
     let t0 = Instant::now();
     world.advance(args.steps);
     let wall = t0.elapsed().as_secs_f64();
+    let cpu = process_cpu_ns().saturating_sub(cpu0) as f64 * 1e-9;
     let grains = world.particles.mobile_count();
     Ok(BenchResult {
         grain_steps_per_s: grains as f64 * args.steps as f64 / wall,
@@ -371,6 +380,12 @@ fn time_law<L: TangentialLaw>(
         grains,
         steps: args.steps,
         wall_s: wall,
+        cpu_s: cpu,
+        grain_steps_per_cpu_s: if cpu > 0.0 {
+            grains as f64 * args.steps as f64 / cpu
+        } else {
+            0.0
+        },
         rebuilds: world.rebuilds - rebuilds0,
         law: L::NAME.to_string(),
         friction: args.friction,
@@ -385,6 +400,18 @@ fn time_law<L: TangentialLaw>(
         grain_steps_per_s_rounds: Vec::new(),
         lammps: None,
     })
+}
+
+/// CPU time (ns) the process's threads have run so far: the sum of the first
+/// field of /proc/self/task/*/schedstat; 0 where that is unavailable.
+pub fn process_cpu_ns() -> u64 {
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
+        return 0;
+    };
+    tasks
+        .filter_map(|t| std::fs::read_to_string(t.ok()?.path().join("schedstat")).ok())
+        .filter_map(|s| s.split_whitespace().next()?.parse::<u64>().ok())
+        .sum()
 }
 
 /// A memory line of /proc/self/status (`VmHWM:` peak, `VmRSS:` current) in bytes; 0 if unknown.
