@@ -66,6 +66,13 @@ fn rounds_are_reported_with_their_median() {
     assert_eq!(v["threads"], 1);
     assert!(v["contacts"].as_u64().unwrap() > 0);
     assert!(v.get("lammps").is_none());
+    // CPU time of the timed steps (Linux: schedstat): positive, and the rate it
+    // gives is grains × steps / cpu_s of the median round
+    let (cpu, wall) = (v["cpu_s"].as_f64().unwrap(), v["wall_s"].as_f64().unwrap());
+    assert!(cpu > 0.0 && cpu < 10.0 * wall, "cpu {cpu} s, wall {wall} s");
+    let rate = 600.0 * v["steps"].as_f64().unwrap() / cpu;
+    let got = v["grain_steps_per_cpu_s"].as_f64().unwrap();
+    assert!((got - rate).abs() <= 1e-9 * rate, "{got} against {rate}");
 }
 
 #[test]
