@@ -247,6 +247,16 @@ fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end
             listed += usize::from(need[l]);
         }
     }
+    // the lanes of the last block of roots past the list get 1: a stale θ³ = 0 there
+    // would take its Halley steps through subnormal y³, which Intel cores run in
+    // microcode assists (a variant with zeros there took 2× as long per step)
+    for r in roots
+        .iter_mut()
+        .take(listed.next_multiple_of(LANES))
+        .skip(listed)
+    {
+        *r = 1.0;
+    }
     let mut c = 0;
     while c < listed {
         let y: [f64; LANES] = by_lane(|l| cbrt_unit(roots[c + l]));
