@@ -70,7 +70,9 @@ pub struct BenchResult {
     /// Wall time of the timed steps (s).
     pub wall_s: f64,
     /// CPU time of the process's threads during the timed steps (s), from
-    /// /proc/self/task/*/schedstat (0 where unavailable): on a shared machine
+    /// /proc/self/task/*/schedstat (0 where unavailable; it lags by up to one
+    /// scheduler tick per thread, a few ms, so it means something for rounds of
+    /// a second or more): on a shared machine
     /// `grains × steps / cpu_s` on one thread is less disturbed by other
     /// processes than the wall-clock rate.
     pub cpu_s: f64,

@@ -66,13 +66,22 @@ fn rounds_are_reported_with_their_median() {
     assert_eq!(v["threads"], 1);
     assert!(v["contacts"].as_u64().unwrap() > 0);
     assert!(v.get("lammps").is_none());
-    // CPU time of the timed steps (Linux: schedstat): positive, and the rate it
-    // gives is grains × steps / cpu_s of the median round
+    // CPU time of the timed steps (Linux: schedstat, which lags by up to one
+    // scheduler tick per thread, a few ms): not negative, at most the wall time
+    // of the process's few threads plus that lag, and the rate it gives is
+    // grains × steps / cpu_s of the median round
     let (cpu, wall) = (v["cpu_s"].as_f64().unwrap(), v["wall_s"].as_f64().unwrap());
-    assert!(cpu > 0.0 && cpu < 10.0 * wall, "cpu {cpu} s, wall {wall} s");
-    let rate = 600.0 * v["steps"].as_f64().unwrap() / cpu;
+    assert!(
+        cpu >= 0.0 && cpu <= 4.0 * wall + 0.05,
+        "cpu {cpu} s, wall {wall} s"
+    );
     let got = v["grain_steps_per_cpu_s"].as_f64().unwrap();
-    assert!((got - rate).abs() <= 1e-9 * rate, "{got} against {rate}");
+    if cpu > 0.0 {
+        let rate = 600.0 * v["steps"].as_f64().unwrap() / cpu;
+        assert!((got - rate).abs() <= 1e-9 * rate, "{got} against {rate}");
+    } else {
+        assert_eq!(got, 0.0);
+    }
 }
 
 #[test]
