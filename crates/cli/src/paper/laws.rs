@@ -23,12 +23,15 @@ use std::path::Path;
 
 /// The numbers compared across laws: (key of [`super::readings::numbers`] or a run
 /// metric, label, decimals shown).
-pub const KEYS: [(&str, &str, usize); 14] = [
+pub const KEYS: [(&str, &str, usize); 19] = [
     ("packing_fraction", "packing fraction φ (bulk window)", 4),
     ("coordination_mean", "z, at contact, rattlers included", 3),
     ("k", "number density P(f): k (LS)", 3),
     ("alpha", "number density P(f): α (LS)", 3),
     ("beta", "number density P(f): β (LS)", 3),
+    ("k_mle", "number density P(f): k (MLE)", 3),
+    ("alpha_mle", "number density P(f): α (MLE)", 3),
+    ("beta_mle", "number density P(f): β (MLE)", 3),
     ("pf_peak_f", "number density P(f): peak (fullest bin)", 3),
     ("pf_weighted_k", "force-weighted f·P(f): k (LS)", 3),
     ("pf_weighted_alpha", "force-weighted f·P(f): α (LS)", 3),
@@ -36,6 +39,16 @@ pub const KEYS: [(&str, &str, usize); 14] = [
     ("pf_weighted_peak_f", "force-weighted f·P(f): peak α/β", 3),
     ("theta_branch_k", "θ(f) slope k, θ = π/4 + k f (rad)", 4),
     ("theta_branch_fixed_8_deg", "θ_fit(8), branch (deg)", 2),
+    (
+        "theta_branch_weighted_8_deg",
+        "θ_fit(8), branch, count-weighted bins (deg)",
+        2,
+    ),
+    (
+        "theta_branch_free_8_deg",
+        "θ_fit(8), branch, free intercept (deg)",
+        2,
+    ),
     (STEPS, "steps to static", 0),
     (WALL, "wall time (s)", 1),
 ];
@@ -356,6 +369,10 @@ mod tests {
         assert!(html.contains("linear-coulomb (2 pile(s))") && html.contains("0.8100 ± 0.0141"));
         assert!(html.contains("mindlin-no-slip (1 pile(s))") && html.contains("0.7900 (1)"));
         assert!(html.contains("runs/mindlin-no-slip/mu0.500-seed2"));
+        // a row per number of KEYS, the MLE fits and the θ fit variants among them
+        assert_eq!(html.matches("<tr><td>").count(), KEYS.len());
+        assert!(html.contains("number density P(f): α (MLE)"));
+        assert!(html.contains("θ_fit(8), branch, count-weighted bins (deg)"));
     }
 
     #[test]
