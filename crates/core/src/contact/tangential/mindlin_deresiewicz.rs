@@ -49,7 +49,10 @@
 //!   reload reaching the last turning point rejoins the soft virgin curve, not
 //!   the outer loop); the MDR row keeps 0.59 and 0.50 μN. Settling piles
 //!   vibrate like this, so this scheme may under-state the tangential forces
-//!   of a static pile.
+//!   of a static pile. What the scheme changes in static piles, beside the
+//!   other laws and the seed scatter (3000 grains, 3 seeds; and a 15-seed check
+//!   of a suspected flat θ slope at 1500 grains, which was a seed effect), is
+//!   measured in docs/laws.md.
 //!
 //! It is exact (to step error) for one loading–unloading–reloading loop at
 //! constant N, for monotonic oblique loading with ΔT/ΔN < μ, and in gross sliding.
