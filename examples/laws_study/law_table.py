@@ -1,8 +1,9 @@
 """Markdown tables of summary.json `laws` (forcechain paper --gather): per μ, one row per number,
 one column per law (mean ± sample sd over seeds, (n) when fewer than asked), the range of the
 law means, 2·max sd, and the verdict: 'beyond' when range > 2·max sd (the report's rule of its
-"Tangential laws compared" section), else 'within'; plus Thornton − exact with its own
-2·max(sd) when both have ≥ 2 piles.  CPU seconds from DIR/*-cellK.time (GNU time "%e s wall %U s user").
+"Tangential laws compared" section), else 'within'; plus Thornton − exact against 2·max of
+their sds (Thornton's alone when the exact law has one pile).  CPU seconds from DIR/*-cellK.time (GNU time "%e s wall %U s user", summed over the
+sessions of a resumed cell).
 usage: law_table.py DIR [TIMEDIR]"""
 import glob, json, math, os, re, sys
 
@@ -39,14 +40,14 @@ def cpu_times(timedir, summary):
     out = {}
     for p in glob.glob(os.path.join(timedir, '*cell*.time')):
         m = re.match(r'(?:p1500-)?(.+)-cell(\d+)\.time$', os.path.basename(p))
-        txt = open(p).read()
-        t = re.search(r'([\d.]+) s wall ([\d.]+) s user', txt)
+        # a cell interrupted and resumed appends one line per session: its CPU is their sum
+        t = re.findall(r'([\d.]+) s wall ([\d.]+) s user', open(p).read())
         if not (m and t):
             continue
         law = 'mindlin-deresiewicz-exact' if m.group(1) == 'exact' else m.group(1)
         k = int(m.group(2))
         if k // seeds < len(mus):
-            out.setdefault((law, mus[k // seeds]), []).append(float(t.group(2)))
+            out.setdefault((law, mus[k // seeds]), []).append(sum(float(u) for _, u in t))
     return out
 
 def main():
@@ -89,8 +90,9 @@ def main():
                 ('**beyond**' if rng > lim else 'within')
             te = '—'
             a, b = by.get('mindlin-deresiewicz'), by.get('mindlin-deresiewicz-exact')
-            if a and b and a[1] is not None and b[1] is not None and key not in ('cpu_s', 'wall_time_s'):
-                dlt = a[0] - b[0]; lm = 2 * max(a[1], b[1])
+            if a and b and a[1] is not None and key not in ('cpu_s', 'wall_time_s'):
+                # one exact pile: against 2 sd of Thornton's piles alone
+                dlt = a[0] - b[0]; lm = 2 * max(a[1], b[1] if b[1] is not None else 0.0)
                 te = f'{dlt:+.{dp}f} ({lm:.{dp}f}) ' + ('**beyond**' if abs(dlt) > lm else 'within')
             f = lambda v: '—' if v is None else f'{v:.{dp}f}'
             print(f'| {label} | ' + ' | '.join(cells) + f' | {f(rng)} | {f(lim)} | {verdict} | {te} |')
