@@ -39,7 +39,9 @@ def test_sigint_while_the_engine_runs_then_resume(tmp_path):
     """A real SIGINT from another thread while the engine holds no GIL and no callback is given."""
     cfg = tiny_config()
     cfg["time"]["stop"] = "max_time"
-    cfg["time"]["max_time"] = 0.5  # ~70000 steps: a few seconds, longer than the 0.3 s below
+    # ~700 000 steps of 150 grains: seconds on any machine, so the SIGINT 0.3 s in lands in the
+    # run (0.5 s of simulated time ended before it once the M-D batch got faster)
+    cfg["time"]["max_time"] = 5.0
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     out = tmp_path / "run"
