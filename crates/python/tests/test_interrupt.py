@@ -39,9 +39,11 @@ def test_sigint_while_the_engine_runs_then_resume(tmp_path):
     """A real SIGINT from another thread while the engine holds no GIL and no callback is given."""
     cfg = tiny_config()
     cfg["time"]["stop"] = "max_time"
-    # ~700 000 steps of 150 grains: seconds on any machine, so the SIGINT 0.3 s in lands in the
-    # run (0.5 s of simulated time ended before it once the M-D batch got faster)
-    cfg["time"]["max_time"] = 5.0
+    cfg["time"]["max_time"] = 2.0  # ~280 000 steps: seconds, well past the SIGINT 0.3 s in
+    # A process started in the background by a non-interactive shell (`.ci/run &`) inherits
+    # SIGINT ignored, and Python then installs no handler: give it Python's own, as an
+    # interactive session or Jupyter has.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     timer.start()
     out = tmp_path / "run"
@@ -50,6 +52,7 @@ def test_sigint_while_the_engine_runs_then_resume(tmp_path):
             forcechain.run(cfg, out, threads=1)
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     assert (out / "checkpoint.bin").exists() and not (out / "grains.csv").exists()
     forcechain.run(cfg, out, threads=1, resume=True)
     forcechain.run(cfg, tmp_path / "whole", threads=1)
