@@ -174,25 +174,7 @@ fn same_bits_twice_on_any_thread_count_and_after_interruptions() {
     assert_eq!(run_json(&a)["steps"], run_json(&c)["steps"]);
 
     // SIGKILL mid-way, after at least one checkpoint, then resume
-    let mut child = bin()
-        .arg("run")
-        .arg(&cfg)
-        .arg("-o")
-        .arg(&k)
-        .arg("--quiet")
-        .spawn()
-        .unwrap();
-    let t0 = std::time::Instant::now();
-    while !k.join("checkpoint.bin").exists() && t0.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(150));
-    child.kill().unwrap();
-    let status = child.wait().unwrap();
-    assert!(
-        !status.success(),
-        "the run ended before it could be killed; lengthen it"
-    );
+    common::kill_after_first_checkpoint(&cfg, &k, 150);
     assert!(!k.join("run.json").exists());
     let o = run(&cfg, &k, &["--resume"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -105,22 +105,7 @@ fn rain_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions()
 
     // SIGKILL after a checkpoint (during the rain), then resume
     let k = dir.path().join("k");
-    let mut child = bin()
-        .arg("run")
-        .arg(&cfg)
-        .arg("-o")
-        .arg(&k)
-        .arg("--quiet")
-        .spawn()
-        .unwrap();
-    let t0 = std::time::Instant::now();
-    while !k.join("checkpoint.bin").exists() && t0.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(5));
-    }
-    std::thread::sleep(std::time::Duration::from_millis(100));
-    child.kill().unwrap();
-    let status = child.wait().unwrap();
-    assert!(!status.success(), "the run ended before it could be killed");
+    common::kill_after_first_checkpoint(&cfg, &k, 100);
     let o = run(&cfg, &k, &["--resume"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     same_outputs(&a, &k);

@@ -71,3 +71,27 @@ pub fn same_outputs(a: &Path, b: &Path) {
         );
     }
 }
+
+/// Starts `forcechain run CONFIG -o OUT --quiet`, waits for its first checkpoint (60 s at
+/// most) and `settle_ms` more, SIGKILLs it and asserts it had not ended on its own.
+pub fn kill_after_first_checkpoint(config: &Path, out: &Path, settle_ms: u64) {
+    let mut child = bin()
+        .arg("run")
+        .arg(config)
+        .arg("-o")
+        .arg(out)
+        .arg("--quiet")
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while !out.join("checkpoint.bin").exists() && t0.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(settle_ms));
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    assert!(
+        !status.success(),
+        "the run ended before it could be killed; lengthen it"
+    );
+}
