@@ -16,10 +16,11 @@
 //! matches only a configuration that uses none of the protocol keys).
 
 use crate::error::CliError;
+use forcechain_core::contact::history_store::Stored;
 use forcechain_core::protocol::RunnerState;
 use forcechain_core::stop::StaticTracker;
 use forcechain_core::WorldState;
-use serde::{de::DeserializeOwned, Deserialize, Serialize};
+use serde::{Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -32,7 +33,8 @@ const HEADER: usize = 8 + 4 + 4 + 8 + 4;
 
 /// What a checkpoint holds.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct Payload<H> {
+#[serde(bound = "")]
+pub struct Payload<H: Stored> {
     /// Tangential law name (the history type depends on it).
     pub law: String,
     /// The world.
@@ -51,7 +53,8 @@ pub struct Payload<H> {
 
 /// The version-3 payload (the tracker where version 4 has the runner).
 #[derive(Serialize, Deserialize)]
-struct PayloadV3<H> {
+#[serde(bound = "")]
+struct PayloadV3<H: Stored> {
     law: String,
     world: WorldState<H>,
     tracker: StaticTracker,
@@ -61,7 +64,7 @@ struct PayloadV3<H> {
     stop_reason: Option<String>,
 }
 
-impl<H> From<PayloadV3<H>> for Payload<H> {
+impl<H: Stored> From<PayloadV3<H>> for Payload<H> {
     fn from(p: PayloadV3<H>) -> Self {
         Payload {
             law: p.law,
@@ -84,7 +87,7 @@ pub fn path(dir: &Path) -> PathBuf {
 }
 
 /// Writes `payload` atomically into `dir`.
-pub fn write<H: Serialize>(
+pub fn write<H: Stored>(
     dir: &Path,
     fingerprint: u32,
     payload: &Payload<H>,
@@ -129,7 +132,7 @@ pub fn version(dir: &Path) -> Option<u32> {
 }
 
 /// Reads the checkpoint of `dir`, checking magic, version, checksum and fingerprint.
-pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload<H>, CliError> {
+pub fn read<H: Stored>(dir: &Path, fingerprint: u32) -> Result<Payload<H>, CliError> {
     let p = path(dir);
     let refuse = |message: String| CliError::Checkpoint {
         path: p.clone(),
