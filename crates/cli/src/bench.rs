@@ -15,7 +15,6 @@ use crate::checkpoint::{self, Payload};
 use crate::config::{RunSpec, DEFAULT_TOML};
 use crate::error::CliError;
 use crate::run::{build, run, RunOptions};
-use forcechain_core::contact::history_store::{HistoryStore, Stored};
 use forcechain_core::{
     LinearCoulomb, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip, TangentialLaw,
     World, WorldState,
@@ -249,9 +248,13 @@ fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult
 }
 
 /// `copies` copies of a periodic pile side by side, ids copy-major.
-pub fn tile<H: Stored>(s: &WorldState<H>, width: f64, copies: usize) -> WorldState<H> {
+pub fn tile<H: Copy + Default + PartialEq>(
+    s: &WorldState<H>,
+    width: f64,
+    copies: usize,
+) -> WorldState<H> {
     let n = s.particles.len();
-    let mut out: WorldState<H> = WorldState {
+    let mut out = WorldState {
         particles: Default::default(),
         pairs: Default::default(),
         walls: Default::default(),
@@ -298,9 +301,7 @@ pub fn tile<H: Stored>(s: &WorldState<H>, width: f64, copies: usize) -> WorldSta
         out.walls
             .keys
             .extend(s.walls.keys.iter().map(|&i| i + (c * n) as u32));
-        for k in 0..s.walls.history.len() {
-            out.walls.history.push(s.walls.history.get(k));
-        }
+        out.walls.history.extend_from_slice(&s.walls.history);
         out.walls.force.extend_from_slice(&s.walls.force);
     }
     // Pairs: a pair closer through the seam connects to the neighbouring copy.
@@ -328,9 +329,10 @@ pub fn tile<H: Stored>(s: &WorldState<H>, width: f64, copies: usize) -> WorldSta
     let mut order: Vec<u32> = (0..(m * copies) as u32).collect();
     order.sort_unstable_by_key(|&e| key_of(e as usize).0);
     out.pairs.keys = order.iter().map(|&e| key_of(e as usize).0).collect();
-    for &e in &order {
-        out.pairs.history.push(s.pairs.history.get(e as usize % m));
-    }
+    out.pairs.history = order
+        .iter()
+        .map(|&e| s.pairs.history[e as usize % m])
+        .collect();
     out.pairs.force = order
         .iter()
         .map(|&e| {

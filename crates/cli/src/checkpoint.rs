@@ -16,11 +16,10 @@
 //! matches only a configuration that uses none of the protocol keys).
 
 use crate::error::CliError;
-use forcechain_core::contact::history_store::Stored;
 use forcechain_core::protocol::RunnerState;
 use forcechain_core::stop::StaticTracker;
 use forcechain_core::WorldState;
-use serde::{Deserialize, Serialize};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -33,8 +32,7 @@ const HEADER: usize = 8 + 4 + 4 + 8 + 4;
 
 /// What a checkpoint holds.
 #[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(bound = "")]
-pub struct Payload<H: Stored> {
+pub struct Payload<H> {
     /// Tangential law name (the history type depends on it).
     pub law: String,
     /// The world.
@@ -53,8 +51,7 @@ pub struct Payload<H: Stored> {
 
 /// The version-3 payload (the tracker where version 4 has the runner).
 #[derive(Serialize, Deserialize)]
-#[serde(bound = "")]
-struct PayloadV3<H: Stored> {
+struct PayloadV3<H> {
     law: String,
     world: WorldState<H>,
     tracker: StaticTracker,
@@ -64,7 +61,7 @@ struct PayloadV3<H: Stored> {
     stop_reason: Option<String>,
 }
 
-impl<H: Stored> From<PayloadV3<H>> for Payload<H> {
+impl<H> From<PayloadV3<H>> for Payload<H> {
     fn from(p: PayloadV3<H>) -> Self {
         Payload {
             law: p.law,
@@ -87,7 +84,7 @@ pub fn path(dir: &Path) -> PathBuf {
 }
 
 /// Writes `payload` atomically into `dir`.
-pub fn write<H: Stored>(
+pub fn write<H: Serialize>(
     dir: &Path,
     fingerprint: u32,
     payload: &Payload<H>,
@@ -132,7 +129,7 @@ pub fn version(dir: &Path) -> Option<u32> {
 }
 
 /// Reads the checkpoint of `dir`, checking magic, version, checksum and fingerprint.
-pub fn read<H: Stored>(dir: &Path, fingerprint: u32) -> Result<Payload<H>, CliError> {
+pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload<H>, CliError> {
     let p = path(dir);
     let refuse = |message: String| CliError::Checkpoint {
         path: p.clone(),

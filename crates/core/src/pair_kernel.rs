@@ -9,7 +9,6 @@
 //! [`contact_force`] used for the floor, give the same bits.
 
 use crate::contact::damping::NormalDamping;
-use crate::contact::history_store::{HistoryPart, PartOf};
 use crate::contact::table::PairForce;
 use crate::contact::tangential::{Isa, TangentialBatch, TangentialInput, TangentialLaw, LANES};
 use crate::domain::Domain;
@@ -17,7 +16,7 @@ use crate::material::Mixed;
 use crate::material::PairParams;
 use crate::normal::hertz;
 use crate::settings::Settings;
-use crate::simd::{by_lane, sel};
+use crate::simd::sel;
 
 /// The grain columns the pair kernel reads (borrowed from [`Particles`](crate::particles::Particles), so that
 /// the force columns can be written while the kernel runs).
@@ -60,10 +59,9 @@ impl Uniform {
 /// Pairs per chunk of the pair loop (the unit of the batched tangential update).
 pub(crate) const FORCE_CHUNK: usize = 256;
 
-/// Working arrays of one chunk: the inputs and outputs of the tangential law, one
-/// entry per pair, and the list of its touching pairs. One per rayon job, reused
-/// across its chunks (zeroing them on the stack for every chunk cost about 2 % of
-/// a step).
+/// Working arrays of one chunk: its touching pairs, compacted, with the inputs and
+/// outputs of the tangential law. One per rayon job, reused across its chunks
+/// (zeroing them on the stack for every chunk cost about 2 % of a step).
 #[derive(Clone, Debug)]
 pub(crate) struct ChunkScratch {
     index: [u32; FORCE_CHUNK],
@@ -222,10 +220,9 @@ fn pair_block<const U: bool>(
 
 /// Forces of a chunk of pairs, in three passes: geometry and normal force in
 /// blocks of lanes ([`pair_block`]; a pair that does not touch gets its history
-/// reset, here or by a [`TangentialLaw::DENSE`] law), the tangential law over
-/// the touching pairs at once ([`TangentialLaw::update_batch`], their inputs
-/// compacted or, for a dense law, every pair's), then the tangential damping and
-/// the Coulomb cap. Each pair's result is the same bits as [`contact_force`] would
+/// reset), the tangential law over the touching pairs at once
+/// ([`TangentialLaw::update_batch`]), then the tangential damping and the
+/// Coulomb cap. Each pair's result is the same bits as [`contact_force`] would
 /// give it, whatever the chunking or the instruction set.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
@@ -236,7 +233,7 @@ fn pair_chunk_body<L: TangentialLaw>(
     s: &Settings,
     mixed: &Mixed,
     keys: &[(u32, u32)],
-    h: &mut PartOf<'_, L::History>,
+    h: &mut [L::History],
     out: &mut [PairForce],
     scratch: &mut ChunkScratch,
     dt: f64,
@@ -259,26 +256,10 @@ fn pair_chunk_body<L: TangentialLaw>(
             Some(u) => pair_block::<true>(p, u, d, s, mixed, kb),
             None => pair_block::<false>(p, Uniform::default(), d, s, mixed, kb),
         };
-        let k0 = block * LANES;
-        if L::DENSE {
-            // the law's inputs for every lane of the block, N = a = 0 where the
-            // pair does not touch, stored whole (lanes past the chunk's pairs are
-            // not read)
-            let t = &b.touching;
-            let lanes = k0..k0 + LANES;
-            normal[lanes.clone()].copy_from_slice(&by_lane(|l| sel(t[l], b.fn_[l], 0.0)));
-            radius[lanes.clone()].copy_from_slice(&by_lane(|l| sel(t[l], b.radius[l], 0.0)));
-            r_stars[lanes.clone()].copy_from_slice(&b.r_star);
-            disp[lanes.clone()].copy_from_slice(&by_lane(|l| b.v_t[l] * dt));
-            eta[lanes.clone()].copy_from_slice(&b.eta);
-            v_t[lanes].copy_from_slice(&b.v_t);
-        }
         for l in 0..kb.len() {
-            let k = k0 + l;
+            let k = block * LANES + l;
             if !b.touching[l] {
-                if !L::DENSE {
-                    h.reset(k);
-                }
+                h[k] = L::History::default();
                 out[k] = PairForce {
                     overlap: b.overlap[l],
                     ..PairForce::default()
@@ -294,45 +275,38 @@ fn pair_chunk_body<L: TangentialLaw>(
                 sliding: false,
             };
             index[m] = k as u32;
-            if !L::DENSE {
-                // the touching pairs' inputs compacted
-                normal[m] = b.fn_[l];
-                radius[m] = b.radius[l];
-                r_stars[m] = b.r_star[l];
-                disp[m] = b.v_t[l] * dt;
-                eta[m] = b.eta[l];
-                v_t[m] = b.v_t[l];
-            }
+            normal[m] = b.fn_[l];
+            radius[m] = b.radius[l];
+            r_stars[m] = b.r_star[l];
+            disp[m] = b.v_t[l] * dt;
+            eta[m] = b.eta[l];
+            v_t[m] = b.v_t[l];
             m += 1;
         }
     }
-    // entries of the law's arrays: the touching pairs, or every pair (DENSE)
-    let n = if L::DENSE { keys.len() } else { m };
     law.update_batch(
         h,
         &mut TangentialBatch {
             index: &index[..m],
-            normal_force: &normal[..n],
-            contact_radius: &radius[..n],
-            r_star: &r_stars[..n],
-            displacement: &disp[..n],
+            normal_force: &normal[..m],
+            contact_radius: &radius[..m],
+            r_star: &r_stars[..m],
+            displacement: &disp[..m],
             g_star: mixed.g_star,
             friction: mixed.friction,
-            force: &mut tforce[..n],
-            sliding: &mut tslide[..n],
+            force: &mut tforce[..m],
+            sliding: &mut tslide[..m],
         },
     );
-    for (q, &k) in index[..m].iter().enumerate() {
-        let k = k as usize;
-        let e = if L::DENSE { k } else { q };
+    for q in 0..m {
         let (tt, sliding) = damp_and_cap(
             s,
-            mixed.friction * normal[e],
-            tforce[e],
-            tslide[e],
-            (eta[e], v_t[e]),
+            mixed.friction * normal[q],
+            tforce[q],
+            tslide[q],
+            (eta[q], v_t[q]),
         );
-        let f = &mut out[k];
+        let f = &mut out[index[q] as usize];
         f.ft = -tt;
         f.sliding = sliding;
     }
@@ -350,7 +324,7 @@ macro_rules! pair_chunk_variant {
             s: &Settings,
             mixed: &Mixed,
             keys: &[(u32, u32)],
-            h: &mut PartOf<'_, L::History>,
+            h: &mut [L::History],
             out: &mut [PairForce],
             scratch: &mut ChunkScratch,
             dt: f64,
@@ -372,7 +346,7 @@ pub(crate) fn pair_chunk<L: TangentialLaw>(
     s: &Settings,
     mixed: &Mixed,
     keys: &[(u32, u32)],
-    h: &mut PartOf<'_, L::History>,
+    h: &mut [L::History],
     out: &mut [PairForce],
     scratch: &mut ChunkScratch,
     dt: f64,

@@ -6,11 +6,9 @@
 //!   `mindlin-no-slip`, `linear-coulomb`), each with its own per-contact history.
 //!
 //! The laws are pure functions of their inputs and of a small `Copy` history
-//! owned by the caller (the engine's contact table, [`table`], which keeps the
-//! histories in the layout of their law, [`history_store`]).
+//! owned by the caller (the engine's contact table).
 
 pub mod damping;
-pub mod history_store;
 pub mod normal;
 pub mod table;
 pub mod tangential;

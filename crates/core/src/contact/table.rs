@@ -7,7 +7,6 @@
 //! farther apart than R_i + R_j + skin, so it was not touching and its history
 //! was already the fresh default.
 
-use super::history_store::{HistoryStore, Stored};
 use serde::{Deserialize, Serialize};
 
 /// Force of one contact at the last evaluation (zero when the pair is not touching).
@@ -37,30 +36,27 @@ impl PairForce {
 
 /// Candidate contacts with their histories and forces, sorted by key: pairs
 /// (i, j) with i < j for grain–grain contacts, grain ids for floor contacts.
-/// The histories are kept in the layout of their law ([`Stored::Store`]) and
-/// serialised as the sequence of histories whatever the layout.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(bound(serialize = "K: Serialize", deserialize = "K: Deserialize<'de>"))]
-pub struct ContactTable<H: Stored, K = (u32, u32)> {
+pub struct ContactTable<H, K = (u32, u32)> {
     /// Keys, sorted.
     pub keys: Vec<K>,
     /// Tangential history of each pair.
-    pub history: H::Store,
+    pub history: Vec<H>,
     /// Force of each pair at the last evaluation.
     pub force: Vec<PairForce>,
 }
 
-impl<H: Stored, K> Default for ContactTable<H, K> {
+impl<H, K> Default for ContactTable<H, K> {
     fn default() -> Self {
         ContactTable {
             keys: Vec::new(),
-            history: H::Store::default(),
+            history: Vec::new(),
             force: Vec::new(),
         }
     }
 }
 
-impl<H: Stored, K: Copy + Ord> ContactTable<H, K> {
+impl<H: Copy + Default + PartialEq, K: Copy + Ord> ContactTable<H, K> {
     /// Replaces the key list by `new_pairs` (sorted), keeping the history and
     /// force of every key present in both lists. The columns are rewritten in
     /// place (see [`merge_in_place`]), so that a rebuild of a large pile needs
@@ -69,7 +65,7 @@ impl<H: Stored, K: Copy + Ord> ContactTable<H, K> {
         if self.keys == new_pairs {
             return;
         }
-        self.history.merge(&self.keys, new_pairs);
+        merge_in_place(&self.keys, &mut self.history, new_pairs, H::default());
         merge_in_place(&self.keys, &mut self.force, new_pairs, PairForce::default());
         self.keys.clear();
         self.keys.extend_from_slice(new_pairs);
@@ -129,10 +125,6 @@ pub fn merge_in_place<K: Copy + Ord, T: Copy>(old: &[K], vals: &mut Vec<T>, new:
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    impl Stored for u32 {
-        type Store = Vec<u32>;
-    }
 
     #[test]
     fn merge_keeps_common_histories() {

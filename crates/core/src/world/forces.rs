@@ -2,7 +2,6 @@
 //! in one parallel region, in the order that keeps the bits of one thread.
 
 use super::World;
-use crate::contact::history_store::{split_part, HistoryPart, HistoryStore};
 use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
 use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, Kinematics, Uniform, FORCE_CHUNK};
@@ -88,13 +87,13 @@ impl<L: TangentialLaw> World<L> {
         let gb = &plan.grain_bounds;
         let wb = &plan.wall_bounds;
         let jobs = (
-            split_part(history.part(), pb),
+            split_by(&mut history[..], pb),
             split_by(&mut force[..], pb),
             split_by(&mut fx[..], gb),
             split_by(&mut fy[..], gb),
             split_by(&mut torque[..], gb),
             split_by(&mut self.contact_count[..], gb),
-            split_part(walls.history.part(), wb),
+            split_by(&mut walls.history[..], wb),
             split_by(&mut walls.force[..], wb),
         );
         let wall_keys = &walls.keys;
@@ -102,7 +101,7 @@ impl<L: TangentialLaw> World<L> {
         jobs.into_par_iter()
             .zip(self.scratch.par_iter_mut())
             .enumerate()
-            .for_each(|(t, ((h, f, bfx, bfy, btq, bc, mut wh, wf), sc))| {
+            .for_each(|(t, ((h, f, bfx, bfy, btq, bc, wh, wf), sc))| {
                 bfx.fill(0.0);
                 bfy.fill(0.0);
                 btq.fill(0.0);
@@ -126,12 +125,13 @@ impl<L: TangentialLaw> World<L> {
                 };
                 let k = &keys[pb[t]..pb[t + 1]];
                 let mut chunk = Box::<ChunkScratch>::default();
-                let mut h = h;
-                for (kc, fc) in k.chunks(FORCE_CHUNK).zip(f.chunks_mut(FORCE_CHUNK)) {
-                    let (mut hc, rest) = h.split_at(kc.len());
-                    h = rest;
+                for ((kc, hc), fc) in k
+                    .chunks(FORCE_CHUNK)
+                    .zip(h.chunks_mut(FORCE_CHUNK))
+                    .zip(f.chunks_mut(FORCE_CHUNK))
+                {
                     let fc = if record { fc } else { &mut local[..kc.len()] };
-                    pair_chunk(&law, &kin, d, s, &gp, kc, &mut hc, fc, &mut chunk, dt);
+                    pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
                     if record {
                         sums.scatter::<true>(kin.radius, ur, kc, fc);
                     } else {
@@ -141,9 +141,9 @@ impl<L: TangentialLaw> World<L> {
                 if let Some(wp) = wp {
                     let wk = &wall_keys[wb[t]..wb[t + 1]];
                     let (bfx, bfy, btq, bc) = sums.block;
-                    for (q, (&i, f)) in wk.iter().zip(wf.iter_mut()).enumerate() {
+                    for ((&i, h), f) in wk.iter().zip(wh.iter_mut()).zip(wf.iter_mut()) {
                         let i = i as usize;
-                        *f = wh.with_mut(q, |h| wall_force(&law, &kin, s, &wp, i, h, dt));
+                        *f = wall_force(&law, &kin, s, &wp, i, h, dt);
                         if !plan.is_late[i] {
                             let k = i - gb[t];
                             add_floor(

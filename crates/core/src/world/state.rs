@@ -1,14 +1,12 @@
 //! The state a checkpoint saves: everything that determines a world's future.
 
-use crate::contact::history_store::Stored;
 use crate::contact::table::ContactTable;
 use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
 /// Everything that determines the future of a world, for checkpoints.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(bound = "")]
-pub struct WorldState<H: Stored> {
+pub struct WorldState<H> {
     /// Grain state, forces included.
     pub particles: Particles,
     /// Grain–grain contact table.

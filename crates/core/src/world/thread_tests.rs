@@ -4,7 +4,6 @@
 
 use super::*;
 use crate::contact::damping::NormalDamping;
-use crate::contact::history_store::HistoryStore;
 use crate::deposit;
 use crate::pair_kernel::FORCE_CHUNK;
 use crate::{GrainInit, Material, MindlinDeresiewicz};
@@ -84,13 +83,7 @@ fn bits(w: &World<MindlinDeresiewicz>) -> Vec<u64> {
     for f in w.pairs.force.iter().chain(&w.walls.force) {
         out.extend([f.fn_, f.ft, f.overlap].map(f64::to_bits));
     }
-    for h in w
-        .pairs
-        .history
-        .to_vec()
-        .iter()
-        .chain(&w.walls.history.to_vec())
-    {
+    for h in w.pairs.history.iter().chain(&w.walls.history) {
         // Debug prints each f64 so that it reads back to the same bits
         out.extend(format!("{h:?}").bytes().map(u64::from));
     }

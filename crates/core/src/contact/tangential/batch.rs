@@ -1,45 +1,33 @@
 //! Tangential updates for many contacts at once.
 //!
-//! The engine hands the pairs of a chunk to [`TangentialLaw::update_batch`] as a
-//! [`TangentialBatch`] (structure of arrays, one entry per pair of the chunk,
-//! with the list of those that touch). A law may override the default (one
-//! [`TangentialLaw::update`] per touching pair, the others reset) with a
+//! The engine gathers the touching pairs of a chunk into a [`TangentialBatch`]
+//! (structure of arrays) and hands it to [`TangentialLaw::update_batch`]. A law
+//! may override the default (one [`TangentialLaw::update`] per contact) with a
 //! lane-parallel version; it must give the same bits as the default.
 //!
 //! `mindlin-deresiewicz` does: its step is written without data-dependent
 //! branches, in two halves around the cube root ([`theta_cubed`],
-//! [`advance_with_theta`]), and blocks of [`LANES`] consecutive pairs run through
-//! them as arrays, which the compiler turns into SIMD code. The pairs are taken
-//! densely, touching or not: its histories are stored one column per field
-//! ([`MdColumns`](super::MdColumns)), so a block loads with one vector load per
-//! field and is stored back likewise, and a pair that does not touch comes with
-//! N = 0 and a = 0, which the step itself turns into the fresh history. The cube
-//! roots of a group of blocks are taken in between, only for the contacts that
-//! use them. The block loop is compiled
+//! [`advance_with_theta`]), and blocks of [`LANES`] contacts run through them as
+//! arrays, which the compiler turns into SIMD code; the cube roots of a group of
+//! blocks are taken in between, only for the contacts that use them. The block loop is compiled
 //! for AVX-512 and AVX2 and the best the CPU supports is chosen at run time
 //! ([`Isa::detect`]); without either, the branchy law runs contact by contact.
 //! IEEE arithmetic is exact per lane and Rust never fuses a
 //! multiply–add on its own, so every variant gives the same bits.
 
-use super::md_columns::MdColumnsMut;
 use super::mindlin_deresiewicz::{
     advance_with_theta, cbrt_unit, cube_root_free, needs_cube_root, theta_cubed, Lane,
 };
-use super::{TangentialInput, TangentialLaw};
-use crate::contact::history_store::{HistoryPart, PartOf};
-use crate::simd::by_lane;
+use super::{MdHistory, TangentialInput, TangentialLaw};
 
 /// Contacts advanced together by the lane-parallel M-D update.
-pub const LANES: usize = crate::simd::LANES;
+pub const LANES: usize = 8;
 
-/// The tangential inputs of a chunk of pairs (structure of arrays), the list of
-/// the pairs that touch, and room for the results. The arrays hold one entry per
-/// touching pair, in the order of `index`, or for a law with
-/// [`TangentialLaw::DENSE`] one per pair of the chunk (N = 0 and a = 0 where it
-/// does not touch).
+/// The tangential inputs of a set of contacts (structure of arrays), and room for
+/// the results. All slices have the length of `index`.
 #[derive(Debug)]
 pub struct TangentialBatch<'a> {
-    /// The touching pairs (entries of the chunk's histories), increasing.
+    /// Entry of the history slice each contact advances.
     pub index: &'a [u32],
     /// Total normal force N (N).
     pub normal_force: &'a [f64],
@@ -60,17 +48,17 @@ pub struct TangentialBatch<'a> {
 }
 
 impl TangentialBatch<'_> {
-    /// Number of entries of the arrays.
+    /// Number of contacts.
     pub fn len(&self) -> usize {
-        self.normal_force.len()
+        self.index.len()
     }
 
     /// `true` for an empty batch.
     pub fn is_empty(&self) -> bool {
-        self.normal_force.is_empty()
+        self.index.is_empty()
     }
 
-    /// The scalar input of entry `k`.
+    /// The scalar input of contact `k`.
     #[inline]
     pub fn input(&self, k: usize) -> TangentialInput {
         TangentialInput {
@@ -84,37 +72,22 @@ impl TangentialBatch<'_> {
     }
 }
 
-/// The default batch update: one scalar update per touching pair, in order; with
-/// [`TangentialLaw::DENSE`] the histories of the other pairs reset too.
-pub fn update_each<L: TangentialLaw>(
-    law: &L,
-    h: &mut PartOf<'_, L::History>,
-    b: &mut TangentialBatch<'_>,
-) {
-    if !L::DENSE {
-        for q in 0..b.index.len() {
-            let input = b.input(q);
-            let out = h.with_mut(b.index[q] as usize, |h| law.update(h, &input));
-            b.force[q] = out.force;
-            b.sliding[q] = out.sliding;
-        }
-        return;
-    }
-    let mut from = 0;
-    for &k in b.index {
-        let k = k as usize;
-        for j in from..k {
-            h.reset(j);
-        }
-        let input = b.input(k);
-        let out = h.with_mut(k, |h| law.update(h, &input));
+/// The default batch update: one scalar update per contact, in order.
+pub fn update_each<L: TangentialLaw>(law: &L, h: &mut [L::History], b: &mut TangentialBatch<'_>) {
+    for k in 0..b.len() {
+        let out = law.update(&mut h[b.index[k] as usize], &b.input(k));
         b.force[k] = out.force;
         b.sliding[k] = out.sliding;
-        from = k + 1;
     }
-    for j in from..b.len() {
-        h.reset(j);
-    }
+}
+
+/// `[f(0), f(1), …, f(LANES − 1)]`, built element by element like
+/// `std::array::from_fn` but always inlined: an outlined `from_fn` is compiled
+/// without the caller's target features (its loop then ran in SSE2).
+#[inline(always)]
+fn by_lane<T, F: Fn(usize) -> T>(f: F) -> [T; LANES] {
+    const _: () = assert!(LANES == 8);
+    [f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7)]
 }
 
 /// M-D state of a block of contacts, one array per field.
@@ -202,9 +175,9 @@ const GROUP_BLOCKS: usize = 8;
 /// Contacts of one group.
 const GROUP: usize = GROUP_BLOCKS * LANES;
 
-/// The M-D batch, a group of [`GROUP`] pairs at a time.
+/// The M-D batch, a group of [`GROUP`] contacts at a time.
 #[inline(always)]
-fn md_batch_body(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch<'_>) {
+fn md_batch_body(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     let len = tb.len();
     let mut start = 0;
     while start < len {
@@ -214,73 +187,34 @@ fn md_batch_body(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch<'_>) {
     }
 }
 
-/// The `m` values of `v` from `k` as a block: one vector load for a whole block;
-/// lanes past the `m` repeat the last value.
-#[inline(always)]
-fn load(v: &[f64], k: usize, m: usize) -> [f64; LANES] {
-    match <&[f64; LANES]>::try_from(&v[k..k + m]) {
-        Ok(a) => *a,
-        Err(_) => by_lane(|l| v[k + l.min(m - 1)]),
-    }
-}
-
-/// Writes the first `m` lanes of `x` into `v` from `k` (one vector store for a whole block).
-#[inline(always)]
-fn store(v: &mut [f64], k: usize, m: usize, x: &[f64; LANES]) {
-    v[k..k + m].copy_from_slice(&x[..m]);
-}
-
-/// The histories of the block of `m` pairs from `k`.
-#[inline(always)]
-fn load_block(h: &MdColumnsMut<'_>, k: usize, m: usize) -> Block {
-    Block {
-        force: load(h.force, k, m),
-        t_star: load(h.t_star, k, m),
-        t_2star: load(h.t_2star, k, m),
-        normal_prev: load(h.normal_prev, k, m),
-        branch: load(h.branch, k, m),
-        direction: load(h.direction, k, m),
-    }
-}
-
-/// Writes the histories of the block of `m` pairs from `k`.
-#[inline(always)]
-fn store_block(h: &mut MdColumnsMut<'_>, k: usize, m: usize, o: &Block) {
-    store(h.force, k, m, &o.force);
-    store(h.t_star, k, m, &o.t_star);
-    store(h.t_2star, k, m, &o.t_2star);
-    store(h.normal_prev, k, m, &o.normal_prev);
-    store(h.branch, k, m, &o.branch);
-    store(h.direction, k, m, &o.direction);
-}
-
-/// The inputs of the block of `m` pairs from `k`.
+/// The inputs of the block starting at contact `k` of `tb` (`m` contacts; lanes
+/// past them repeat the last one).
 #[inline(always)]
 fn block_input(tb: &TangentialBatch<'_>, k: usize, m: usize) -> BlockInput {
+    let at = |l: usize| k + l.min(m - 1);
     BlockInput {
-        n: load(tb.normal_force, k, m),
-        a: load(tb.contact_radius, k, m),
-        disp: load(tb.displacement, k, m),
+        n: by_lane(|l| tb.normal_force[at(l)]),
+        a: by_lane(|l| tb.contact_radius[at(l)]),
+        disp: by_lane(|l| tb.displacement[at(l)]),
     }
 }
 
 /// One group in three passes, each the same operations per contact as
 /// [`advance`](super::mindlin_deresiewicz::advance), so the same bits:
 ///
-/// 1. each block's histories loaded into lanes, θ³ computed, and the contacts
+/// 1. each block's histories gathered into lanes, θ³ computed, and the contacts
 ///    that need a cube root listed (compacted, as the touching pairs are);
 /// 2. the cube roots of the listed contacts, [`LANES`] at a time: a short loop
 ///    of independent iterations, so that the divisions of the Halley steps of
 ///    several blocks are in flight at once instead of one block's chain stalling
 ///    the step (it was the hot spot of the batch); the others take θ without it;
-/// 3. each block finished and stored back.
+/// 3. each block finished and scattered back.
 ///
-/// Every pair of the group runs, touching or not: a pair that does not touch has
-/// N = 0 and a = 0, so the step leaves it the fresh history (T, T*, T**, N_prev,
-/// branch and direction all 0), needs no root, and its T is not read.
+/// The arrays are built element by element from the loads ([`by_lane`]) rather
+/// than stored into a zeroed block, which would stall the vector loads that
+/// follow; lanes past the end repeat the last contact and are not written back.
 #[inline(always)]
-fn md_group(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch<'_>, start: usize, end: usize) {
-    const DENSE: bool = <super::MindlinDeresiewicz as TangentialLaw>::DENSE;
+fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end: usize) {
     let (g_star, mu) = (tb.g_star, tb.friction);
     let blocks = (end - start).div_ceil(LANES);
     let mut states = [Block::default(); GROUP_BLOCKS];
@@ -291,19 +225,18 @@ fn md_group(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch<'_>, start: usize
     for b in 0..blocks {
         let k = start + b * LANES;
         let m = (end - k).min(LANES);
-        let state = if DENSE {
-            load_block(h, k, m)
-        } else {
-            let e: [usize; LANES] = by_lane(|l| tb.index[k + l.min(m - 1)] as usize);
-            Block {
-                force: by_lane(|l| h.force[e[l]]),
-                t_star: by_lane(|l| h.t_star[e[l]]),
-                t_2star: by_lane(|l| h.t_2star[e[l]]),
-                normal_prev: by_lane(|l| h.normal_prev[e[l]]),
-                branch: by_lane(|l| h.branch[e[l]]),
-                direction: by_lane(|l| h.direction[e[l]]),
-            }
+        let at = |l: usize| k + l.min(m - 1);
+        let lanes: [Lane; LANES] = by_lane(|l| Lane::from(h[tb.index[at(l)] as usize]));
+        let state = Block {
+            force: by_lane(|l| lanes[l].force),
+            t_star: by_lane(|l| lanes[l].t_star),
+            t_2star: by_lane(|l| lanes[l].t_2star),
+            normal_prev: by_lane(|l| lanes[l].normal_prev),
+            branch: by_lane(|l| lanes[l].branch),
+            direction: by_lane(|l| lanes[l].direction),
         };
+        // θ³ from the block in registers, before it is stored (a vector load of
+        // what was just stored lane by lane would wait for the stores)
         let (theta3, need) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
         states[b] = state;
         theta[b] = by_lane(|l| cube_root_free(theta3[l]));
@@ -338,29 +271,23 @@ fn md_group(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch<'_>, start: usize
         let m = (end - k).min(LANES);
         let (o, force, sliding) =
             finish_block(&states[b], &block_input(tb, k, m), &theta[b], g_star, mu);
-        if DENSE {
-            store_block(h, k, m, &o);
-        } else {
-            for l in 0..m {
-                h.set_lane(tb.index[k + l] as usize, o.lane(l));
-            }
-        }
-        store(tb.force, k, m, &force);
-        for (o, &x) in tb.sliding[k..k + m].iter_mut().zip(&sliding) {
-            *o = x != 0.0;
+        for l in 0..m {
+            h[tb.index[k + l] as usize] = o.lane(l).into();
+            tb.force[k + l] = force[l];
+            tb.sliding[k + l] = sliding[l] != 0.0;
         }
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
-fn md_batch_avx512(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch<'_>) {
+fn md_batch_avx512(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     md_batch_body(h, tb)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn md_batch_avx2(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch<'_>) {
+fn md_batch_avx2(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     md_batch_body(h, tb)
 }
 
@@ -440,7 +367,7 @@ impl Isa {
 
 /// The lane-parallel M-D batch update, on the best instruction set of this CPU.
 #[allow(unsafe_code)]
-pub(crate) fn md_update_batch(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch<'_>) {
+pub(crate) fn md_update_batch(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     #[cfg(target_arch = "x86_64")]
     match Isa::detect() {
         // SAFETY: Isa::detect reports only features detected on this CPU.
@@ -458,10 +385,8 @@ pub(crate) fn md_update_batch(h: &mut MdColumnsMut<'_>, tb: &mut TangentialBatch
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::history_store::HistoryStore;
-    use crate::contact::tangential::{MdColumns, MdHistory};
 
-    type Variant = fn(&mut MdColumnsMut<'_>, &mut TangentialBatch<'_>);
+    type Variant = fn(&mut [MdHistory], &mut TangentialBatch<'_>);
 
     /// Every compiled variant the CPU can run (baseline always).
     #[allow(unsafe_code)]
@@ -489,39 +414,25 @@ mod tests {
         v
     }
 
-    /// The branchy scalar law (touching pairs; the others reset) and the
-    /// baseline, AVX2 and AVX-512 builds of the dense block loop give the same
-    /// bits on pairs in every branch (driven through reversals, micro-slip,
-    /// sliding, opening, virgin Δδ = 0, and pairs that stop touching and come
-    /// back), in batches of 37 pairs (a ragged last block) and of 200 (groups of
-    /// 64 and a ragged one).
+    /// The branchy scalar law and the baseline, AVX2 and AVX-512 builds of the
+    /// block loop give the same bits
+    /// on contacts in every branch (driven through reversals, micro-slip, sliding,
+    /// opening and virgin Δδ = 0).
     #[test]
     fn every_instruction_set_gives_the_same_bits() {
-        for count in [37, 200] {
-            same_bits_for(count);
-        }
-    }
-
-    fn same_bits_for(count: usize) {
+        let count = 37;
+        let index: Vec<u32> = (0..count as u32).collect();
         let runs: Vec<(&str, Vec<MdHistory>, Vec<u64>)> = variants()
             .into_iter()
             .map(|(name, f)| {
-                let mut h = MdColumns::default();
-                for _ in 0..count {
-                    h.push(MdHistory::default());
-                }
+                let mut h = vec![MdHistory::default(); count];
                 let mut trace = Vec::new();
                 for step in 0..300 {
                     let ph = step as f64 * 0.11;
-                    let apart = |c: usize| {
-                        (c + 2 * step).is_multiple_of(17) || (step / 40 + c).is_multiple_of(9)
-                    };
-                    let index: Vec<u32> =
-                        (0..count as u32).filter(|&c| !apart(c as usize)).collect();
                     let n: Vec<f64> = (0..count)
                         .map(|c| {
                             let open = (c + step) % 13 == 0;
-                            if open || apart(c) {
+                            if open {
                                 0.0
                             } else {
                                 0.05 * (1.0 + 0.6 * (ph + c as f64).sin())
@@ -541,7 +452,7 @@ mod tests {
                         .collect();
                     let (mut fo, mut so) = (vec![0.0; count], vec![false; count]);
                     f(
-                        &mut h.part(),
+                        &mut h,
                         &mut TangentialBatch {
                             index: &index,
                             normal_force: &n,
@@ -554,24 +465,14 @@ mod tests {
                             sliding: &mut so,
                         },
                     );
-                    for &k in &index {
-                        trace.push(fo[k as usize].to_bits());
-                        trace.push(so[k as usize] as u64);
-                    }
+                    trace.extend(fo.iter().map(|x| x.to_bits()));
+                    trace.extend(so.iter().map(|&s| s as u64));
                 }
-                (name, h.to_vec(), trace)
+                (name, h, trace)
             })
             .collect();
-        let sliding = runs[0]
-            .2
-            .iter()
-            .skip(1)
-            .step_by(2)
-            .filter(|&&x| x == 1)
-            .count();
+        let sliding = runs[0].2.iter().filter(|&&x| x == 1).count();
         assert!(sliding > 0, "the drive never reached gross sliding");
-        let live = runs[0].1.iter().filter(|h| h.direction != 0).count();
-        assert!(live > 0, "no contact carries a history at the end");
         for (name, h, trace) in &runs[1..] {
             assert_eq!(h, &runs[0].1, "{name} histories differ from the scalar law");
             assert!(

@@ -40,10 +40,6 @@ impl LinearCoulomb {
     }
 }
 
-impl crate::contact::history_store::Stored for LinearHistory {
-    type Store = Vec<LinearHistory>;
-}
-
 impl TangentialLaw for LinearCoulomb {
     type History = LinearHistory;
     const NAME: &'static str = "linear-coulomb";

@@ -199,11 +199,7 @@ impl TangentialLaw for MindlinDeresiewicz {
         }
     }
 
-    /// The chunk's pairs densely: its lanes load consecutive histories.
-    const DENSE: bool = true;
-
-    /// The dense lane-parallel batch over the history columns (batch.rs).
-    fn update_batch(&self, h: &mut super::MdColumnsMut<'_>, batch: &mut TangentialBatch<'_>) {
+    fn update_batch(&self, h: &mut [MdHistory], batch: &mut TangentialBatch<'_>) {
         super::batch::md_update_batch(h, batch);
     }
 
@@ -690,26 +686,20 @@ mod tests {
     }
 
     /// Through the batch: blocks of lanes (with a ragged last block) give the
-    /// scalar law's bits for every touching pair, and the fresh history for the
-    /// pairs that do not touch (N = 0, a = 0, not listed).
+    /// scalar law's bits for every contact.
     #[test]
     fn batch_matches_scalar() {
-        use crate::contact::history_store::HistoryStore;
-        use crate::contact::tangential::{MdColumns, TangentialBatch};
+        use crate::contact::tangential::TangentialBatch;
         let count = 53; // 6 full blocks of 8 and a ragged one
-        let mut hb = MdColumns::default();
-        for _ in 0..count {
-            hb.push(MdHistory::default());
-        }
-        let mut hs = vec![MdHistory::default(); count];
+        let mut hb = vec![MdHistory::default(); count];
+        let mut hs = hb.clone();
+        let index: Vec<u32> = (0..count as u32).rev().collect();
         for step in 0..400 {
             let ph = step as f64 * 0.07;
-            let apart = |c: usize| (c + step).is_multiple_of(19);
-            let index: Vec<u32> = (0..count as u32).filter(|&c| !apart(c as usize)).collect();
             let n: Vec<f64> = (0..count)
                 .map(|c| {
                     (0.05 * (1.0 + 0.5 * (ph + c as f64).sin())).max(0.0)
-                        * ((c % 11 != 0 && !apart(c)) as u8 as f64)
+                        * ((c % 11 != 0) as u8 as f64)
                 })
                 .collect();
             let a: Vec<f64> = n.iter().map(|&n| 1e-5 * (n / 0.05).cbrt()).collect();
@@ -735,14 +725,10 @@ mod tests {
                 force: &mut fb,
                 sliding: &mut sb,
             };
-            MindlinDeresiewicz.update_batch(&mut hb.part(), &mut batch);
+            MindlinDeresiewicz.update_batch(&mut hb, &mut batch);
             let inputs: Vec<TangentialInput> = (0..count).map(|k| batch.input(k)).collect();
-            for k in 0..count {
-                if apart(k) {
-                    hs[k] = MdHistory::default();
-                    continue;
-                }
-                let out = MindlinDeresiewicz.update(&mut hs[k], &inputs[k]);
+            for (k, input) in inputs.iter().enumerate() {
+                let out = MindlinDeresiewicz.update(&mut hs[index[k] as usize], input);
                 assert_eq!(
                     out.force.to_bits(),
                     fb[k].to_bits(),
@@ -750,7 +736,7 @@ mod tests {
                 );
                 assert_eq!(out.sliding, sb[k], "step {step}, contact {k}");
             }
-            for (x, y) in hb.to_vec().iter().zip(&hs) {
+            for (x, y) in hb.iter().zip(&hs) {
                 assert_eq!(bits(x), bits(y), "step {step}");
             }
         }

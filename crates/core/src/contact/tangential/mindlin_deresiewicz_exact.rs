@@ -303,10 +303,6 @@ fn fit(c: &mut Work<CLAMPED>) -> u16 {
     removed
 }
 
-impl crate::contact::history_store::Stored for ExactHistory {
-    type Store = Vec<ExactHistory>;
-}
-
 impl TangentialLaw for MindlinDeresiewiczExact {
     type History = ExactHistory;
     const NAME: &'static str = "mindlin-deresiewicz-exact";

@@ -19,10 +19,6 @@ pub struct NoSlipHistory {
     pub radius_prev: f64,
 }
 
-impl crate::contact::history_store::Stored for NoSlipHistory {
-    type Store = Vec<NoSlipHistory>;
-}
-
 impl TangentialLaw for MindlinNoSlip {
     type History = NoSlipHistory;
     const NAME: &'static str = "mindlin-no-slip";

@@ -9,7 +9,7 @@
 //!
 //! | name | law | history |
 //! |---|---|---|
-//! | `mindlin-deresiewicz` | Thornton's incremental M-D scheme, micro-slip and memory | [`MdHistory`], 40 bytes (stored as six `f64` columns, [`MdColumns`]) |
+//! | `mindlin-deresiewicz` | Thornton's incremental M-D scheme, micro-slip and memory | [`MdHistory`], 40 bytes |
 //! | `mindlin-deresiewicz-exact` | MDR spring row (Popov & Heß): exact for any N(t), δ(t) | [`ExactHistory`], 280 bytes |
 //! | `mindlin-no-slip` | k_t = 8G*a, Coulomb cap, T ← T·a/a_prev on unloading | [`NoSlipHistory`], 16 bytes |
 //! | `linear-coulomb` | constant k_t, Coulomb cap | [`LinearHistory`], 8 bytes |
@@ -19,15 +19,12 @@
 
 mod batch;
 mod linear_coulomb;
-mod md_columns;
 mod mindlin_deresiewicz;
 mod mindlin_deresiewicz_exact;
 mod mindlin_no_slip;
 
-use crate::contact::history_store::{PartOf, Stored};
 pub use batch::{update_each, Isa, TangentialBatch, LANES};
 pub use linear_coulomb::{LinearCoulomb, LinearHistory, LinearStiffness};
-pub use md_columns::{MdColumns, MdColumnsMut};
 pub use mindlin_deresiewicz::{Branch, MdHistory, MindlinDeresiewicz};
 pub use mindlin_deresiewicz_exact::{ExactHistory, MindlinDeresiewiczExact, MAX_POINTS};
 pub use mindlin_no_slip::{MindlinNoSlip, NoSlipHistory};
@@ -78,9 +75,15 @@ pub struct TangentialForce {
 /// Implementations are small `Copy` parameter sets; the engine is generic over
 /// the law, so the call is static and inlined and the history has exact size.
 pub trait TangentialLaw: Copy + Send + Sync + std::fmt::Debug + 'static {
-    /// Per-contact memory; `Default` is a fresh (virgin) contact. The contact
-    /// table keeps it in the layout its [`Stored`] implementation names.
-    type History: Stored;
+    /// Per-contact memory; `Default` is a fresh (virgin) contact.
+    type History: Copy
+        + Default
+        + Send
+        + Sync
+        + PartialEq
+        + std::fmt::Debug
+        + serde::Serialize
+        + serde::de::DeserializeOwned;
 
     /// The law's name as used in configuration files.
     const NAME: &'static str;
@@ -88,22 +91,10 @@ pub trait TangentialLaw: Copy + Send + Sync + std::fmt::Debug + 'static {
     /// Advances `h` by one increment and returns the new tangential force.
     fn update(&self, h: &mut Self::History, input: &TangentialInput) -> TangentialForce;
 
-    /// How [`update_batch`](Self::update_batch) takes a chunk of pairs: `false`
-    /// (the default), its touching pairs compacted — the batch's arrays hold one
-    /// entry per touching pair, `index` where its history is, and the engine
-    /// resets the histories of the pairs that do not touch; `true`, every pair of
-    /// the chunk — the arrays hold one entry per pair (N = 0 and a = 0 where it
-    /// does not touch), `index` lists the touching ones, and the law resets the
-    /// others' histories itself (`mindlin-deresiewicz`, whose lanes then load
-    /// consecutive histories).
-    const DENSE: bool = false;
-
-    /// Advances the touching pairs of a chunk (histories `h`, one per pair of the
-    /// chunk) by one step each, writing T and the sliding flag into the batch
-    /// (layout: [`DENSE`](Self::DENSE)). The default calls
-    /// [`update`](Self::update) per touching pair ([`update_each`]); an override
-    /// must give the same bits.
-    fn update_batch(&self, h: &mut PartOf<'_, Self::History>, batch: &mut TangentialBatch<'_>) {
+    /// Advances every contact of `batch` (contact k updates `h[batch.index[k]]`),
+    /// writing T and the sliding flag into the batch. The default calls
+    /// [`update`](Self::update) per contact; an override must give the same bits.
+    fn update_batch(&self, h: &mut [Self::History], batch: &mut TangentialBatch<'_>) {
         update_each(self, h, batch)
     }
 
