@@ -95,6 +95,12 @@ pub struct BenchResult {
     /// Instruction set of the lane-parallel M-D update on this CPU (`avx512`,
     /// `avx2` or `baseline`; the same bits on each).
     pub simd: String,
+    /// The median over the blocks of [`BLOCK_STEPS`] steps of the timed steps of
+    /// their grain-steps per wall second: on a shared machine, where other
+    /// processes take the cores in bursts, less disturbed than the mean rate
+    /// `grain_steps_per_s` (each block ends with the half kick an advance ends
+    /// with, one pass over the grains in BLOCK_STEPS steps).
+    pub grain_steps_per_s_block_median: f64,
     /// Timed rounds; the other fields are those of the median round.
     pub rounds: usize,
     /// `grain_steps_per_s` of every round, in order.
@@ -370,7 +376,16 @@ fn time_law<L: TangentialLaw>(
     let rebuilds0 = world.rebuilds;
     let cpu0 = process_cpu_ns();
     let t0 = Instant::now();
-    world.advance(args.steps);
+    // in blocks of BLOCK_STEPS steps (the same bits as one advance), each timed
+    let mut blocks = Vec::new();
+    let mut left = args.steps;
+    while left > 0 {
+        let k = left.min(BLOCK_STEPS);
+        let b0 = Instant::now();
+        world.advance(k);
+        blocks.push(k as f64 / b0.elapsed().as_secs_f64().max(1e-12));
+        left -= k;
+    }
     let wall = t0.elapsed().as_secs_f64();
     let cpu = process_cpu_ns().saturating_sub(cpu0) as f64 * 1e-9;
     let grains = world.particles.mobile_count();
@@ -398,11 +413,15 @@ fn time_law<L: TangentialLaw>(
         simd: forcechain_core::contact::tangential::Isa::detect()
             .name()
             .to_string(),
+        grain_steps_per_s_block_median: median(&blocks) * grains as f64,
         rounds: 1,
         grain_steps_per_s_rounds: Vec::new(),
         lammps: None,
     })
 }
+
+/// Steps of each separately timed block of a round.
+pub const BLOCK_STEPS: u64 = 100;
 
 /// CPU time (ns) the process's threads have run so far: the sum of the first
 /// field of /proc/self/task/*/schedstat; 0 where that is unavailable.

@@ -66,6 +66,11 @@ fn rounds_are_reported_with_their_median() {
     assert_eq!(v["threads"], 1);
     assert!(v["contacts"].as_u64().unwrap() > 0);
     assert!(v.get("lammps").is_none());
+    // the median of the round's 100-step blocks: 40 steps are one block, timed
+    // inside the round's own timing, so its rate is the round's or above (the
+    // round also times the block's bookkeeping)
+    let block = v["grain_steps_per_s_block_median"].as_f64().unwrap();
+    assert!(block >= sorted[1], "{block} vs {}", sorted[1]);
     // CPU time of the timed steps (Linux: schedstat, which lags by up to one
     // scheduler tick per thread, a few ms): not negative, at most the wall time
     // of the process's few threads plus that lag, and the rate it gives is

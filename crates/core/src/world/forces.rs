@@ -1,6 +1,7 @@
 //! The force pass: every pair and floor contact evaluated and reduced per grain
 //! in one parallel region, in the order that keeps the bits of one thread.
 
+use super::rendezvous::Rendezvous;
 use super::World;
 use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
@@ -98,10 +99,12 @@ impl<L: TangentialLaw> World<L> {
         );
         let wall_keys = &walls.keys;
         let ur = kin.uniform.map(|u| u.radius);
+        let meet = Rendezvous::new(r);
         jobs.into_par_iter()
             .zip(self.scratch.par_iter_mut())
             .enumerate()
             .for_each(|(t, ((h, f, bfx, bfy, btq, bc, wh, wf), sc))| {
+                meet.start();
                 bfx.fill(0.0);
                 bfy.fill(0.0);
                 btq.fill(0.0);
@@ -155,6 +158,7 @@ impl<L: TangentialLaw> World<L> {
                         }
                     }
                 }
+                meet.end();
             });
         // the outliers' sums from their owners, the deferred contributions in range
         // order, then the late grains' floor contacts

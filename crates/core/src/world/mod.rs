@@ -36,6 +36,7 @@ mod block_plan;
 mod diagnostics;
 mod forces;
 mod rebuild;
+mod rendezvous;
 mod state;
 
 pub use crate::settings::Settings;
@@ -221,12 +222,14 @@ impl<L: TangentialLaw> World<L> {
             limit: lim,
             pending,
         };
-        // on one thread one run of all grains (no splitting), else runs of MIN_CHUNK
-        let c = if rayon::current_num_threads() == 1 {
-            n.max(1)
-        } else {
-            MIN_CHUNK
-        };
+        // one run of grains per thread (one run on one thread), each at least
+        // MIN_CHUNK long; runs that end early wait for the others (see
+        // `rendezvous`) so that no thread sleeps between the two regions of a step
+        let c = n
+            .div_ceil(rayon::current_num_threads())
+            .max(MIN_CHUNK)
+            .max(1);
+        let meet = rendezvous::Rendezvous::new(n.div_ceil(c));
         (
             p.x.par_chunks_mut(c),
             p.y.par_chunks_mut(c),
@@ -244,7 +247,8 @@ impl<L: TangentialLaw> World<L> {
             .into_par_iter()
             .map(
                 |(x, y, vx, vy, omega, fx, fy, torque, inv_mass, inv_inertia, ref_x, ref_y)| {
-                    kick_drift(
+                    meet.start();
+                    let moved = kick_drift(
                         GrainRun {
                             x,
                             y,
@@ -261,7 +265,9 @@ impl<L: TangentialLaw> World<L> {
                         },
                         &k,
                         &d,
-                    )
+                    );
+                    meet.end();
+                    moved
                 },
             )
             .reduce(|| false, |a, b| a || b)
