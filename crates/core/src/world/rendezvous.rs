@@ -17,6 +17,9 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+/// Rounds of pure spinning (`spin_loop`) before each further round yields.
+const PURE_SPINS: u32 = 512;
+
 /// Longest a job waits for its siblings.
 pub(super) const SPIN_LIMIT: Duration = Duration::from_micros(200);
 
@@ -60,9 +63,15 @@ impl Rendezvous {
             if self.started.load(Ordering::Acquire) < self.jobs {
                 return false;
             }
-            std::hint::spin_loop();
+            // a short pure spin, then a yield per round: on a free core the yield
+            // returns at once, on a shared one it hands the core to the sibling
             spins = spins.wrapping_add(1);
-            if spins.is_multiple_of(256) && t0.elapsed() > SPIN_LIMIT {
+            if spins < PURE_SPINS {
+                std::hint::spin_loop();
+                continue;
+            }
+            std::thread::yield_now();
+            if t0.elapsed() > SPIN_LIMIT {
                 return false;
             }
         }
