@@ -270,10 +270,29 @@ proptest! {
         prop_assert_eq!(w.particles.len(), fixed + n);
         prop_assert!(r.all_entered());
         prop_assert_eq!(r.state.rain.unwrap().inserted, n);
-        prop_assert_eq!(verdict, Verdict::Static);
-        // the stop rule applied only once the last grain was in
-        let done = r.state.rain.unwrap().complete_step.unwrap();
-        prop_assert!(w.step >= done + (0.05 / w.settings.dt) as u64);
+        if verdict == Verdict::Static {
+            // the stop rule applied only once the last grain was in
+            let done = r.state.rain.unwrap().complete_step.unwrap();
+            prop_assert!(w.step >= done + (0.05 / w.settings.dt) as u64);
+        } else {
+            // Not static within the cap: only a few layers on a *flat* periodic
+            // floor, without rolling resistance, may keep moving as one body (the
+            // bottom grains rolling, the pile above them carried along: found
+            // with n = 20, seed 335, drop height 0.56 d, entry speed 0.089 m/s,
+            // 52.5 grains/(s d), every grain at 1.927e-3 m/s after 400 000
+            // steps). Anything else that never settles is a failure.
+            prop_assert!(!rough, "a pile on the rough floor did not settle");
+            let p = &w.particles;
+            let mean = p.vx.iter().sum::<f64>() / p.len() as f64;
+            prop_assert!(mean.abs() > 0.0);
+            for k in 0..p.len() {
+                prop_assert!(
+                    (p.vx[k] - mean).abs() < 1e-3 * mean.abs() && p.vy[k].abs() < 1e-3 * mean.abs(),
+                    "grain {} moves at ({:e}, {:e}), the pile at {:e}: not one body",
+                    k, p.vx[k], p.vy[k], mean
+                );
+            }
+        }
     }
 
     /// The gas deposit: N grains, none overlapping (periodic x), inside the
