@@ -8,6 +8,7 @@ use super::svgplot::esc;
 use std::fmt::Write as _;
 
 /// One line of the comparison table.
+#[derive(Clone)]
 pub struct Row {
     /// The paper's quantity.
     pub quantity: &'static str,
@@ -106,8 +107,29 @@ pub fn headline(rows: &[Row]) -> String {
             .collect::<Vec<_>>()
             .join("; ")
     };
+    // the paper's μ, and which of them this sweep has piles at
+    let mut mus: Vec<f64> = numbers.iter().map(|n| n.1).collect();
+    mus.sort_by(f64::total_cmp);
+    mus.dedup();
+    let run = |mu: f64| printed.iter().any(|r| r.mu == mu && r.ours.is_some());
+    let list = |v: Vec<f64>| {
+        v.iter()
+            .map(|m| format!("{m}"))
+            .collect::<Vec<_>>()
+            .join(" and ")
+    };
+    let (with, without): (Vec<f64>, Vec<f64>) = mus.into_iter().partition(|&m| run(m));
+    let at = match (with.is_empty(), without.is_empty()) {
+        (_, true) => format!("at μ = {}", list(with)),
+        (true, false) => format!("no pile at the paper's μ = {}", list(without)),
+        (false, false) => format!(
+            "at μ = {}; this sweep has no pile at the paper's μ = {}",
+            list(with),
+            list(without)
+        ),
+    };
     format!(
-        "<p id=\"headline\"><b>{reproduced} of the paper's {} numbers are reproduced</b> (at μ = 0 and 0.75, \
+        "<p id=\"headline\"><b>{reproduced} of the paper's {} numbers are reproduced</b> ({at}, \
 agreeing under at least one reading: |ours − paper| ≤ max(2 sd over seeds, tolerance)), under: {under}.</p>",
         numbers.len()
     )
@@ -336,6 +358,20 @@ mod tests {
         );
         assert!(
             h.contains("bulk window 10 d from floor and surface (2 of 2)"),
+            "{h}"
+        );
+        assert!(h.contains("(at μ = 0 and 0.75, agreeing"), "{h}");
+        // a sweep without μ = 0 says so instead of claiming both μ
+        let no_zero: Vec<Row> = rows
+            .iter()
+            .map(|r| Row {
+                ours: if r.mu == 0.0 { None } else { r.ours },
+                ..r.clone()
+            })
+            .collect();
+        let h = headline(&no_zero);
+        assert!(
+            h.contains("(at μ = 0.75; this sweep has no pile at the paper's μ = 0, agreeing"),
             "{h}"
         );
         let notes = notes(&rows, 1500, 2);
