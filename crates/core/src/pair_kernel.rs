@@ -65,6 +65,7 @@ pub(crate) const FORCE_CHUNK: usize = 256;
 #[derive(Clone, Debug)]
 pub(crate) struct ChunkScratch {
     index: [u32; FORCE_CHUNK],
+    idle: [u32; FORCE_CHUNK],
     normal: [f64; FORCE_CHUNK],
     radius: [f64; FORCE_CHUNK],
     r_star: [f64; FORCE_CHUNK],
@@ -79,6 +80,7 @@ impl Default for ChunkScratch {
     fn default() -> Self {
         ChunkScratch {
             index: [0; FORCE_CHUNK],
+            idle: [0; FORCE_CHUNK],
             normal: [0.0; FORCE_CHUNK],
             radius: [0.0; FORCE_CHUNK],
             r_star: [0.0; FORCE_CHUNK],
@@ -88,6 +90,14 @@ impl Default for ChunkScratch {
             force: [0.0; FORCE_CHUNK],
             sliding: [false; FORCE_CHUNK],
         }
+    }
+}
+
+impl ChunkScratch {
+    /// Positions in its chunk of the `m` touching pairs of the last
+    /// [`pair_chunk`] (`m` its return value), in pair order.
+    pub(crate) fn touching(&self, m: usize) -> &[u32] {
+        &self.index[..m]
     }
 }
 
@@ -237,9 +247,10 @@ fn pair_chunk_body<L: TangentialLaw>(
     out: &mut [PairForce],
     scratch: &mut ChunkScratch,
     dt: f64,
-) {
+) -> usize {
     let ChunkScratch {
         index,
+        idle,
         normal,
         radius,
         r_star: r_stars,
@@ -249,7 +260,10 @@ fn pair_chunk_body<L: TangentialLaw>(
         force: tforce,
         sliding: tslide,
     } = scratch;
-    let mut m = 0;
+    // the touching pairs compacted without a branch on touching (a quarter of the
+    // candidates do not touch, at random: the branch was mispredicted often):
+    // every lane is written, the counts move on by the flag
+    let (mut m, mut z) = (0, 0);
     for (block, kb) in keys.chunks(LANES).enumerate() {
         // equal grains: R and 1/m as constants (a loop-invariant branch)
         let b = match p.uniform {
@@ -258,19 +272,12 @@ fn pair_chunk_body<L: TangentialLaw>(
         };
         for l in 0..kb.len() {
             let k = block * LANES + l;
-            if !b.touching[l] {
-                h[k] = L::History::default();
-                out[k] = PairForce {
-                    overlap: b.overlap[l],
-                    ..PairForce::default()
-                };
-                continue;
-            }
+            let touch = b.touching[l];
             out[k] = PairForce {
-                fn_: b.fn_[l],
+                fn_: sel(touch, b.fn_[l], 0.0),
                 ft: 0.0,
-                nx: b.nx[l],
-                ny: b.ny[l],
+                nx: sel(touch, b.nx[l], 0.0),
+                ny: sel(touch, b.ny[l], 0.0),
                 overlap: b.overlap[l],
                 sliding: false,
             };
@@ -281,8 +288,14 @@ fn pair_chunk_body<L: TangentialLaw>(
             disp[m] = b.v_t[l] * dt;
             eta[m] = b.eta[l];
             v_t[m] = b.v_t[l];
-            m += 1;
+            idle[z] = k as u32;
+            m += usize::from(touch);
+            z += usize::from(!touch);
         }
+    }
+    // a pair that does not touch starts afresh
+    for &k in &idle[..z] {
+        h[k as usize] = L::History::default();
     }
     law.update_batch(
         h,
@@ -310,6 +323,7 @@ fn pair_chunk_body<L: TangentialLaw>(
         f.ft = -tt;
         f.sliding = sliding;
     }
+    m
 }
 
 macro_rules! pair_chunk_variant {
@@ -328,7 +342,7 @@ macro_rules! pair_chunk_variant {
             out: &mut [PairForce],
             scratch: &mut ChunkScratch,
             dt: f64,
-        ) {
+        ) -> usize {
             pair_chunk_body(law, p, d, s, mixed, keys, h, out, scratch, dt)
         }
     };
@@ -337,7 +351,8 @@ pair_chunk_variant!(pair_chunk_avx512, "avx512f,avx512dq,avx512vl");
 pair_chunk_variant!(pair_chunk_avx2, "avx2");
 
 /// [`pair_chunk_body`] compiled for the best instruction set of this CPU (see
-/// [`Isa::detect`]); every variant gives the same bits.
+/// [`Isa::detect`]); every variant gives the same bits. Returns the number of
+/// touching pairs, whose positions in the chunk [`ChunkScratch::touching`] lists.
 #[allow(clippy::too_many_arguments, unsafe_code)]
 pub(crate) fn pair_chunk<L: TangentialLaw>(
     law: &L,
@@ -350,7 +365,7 @@ pub(crate) fn pair_chunk<L: TangentialLaw>(
     out: &mut [PairForce],
     scratch: &mut ChunkScratch,
     dt: f64,
-) {
+) -> usize {
     #[cfg(target_arch = "x86_64")]
     match Isa::detect() {
         // SAFETY: Isa::detect reports only features detected on this CPU.

@@ -134,11 +134,12 @@ impl<L: TangentialLaw> World<L> {
                     .zip(f.chunks_mut(FORCE_CHUNK))
                 {
                     let fc = if record { fc } else { &mut local[..kc.len()] };
-                    pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
+                    let m = pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
+                    let touching = chunk.touching(m);
                     if record {
-                        sums.scatter::<true>(kin.radius, ur, kc, fc);
+                        sums.scatter::<true>(kin.radius, ur, kc, fc, touching);
                     } else {
-                        sums.scatter::<false>(kin.radius, ur, kc, fc);
+                        sums.scatter::<false>(kin.radius, ur, kc, fc, touching);
                     }
                 }
                 if let Some(wp) = wp {
@@ -265,9 +266,12 @@ struct Sums<'a> {
 }
 
 impl Sums<'_> {
-    /// Adds the forces of consecutive pairs to the grains the range owns (on j
+    /// Adds the forces of a chunk's pairs to the grains the range owns (on j
     /// F_n n + F_t t with t = (−n_y, n_x), on i its opposite, torques
     /// −(R − α/2) F_t), in pair order; contributions to other grains are deferred.
+    /// Only the pairs at `touching` (positions in the chunk, increasing, from
+    /// [`pair_chunk`]) can be in contact: the others are skipped without a look
+    /// (a quarter of the candidates, at random, so a test of each mispredicted often).
     /// Contact counts are kept only with `COUNT` (they are observable only after
     /// the last step of an advance).
     fn scatter<const COUNT: bool>(
@@ -276,9 +280,16 @@ impl Sums<'_> {
         uniform_radius: Option<f64>,
         keys: &[(u32, u32)],
         force: &[PairForce],
+        touching: &[u32],
     ) {
         let (fx, fy, torque, count) = &mut self.block;
-        for (&(i, j), f) in keys.iter().zip(force) {
+        // one length for the four columns: the test that a grain is in the block
+        // then covers all four (no bounds check each)
+        let n = fx.len();
+        let (fy, torque, count) = (&mut fy[..n], &mut torque[..n], &mut count[..n]);
+        for &k in touching {
+            let ((i, j), f) = (keys[k as usize], &force[k as usize]);
+            // touching (r² < (R_i + R_j)², or NaN) and α > 0 may differ by rounding
             if !f.active() {
                 continue;
             }
@@ -304,22 +315,19 @@ impl Sums<'_> {
                     });
                     continue;
                 }
-                let (sx, sy, st, sc) = match fx.get_mut(g.wrapping_sub(self.lo)) {
+                let b = g.wrapping_sub(self.lo);
+                let (sx, sy, st, sc) = if b < n {
                     // in the block and owned here: not an outlier
-                    Some(sx) => {
-                        let k = g - self.lo;
-                        (sx, &mut fy[k], &mut torque[k], &mut count[k])
-                    }
-                    _ => {
-                        let k = self.slot[g] as usize;
-                        let side = &mut *self.side;
-                        (
-                            &mut side.fx[k],
-                            &mut side.fy[k],
-                            &mut side.torque[k],
-                            &mut side.count[k],
-                        )
-                    }
+                    (&mut fx[b], &mut fy[b], &mut torque[b], &mut count[b])
+                } else {
+                    let k = self.slot[g] as usize;
+                    let side = &mut *self.side;
+                    (
+                        &mut side.fx[k],
+                        &mut side.fy[k],
+                        &mut side.torque[k],
+                        &mut side.count[k],
+                    )
                 };
                 if plus {
                     *sx += ax;
