@@ -16,8 +16,8 @@ use std::fmt::Write as _;
 const STYLE: &str = r#"<style>
 body{font-family:system-ui,sans-serif;max-width:1400px;margin:auto;padding:1em;color:#222}
 h1{font-size:1.5em}h2{border-bottom:1px solid #ccc;margin-top:1.6em}
-.row{display:flex;flex-wrap:wrap;gap:12px;align-items:flex-start}
-figure{margin:0;flex:1 1 320px;max-width:680px}figure img{width:100%;border:1px solid #ddd}
+.row{display:grid;grid-template-columns:repeat(auto-fill,minmax(320px,1fr));gap:12px;align-items:start}
+figure{margin:0}figure img{width:100%;border:1px solid #ddd}
 figcaption{font-size:.9em;color:#555}
 table{border-collapse:collapse;font-size:.9em}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}
 th{background:#f3f3f3}td:first-child,td.l{text-align:left}.bad{color:#b00}.ok{color:#070}.note{font-size:.9em;color:#444}
