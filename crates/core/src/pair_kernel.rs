@@ -74,6 +74,9 @@ pub(crate) struct ChunkScratch {
     v_t: [f64; FORCE_CHUNK],
     force: [f64; FORCE_CHUNK],
     sliding: [bool; FORCE_CHUNK],
+    nx: [f64; FORCE_CHUNK],
+    ny: [f64; FORCE_CHUNK],
+    overlap: [f64; FORCE_CHUNK],
 }
 
 impl Default for ChunkScratch {
@@ -89,15 +92,37 @@ impl Default for ChunkScratch {
             v_t: [0.0; FORCE_CHUNK],
             force: [0.0; FORCE_CHUNK],
             sliding: [false; FORCE_CHUNK],
+            nx: [0.0; FORCE_CHUNK],
+            ny: [0.0; FORCE_CHUNK],
+            overlap: [0.0; FORCE_CHUNK],
         }
     }
 }
 
+/// The forces of the touching pairs of a chunk, compacted, in pair order (the
+/// fields of their [`PairForce`] records, which are written only when recorded).
+pub(crate) struct Touching<'a> {
+    /// Position of the pair in its chunk.
+    pub(crate) index: &'a [u32],
+    /// F_n, F_t, n and α as in [`PairForce`].
+    pub(crate) fn_: &'a [f64],
+    pub(crate) ft: &'a [f64],
+    pub(crate) nx: &'a [f64],
+    pub(crate) ny: &'a [f64],
+    pub(crate) overlap: &'a [f64],
+}
+
 impl ChunkScratch {
-    /// Positions in its chunk of the `m` touching pairs of the last
-    /// [`pair_chunk`] (`m` its return value), in pair order.
-    pub(crate) fn touching(&self, m: usize) -> &[u32] {
-        &self.index[..m]
+    /// The `m` touching pairs of the last [`pair_chunk`] (`m` its return value).
+    pub(crate) fn touching(&self, m: usize) -> Touching<'_> {
+        Touching {
+            index: &self.index[..m],
+            fn_: &self.normal[..m],
+            ft: &self.force[..m],
+            nx: &self.nx[..m],
+            ny: &self.ny[..m],
+            overlap: &self.overlap[..m],
+        }
     }
 }
 
@@ -244,7 +269,7 @@ fn pair_chunk_body<L: TangentialLaw>(
     mixed: &Mixed,
     keys: &[(u32, u32)],
     h: &mut [L::History],
-    out: &mut [PairForce],
+    mut out: Option<&mut [PairForce]>,
     scratch: &mut ChunkScratch,
     dt: f64,
 ) -> usize {
@@ -259,6 +284,9 @@ fn pair_chunk_body<L: TangentialLaw>(
         v_t,
         force: tforce,
         sliding: tslide,
+        nx: nxs,
+        ny: nys,
+        overlap: overlaps,
     } = scratch;
     // the touching pairs compacted without a branch on touching (a quarter of the
     // candidates do not touch, at random: the branch was mispredicted often):
@@ -273,14 +301,16 @@ fn pair_chunk_body<L: TangentialLaw>(
         for l in 0..kb.len() {
             let k = block * LANES + l;
             let touch = b.touching[l];
-            out[k] = PairForce {
-                fn_: sel(touch, b.fn_[l], 0.0),
-                ft: 0.0,
-                nx: sel(touch, b.nx[l], 0.0),
-                ny: sel(touch, b.ny[l], 0.0),
-                overlap: b.overlap[l],
-                sliding: false,
-            };
+            if let Some(out) = out.as_deref_mut() {
+                out[k] = PairForce {
+                    fn_: sel(touch, b.fn_[l], 0.0),
+                    ft: 0.0,
+                    nx: sel(touch, b.nx[l], 0.0),
+                    ny: sel(touch, b.ny[l], 0.0),
+                    overlap: b.overlap[l],
+                    sliding: false,
+                };
+            }
             index[m] = k as u32;
             normal[m] = b.fn_[l];
             radius[m] = b.radius[l];
@@ -288,6 +318,9 @@ fn pair_chunk_body<L: TangentialLaw>(
             disp[m] = b.v_t[l] * dt;
             eta[m] = b.eta[l];
             v_t[m] = b.v_t[l];
+            nxs[m] = b.nx[l];
+            nys[m] = b.ny[l];
+            overlaps[m] = b.overlap[l];
             idle[z] = k as u32;
             m += usize::from(touch);
             z += usize::from(!touch);
@@ -319,9 +352,12 @@ fn pair_chunk_body<L: TangentialLaw>(
             tslide[q],
             (eta[q], v_t[q]),
         );
-        let f = &mut out[index[q] as usize];
-        f.ft = -tt;
-        f.sliding = sliding;
+        tforce[q] = -tt;
+        if let Some(out) = out.as_deref_mut() {
+            let f = &mut out[index[q] as usize];
+            f.ft = -tt;
+            f.sliding = sliding;
+        }
     }
     m
 }
@@ -339,7 +375,7 @@ macro_rules! pair_chunk_variant {
             mixed: &Mixed,
             keys: &[(u32, u32)],
             h: &mut [L::History],
-            out: &mut [PairForce],
+            out: Option<&mut [PairForce]>,
             scratch: &mut ChunkScratch,
             dt: f64,
         ) -> usize {
@@ -352,7 +388,8 @@ pair_chunk_variant!(pair_chunk_avx2, "avx2");
 
 /// [`pair_chunk_body`] compiled for the best instruction set of this CPU (see
 /// [`Isa::detect`]); every variant gives the same bits. Returns the number of
-/// touching pairs, whose positions in the chunk [`ChunkScratch::touching`] lists.
+/// touching pairs, which [`ChunkScratch::touching`] lists with their forces;
+/// every pair's [`PairForce`] record is written into `out` when it is given.
 #[allow(clippy::too_many_arguments, unsafe_code)]
 pub(crate) fn pair_chunk<L: TangentialLaw>(
     law: &L,
@@ -362,7 +399,7 @@ pub(crate) fn pair_chunk<L: TangentialLaw>(
     mixed: &Mixed,
     keys: &[(u32, u32)],
     h: &mut [L::History],
-    out: &mut [PairForce],
+    out: Option<&mut [PairForce]>,
     scratch: &mut ChunkScratch,
     dt: f64,
 ) -> usize {

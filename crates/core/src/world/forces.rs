@@ -5,7 +5,9 @@ use super::rendezvous::Rendezvous;
 use super::World;
 use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
-use crate::pair_kernel::{pair_chunk, wall_force, ChunkScratch, Kinematics, Uniform, FORCE_CHUNK};
+use crate::pair_kernel::{
+    pair_chunk, wall_force, ChunkScratch, Kinematics, Touching, Uniform, FORCE_CHUNK,
+};
 use crate::particles::Particles;
 use rayon::prelude::*;
 
@@ -112,11 +114,7 @@ impl<L: TangentialLaw> World<L> {
                     bc.fill(0);
                 }
                 sc.reset(plan.outliers[t].len());
-                let RangeScratch {
-                    side,
-                    deferred,
-                    forces: local,
-                } = sc;
+                let RangeScratch { side, deferred } = sc;
                 let mut sums = Sums {
                     me: t as u32,
                     lo: gb[t],
@@ -133,13 +131,13 @@ impl<L: TangentialLaw> World<L> {
                     .zip(h.chunks_mut(FORCE_CHUNK))
                     .zip(f.chunks_mut(FORCE_CHUNK))
                 {
-                    let fc = if record { fc } else { &mut local[..kc.len()] };
+                    let fc = record.then_some(fc);
                     let m = pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
                     let touching = chunk.touching(m);
                     if record {
-                        sums.scatter::<true>(kin.radius, ur, kc, fc, touching);
+                        sums.scatter::<true>(kin.radius, ur, kc, &touching);
                     } else {
-                        sums.scatter::<false>(kin.radius, ur, kc, fc, touching);
+                        sums.scatter::<false>(kin.radius, ur, kc, &touching);
                     }
                 }
                 if let Some(wp) = wp {
@@ -235,8 +233,6 @@ pub(super) struct RangeScratch {
     side: SideSums,
     /// Its contributions to grains owned by earlier ranges.
     deferred: Vec<Deferred>,
-    /// The force records of the chunk in hand when they are not recorded.
-    forces: Vec<PairForce>,
 }
 
 impl RangeScratch {
@@ -248,7 +244,6 @@ impl RangeScratch {
         self.side.count.clear();
         self.side.count.resize(outliers, 0);
         self.deferred.clear();
-        self.forces.resize(FORCE_CHUNK, PairForce::default());
     }
 }
 
@@ -279,31 +274,33 @@ impl Sums<'_> {
         radius: &[f64],
         uniform_radius: Option<f64>,
         keys: &[(u32, u32)],
-        force: &[PairForce],
-        touching: &[u32],
+        t: &Touching<'_>,
     ) {
         let (fx, fy, torque, count) = &mut self.block;
         // one length for the four columns: the test that a grain is in the block
         // then covers all four (no bounds check each)
         let n = fx.len();
         let (fy, torque, count) = (&mut fy[..n], &mut torque[..n], &mut count[..n]);
-        for &k in touching {
-            let ((i, j), f) = (keys[k as usize], &force[k as usize]);
-            // touching (r² < (R_i + R_j)², or NaN) and α > 0 may differ by rounding
-            if !f.active() {
+        for q in 0..t.index.len() {
+            // touching (r² < (R_i + R_j)², or NaN) and α > 0 (`PairForce::active`)
+            // may differ by rounding
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(t.overlap[q] > 0.0) {
                 continue;
             }
+            let (i, j) = keys[t.index[q] as usize];
             let (i, j) = (i as usize, j as usize);
-            let ax = f.fn_ * f.nx - f.ft * f.ny;
-            let ay = f.fn_ * f.ny + f.ft * f.nx;
-            let half = 0.5 * f.overlap;
+            let (fn_, ft, nx, ny) = (t.fn_[q], t.ft[q], t.nx[q], t.ny[q]);
+            let ax = fn_ * nx - ft * ny;
+            let ay = fn_ * ny + ft * nx;
+            let half = 0.5 * t.overlap[q];
             // equal grains: R without the two loads
             let (ri, rj) = match uniform_radius {
                 Some(r) => (r, r),
                 None => (radius[i], radius[j]),
             };
-            let ti = (ri - half) * f.ft;
-            let tj = (rj - half) * f.ft;
+            let ti = (ri - half) * ft;
+            let tj = (rj - half) * ft;
             for (g, plus, tq) in [(j, true, tj), (i, false, ti)] {
                 if self.owner[g] != self.me {
                     self.deferred.push(Deferred {
