@@ -59,42 +59,46 @@ impl Uniform {
 /// Pairs per chunk of the pair loop (the unit of the batched tangential update).
 pub(crate) const FORCE_CHUNK: usize = 256;
 
+/// Length of the compacted arrays of a chunk: [`LANES`] past its pairs, room for
+/// the full-width stores of the AVX-512 compaction ([`compress::block`]).
+const SLACK: usize = FORCE_CHUNK + LANES;
+
 /// Working arrays of one chunk: its touching pairs, compacted, with the inputs and
 /// outputs of the tangential law. One per rayon job, reused across its chunks
 /// (zeroing them on the stack for every chunk cost about 2 % of a step).
 #[derive(Clone, Debug)]
 pub(crate) struct ChunkScratch {
-    index: [u32; FORCE_CHUNK],
-    idle: [u32; FORCE_CHUNK],
-    normal: [f64; FORCE_CHUNK],
-    radius: [f64; FORCE_CHUNK],
-    r_star: [f64; FORCE_CHUNK],
-    disp: [f64; FORCE_CHUNK],
-    eta: [f64; FORCE_CHUNK],
-    v_t: [f64; FORCE_CHUNK],
+    index: [u32; SLACK],
+    idle: [u32; SLACK],
+    normal: [f64; SLACK],
+    radius: [f64; SLACK],
+    r_star: [f64; SLACK],
+    disp: [f64; SLACK],
+    eta: [f64; SLACK],
+    v_t: [f64; SLACK],
     force: [f64; FORCE_CHUNK],
     sliding: [bool; FORCE_CHUNK],
-    nx: [f64; FORCE_CHUNK],
-    ny: [f64; FORCE_CHUNK],
-    overlap: [f64; FORCE_CHUNK],
+    nx: [f64; SLACK],
+    ny: [f64; SLACK],
+    overlap: [f64; SLACK],
 }
 
 impl Default for ChunkScratch {
     fn default() -> Self {
         ChunkScratch {
-            index: [0; FORCE_CHUNK],
-            idle: [0; FORCE_CHUNK],
-            normal: [0.0; FORCE_CHUNK],
-            radius: [0.0; FORCE_CHUNK],
-            r_star: [0.0; FORCE_CHUNK],
-            disp: [0.0; FORCE_CHUNK],
-            eta: [0.0; FORCE_CHUNK],
-            v_t: [0.0; FORCE_CHUNK],
+            index: [0; SLACK],
+            idle: [0; SLACK],
+            normal: [0.0; SLACK],
+            radius: [0.0; SLACK],
+            r_star: [0.0; SLACK],
+            disp: [0.0; SLACK],
+            eta: [0.0; SLACK],
+            v_t: [0.0; SLACK],
             force: [0.0; FORCE_CHUNK],
             sliding: [false; FORCE_CHUNK],
-            nx: [0.0; FORCE_CHUNK],
-            ny: [0.0; FORCE_CHUNK],
-            overlap: [0.0; FORCE_CHUNK],
+            nx: [0.0; SLACK],
+            ny: [0.0; SLACK],
+            overlap: [0.0; SLACK],
         }
     }
 }
@@ -261,7 +265,7 @@ fn pair_block<const U: bool>(
 /// give it, whatever the chunking or the instruction set.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn pair_chunk_body<L: TangentialLaw>(
+fn pair_chunk_body<L: TangentialLaw, const G: bool>(
     law: &L,
     p: &Kinematics<'_>,
     d: &Domain,
@@ -298,11 +302,10 @@ fn pair_chunk_body<L: TangentialLaw>(
             Some(u) => pair_block::<true>(p, u, d, s, mixed, kb),
             None => pair_block::<false>(p, Uniform::default(), d, s, mixed, kb),
         };
-        for l in 0..kb.len() {
-            let k = block * LANES + l;
-            let touch = b.touching[l];
-            if let Some(out) = out.as_deref_mut() {
-                out[k] = PairForce {
+        if let Some(out) = out.as_deref_mut() {
+            for l in 0..kb.len() {
+                let touch = b.touching[l];
+                out[block * LANES + l] = PairForce {
                     fn_: sel(touch, b.fn_[l], 0.0),
                     ft: 0.0,
                     nx: sel(touch, b.nx[l], 0.0),
@@ -311,6 +314,32 @@ fn pair_chunk_body<L: TangentialLaw>(
                     sliding: false,
                 };
             }
+        }
+        if G && kb.len() == LANES {
+            let dst = Compacted {
+                index: &mut index[..],
+                idle: &mut idle[..],
+                normal: &mut normal[..],
+                radius: &mut radius[..],
+                r_star: &mut r_stars[..],
+                disp: &mut disp[..],
+                eta: &mut eta[..],
+                v_t: &mut v_t[..],
+                nx: &mut nxs[..],
+                ny: &mut nys[..],
+                overlap: &mut overlaps[..],
+            };
+            // SAFETY: G is set only by the AVX-512 build of the kernel, which runs
+            // only where Isa::detect found AVX-512 F, DQ and VL.
+            #[allow(unsafe_code)]
+            unsafe {
+                (m, z) = compress::block(&b, (block * LANES) as u32, dt, dst, m, z);
+            }
+            continue;
+        }
+        for l in 0..kb.len() {
+            let k = block * LANES + l;
+            let touch = b.touching[l];
             index[m] = k as u32;
             normal[m] = b.fn_[l];
             radius[m] = b.radius[l];
@@ -363,7 +392,7 @@ fn pair_chunk_body<L: TangentialLaw>(
 }
 
 macro_rules! pair_chunk_variant {
-    ($name:ident, $features:literal) => {
+    ($name:ident, $features:literal, $compress:literal) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         #[allow(clippy::too_many_arguments)]
@@ -379,12 +408,12 @@ macro_rules! pair_chunk_variant {
             scratch: &mut ChunkScratch,
             dt: f64,
         ) -> usize {
-            pair_chunk_body(law, p, d, s, mixed, keys, h, out, scratch, dt)
+            pair_chunk_body::<L, $compress>(law, p, d, s, mixed, keys, h, out, scratch, dt)
         }
     };
 }
-pair_chunk_variant!(pair_chunk_avx512, "avx512f,avx512dq,avx512vl");
-pair_chunk_variant!(pair_chunk_avx2, "avx2");
+pair_chunk_variant!(pair_chunk_avx512, "avx512f,avx512dq,avx512vl", true);
+pair_chunk_variant!(pair_chunk_avx2, "avx2", false);
 
 /// [`pair_chunk_body`] compiled for the best instruction set of this CPU (see
 /// [`Isa::detect`]); every variant gives the same bits. Returns the number of
@@ -415,7 +444,80 @@ pub(crate) fn pair_chunk<L: TangentialLaw>(
         }
         Isa::Baseline => {}
     }
-    pair_chunk_body(law, p, d, s, mixed, keys, h, out, scratch, dt)
+    pair_chunk_body::<L, false>(law, p, d, s, mixed, keys, h, out, scratch, dt)
+}
+
+/// The compacted arrays of a chunk ([`ChunkScratch`]), each [`SLACK`] long.
+struct Compacted<'a> {
+    index: &'a mut [u32],
+    idle: &'a mut [u32],
+    normal: &'a mut [f64],
+    radius: &'a mut [f64],
+    r_star: &'a mut [f64],
+    disp: &'a mut [f64],
+    eta: &'a mut [f64],
+    v_t: &'a mut [f64],
+    nx: &'a mut [f64],
+    ny: &'a mut [f64],
+    overlap: &'a mut [f64],
+}
+
+/// The compaction of a full block by AVX-512 compress instructions.
+#[cfg(target_arch = "x86_64")]
+mod compress {
+    use super::{Compacted, PairBlock, LANES};
+    use std::arch::x86_64::*;
+
+    /// Appends the touching lanes of `b` (pair positions `k0..k0 + LANES`) to the
+    /// compacted arrays at `m`, and the others' positions to `idle` at `z`; the
+    /// same values as the scalar loop (Δδ = v_t Δt is the same product), in one
+    /// compress and one full-width store per array instead of a store per lane.
+    /// Returns the new (m, z).
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512 F, DQ and VL.
+    #[allow(unsafe_code)]
+    #[inline]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    pub(super) unsafe fn block(
+        b: &PairBlock,
+        k0: u32,
+        dt: f64,
+        d: Compacted<'_>,
+        m: usize,
+        z: usize,
+    ) -> (usize, usize) {
+        let mask = b
+            .touching
+            .iter()
+            .enumerate()
+            .fold(0u8, |acc, (l, &t)| acc | (u8::from(t) << l));
+        let put = |dst: &mut [f64], v: __m512d| {
+            // bounds-checked: the compacted lanes and the slack the full store overwrites
+            let dst = &mut dst[m..m + LANES];
+            _mm512_storeu_pd(dst.as_mut_ptr(), _mm512_maskz_compress_pd(mask, v));
+        };
+        let ld = |a: &[f64; LANES]| _mm512_loadu_pd(a.as_ptr());
+        put(d.normal, ld(&b.fn_));
+        put(d.radius, ld(&b.radius));
+        put(d.r_star, ld(&b.r_star));
+        put(d.disp, _mm512_mul_pd(ld(&b.v_t), _mm512_set1_pd(dt)));
+        put(d.eta, ld(&b.eta));
+        put(d.v_t, ld(&b.v_t));
+        put(d.nx, ld(&b.nx));
+        put(d.ny, ld(&b.ny));
+        put(d.overlap, ld(&b.overlap));
+        let ks = _mm256_add_epi32(
+            _mm256_set1_epi32(k0 as i32),
+            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        );
+        let index = &mut d.index[m..m + LANES];
+        _mm256_storeu_si256(index.as_mut_ptr().cast(), _mm256_maskz_compress_epi32(mask, ks));
+        let idle = &mut d.idle[z..z + LANES];
+        _mm256_storeu_si256(idle.as_mut_ptr().cast(), _mm256_maskz_compress_epi32(!mask, ks));
+        let t = mask.count_ones() as usize;
+        (m + t, z + LANES - t)
+    }
 }
 
 /// Adds the tangential damping γ_t η v_t to the law's T and caps the sum at the
