@@ -33,6 +33,9 @@ pub(crate) struct GrainRun<'a> {
     pub(crate) inv_inertia: &'a [f64],
     pub(crate) ref_x: &'a [f64],
     pub(crate) ref_y: &'a [f64],
+    /// If given, receives each grain's (x, y, v_x, v_y) after the pass (the
+    /// pair kernel's packed copy, see `World::packed`).
+    pub(crate) packed: Option<&'a mut [[f64; 4]]>,
 }
 
 /// Constants of the pass.
@@ -66,6 +69,7 @@ fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
         &mut c.y[..n],
     );
     let x = c.x;
+    let mut packed = c.packed.map(|p| &mut p[..n]);
     let mut moved = false;
     for q in 0..n {
         let mobile = im[q] > 0.0;
@@ -85,6 +89,9 @@ fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
         w[q] = sel(mobile, o, w[q]);
         x[q] = sel(mobile, nx, x[q]);
         y[q] = sel(mobile, ny, y[q]);
+        if let Some(pk) = packed.as_deref_mut() {
+            pk[q] = [x[q], y[q], vx[q], vy[q]];
+        }
         let ex = d.min_image_dx(x[q] - rx[q]);
         let ey = y[q] - ry[q];
         moved |= ex * ex + ey * ey > k.limit;

@@ -33,6 +33,16 @@ pub(crate) struct Kinematics<'a> {
     /// The radius and 1/m every grain shares, when they all do (the paper's equal
     /// grains): the kernel then reads them as constants instead of gathering them.
     pub(crate) uniform: Option<Uniform>,
+    /// Per grain (x, y, v_x, v_y), the columns' values, when the kernel reads them
+    /// so ([`reads_packed`]).
+    pub(crate) packed: Option<&'a [[f64; 4]]>,
+}
+
+/// Whether the pair kernel of this CPU reads the grains' packed (x, y, v_x, v_y)
+/// records (the AVX-512 build, whose shuffles turn eight records into four
+/// vectors) rather than the columns.
+pub(crate) fn reads_packed() -> bool {
+    Isa::detect() == Isa::Avx512
 }
 
 /// Radius R (m) and inverse mass 1/m (1/kg) shared by every grain of a pile.
@@ -152,7 +162,7 @@ struct PairBlock {
 // one index into many arrays is the SIMD lane; the negated comparison keeps NaN
 #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 #[inline(always)]
-fn pair_block<const U: bool>(
+fn pair_block<const U: bool, const G: bool>(
     p: &Kinematics<'_>,
     u: Uniform,
     d: &Domain,
@@ -166,18 +176,43 @@ fn pair_block<const U: bool>(
     let jj: [usize; LANES] = std::array::from_fn(|l| keys[l.min(keys.len() - 1)].1 as usize);
     let at =
         |v: &[f64], idx: &[usize; LANES]| -> [f64; LANES] { std::array::from_fn(|l| v[idx[l]]) };
-    let g = [
-        at(p.x, &ii),
-        at(p.x, &jj),
-        at(p.y, &ii),
-        at(p.y, &jj),
-        at(p.vx, &ii),
-        at(p.vx, &jj),
-        at(p.vy, &ii),
-        at(p.vy, &jj),
-        at(p.omega, &ii),
-        at(p.omega, &jj),
-    ];
+    let g = match p.packed {
+        Some(pk) if G && keys.len() == LANES => {
+            // SAFETY: G is set only by the AVX-512 build of the kernel, which runs
+            // only where Isa::detect found AVX-512 F; `pk[i]` is bounds-checked.
+            #[allow(unsafe_code)]
+            let (qi, qj) = unsafe {
+                (
+                    packed4::transpose(std::array::from_fn(|l| &pk[ii[l]])),
+                    packed4::transpose(std::array::from_fn(|l| &pk[jj[l]])),
+                )
+            };
+            [
+                qi[0],
+                qj[0],
+                qi[1],
+                qj[1],
+                qi[2],
+                qj[2],
+                qi[3],
+                qj[3],
+                at(p.omega, &ii),
+                at(p.omega, &jj),
+            ]
+        }
+        _ => [
+            at(p.x, &ii),
+            at(p.x, &jj),
+            at(p.y, &ii),
+            at(p.y, &jj),
+            at(p.vx, &ii),
+            at(p.vx, &jj),
+            at(p.vy, &ii),
+            at(p.vy, &jj),
+            at(p.omega, &ii),
+            at(p.omega, &jj),
+        ],
+    };
     // with equal grains R and 1/m are constants (no gathers, and R*, m* and the
     // damping prefactor are the same for every pair)
     let [rad_i, rad_j, im_i, im_j] = if U {
@@ -299,8 +334,8 @@ fn pair_chunk_body<L: TangentialLaw, const G: bool>(
     for (block, kb) in keys.chunks(LANES).enumerate() {
         // equal grains: R and 1/m as constants (a loop-invariant branch)
         let b = match p.uniform {
-            Some(u) => pair_block::<true>(p, u, d, s, mixed, kb),
-            None => pair_block::<false>(p, Uniform::default(), d, s, mixed, kb),
+            Some(u) => pair_block::<true, G>(p, u, d, s, mixed, kb),
+            None => pair_block::<false, G>(p, Uniform::default(), d, s, mixed, kb),
         };
         if let Some(out) = out.as_deref_mut() {
             for l in 0..kb.len() {
@@ -447,6 +482,45 @@ pub(crate) fn pair_chunk<L: TangentialLaw>(
     pair_chunk_body::<L, false>(law, p, d, s, mixed, keys, h, out, scratch, dt)
 }
 
+/// Eight grains' (x, y, v_x, v_y) records turned into four columns of eight.
+#[cfg(target_arch = "x86_64")]
+mod packed4 {
+    use super::LANES;
+    use std::arch::x86_64::*;
+
+    /// `[x; 8], [y; 8], [v_x; 8], [v_y; 8]` of the eight records: one 256-bit load
+    /// each, then a transposition by 12 shuffles (building the four columns lane
+    /// by lane takes 28 loads and inserts).
+    ///
+    /// # Safety
+    /// The CPU must support AVX-512 F.
+    #[allow(unsafe_code)]
+    #[inline]
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn transpose(r: [&[f64; 4]; LANES]) -> [[f64; LANES]; 4] {
+        let ld = |k: usize| _mm256_loadu_pd(r[k].as_ptr());
+        // records k and k + 4 side by side: [x_k y_k vx_k vy_k x_k+4 y_k+4 vx_k+4 vy_k+4]
+        let t = |k: usize| _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(ld(k)), ld(k + 4));
+        let (t0, t1, t2, t3) = (t(0), t(1), t(2), t(3));
+        // [x0 x1 vx0 vx1 x4 x5 vx4 vx5], [y0 y1 vy0 vy1 y4 y5 vy4 vy5], and 2, 3, 6, 7
+        let (a0, b0) = (_mm512_unpacklo_pd(t0, t1), _mm512_unpackhi_pd(t0, t1));
+        let (a1, b1) = (_mm512_unpacklo_pd(t2, t3), _mm512_unpackhi_pd(t2, t3));
+        let lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+        let hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+        let col = |v: __m512d| {
+            let mut o = [0.0; LANES];
+            _mm512_storeu_pd(o.as_mut_ptr(), v);
+            o
+        };
+        [
+            col(_mm512_permutex2var_pd(a0, lo, a1)),
+            col(_mm512_permutex2var_pd(b0, lo, b1)),
+            col(_mm512_permutex2var_pd(a0, hi, a1)),
+            col(_mm512_permutex2var_pd(b0, hi, b1)),
+        ]
+    }
+}
+
 /// The compacted arrays of a chunk ([`ChunkScratch`]), each [`SLACK`] long.
 struct Compacted<'a> {
     index: &'a mut [u32],
@@ -512,9 +586,15 @@ mod compress {
             _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
         );
         let index = &mut d.index[m..m + LANES];
-        _mm256_storeu_si256(index.as_mut_ptr().cast(), _mm256_maskz_compress_epi32(mask, ks));
+        _mm256_storeu_si256(
+            index.as_mut_ptr().cast(),
+            _mm256_maskz_compress_epi32(mask, ks),
+        );
         let idle = &mut d.idle[z..z + LANES];
-        _mm256_storeu_si256(idle.as_mut_ptr().cast(), _mm256_maskz_compress_epi32(!mask, ks));
+        _mm256_storeu_si256(
+            idle.as_mut_ptr().cast(),
+            _mm256_maskz_compress_epi32(!mask, ks),
+        );
         let t = mask.count_ones() as usize;
         (m + t, z + LANES - t)
     }

@@ -49,6 +49,21 @@ impl<L: TangentialLaw> World<L> {
         }
         self.contact_count.resize(n, 0);
         self.scratch.resize_with(r, RangeScratch::default);
+        let packs = crate::pair_kernel::reads_packed();
+        if packs && !self.packed_fresh {
+            let q = &self.particles;
+            self.packed.clear();
+            self.packed.extend(
+                q.x.iter()
+                    .zip(&q.y)
+                    .zip(&q.vx)
+                    .zip(&q.vy)
+                    .map(|(((&x, &y), &vx), &vy)| [x, y, vx, vy]),
+            );
+        }
+        // the next force pass copies again unless a kick–drift pass writes it
+        self.packed_fresh = false;
+        let packed = packs.then_some(&self.packed[..]);
         let law = self.law;
         let d = &self.domain;
         let s = &self.settings;
@@ -79,6 +94,7 @@ impl<L: TangentialLaw> World<L> {
             mass,
             inv_mass,
             uniform,
+            packed,
         };
         let ContactTable {
             keys,

@@ -102,6 +102,14 @@ pub struct World<L: TangentialLaw> {
     scratch: Vec<RangeScratch>,
     /// Index of each grain's floor contact in `walls`, or `u32::MAX` (rebuilt with the incidence).
     floor_slot: Vec<u32>,
+    /// Per grain (x, y, v_x, v_y), for the AVX-512 pair kernel, which loads a
+    /// grain's four with one access: written by the kick–drift pass of a step,
+    /// else copied from the columns by the force pass that needs it.
+    packed: Vec<[f64; 4]>,
+    /// Whether `packed` holds the columns' values (set by the kick–drift pass,
+    /// cleared by each force pass: `particles` is public and may change between
+    /// advances).
+    packed_fresh: bool,
 }
 
 impl<L: TangentialLaw> World<L> {
@@ -165,6 +173,8 @@ impl<L: TangentialLaw> World<L> {
             floor_slot: Vec::new(),
             plan: BlockPlan::default(),
             scratch: Vec::new(),
+            packed: Vec::new(),
+            packed_fresh: false,
         }
     }
 
@@ -230,6 +240,15 @@ impl<L: TangentialLaw> World<L> {
             .max(MIN_CHUNK)
             .max(1);
         let meet = rendezvous::Rendezvous::new(n.div_ceil(c));
+        // the packed copy only where the pair kernel reads it
+        let packs = crate::pair_kernel::reads_packed();
+        self.packed.resize(if packs { n } else { 0 }, [0.0; 4]);
+        self.packed_fresh = packs;
+        let mut packed: Vec<Option<&mut [[f64; 4]]>> = if packs {
+            self.packed.chunks_mut(c).map(Some).collect()
+        } else {
+            (0..n.div_ceil(c)).map(|_| None).collect()
+        };
         (
             p.x.par_chunks_mut(c),
             p.y.par_chunks_mut(c),
@@ -242,11 +261,24 @@ impl<L: TangentialLaw> World<L> {
             p.inv_mass.par_chunks(c),
             p.inv_inertia.par_chunks(c),
             self.ref_x.par_chunks(c),
-            self.ref_y.par_chunks(c),
+            self.ref_y.par_chunks(c).zip(packed.par_iter_mut()),
         )
             .into_par_iter()
             .map(
-                |(x, y, vx, vy, omega, fx, fy, torque, inv_mass, inv_inertia, ref_x, ref_y)| {
+                |(
+                    x,
+                    y,
+                    vx,
+                    vy,
+                    omega,
+                    fx,
+                    fy,
+                    torque,
+                    inv_mass,
+                    inv_inertia,
+                    ref_x,
+                    (ref_y, packed),
+                )| {
                     meet.start();
                     let moved = kick_drift(
                         GrainRun {
@@ -262,6 +294,7 @@ impl<L: TangentialLaw> World<L> {
                             inv_inertia,
                             ref_x,
                             ref_y,
+                            packed: packed.take(),
                         },
                         &k,
                         &d,

@@ -254,3 +254,45 @@ fn damped_run_with_insertion_same_bits_on_any_thread_count() {
     let undamped = bits(&run(1, &[AT, AT], None));
     assert!(undamped != want, "local damping must change the run");
 }
+
+/// The AVX-512 pair kernel reads the grains' packed (x, y, v_x, v_y) copy that
+/// the kick–drift pass writes. Moved and re-aimed grains between advances (the
+/// public `particles`, as a protocol or a user changes them) must be seen by the
+/// next force pass: its normal forces equal a fresh world's built from the same
+/// grains (the normal force depends on the positions and velocities only), and
+/// differ from those before the change.
+#[test]
+fn grains_changed_between_advances_are_seen_by_the_next_force_pass() {
+    let mut w = world(false);
+    w.advance(20);
+    let normal = |w: &World<MindlinDeresiewicz>| -> Vec<(u32, u32, u64)> {
+        w.pairs
+            .keys
+            .iter()
+            .zip(&w.pairs.force)
+            .filter(|(_, f)| f.active())
+            .map(|(&(i, j), f)| (i, j, f.fn_.to_bits()))
+            .collect()
+    };
+    let before = normal(&w);
+    // every grain a little lower and faster: every overlap and v_n changes
+    for i in 0..w.particles.len() {
+        w.particles.y[i] -= 1e-4 * D;
+        w.particles.vy[i] -= 0.05;
+    }
+    w.compute_forces(w.settings.dt);
+    let changed = normal(&w);
+    let fresh = World::new(
+        MindlinDeresiewicz,
+        w.domain,
+        w.settings,
+        w.particles.clone(),
+    );
+    assert_ne!(changed, before, "the change moved no normal force");
+    let fresh_normal = normal(&fresh);
+    assert!(!changed.is_empty());
+    assert_eq!(
+        changed, fresh_normal,
+        "the force pass after the change used stale grain state"
+    );
+}
