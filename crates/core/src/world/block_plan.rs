@@ -40,6 +40,10 @@ pub(super) struct BlockPlan {
     /// The late grains, in increasing order, and a flag per grain.
     pub(super) late: Vec<u32>,
     pub(super) is_late: Vec<bool>,
+    /// Per chunk of pairs, whether both grains of every pair of it are in the
+    /// block of the chunk's range and owned by it (its scatter then needs no
+    /// test per grain; on one thread, every chunk).
+    pub(super) local_chunk: Vec<bool>,
 }
 
 impl<L: TangentialLaw> World<L> {
@@ -95,6 +99,19 @@ impl<L: TangentialLaw> World<L> {
                 plan.late.push(g as u32);
                 plan.is_late[g] = true;
             }
+        }
+        plan.local_chunk.clear();
+        for t in 0..r {
+            let (lo, hi) = (gb[t], gb[t + 1]);
+            let mine = |g: u32| {
+                let g = g as usize;
+                (lo..hi).contains(&g) && plan.owner[g] == t as u32
+            };
+            plan.local_chunk.extend(
+                keys[pb[t]..pb[t + 1]]
+                    .chunks(FORCE_CHUNK)
+                    .map(|c| c.iter().all(|&(i, j)| mine(i) && mine(j))),
+            );
         }
         let walls = &self.walls.keys;
         plan.wall_bounds.clear();

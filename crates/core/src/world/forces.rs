@@ -141,19 +141,24 @@ impl<L: TangentialLaw> World<L> {
                     deferred,
                 };
                 let k = &keys[pb[t]..pb[t + 1]];
+                let local = &plan.local_chunk[pb[t] / FORCE_CHUNK..];
                 let mut chunk = Box::<ChunkScratch>::default();
-                for ((kc, hc), fc) in k
+                for (((kc, hc), fc), &local) in k
                     .chunks(FORCE_CHUNK)
                     .zip(h.chunks_mut(FORCE_CHUNK))
                     .zip(f.chunks_mut(FORCE_CHUNK))
+                    .zip(local)
                 {
                     let fc = record.then_some(fc);
                     let m = pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
                     let touching = chunk.touching(m);
-                    if record {
-                        sums.scatter::<true>(kin.radius, ur, kc, &touching);
-                    } else {
-                        sums.scatter::<false>(kin.radius, ur, kc, &touching);
+                    match (record, local) {
+                        (true, true) => sums.scatter::<true, true>(kin.radius, ur, kc, &touching),
+                        (true, false) => sums.scatter::<true, false>(kin.radius, ur, kc, &touching),
+                        (false, true) => sums.scatter::<false, true>(kin.radius, ur, kc, &touching),
+                        (false, false) => {
+                            sums.scatter::<false, false>(kin.radius, ur, kc, &touching)
+                        }
                     }
                 }
                 if let Some(wp) = wp {
@@ -285,7 +290,11 @@ impl Sums<'_> {
     /// (a quarter of the candidates, at random, so a test of each mispredicted often).
     /// Contact counts are kept only with `COUNT` (they are observable only after
     /// the last step of an advance).
-    fn scatter<const COUNT: bool>(
+    ///
+    /// With `LOCAL` (the chunk's grains are all in the block and owned here,
+    /// [`BlockPlan::local_chunk`](super::block_plan::BlockPlan)) the owner and
+    /// block tests are skipped.
+    fn scatter<const COUNT: bool, const LOCAL: bool>(
         &mut self,
         radius: &[f64],
         uniform_radius: Option<f64>,
@@ -318,6 +327,21 @@ impl Sums<'_> {
             let ti = (ri - half) * ft;
             let tj = (rj - half) * ft;
             for (g, plus, tq) in [(j, true, tj), (i, false, ti)] {
+                if LOCAL {
+                    let b = g - self.lo;
+                    if plus {
+                        fx[b] += ax;
+                        fy[b] += ay;
+                    } else {
+                        fx[b] -= ax;
+                        fy[b] -= ay;
+                    }
+                    torque[b] -= tq;
+                    if COUNT {
+                        count[b] += 1;
+                    }
+                    continue;
+                }
                 if self.owner[g] != self.me {
                     self.deferred.push(Deferred {
                         grain: g as u32,
