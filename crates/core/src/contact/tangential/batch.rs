@@ -191,11 +191,48 @@ fn md_batch_body(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
 /// past them repeat the last one).
 #[inline(always)]
 fn block_input(tb: &TangentialBatch<'_>, k: usize, m: usize) -> BlockInput {
+    if m == LANES {
+        // a whole block: one slice each, which the compiler loads as one vector
+        let whole = |s: &[f64]| -> [f64; LANES] {
+            let s = &s[k..k + LANES];
+            by_lane(|l| s[l])
+        };
+        return BlockInput {
+            n: whole(tb.normal_force),
+            a: whole(tb.contact_radius),
+            disp: whole(tb.displacement),
+        };
+    }
     let at = |l: usize| k + l.min(m - 1);
     BlockInput {
         n: by_lane(|l| tb.normal_force[at(l)]),
         a: by_lane(|l| tb.contact_radius[at(l)]),
         disp: by_lane(|l| tb.displacement[at(l)]),
+    }
+}
+
+/// Writes the outputs T and sliding of the block starting at contact `k` (`m`
+/// contacts) into `tb`; a whole block as one slice each (vector stores).
+#[inline(always)]
+fn store_outputs(
+    tb: &mut TangentialBatch<'_>,
+    k: usize,
+    m: usize,
+    force: &[f64; LANES],
+    sliding: &[f64; LANES],
+) {
+    let f = &mut tb.force[k..k + m];
+    let s = &mut tb.sliding[k..k + m];
+    if m == LANES {
+        f.copy_from_slice(force);
+        for (d, &x) in s.iter_mut().zip(sliding) {
+            *d = x != 0.0;
+        }
+        return;
+    }
+    for l in 0..m {
+        f[l] = force[l];
+        s[l] = sliding[l] != 0.0;
     }
 }
 
@@ -273,9 +310,8 @@ fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end
             finish_block(&states[b], &block_input(tb, k, m), &theta[b], g_star, mu);
         for l in 0..m {
             h[tb.index[k + l] as usize] = o.lane(l).into();
-            tb.force[k + l] = force[l];
-            tb.sliding[k + l] = sliding[l] != 0.0;
         }
+        store_outputs(tb, k, m, &force, &sliding);
     }
 }
 
