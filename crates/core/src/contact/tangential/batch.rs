@@ -116,6 +116,41 @@ impl Block {
     }
 }
 
+/// How a block of histories moves between the history slice (40-byte
+/// [`MdHistory`] records, entries `rows`) and the lanes of a [`Block`].
+trait Rows: Copy {
+    /// The histories `h[rows[l]]` as lanes.
+    fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block;
+    /// Lanes `l < rows.len()` of `o` written back to `h[rows[l]]`, in lane order.
+    fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block);
+}
+
+/// Record by record in portable code (the compiler assembles the lanes).
+#[derive(Clone, Copy)]
+struct PortableRows;
+
+impl Rows for PortableRows {
+    #[inline(always)]
+    fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block {
+        let lanes: [Lane; LANES] = by_lane(|l| Lane::from(h[rows[l]]));
+        Block {
+            force: by_lane(|l| lanes[l].force),
+            t_star: by_lane(|l| lanes[l].t_star),
+            t_2star: by_lane(|l| lanes[l].t_2star),
+            normal_prev: by_lane(|l| lanes[l].normal_prev),
+            branch: by_lane(|l| lanes[l].branch),
+            direction: by_lane(|l| lanes[l].direction),
+        }
+    }
+
+    #[inline(always)]
+    fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
+        for (l, &r) in rows.iter().enumerate() {
+            h[r] = o.lane(l).into();
+        }
+    }
+}
+
 /// The inputs N, a and Δδ of a block.
 struct BlockInput {
     n: [f64; LANES],
@@ -177,12 +212,12 @@ const GROUP: usize = GROUP_BLOCKS * LANES;
 
 /// The M-D batch, a group of [`GROUP`] contacts at a time.
 #[inline(always)]
-fn md_batch_body(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
+fn md_batch_body<R: Rows>(rows: R, h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     let len = tb.len();
     let mut start = 0;
     while start < len {
         let end = (start + GROUP).min(len);
-        md_group(h, tb, start, end);
+        md_group(rows, h, tb, start, end);
         start = end;
     }
 }
@@ -251,7 +286,13 @@ fn store_outputs(
 /// than stored into a zeroed block, which would stall the vector loads that
 /// follow; lanes past the end repeat the last contact and are not written back.
 #[inline(always)]
-fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end: usize) {
+fn md_group<R: Rows>(
+    rows: R,
+    h: &mut [MdHistory],
+    tb: &mut TangentialBatch<'_>,
+    start: usize,
+    end: usize,
+) {
     let (g_star, mu) = (tb.g_star, tb.friction);
     let blocks = (end - start).div_ceil(LANES);
     let mut states = [Block::default(); GROUP_BLOCKS];
@@ -263,15 +304,7 @@ fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end
         let k = start + b * LANES;
         let m = (end - k).min(LANES);
         let at = |l: usize| k + l.min(m - 1);
-        let lanes: [Lane; LANES] = by_lane(|l| Lane::from(h[tb.index[at(l)] as usize]));
-        let state = Block {
-            force: by_lane(|l| lanes[l].force),
-            t_star: by_lane(|l| lanes[l].t_star),
-            t_2star: by_lane(|l| lanes[l].t_2star),
-            normal_prev: by_lane(|l| lanes[l].normal_prev),
-            branch: by_lane(|l| lanes[l].branch),
-            direction: by_lane(|l| lanes[l].direction),
-        };
+        let state = rows.load(h, &by_lane(|l| tb.index[at(l)] as usize));
         // θ³ from the block in registers, before it is stored (a vector load of
         // what was just stored lane by lane would wait for the stores)
         let (theta3, need) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
@@ -308,9 +341,8 @@ fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end
         let m = (end - k).min(LANES);
         let (o, force, sliding) =
             finish_block(&states[b], &block_input(tb, k, m), &theta[b], g_star, mu);
-        for l in 0..m {
-            h[tb.index[k + l] as usize] = o.lane(l).into();
-        }
+        let written: [usize; LANES] = by_lane(|l| tb.index[k + l.min(m - 1)] as usize);
+        rows.store(h, &written[..m], &o);
         store_outputs(tb, k, m, &force, &sliding);
     }
 }
@@ -318,13 +350,189 @@ fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
 fn md_batch_avx512(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
-    md_batch_body(h, tb)
+    md_batch_body(rows_avx512::Avx512Rows::new(), h, tb)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn md_batch_avx2(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
-    md_batch_body(h, tb)
+    md_batch_body(PortableRows, h, tb)
+}
+
+/// The AoS ↔ lane transposition of [`MdHistory`] records with AVX-512
+/// instructions: each record's four `f64` as one 256-bit access, eight of them
+/// transposed by unpacks and two-source permutes, branch and direction (the two
+/// bytes at offset 32) as one 16-bit access per record, widened and converted
+/// to `f64` for all eight lanes at once (and back). Moves bits only: the same
+/// lanes as [`PortableRows`].
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+mod rows_avx512 {
+    use super::{Block, MdHistory, Rows, LANES};
+    use core::arch::x86_64::*;
+
+    /// Byte offset of the two tag bytes in [`MdHistory`]: `direction`, then
+    /// `branch` (the layout the compiler chose, checked here).
+    const TAGS: usize = core::mem::offset_of!(MdHistory, direction);
+    const _: () = assert!(core::mem::offset_of!(MdHistory, force) == 0);
+    const _: () = assert!(core::mem::offset_of!(MdHistory, t_star) == 8);
+    const _: () = assert!(core::mem::offset_of!(MdHistory, t_2star) == 16);
+    const _: () = assert!(core::mem::offset_of!(MdHistory, normal_prev) == 24);
+    const _: () = assert!(TAGS == 32 && core::mem::offset_of!(MdHistory, branch) == 33);
+
+    /// Proof that this CPU runs AVX-512 F, DQ and VL: it can only be made where
+    /// those features are enabled.
+    #[derive(Clone, Copy)]
+    pub(super) struct Avx512Rows(());
+
+    impl Avx512Rows {
+        /// The token, inside code compiled (and run) with AVX-512 F, DQ and VL.
+        #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+        pub(super) fn new() -> Self {
+            Avx512Rows(())
+        }
+    }
+
+    impl Rows for Avx512Rows {
+        #[inline(always)]
+        fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block {
+            let r: [&MdHistory; LANES] = super::by_lane(|l| &h[rows[l]]);
+            // SAFETY: the token exists only where the features are available.
+            unsafe { load(&r) }
+        }
+
+        #[inline(always)]
+        fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
+            // SAFETY: as above.
+            let (f64s, tags) = unsafe { to_rows(o) };
+            for (l, &r) in rows.iter().enumerate() {
+                let p: *mut MdHistory = &mut h[r];
+                // SAFETY: `p` is a valid, exclusive record (bounds-checked
+                // above); the 256-bit store covers exactly its four f64 fields
+                // (offsets 0–31), and `tags[l]` holds an `i8` direction and a
+                // valid `Branch` discriminant (0, 1 or 2, see `to_rows`),
+                // written to offsets 32 and 33; the padding is not touched.
+                unsafe {
+                    _mm256_storeu_pd(p.cast::<f64>(), f64s[l]);
+                    p.cast::<u8>()
+                        .add(TAGS)
+                        .cast::<u16>()
+                        .write_unaligned(tags[l]);
+                }
+            }
+        }
+    }
+
+    /// `[f64; 8]` of a vector.
+    #[inline(always)]
+    fn lanes(v: __m512d) -> [f64; LANES] {
+        // SAFETY: both are 64 bytes of plain f64 bits.
+        unsafe { core::mem::transmute::<__m512d, [f64; LANES]>(v) }
+    }
+
+    /// A vector of `[f64; 8]`.
+    #[inline(always)]
+    fn vector(a: &[f64; LANES]) -> __m512d {
+        // SAFETY: as above.
+        unsafe { core::mem::transmute::<[f64; LANES], __m512d>(*a) }
+    }
+
+    /// The eight records `r` as lanes.
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    #[inline]
+    fn load(r: &[&MdHistory; LANES]) -> Block {
+        // SAFETY: each pointer is a valid record; offsets 0–31 are its four f64
+        // fields, 32 and 33 its direction (i8) and branch (u8), all initialised.
+        let row = |l: usize| unsafe { _mm256_loadu_pd((r[l] as *const MdHistory).cast::<f64>()) };
+        let tag = |l: usize| unsafe {
+            (r[l] as *const MdHistory)
+                .cast::<u8>()
+                .add(TAGS)
+                .cast::<i16>()
+                .read_unaligned()
+        };
+        // rows l and l + 4 side by side: [f t | t2 np] of l, then of l + 4
+        let z = |l: usize| _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(row(l)), row(l + 4));
+        let (z0, z1, z2, z3) = (z(0), z(1), z(2), z(3));
+        // per 128-bit lane: (f or t2) of rows (0,1) and (2,3), then of (4,5), (6,7)
+        let lo01 = _mm512_unpacklo_pd(z0, z1);
+        let hi01 = _mm512_unpackhi_pd(z0, z1);
+        let lo23 = _mm512_unpacklo_pd(z2, z3);
+        let hi23 = _mm512_unpackhi_pd(z2, z3);
+        let even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+        let odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+        // the two bytes per record: direction (low, signed), branch (high, unsigned)
+        let w = _mm_setr_epi16(
+            tag(0),
+            tag(1),
+            tag(2),
+            tag(3),
+            tag(4),
+            tag(5),
+            tag(6),
+            tag(7),
+        );
+        let w = _mm256_cvtepu16_epi32(w);
+        let branch = _mm256_srli_epi32::<8>(w);
+        let direction = _mm256_srai_epi32::<24>(_mm256_slli_epi32::<24>(w));
+        Block {
+            force: lanes(_mm512_permutex2var_pd(lo01, even, lo23)),
+            t_star: lanes(_mm512_permutex2var_pd(hi01, even, hi23)),
+            t_2star: lanes(_mm512_permutex2var_pd(lo01, odd, lo23)),
+            normal_prev: lanes(_mm512_permutex2var_pd(hi01, odd, hi23)),
+            branch: lanes(_mm512_cvtepi32_pd(branch)),
+            direction: lanes(_mm512_cvtepi32_pd(direction)),
+        }
+    }
+
+    /// The lanes of `o` as eight rows of four f64 and eight (direction, branch)
+    /// byte pairs. Lanes hold whole numbers (branch 0, 1, 2; direction in i8):
+    /// truncation gives what `From<Lane> for MdHistory` gives; a branch other
+    /// than 1 or 2 becomes 0 (loading) as there.
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    #[inline]
+    fn to_rows(o: &Block) -> ([__m256d; LANES], [u16; LANES]) {
+        let (f, ts, t2, np) = (
+            vector(&o.force),
+            vector(&o.t_star),
+            vector(&o.t_2star),
+            vector(&o.normal_prev),
+        );
+        // per 128-bit lane j: (f, t*) and (t**, np) of rows 2j and 2j + 1
+        let u0 = _mm512_unpacklo_pd(f, ts);
+        let u1 = _mm512_unpackhi_pd(f, ts);
+        let v0 = _mm512_unpacklo_pd(t2, np);
+        let v1 = _mm512_unpackhi_pd(t2, np);
+        let first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+        let second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+        let r02 = _mm512_permutex2var_pd(u0, first, v0);
+        let r46 = _mm512_permutex2var_pd(u0, second, v0);
+        let r13 = _mm512_permutex2var_pd(u1, first, v1);
+        let r57 = _mm512_permutex2var_pd(u1, second, v1);
+        let lo = _mm512_castpd512_pd256;
+        let hi = _mm512_extractf64x4_pd::<1>;
+        let f64s = [
+            lo(r02),
+            lo(r13),
+            hi(r02),
+            hi(r13),
+            lo(r46),
+            lo(r57),
+            hi(r46),
+            hi(r57),
+        ];
+        let b = _mm512_cvttpd_epi32(vector(&o.branch));
+        let known = _mm256_cmpeq_epi32_mask(b, _mm256_set1_epi32(1))
+            | _mm256_cmpeq_epi32_mask(b, _mm256_set1_epi32(2));
+        let b = _mm256_maskz_mov_epi32(known, b);
+        let d = _mm512_cvttpd_epi32(vector(&o.direction));
+        let d = _mm256_and_si256(d, _mm256_set1_epi32(0xff));
+        let w = _mm256_or_si256(_mm256_slli_epi32::<8>(b), d);
+        let w = _mm256_cvtepi32_epi16(w);
+        // SAFETY: 16 bytes of integer bits either way.
+        let tags = unsafe { core::mem::transmute::<__m128i, [u16; LANES]>(w) };
+        (f64s, tags)
+    }
 }
 
 /// Instruction sets the lane-parallel kernels are compiled for.
@@ -431,7 +639,7 @@ mod tests {
             ("scalar", |h, b| {
                 update_each(&super::super::MindlinDeresiewicz, h, b)
             }),
-            ("baseline", md_batch_body),
+            ("baseline", |h, b| md_batch_body(PortableRows, h, b)),
         ];
         #[cfg(target_arch = "x86_64")]
         {
@@ -448,6 +656,77 @@ mod tests {
             }
         }
         v
+    }
+
+    /// The AVX-512 transposition moves the same bits as the portable one, both
+    /// ways: every branch, directions −1, 0, +1 and the i8 extremes, signed
+    /// zeros, NaN and subnormal forces; the store writes only its `m` rows.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn avx512_rows_move_the_same_bits() {
+        if !(std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl"))
+        {
+            eprintln!("no AVX-512 on this CPU: test skipped");
+            return;
+        }
+        use super::super::mindlin_deresiewicz::Branch;
+        let branches = [Branch::Loading, Branch::Unloading, Branch::Reloading];
+        let directions = [-1i8, 0, 1, i8::MIN, i8::MAX];
+        let odd = [0.0, -0.0, f64::NAN, 5e-324, -1.5e300, 0.03];
+        let h: Vec<MdHistory> = (0..45)
+            .map(|c| MdHistory {
+                force: odd[c % odd.len()],
+                t_star: c as f64 * 1e-3 - 0.02,
+                t_2star: -(c as f64) * 7e-4,
+                normal_prev: odd[(c + 2) % odd.len()].abs() + c as f64,
+                branch: branches[c % 3],
+                direction: directions[c % directions.len()],
+            })
+            .collect();
+        let key = |x: &MdHistory| {
+            (
+                [x.force, x.t_star, x.t_2star, x.normal_prev].map(f64::to_bits),
+                x.branch,
+                x.direction,
+            )
+        };
+        let block_bits = |b: &Block| {
+            [
+                b.force,
+                b.t_star,
+                b.t_2star,
+                b.normal_prev,
+                b.branch,
+                b.direction,
+            ]
+            .map(|a| a.map(f64::to_bits))
+        };
+        // SAFETY: the features were detected above.
+        let fast = unsafe { fast_rows() };
+        for start in 0..h.len() - LANES {
+            let rows: [usize; LANES] = by_lane(|l| (start * 7 + l * 5) % h.len());
+            let (a, b) = (PortableRows.load(&h, &rows), fast.load(&h, &rows));
+            assert_eq!(block_bits(&a), block_bits(&b), "load at {start}");
+            for m in [LANES, 3] {
+                let (mut ha, mut hb) = (vec![MdHistory::default(); h.len()], h.clone());
+                hb.iter_mut().for_each(|x| *x = MdHistory::default());
+                PortableRows.store(&mut ha, &rows[..m], &a);
+                fast.store(&mut hb, &rows[..m], &a);
+                let ka: Vec<_> = ha.iter().map(key).collect();
+                let kb: Vec<_> = hb.iter().map(key).collect();
+                assert_eq!(ka, kb, "store at {start}, {m} rows");
+            }
+        }
+    }
+
+    /// The AVX-512 token, made inside code compiled with the features.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    fn fast_rows() -> rows_avx512::Avx512Rows {
+        rows_avx512::Avx512Rows::new()
     }
 
     /// The branchy scalar law and the baseline, AVX2 and AVX-512 builds of the
