@@ -123,6 +123,21 @@ trait Rows: Copy {
     fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block;
     /// Lanes `l < rows.len()` of `o` written back to `h[rows[l]]`, in lane order.
     fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block);
+    /// Appends the lanes `l < m` that `need` their root to the group's list from
+    /// entry `listed` on: θ³ to `roots`, the lane's place in the group
+    /// (`first + l`) to `slot`; returns the new length. Entries past it may be
+    /// overwritten (the arrays have [`LANES`] entries of room past the group).
+    #[allow(clippy::too_many_arguments)]
+    fn list(
+        self,
+        theta3: &[f64; LANES],
+        need: &[bool; LANES],
+        m: usize,
+        first: u8,
+        roots: &mut [f64; LISTED],
+        slot: &mut [u8; LISTED],
+        listed: usize,
+    ) -> usize;
 }
 
 /// Record by record in portable code (the compiler assembles the lanes).
@@ -148,6 +163,26 @@ impl Rows for PortableRows {
         for (l, &r) in rows.iter().enumerate() {
             h[r] = o.lane(l).into();
         }
+    }
+
+    #[inline(always)]
+    fn list(
+        self,
+        theta3: &[f64; LANES],
+        need: &[bool; LANES],
+        m: usize,
+        first: u8,
+        roots: &mut [f64; LISTED],
+        slot: &mut [u8; LISTED],
+        mut listed: usize,
+    ) -> usize {
+        for l in 0..m {
+            // branch-free: every lane is written, the count moves on when listed
+            roots[listed] = theta3[l];
+            slot[listed] = first + l as u8;
+            listed += usize::from(need[l]);
+        }
+        listed
     }
 }
 
@@ -209,6 +244,8 @@ fn finish_block(
 const GROUP_BLOCKS: usize = 8;
 /// Contacts of one group.
 const GROUP: usize = GROUP_BLOCKS * LANES;
+/// Entries of a group's list of roots: a group and one block of room.
+const LISTED: usize = GROUP + LANES;
 
 /// The M-D batch, a group of [`GROUP`] contacts at a time.
 #[inline(always)]
@@ -297,8 +334,8 @@ fn md_group<R: Rows>(
     let blocks = (end - start).div_ceil(LANES);
     let mut states = [Block::default(); GROUP_BLOCKS];
     let mut theta = [[0.0; LANES]; GROUP_BLOCKS];
-    let mut roots = [0.0; GROUP];
-    let mut slot = [0u8; GROUP];
+    let mut roots = [0.0; LISTED];
+    let mut slot = [0u8; LISTED];
     let mut listed = 0;
     for b in 0..blocks {
         let k = start + b * LANES;
@@ -310,12 +347,8 @@ fn md_group<R: Rows>(
         let (theta3, need) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
         states[b] = state;
         theta[b] = by_lane(|l| cube_root_free(theta3[l]));
-        for l in 0..m {
-            // branch-free: every lane is written, the count moves on when listed
-            roots[listed] = theta3[l];
-            slot[listed] = (b * LANES + l) as u8;
-            listed += usize::from(need[l]);
-        }
+        let first = (b * LANES) as u8;
+        listed = rows.list(&theta3, &need, m, first, &mut roots, &mut slot, listed);
     }
     // the lanes of the last block of roots past the list get 1: a stale θ³ = 0 there
     // would take its Halley steps through subnormal y³, which Intel cores run in
@@ -368,7 +401,7 @@ fn md_batch_avx2(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 mod rows_avx512 {
-    use super::{Block, MdHistory, Rows, LANES};
+    use super::{Block, MdHistory, Rows, LANES, LISTED};
     use core::arch::x86_64::*;
 
     /// Byte offset of the two tag bytes in [`MdHistory`]: `direction`, then
@@ -420,6 +453,55 @@ mod rows_avx512 {
                         .write_unaligned(tags[l]);
                 }
             }
+        }
+
+        #[inline(always)]
+        fn list(
+            self,
+            theta3: &[f64; LANES],
+            need: &[bool; LANES],
+            m: usize,
+            first: u8,
+            roots: &mut [f64; LISTED],
+            slot: &mut [u8; LISTED],
+            listed: usize,
+        ) -> usize {
+            // one byte (0 or 1) per lane, those past `m` cleared; their bits
+            // gathered into the top byte by one multiply (the partial products
+            // of different lanes land on distinct bits, those of other pairs
+            // below bit 56 or past bit 63), their sum likewise
+            let bytes = u64::from_le_bytes(need.map(u8::from)) & (u64::MAX >> (8 * (LANES - m)));
+            let mask = (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u8;
+            let count = (bytes.wrapping_mul(0x0101_0101_0101_0101) >> 56) as usize;
+            let roots: &mut [f64; LANES] = (&mut roots[listed..listed + LANES]).try_into().unwrap();
+            let slot: &mut [u8; LANES] = (&mut slot[listed..listed + LANES]).try_into().unwrap();
+            // SAFETY: the token exists only where the features are available.
+            unsafe { list(theta3, mask, first, roots, slot) };
+            listed + count
+        }
+    }
+
+    /// The lanes of `mask` packed to the front of `roots` (θ³) and `slot`
+    /// (`first + l`) by `vcompresspd` / `vpcompressd`; the rest is overwritten.
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    #[inline]
+    fn list(
+        theta3: &[f64; LANES],
+        mask: u8,
+        first: u8,
+        roots: &mut [f64; LANES],
+        slot: &mut [u8; LANES],
+    ) {
+        let x = _mm512_maskz_compress_pd(mask, vector(theta3));
+        let places = _mm256_add_epi32(
+            _mm256_set1_epi32(i32::from(first)),
+            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        );
+        let places = _mm256_cvtepi32_epi8(_mm256_maskz_compress_epi32(mask, places));
+        // SAFETY: 8 f64 into `roots`, the low 8 bytes of `places` into `slot`.
+        unsafe {
+            _mm512_storeu_pd(roots.as_mut_ptr(), x);
+            _mm_storel_epi64(slot.as_mut_ptr().cast::<__m128i>(), places);
         }
     }
 
@@ -718,6 +800,45 @@ mod tests {
                 let ka: Vec<_> = ha.iter().map(key).collect();
                 let kb: Vec<_> = hb.iter().map(key).collect();
                 assert_eq!(ka, kb, "store at {start}, {m} rows");
+            }
+        }
+    }
+
+    /// The AVX-512 listing of the lanes that need their root equals the
+    /// portable one for every mask of 8 lanes, every block length and a list
+    /// already partly filled.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn avx512_list_matches_portable() {
+        if !(std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl"))
+        {
+            eprintln!("no AVX-512 on this CPU: test skipped");
+            return;
+        }
+        // SAFETY: the features were detected above.
+        let fast = unsafe { fast_rows() };
+        let theta3: [f64; LANES] = by_lane(|l| 0.1 * (l + 1) as f64);
+        for bits in 0u32..256 {
+            let need: [bool; LANES] = by_lane(|l| bits >> l & 1 == 1);
+            for m in 1..=LANES {
+                for listed in [0, 5, GROUP - LANES] {
+                    let mut a = ([f64::NAN; LISTED], [99u8; LISTED]);
+                    let mut b = a;
+                    let na = PortableRows.list(&theta3, &need, m, 16, &mut a.0, &mut a.1, listed);
+                    let nb = fast.list(&theta3, &need, m, 16, &mut b.0, &mut b.1, listed);
+                    let want = listed + (0..m).filter(|&l| need[l]).count();
+                    assert_eq!((na, nb), (want, want), "mask {bits:08b}, {m} lanes");
+                    let (ra, rb) = (&a.0[..want], &b.0[..want]);
+                    assert_eq!(
+                        ra.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                        rb.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                        "mask {bits:08b}"
+                    );
+                    assert_eq!(a.1[..want], b.1[..want], "mask {bits:08b}, {m} lanes");
+                }
             }
         }
     }
