@@ -268,10 +268,13 @@ const LISTED: usize = GROUP + LANES;
 #[inline(always)]
 fn md_batch_body<R: Rows>(rows: R, h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     let len = tb.len();
+    // the groups' block states, zeroed once per batch rather than per group (each
+    // group writes the blocks it reads first)
+    let mut states = [Block::default(); GROUP_BLOCKS];
     let mut start = 0;
     while start < len {
         let end = (start + GROUP).min(len);
-        md_group(rows, h, tb, start, end);
+        md_group(rows, h, tb, &mut states, start, end);
         start = end;
     }
 }
@@ -344,12 +347,12 @@ fn md_group<R: Rows>(
     rows: R,
     h: &mut [MdHistory],
     tb: &mut TangentialBatch<'_>,
+    states: &mut [Block; GROUP_BLOCKS],
     start: usize,
     end: usize,
 ) {
     let (g_star, mu) = (tb.g_star, tb.friction);
     let blocks = (end - start).div_ceil(LANES);
-    let mut states = [Block::default(); GROUP_BLOCKS];
     let mut theta = [[0.0; LANES]; GROUP_BLOCKS];
     let mut roots = [0.0; LISTED];
     let mut slot = [0u8; LISTED];
