@@ -116,6 +116,93 @@ impl Block {
     }
 }
 
+/// How a block of histories moves between the history slice (40-byte
+/// [`MdHistory`] records, entries `rows`) and the lanes of a [`Block`].
+trait Rows: Copy {
+    /// The histories `h[rows[l]]` as lanes.
+    fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block;
+    /// Lanes `l < rows.len()` of `o` written back to `h[rows[l]]`, in lane order.
+    fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block);
+    /// Appends the lanes `l < m` that `need` their root to the group's list from
+    /// entry `listed` on: θ³ to `roots`, the lane's place in the group
+    /// (`first + l`) to `slot`; returns the new length. Entries past it may be
+    /// overwritten (the arrays have [`LANES`] entries of room past the group).
+    #[allow(clippy::too_many_arguments)]
+    fn list(
+        self,
+        theta3: &[f64; LANES],
+        need: &[bool; LANES],
+        m: usize,
+        first: u8,
+        roots: &mut [f64; LISTED],
+        slot: &mut [u8; LISTED],
+        listed: usize,
+    ) -> usize;
+}
+
+/// Record by record in portable code (the compiler assembles the lanes): the
+/// reference the tests hold the AVX2 and AVX-512 rows to, and the block loop's
+/// rows in the tests' baseline build (a baseline CPU runs the branchy law).
+#[cfg_attr(not(test), allow(dead_code))]
+#[derive(Clone, Copy)]
+struct PortableRows;
+
+impl Rows for PortableRows {
+    #[inline(always)]
+    fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block {
+        let lanes: [Lane; LANES] = by_lane(|l| Lane::from(h[rows[l]]));
+        Block {
+            force: by_lane(|l| lanes[l].force),
+            t_star: by_lane(|l| lanes[l].t_star),
+            t_2star: by_lane(|l| lanes[l].t_2star),
+            normal_prev: by_lane(|l| lanes[l].normal_prev),
+            branch: by_lane(|l| lanes[l].branch),
+            direction: by_lane(|l| lanes[l].direction),
+        }
+    }
+
+    #[inline(always)]
+    fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
+        for (l, &r) in rows.iter().enumerate() {
+            h[r] = o.lane(l).into();
+        }
+    }
+
+    #[inline(always)]
+    fn list(
+        self,
+        theta3: &[f64; LANES],
+        need: &[bool; LANES],
+        m: usize,
+        first: u8,
+        roots: &mut [f64; LISTED],
+        slot: &mut [u8; LISTED],
+        listed: usize,
+    ) -> usize {
+        list_lane_by_lane(theta3, need, m, first, roots, slot, listed)
+    }
+}
+
+/// [`Rows::list`] lane by lane.
+#[inline(always)]
+fn list_lane_by_lane(
+    theta3: &[f64; LANES],
+    need: &[bool; LANES],
+    m: usize,
+    first: u8,
+    roots: &mut [f64; LISTED],
+    slot: &mut [u8; LISTED],
+    mut listed: usize,
+) -> usize {
+    for l in 0..m {
+        // branch-free: every lane is written, the count moves on when listed
+        roots[listed] = theta3[l];
+        slot[listed] = first + l as u8;
+        listed += usize::from(need[l]);
+    }
+    listed
+}
+
 /// The inputs N, a and Δδ of a block.
 struct BlockInput {
     n: [f64; LANES],
@@ -174,15 +261,20 @@ fn finish_block(
 const GROUP_BLOCKS: usize = 8;
 /// Contacts of one group.
 const GROUP: usize = GROUP_BLOCKS * LANES;
+/// Entries of a group's list of roots: a group and one block of room.
+const LISTED: usize = GROUP + LANES;
 
 /// The M-D batch, a group of [`GROUP`] contacts at a time.
 #[inline(always)]
-fn md_batch_body(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
+fn md_batch_body<R: Rows>(rows: R, h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
     let len = tb.len();
+    // the groups' block states, zeroed once per batch rather than per group (each
+    // group writes the blocks it reads first)
+    let mut states = [Block::default(); GROUP_BLOCKS];
     let mut start = 0;
     while start < len {
         let end = (start + GROUP).min(len);
-        md_group(h, tb, start, end);
+        md_group(rows, h, tb, &mut states, start, end);
         start = end;
     }
 }
@@ -191,11 +283,48 @@ fn md_batch_body(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
 /// past them repeat the last one).
 #[inline(always)]
 fn block_input(tb: &TangentialBatch<'_>, k: usize, m: usize) -> BlockInput {
+    if m == LANES {
+        // a whole block: one slice each, which the compiler loads as one vector
+        let whole = |s: &[f64]| -> [f64; LANES] {
+            let s = &s[k..k + LANES];
+            by_lane(|l| s[l])
+        };
+        return BlockInput {
+            n: whole(tb.normal_force),
+            a: whole(tb.contact_radius),
+            disp: whole(tb.displacement),
+        };
+    }
     let at = |l: usize| k + l.min(m - 1);
     BlockInput {
         n: by_lane(|l| tb.normal_force[at(l)]),
         a: by_lane(|l| tb.contact_radius[at(l)]),
         disp: by_lane(|l| tb.displacement[at(l)]),
+    }
+}
+
+/// Writes the outputs T and sliding of the block starting at contact `k` (`m`
+/// contacts) into `tb`; a whole block as one slice each (vector stores).
+#[inline(always)]
+fn store_outputs(
+    tb: &mut TangentialBatch<'_>,
+    k: usize,
+    m: usize,
+    force: &[f64; LANES],
+    sliding: &[f64; LANES],
+) {
+    let f = &mut tb.force[k..k + m];
+    let s = &mut tb.sliding[k..k + m];
+    if m == LANES {
+        f.copy_from_slice(force);
+        for (d, &x) in s.iter_mut().zip(sliding) {
+            *d = x != 0.0;
+        }
+        return;
+    }
+    for l in 0..m {
+        f[l] = force[l];
+        s[l] = sliding[l] != 0.0;
     }
 }
 
@@ -214,38 +343,32 @@ fn block_input(tb: &TangentialBatch<'_>, k: usize, m: usize) -> BlockInput {
 /// than stored into a zeroed block, which would stall the vector loads that
 /// follow; lanes past the end repeat the last contact and are not written back.
 #[inline(always)]
-fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end: usize) {
+fn md_group<R: Rows>(
+    rows: R,
+    h: &mut [MdHistory],
+    tb: &mut TangentialBatch<'_>,
+    states: &mut [Block; GROUP_BLOCKS],
+    start: usize,
+    end: usize,
+) {
     let (g_star, mu) = (tb.g_star, tb.friction);
     let blocks = (end - start).div_ceil(LANES);
-    let mut states = [Block::default(); GROUP_BLOCKS];
     let mut theta = [[0.0; LANES]; GROUP_BLOCKS];
-    let mut roots = [0.0; GROUP];
-    let mut slot = [0u8; GROUP];
+    let mut roots = [0.0; LISTED];
+    let mut slot = [0u8; LISTED];
     let mut listed = 0;
     for b in 0..blocks {
         let k = start + b * LANES;
         let m = (end - k).min(LANES);
         let at = |l: usize| k + l.min(m - 1);
-        let lanes: [Lane; LANES] = by_lane(|l| Lane::from(h[tb.index[at(l)] as usize]));
-        let state = Block {
-            force: by_lane(|l| lanes[l].force),
-            t_star: by_lane(|l| lanes[l].t_star),
-            t_2star: by_lane(|l| lanes[l].t_2star),
-            normal_prev: by_lane(|l| lanes[l].normal_prev),
-            branch: by_lane(|l| lanes[l].branch),
-            direction: by_lane(|l| lanes[l].direction),
-        };
+        let state = rows.load(h, &by_lane(|l| tb.index[at(l)] as usize));
         // θ³ from the block in registers, before it is stored (a vector load of
         // what was just stored lane by lane would wait for the stores)
         let (theta3, need) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
         states[b] = state;
         theta[b] = by_lane(|l| cube_root_free(theta3[l]));
-        for l in 0..m {
-            // branch-free: every lane is written, the count moves on when listed
-            roots[listed] = theta3[l];
-            slot[listed] = (b * LANES + l) as u8;
-            listed += usize::from(need[l]);
-        }
+        let first = (b * LANES) as u8;
+        listed = rows.list(&theta3, &need, m, first, &mut roots, &mut slot, listed);
     }
     // the lanes of the last block of roots past the list get 1: a stale θ³ = 0 there
     // would take its Halley steps through subnormal y³, which Intel cores run in
@@ -271,24 +394,421 @@ fn md_group(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>, start: usize, end
         let m = (end - k).min(LANES);
         let (o, force, sliding) =
             finish_block(&states[b], &block_input(tb, k, m), &theta[b], g_star, mu);
-        for l in 0..m {
-            h[tb.index[k + l] as usize] = o.lane(l).into();
-            tb.force[k + l] = force[l];
-            tb.sliding[k + l] = sliding[l] != 0.0;
-        }
+        let written: [usize; LANES] = by_lane(|l| tb.index[k + l.min(m - 1)] as usize);
+        rows.store(h, &written[..m], &o);
+        store_outputs(tb, k, m, &force, &sliding);
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
 fn md_batch_avx512(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
-    md_batch_body(h, tb)
+    md_batch_body(rows_avx512::Avx512Rows::new(), h, tb)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn md_batch_avx2(h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
-    md_batch_body(h, tb)
+    md_batch_body(rows_avx2::Avx2Rows::new(), h, tb)
+}
+
+/// The AoS ↔ lane transposition of [`MdHistory`] records with AVX-512
+/// instructions: each record's four `f64` as one 256-bit access, eight of them
+/// transposed by unpacks and two-source permutes, branch and direction (the two
+/// bytes at offset 32) as one 16-bit access per record, widened and converted
+/// to `f64` for all eight lanes at once (and back). Moves bits only: the same
+/// lanes as [`PortableRows`].
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+mod rows_avx512 {
+    use super::{Block, MdHistory, Rows, LANES, LISTED};
+    use core::arch::x86_64::*;
+
+    /// Byte offset of the two tag bytes in [`MdHistory`]: `direction`, then
+    /// `branch` (the layout the compiler chose, checked here).
+    const TAGS: usize = core::mem::offset_of!(MdHistory, direction);
+    const _: () = assert!(core::mem::offset_of!(MdHistory, force) == 0);
+    const _: () = assert!(core::mem::offset_of!(MdHistory, t_star) == 8);
+    const _: () = assert!(core::mem::offset_of!(MdHistory, t_2star) == 16);
+    const _: () = assert!(core::mem::offset_of!(MdHistory, normal_prev) == 24);
+    const _: () = assert!(TAGS == 32 && core::mem::offset_of!(MdHistory, branch) == 33);
+
+    /// Proof that this CPU runs AVX-512 F, DQ and VL: it can only be made where
+    /// those features are enabled.
+    #[derive(Clone, Copy)]
+    pub(super) struct Avx512Rows(());
+
+    impl Avx512Rows {
+        /// The token, inside code compiled (and run) with AVX-512 F, DQ and VL.
+        #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+        pub(super) fn new() -> Self {
+            Avx512Rows(())
+        }
+    }
+
+    impl Rows for Avx512Rows {
+        #[inline(always)]
+        fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block {
+            let r: [&MdHistory; LANES] = super::by_lane(|l| &h[rows[l]]);
+            // SAFETY: the token exists only where the features are available.
+            unsafe { load(&r) }
+        }
+
+        #[inline(always)]
+        fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
+            // SAFETY: as above.
+            let (f64s, tags) = unsafe { to_rows(o) };
+            for (l, &r) in rows.iter().enumerate() {
+                let p: *mut MdHistory = &mut h[r];
+                // SAFETY: `p` is a valid, exclusive record (bounds-checked
+                // above); the 256-bit store covers exactly its four f64 fields
+                // (offsets 0–31), and `tags[l]` holds an `i8` direction and a
+                // valid `Branch` discriminant (0, 1 or 2, see `to_rows`),
+                // written to offsets 32 and 33; the padding is not touched.
+                unsafe {
+                    _mm256_storeu_pd(p.cast::<f64>(), f64s[l]);
+                    p.cast::<u8>()
+                        .add(TAGS)
+                        .cast::<u16>()
+                        .write_unaligned(tags[l]);
+                }
+            }
+        }
+
+        #[inline(always)]
+        fn list(
+            self,
+            theta3: &[f64; LANES],
+            need: &[bool; LANES],
+            m: usize,
+            first: u8,
+            roots: &mut [f64; LISTED],
+            slot: &mut [u8; LISTED],
+            listed: usize,
+        ) -> usize {
+            // one byte (0 or 1) per lane, those past `m` cleared; their bits
+            // gathered into the top byte by one multiply (the partial products
+            // of different lanes land on distinct bits, those of other pairs
+            // below bit 56 or past bit 63), their sum likewise
+            let bytes = u64::from_le_bytes(need.map(u8::from)) & (u64::MAX >> (8 * (LANES - m)));
+            let mask = (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u8;
+            let count = (bytes.wrapping_mul(0x0101_0101_0101_0101) >> 56) as usize;
+            let roots: &mut [f64; LANES] = (&mut roots[listed..listed + LANES]).try_into().unwrap();
+            let slot: &mut [u8; LANES] = (&mut slot[listed..listed + LANES]).try_into().unwrap();
+            // SAFETY: the token exists only where the features are available.
+            unsafe { list(theta3, mask, first, roots, slot) };
+            listed + count
+        }
+    }
+
+    /// The lanes of `mask` packed to the front of `roots` (θ³) and `slot`
+    /// (`first + l`) by `vcompresspd` / `vpcompressd`; the rest is overwritten.
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    #[inline]
+    fn list(
+        theta3: &[f64; LANES],
+        mask: u8,
+        first: u8,
+        roots: &mut [f64; LANES],
+        slot: &mut [u8; LANES],
+    ) {
+        let x = _mm512_maskz_compress_pd(mask, vector(theta3));
+        let places = _mm256_add_epi32(
+            _mm256_set1_epi32(i32::from(first)),
+            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        );
+        let places = _mm256_cvtepi32_epi8(_mm256_maskz_compress_epi32(mask, places));
+        // SAFETY: 8 f64 into `roots`, the low 8 bytes of `places` into `slot`.
+        unsafe {
+            _mm512_storeu_pd(roots.as_mut_ptr(), x);
+            _mm_storel_epi64(slot.as_mut_ptr().cast::<__m128i>(), places);
+        }
+    }
+
+    /// `[f64; 8]` of a vector.
+    #[inline(always)]
+    fn lanes(v: __m512d) -> [f64; LANES] {
+        // SAFETY: both are 64 bytes of plain f64 bits.
+        unsafe { core::mem::transmute::<__m512d, [f64; LANES]>(v) }
+    }
+
+    /// A vector of `[f64; 8]`.
+    #[inline(always)]
+    fn vector(a: &[f64; LANES]) -> __m512d {
+        // SAFETY: as above.
+        unsafe { core::mem::transmute::<[f64; LANES], __m512d>(*a) }
+    }
+
+    /// The eight records `r` as lanes.
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    #[inline]
+    fn load(r: &[&MdHistory; LANES]) -> Block {
+        // SAFETY: each pointer is a valid record; offsets 0–31 are its four f64
+        // fields, 32 and 33 its direction (i8) and branch (u8), all initialised.
+        let row = |l: usize| unsafe { _mm256_loadu_pd((r[l] as *const MdHistory).cast::<f64>()) };
+        let tag = |l: usize| unsafe {
+            (r[l] as *const MdHistory)
+                .cast::<u8>()
+                .add(TAGS)
+                .cast::<i16>()
+                .read_unaligned()
+        };
+        // rows l and l + 4 side by side: [f t | t2 np] of l, then of l + 4
+        let z = |l: usize| _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(row(l)), row(l + 4));
+        let (z0, z1, z2, z3) = (z(0), z(1), z(2), z(3));
+        // per 128-bit lane: (f or t2) of rows (0,1) and (2,3), then of (4,5), (6,7)
+        let lo01 = _mm512_unpacklo_pd(z0, z1);
+        let hi01 = _mm512_unpackhi_pd(z0, z1);
+        let lo23 = _mm512_unpacklo_pd(z2, z3);
+        let hi23 = _mm512_unpackhi_pd(z2, z3);
+        let even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+        let odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+        // the two bytes per record: direction (low, signed), branch (high, unsigned)
+        let w = _mm_setr_epi16(
+            tag(0),
+            tag(1),
+            tag(2),
+            tag(3),
+            tag(4),
+            tag(5),
+            tag(6),
+            tag(7),
+        );
+        let w = _mm256_cvtepu16_epi32(w);
+        let branch = _mm256_srli_epi32::<8>(w);
+        let direction = _mm256_srai_epi32::<24>(_mm256_slli_epi32::<24>(w));
+        Block {
+            force: lanes(_mm512_permutex2var_pd(lo01, even, lo23)),
+            t_star: lanes(_mm512_permutex2var_pd(hi01, even, hi23)),
+            t_2star: lanes(_mm512_permutex2var_pd(lo01, odd, lo23)),
+            normal_prev: lanes(_mm512_permutex2var_pd(hi01, odd, hi23)),
+            branch: lanes(_mm512_cvtepi32_pd(branch)),
+            direction: lanes(_mm512_cvtepi32_pd(direction)),
+        }
+    }
+
+    /// The lanes of `o` as eight rows of four f64 and eight (direction, branch)
+    /// byte pairs. Lanes hold whole numbers (branch 0, 1, 2; direction in i8):
+    /// truncation gives what `From<Lane> for MdHistory` gives; a branch other
+    /// than 1 or 2 becomes 0 (loading) as there.
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    #[inline]
+    fn to_rows(o: &Block) -> ([__m256d; LANES], [u16; LANES]) {
+        let (f, ts, t2, np) = (
+            vector(&o.force),
+            vector(&o.t_star),
+            vector(&o.t_2star),
+            vector(&o.normal_prev),
+        );
+        // per 128-bit lane j: (f, t*) and (t**, np) of rows 2j and 2j + 1
+        let u0 = _mm512_unpacklo_pd(f, ts);
+        let u1 = _mm512_unpackhi_pd(f, ts);
+        let v0 = _mm512_unpacklo_pd(t2, np);
+        let v1 = _mm512_unpackhi_pd(t2, np);
+        let first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+        let second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+        let r02 = _mm512_permutex2var_pd(u0, first, v0);
+        let r46 = _mm512_permutex2var_pd(u0, second, v0);
+        let r13 = _mm512_permutex2var_pd(u1, first, v1);
+        let r57 = _mm512_permutex2var_pd(u1, second, v1);
+        let lo = _mm512_castpd512_pd256;
+        let hi = _mm512_extractf64x4_pd::<1>;
+        let f64s = [
+            lo(r02),
+            lo(r13),
+            hi(r02),
+            hi(r13),
+            lo(r46),
+            lo(r57),
+            hi(r46),
+            hi(r57),
+        ];
+        let b = _mm512_cvttpd_epi32(vector(&o.branch));
+        let known = _mm256_cmpeq_epi32_mask(b, _mm256_set1_epi32(1))
+            | _mm256_cmpeq_epi32_mask(b, _mm256_set1_epi32(2));
+        let b = _mm256_maskz_mov_epi32(known, b);
+        let d = _mm512_cvttpd_epi32(vector(&o.direction));
+        let d = _mm256_and_si256(d, _mm256_set1_epi32(0xff));
+        let w = _mm256_or_si256(_mm256_slli_epi32::<8>(b), d);
+        let w = _mm256_cvtepi32_epi16(w);
+        // SAFETY: 16 bytes of integer bits either way.
+        let tags = unsafe { core::mem::transmute::<__m128i, [u16; LANES]>(w) };
+        (f64s, tags)
+    }
+}
+
+/// The AoS ↔ lane transposition of [`MdHistory`] records with AVX2: as
+/// [`rows_avx512`] with 4-lane registers (two per field), the rows of each half
+/// block transposed by `unpck{l,h}pd` + `vperm2f128`; the list lane by lane.
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+mod rows_avx2 {
+    use super::{Block, MdHistory, Rows, LANES, LISTED};
+    use core::arch::x86_64::*;
+
+    /// Byte offset of the tag bytes (`direction`, `branch`; checked in
+    /// [`super::rows_avx512`]).
+    const TAGS: usize = core::mem::offset_of!(MdHistory, direction);
+    const _: () = assert!(TAGS == 32 && core::mem::offset_of!(MdHistory, branch) == 33);
+
+    /// Proof that this CPU runs AVX2 (made only where it is enabled).
+    #[derive(Clone, Copy)]
+    pub(super) struct Avx2Rows(());
+
+    impl Avx2Rows {
+        /// The token, inside code compiled (and run) with AVX2.
+        #[target_feature(enable = "avx2")]
+        pub(super) fn new() -> Self {
+            Avx2Rows(())
+        }
+    }
+
+    impl Rows for Avx2Rows {
+        #[inline(always)]
+        fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block {
+            let r: [&MdHistory; LANES] = super::by_lane(|l| &h[rows[l]]);
+            // SAFETY: the token exists only where AVX2 is available.
+            unsafe { load(&r) }
+        }
+
+        #[inline(always)]
+        fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
+            // SAFETY: as above.
+            let (f64s, tags) = unsafe { to_rows(o) };
+            for (l, &r) in rows.iter().enumerate() {
+                let p: *mut MdHistory = &mut h[r];
+                // SAFETY: as in `rows_avx512`: a valid, exclusive record; its
+                // four f64 fields by one 256-bit store, the i8 direction and a
+                // valid `Branch` discriminant by one 16-bit store at offset 32.
+                unsafe {
+                    _mm256_storeu_pd(p.cast::<f64>(), f64s[l]);
+                    p.cast::<u8>()
+                        .add(TAGS)
+                        .cast::<u16>()
+                        .write_unaligned(tags[l]);
+                }
+            }
+        }
+
+        #[inline(always)]
+        fn list(
+            self,
+            theta3: &[f64; LANES],
+            need: &[bool; LANES],
+            m: usize,
+            first: u8,
+            roots: &mut [f64; LISTED],
+            slot: &mut [u8; LISTED],
+            listed: usize,
+        ) -> usize {
+            super::list_lane_by_lane(theta3, need, m, first, roots, slot, listed)
+        }
+    }
+
+    /// `[f64; 8]` of two 4-lane vectors (lanes 0–3, 4–7).
+    #[inline(always)]
+    fn lanes(v: [__m256d; 2]) -> [f64; LANES] {
+        // SAFETY: both are 64 bytes of plain f64 bits, in lane order.
+        unsafe { core::mem::transmute::<[__m256d; 2], [f64; LANES]>(v) }
+    }
+
+    /// Two 4-lane vectors of `[f64; 8]`.
+    #[inline(always)]
+    fn vectors(a: &[f64; LANES]) -> [__m256d; 2] {
+        // SAFETY: as above.
+        unsafe { core::mem::transmute::<[f64; LANES], [__m256d; 2]>(*a) }
+    }
+
+    /// Four rows `[f t* t** np]` as the four fields' 4-lane vectors.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn transpose(r: [__m256d; 4]) -> [__m256d; 4] {
+        let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+        let t1 = _mm256_unpackhi_pd(r[0], r[1]);
+        let t2 = _mm256_unpacklo_pd(r[2], r[3]);
+        let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+        [
+            _mm256_permute2f128_pd::<0x20>(t0, t2),
+            _mm256_permute2f128_pd::<0x20>(t1, t3),
+            _mm256_permute2f128_pd::<0x31>(t0, t2),
+            _mm256_permute2f128_pd::<0x31>(t1, t3),
+        ]
+    }
+
+    /// The eight records `r` as lanes.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn load(r: &[&MdHistory; LANES]) -> Block {
+        // SAFETY: as in `rows_avx512::load`.
+        let row = |l: usize| unsafe { _mm256_loadu_pd((r[l] as *const MdHistory).cast::<f64>()) };
+        let tag = |l: usize| unsafe {
+            (r[l] as *const MdHistory)
+                .cast::<u8>()
+                .add(TAGS)
+                .cast::<i16>()
+                .read_unaligned()
+        };
+        let a = transpose([row(0), row(1), row(2), row(3)]);
+        let b = transpose([row(4), row(5), row(6), row(7)]);
+        let w = _mm_setr_epi16(
+            tag(0),
+            tag(1),
+            tag(2),
+            tag(3),
+            tag(4),
+            tag(5),
+            tag(6),
+            tag(7),
+        );
+        let w = _mm256_cvtepu16_epi32(w);
+        let to_f64 = |x: __m256i| {
+            [
+                _mm256_cvtepi32_pd(_mm256_castsi256_si128(x)),
+                _mm256_cvtepi32_pd(_mm256_extracti128_si256::<1>(x)),
+            ]
+        };
+        Block {
+            force: lanes([a[0], b[0]]),
+            t_star: lanes([a[1], b[1]]),
+            t_2star: lanes([a[2], b[2]]),
+            normal_prev: lanes([a[3], b[3]]),
+            branch: lanes(to_f64(_mm256_srli_epi32::<8>(w))),
+            direction: lanes(to_f64(_mm256_srai_epi32::<24>(_mm256_slli_epi32::<24>(w)))),
+        }
+    }
+
+    /// The lanes of `o` as eight rows and eight (direction, branch) byte pairs,
+    /// as `rows_avx512::to_rows` (a branch other than 1 or 2 becomes 0).
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn to_rows(o: &Block) -> ([__m256d; LANES], [u16; LANES]) {
+        let (f, ts, t2, np) = (
+            vectors(&o.force),
+            vectors(&o.t_star),
+            vectors(&o.t_2star),
+            vectors(&o.normal_prev),
+        );
+        // the transposition is its own inverse on 4 × 4
+        let a = transpose([f[0], ts[0], t2[0], np[0]]);
+        let b = transpose([f[1], ts[1], t2[1], np[1]]);
+        let f64s = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
+        let ints = |v: [__m256d; 2]| {
+            _mm256_set_m128i(_mm256_cvttpd_epi32(v[1]), _mm256_cvttpd_epi32(v[0]))
+        };
+        let br = ints(vectors(&o.branch));
+        let known = _mm256_or_si256(
+            _mm256_cmpeq_epi32(br, _mm256_set1_epi32(1)),
+            _mm256_cmpeq_epi32(br, _mm256_set1_epi32(2)),
+        );
+        let br = _mm256_and_si256(br, known);
+        let d = _mm256_and_si256(ints(vectors(&o.direction)), _mm256_set1_epi32(0xff));
+        let w = _mm256_or_si256(_mm256_slli_epi32::<8>(br), d);
+        // every word is at most 0x2ff: the unsigned saturating pack keeps it
+        let w = _mm_packus_epi32(_mm256_castsi256_si128(w), _mm256_extracti128_si256::<1>(w));
+        // SAFETY: 16 bytes of integer bits either way.
+        let tags = unsafe { core::mem::transmute::<__m128i, [u16; LANES]>(w) };
+        (f64s, tags)
+    }
 }
 
 /// Instruction sets the lane-parallel kernels are compiled for.
@@ -395,7 +915,7 @@ mod tests {
             ("scalar", |h, b| {
                 update_each(&super::super::MindlinDeresiewicz, h, b)
             }),
-            ("baseline", md_batch_body),
+            ("baseline", |h, b| md_batch_body(PortableRows, h, b)),
         ];
         #[cfg(target_arch = "x86_64")]
         {
@@ -412,6 +932,140 @@ mod tests {
             }
         }
         v
+    }
+
+    /// `fast` moves the same bits as the portable rows, both ways: every
+    /// branch, directions −1, 0, +1 and the i8 extremes, signed zeros, NaN and
+    /// subnormal forces; the store writes only its `m` rows.
+    fn same_bits_as_portable<R: Rows>(fast: R) {
+        use super::super::mindlin_deresiewicz::Branch;
+        let branches = [Branch::Loading, Branch::Unloading, Branch::Reloading];
+        let directions = [-1i8, 0, 1, i8::MIN, i8::MAX];
+        let odd = [0.0, -0.0, f64::NAN, 5e-324, -1.5e300, 0.03];
+        let h: Vec<MdHistory> = (0..45)
+            .map(|c| MdHistory {
+                force: odd[c % odd.len()],
+                t_star: c as f64 * 1e-3 - 0.02,
+                t_2star: -(c as f64) * 7e-4,
+                normal_prev: odd[(c + 2) % odd.len()].abs() + c as f64,
+                branch: branches[c % 3],
+                direction: directions[c % directions.len()],
+            })
+            .collect();
+        let key = |x: &MdHistory| {
+            (
+                [x.force, x.t_star, x.t_2star, x.normal_prev].map(f64::to_bits),
+                x.branch,
+                x.direction,
+            )
+        };
+        let block_bits = |b: &Block| {
+            [
+                b.force,
+                b.t_star,
+                b.t_2star,
+                b.normal_prev,
+                b.branch,
+                b.direction,
+            ]
+            .map(|a| a.map(f64::to_bits))
+        };
+        for start in 0..h.len() - LANES {
+            let rows: [usize; LANES] = by_lane(|l| (start * 7 + l * 5) % h.len());
+            let (a, b) = (PortableRows.load(&h, &rows), fast.load(&h, &rows));
+            assert_eq!(block_bits(&a), block_bits(&b), "load at {start}");
+            for m in [LANES, 3] {
+                let (mut ha, mut hb) = (vec![MdHistory::default(); h.len()], h.clone());
+                hb.iter_mut().for_each(|x| *x = MdHistory::default());
+                PortableRows.store(&mut ha, &rows[..m], &a);
+                fast.store(&mut hb, &rows[..m], &a);
+                let ka: Vec<_> = ha.iter().map(key).collect();
+                let kb: Vec<_> = hb.iter().map(key).collect();
+                assert_eq!(ka, kb, "store at {start}, {m} rows");
+            }
+        }
+    }
+
+    /// The AVX-512 transposition moves the same bits as the portable one.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn avx512_rows_move_the_same_bits() {
+        if !(std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl"))
+        {
+            eprintln!("no AVX-512 on this CPU: test skipped");
+            return;
+        }
+        // SAFETY: the features were detected above.
+        same_bits_as_portable(unsafe { fast_rows() });
+    }
+
+    /// The AVX2 transposition moves the same bits as the portable one.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn avx2_rows_move_the_same_bits() {
+        if !std::is_x86_feature_detected!("avx2") {
+            eprintln!("no AVX2 on this CPU: test skipped");
+            return;
+        }
+        // SAFETY: the feature was detected above.
+        same_bits_as_portable(unsafe { avx2_rows() });
+    }
+
+    /// The AVX2 token, made inside code compiled with the feature.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn avx2_rows() -> rows_avx2::Avx2Rows {
+        rows_avx2::Avx2Rows::new()
+    }
+
+    /// The AVX-512 listing of the lanes that need their root equals the
+    /// portable one for every mask of 8 lanes, every block length and a list
+    /// already partly filled.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn avx512_list_matches_portable() {
+        if !(std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl"))
+        {
+            eprintln!("no AVX-512 on this CPU: test skipped");
+            return;
+        }
+        // SAFETY: the features were detected above.
+        let fast = unsafe { fast_rows() };
+        let theta3: [f64; LANES] = by_lane(|l| 0.1 * (l + 1) as f64);
+        for bits in 0u32..256 {
+            let need: [bool; LANES] = by_lane(|l| bits >> l & 1 == 1);
+            for m in 1..=LANES {
+                for listed in [0, 5, GROUP - LANES] {
+                    let mut a = ([f64::NAN; LISTED], [99u8; LISTED]);
+                    let mut b = a;
+                    let na = PortableRows.list(&theta3, &need, m, 16, &mut a.0, &mut a.1, listed);
+                    let nb = fast.list(&theta3, &need, m, 16, &mut b.0, &mut b.1, listed);
+                    let want = listed + (0..m).filter(|&l| need[l]).count();
+                    assert_eq!((na, nb), (want, want), "mask {bits:08b}, {m} lanes");
+                    let (ra, rb) = (&a.0[..want], &b.0[..want]);
+                    assert_eq!(
+                        ra.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                        rb.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+                        "mask {bits:08b}"
+                    );
+                    assert_eq!(a.1[..want], b.1[..want], "mask {bits:08b}, {m} lanes");
+                }
+            }
+        }
+    }
+
+    /// The AVX-512 token, made inside code compiled with the features.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    fn fast_rows() -> rows_avx512::Avx512Rows {
+        rows_avx512::Avx512Rows::new()
     }
 
     /// The branchy scalar law and the baseline, AVX2 and AVX-512 builds of the
