@@ -1,0 +1,221 @@
+//! The AoS ↔ lane transposition of [`MdHistory`] records with AVX-512
+//! instructions: each record's four `f64` as one 256-bit access, eight of them
+//! transposed by unpacks and two-source permutes, branch and direction (the two
+//! bytes at offset 32) as one 16-bit access per record, widened and converted
+//! to `f64` for all eight lanes at once (and back). Moves bits only: the same
+//! lanes as [`super::PortableRows`].
+
+use super::{Block, MdHistory, Rows, LANES, LISTED};
+use core::arch::x86_64::*;
+
+/// Byte offset of the two tag bytes in [`MdHistory`]: `direction`, then
+/// `branch` (the layout the compiler chose, checked here).
+const TAGS: usize = core::mem::offset_of!(MdHistory, direction);
+const _: () = assert!(core::mem::offset_of!(MdHistory, force) == 0);
+const _: () = assert!(core::mem::offset_of!(MdHistory, t_star) == 8);
+const _: () = assert!(core::mem::offset_of!(MdHistory, t_2star) == 16);
+const _: () = assert!(core::mem::offset_of!(MdHistory, normal_prev) == 24);
+const _: () = assert!(TAGS == 32 && core::mem::offset_of!(MdHistory, branch) == 33);
+
+/// Proof that this CPU runs AVX-512 F, DQ and VL: it can only be made where
+/// those features are enabled.
+#[derive(Clone, Copy)]
+pub(super) struct Avx512Rows(());
+
+impl Avx512Rows {
+    /// The token, inside code compiled (and run) with AVX-512 F, DQ and VL.
+    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    pub(super) fn new() -> Self {
+        Avx512Rows(())
+    }
+}
+
+impl Rows for Avx512Rows {
+    #[inline(always)]
+    fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block {
+        let r: [&MdHistory; LANES] = super::by_lane(|l| &h[rows[l]]);
+        // SAFETY: the token exists only where the features are available.
+        unsafe { load(&r) }
+    }
+
+    #[inline(always)]
+    fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
+        // SAFETY: as above.
+        let (f64s, tags) = unsafe { to_rows(o) };
+        for (l, &r) in rows.iter().enumerate() {
+            let p: *mut MdHistory = &mut h[r];
+            // SAFETY: `p` is a valid, exclusive record (bounds-checked
+            // above); the 256-bit store covers exactly its four f64 fields
+            // (offsets 0–31), and `tags[l]` holds an `i8` direction and a
+            // valid `Branch` discriminant (0, 1 or 2, see `to_rows`),
+            // written to offsets 32 and 33; the padding is not touched.
+            unsafe {
+                _mm256_storeu_pd(p.cast::<f64>(), f64s[l]);
+                p.cast::<u8>()
+                    .add(TAGS)
+                    .cast::<u16>()
+                    .write_unaligned(tags[l]);
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn list(
+        self,
+        theta3: &[f64; LANES],
+        need: &[bool; LANES],
+        m: usize,
+        first: u8,
+        roots: &mut [f64; LISTED],
+        slot: &mut [u8; LISTED],
+        listed: usize,
+    ) -> usize {
+        // one byte (0 or 1) per lane, those past `m` cleared; their bits
+        // gathered into the top byte by one multiply (the partial products
+        // of different lanes land on distinct bits, those of other pairs
+        // below bit 56 or past bit 63), their sum likewise
+        let bytes = u64::from_le_bytes(need.map(u8::from)) & (u64::MAX >> (8 * (LANES - m)));
+        let mask = (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u8;
+        let count = (bytes.wrapping_mul(0x0101_0101_0101_0101) >> 56) as usize;
+        let roots: &mut [f64; LANES] = (&mut roots[listed..listed + LANES]).try_into().unwrap();
+        let slot: &mut [u8; LANES] = (&mut slot[listed..listed + LANES]).try_into().unwrap();
+        // SAFETY: the token exists only where the features are available.
+        unsafe { list(theta3, mask, first, roots, slot) };
+        listed + count
+    }
+}
+
+/// The lanes of `mask` packed to the front of `roots` (θ³) and `slot`
+/// (`first + l`) by `vcompresspd` / `vpcompressd`; the rest is overwritten.
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+#[inline]
+fn list(
+    theta3: &[f64; LANES],
+    mask: u8,
+    first: u8,
+    roots: &mut [f64; LANES],
+    slot: &mut [u8; LANES],
+) {
+    let x = _mm512_maskz_compress_pd(mask, vector(theta3));
+    let places = _mm256_add_epi32(
+        _mm256_set1_epi32(i32::from(first)),
+        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+    );
+    let places = _mm256_cvtepi32_epi8(_mm256_maskz_compress_epi32(mask, places));
+    // SAFETY: 8 f64 into `roots`, the low 8 bytes of `places` into `slot`.
+    unsafe {
+        _mm512_storeu_pd(roots.as_mut_ptr(), x);
+        _mm_storel_epi64(slot.as_mut_ptr().cast::<__m128i>(), places);
+    }
+}
+
+/// `[f64; 8]` of a vector.
+#[inline(always)]
+fn lanes(v: __m512d) -> [f64; LANES] {
+    // SAFETY: both are 64 bytes of plain f64 bits.
+    unsafe { core::mem::transmute::<__m512d, [f64; LANES]>(v) }
+}
+
+/// A vector of `[f64; 8]`.
+#[inline(always)]
+fn vector(a: &[f64; LANES]) -> __m512d {
+    // SAFETY: as above.
+    unsafe { core::mem::transmute::<[f64; LANES], __m512d>(*a) }
+}
+
+/// The eight records `r` as lanes.
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+#[inline]
+fn load(r: &[&MdHistory; LANES]) -> Block {
+    // SAFETY: each pointer is a valid record; offsets 0–31 are its four f64
+    // fields, 32 and 33 its direction (i8) and branch (u8), all initialised.
+    let row = |l: usize| unsafe { _mm256_loadu_pd((r[l] as *const MdHistory).cast::<f64>()) };
+    let tag = |l: usize| unsafe {
+        (r[l] as *const MdHistory)
+            .cast::<u8>()
+            .add(TAGS)
+            .cast::<i16>()
+            .read_unaligned()
+    };
+    // rows l and l + 4 side by side: [f t | t2 np] of l, then of l + 4
+    let z = |l: usize| _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(row(l)), row(l + 4));
+    let (z0, z1, z2, z3) = (z(0), z(1), z(2), z(3));
+    // per 128-bit lane: (f or t2) of rows (0,1) and (2,3), then of (4,5), (6,7)
+    let lo01 = _mm512_unpacklo_pd(z0, z1);
+    let hi01 = _mm512_unpackhi_pd(z0, z1);
+    let lo23 = _mm512_unpacklo_pd(z2, z3);
+    let hi23 = _mm512_unpackhi_pd(z2, z3);
+    let even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13);
+    let odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+    // the two bytes per record: direction (low, signed), branch (high, unsigned)
+    let w = _mm_setr_epi16(
+        tag(0),
+        tag(1),
+        tag(2),
+        tag(3),
+        tag(4),
+        tag(5),
+        tag(6),
+        tag(7),
+    );
+    let w = _mm256_cvtepu16_epi32(w);
+    let branch = _mm256_srli_epi32::<8>(w);
+    let direction = _mm256_srai_epi32::<24>(_mm256_slli_epi32::<24>(w));
+    Block {
+        force: lanes(_mm512_permutex2var_pd(lo01, even, lo23)),
+        t_star: lanes(_mm512_permutex2var_pd(hi01, even, hi23)),
+        t_2star: lanes(_mm512_permutex2var_pd(lo01, odd, lo23)),
+        normal_prev: lanes(_mm512_permutex2var_pd(hi01, odd, hi23)),
+        branch: lanes(_mm512_cvtepi32_pd(branch)),
+        direction: lanes(_mm512_cvtepi32_pd(direction)),
+    }
+}
+
+/// The lanes of `o` as eight rows of four f64 and eight (direction, branch)
+/// byte pairs. Lanes hold whole numbers (branch 0, 1, 2; direction in i8):
+/// truncation gives what `From<Lane> for MdHistory` gives; a branch other
+/// than 1 or 2 becomes 0 (loading) as there.
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+#[inline]
+fn to_rows(o: &Block) -> ([__m256d; LANES], [u16; LANES]) {
+    let (f, ts, t2, np) = (
+        vector(&o.force),
+        vector(&o.t_star),
+        vector(&o.t_2star),
+        vector(&o.normal_prev),
+    );
+    // per 128-bit lane j: (f, t*) and (t**, np) of rows 2j and 2j + 1
+    let u0 = _mm512_unpacklo_pd(f, ts);
+    let u1 = _mm512_unpackhi_pd(f, ts);
+    let v0 = _mm512_unpacklo_pd(t2, np);
+    let v1 = _mm512_unpackhi_pd(t2, np);
+    let first = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11);
+    let second = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+    let r02 = _mm512_permutex2var_pd(u0, first, v0);
+    let r46 = _mm512_permutex2var_pd(u0, second, v0);
+    let r13 = _mm512_permutex2var_pd(u1, first, v1);
+    let r57 = _mm512_permutex2var_pd(u1, second, v1);
+    let lo = _mm512_castpd512_pd256;
+    let hi = _mm512_extractf64x4_pd::<1>;
+    let f64s = [
+        lo(r02),
+        lo(r13),
+        hi(r02),
+        hi(r13),
+        lo(r46),
+        lo(r57),
+        hi(r46),
+        hi(r57),
+    ];
+    let b = _mm512_cvttpd_epi32(vector(&o.branch));
+    let known = _mm256_cmpeq_epi32_mask(b, _mm256_set1_epi32(1))
+        | _mm256_cmpeq_epi32_mask(b, _mm256_set1_epi32(2));
+    let b = _mm256_maskz_mov_epi32(known, b);
+    let d = _mm512_cvttpd_epi32(vector(&o.direction));
+    let d = _mm256_and_si256(d, _mm256_set1_epi32(0xff));
+    let w = _mm256_or_si256(_mm256_slli_epi32::<8>(b), d);
+    let w = _mm256_cvtepi32_epi16(w);
+    // SAFETY: 16 bytes of integer bits either way.
+    let tags = unsafe { core::mem::transmute::<__m128i, [u16; LANES]>(w) };
+    (f64s, tags)
+}
