@@ -275,22 +275,45 @@ proptest! {
             let done = r.state.rain.unwrap().complete_step.unwrap();
             prop_assert!(w.step >= done + (0.05 / w.settings.dt) as u64);
         } else {
-            // Not static within the cap: only a few layers on a *flat* periodic
-            // floor, without rolling resistance, may keep moving as one body (the
-            // bottom grains rolling, the pile above them carried along: found
-            // with n = 20, seed 335, drop height 0.56 d, entry speed 0.089 m/s,
-            // 52.5 grains/(s d), every grain at 1.927e-3 m/s after 400 000
-            // steps). Anything else that never settles is a failure.
+            // Not static within the cap: on a *flat* periodic floor, without rolling
+            // resistance, grains can roll for ever. Two such motions are known:
+            // the whole pile of a few layers as one body (the bottom grains
+            // rolling, the rest carried along: n = 20, seed 335, drop height
+            // 0.56 d, entry speed 0.089 m/s, 52.5 grains/(s d), every grain at
+            // 1.927e-3 m/s after 400 000 steps), and a single grain rolling on
+            // the floor in a gap of the bottom layer, touching nothing else
+            // (n = 28, seed 749: one grain at 7.8e-4 m/s with v_x + ω R at 1.1e-3
+            // of it, the others below 2e-13 m/s). Anything else that never settles is a
+            // failure.
             prop_assert!(!rough, "a pile on the rough floor did not settle");
             let p = &w.particles;
             let mean = p.vx.iter().sum::<f64>() / p.len() as f64;
             prop_assert!(mean.abs() > 0.0);
-            for k in 0..p.len() {
-                prop_assert!(
-                    (p.vx[k] - mean).abs() < 1e-3 * mean.abs() && p.vy[k].abs() < 1e-3 * mean.abs(),
-                    "grain {} moves at ({:e}, {:e}), the pile at {:e}: not one body",
-                    k, p.vx[k], p.vy[k], mean
-                );
+            let one_body = (0..p.len()).all(|k| {
+                (p.vx[k] - mean).abs() < 1e-3 * mean.abs() && p.vy[k].abs() < 1e-3 * mean.abs()
+            });
+            if !one_body {
+                let counts = w.contact_counts();
+                for k in 0..p.len() {
+                    let speed = p.vx[k].hypot(p.vy[k]);
+                    if speed < 1e-9 {
+                        continue;
+                    }
+                    let r = p.radius[k];
+                    let rolling_on_floor = counts[k] == 1
+                        && (p.y[k] - r).abs() < 1e-3 * r
+                        && p.vy[k].abs() < 1e-6 * speed
+                        // its contact point slower than 1 % of it (the tangential
+                        // spring lets it rock a little: 1.1e-3 in the seed-749 case)
+                        && (p.vx[k] + p.omega[k] * r).abs() < 1e-2 * speed;
+                    prop_assert!(
+                        rolling_on_floor,
+                        "grain {} moves at ({:e}, {:e}) with {} contacts, y − R = {:e}, \
+                         v_x + ωR = {:e}: neither the pile as one body nor a grain rolling \
+                         on the floor alone",
+                        k, p.vx[k], p.vy[k], counts[k], p.y[k] - r, p.vx[k] + p.omega[k] * r
+                    );
+                }
             }
         }
     }
