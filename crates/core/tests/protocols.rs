@@ -293,14 +293,13 @@ proptest! {
                 (p.vx[k] - mean).abs() < 1e-3 * mean.abs() && p.vy[k].abs() < 1e-3 * mean.abs()
             });
             if !one_body {
-                let counts = w.contact_counts();
-                for k in 0..p.len() {
+                for (k, &count) in w.contact_counts().iter().enumerate() {
                     let speed = p.vx[k].hypot(p.vy[k]);
                     if speed < 1e-9 {
                         continue;
                     }
                     let r = p.radius[k];
-                    let rolling_on_floor = counts[k] == 1
+                    let rolling_on_floor = count == 1
                         && (p.y[k] - r).abs() < 1e-3 * r
                         && p.vy[k].abs() < 1e-6 * speed
                         // its contact point slower than 1 % of it (the tangential
@@ -311,7 +310,7 @@ proptest! {
                         "grain {} moves at ({:e}, {:e}) with {} contacts, y − R = {:e}, \
                          v_x + ωR = {:e}: neither the pile as one body nor a grain rolling \
                          on the floor alone",
-                        k, p.vx[k], p.vy[k], counts[k], p.y[k] - r, p.vx[k] + p.omega[k] * r
+                        k, p.vx[k], p.vy[k], count, p.y[k] - r, p.vx[k] + p.omega[k] * r
                     );
                 }
             }
