@@ -138,6 +138,12 @@ trait Rows: Copy {
         slot: &mut [u8; LISTED],
         listed: usize,
     ) -> usize;
+
+    /// [`cbrt_unit`] of each lane (the same bits).
+    #[inline(always)]
+    fn roots(self, x: &[f64; LANES]) -> [f64; LANES] {
+        by_lane(|l| cbrt_unit(x[l]))
+    }
 }
 
 /// Record by record in portable code (the compiler assembles the lanes): the
@@ -382,7 +388,8 @@ fn md_group<R: Rows>(
     }
     let mut c = 0;
     while c < listed {
-        let y: [f64; LANES] = by_lane(|l| cbrt_unit(roots[c + l]));
+        let x: &[f64; LANES] = roots[c..c + LANES].try_into().expect("a block of the list");
+        let y = rows.roots(x);
         for (l, &y) in y.iter().enumerate().take(listed - c) {
             let q = usize::from(slot[c + l]);
             theta[q / LANES][q % LANES] = y;
@@ -609,6 +616,71 @@ mod tests {
         }
         // SAFETY: the features were detected above.
         same_bits_as_portable(unsafe { fast_rows() });
+    }
+
+    /// The AVX-512 cube roots have the bits of `cbrt_unit` lane by lane: at 0, 1,
+    /// NaN, −0, negatives, values above 1, subnormals, the smallest and largest
+    /// normals and 400 000 pseudo-random numbers of (0, 1) and random bit
+    /// patterns (the first guess's exact ⌊t/3⌋ over every kind of t).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn avx512_roots_have_the_bits_of_cbrt_unit() {
+        if !(std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl"))
+        {
+            eprintln!("no AVX-512 on this CPU: test skipped");
+            return;
+        }
+        // SAFETY: the features were detected above.
+        let rows = unsafe { fast_rows() };
+        let edges = [
+            0.0,
+            1.0,
+            f64::NAN,
+            -0.0,
+            -0.5,
+            2.0,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            1e-310,
+            0.999_999_999_999_999_9,
+            1e-300,
+            f64::INFINITY,
+            0.125,
+            0.3,
+            0.7,
+        ];
+        let mut inputs: Vec<f64> = edges.to_vec();
+        let mut z = 0x9E37_79B9_7F4A_7C15u64;
+        for k in 0..400_000u64 {
+            // splitmix64
+            z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut v = z;
+            v = (v ^ (v >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            v = (v ^ (v >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            v ^= v >> 31;
+            inputs.push(if k % 4 == 0 {
+                f64::from_bits(v)
+            } else {
+                (v >> 11) as f64 / (1u64 << 53) as f64
+            });
+        }
+        for x in inputs.chunks_exact(LANES) {
+            let x: &[f64; LANES] = x.try_into().expect("8 lanes");
+            let y = rows.roots(x);
+            for l in 0..LANES {
+                assert_eq!(
+                    y[l].to_bits(),
+                    cbrt_unit(x[l]).to_bits(),
+                    "x = {:e} ({:#x})",
+                    x[l],
+                    x[l].to_bits()
+                );
+            }
+        }
     }
 
     /// The AVX2 transposition moves the same bits as the portable one.

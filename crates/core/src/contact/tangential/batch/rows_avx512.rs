@@ -39,6 +39,12 @@ impl Rows for Avx512Rows {
     }
 
     #[inline(always)]
+    fn roots(self, x: &[f64; LANES]) -> [f64; LANES] {
+        // SAFETY: the token exists only where the features are available.
+        unsafe { cbrt(x) }
+    }
+
+    #[inline(always)]
     fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
         // SAFETY: as above.
         let (f64s, tags) = unsafe { to_rows(o) };
@@ -83,6 +89,46 @@ impl Rows for Avx512Rows {
         unsafe { list(theta3, mask, first, roots, slot) };
         listed + count
     }
+}
+
+/// [`cbrt_unit`](super::super::mindlin_deresiewicz::cbrt_unit) of eight lanes in
+/// vectors: the same operations in the same order, so the same bits. The first
+/// guess ⌊t/3⌋ of t = bits(x) + 2B (wrapping) is the u64 division's own result,
+/// computed without one (no vector instruction divides u64): with
+/// t = h 2³² + l and h = 3q + r, ⌊t/3⌋ = q 2³² + ⌊(r 2³² + l)/3⌋, both
+/// divisions of integers below 2³⁴ by 3 in f64, whose rounding (below 2⁻²⁰)
+/// cannot reach the next integer (at least 1/3 away), so the floors are exact.
+/// Then three Halley steps y ← y (y³ + 2x)/(2y³ + x), and 0 where x ≤ 0.
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+#[inline]
+fn cbrt(x: &[f64; LANES]) -> [f64; LANES] {
+    const B: i64 = 0x3FF0_0000_0000_0000;
+    let xv = vector(x);
+    let t = _mm512_add_epi64(_mm512_castpd_si512(xv), _mm512_set1_epi64(2 * B));
+    let (h, l) = (
+        _mm512_srli_epi64::<32>(t),
+        _mm512_and_si512(t, _mm512_set1_epi64(0xFFFF_FFFF)),
+    );
+    let third = |v: __m512i| {
+        // ⌊v/3⌋ of an integer below 2³⁴ (round toward −∞, no exceptions)
+        let f = _mm512_div_pd(_mm512_cvtepu64_pd(v), _mm512_set1_pd(3.0));
+        _mm512_cvttpd_epu64(_mm512_roundscale_pd::<0x09>(f))
+    };
+    let q = third(h);
+    let r = _mm512_sub_epi64(h, _mm512_mullo_epi64(q, _mm512_set1_epi64(3)));
+    let low = third(_mm512_or_si512(_mm512_slli_epi64::<32>(r), l));
+    let mut y = _mm512_castsi512_pd(_mm512_add_epi64(_mm512_slli_epi64::<32>(q), low));
+    let two = _mm512_set1_pd(2.0);
+    for _ in 0..3 {
+        let y3 = _mm512_mul_pd(_mm512_mul_pd(y, y), y);
+        let ratio = _mm512_div_pd(
+            _mm512_add_pd(y3, _mm512_mul_pd(two, xv)),
+            _mm512_add_pd(_mm512_mul_pd(two, y3), xv),
+        );
+        y = _mm512_mul_pd(y, ratio);
+    }
+    let at_most_zero = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(xv, _mm512_setzero_pd());
+    lanes(_mm512_mask_blend_pd(at_most_zero, y, _mm512_setzero_pd()))
 }
 
 /// The lanes of `mask` packed to the front of `roots` (θ³) and `slot`
