@@ -607,15 +607,8 @@ mod tests {
     #[test]
     #[allow(unsafe_code)]
     fn avx512_rows_move_the_same_bits() {
-        if !(std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512dq")
-            && std::is_x86_feature_detected!("avx512vl"))
-        {
-            eprintln!("no AVX-512 on this CPU: test skipped");
-            return;
-        }
-        // SAFETY: the features were detected above.
-        same_bits_as_portable(unsafe { fast_rows() });
+        let Some(rows) = avx512_rows() else { return };
+        same_bits_as_portable(rows);
     }
 
     /// The AVX-512 cube roots have the bits of `cbrt_unit` lane by lane: at 0, 1,
@@ -626,15 +619,7 @@ mod tests {
     #[test]
     #[allow(unsafe_code)]
     fn avx512_roots_have_the_bits_of_cbrt_unit() {
-        if !(std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512dq")
-            && std::is_x86_feature_detected!("avx512vl"))
-        {
-            eprintln!("no AVX-512 on this CPU: test skipped");
-            return;
-        }
-        // SAFETY: the features were detected above.
-        let rows = unsafe { fast_rows() };
+        let Some(rows) = avx512_rows() else { return };
         let edges = [
             0.0,
             1.0,
@@ -710,15 +695,7 @@ mod tests {
     #[test]
     #[allow(unsafe_code)]
     fn avx512_list_matches_portable() {
-        if !(std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512dq")
-            && std::is_x86_feature_detected!("avx512vl"))
-        {
-            eprintln!("no AVX-512 on this CPU: test skipped");
-            return;
-        }
-        // SAFETY: the features were detected above.
-        let fast = unsafe { fast_rows() };
+        let Some(fast) = avx512_rows() else { return };
         let theta3: [f64; LANES] = by_lane(|l| 0.1 * (l + 1) as f64);
         for bits in 0u32..256 {
             let need: [bool; LANES] = by_lane(|l| bits >> l & 1 == 1);
@@ -739,6 +716,23 @@ mod tests {
                     assert_eq!(a.1[..want], b.1[..want], "mask {bits:08b}, {m} lanes");
                 }
             }
+        }
+    }
+
+    /// The AVX-512 token where this CPU has the features, else `None` (the
+    /// test that asks is then skipped, saying so).
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    fn avx512_rows() -> Option<rows_avx512::Avx512Rows> {
+        if std::is_x86_feature_detected!("avx512f")
+            && std::is_x86_feature_detected!("avx512dq")
+            && std::is_x86_feature_detected!("avx512vl")
+        {
+            // SAFETY: the features were detected just above.
+            Some(unsafe { fast_rows() })
+        } else {
+            eprintln!("no AVX-512 on this CPU: test skipped");
+            None
         }
     }
 
