@@ -34,19 +34,8 @@ impl Rows for Avx2Rows {
     fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
         // SAFETY: as above.
         let (f64s, tags) = unsafe { to_rows(o) };
-        for (l, &r) in rows.iter().enumerate() {
-            let p: *mut MdHistory = &mut h[r];
-            // SAFETY: as in `rows_avx512`: a valid, exclusive record; its
-            // four f64 fields by one 256-bit store, the i8 direction and a
-            // valid `Branch` discriminant by one 16-bit store at offset 32.
-            unsafe {
-                _mm256_storeu_pd(p.cast::<f64>(), f64s[l]);
-                p.cast::<u8>()
-                    .add(TAGS)
-                    .cast::<u16>()
-                    .write_unaligned(tags[l]);
-            }
-        }
+        // SAFETY: as above (AVX2 implies AVX).
+        unsafe { write_rows(h, rows, &f64s, &tags) };
     }
 
     #[inline(always)]
@@ -61,6 +50,34 @@ impl Rows for Avx2Rows {
         listed: usize,
     ) -> usize {
         super::list_lane_by_lane(theta3, need, m, first, roots, slot, listed)
+    }
+}
+
+/// Writes record `rows[l]` of `h` from lane `l`'s four f64 (`f64s`) and tag
+/// bytes (`tags`), for `l < rows.len()`, in lane order: the write-back of both
+/// the AVX2 and the AVX-512 rows (which need only AVX for it).
+#[target_feature(enable = "avx")]
+#[inline]
+pub(super) fn write_rows(
+    h: &mut [MdHistory],
+    rows: &[usize],
+    f64s: &[__m256d; LANES],
+    tags: &[u16; LANES],
+) {
+    for (l, &r) in rows.iter().enumerate() {
+        let p: *mut MdHistory = &mut h[r];
+        // SAFETY: `p` is a valid, exclusive record (bounds-checked above); the
+        // 256-bit store covers exactly its four f64 fields (offsets 0–31), and
+        // `tags[l]` holds an `i8` direction and a valid `Branch` discriminant
+        // (0, 1 or 2, see `to_rows`), written to offsets 32 and 33; the padding
+        // is not touched.
+        unsafe {
+            _mm256_storeu_pd(p.cast::<f64>(), f64s[l]);
+            p.cast::<u8>()
+                .add(TAGS)
+                .cast::<u16>()
+                .write_unaligned(tags[l]);
+        }
     }
 }
 

@@ -48,21 +48,8 @@ impl Rows for Avx512Rows {
     fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block) {
         // SAFETY: as above.
         let (f64s, tags) = unsafe { to_rows(o) };
-        for (l, &r) in rows.iter().enumerate() {
-            let p: *mut MdHistory = &mut h[r];
-            // SAFETY: `p` is a valid, exclusive record (bounds-checked
-            // above); the 256-bit store covers exactly its four f64 fields
-            // (offsets 0–31), and `tags[l]` holds an `i8` direction and a
-            // valid `Branch` discriminant (0, 1 or 2, see `to_rows`),
-            // written to offsets 32 and 33; the padding is not touched.
-            unsafe {
-                _mm256_storeu_pd(p.cast::<f64>(), f64s[l]);
-                p.cast::<u8>()
-                    .add(TAGS)
-                    .cast::<u16>()
-                    .write_unaligned(tags[l]);
-            }
-        }
+        // SAFETY: as above (AVX-512 F implies AVX).
+        unsafe { super::rows_avx2::write_rows(h, rows, &f64s, &tags) };
     }
 
     #[inline(always)]
