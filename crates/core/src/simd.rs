@@ -10,3 +10,24 @@ pub(crate) fn sel(c: bool, a: f64, b: f64) -> f64 {
         b
     }
 }
+
+/// Asks the CPU to bring the cache lines of `s` into its first-level cache
+/// (`prefetcht0`): a hint, which changes no result.
+#[inline(always)]
+#[allow(unsafe_code)]
+pub(crate) fn prefetch<T>(s: &[T]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let base = s.as_ptr().cast::<i8>();
+        let mut at = 0;
+        while at < core::mem::size_of_val(s) {
+            // SAFETY: a prefetch neither reads nor writes memory and cannot
+            // fault; the address is inside `s` anyway.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(at)) };
+            at += 64;
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = s;
+}

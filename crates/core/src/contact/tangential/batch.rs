@@ -19,6 +19,7 @@ use super::mindlin_deresiewicz::{
     advance_with_theta, cbrt_unit, cube_root_free, needs_cube_root, theta_cubed, Lane,
 };
 use super::{MdHistory, TangentialInput, TangentialLaw};
+use crate::simd::sel;
 
 /// Contacts advanced together by the lane-parallel M-D update.
 pub const LANES: usize = 8;
@@ -123,26 +124,54 @@ trait Rows: Copy {
     fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block;
     /// Lanes `l < rows.len()` of `o` written back to `h[rows[l]]`, in lane order.
     fn store(self, h: &mut [MdHistory], rows: &[usize], o: &Block);
-    /// Appends the lanes `l < m` that `need` their root to the group's list from
-    /// entry `listed` on: θ³ to `roots`, the lane's place in the group
-    /// (`first + l`) to `slot`; returns the new length. Entries past it may be
-    /// overwritten (the arrays have [`LANES`] entries of room past the group).
-    #[allow(clippy::too_many_arguments)]
-    fn list(
-        self,
-        theta3: &[f64; LANES],
-        need: &[bool; LANES],
-        m: usize,
-        first: u8,
-        roots: &mut [f64; LISTED],
-        slot: &mut [u8; LISTED],
-        listed: usize,
-    ) -> usize;
 
     /// [`cbrt_unit`] of each lane (the same bits).
     #[inline(always)]
     fn roots(self, x: &[f64; LANES]) -> [f64; LANES] {
         by_lane(|l| cbrt_unit(x[l]))
+    }
+
+    /// Appends θ³ of the lanes `l < m` that `need` their root to the group's
+    /// list `roots` from entry `listed` on, in lane order; returns the new
+    /// length. Entries past it may be overwritten ([`LISTED`] leaves a block of
+    /// room past a group).
+    #[inline(always)]
+    fn list(
+        self,
+        theta3: &[f64; LANES],
+        need: &[bool; LANES],
+        m: usize,
+        roots: &mut [f64; LISTED],
+        mut listed: usize,
+    ) -> usize {
+        for l in 0..m {
+            // branch-free: every lane is written, the count moves on when listed
+            roots[listed] = theta3[l];
+            listed += usize::from(need[l]);
+        }
+        listed
+    }
+
+    /// θ of the lanes of a block whose roots the list holds from entry `from` on:
+    /// the next entries of `y`, in lane order, for the lanes `l < m` that `need`
+    /// their root (the inverse of [`Rows::list`]); `free` for the others.
+    #[inline(always)]
+    fn take(
+        self,
+        y: &[f64; LISTED],
+        from: usize,
+        need: &[bool; LANES],
+        m: usize,
+        free: &[f64; LANES],
+    ) -> [f64; LANES] {
+        let mut theta = *free;
+        let mut c = from;
+        for l in 0..m {
+            // branch-free, as in `list`
+            theta[l] = sel(need[l], y[c], free[l]);
+            c += usize::from(need[l]);
+        }
+        theta
     }
 }
 
@@ -173,40 +202,6 @@ impl Rows for PortableRows {
             h[r] = o.lane(l).into();
         }
     }
-
-    #[inline(always)]
-    fn list(
-        self,
-        theta3: &[f64; LANES],
-        need: &[bool; LANES],
-        m: usize,
-        first: u8,
-        roots: &mut [f64; LISTED],
-        slot: &mut [u8; LISTED],
-        listed: usize,
-    ) -> usize {
-        list_lane_by_lane(theta3, need, m, first, roots, slot, listed)
-    }
-}
-
-/// [`Rows::list`] lane by lane.
-#[inline(always)]
-fn list_lane_by_lane(
-    theta3: &[f64; LANES],
-    need: &[bool; LANES],
-    m: usize,
-    first: u8,
-    roots: &mut [f64; LISTED],
-    slot: &mut [u8; LISTED],
-    mut listed: usize,
-) -> usize {
-    for l in 0..m {
-        // branch-free: every lane is written, the count moves on when listed
-        roots[listed] = theta3[l];
-        slot[listed] = first + l as u8;
-        listed += usize::from(need[l]);
-    }
-    listed
 }
 
 /// The inputs N, a and Δδ of a block.
@@ -309,6 +304,17 @@ fn block_input(tb: &TangentialBatch<'_>, k: usize, m: usize) -> BlockInput {
     }
 }
 
+/// The history rows of the block starting at contact `k` of `index` (`m`
+/// contacts; lanes past them repeat the last one); a whole block as one slice.
+#[inline(always)]
+fn block_rows(index: &[u32], k: usize, m: usize) -> [usize; LANES] {
+    if m == LANES {
+        let s: &[u32; LANES] = index[k..k + LANES].try_into().expect("a whole block");
+        return by_lane(|l| s[l] as usize);
+    }
+    by_lane(|l| index[k + l.min(m - 1)] as usize)
+}
+
 /// Writes the outputs T and sliding of the block starting at contact `k` (`m`
 /// contacts) into `tb`; a whole block as one slice each (vector stores).
 #[inline(always)]
@@ -339,11 +345,14 @@ fn store_outputs(
 ///
 /// 1. each block's histories gathered into lanes, θ³ computed, and the contacts
 ///    that need a cube root listed (compacted, as the touching pairs are);
-/// 2. the cube roots of the listed contacts, [`LANES`] at a time: a short loop
-///    of independent iterations, so that the divisions of the Halley steps of
-///    several blocks are in flight at once instead of one block's chain stalling
-///    the step (it was the hot spot of the batch); the others take θ without it;
-/// 3. each block finished and scattered back.
+/// 2. the cube roots of the listed contacts, [`LANES`] at a time and in place:
+///    a short loop of independent iterations, so that the divisions of the
+///    Halley steps of several blocks are in flight at once instead of one
+///    block's chain stalling the step (it was the hot spot of the batch);
+/// 3. each block's θ taken back from the list ([`Rows::take`], the inverse of
+///    the listing: on AVX-512 one expanding load; lane by lane it cost a store
+///    per root and a vector load that waited for them), the others' θ without a
+///    root, and the block finished and scattered back.
 ///
 /// The arrays are built element by element from the loads ([`by_lane`]) rather
 /// than stored into a zeroed block, which would stall the vector loads that
@@ -359,22 +368,25 @@ fn md_group<R: Rows>(
 ) {
     let (g_star, mu) = (tb.g_star, tb.friction);
     let blocks = (end - start).div_ceil(LANES);
+    // per block: θ where it takes no root, which lanes take one, and where
+    // their θ³ (then θ) start in the group's list
     let mut theta = [[0.0; LANES]; GROUP_BLOCKS];
+    let mut needs = [[false; LANES]; GROUP_BLOCKS];
+    let mut from = [0; GROUP_BLOCKS];
     let mut roots = [0.0; LISTED];
-    let mut slot = [0u8; LISTED];
     let mut listed = 0;
     for b in 0..blocks {
         let k = start + b * LANES;
         let m = (end - k).min(LANES);
-        let at = |l: usize| k + l.min(m - 1);
-        let state = rows.load(h, &by_lane(|l| tb.index[at(l)] as usize));
+        let state = rows.load(h, &block_rows(tb.index, k, m));
         // θ³ from the block in registers, before it is stored (a vector load of
         // what was just stored lane by lane would wait for the stores)
         let (theta3, need) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
         states[b] = state;
         theta[b] = by_lane(|l| cube_root_free(theta3[l]));
-        let first = (b * LANES) as u8;
-        listed = rows.list(&theta3, &need, m, first, &mut roots, &mut slot, listed);
+        needs[b] = need;
+        from[b] = listed;
+        listed = rows.list(&theta3, &need, m, &mut roots, listed);
     }
     // the lanes of the last block of roots past the list get 1: a stale θ³ = 0 there
     // would take its Halley steps through subnormal y³, which Intel cores run in
@@ -386,23 +398,20 @@ fn md_group<R: Rows>(
     {
         *r = 1.0;
     }
+    // the roots in place, a block of the list at a time
     let mut c = 0;
     while c < listed {
-        let x: &[f64; LANES] = roots[c..c + LANES].try_into().expect("a block of the list");
-        let y = rows.roots(x);
-        for (l, &y) in y.iter().enumerate().take(listed - c) {
-            let q = usize::from(slot[c + l]);
-            theta[q / LANES][q % LANES] = y;
-        }
+        let x: &mut [f64; LANES] = (&mut roots[c..c + LANES]).try_into().expect("a block");
+        *x = rows.roots(x);
         c += LANES;
     }
     for b in 0..blocks {
         let k = start + b * LANES;
         let m = (end - k).min(LANES);
+        let theta = rows.take(&roots, from[b], &needs[b], m, &theta[b]);
         let (o, force, sliding) =
-            finish_block(&states[b], &block_input(tb, k, m), &theta[b], g_star, mu);
-        let written: [usize; LANES] = by_lane(|l| tb.index[k + l.min(m - 1)] as usize);
-        rows.store(h, &written[..m], &o);
+            finish_block(&states[b], &block_input(tb, k, m), &theta, g_star, mu);
+        rows.store(h, &block_rows(tb.index, k, m)[..m], &o);
         store_outputs(tb, k, m, &force, &sliding);
     }
 }
@@ -688,32 +697,36 @@ mod tests {
         rows_avx2::Avx2Rows::new()
     }
 
-    /// The AVX-512 listing of the lanes that need their root equals the
-    /// portable one for every mask of 8 lanes, every block length and a list
-    /// already partly filled.
+    /// The AVX-512 listing of the lanes that need their root, and the taking
+    /// back of their θ, equal the portable ones for every mask of 8 lanes, every
+    /// block length and a list already partly filled; taking back what was
+    /// listed gives each listed lane its own value and the others `free`.
     #[cfg(target_arch = "x86_64")]
     #[test]
     #[allow(unsafe_code)]
-    fn avx512_list_matches_portable() {
+    fn avx512_list_and_take_match_portable() {
         let Some(fast) = avx512_rows() else { return };
         let theta3: [f64; LANES] = by_lane(|l| 0.1 * (l + 1) as f64);
+        let free: [f64; LANES] = by_lane(|l| -(l as f64) - 0.5);
         for bits in 0u32..256 {
             let need: [bool; LANES] = by_lane(|l| bits >> l & 1 == 1);
             for m in 1..=LANES {
                 for listed in [0, 5, GROUP - LANES] {
-                    let mut a = ([f64::NAN; LISTED], [99u8; LISTED]);
+                    let mut a = [f64::NAN; LISTED];
                     let mut b = a;
-                    let na = PortableRows.list(&theta3, &need, m, 16, &mut a.0, &mut a.1, listed);
-                    let nb = fast.list(&theta3, &need, m, 16, &mut b.0, &mut b.1, listed);
+                    let na = PortableRows.list(&theta3, &need, m, &mut a, listed);
+                    let nb = fast.list(&theta3, &need, m, &mut b, listed);
                     let want = listed + (0..m).filter(|&l| need[l]).count();
                     assert_eq!((na, nb), (want, want), "mask {bits:08b}, {m} lanes");
-                    let (ra, rb) = (&a.0[..want], &b.0[..want]);
-                    assert_eq!(
-                        ra.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-                        rb.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
-                        "mask {bits:08b}"
-                    );
-                    assert_eq!(a.1[..want], b.1[..want], "mask {bits:08b}, {m} lanes");
+                    let bits_of = |x: &[f64]| x.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits_of(&a[..want]), bits_of(&b[..want]), "mask {bits:08b}");
+                    let ta = PortableRows.take(&a, listed, &need, m, &free);
+                    let tb = fast.take(&b, listed, &need, m, &free);
+                    for l in 0..LANES {
+                        let own = if l < m && need[l] { theta3[l] } else { free[l] };
+                        assert_eq!(ta[l].to_bits(), own.to_bits(), "portable, lane {l}");
+                        assert_eq!(tb[l].to_bits(), own.to_bits(), "mask {bits:08b}, lane {l}");
+                    }
                 }
             }
         }

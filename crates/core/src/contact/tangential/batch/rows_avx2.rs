@@ -2,7 +2,7 @@
 //! [`super::rows_avx512`] with 4-lane registers (two per field), the rows of each half
 //! block transposed by `unpck{l,h}pd` + `vperm2f128`; the list lane by lane.
 
-use super::{Block, MdHistory, Rows, LANES, LISTED};
+use super::{Block, MdHistory, Rows, LANES};
 use core::arch::x86_64::*;
 
 /// Byte offset of the tag bytes (`direction`, `branch`; checked in
@@ -36,20 +36,6 @@ impl Rows for Avx2Rows {
         let (f64s, tags) = unsafe { to_rows(o) };
         // SAFETY: as above (AVX2 implies AVX).
         unsafe { write_rows(h, rows, &f64s, &tags) };
-    }
-
-    #[inline(always)]
-    fn list(
-        self,
-        theta3: &[f64; LANES],
-        need: &[bool; LANES],
-        m: usize,
-        first: u8,
-        roots: &mut [f64; LISTED],
-        slot: &mut [u8; LISTED],
-        listed: usize,
-    ) -> usize {
-        super::list_lane_by_lane(theta3, need, m, first, roots, slot, listed)
     }
 }
 

@@ -58,24 +58,43 @@ impl Rows for Avx512Rows {
         theta3: &[f64; LANES],
         need: &[bool; LANES],
         m: usize,
-        first: u8,
         roots: &mut [f64; LISTED],
-        slot: &mut [u8; LISTED],
         listed: usize,
     ) -> usize {
-        // one byte (0 or 1) per lane, those past `m` cleared; their bits
-        // gathered into the top byte by one multiply (the partial products
-        // of different lanes land on distinct bits, those of other pairs
-        // below bit 56 or past bit 63), their sum likewise
-        let bytes = u64::from_le_bytes(need.map(u8::from)) & (u64::MAX >> (8 * (LANES - m)));
-        let mask = (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u8;
-        let count = (bytes.wrapping_mul(0x0101_0101_0101_0101) >> 56) as usize;
-        let roots: &mut [f64; LANES] = (&mut roots[listed..listed + LANES]).try_into().unwrap();
-        let slot: &mut [u8; LANES] = (&mut slot[listed..listed + LANES]).try_into().unwrap();
+        let (mask, count) = need_mask(need, m);
+        let at: &mut [f64; LANES] = (&mut roots[listed..listed + LANES])
+            .try_into()
+            .expect("a block of room");
         // SAFETY: the token exists only where the features are available.
-        unsafe { list(theta3, mask, first, roots, slot) };
+        unsafe { list(theta3, mask, at) };
         listed + count
     }
+
+    #[inline(always)]
+    fn take(
+        self,
+        y: &[f64; LISTED],
+        from: usize,
+        need: &[bool; LANES],
+        m: usize,
+        free: &[f64; LANES],
+    ) -> [f64; LANES] {
+        let (mask, count) = need_mask(need, m);
+        // SAFETY: as above; `take` reads one entry of `y` per set bit of `mask`.
+        unsafe { take(&y[from..from + count], mask, free) }
+    }
+}
+
+/// The lanes `l < m` of `need` as a mask, and their number: one byte (0 or 1)
+/// per lane, those past `m` cleared, their bits gathered into the top byte by
+/// one multiply (the partial products of different lanes land on distinct
+/// bits, those of other pairs below bit 56 or past bit 63), their sum likewise.
+#[inline(always)]
+fn need_mask(need: &[bool; LANES], m: usize) -> (u8, usize) {
+    let bytes = u64::from_le_bytes(need.map(u8::from)) & (u64::MAX >> (8 * (LANES - m)));
+    let mask = (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u8;
+    let count = (bytes.wrapping_mul(0x0101_0101_0101_0101) >> 56) as usize;
+    (mask, count)
 }
 
 /// [`cbrt_unit`](super::super::mindlin_deresiewicz::cbrt_unit) of eight lanes in
@@ -83,8 +102,11 @@ impl Rows for Avx512Rows {
 /// guess ⌊t/3⌋ of t = bits(x) + 2B (wrapping) is the u64 division's own result,
 /// computed without one (no vector instruction divides u64): with
 /// t = h 2³² + l and h = 3q + r, ⌊t/3⌋ = q 2³² + ⌊(r 2³² + l)/3⌋, both
-/// divisions of integers below 2³⁴ by 3 in f64, whose rounding (below 2⁻²⁰)
-/// cannot reach the next integer (at least 1/3 away), so the floors are exact.
+/// quotients ⌊v/3⌋ of integers v < 2³⁴ taken in f64 without a division, as
+/// v·fl(1/3) + fl(1/6) truncated: v/3 + 1/6 is q + 1/6, q + 1/2 or q + 5/6, at
+/// least 1/6 from an integer, and fl(1/3) = (1 − 2⁻⁵⁴)/3 (off by < 2⁻²¹ at
+/// v < 2³⁴), fl(1/6) and the two roundings (of values below 2³³, at most 2⁻²¹
+/// each) move it by less than 2⁻¹⁹, so the truncation is exact.
 /// Then three Halley steps y ← y (y³ + 2x)/(2y³ + x), and 0 where x ≤ 0.
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
 #[inline]
@@ -97,12 +119,13 @@ fn cbrt(x: &[f64; LANES]) -> [f64; LANES] {
         _mm512_and_si512(t, _mm512_set1_epi64(0xFFFF_FFFF)),
     );
     let third = |v: __m512i| {
-        // ⌊v/3⌋ of an integer below 2³⁴ (round toward −∞, no exceptions)
-        let f = _mm512_div_pd(_mm512_cvtepu64_pd(v), _mm512_set1_pd(3.0));
-        _mm512_cvttpd_epu64(_mm512_roundscale_pd::<0x09>(f))
+        // ⌊v/3⌋ of an integer v below 2³⁴: v·fl(1/3) + fl(1/6), truncated
+        let f = _mm512_mul_pd(_mm512_cvtepu64_pd(v), _mm512_set1_pd(1.0 / 3.0));
+        _mm512_cvttpd_epu64(_mm512_add_pd(f, _mm512_set1_pd(1.0 / 6.0)))
     };
     let q = third(h);
-    let r = _mm512_sub_epi64(h, _mm512_mullo_epi64(q, _mm512_set1_epi64(3)));
+    // r = h − 3q, 3q as q + 2q (a 64-bit multiply is three µops)
+    let r = _mm512_sub_epi64(h, _mm512_add_epi64(q, _mm512_slli_epi64::<1>(q)));
     let low = third(_mm512_or_si512(_mm512_slli_epi64::<32>(r), l));
     let mut y = _mm512_castsi512_pd(_mm512_add_epi64(_mm512_slli_epi64::<32>(q), low));
     let two = _mm512_set1_pd(2.0);
@@ -118,28 +141,29 @@ fn cbrt(x: &[f64; LANES]) -> [f64; LANES] {
     lanes(_mm512_mask_blend_pd(at_most_zero, y, _mm512_setzero_pd()))
 }
 
-/// The lanes of `mask` packed to the front of `roots` (θ³) and `slot`
-/// (`first + l`) by `vcompresspd` / `vpcompressd`; the rest is overwritten.
+/// The lanes of `mask` packed to the front of `roots` by `vcompresspd`; the
+/// rest is overwritten.
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
 #[inline]
-fn list(
-    theta3: &[f64; LANES],
-    mask: u8,
-    first: u8,
-    roots: &mut [f64; LANES],
-    slot: &mut [u8; LANES],
-) {
+fn list(theta3: &[f64; LANES], mask: u8, roots: &mut [f64; LANES]) {
     let x = _mm512_maskz_compress_pd(mask, vector(theta3));
-    let places = _mm256_add_epi32(
-        _mm256_set1_epi32(i32::from(first)),
-        _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+    // SAFETY: 8 f64 into `roots`.
+    unsafe { _mm512_storeu_pd(roots.as_mut_ptr(), x) };
+}
+
+/// `free` with the lanes of `mask` replaced by the entries of `y` in lane order
+/// (`vexpandpd`, the inverse of [`list`]).
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+#[inline]
+fn take(y: &[f64], mask: u8, free: &[f64; LANES]) -> [f64; LANES] {
+    assert_eq!(
+        y.len(),
+        mask.count_ones() as usize,
+        "one entry per lane taken"
     );
-    let places = _mm256_cvtepi32_epi8(_mm256_maskz_compress_epi32(mask, places));
-    // SAFETY: 8 f64 into `roots`, the low 8 bytes of `places` into `slot`.
-    unsafe {
-        _mm512_storeu_pd(roots.as_mut_ptr(), x);
-        _mm_storel_epi64(slot.as_mut_ptr().cast::<__m128i>(), places);
-    }
+    // SAFETY: the expanding load reads one f64 per set bit of `mask`, which is
+    // `y.len()` of them (asserted), from the start of `y`.
+    lanes(unsafe { _mm512_mask_expandloadu_pd(vector(free), mask, y.as_ptr()) })
 }
 
 /// `[f64; 8]` of a vector.
