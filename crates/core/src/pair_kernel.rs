@@ -10,7 +10,9 @@
 
 use crate::contact::damping::NormalDamping;
 use crate::contact::table::PairForce;
-use crate::contact::tangential::{Isa, TangentialBatch, TangentialInput, TangentialLaw, LANES};
+use crate::contact::tangential::{
+    BatchScratch, Isa, TangentialBatch, TangentialInput, TangentialLaw, LANES,
+};
 use crate::domain::Domain;
 use crate::material::Mixed;
 use crate::material::PairParams;
@@ -91,6 +93,8 @@ pub(crate) struct ChunkScratch {
     nx: [f64; SLACK],
     ny: [f64; SLACK],
     overlap: [f64; SLACK],
+    /// The tangential law's working space.
+    batch: BatchScratch,
 }
 
 impl Default for ChunkScratch {
@@ -109,6 +113,7 @@ impl Default for ChunkScratch {
             nx: [0.0; SLACK],
             ny: [0.0; SLACK],
             overlap: [0.0; SLACK],
+            batch: BatchScratch::default(),
         }
     }
 }
@@ -326,6 +331,7 @@ fn pair_chunk_body<L: TangentialLaw, const G: bool>(
         nx: nxs,
         ny: nys,
         overlap: overlaps,
+        batch,
     } = scratch;
     // the touching pairs compacted without a branch on touching (a quarter of the
     // candidates do not touch, at random: the branch was mispredicted often):
@@ -410,6 +416,7 @@ fn pair_chunk_body<L: TangentialLaw, const G: bool>(
             friction: mixed.friction,
             force: &mut tforce[..m],
             sliding: &mut tslide[..m],
+            scratch: batch,
         },
     );
     for q in 0..m {

@@ -46,6 +46,39 @@ pub struct TangentialBatch<'a> {
     pub force: &'a mut [f64],
     /// Out: whether the contact slides.
     pub sliding: &'a mut [bool],
+    /// Working space of the lane-parallel updates, reused from batch to batch
+    /// (what it holds on entry does not matter).
+    pub scratch: &'a mut BatchScratch,
+}
+
+/// Working space of the lane-parallel M-D update for one group of contacts:
+/// kept by the caller across batches, so that a batch does not zero it (12 KB of
+/// block states, which every group writes before it reads them).
+#[derive(Clone)]
+pub struct BatchScratch {
+    states: [Block; GROUP_BLOCKS],
+    theta: [[f64; LANES]; GROUP_BLOCKS],
+    needs: [[bool; LANES]; GROUP_BLOCKS],
+    from: [usize; GROUP_BLOCKS],
+    roots: [f64; LISTED],
+}
+
+impl Default for BatchScratch {
+    fn default() -> Self {
+        BatchScratch {
+            states: [Block::default(); GROUP_BLOCKS],
+            theta: [[0.0; LANES]; GROUP_BLOCKS],
+            needs: [[false; LANES]; GROUP_BLOCKS],
+            from: [0; GROUP_BLOCKS],
+            roots: [0.0; LISTED],
+        }
+    }
+}
+
+impl std::fmt::Debug for BatchScratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("BatchScratch")
+    }
 }
 
 impl TangentialBatch<'_> {
@@ -258,8 +291,11 @@ fn finish_block(
     (o, force, sliding)
 }
 
-/// Blocks of one group of the M-D batch (the unit of its three passes).
-const GROUP_BLOCKS: usize = 8;
+/// Blocks of one group of the M-D batch (the unit of its three passes): the
+/// touching pairs of a whole chunk of the pair loop at most, so that a chunk's
+/// batch is one group (groups of 8 and 16 blocks took 4 % and 3 % longer: their
+/// last block of roots is emptier and there are more passes).
+const GROUP_BLOCKS: usize = crate::pair_kernel::FORCE_CHUNK / LANES;
 /// Contacts of one group.
 const GROUP: usize = GROUP_BLOCKS * LANES;
 /// Entries of a group's list of roots: a group and one block of room.
@@ -268,22 +304,53 @@ const LISTED: usize = GROUP + LANES;
 /// The M-D batch, a group of [`GROUP`] contacts at a time.
 #[inline(always)]
 fn md_batch_body<R: Rows>(rows: R, h: &mut [MdHistory], tb: &mut TangentialBatch<'_>) {
-    let len = tb.len();
-    // the groups' block states, zeroed once per batch rather than per group (each
-    // group writes the blocks it reads first)
-    let mut states = [Block::default(); GROUP_BLOCKS];
+    let TangentialBatch {
+        index,
+        normal_force,
+        contact_radius,
+        displacement,
+        g_star,
+        friction,
+        force,
+        sliding,
+        scratch,
+        ..
+    } = tb;
+    let mut io = Io {
+        index,
+        n: normal_force,
+        a: contact_radius,
+        disp: displacement,
+        g_star: *g_star,
+        mu: *friction,
+        force,
+        sliding,
+    };
+    let len = io.index.len();
     let mut start = 0;
     while start < len {
         let end = (start + GROUP).min(len);
-        md_group(rows, h, tb, &mut states, start, end);
+        md_group(rows, h, &mut io, scratch, start, end);
         start = end;
     }
+}
+
+/// The inputs and outputs of a batch (its fields but the scratch).
+struct Io<'b> {
+    index: &'b [u32],
+    n: &'b [f64],
+    a: &'b [f64],
+    disp: &'b [f64],
+    g_star: f64,
+    mu: f64,
+    force: &'b mut [f64],
+    sliding: &'b mut [bool],
 }
 
 /// The inputs of the block starting at contact `k` of `tb` (`m` contacts; lanes
 /// past them repeat the last one).
 #[inline(always)]
-fn block_input(tb: &TangentialBatch<'_>, k: usize, m: usize) -> BlockInput {
+fn block_input(tb: &Io<'_>, k: usize, m: usize) -> BlockInput {
     if m == LANES {
         // a whole block: one slice each, which the compiler loads as one vector
         let whole = |s: &[f64]| -> [f64; LANES] {
@@ -291,16 +358,16 @@ fn block_input(tb: &TangentialBatch<'_>, k: usize, m: usize) -> BlockInput {
             by_lane(|l| s[l])
         };
         return BlockInput {
-            n: whole(tb.normal_force),
-            a: whole(tb.contact_radius),
-            disp: whole(tb.displacement),
+            n: whole(tb.n),
+            a: whole(tb.a),
+            disp: whole(tb.disp),
         };
     }
     let at = |l: usize| k + l.min(m - 1);
     BlockInput {
-        n: by_lane(|l| tb.normal_force[at(l)]),
-        a: by_lane(|l| tb.contact_radius[at(l)]),
-        disp: by_lane(|l| tb.displacement[at(l)]),
+        n: by_lane(|l| tb.n[at(l)]),
+        a: by_lane(|l| tb.a[at(l)]),
+        disp: by_lane(|l| tb.disp[at(l)]),
     }
 }
 
@@ -319,7 +386,7 @@ fn block_rows(index: &[u32], k: usize, m: usize) -> [usize; LANES] {
 /// contacts) into `tb`; a whole block as one slice each (vector stores).
 #[inline(always)]
 fn store_outputs(
-    tb: &mut TangentialBatch<'_>,
+    tb: &mut Io<'_>,
     k: usize,
     m: usize,
     force: &[f64; LANES],
@@ -361,19 +428,23 @@ fn store_outputs(
 fn md_group<R: Rows>(
     rows: R,
     h: &mut [MdHistory],
-    tb: &mut TangentialBatch<'_>,
-    states: &mut [Block; GROUP_BLOCKS],
+    tb: &mut Io<'_>,
+    scratch: &mut BatchScratch,
     start: usize,
     end: usize,
 ) {
-    let (g_star, mu) = (tb.g_star, tb.friction);
+    let (g_star, mu) = (tb.g_star, tb.mu);
     let blocks = (end - start).div_ceil(LANES);
-    // per block: θ where it takes no root, which lanes take one, and where
-    // their θ³ (then θ) start in the group's list
-    let mut theta = [[0.0; LANES]; GROUP_BLOCKS];
-    let mut needs = [[false; LANES]; GROUP_BLOCKS];
-    let mut from = [0; GROUP_BLOCKS];
-    let mut roots = [0.0; LISTED];
+    // per block (each written before it is read): its state, θ where it takes
+    // no root, which lanes take one, and where their θ³ (then θ) start in the
+    // group's list
+    let BatchScratch {
+        states,
+        theta,
+        needs,
+        from,
+        roots,
+    } = scratch;
     let mut listed = 0;
     for b in 0..blocks {
         let k = start + b * LANES;
@@ -386,7 +457,7 @@ fn md_group<R: Rows>(
         theta[b] = by_lane(|l| cube_root_free(theta3[l]));
         needs[b] = need;
         from[b] = listed;
-        listed = rows.list(&theta3, &need, m, &mut roots, listed);
+        listed = rows.list(&theta3, &need, m, roots, listed);
     }
     // the lanes of the last block of roots past the list get 1: a stale θ³ = 0 there
     // would take its Halley steps through subnormal y³, which Intel cores run in
@@ -408,7 +479,7 @@ fn md_group<R: Rows>(
     for b in 0..blocks {
         let k = start + b * LANES;
         let m = (end - k).min(LANES);
-        let theta = rows.take(&roots, from[b], &needs[b], m, &theta[b]);
+        let theta = rows.take(roots, from[b], &needs[b], m, &theta[b]);
         let (o, force, sliding) =
             finish_block(&states[b], &block_input(tb, k, m), &theta, g_star, mu);
         rows.store(h, &block_rows(tb.index, k, m)[..m], &o);
@@ -756,13 +827,36 @@ mod tests {
         rows_avx512::Avx512Rows::new()
     }
 
+    /// Scratch holding what no batch may read before writing it: NaN states, θ
+    /// and roots, every lane needing its root, list offsets past the list (a
+    /// stale read gives NaN forces or a slice panic).
+    fn poisoned() -> BatchScratch {
+        let nan = [f64::NAN; LANES];
+        let block = Block {
+            force: nan,
+            t_star: nan,
+            t_2star: nan,
+            normal_prev: nan,
+            branch: nan,
+            direction: nan,
+        };
+        BatchScratch {
+            states: [block; GROUP_BLOCKS],
+            theta: [nan; GROUP_BLOCKS],
+            needs: [[true; LANES]; GROUP_BLOCKS],
+            from: [usize::MAX / 2; GROUP_BLOCKS],
+            roots: [f64::NAN; LISTED],
+        }
+    }
+
     /// The branchy scalar law and the baseline, AVX2 and AVX-512 builds of the
     /// block loop give the same bits
     /// on contacts in every branch (driven through reversals, micro-slip, sliding,
     /// opening and virgin Δδ = 0).
     #[test]
     fn every_instruction_set_gives_the_same_bits() {
-        let count = 37;
+        // two groups, the second ending in a ragged block
+        let count = GROUP + 37;
         let index: Vec<u32> = (0..count as u32).collect();
         let runs: Vec<(&str, Vec<MdHistory>, Vec<u64>)> = variants()
             .into_iter()
@@ -805,6 +899,7 @@ mod tests {
                             friction: 0.4,
                             force: &mut fo,
                             sliding: &mut so,
+                            scratch: &mut poisoned(),
                         },
                     );
                     trace.extend(fo.iter().map(|x| x.to_bits()));

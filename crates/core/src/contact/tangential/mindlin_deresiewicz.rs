@@ -689,8 +689,11 @@ mod tests {
     /// scalar law's bits for every contact.
     #[test]
     fn batch_matches_scalar() {
-        use crate::contact::tangential::TangentialBatch;
-        let count = 53; // 6 full blocks of 8 and a ragged one
+        use crate::contact::tangential::{BatchScratch, TangentialBatch};
+        // two groups of the batch (a group is 256 contacts), the second of 6 full
+        // blocks of 8 and a ragged one
+        let count = 256 + 53;
+        let mut scratch = BatchScratch::default();
         let mut hb = vec![MdHistory::default(); count];
         let mut hs = hb.clone();
         let index: Vec<u32> = (0..count as u32).rev().collect();
@@ -724,6 +727,7 @@ mod tests {
                 friction: 0.5,
                 force: &mut fb,
                 sliding: &mut sb,
+                scratch: &mut scratch,
             };
             MindlinDeresiewicz.update_batch(&mut hb, &mut batch);
             let inputs: Vec<TangentialInput> = (0..count).map(|k| batch.input(k)).collect();

@@ -23,7 +23,7 @@ mod mindlin_deresiewicz;
 mod mindlin_deresiewicz_exact;
 mod mindlin_no_slip;
 
-pub use batch::{update_each, Isa, TangentialBatch, LANES};
+pub use batch::{update_each, BatchScratch, Isa, TangentialBatch, LANES};
 pub use linear_coulomb::{LinearCoulomb, LinearHistory, LinearStiffness};
 pub use mindlin_deresiewicz::{Branch, MdHistory, MindlinDeresiewicz};
 pub use mindlin_deresiewicz_exact::{ExactHistory, MindlinDeresiewiczExact, MAX_POINTS};
