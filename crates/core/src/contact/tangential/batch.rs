@@ -16,7 +16,8 @@
 //! multiply–add on its own, so every variant gives the same bits.
 
 use super::mindlin_deresiewicz::{
-    advance_with_theta, cbrt_unit, cube_root_free, needs_cube_root, theta_cubed, Lane,
+    advance_with_prelude, cbrt_unit, cube_root_free, needs_root_of, prelude, prelude_from_kept,
+    theta_cubed_of, Kept, Lane,
 };
 use super::{MdHistory, TangentialInput, TangentialLaw};
 use crate::simd::sel;
@@ -61,6 +62,7 @@ pub struct BatchScratch {
     needs: [[bool; LANES]; GROUP_BLOCKS],
     from: [usize; GROUP_BLOCKS],
     roots: [f64; LISTED],
+    kept: [KeptBlock; GROUP_BLOCKS],
 }
 
 impl Default for BatchScratch {
@@ -71,6 +73,7 @@ impl Default for BatchScratch {
             needs: [[false; LANES]; GROUP_BLOCKS],
             from: [0; GROUP_BLOCKS],
             roots: [0.0; LISTED],
+            kept: [KeptBlock::default(); GROUP_BLOCKS],
         }
     }
 }
@@ -244,32 +247,57 @@ struct BlockInput {
     disp: [f64; LANES],
 }
 
-/// θ³ of every lane of a block ([`theta_cubed`]) and whether the lane needs its
-/// cube root ([`needs_cube_root`]).
+/// The part of the [`Prelude`](super::mindlin_deresiewicz::Prelude) of each lane
+/// of a block that the first pass keeps for the third ([`Kept`]).
+#[derive(Clone, Copy, Default)]
+struct KeptBlock {
+    s: [f64; LANES],
+    t: [f64; LANES],
+    dd: [f64; LANES],
+    t_star: [f64; LANES],
+    t_2star: [f64; LANES],
+    branch: [f64; LANES],
+    mu_dn: [f64; LANES],
+}
+
+/// θ³ of every lane of a block (`theta_cubed_of` its prelude), whether the lane
+/// needs its cube root (`needs_root_of`), and the prelude's kept part.
 #[inline(always)]
 fn theta_cubed_block(
     b: &Block,
     x: &BlockInput,
     g_star: f64,
     mu: f64,
-) -> ([f64; LANES], [bool; LANES]) {
+) -> ([f64; LANES], [bool; LANES], KeptBlock) {
     let mut theta3 = [0.0; LANES];
     let mut need = [false; LANES];
+    let mut k = KeptBlock::default();
     for l in 0..LANES {
         let st = b.lane(l);
-        theta3[l] = theta_cubed(&st, x.n[l], x.a[l], g_star, mu, x.disp[l]);
-        need[l] = needs_cube_root(&st, x.n[l], x.a[l], g_star, mu, x.disp[l], theta3[l]);
+        let p = prelude(&st, x.n[l], x.a[l], g_star, mu, x.disp[l]);
+        theta3[l] = theta_cubed_of(&p);
+        need[l] = needs_root_of(&p, theta3[l]);
+        let kp = p.kept();
+        k.s[l] = kp.s;
+        k.t[l] = kp.t;
+        k.dd[l] = kp.dd;
+        k.t_star[l] = kp.t_star;
+        k.t_2star[l] = kp.t_2star;
+        k.branch[l] = kp.branch;
+        k.mu_dn[l] = kp.mu_dn;
     }
-    (theta3, need)
+    (theta3, need, k)
 }
 
-/// Finishes every lane of a block given its θ ([`advance_with_theta`]); returns
-/// the new state, T and the sliding flags.
+/// Finishes every lane of a block given its θ and the kept part of its prelude
+/// (`advance_with_prelude` of `prelude_from_kept`, the bits of
+/// [`advance_with_theta`]); returns the new state, T and the sliding flags.
 #[inline(always)]
 fn finish_block(
     b: &Block,
     x: &BlockInput,
     theta: &[f64; LANES],
+    k: &KeptBlock,
     g_star: f64,
     mu: f64,
 ) -> (Block, [f64; LANES], [f64; LANES]) {
@@ -277,8 +305,18 @@ fn finish_block(
     let mut force = [0.0; LANES];
     let mut sliding = [0.0; LANES];
     for l in 0..LANES {
-        let (st, f, s) =
-            advance_with_theta(b.lane(l), x.n[l], x.a[l], g_star, mu, x.disp[l], theta[l]);
+        let kp = Kept {
+            s: k.s[l],
+            t: k.t[l],
+            dd: k.dd[l],
+            t_star: k.t_star[l],
+            t_2star: k.t_2star[l],
+            branch: k.branch[l],
+            mu_dn: k.mu_dn[l],
+        };
+        let lane = b.lane(l);
+        let p = prelude_from_kept(&lane, x.n[l], x.a[l], g_star, mu, x.disp[l], &kp);
+        let (st, f, s) = advance_with_prelude(lane, x.n[l], &p, theta[l]);
         o.force[l] = st.force;
         o.t_star[l] = st.t_star;
         o.t_2star[l] = st.t_2star;
@@ -444,6 +482,7 @@ fn md_group<R: Rows>(
         needs,
         from,
         roots,
+        kept,
     } = scratch;
     let mut listed = 0;
     for b in 0..blocks {
@@ -452,8 +491,9 @@ fn md_group<R: Rows>(
         let state = rows.load(h, &block_rows(tb.index, k, m));
         // θ³ from the block in registers, before it is stored (a vector load of
         // what was just stored lane by lane would wait for the stores)
-        let (theta3, need) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
+        let (theta3, need, kb) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
         states[b] = state;
+        kept[b] = kb;
         theta[b] = by_lane(|l| cube_root_free(theta3[l]));
         needs[b] = need;
         from[b] = listed;
@@ -480,8 +520,14 @@ fn md_group<R: Rows>(
         let k = start + b * LANES;
         let m = (end - k).min(LANES);
         let theta = rows.take(roots, from[b], &needs[b], m, &theta[b]);
-        let (o, force, sliding) =
-            finish_block(&states[b], &block_input(tb, k, m), &theta, g_star, mu);
+        let (o, force, sliding) = finish_block(
+            &states[b],
+            &block_input(tb, k, m),
+            &theta,
+            &kept[b],
+            g_star,
+            mu,
+        );
         rows.store(h, &block_rows(tb.index, k, m)[..m], &o);
         store_outputs(tb, k, m, &force, &sliding);
     }
@@ -827,9 +873,9 @@ mod tests {
         rows_avx512::Avx512Rows::new()
     }
 
-    /// Scratch holding what no batch may read before writing it: NaN states, θ
-    /// and roots, every lane needing its root, list offsets past the list (a
-    /// stale read gives NaN forces or a slice panic).
+    /// Scratch holding what no batch may read before writing it: NaN states, θ,
+    /// roots and kept preludes, every lane needing its root, list offsets past
+    /// the list (a stale read gives NaN forces or a slice panic).
     fn poisoned() -> BatchScratch {
         let nan = [f64::NAN; LANES];
         let block = Block {
@@ -846,6 +892,15 @@ mod tests {
             needs: [[true; LANES]; GROUP_BLOCKS],
             from: [usize::MAX / 2; GROUP_BLOCKS],
             roots: [f64::NAN; LISTED],
+            kept: [KeptBlock {
+                s: nan,
+                t: nan,
+                dd: nan,
+                t_star: nan,
+                t_2star: nan,
+                branch: nan,
+                mu_dn: nan,
+            }; GROUP_BLOCKS],
         }
     }
 

@@ -268,7 +268,7 @@ fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
 /// reversals, the signed force and displacement in the loading frame, the
 /// turning points after they followed N, and the guards.
 #[derive(Clone, Copy)]
-struct Prelude {
+pub(crate) struct Prelude {
     mu_n: f64,
     mu_dn: f64,
     valid: bool,
@@ -285,7 +285,7 @@ struct Prelude {
 }
 
 #[inline(always)]
-fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Prelude {
+pub(crate) fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Prelude {
     let mu_n = mu * n;
     // μ = 0, an open contact or non-finite input: no tangential force, fresh memory
     // (keeping N so that ΔN stays right if the contact carries on).
@@ -336,10 +336,77 @@ fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Prelud
     }
 }
 
+/// The parts of a [`Prelude`] that cost the most to recompute (the sign of
+/// the loading frame, T and Δδ in it, the turning points and the branch after
+/// the reversals, μΔN): what the batch keeps from its first pass for its third,
+/// which rebuilds the rest ([`prelude_from_kept`]).
+#[derive(Clone, Copy)]
+pub(crate) struct Kept {
+    pub s: f64,
+    pub t: f64,
+    pub dd: f64,
+    pub t_star: f64,
+    pub t_2star: f64,
+    pub branch: f64,
+    pub mu_dn: f64,
+}
+
+impl Prelude {
+    #[inline(always)]
+    pub(crate) fn kept(&self) -> Kept {
+        Kept {
+            s: self.s,
+            t: self.t,
+            dd: self.dd,
+            t_star: self.t_star,
+            t_2star: self.t_2star,
+            branch: self.branch,
+            mu_dn: self.mu_dn,
+        }
+    }
+}
+
+/// `prelude(st, n, a, g_star, mu, disp)` from its kept parts `k`: the others
+/// recomputed by the same operations, so the same bits (test
+/// `kept_prelude_has_the_bits_of_the_prelude`).
+#[inline(always)]
+pub(crate) fn prelude_from_kept(
+    st: &Lane,
+    n: f64,
+    a: f64,
+    g_star: f64,
+    mu: f64,
+    disp: f64,
+    k: &Kept,
+) -> Prelude {
+    let mu_n = mu * n;
+    let valid = mu_n > 0.0 && a > 0.0;
+    let reset_np = sel(n.is_finite(), n.max(0.0), 0.0);
+    let virgin = st.direction == 0.0;
+    let hold = virgin && disp == 0.0;
+    let kt = 8.0 * g_star * a;
+    let trial = kt * k.dd;
+    Prelude {
+        mu_n,
+        mu_dn: k.mu_dn,
+        valid,
+        hold,
+        reset_np,
+        s: k.s,
+        t: k.t,
+        dd: k.dd,
+        t_star: k.t_star,
+        t_2star: k.t_2star,
+        branch: k.branch,
+        kt,
+        trial,
+    }
+}
+
 /// θ³ of the step, clamped to [0, 1]: the argument of the cube root (module doc,
 /// loading θ³ = 1 − (T + μΔN)/(μN), unloading and reloading with 2μN).
 #[inline(always)]
-fn theta_cubed_of(p: &Prelude) -> f64 {
+pub(crate) fn theta_cubed_of(p: &Prelude) -> f64 {
     let inv = 1.0 / p.mu_n;
     let theta3 = sel(
         p.branch == 0.0,
@@ -375,9 +442,12 @@ pub(crate) fn advance(
 }
 
 /// The first half of [`advance`]: θ³ clamped to [0, 1], whose cube root
-/// [`advance_with_theta`] takes. A batch computes it for many contacts, takes
-/// their cube roots together (independent divisions in flight at once) and then
-/// finishes each contact: the same operations, so the same bits.
+/// [`advance_with_theta`] takes. A batch computes it for many contacts (as
+/// [`theta_cubed_of`] of their [`prelude`]), takes their cube roots together
+/// (independent divisions in flight at once) and then finishes each contact
+/// ([`advance_with_prelude`]): the same operations, so the same bits. These
+/// one-contact halves are the reference the tests hold the batch to.
+#[cfg(test)]
 #[inline(always)]
 pub(crate) fn theta_cubed(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> f64 {
     theta_cubed_of(&prelude(st, n, a, g_star, mu, disp))
@@ -390,7 +460,7 @@ pub(crate) fn theta_cubed(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp:
 /// either. Where this is false, `theta` = [`cube_root_free`]`(θ³)` gives
 /// [`advance_with_theta`] the bits it gets from `cbrt_unit(θ³)`, or a θ it does not use.
 // the negated comparison is the step's own `sel(trial.abs() < mu_dn, …)` (NaN included)
-#[allow(clippy::neg_cmp_op_on_partial_ord)]
+#[cfg(test)]
 #[inline(always)]
 pub(crate) fn needs_cube_root(
     st: &Lane,
@@ -401,7 +471,15 @@ pub(crate) fn needs_cube_root(
     disp: f64,
     theta3: f64,
 ) -> bool {
-    let p = prelude(st, n, a, g_star, mu, disp);
+    needs_root_of(&prelude(st, n, a, g_star, mu, disp), theta3)
+}
+
+/// Whether the step with this [`Prelude`] and θ³ uses its cube root (see
+/// `needs_cube_root`, the one-contact form the tests use).
+// the negated comparison is the step's own `sel(trial.abs() < mu_dn, …)` (NaN included)
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+#[inline(always)]
+pub(crate) fn needs_root_of(p: &Prelude, theta3: f64) -> bool {
     p.valid && !p.hold && theta3 > 0.0 && theta3 < 1.0 && !(p.trial.abs() < p.mu_dn)
 }
 
@@ -413,6 +491,7 @@ pub(crate) fn cube_root_free(x: f64) -> f64 {
 
 /// The second half of [`advance`], given θ = ∛θ³ (see [`theta_cubed`]): the
 /// micro-slip increment ΔT = 8G*aθΔδ ± μΔN(1 − θ), the branch changes, Coulomb.
+#[cfg(test)]
 #[inline(always)]
 pub(crate) fn advance_with_theta(
     st: Lane,
@@ -423,6 +502,14 @@ pub(crate) fn advance_with_theta(
     disp: f64,
     theta: f64,
 ) -> (Lane, f64, f64) {
+    advance_with_prelude(st, n, &prelude(&st, n, a, g_star, mu, disp), theta)
+}
+
+/// The second half of the step (`advance_with_theta`) given its [`Prelude`]:
+/// the micro-slip increment ΔT = 8G*aθΔδ ± μΔN(1 − θ), the branch changes,
+/// Coulomb.
+#[inline(always)]
+pub(crate) fn advance_with_prelude(st: Lane, n: f64, p: &Prelude, theta: f64) -> (Lane, f64, f64) {
     let Prelude {
         mu_n,
         mu_dn,
@@ -437,7 +524,7 @@ pub(crate) fn advance_with_theta(
         branch,
         kt,
         trial,
-    } = prelude(&st, n, a, g_star, mu, disp);
+    } = *p;
     let loading = branch == 0.0;
     let unloading = branch == 1.0;
     let sign = sel(unloading, -1.0, 1.0);
@@ -568,6 +655,55 @@ mod tests {
                 proptest::prop_assert_eq!(f1.to_bits(), f2.to_bits());
                 proptest::prop_assert_eq!(l1.to_bits(), l2.to_bits());
             }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(3000))]
+        /// The prelude rebuilt from its kept part (the batch's third pass) has the
+        /// bits of the prelude, and the step from it the bits of the step: random
+        /// states in every branch and direction, open, virgin and non-finite
+        /// contacts, both signs of Δδ and μ = 0.
+        #[test]
+        fn kept_prelude_has_the_bits_of_the_prelude(
+            force in -0.06f64..0.06,
+            t_star in -0.06f64..0.06,
+            t_2star in -0.06f64..0.06,
+            normal_prev in proptest::sample::select(vec![0.0, 0.04, 0.05, 0.0501, 0.06]),
+            branch in 0u8..3,
+            direction in -1i8..=1,
+            n in proptest::sample::select(vec![0.0, -0.0, 0.04, 0.05, 0.08, f64::NAN, f64::INFINITY]),
+            disp in proptest::sample::select(vec![0.0, -0.0, 1e-12, -1e-9, 3e-8, -3e-8]),
+            mu in proptest::sample::select(vec![0.0, 0.5]),
+            theta in 0.0f64..=1.0,
+        ) {
+            let st = Lane {
+                force,
+                t_star,
+                t_2star,
+                normal_prev,
+                branch: f64::from(branch),
+                direction: f64::from(direction),
+            };
+            let a = if n > 0.0 { 1e-5 * (n.min(1.0) / 0.05).cbrt() } else { 0.0 };
+            let g = 1.2e10;
+            let p = prelude(&st, n, a, g, mu, disp);
+            let q = prelude_from_kept(&st, n, a, g, mu, disp, &p.kept());
+            let bits = |p: &Prelude| {
+                (
+                    [p.mu_n, p.mu_dn, p.reset_np, p.s, p.t, p.dd, p.t_star, p.t_2star, p.branch, p.kt, p.trial]
+                        .map(f64::to_bits),
+                    p.valid,
+                    p.hold,
+                )
+            };
+            proptest::prop_assert_eq!(bits(&p), bits(&q));
+            let (s1, f1, l1) = advance_with_theta(st, n, a, g, mu, disp, theta);
+            let (s2, f2, l2) = advance_with_prelude(st, n, &q, theta);
+            let b = |s: &Lane| [s.force, s.t_star, s.t_2star, s.normal_prev, s.branch, s.direction]
+                .map(f64::to_bits);
+            proptest::prop_assert_eq!(b(&s1), b(&s2));
+            proptest::prop_assert_eq!((f1.to_bits(), l1.to_bits()), (f2.to_bits(), l2.to_bits()));
         }
     }
 
