@@ -76,8 +76,9 @@ pub(crate) const FORCE_CHUNK: usize = 256;
 const SLACK: usize = FORCE_CHUNK + LANES;
 
 /// Working arrays of one chunk: its touching pairs, compacted, with the inputs and
-/// outputs of the tangential law. One per rayon job, reused across its chunks
-/// (zeroing them on the stack for every chunk cost about 2 % of a step).
+/// outputs of the tangential law. One per range of the force loop, reused
+/// across its chunks and steps (zeroing them on the stack for every chunk cost
+/// about 2 % of a step).
 #[derive(Clone, Debug)]
 pub(crate) struct ChunkScratch {
     index: [u32; SLACK],

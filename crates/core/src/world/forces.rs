@@ -130,7 +130,11 @@ impl<L: TangentialLaw> World<L> {
                     bc.fill(0);
                 }
                 sc.reset(plan.outliers[t].len());
-                let RangeScratch { side, deferred } = sc;
+                let RangeScratch {
+                    side,
+                    deferred,
+                    chunk,
+                } = sc;
                 let mut sums = Sums {
                     me: t as u32,
                     lo: gb[t],
@@ -142,7 +146,6 @@ impl<L: TangentialLaw> World<L> {
                 };
                 let k = &keys[pb[t]..pb[t + 1]];
                 let local = &plan.local_chunk[pb[t] / FORCE_CHUNK..];
-                let mut chunk = Box::<ChunkScratch>::default();
                 for (((kc, hc), fc), &local) in k
                     .chunks(FORCE_CHUNK)
                     .zip(h.chunks_mut(FORCE_CHUNK))
@@ -150,7 +153,7 @@ impl<L: TangentialLaw> World<L> {
                     .zip(local)
                 {
                     let fc = record.then_some(fc);
-                    let m = pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, &mut chunk, dt);
+                    let m = pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, chunk, dt);
                     let touching = chunk.touching(m);
                     match (record, local) {
                         (true, true) => sums.scatter::<true, true>(kin.radius, ur, kc, &touching),
@@ -254,6 +257,9 @@ pub(super) struct RangeScratch {
     side: SideSums,
     /// Its contributions to grains owned by earlier ranges.
     deferred: Vec<Deferred>,
+    /// The pair kernel's working arrays (about 55 KB), kept from step to step
+    /// rather than allocated and zeroed in every force pass.
+    chunk: Box<ChunkScratch>,
 }
 
 impl RangeScratch {
