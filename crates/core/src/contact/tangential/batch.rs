@@ -258,6 +258,8 @@ struct KeptBlock {
     t_2star: [f64; LANES],
     branch: [f64; LANES],
     mu_dn: [f64; LANES],
+    trial: [f64; LANES],
+    reset_np: [f64; LANES],
 }
 
 /// θ³ of every lane of a block (`theta_cubed_of` its prelude), whether the lane
@@ -285,6 +287,8 @@ fn theta_cubed_block(
         k.t_2star[l] = kp.t_2star;
         k.branch[l] = kp.branch;
         k.mu_dn[l] = kp.mu_dn;
+        k.trial[l] = kp.trial;
+        k.reset_np[l] = kp.reset_np;
     }
     (theta3, need, k)
 }
@@ -313,6 +317,8 @@ fn finish_block(
             t_2star: k.t_2star[l],
             branch: k.branch[l],
             mu_dn: k.mu_dn[l],
+            trial: k.trial[l],
+            reset_np: k.reset_np[l],
         };
         let lane = b.lane(l);
         let p = prelude_from_kept(&lane, x.n[l], x.a[l], g_star, mu, x.disp[l], &kp);
@@ -900,6 +906,8 @@ mod tests {
                 t_2star: nan,
                 branch: nan,
                 mu_dn: nan,
+                trial: nan,
+                reset_np: nan,
             }; GROUP_BLOCKS],
         }
     }

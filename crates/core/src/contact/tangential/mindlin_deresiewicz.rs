@@ -338,8 +338,9 @@ pub(crate) fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64
 
 /// The parts of a [`Prelude`] that cost the most to recompute (the sign of
 /// the loading frame, T and Δδ in it, the turning points and the branch after
-/// the reversals, μΔN): what the batch keeps from its first pass for its third,
-/// which rebuilds the rest ([`prelude_from_kept`]).
+/// the reversals, μΔN, the elastic trial and the N a reset keeps): what the
+/// batch keeps from its first pass for its third, which rebuilds the rest
+/// ([`prelude_from_kept`]: μN, the guards, 8G*a).
 #[derive(Clone, Copy)]
 pub(crate) struct Kept {
     pub s: f64,
@@ -349,6 +350,8 @@ pub(crate) struct Kept {
     pub t_2star: f64,
     pub branch: f64,
     pub mu_dn: f64,
+    pub trial: f64,
+    pub reset_np: f64,
 }
 
 impl Prelude {
@@ -362,6 +365,8 @@ impl Prelude {
             t_2star: self.t_2star,
             branch: self.branch,
             mu_dn: self.mu_dn,
+            trial: self.trial,
+            reset_np: self.reset_np,
         }
     }
 }
@@ -381,17 +386,15 @@ pub(crate) fn prelude_from_kept(
 ) -> Prelude {
     let mu_n = mu * n;
     let valid = mu_n > 0.0 && a > 0.0;
-    let reset_np = sel(n.is_finite(), n.max(0.0), 0.0);
     let virgin = st.direction == 0.0;
     let hold = virgin && disp == 0.0;
     let kt = 8.0 * g_star * a;
-    let trial = kt * k.dd;
     Prelude {
         mu_n,
         mu_dn: k.mu_dn,
         valid,
         hold,
-        reset_np,
+        reset_np: k.reset_np,
         s: k.s,
         t: k.t,
         dd: k.dd,
@@ -399,7 +402,7 @@ pub(crate) fn prelude_from_kept(
         t_2star: k.t_2star,
         branch: k.branch,
         kt,
-        trial,
+        trial: k.trial,
     }
 }
 
