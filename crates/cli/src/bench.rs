@@ -50,6 +50,9 @@ pub struct BenchArgs {
     pub rounds: usize,
     /// LAMMPS binary to time on the identical pile in the same rounds.
     pub lammps: Option<String>,
+    /// A second tangential law to time in the same process (on its own pile),
+    /// the two piles advanced in alternating blocks of [`BLOCK_STEPS`] steps.
+    pub against: Option<String>,
 }
 
 /// One JSON line of results.
@@ -108,6 +111,38 @@ pub struct BenchResult {
     /// LAMMPS on the identical pile in the same rounds (with `--lammps`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lammps: Option<LammpsSide>,
+    /// A second law timed in the same process and rounds (with `--against`);
+    /// this line's other fields are then the first law's from the same blocks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub against: Option<AgainstSide>,
+}
+
+/// A second tangential law timed beside the first in one process: the two
+/// laws' piles advanced in alternating blocks of [`BLOCK_STEPS`] steps (which of
+/// the two goes first alternating too), so that the load of other processes on a
+/// shared machine falls on both alike, and their ratio means something where
+/// rounds of separate processes differ by tens of per cent.
+#[derive(Clone, Debug, Serialize)]
+pub struct AgainstSide {
+    /// The second law.
+    pub law: String,
+    /// Contacts in force on its pile at the start of the timed steps.
+    pub contacts: usize,
+    /// Its wall time per step per contact (ns), over its blocks.
+    pub ns_per_contact: f64,
+    /// Its CPU time per step per contact (ns), over its blocks.
+    pub ns_per_contact_cpu: f64,
+    /// The median over its blocks of their wall time per step per contact (ns).
+    pub ns_per_contact_block_median: f64,
+    /// The first law's `ns_per_contact` over the second's: by wall time, by CPU
+    /// time, and by block medians (the median round's for each).
+    pub ratio: f64,
+    /// As `ratio`, by CPU time.
+    pub ratio_cpu: f64,
+    /// As `ratio`, by the block medians.
+    pub ratio_block_median: f64,
+    /// Every round's `ratio_block_median`, in order.
+    pub ratio_block_median_rounds: Vec<f64>,
 }
 
 /// LAMMPS timed beside forcechain.
@@ -159,36 +194,20 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
             args.grains
         )));
     }
+    if let Some(other) = &args.against {
+        if args.lammps.is_some() {
+            return Err(CliError::Usage(
+                "--against and --lammps cannot be combined: time LAMMPS and the second law \
+                 in separate benches"
+                    .into(),
+            ));
+        }
+        return bench_against(args, other);
+    }
     if let Some(cmd) = &args.lammps {
         crate::bench_lammps::check(cmd)?;
     }
-    let spec = base_spec(args)?;
-    let dir = args.cache.join(format!("pile-{:08x}", spec.fingerprint()));
-    // a pile cached by an older checkpoint format is rebuilt
-    let ready =
-        dir.join("run.json").exists() && checkpoint::version(&dir) == Some(checkpoint::VERSION);
-    if !ready {
-        if args.verbose {
-            eprintln!(
-                "building the bench pile: {} grains, μ = {}, {} s simulated, cached in {}",
-                spec.grains.count,
-                args.friction,
-                args.settle_time,
-                dir.display()
-            );
-        }
-        run(
-            &spec,
-            &RunOptions {
-                out: dir.clone(),
-                resume: false,
-                quiet: !args.verbose,
-                stop_after_steps: None,
-                checkpoint_every: None,
-                progress: None,
-            },
-        )?;
-    }
+    let (spec, dir) = ready_pile(args)?;
     let lammps = match &args.lammps {
         Some(cmd) => Some((cmd.as_str(), crate::bench_lammps::prepare(&dir)?)),
         None => None,
@@ -227,19 +246,179 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
     Ok(result)
 }
 
-/// The median of `v` (the upper one of an even count); 0 for none.
-fn median(v: &[f64]) -> f64 {
-    let mut s = v.to_vec();
-    s.sort_by(f64::total_cmp);
-    s.get(s.len() / 2).copied().unwrap_or(0.0)
+/// The configuration and cache directory of the base pile of `args` (its law,
+/// μ, seed and size), building the pile first unless it is cached.
+fn ready_pile(args: &BenchArgs) -> Result<(RunSpec, PathBuf), CliError> {
+    let spec = base_spec(args)?;
+    let dir = args.cache.join(format!("pile-{:08x}", spec.fingerprint()));
+    // a pile cached by an older checkpoint format is rebuilt
+    let ready =
+        dir.join("run.json").exists() && checkpoint::version(&dir) == Some(checkpoint::VERSION);
+    if !ready {
+        if args.verbose {
+            eprintln!(
+                "building the bench pile: {} grains, μ = {}, {} s simulated, cached in {}",
+                spec.grains.count,
+                args.friction,
+                args.settle_time,
+                dir.display()
+            );
+        }
+        run(
+            &spec,
+            &RunOptions {
+                out: dir.clone(),
+                resume: false,
+                quiet: !args.verbose,
+                stop_after_steps: None,
+                checkpoint_every: None,
+                progress: None,
+            },
+        )?;
+    }
+    Ok((spec, dir))
 }
 
-/// One timed round of the chosen law.
-fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult, CliError> {
-    match args.law.as_str() {
-        "mindlin-no-slip" => time_law(MindlinNoSlip, spec, dir, args),
-        "mindlin-deresiewicz-exact" => time_law(MindlinDeresiewiczExact, spec, dir, args),
-        "linear-coulomb" => time_law(
+/// `--against`: both laws' piles timed in alternating blocks in this process.
+fn bench_against(args: &BenchArgs, other: &str) -> Result<BenchResult, CliError> {
+    let second_args = BenchArgs {
+        law: other.to_string(),
+        ..args.clone()
+    };
+    let (spec_a, dir_a) = ready_pile(args)?;
+    let (spec_b, dir_b) = ready_pile(&second_args)?;
+    let mut rounds = Vec::new();
+    for _ in 0..args.rounds.max(1) {
+        let mut a = load_timed(&spec_a, &dir_a, args)?;
+        let mut b = load_timed(&spec_b, &dir_b, &second_args)?;
+        let mut sides = [Side::default(), Side::default()];
+        let mut left = args.steps;
+        let mut block = 0;
+        while left > 0 {
+            let k = left.min(BLOCK_STEPS);
+            for which in [block % 2, 1 - block % 2] {
+                let w: &mut dyn Timed = if which == 0 { &mut *a } else { &mut *b };
+                sides[which].time(w, k);
+            }
+            block += 1;
+            left -= k;
+        }
+        rounds.push((a.result(&sides[0], args), b.result(&sides[1], &second_args)));
+    }
+    // ns per contact from a rate of grain-steps per second
+    let ns = |r: &BenchResult, rate: f64| {
+        1e9 * r.grains as f64 / (rate.max(1e-300) * r.contacts.max(1) as f64)
+    };
+    let ns_cpu = |r: &BenchResult| ns(r, r.grain_steps_per_cpu_s);
+    let ns_block = |r: &BenchResult| ns(r, r.grain_steps_per_s_block_median);
+    let ratios: Vec<f64> = rounds
+        .iter()
+        .map(|(a, b)| ns_block(a) / ns_block(b))
+        .collect();
+    // the round of the median ratio
+    let mut order: Vec<usize> = (0..rounds.len()).collect();
+    order.sort_by(|&x, &y| ratios[x].total_cmp(&ratios[y]));
+    let (mut first, second) = rounds.swap_remove(order[order.len() / 2]);
+    first.rounds = ratios.len();
+    first.against = Some(AgainstSide {
+        law: second.law.clone(),
+        contacts: second.contacts,
+        ns_per_contact: second.ns_per_contact,
+        ns_per_contact_cpu: ns_cpu(&second),
+        ns_per_contact_block_median: ns_block(&second),
+        ratio: first.ns_per_contact / second.ns_per_contact,
+        ratio_cpu: ns_cpu(&first) / ns_cpu(&second),
+        ratio_block_median: ns_block(&first) / ns_block(&second),
+        ratio_block_median_rounds: ratios,
+    });
+    Ok(first)
+}
+
+/// Wall and CPU time of one pile's blocks in an alternating bench.
+#[derive(Default)]
+struct Side {
+    wall: f64,
+    cpu: f64,
+    blocks: Vec<f64>,
+}
+
+impl Side {
+    /// Advances `w` by `k` steps, timed.
+    fn time(&mut self, w: &mut dyn Timed, k: u64) {
+        let (c0, t0) = (process_cpu_ns(), Instant::now());
+        w.advance(k);
+        let dt = t0.elapsed().as_secs_f64().max(1e-12);
+        self.cpu += process_cpu_ns().saturating_sub(c0) as f64 * 1e-9;
+        self.wall += dt;
+        self.blocks.push(k as f64 / dt);
+    }
+}
+
+/// A bench pile of any law, advanced block by block.
+trait Timed {
+    /// Advances `k` steps.
+    fn advance(&mut self, k: u64);
+    /// The bench line of the blocks timed in `side`.
+    fn result(&self, side: &Side, args: &BenchArgs) -> BenchResult;
+}
+
+/// A loaded pile and what it held before the timed steps.
+struct Loaded<L: TangentialLaw> {
+    world: World<L>,
+    contacts: usize,
+    rebuilds0: u64,
+    dt: f64,
+}
+
+impl<L: TangentialLaw> Timed for Loaded<L> {
+    fn advance(&mut self, k: u64) {
+        self.world.advance(k);
+    }
+
+    fn result(&self, side: &Side, args: &BenchArgs) -> BenchResult {
+        let world = &self.world;
+        let grains = world.particles.mobile_count();
+        let steps = args.steps;
+        BenchResult {
+            grain_steps_per_s: grains as f64 * steps as f64 / side.wall.max(1e-12),
+            ns_per_contact: side.wall * 1e9 / (steps.max(1) as f64 * self.contacts.max(1) as f64),
+            contacts: self.contacts,
+            threads: rayon::current_num_threads(),
+            grains,
+            steps,
+            wall_s: side.wall,
+            cpu_s: side.cpu,
+            grain_steps_per_cpu_s: if side.cpu > 0.0 {
+                grains as f64 * steps as f64 / side.cpu
+            } else {
+                0.0
+            },
+            rebuilds: world.rebuilds - self.rebuilds0,
+            law: L::NAME.to_string(),
+            friction: args.friction,
+            dt_s: self.dt,
+            peak_rss_bytes_per_grain: proc_status_bytes("VmHWM:") as f64
+                / world.particles.len() as f64,
+            rss_bytes_per_grain: proc_status_bytes("VmRSS:") as f64 / world.particles.len() as f64,
+            candidate_pairs_per_grain: world.pairs.keys.len() as f64 / world.particles.len() as f64,
+            simd: forcechain_core::contact::tangential::Isa::detect()
+                .name()
+                .to_string(),
+            grain_steps_per_s_block_median: median(&side.blocks) * grains as f64,
+            rounds: 1,
+            grain_steps_per_s_rounds: Vec::new(),
+            lammps: None,
+            against: None,
+        }
+    }
+}
+
+/// The cached pile of `args`'s law, loaded for timing.
+fn load_timed(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<Box<dyn Timed>, CliError> {
+    Ok(match args.law.as_str() {
+        "mindlin-no-slip" => Box::new(loaded(MindlinNoSlip, spec, dir, args)?),
+        "mindlin-deresiewicz-exact" => Box::new(loaded(MindlinDeresiewiczExact, spec, dir, args)?),
+        "linear-coulomb" => Box::new(loaded(
             LinearCoulomb {
                 stiffness: forcechain_core::contact::tangential::LinearStiffness::HertzAtOverlap(
                     spec.contact.linear_reference_overlap,
@@ -248,9 +427,65 @@ fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult
             spec,
             dir,
             args,
-        ),
-        _ => time_law(MindlinDeresiewicz, spec, dir, args),
+        )?),
+        _ => Box::new(loaded(MindlinDeresiewicz, spec, dir, args)?),
+    })
+}
+
+/// The pile cached in `dir` (tiled to `args.grains`) as a world of `law`, its
+/// forces computed.
+fn loaded<L: TangentialLaw>(
+    law: L,
+    spec: &RunSpec,
+    dir: &Path,
+    args: &BenchArgs,
+) -> Result<Loaded<L>, CliError> {
+    let c: Payload<L::History> = checkpoint::read(dir, spec.fingerprint())?;
+    let base = c.world.particles.len();
+    let copies = args.grains.div_ceil(base).max(1);
+    let (mut domain, settings, _) = build(spec);
+    let width = spec.domain.width;
+    domain.width = Some(width * copies as f64);
+    let state = if copies > 1 {
+        tile(&c.world, width, copies)
+    } else {
+        c.world
+    };
+    let mut world = World::from_state(law, domain, settings, state);
+    world.compute_forces(0.0);
+    let contacts = world.diagnostics().contacts;
+    let rebuilds0 = world.rebuilds;
+    Ok(Loaded {
+        world,
+        contacts,
+        rebuilds0,
+        dt: settings.dt,
+    })
+}
+
+/// The median of `v` (the upper one of an even count); 0 for none.
+fn median(v: &[f64]) -> f64 {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s.get(s.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// One timed round of the chosen law, in blocks of [`BLOCK_STEPS`] steps (the
+/// same bits as one advance), each timed.
+fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult, CliError> {
+    let mut w = load_timed(spec, dir, args)?;
+    let mut side = Side::default();
+    let (c0, t0) = (process_cpu_ns(), Instant::now());
+    let mut left = args.steps;
+    while left > 0 {
+        let k = left.min(BLOCK_STEPS);
+        side.time(&mut *w, k);
+        left -= k;
     }
+    // the round as a whole (its blocks and their bookkeeping)
+    side.wall = t0.elapsed().as_secs_f64();
+    side.cpu = process_cpu_ns().saturating_sub(c0) as f64 * 1e-9;
+    Ok(w.result(&side, args))
 }
 
 /// `copies` copies of a periodic pile side by side, ids copy-major.
@@ -351,73 +586,6 @@ pub fn tile<H: Copy + Default + PartialEq>(
         })
         .collect();
     out
-}
-
-fn time_law<L: TangentialLaw>(
-    law: L,
-    spec: &RunSpec,
-    dir: &Path,
-    args: &BenchArgs,
-) -> Result<BenchResult, CliError> {
-    let c: Payload<L::History> = checkpoint::read(dir, spec.fingerprint())?;
-    let base = c.world.particles.len();
-    let copies = args.grains.div_ceil(base).max(1);
-    let (mut domain, settings, _) = build(spec);
-    let width = spec.domain.width;
-    domain.width = Some(width * copies as f64);
-    let state = if copies > 1 {
-        tile(&c.world, width, copies)
-    } else {
-        c.world
-    };
-    let mut world = World::from_state(law, domain, settings, state);
-    world.compute_forces(0.0);
-    let contacts = world.diagnostics().contacts;
-    let rebuilds0 = world.rebuilds;
-    let cpu0 = process_cpu_ns();
-    let t0 = Instant::now();
-    // in blocks of BLOCK_STEPS steps (the same bits as one advance), each timed
-    let mut blocks = Vec::new();
-    let mut left = args.steps;
-    while left > 0 {
-        let k = left.min(BLOCK_STEPS);
-        let b0 = Instant::now();
-        world.advance(k);
-        blocks.push(k as f64 / b0.elapsed().as_secs_f64().max(1e-12));
-        left -= k;
-    }
-    let wall = t0.elapsed().as_secs_f64();
-    let cpu = process_cpu_ns().saturating_sub(cpu0) as f64 * 1e-9;
-    let grains = world.particles.mobile_count();
-    Ok(BenchResult {
-        grain_steps_per_s: grains as f64 * args.steps as f64 / wall,
-        ns_per_contact: wall * 1e9 / (args.steps as f64 * contacts.max(1) as f64),
-        contacts,
-        threads: rayon::current_num_threads(),
-        grains,
-        steps: args.steps,
-        wall_s: wall,
-        cpu_s: cpu,
-        grain_steps_per_cpu_s: if cpu > 0.0 {
-            grains as f64 * args.steps as f64 / cpu
-        } else {
-            0.0
-        },
-        rebuilds: world.rebuilds - rebuilds0,
-        law: L::NAME.to_string(),
-        friction: args.friction,
-        dt_s: settings.dt,
-        peak_rss_bytes_per_grain: proc_status_bytes("VmHWM:") as f64 / world.particles.len() as f64,
-        rss_bytes_per_grain: proc_status_bytes("VmRSS:") as f64 / world.particles.len() as f64,
-        candidate_pairs_per_grain: world.pairs.keys.len() as f64 / world.particles.len() as f64,
-        simd: forcechain_core::contact::tangential::Isa::detect()
-            .name()
-            .to_string(),
-        grain_steps_per_s_block_median: median(&blocks) * grains as f64,
-        rounds: 1,
-        grain_steps_per_s_rounds: Vec::new(),
-        lammps: None,
-    })
 }
 
 /// Steps of each separately timed block of a round.

@@ -206,6 +206,11 @@ enum Command {
         /// The LAMMPS binary for --lammps.
         #[arg(long, default_value = "lmp")]
         lammps_cmd: String,
+        /// Also time this tangential law (on its own pile) in the same process, the
+        /// two laws' piles advanced in alternating 100-step blocks, so that the load
+        /// of other processes falls on both alike; adds "against" with the ratios.
+        #[arg(long)]
+        against: Option<String>,
     },
     /// Configuration helpers.
     Config {
@@ -537,6 +542,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             rounds,
             lammps,
             lammps_cmd,
+            against,
         } => {
             set_threads(threads)?;
             let cache = cache.unwrap_or_else(|| {
@@ -556,6 +562,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                 verbose,
                 rounds: rounds as usize,
                 lammps: lammps.then_some(lammps_cmd),
+                against,
             })?;
             println!("{}", serde_json::to_string(&r).unwrap_or_default());
             Ok(())

@@ -1,6 +1,7 @@
-//! `forcechain bench`: the JSON line, rounds, and LAMMPS timed on the identical
-//! pile in the same rounds (`--lammps`; the LAMMPS part needs `lmp`, which
-//! .ci/run installs, and says SKIPPED without it).
+//! `forcechain bench`: the JSON line, rounds, a second law timed in the same
+//! process (`--against`), and LAMMPS timed on the identical pile in the same
+//! rounds (`--lammps`; the LAMMPS part needs `lmp`, which .ci/run installs, and
+//! says SKIPPED without it).
 
 mod common;
 
@@ -49,6 +50,66 @@ fn json(o: &std::process::Output) -> serde_json::Value {
         String::from_utf8_lossy(&o.stderr)
     );
     serde_json::from_slice(&o.stdout).expect("one JSON line")
+}
+
+#[test]
+fn against_times_a_second_law_in_the_same_process() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&bench(
+        dir.path(),
+        &[
+            "--rounds",
+            "3",
+            "--threads",
+            "1",
+            "--against",
+            "mindlin-no-slip",
+        ],
+    ));
+    assert_eq!(v["law"], "mindlin-deresiewicz");
+    assert_eq!(v["rounds"], 3);
+    let a = &v["against"];
+    assert_eq!(a["law"], "mindlin-no-slip");
+    assert!(a["contacts"].as_u64().unwrap() > 0);
+    let num = |x: &serde_json::Value| x.as_f64().expect("a number");
+    for k in [
+        "ns_per_contact",
+        "ns_per_contact_cpu",
+        "ns_per_contact_block_median",
+    ] {
+        assert!(num(&a[k]) > 0.0, "{k}: {}", a[k]);
+    }
+    // the ratios are the first law's ns per contact over the second's
+    let ratio = num(&a["ratio"]);
+    let want = num(&v["ns_per_contact"]) / num(&a["ns_per_contact"]);
+    assert!((ratio / want - 1.0).abs() < 1e-12, "{ratio} vs {want}");
+    let per = |r: f64, contacts: f64| 1e9 * 600.0 / (r * contacts);
+    let first_block = per(
+        num(&v["grain_steps_per_s_block_median"]),
+        num(&v["contacts"]),
+    );
+    let block = num(&a["ratio_block_median"]);
+    let want = first_block / num(&a["ns_per_contact_block_median"]);
+    assert!((block / want - 1.0).abs() < 1e-9, "{block} vs {want}");
+    // the reported round is the one of the median block ratio
+    let mut rounds = floats(&a["ratio_block_median_rounds"]);
+    assert_eq!(rounds.len(), 3);
+    rounds.sort_by(f64::total_cmp);
+    assert_eq!(block, rounds[1]);
+    assert!(num(&a["ratio_cpu"]) > 0.0);
+}
+
+#[test]
+fn against_an_unknown_law_or_with_lammps_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = bench(dir.path(), &["--against", "mindlin-deresiewic"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("mindlin-deresiewic"), "{err}");
+    let o = bench(dir.path(), &["--against", "mindlin-no-slip", "--lammps"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--against"), "{err}");
 }
 
 #[test]
