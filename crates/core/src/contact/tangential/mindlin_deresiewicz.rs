@@ -620,6 +620,30 @@ mod tests {
         assert_eq!(cbrt_unit(1.0), 1.0);
     }
 
+    /// Random lane states: every branch and direction, T, T* and T** within
+    /// ±0.06 N, the previous N around the drives' 0.05 N.
+    fn any_lane() -> impl proptest::strategy::Strategy<Value = Lane> {
+        use proptest::strategy::Strategy;
+        (
+            -0.06f64..0.06,
+            -0.06f64..0.06,
+            -0.06f64..0.06,
+            proptest::sample::select(vec![0.0, 0.04, 0.05, 0.0501, 0.06]),
+            0u8..3,
+            -1i8..=1,
+        )
+            .prop_map(
+                |(force, t_star, t_2star, normal_prev, branch, direction)| Lane {
+                    force,
+                    t_star,
+                    t_2star,
+                    normal_prev,
+                    branch: f64::from(branch),
+                    direction: f64::from(direction),
+                },
+            )
+    }
+
     proptest::proptest! {
         #![proptest_config(proptest::prelude::ProptestConfig::with_cases(3000))]
         /// Where [`needs_cube_root`] is false, the step with θ = `cube_root_free(θ³)`
@@ -628,24 +652,11 @@ mod tests {
         /// elastic trials below μΔN, open and virgin contacts and non-finite N.
         #[test]
         fn lanes_without_cube_root_keep_their_bits(
-            force in -0.06f64..0.06,
-            t_star in -0.06f64..0.06,
-            t_2star in -0.06f64..0.06,
-            normal_prev in proptest::sample::select(vec![0.0, 0.04, 0.05, 0.0501, 0.06]),
-            branch in 0u8..3,
-            direction in -1i8..=1,
+            st in any_lane(),
             n in proptest::sample::select(vec![0.0, 0.04, 0.0499, 0.05, 0.0502, 0.08, f64::NAN]),
             disp in proptest::sample::select(vec![0.0, 1e-12, -1e-12, 1e-9, -1e-9, 3e-8, -3e-8]),
             mu in proptest::sample::select(vec![0.0, 0.5]),
         ) {
-            let st = Lane {
-                force,
-                t_star,
-                t_2star,
-                normal_prev,
-                branch: f64::from(branch),
-                direction: f64::from(direction),
-            };
             let a = if n > 0.0 { 1e-5 * (n / 0.05).cbrt() } else { 0.0 };
             let g = 1.2e10;
             let x = theta_cubed(&st, n, a, g, mu, disp);
@@ -669,25 +680,12 @@ mod tests {
         /// contacts, both signs of Δδ and μ = 0.
         #[test]
         fn kept_prelude_has_the_bits_of_the_prelude(
-            force in -0.06f64..0.06,
-            t_star in -0.06f64..0.06,
-            t_2star in -0.06f64..0.06,
-            normal_prev in proptest::sample::select(vec![0.0, 0.04, 0.05, 0.0501, 0.06]),
-            branch in 0u8..3,
-            direction in -1i8..=1,
+            st in any_lane(),
             n in proptest::sample::select(vec![0.0, -0.0, 0.04, 0.05, 0.08, f64::NAN, f64::INFINITY]),
             disp in proptest::sample::select(vec![0.0, -0.0, 1e-12, -1e-9, 3e-8, -3e-8]),
             mu in proptest::sample::select(vec![0.0, 0.5]),
             theta in 0.0f64..=1.0,
         ) {
-            let st = Lane {
-                force,
-                t_star,
-                t_2star,
-                normal_prev,
-                branch: f64::from(branch),
-                direction: f64::from(direction),
-            };
             let a = if n > 0.0 { 1e-5 * (n.min(1.0) / 0.05).cbrt() } else { 0.0 };
             let g = 1.2e10;
             let p = prelude(&st, n, a, g, mu, disp);
