@@ -340,8 +340,8 @@ fn pair_chunk_body<L: TangentialLaw, const G: bool>(
     let (mut m, mut z) = (0, 0);
     for (block, kb) in keys.chunks(LANES).enumerate() {
         // the block's contact histories, which the law reads after this pass
-        // (the hardware prefetchers missed them: the 40-byte M-D histories
-        // cost about 1 ns per contact more without this)
+        // (the hardware prefetchers missed them: without this the 40-byte M-D
+        // histories cost 0.8–2 ns per contact more, no-slip's no change)
         crate::simd::prefetch(&h[block * LANES..block * LANES + kb.len()]);
         // equal grains: R and 1/m as constants (a loop-invariant branch)
         let b = match p.uniform {

@@ -19,12 +19,16 @@ pub(crate) fn prefetch<T>(s: &[T]) {
     #[cfg(target_arch = "x86_64")]
     {
         use core::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
-        let base = s.as_ptr().cast::<i8>();
+        // from the start of the line that holds the first byte, so that the line
+        // of the last byte is fetched too
+        let first = s.as_ptr().cast::<i8>();
+        let skew = first as usize % 64;
+        let line = first.wrapping_sub(skew);
         let mut at = 0;
-        while at < core::mem::size_of_val(s) {
+        while at < skew + core::mem::size_of_val(s) {
             // SAFETY: a prefetch neither reads nor writes memory and cannot
-            // fault; the address is inside `s` anyway.
-            unsafe { _mm_prefetch::<_MM_HINT_T0>(base.wrapping_add(at)) };
+            // fault, whatever the address.
+            unsafe { _mm_prefetch::<_MM_HINT_T0>(line.wrapping_add(at)) };
             at += 64;
         }
     }
