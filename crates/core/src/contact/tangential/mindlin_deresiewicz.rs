@@ -284,19 +284,47 @@ pub(crate) struct Prelude {
     trial: f64,
 }
 
+/// The quantities of a step's [`Prelude`] that are cheap to recompute: μN, the
+/// guards and the stiffness 8G*a (shared by [`prelude`] and
+/// [`prelude_from_kept`], so that both compute them alike).
+struct Guards {
+    mu_n: f64,
+    valid: bool,
+    virgin: bool,
+    hold: bool,
+    kt: f64,
+}
+
 #[inline(always)]
-pub(crate) fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Prelude {
+fn guards(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Guards {
     let mu_n = mu * n;
     // μ = 0, an open contact or non-finite input: no tangential force, fresh memory
     // (keeping N so that ΔN stays right if the contact carries on).
     let valid = mu_n > 0.0 && a > 0.0;
-    let reset_np = sel(n.is_finite(), n.max(0.0), 0.0);
-
-    let mu_dn = mu * (n - st.normal_prev);
     // a virgin contact (T = 0, no direction) starts loading in the direction of Δδ;
     // with Δδ = 0 it stays virgin
     let virgin = st.direction == 0.0;
     let hold = virgin && disp == 0.0;
+    Guards {
+        mu_n,
+        valid,
+        virgin,
+        hold,
+        kt: 8.0 * g_star * a,
+    }
+}
+
+#[inline(always)]
+pub(crate) fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Prelude {
+    let Guards {
+        mu_n,
+        valid,
+        virgin,
+        hold,
+        kt,
+    } = guards(st, n, a, g_star, mu, disp);
+    let reset_np = sel(n.is_finite(), n.max(0.0), 0.0);
+    let mu_dn = mu * (n - st.normal_prev);
     let s = sel(virgin, sel(disp > 0.0, 1.0, -1.0), st.direction);
     let branch = sel(virgin, 0.0, st.branch);
     let t_star = sel(virgin, 0.0, st.t_star);
@@ -317,7 +345,6 @@ pub(crate) fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64
     let t_2star = sel(to_reloading, t, t_2star);
     let branch = sel(to_unloading, 1.0, sel(to_reloading, 2.0, branch));
 
-    let kt = 8.0 * g_star * a;
     let trial = kt * dd;
     Prelude {
         mu_n,
@@ -384,11 +411,13 @@ pub(crate) fn prelude_from_kept(
     disp: f64,
     k: &Kept,
 ) -> Prelude {
-    let mu_n = mu * n;
-    let valid = mu_n > 0.0 && a > 0.0;
-    let virgin = st.direction == 0.0;
-    let hold = virgin && disp == 0.0;
-    let kt = 8.0 * g_star * a;
+    let Guards {
+        mu_n,
+        valid,
+        hold,
+        kt,
+        ..
+    } = guards(st, n, a, g_star, mu, disp);
     Prelude {
         mu_n,
         mu_dn: k.mu_dn,
