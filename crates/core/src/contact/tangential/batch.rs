@@ -455,15 +455,23 @@ fn store_outputs(
 /// [`advance`](super::mindlin_deresiewicz::advance), so the same bits:
 ///
 /// 1. each block's histories gathered into lanes, θ³ computed, and the contacts
-///    that need a cube root listed (compacted, as the touching pairs are);
-/// 2. the cube roots of the listed contacts, [`LANES`] at a time and in place:
-///    a short loop of independent iterations, so that the divisions of the
-///    Halley steps of several blocks are in flight at once instead of one
-///    block's chain stalling the step (it was the hot spot of the batch);
+///    that need a cube root listed (compacted, as the touching pairs are):
+///    [`first_pass`];
+/// 2. the cube roots of the listed contacts, [`LANES`] at a time and in place
+///    ([`root_block`]): independent iterations, so that the divisions of the
+///    Halley steps of several blocks are in flight at once;
 /// 3. each block's θ taken back from the list ([`Rows::take`], the inverse of
-///    the listing: on AVX-512 one expanding load; lane by lane it cost a store
-///    per root and a vector load that waited for them), the others' θ without a
-///    root, and the block finished and scattered back.
+///    the listing: on AVX-512 one expanding load), the others' θ without a
+///    root, and the block finished and scattered back: [`third_pass`].
+///
+/// Passes 2 and 3 run interleaved: the roots of list block `b + ROOTS_AHEAD`
+/// are taken while block `b` is finished (a block's listed contacts lie in
+/// list blocks up to its own index), so that the divider works beside the
+/// finishing arithmetic instead of in a loop of its own (−2 to −3 % of M-D's
+/// time, in-process A/B). The whole blocks of a group and its last, partial
+/// one run through separate calls of the same code, so that the whole blocks
+/// carry none of the bookkeeping of a short block (clamped lane indices,
+/// checks): with it in every block the step took 4–6 % longer.
 ///
 /// The arrays are built element by element from the loads ([`by_lane`]) rather
 /// than stored into a zeroed block, which would stall the vector loads that
@@ -477,66 +485,123 @@ fn md_group<R: Rows>(
     start: usize,
     end: usize,
 ) {
-    let (g_star, mu) = (tb.g_star, tb.mu);
-    let blocks = (end - start).div_ceil(LANES);
-    // per block (each written before it is read): its state, θ where it takes
-    // no root, which lanes take one, and where their θ³ (then θ) start in the
-    // group's list
-    let BatchScratch {
-        states,
-        theta,
-        needs,
-        from,
-        roots,
-        kept,
-    } = scratch;
+    let whole = (end - start) / LANES;
+    let rest = (end - start) % LANES;
     let mut listed = 0;
-    for b in 0..blocks {
-        let k = start + b * LANES;
-        let m = (end - k).min(LANES);
-        let state = rows.load(h, &block_rows(tb.index, k, m));
-        // θ³ from the block in registers, before it is stored (a vector load of
-        // what was just stored lane by lane would wait for the stores)
-        let (theta3, need, kb) = theta_cubed_block(&state, &block_input(tb, k, m), g_star, mu);
-        states[b] = state;
-        kept[b] = kb;
-        theta[b] = by_lane(|l| cube_root_free(theta3[l]));
-        needs[b] = need;
-        from[b] = listed;
-        listed = rows.list(&theta3, &need, m, roots, listed);
+    for b in 0..whole {
+        listed = first_pass(rows, h, tb, scratch, b, start + b * LANES, LANES, listed);
+    }
+    if rest > 0 {
+        listed = first_pass(
+            rows,
+            h,
+            tb,
+            scratch,
+            whole,
+            start + whole * LANES,
+            rest,
+            listed,
+        );
     }
     // the lanes of the last block of roots past the list get 1: a stale θ³ = 0 there
     // would take its Halley steps through subnormal y³, which Intel cores run in
     // microcode assists (a variant with zeros there took 2× as long per step)
-    for r in roots
+    for r in scratch
+        .roots
         .iter_mut()
         .take(listed.next_multiple_of(LANES))
         .skip(listed)
     {
         *r = 1.0;
     }
-    // the roots in place, a block of the list at a time
-    let mut c = 0;
-    while c < listed {
-        let x: &mut [f64; LANES] = (&mut roots[c..c + LANES]).try_into().expect("a block");
-        *x = rows.roots(x);
-        c += LANES;
+    let root_blocks = listed.div_ceil(LANES);
+    for c in 0..ROOTS_AHEAD.min(root_blocks) {
+        root_block(rows, &mut scratch.roots, c);
     }
-    for b in 0..blocks {
-        let k = start + b * LANES;
-        let m = (end - k).min(LANES);
-        let theta = rows.take(roots, from[b], &needs[b], m, &theta[b]);
-        let (o, force, sliding) = finish_block(
-            &states[b],
-            &block_input(tb, k, m),
-            &theta,
-            &kept[b],
-            g_star,
-            mu,
-        );
-        rows.store(h, &block_rows(tb.index, k, m)[..m], &o);
-        store_outputs(tb, k, m, &force, &sliding);
+    for b in 0..whole {
+        if b + ROOTS_AHEAD < root_blocks {
+            root_block(rows, &mut scratch.roots, b + ROOTS_AHEAD);
+        }
+        third_pass(rows, h, tb, scratch, b, start + b * LANES, LANES);
     }
+    if rest > 0 {
+        if whole + ROOTS_AHEAD < root_blocks {
+            root_block(rows, &mut scratch.roots, whole + ROOTS_AHEAD);
+        }
+        third_pass(rows, h, tb, scratch, whole, start + whole * LANES, rest);
+    }
+}
+
+/// How many list blocks of roots the interleaved passes 2 and 3 take ahead of
+/// the block they finish (1 and 4 were measured no better than 2).
+const ROOTS_AHEAD: usize = 2;
+
+/// Pass 1 for block `b` of the group, contacts `k..k + m` of the batch: its
+/// state, θ where it takes no root, which lanes take one and where they start
+/// in the list, and the prelude's kept part into `scratch`; θ³ of the lanes
+/// that need their root appended to the list; returns the list's new length.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn first_pass<R: Rows>(
+    rows: R,
+    h: &[MdHistory],
+    tb: &Io<'_>,
+    scratch: &mut BatchScratch,
+    b: usize,
+    k: usize,
+    m: usize,
+    listed: usize,
+) -> usize {
+    let state = rows.load(h, &block_rows(tb.index, k, m));
+    // θ³ from the block in registers, before it is stored (a vector load of
+    // what was just stored lane by lane would wait for the stores)
+    let (theta3, need, kept) = theta_cubed_block(&state, &block_input(tb, k, m), tb.g_star, tb.mu);
+    scratch.states[b] = state;
+    scratch.kept[b] = kept;
+    scratch.theta[b] = by_lane(|l| cube_root_free(theta3[l]));
+    scratch.needs[b] = need;
+    scratch.from[b] = listed;
+    rows.list(&theta3, &need, m, &mut scratch.roots, listed)
+}
+
+/// Pass 2 for list block `c`: the cube roots of its entries, in place.
+#[inline(always)]
+fn root_block<R: Rows>(rows: R, roots: &mut [f64; LISTED], c: usize) {
+    let x: &mut [f64; LANES] = (&mut roots[c * LANES..(c + 1) * LANES])
+        .try_into()
+        .expect("a block");
+    *x = rows.roots(x);
+}
+
+/// Pass 3 for block `b` of the group, contacts `k..k + m` of the batch: θ, the
+/// finished step, the histories written back and T and sliding stored.
+#[inline(always)]
+fn third_pass<R: Rows>(
+    rows: R,
+    h: &mut [MdHistory],
+    tb: &mut Io<'_>,
+    scratch: &BatchScratch,
+    b: usize,
+    k: usize,
+    m: usize,
+) {
+    let theta = rows.take(
+        &scratch.roots,
+        scratch.from[b],
+        &scratch.needs[b],
+        m,
+        &scratch.theta[b],
+    );
+    let (o, force, sliding) = finish_block(
+        &scratch.states[b],
+        &block_input(tb, k, m),
+        &theta,
+        &scratch.kept[b],
+        tb.g_star,
+        tb.mu,
+    );
+    rows.store(h, &block_rows(tb.index, k, m)[..m], &o);
+    store_outputs(tb, k, m, &force, &sliding);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -916,6 +981,76 @@ mod tests {
     /// block loop give the same bits
     /// on contacts in every branch (driven through reversals, micro-slip, sliding,
     /// opening and virgin Δδ = 0).
+    /// The interleaved roots and the split into whole blocks and a last partial
+    /// one, at every length up to a few blocks and around a group: lists that
+    /// are empty, shorter than [`ROOTS_AHEAD`] blocks, or as long as the group
+    /// (every lane taking its root).
+    #[test]
+    fn every_length_and_share_of_roots_gives_the_bits_of_the_scalar_law() {
+        let lengths = (1..=4 * LANES + 1).chain([GROUP - 1, GROUP, GROUP + 1, 2 * GROUP + 9]);
+        for count in lengths {
+            // share of roots: none (Δδ = 0 keeps θ³ at 1), every lane, or mixed
+            for share in [0usize, 1, 3] {
+                let index: Vec<u32> = (0..count as u32).rev().collect();
+                let runs: Vec<(&str, Vec<MdHistory>, Vec<u64>)> = variants()
+                    .into_iter()
+                    .map(|(name, f)| {
+                        let mut h = vec![MdHistory::default(); count];
+                        let mut trace = Vec::new();
+                        for step in 0..6 {
+                            let n: Vec<f64> = (0..count)
+                                .map(|c| 0.05 + 1e-4 * ((c * 7 + step) % 5) as f64)
+                                .collect();
+                            let a = vec![1e-5; count];
+                            let r = vec![5e-4; count];
+                            let disp: Vec<f64> = (0..count)
+                                .map(|c| match share {
+                                    0 => 0.0,
+                                    1 => 3e-8,
+                                    _ => [0.0, 3e-8, -2e-8][(c + step) % 3],
+                                })
+                                .collect();
+                            let (mut fo, mut so) = (vec![0.0; count], vec![false; count]);
+                            f(
+                                &mut h,
+                                &mut TangentialBatch {
+                                    index: &index,
+                                    normal_force: &n,
+                                    contact_radius: &a,
+                                    r_star: &r,
+                                    displacement: &disp,
+                                    g_star: 1.2e10,
+                                    friction: 0.4,
+                                    force: &mut fo,
+                                    sliding: &mut so,
+                                    scratch: &mut poisoned(),
+                                },
+                            );
+                            trace.extend(fo.iter().map(|x| x.to_bits()));
+                            trace.extend(so.iter().map(|&s| s as u64));
+                        }
+                        (name, h, trace)
+                    })
+                    .collect();
+                if share == 1 {
+                    // every lane loads with a micro-slip: θ < 1 needs its root
+                    let moved = runs[0].1.iter().filter(|x| x.force != 0.0).count();
+                    assert_eq!(moved, count, "not every contact was loaded");
+                }
+                for (name, h, trace) in &runs[1..] {
+                    assert_eq!(
+                        h, &runs[0].1,
+                        "{name}, {count} contacts, share {share}: histories"
+                    );
+                    assert!(
+                        trace == &runs[0].2,
+                        "{name}, {count} contacts, share {share}: forces"
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn every_instruction_set_gives_the_same_bits() {
         // two groups, the second ending in a ragged block
