@@ -53,8 +53,8 @@ pub struct TangentialBatch<'a> {
 }
 
 /// Working space of the lane-parallel M-D update for one group of contacts:
-/// kept by the caller across batches, so that a batch does not zero it (12 KB of
-/// block states, which every group writes before it reads them).
+/// kept by the caller across batches, so that a batch does not zero it (about
+/// 17 KB, which every group writes before it reads them).
 #[derive(Clone)]
 pub struct BatchScratch {
     states: [Block; GROUP_BLOCKS],
@@ -335,11 +335,14 @@ fn finish_block(
     (o, force, sliding)
 }
 
-/// Blocks of one group of the M-D batch (the unit of its three passes): the
-/// touching pairs of a whole chunk of the pair loop at most, so that a chunk's
-/// batch is one group (groups of 8 and 16 blocks took 4 % and 3 % longer: their
-/// last block of roots is emptier and there are more passes).
-const GROUP_BLOCKS: usize = crate::pair_kernel::FORCE_CHUNK / LANES;
+/// Blocks of one group of the M-D batch (the unit of its three passes): half
+/// the touching pairs of a chunk of the pair loop at most. With the roots
+/// interleaved in the third pass, groups of 16 blocks took 1.5–2 % less time
+/// than whole-chunk groups of 32 (whose ~35 KB of block states and kept
+/// preludes overflow the L1 cache with the chunk's own columns), groups of 8
+/// about as long as 16 and groups of 4 3 % longer (in-process A/B, Intel
+/// Xeon); before the interleaving, groups of 32 had been the fastest.
+const GROUP_BLOCKS: usize = crate::pair_kernel::FORCE_CHUNK / LANES / 2;
 /// Contacts of one group.
 const GROUP: usize = GROUP_BLOCKS * LANES;
 /// Entries of a group's list of roots: a group and one block of room.

@@ -856,9 +856,9 @@ mod tests {
     #[test]
     fn batch_matches_scalar() {
         use crate::contact::tangential::{BatchScratch, TangentialBatch};
-        // two groups of the batch (a group is 256 contacts), the second of 6 full
+        // three groups of the batch (a group is 128 contacts), the third of 6 full
         // blocks of 8 and a ragged one
-        let count = 256 + 53;
+        let count = 2 * 128 + 53;
         let mut scratch = BatchScratch::default();
         let mut hb = vec![MdHistory::default(); count];
         let mut hs = hb.clone();
