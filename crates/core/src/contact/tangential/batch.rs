@@ -57,7 +57,7 @@ pub struct TangentialBatch<'a> {
 /// 17 KB, which every group writes before it reads them).
 #[derive(Clone)]
 pub struct BatchScratch {
-    states: [Block; GROUP_BLOCKS],
+    direction: [[f64; LANES]; GROUP_BLOCKS],
     theta: [[f64; LANES]; GROUP_BLOCKS],
     needs: [[bool; LANES]; GROUP_BLOCKS],
     from: [usize; GROUP_BLOCKS],
@@ -68,7 +68,7 @@ pub struct BatchScratch {
 impl Default for BatchScratch {
     fn default() -> Self {
         BatchScratch {
-            states: [Block::default(); GROUP_BLOCKS],
+            direction: [[0.0; LANES]; GROUP_BLOCKS],
             theta: [[0.0; LANES]; GROUP_BLOCKS],
             needs: [[false; LANES]; GROUP_BLOCKS],
             from: [0; GROUP_BLOCKS],
@@ -293,19 +293,20 @@ fn theta_cubed_block(
     (theta3, need, k)
 }
 
-/// Finishes every lane of a block given its θ and the kept part of its prelude
+/// Finishes every lane of a block given its θ, the kept part of its prelude and
+/// the direction of its state, all the third pass needs of the state
 /// (`advance_with_prelude` of `prelude_from_kept`, the bits of
 /// [`advance_with_theta`]); returns the new state, T and the sliding flags.
 #[inline(always)]
 fn finish_block(
-    b: &Block,
+    direction: &[f64; LANES],
     x: &BlockInput,
     theta: &[f64; LANES],
     k: &KeptBlock,
     g_star: f64,
     mu: f64,
 ) -> (Block, [f64; LANES], [f64; LANES]) {
-    let mut o = *b;
+    let mut o = Block::default();
     let mut force = [0.0; LANES];
     let mut sliding = [0.0; LANES];
     for l in 0..LANES {
@@ -320,9 +321,8 @@ fn finish_block(
             trial: k.trial[l],
             reset_np: k.reset_np[l],
         };
-        let lane = b.lane(l);
-        let p = prelude_from_kept(&lane, x.n[l], x.a[l], g_star, mu, x.disp[l], &kp);
-        let (st, f, s) = advance_with_prelude(lane, x.n[l], &p, theta[l]);
+        let p = prelude_from_kept(direction[l], x.n[l], x.a[l], g_star, mu, x.disp[l], &kp);
+        let (st, f, s) = advance_with_prelude(x.n[l], &p, theta[l]);
         o.force[l] = st.force;
         o.t_star[l] = st.t_star;
         o.t_2star[l] = st.t_2star;
@@ -559,7 +559,7 @@ fn first_pass<R: Rows>(
     // θ³ from the block in registers, before it is stored (a vector load of
     // what was just stored lane by lane would wait for the stores)
     let (theta3, need, kept) = theta_cubed_block(&state, &block_input(tb, k, m), tb.g_star, tb.mu);
-    scratch.states[b] = state;
+    scratch.direction[b] = state.direction;
     scratch.kept[b] = kept;
     scratch.theta[b] = by_lane(|l| cube_root_free(theta3[l]));
     scratch.needs[b] = need;
@@ -596,7 +596,7 @@ fn third_pass<R: Rows>(
         &scratch.theta[b],
     );
     let (o, force, sliding) = finish_block(
-        &scratch.states[b],
+        &scratch.direction[b],
         &block_input(tb, k, m),
         &theta,
         &scratch.kept[b],
@@ -947,21 +947,13 @@ mod tests {
         rows_avx512::Avx512Rows::new()
     }
 
-    /// Scratch holding what no batch may read before writing it: NaN states, θ,
+    /// Scratch holding what no batch may read before writing it: NaN directions, θ,
     /// roots and kept preludes, every lane needing its root, list offsets past
     /// the list (a stale read gives NaN forces or a slice panic).
     fn poisoned() -> BatchScratch {
         let nan = [f64::NAN; LANES];
-        let block = Block {
-            force: nan,
-            t_star: nan,
-            t_2star: nan,
-            normal_prev: nan,
-            branch: nan,
-            direction: nan,
-        };
         BatchScratch {
-            states: [block; GROUP_BLOCKS],
+            direction: [nan; GROUP_BLOCKS],
             theta: [nan; GROUP_BLOCKS],
             needs: [[true; LANES]; GROUP_BLOCKS],
             from: [usize::MAX / 2; GROUP_BLOCKS],

@@ -90,7 +90,9 @@ pub struct MdHistory {
     pub normal_prev: f64,
     /// Current branch k.
     pub branch: Branch,
-    /// Loading direction in the global frame: +1, −1, or 0 for a virgin contact with T = 0.
+    /// Loading direction in the global frame: +1, −1, or 0 for a virgin contact
+    /// (no loading direction yet), whose T, T* and T** are 0 and branch loading:
+    /// the law leaves a virgin contact only in that state.
     pub direction: i8,
 }
 
@@ -119,6 +121,11 @@ impl TangentialLaw for MindlinDeresiewicz {
 
         if h.direction == 0 {
             if input.displacement == 0.0 {
+                // a virgin contact carries no tangential force and no memory
+                *h = MdHistory {
+                    normal_prev: n,
+                    ..MdHistory::default()
+                };
                 return TangentialForce::default();
             }
             h.direction = if input.displacement > 0.0 { 1 } else { -1 };
@@ -296,14 +303,14 @@ struct Guards {
 }
 
 #[inline(always)]
-fn guards(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Guards {
+fn guards(direction: f64, n: f64, a: f64, g_star: f64, mu: f64, disp: f64) -> Guards {
     let mu_n = mu * n;
     // μ = 0, an open contact or non-finite input: no tangential force, fresh memory
     // (keeping N so that ΔN stays right if the contact carries on).
     let valid = mu_n > 0.0 && a > 0.0;
     // a virgin contact (T = 0, no direction) starts loading in the direction of Δδ;
     // with Δδ = 0 it stays virgin
-    let virgin = st.direction == 0.0;
+    let virgin = direction == 0.0;
     let hold = virgin && disp == 0.0;
     Guards {
         mu_n,
@@ -322,7 +329,7 @@ pub(crate) fn prelude(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp: f64
         virgin,
         hold,
         kt,
-    } = guards(st, n, a, g_star, mu, disp);
+    } = guards(st.direction, n, a, g_star, mu, disp);
     let reset_np = sel(n.is_finite(), n.max(0.0), 0.0);
     let mu_dn = mu * (n - st.normal_prev);
     let s = sel(virgin, sel(disp > 0.0, 1.0, -1.0), st.direction);
@@ -398,12 +405,12 @@ impl Prelude {
     }
 }
 
-/// `prelude(st, n, a, g_star, mu, disp)` from its kept parts `k`: the others
-/// recomputed by the same operations, so the same bits (test
-/// `kept_prelude_has_the_bits_of_the_prelude`).
+/// `prelude(st, n, a, g_star, mu, disp)` from its kept parts `k` and the
+/// state's `direction` (`st.direction`): the others recomputed by the same
+/// operations, so the same bits (test `kept_prelude_has_the_bits_of_the_prelude`).
 #[inline(always)]
 pub(crate) fn prelude_from_kept(
-    st: &Lane,
+    direction: f64,
     n: f64,
     a: f64,
     g_star: f64,
@@ -417,7 +424,7 @@ pub(crate) fn prelude_from_kept(
         hold,
         kt,
         ..
-    } = guards(st, n, a, g_star, mu, disp);
+    } = guards(direction, n, a, g_star, mu, disp);
     Prelude {
         mu_n,
         mu_dn: k.mu_dn,
@@ -534,14 +541,15 @@ pub(crate) fn advance_with_theta(
     disp: f64,
     theta: f64,
 ) -> (Lane, f64, f64) {
-    advance_with_prelude(st, n, &prelude(&st, n, a, g_star, mu, disp), theta)
+    advance_with_prelude(n, &prelude(&st, n, a, g_star, mu, disp), theta)
 }
 
 /// The second half of the step (`advance_with_theta`) given its [`Prelude`]:
 /// the micro-slip increment ΔT = 8G*aθΔδ ± μΔN(1 − θ), the branch changes,
-/// Coulomb.
+/// Coulomb. It needs nothing of the state beyond the prelude: a contact left
+/// unchanged is open (memory erased) or virgin (whose memory is 0).
 #[inline(always)]
-pub(crate) fn advance_with_prelude(st: Lane, n: f64, p: &Prelude, theta: f64) -> (Lane, f64, f64) {
+pub(crate) fn advance_with_prelude(n: f64, p: &Prelude, theta: f64) -> (Lane, f64, f64) {
     let Prelude {
         mu_n,
         mu_dn,
@@ -583,14 +591,15 @@ pub(crate) fn advance_with_prelude(st: Lane, n: f64, p: &Prelude, theta: f64) ->
     let force = sel(sliding, s_out * mu_n, s * capped);
     let direction = sel(s_out > 0.0, 1.0, -1.0);
 
+    // open contacts (not valid) and virgin ones held (Δδ = 0) keep no memory
     let live = valid && !hold;
     let out = Lane {
-        force: sel(live, force, sel(valid, st.force, 0.0)),
-        t_star: sel(live, t_star, sel(valid, st.t_star, 0.0)),
-        t_2star: sel(live, t_2star, sel(valid, st.t_2star, 0.0)),
+        force: sel(live, force, 0.0),
+        t_star: sel(live, t_star, 0.0),
+        t_2star: sel(live, t_2star, 0.0),
         normal_prev: sel(valid, n, reset_np),
-        branch: sel(live, branch, sel(valid, st.branch, 0.0)),
-        direction: sel(live, direction, sel(valid, st.direction, 0.0)),
+        branch: sel(live, branch, 0.0),
+        direction: sel(live, direction, 0.0),
     };
     (out, sel(live, force, 0.0), sel(live && sliding, 1.0, 0.0))
 }
@@ -718,7 +727,7 @@ mod tests {
             let a = if n > 0.0 { 1e-5 * (n.min(1.0) / 0.05).cbrt() } else { 0.0 };
             let g = 1.2e10;
             let p = prelude(&st, n, a, g, mu, disp);
-            let q = prelude_from_kept(&st, n, a, g, mu, disp, &p.kept());
+            let q = prelude_from_kept(st.direction, n, a, g, mu, disp, &p.kept());
             let bits = |p: &Prelude| {
                 (
                     [p.mu_n, p.mu_dn, p.reset_np, p.s, p.t, p.dd, p.t_star, p.t_2star, p.branch, p.kt, p.trial]
@@ -729,7 +738,7 @@ mod tests {
             };
             proptest::prop_assert_eq!(bits(&p), bits(&q));
             let (s1, f1, l1) = advance_with_theta(st, n, a, g, mu, disp, theta);
-            let (s2, f2, l2) = advance_with_prelude(st, n, &q, theta);
+            let (s2, f2, l2) = advance_with_prelude(n, &q, theta);
             let b = |s: &Lane| [s.force, s.t_star, s.t_2star, s.normal_prev, s.branch, s.direction]
                 .map(f64::to_bits);
             proptest::prop_assert_eq!(b(&s1), b(&s2));
@@ -772,6 +781,66 @@ mod tests {
         assert_eq!(cube_root_free(0.0), cbrt_unit(0.0));
         assert_eq!(cube_root_free(1.0), cbrt_unit(1.0));
         assert!(cube_root_free(f64::NAN).is_nan() && cbrt_unit(f64::NAN).is_nan());
+    }
+
+    /// A virgin contact (no loading direction) that does not move carries no
+    /// force and keeps no memory, contact by contact and in the batch (which
+    /// does not read the rest of a virgin state): fields left by an outside
+    /// source are cleared, only N is remembered.
+    #[test]
+    fn virgin_contacts_hold_no_memory() {
+        use crate::contact::tangential::{BatchScratch, TangentialBatch};
+        let stale = MdHistory {
+            force: 0.3,
+            t_star: -0.2,
+            t_2star: 0.1,
+            normal_prev: 0.04,
+            branch: Branch::Unloading,
+            direction: 0,
+        };
+        let fresh = MdHistory {
+            normal_prev: 0.05,
+            ..MdHistory::default()
+        };
+        let count = 11;
+        let mut hs = vec![stale; count];
+        let mut hb = hs.clone();
+        let index: Vec<u32> = (0..count as u32).collect();
+        let (n, a, r, disp) = (
+            vec![0.05; count],
+            vec![1e-5; count],
+            vec![5e-4; count],
+            vec![0.0; count],
+        );
+        let (mut fb, mut sb) = (vec![1.0; count], vec![true; count]);
+        let mut scratch = BatchScratch::default();
+        let mut batch = TangentialBatch {
+            index: &index,
+            normal_force: &n,
+            contact_radius: &a,
+            r_star: &r,
+            displacement: &disp,
+            g_star: 1.2e10,
+            friction: 0.5,
+            force: &mut fb,
+            sliding: &mut sb,
+            scratch: &mut scratch,
+        };
+        MindlinDeresiewicz.update_batch(&mut hb, &mut batch);
+        let inputs: Vec<TangentialInput> = (0..count).map(|k| batch.input(k)).collect();
+        for k in 0..count {
+            let out = MindlinDeresiewicz.update(&mut hs[k], &inputs[k]);
+            assert_eq!(
+                (out.force, out.sliding),
+                (0.0, false),
+                "scalar, contact {k}"
+            );
+            assert_eq!((fb[k], sb[k]), (0.0, false), "batch, contact {k}");
+        }
+        for (k, (x, y)) in hs.iter().zip(&hb).enumerate() {
+            assert_eq!(bits(x), bits(&fresh), "scalar, contact {k}");
+            assert_eq!(bits(y), bits(&fresh), "batch, contact {k}");
+        }
     }
 
     #[test]
