@@ -59,7 +59,7 @@ pub struct TangentialBatch<'a> {
 pub struct BatchScratch {
     direction: [[f64; LANES]; GROUP_BLOCKS],
     theta: [[f64; LANES]; GROUP_BLOCKS],
-    needs: [[bool; LANES]; GROUP_BLOCKS],
+    needs: [u8; GROUP_BLOCKS],
     from: [usize; GROUP_BLOCKS],
     roots: [f64; LISTED],
     kept: [KeptBlock; GROUP_BLOCKS],
@@ -70,7 +70,7 @@ impl Default for BatchScratch {
         BatchScratch {
             direction: [[0.0; LANES]; GROUP_BLOCKS],
             theta: [[0.0; LANES]; GROUP_BLOCKS],
-            needs: [[false; LANES]; GROUP_BLOCKS],
+            needs: [0; GROUP_BLOCKS],
             from: [0; GROUP_BLOCKS],
             roots: [0.0; LISTED],
             kept: [KeptBlock::default(); GROUP_BLOCKS],
@@ -167,48 +167,46 @@ trait Rows: Copy {
         by_lane(|l| cbrt_unit(x[l]))
     }
 
-    /// Appends θ³ of the lanes `l < m` that `need` their root to the group's
-    /// list `roots` from entry `listed` on, in lane order; returns the new
-    /// length. Entries past it may be overwritten ([`LISTED`] leaves a block of
-    /// room past a group).
+    /// Writes θ³ of the lanes set in `need` (a [`need_mask`]) into the group's
+    /// list `roots` from entry `listed` on, in lane order. Entries past them
+    /// may be overwritten ([`LISTED`] leaves a block of room past a group).
     #[inline(always)]
-    fn list(
-        self,
-        theta3: &[f64; LANES],
-        need: &[bool; LANES],
-        m: usize,
-        roots: &mut [f64; LISTED],
-        mut listed: usize,
-    ) -> usize {
-        for l in 0..m {
+    fn list(self, theta3: &[f64; LANES], need: u8, roots: &mut [f64; LISTED], mut listed: usize) {
+        for (l, &x) in theta3.iter().enumerate() {
             // branch-free: every lane is written, the count moves on when listed
-            roots[listed] = theta3[l];
-            listed += usize::from(need[l]);
+            roots[listed] = x;
+            listed += usize::from(need >> l & 1);
         }
-        listed
     }
 
     /// θ of the lanes of a block whose roots the list holds from entry `from` on:
-    /// the next entries of `y`, in lane order, for the lanes `l < m` that `need`
-    /// their root (the inverse of [`Rows::list`]); `free` for the others.
+    /// the next entries of `y`, in lane order, for the lanes set in `need` (the
+    /// inverse of [`Rows::list`]); `free` for the others.
     #[inline(always)]
-    fn take(
-        self,
-        y: &[f64; LISTED],
-        from: usize,
-        need: &[bool; LANES],
-        m: usize,
-        free: &[f64; LANES],
-    ) -> [f64; LANES] {
+    fn take(self, y: &[f64; LISTED], from: usize, need: u8, free: &[f64; LANES]) -> [f64; LANES] {
         let mut theta = *free;
         let mut c = from;
-        for l in 0..m {
+        for (l, t) in theta.iter_mut().enumerate() {
             // branch-free, as in `list`
-            theta[l] = sel(need[l], y[c], free[l]);
-            c += usize::from(need[l]);
+            let listed = need >> l & 1 == 1;
+            *t = sel(listed, y[c], *t);
+            c += usize::from(listed);
         }
         theta
     }
+}
+
+/// The lanes `l < m` of `need` as a mask (bit `l` for lane `l`), and their
+/// number: one byte (0 or 1) per lane, those past `m` cleared, their bits
+/// gathered into the top byte by one multiply (the partial products of
+/// different lanes land on distinct bits, those of other pairs below bit 56 or
+/// past bit 63), their sum likewise.
+#[inline(always)]
+fn need_mask(need: &[bool; LANES], m: usize) -> (u8, usize) {
+    let bytes = u64::from_le_bytes(need.map(u8::from)) & (u64::MAX >> (8 * (LANES - m)));
+    let mask = (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u8;
+    let count = (bytes.wrapping_mul(0x0101_0101_0101_0101) >> 56) as usize;
+    (mask, count)
 }
 
 /// Record by record in portable code (the compiler assembles the lanes): the
@@ -562,9 +560,11 @@ fn first_pass<R: Rows>(
     scratch.direction[b] = state.direction;
     scratch.kept[b] = kept;
     scratch.theta[b] = by_lane(|l| cube_root_free(theta3[l]));
+    let (need, count) = need_mask(&need, m);
     scratch.needs[b] = need;
     scratch.from[b] = listed;
-    rows.list(&theta3, &need, m, &mut scratch.roots, listed)
+    rows.list(&theta3, need, &mut scratch.roots, listed);
+    listed + count
 }
 
 /// Pass 2 for list block `c`: the cube roots of its entries, in place.
@@ -591,8 +591,7 @@ fn third_pass<R: Rows>(
     let theta = rows.take(
         &scratch.roots,
         scratch.from[b],
-        &scratch.needs[b],
-        m,
+        scratch.needs[b],
         &scratch.theta[b],
     );
     let (o, force, sliding) = finish_block(
@@ -902,17 +901,20 @@ mod tests {
         for bits in 0u32..256 {
             let need: [bool; LANES] = by_lane(|l| bits >> l & 1 == 1);
             for m in 1..=LANES {
+                let (mask, count) = need_mask(&need, m);
+                assert_eq!(u32::from(mask), bits & ((1 << m) - 1), "need_mask");
+                assert_eq!(count, mask.count_ones() as usize, "need_mask's count");
                 for listed in [0, 5, GROUP - LANES] {
                     let mut a = [f64::NAN; LISTED];
                     let mut b = a;
-                    let na = PortableRows.list(&theta3, &need, m, &mut a, listed);
-                    let nb = fast.list(&theta3, &need, m, &mut b, listed);
+                    PortableRows.list(&theta3, mask, &mut a, listed);
+                    fast.list(&theta3, mask, &mut b, listed);
                     let want = listed + (0..m).filter(|&l| need[l]).count();
-                    assert_eq!((na, nb), (want, want), "mask {bits:08b}, {m} lanes");
+                    assert_eq!(listed + count, want, "mask {bits:08b}, {m} lanes");
                     let bits_of = |x: &[f64]| x.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
                     assert_eq!(bits_of(&a[..want]), bits_of(&b[..want]), "mask {bits:08b}");
-                    let ta = PortableRows.take(&a, listed, &need, m, &free);
-                    let tb = fast.take(&b, listed, &need, m, &free);
+                    let ta = PortableRows.take(&a, listed, mask, &free);
+                    let tb = fast.take(&b, listed, mask, &free);
                     for l in 0..LANES {
                         let own = if l < m && need[l] { theta3[l] } else { free[l] };
                         assert_eq!(ta[l].to_bits(), own.to_bits(), "portable, lane {l}");
@@ -955,7 +957,7 @@ mod tests {
         BatchScratch {
             direction: [nan; GROUP_BLOCKS],
             theta: [nan; GROUP_BLOCKS],
-            needs: [[true; LANES]; GROUP_BLOCKS],
+            needs: [u8::MAX; GROUP_BLOCKS],
             from: [usize::MAX / 2; GROUP_BLOCKS],
             roots: [f64::NAN; LISTED],
             kept: [KeptBlock {

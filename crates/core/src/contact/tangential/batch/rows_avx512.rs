@@ -53,48 +53,20 @@ impl Rows for Avx512Rows {
     }
 
     #[inline(always)]
-    fn list(
-        self,
-        theta3: &[f64; LANES],
-        need: &[bool; LANES],
-        m: usize,
-        roots: &mut [f64; LISTED],
-        listed: usize,
-    ) -> usize {
-        let (mask, count) = need_mask(need, m);
+    fn list(self, theta3: &[f64; LANES], need: u8, roots: &mut [f64; LISTED], listed: usize) {
         let at: &mut [f64; LANES] = (&mut roots[listed..listed + LANES])
             .try_into()
             .expect("a block of room");
         // SAFETY: the token exists only where the features are available.
-        unsafe { list(theta3, mask, at) };
-        listed + count
+        unsafe { list(theta3, need, at) };
     }
 
     #[inline(always)]
-    fn take(
-        self,
-        y: &[f64; LISTED],
-        from: usize,
-        need: &[bool; LANES],
-        m: usize,
-        free: &[f64; LANES],
-    ) -> [f64; LANES] {
-        let (mask, count) = need_mask(need, m);
-        // SAFETY: as above; `take` reads one entry of `y` per set bit of `mask`.
-        unsafe { take(&y[from..from + count], mask, free) }
+    fn take(self, y: &[f64; LISTED], from: usize, need: u8, free: &[f64; LANES]) -> [f64; LANES] {
+        let y: &[f64; LANES] = y[from..from + LANES].try_into().expect("a block");
+        // SAFETY: as above.
+        unsafe { take(y, need, free) }
     }
-}
-
-/// The lanes `l < m` of `need` as a mask, and their number: one byte (0 or 1)
-/// per lane, those past `m` cleared, their bits gathered into the top byte by
-/// one multiply (the partial products of different lanes land on distinct
-/// bits, those of other pairs below bit 56 or past bit 63), their sum likewise.
-#[inline(always)]
-fn need_mask(need: &[bool; LANES], m: usize) -> (u8, usize) {
-    let bytes = u64::from_le_bytes(need.map(u8::from)) & (u64::MAX >> (8 * (LANES - m)));
-    let mask = (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u8;
-    let count = (bytes.wrapping_mul(0x0101_0101_0101_0101) >> 56) as usize;
-    (mask, count)
 }
 
 /// [`cbrt_unit`](super::super::mindlin_deresiewicz::cbrt_unit) of eight lanes in
@@ -155,14 +127,9 @@ fn list(theta3: &[f64; LANES], mask: u8, roots: &mut [f64; LANES]) {
 /// (`vexpandpd`, the inverse of [`list`]).
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
 #[inline]
-fn take(y: &[f64], mask: u8, free: &[f64; LANES]) -> [f64; LANES] {
-    assert_eq!(
-        y.len(),
-        mask.count_ones() as usize,
-        "one entry per lane taken"
-    );
-    // SAFETY: the expanding load reads one f64 per set bit of `mask`, which is
-    // `y.len()` of them (asserted), from the start of `y`.
+fn take(y: &[f64; LANES], mask: u8, free: &[f64; LANES]) -> [f64; LANES] {
+    // SAFETY: the expanding load reads one f64 per set bit of `mask`, at most
+    // the 8 of `y`, from its start.
     lanes(unsafe { _mm512_mask_expandloadu_pd(vector(free), mask, y.as_ptr()) })
 }
 
