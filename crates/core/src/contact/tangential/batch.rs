@@ -54,7 +54,7 @@ pub struct TangentialBatch<'a> {
 
 /// Working space of the lane-parallel M-D update for one group of contacts:
 /// kept by the caller across batches, so that a batch does not zero it (about
-/// 17 KB, which every group writes before it reads them).
+/// 12 KB, which every group writes before it reads them).
 #[derive(Clone)]
 pub struct BatchScratch {
     direction: [[f64; LANES]; GROUP_BLOCKS],
@@ -468,7 +468,7 @@ fn store_outputs(
 /// Passes 2 and 3 run interleaved: the roots of list block `b + ROOTS_AHEAD`
 /// are taken while block `b` is finished (a block's listed contacts lie in
 /// list blocks up to its own index), so that the divider works beside the
-/// finishing arithmetic instead of in a loop of its own (−2 to −3 % of M-D's
+/// finishing arithmetic instead of in a loop of its own (1.5–3 % of M-D's
 /// time, in-process A/B). The whole blocks of a group and its last, partial
 /// one run through separate calls of the same code, so that the whole blocks
 /// carry none of the bookkeeping of a short block (clamped lane indices,
@@ -538,8 +538,8 @@ fn md_group<R: Rows>(
 const ROOTS_AHEAD: usize = 2;
 
 /// Pass 1 for block `b` of the group, contacts `k..k + m` of the batch: its
-/// state, θ where it takes no root, which lanes take one and where they start
-/// in the list, and the prelude's kept part into `scratch`; θ³ of the lanes
+/// states' directions, θ where it takes no root, which lanes take one and
+/// where they start in the list, and the prelude's kept part into `scratch`; θ³ of the lanes
 /// that need their root appended to the list; returns the list's new length.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
