@@ -978,6 +978,79 @@ mod tests {
     /// block loop give the same bits
     /// on contacts in every branch (driven through reversals, micro-slip, sliding,
     /// opening and virgin Δδ = 0).
+    /// Each variant (`variants`) driven from the histories `h0` for `steps` steps,
+    /// `at(step)` giving N, a and Δδ of every contact (μ = 0.4, a poisoned
+    /// scratch each step): its name, final histories and the bits of every
+    /// step's forces and sliding flags.
+    fn drive_every_variant(
+        h0: &[MdHistory],
+        index: &[u32],
+        steps: usize,
+        at: impl Fn(usize) -> (Vec<f64>, Vec<f64>, Vec<f64>),
+    ) -> Vec<(&'static str, Vec<MdHistory>, Vec<u64>)> {
+        let count = index.len();
+        let r = vec![5e-4; count];
+        variants()
+            .into_iter()
+            .map(|(name, f)| {
+                let mut h = h0.to_vec();
+                let mut trace = Vec::new();
+                for step in 0..steps {
+                    let (n, a, disp) = at(step);
+                    let (mut fo, mut so) = (vec![0.0; count], vec![false; count]);
+                    f(
+                        &mut h,
+                        &mut TangentialBatch {
+                            index,
+                            normal_force: &n,
+                            contact_radius: &a,
+                            r_star: &r,
+                            displacement: &disp,
+                            g_star: 1.2e10,
+                            friction: 0.4,
+                            force: &mut fo,
+                            sliding: &mut so,
+                            scratch: &mut poisoned(),
+                        },
+                    );
+                    trace.extend(fo.iter().map(|x| x.to_bits()));
+                    trace.extend(so.iter().map(|&s| s as u64));
+                }
+                (name, h, trace)
+            })
+            .collect()
+    }
+
+    /// A virgin contact (no loading direction) that does not move carries no
+    /// force and keeps no memory, contact by contact and in every batch (which
+    /// reads nothing of a virgin state but its direction): fields left by an
+    /// outside source are cleared, only N is remembered.
+    #[test]
+    fn virgin_contacts_hold_no_memory() {
+        use super::super::mindlin_deresiewicz::Branch;
+        let stale = MdHistory {
+            force: 0.3,
+            t_star: -0.2,
+            t_2star: 0.1,
+            normal_prev: 0.04,
+            branch: Branch::Unloading,
+            direction: 0,
+        };
+        let fresh = MdHistory {
+            normal_prev: 0.05,
+            ..MdHistory::default()
+        };
+        let count = 11;
+        let index: Vec<u32> = (0..count as u32).collect();
+        let runs = drive_every_variant(&vec![stale; count], &index, 1, |_| {
+            (vec![0.05; count], vec![1e-5; count], vec![0.0; count])
+        });
+        for (name, h, trace) in &runs {
+            assert_eq!(h, &vec![fresh; count], "{name}: histories");
+            assert!(trace.iter().all(|&x| x == 0), "{name}: a force or sliding");
+        }
+    }
+
     /// The interleaved roots and the split into whole blocks and a last partial
     /// one, at every length up to a few blocks and around a group: lists that
     /// are empty, shorter than [`ROOTS_AHEAD`] blocks, or as long as the group
@@ -989,46 +1062,20 @@ mod tests {
             // share of roots: none (Δδ = 0 keeps θ³ at 1), every lane, or mixed
             for share in [0usize, 1, 3] {
                 let index: Vec<u32> = (0..count as u32).rev().collect();
-                let runs: Vec<(&str, Vec<MdHistory>, Vec<u64>)> = variants()
-                    .into_iter()
-                    .map(|(name, f)| {
-                        let mut h = vec![MdHistory::default(); count];
-                        let mut trace = Vec::new();
-                        for step in 0..6 {
-                            let n: Vec<f64> = (0..count)
-                                .map(|c| 0.05 + 1e-4 * ((c * 7 + step) % 5) as f64)
-                                .collect();
-                            let a = vec![1e-5; count];
-                            let r = vec![5e-4; count];
-                            let disp: Vec<f64> = (0..count)
-                                .map(|c| match share {
-                                    0 => 0.0,
-                                    1 => 3e-8,
-                                    _ => [0.0, 3e-8, -2e-8][(c + step) % 3],
-                                })
-                                .collect();
-                            let (mut fo, mut so) = (vec![0.0; count], vec![false; count]);
-                            f(
-                                &mut h,
-                                &mut TangentialBatch {
-                                    index: &index,
-                                    normal_force: &n,
-                                    contact_radius: &a,
-                                    r_star: &r,
-                                    displacement: &disp,
-                                    g_star: 1.2e10,
-                                    friction: 0.4,
-                                    force: &mut fo,
-                                    sliding: &mut so,
-                                    scratch: &mut poisoned(),
-                                },
-                            );
-                            trace.extend(fo.iter().map(|x| x.to_bits()));
-                            trace.extend(so.iter().map(|&s| s as u64));
-                        }
-                        (name, h, trace)
-                    })
-                    .collect();
+                let fresh = vec![MdHistory::default(); count];
+                let runs = drive_every_variant(&fresh, &index, 6, |step| {
+                    let n: Vec<f64> = (0..count)
+                        .map(|c| 0.05 + 1e-4 * ((c * 7 + step) % 5) as f64)
+                        .collect();
+                    let disp: Vec<f64> = (0..count)
+                        .map(|c| match share {
+                            0 => 0.0,
+                            1 => 3e-8,
+                            _ => [0.0, 3e-8, -2e-8][(c + step) % 3],
+                        })
+                        .collect();
+                    (n, vec![1e-5; count], disp)
+                });
                 if share == 1 {
                     // every lane loads with a micro-slip: θ < 1 needs its root
                     let moved = runs[0].1.iter().filter(|x| x.force != 0.0).count();
@@ -1053,56 +1100,30 @@ mod tests {
         // two groups, the second ending in a ragged block
         let count = GROUP + 37;
         let index: Vec<u32> = (0..count as u32).collect();
-        let runs: Vec<(&str, Vec<MdHistory>, Vec<u64>)> = variants()
-            .into_iter()
-            .map(|(name, f)| {
-                let mut h = vec![MdHistory::default(); count];
-                let mut trace = Vec::new();
-                for step in 0..300 {
-                    let ph = step as f64 * 0.11;
-                    let n: Vec<f64> = (0..count)
-                        .map(|c| {
-                            let open = (c + step) % 13 == 0;
-                            if open {
-                                0.0
-                            } else {
-                                0.05 * (1.0 + 0.6 * (ph + c as f64).sin())
-                            }
-                        })
-                        .collect();
-                    let a: Vec<f64> = n.iter().map(|&n| 1e-5 * (n / 0.05).cbrt()).collect();
-                    let r = vec![5e-4; count];
-                    let disp: Vec<f64> = (0..count)
-                        .map(|c| {
-                            if c % 5 == 0 {
-                                0.0
-                            } else {
-                                (1.0 + c as f64 * 0.1) * 2e-8 * (2.0 * ph + c as f64).cos()
-                            }
-                        })
-                        .collect();
-                    let (mut fo, mut so) = (vec![0.0; count], vec![false; count]);
-                    f(
-                        &mut h,
-                        &mut TangentialBatch {
-                            index: &index,
-                            normal_force: &n,
-                            contact_radius: &a,
-                            r_star: &r,
-                            displacement: &disp,
-                            g_star: 1.2e10,
-                            friction: 0.4,
-                            force: &mut fo,
-                            sliding: &mut so,
-                            scratch: &mut poisoned(),
-                        },
-                    );
-                    trace.extend(fo.iter().map(|x| x.to_bits()));
-                    trace.extend(so.iter().map(|&s| s as u64));
-                }
-                (name, h, trace)
-            })
-            .collect();
+        let runs = drive_every_variant(&vec![MdHistory::default(); count], &index, 300, |step| {
+            let ph = step as f64 * 0.11;
+            let n: Vec<f64> = (0..count)
+                .map(|c| {
+                    let open = (c + step) % 13 == 0;
+                    if open {
+                        0.0
+                    } else {
+                        0.05 * (1.0 + 0.6 * (ph + c as f64).sin())
+                    }
+                })
+                .collect();
+            let a: Vec<f64> = n.iter().map(|&n| 1e-5 * (n / 0.05).cbrt()).collect();
+            let disp: Vec<f64> = (0..count)
+                .map(|c| {
+                    if c % 5 == 0 {
+                        0.0
+                    } else {
+                        (1.0 + c as f64 * 0.1) * 2e-8 * (2.0 * ph + c as f64).cos()
+                    }
+                })
+                .collect();
+            (n, a, disp)
+        });
         let sliding = runs[0].2.iter().filter(|&&x| x == 1).count();
         assert!(sliding > 0, "the drive never reached gross sliding");
         for (name, h, trace) in &runs[1..] {

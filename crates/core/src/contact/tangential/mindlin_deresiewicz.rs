@@ -783,66 +783,6 @@ mod tests {
         assert!(cube_root_free(f64::NAN).is_nan() && cbrt_unit(f64::NAN).is_nan());
     }
 
-    /// A virgin contact (no loading direction) that does not move carries no
-    /// force and keeps no memory, contact by contact and in the batch (which
-    /// does not read the rest of a virgin state): fields left by an outside
-    /// source are cleared, only N is remembered.
-    #[test]
-    fn virgin_contacts_hold_no_memory() {
-        use crate::contact::tangential::{BatchScratch, TangentialBatch};
-        let stale = MdHistory {
-            force: 0.3,
-            t_star: -0.2,
-            t_2star: 0.1,
-            normal_prev: 0.04,
-            branch: Branch::Unloading,
-            direction: 0,
-        };
-        let fresh = MdHistory {
-            normal_prev: 0.05,
-            ..MdHistory::default()
-        };
-        let count = 11;
-        let mut hs = vec![stale; count];
-        let mut hb = hs.clone();
-        let index: Vec<u32> = (0..count as u32).collect();
-        let (n, a, r, disp) = (
-            vec![0.05; count],
-            vec![1e-5; count],
-            vec![5e-4; count],
-            vec![0.0; count],
-        );
-        let (mut fb, mut sb) = (vec![1.0; count], vec![true; count]);
-        let mut scratch = BatchScratch::default();
-        let mut batch = TangentialBatch {
-            index: &index,
-            normal_force: &n,
-            contact_radius: &a,
-            r_star: &r,
-            displacement: &disp,
-            g_star: 1.2e10,
-            friction: 0.5,
-            force: &mut fb,
-            sliding: &mut sb,
-            scratch: &mut scratch,
-        };
-        MindlinDeresiewicz.update_batch(&mut hb, &mut batch);
-        let inputs: Vec<TangentialInput> = (0..count).map(|k| batch.input(k)).collect();
-        for k in 0..count {
-            let out = MindlinDeresiewicz.update(&mut hs[k], &inputs[k]);
-            assert_eq!(
-                (out.force, out.sliding),
-                (0.0, false),
-                "scalar, contact {k}"
-            );
-            assert_eq!((fb[k], sb[k]), (0.0, false), "batch, contact {k}");
-        }
-        for (k, (x, y)) in hs.iter().zip(&hb).enumerate() {
-            assert_eq!(bits(x), bits(&fresh), "scalar, contact {k}");
-            assert_eq!(bits(y), bits(&fresh), "batch, contact {k}");
-        }
-    }
-
     #[test]
     fn history_is_forty_bytes() {
         assert_eq!(std::mem::size_of::<MdHistory>(), 40);
