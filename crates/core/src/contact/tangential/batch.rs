@@ -203,6 +203,7 @@ trait Rows: Copy {
 /// past bit 63), their sum likewise.
 #[inline(always)]
 fn need_mask(need: &[bool; LANES], m: usize) -> (u8, usize) {
+    debug_assert!((1..=LANES).contains(&m), "a block has 1 to 8 contacts");
     let bytes = u64::from_le_bytes(need.map(u8::from)) & (u64::MAX >> (8 * (LANES - m)));
     let mask = (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u8;
     let count = (bytes.wrapping_mul(0x0101_0101_0101_0101) >> 56) as usize;
@@ -526,6 +527,8 @@ fn md_group<R: Rows>(
         third_pass(rows, h, tb, scratch, b, start + b * LANES, LANES);
     }
     if rest > 0 {
+        // never true with ROOTS_AHEAD ≥ 1 (a group has at most whole + 1 list
+        // blocks), kept so that the loop stays right for any ROOTS_AHEAD
         if whole + ROOTS_AHEAD < root_blocks {
             root_block(rows, &mut scratch.roots, whole + ROOTS_AHEAD);
         }
@@ -974,20 +977,27 @@ mod tests {
         }
     }
 
-    /// The branchy scalar law and the baseline, AVX2 and AVX-512 builds of the
-    /// block loop give the same bits
-    /// on contacts in every branch (driven through reversals, micro-slip, sliding,
-    /// opening and virgin Δδ = 0).
+    /// The bits of a history, signed zeros and NaN included.
+    type HistoryBits = ([u64; 4], u8, i8);
+
+    fn history_bits(x: &MdHistory) -> HistoryBits {
+        (
+            [x.force, x.t_star, x.t_2star, x.normal_prev].map(f64::to_bits),
+            x.branch as u8,
+            x.direction,
+        )
+    }
+
     /// Each variant (`variants`) driven from the histories `h0` for `steps` steps,
     /// `at(step)` giving N, a and Δδ of every contact (μ = 0.4, a poisoned
-    /// scratch each step): its name, final histories and the bits of every
-    /// step's forces and sliding flags.
+    /// scratch and NaN / `true` in the outputs before each step): its name, the
+    /// bits of its final histories and of every step's forces and sliding flags.
     fn drive_every_variant(
         h0: &[MdHistory],
         index: &[u32],
         steps: usize,
         at: impl Fn(usize) -> (Vec<f64>, Vec<f64>, Vec<f64>),
-    ) -> Vec<(&'static str, Vec<MdHistory>, Vec<u64>)> {
+    ) -> Vec<(&'static str, Vec<HistoryBits>, Vec<u64>)> {
         let count = index.len();
         let r = vec![5e-4; count];
         variants()
@@ -997,7 +1007,7 @@ mod tests {
                 let mut trace = Vec::new();
                 for step in 0..steps {
                     let (n, a, disp) = at(step);
-                    let (mut fo, mut so) = (vec![0.0; count], vec![false; count]);
+                    let (mut fo, mut so) = (vec![f64::NAN; count], vec![true; count]);
                     f(
                         &mut h,
                         &mut TangentialBatch {
@@ -1016,15 +1026,15 @@ mod tests {
                     trace.extend(fo.iter().map(|x| x.to_bits()));
                     trace.extend(so.iter().map(|&s| s as u64));
                 }
-                (name, h, trace)
+                (name, h.iter().map(history_bits).collect(), trace)
             })
             .collect()
     }
 
     /// A virgin contact (no loading direction) that does not move carries no
-    /// force and keeps no memory, contact by contact and in every batch (which
-    /// reads nothing of a virgin state but its direction): fields left by an
-    /// outside source are cleared, only N is remembered.
+    /// force and keeps no memory, contact by contact and in every batch (whose
+    /// finishing pass reads nothing of the state but its direction): fields left
+    /// by an outside source are cleared, only N is remembered.
     #[test]
     fn virgin_contacts_hold_no_memory() {
         use super::super::mindlin_deresiewicz::Branch;
@@ -1046,7 +1056,7 @@ mod tests {
             (vec![0.05; count], vec![1e-5; count], vec![0.0; count])
         });
         for (name, h, trace) in &runs {
-            assert_eq!(h, &vec![fresh; count], "{name}: histories");
+            assert_eq!(h, &vec![history_bits(&fresh); count], "{name}: histories");
             assert!(trace.iter().all(|&x| x == 0), "{name}: a force or sliding");
         }
     }
@@ -1057,30 +1067,62 @@ mod tests {
     /// (every lane taking its root).
     #[test]
     fn every_length_and_share_of_roots_gives_the_bits_of_the_scalar_law() {
+        use super::super::mindlin_deresiewicz::{needs_cube_root, theta_cubed};
         let lengths = (1..=4 * LANES + 1).chain([GROUP - 1, GROUP, GROUP + 1, 2 * GROUP + 9]);
         for count in lengths {
-            // share of roots: none (Δδ = 0 keeps θ³ at 1), every lane, or mixed
+            // share of roots: none (Δδ = 0), every lane (contacts loaded to T
+            // below μN, loading further by a small Δδ: micro-slip), or mixed
+            // (with reversals and gross sliding)
             for share in [0usize, 1, 3] {
                 let index: Vec<u32> = (0..count as u32).rev().collect();
-                let fresh = vec![MdHistory::default(); count];
-                let runs = drive_every_variant(&fresh, &index, 6, |step| {
+                let at = |step: usize| {
                     let n: Vec<f64> = (0..count)
                         .map(|c| 0.05 + 1e-4 * ((c * 7 + step) % 5) as f64)
                         .collect();
                     let disp: Vec<f64> = (0..count)
                         .map(|c| match share {
                             0 => 0.0,
-                            1 => 3e-8,
+                            1 => 1e-9,
                             _ => [0.0, 3e-8, -2e-8][(c + step) % 3],
                         })
                         .collect();
                     (n, vec![1e-5; count], disp)
-                });
+                };
+                let h0 = vec![
+                    MdHistory {
+                        force: 0.004,
+                        normal_prev: 0.05,
+                        direction: 1,
+                        ..MdHistory::default()
+                    };
+                    count
+                ];
+                let steps = 6;
                 if share == 1 {
-                    // every lane loads with a micro-slip: θ < 1 needs its root
-                    let moved = runs[0].1.iter().filter(|x| x.force != 0.0).count();
-                    assert_eq!(moved, count, "not every contact was loaded");
+                    // the scalar law's own steps: every contact takes its root
+                    let mut h = h0.clone();
+                    for step in 0..steps {
+                        let (n, a, disp) = at(step);
+                        for c in 0..count {
+                            let st = Lane::from(h[c]);
+                            let x = theta_cubed(&st, n[c], a[c], 1.2e10, 0.4, disp[c]);
+                            assert!(
+                                needs_cube_root(&st, n[c], a[c], 1.2e10, 0.4, disp[c], x),
+                                "{count} contacts, step {step}: contact {c} takes no root"
+                            );
+                            let input = TangentialInput {
+                                normal_force: n[c],
+                                contact_radius: a[c],
+                                g_star: 1.2e10,
+                                r_star: 5e-4,
+                                friction: 0.4,
+                                displacement: disp[c],
+                            };
+                            super::super::MindlinDeresiewicz.update(&mut h[c], &input);
+                        }
+                    }
                 }
+                let runs = drive_every_variant(&h0, &index, steps, at);
                 for (name, h, trace) in &runs[1..] {
                     assert_eq!(
                         h, &runs[0].1,
@@ -1095,6 +1137,9 @@ mod tests {
         }
     }
 
+    /// The branchy scalar law and the baseline, AVX2 and AVX-512 builds of the
+    /// block loop give the same bits on contacts in every branch (driven through
+    /// reversals, micro-slip, sliding, opening and virgin Δδ = 0).
     #[test]
     fn every_instruction_set_gives_the_same_bits() {
         // two groups, the second ending in a ragged block

@@ -91,8 +91,9 @@ pub struct MdHistory {
     /// Current branch k.
     pub branch: Branch,
     /// Loading direction in the global frame: +1, −1, or 0 for a virgin contact
-    /// (no loading direction yet), whose T, T* and T** are 0 and branch loading:
-    /// the law leaves a virgin contact only in that state.
+    /// (no loading direction yet). The law writes a virgin contact only with T,
+    /// T* and T** 0 and branch loading (a fresh history, an opened contact, a
+    /// virgin one that did not move).
     pub direction: i8,
 }
 
@@ -495,8 +496,8 @@ pub(crate) fn theta_cubed(st: &Lane, n: f64, a: f64, g_star: f64, mu: f64, disp:
 /// Whether the step of this contact uses its cube root: θ³ strictly inside
 /// (0, 1) (at 0 and 1 the root is the argument itself, as for NaN) and the
 /// elastic trial |8G*a Δδ| not below μΔN (then θ = 1 is taken without the root).
-/// A contact left unchanged (μN ≤ 0, a ≤ 0, a virgin contact with Δδ = 0) uses no θ
-/// either. Where this is false, `theta` = [`cube_root_free`]`(θ³)` gives
+/// A contact the step does not advance (μN ≤ 0, a ≤ 0, a virgin contact with Δδ = 0)
+/// uses no θ either. Where this is false, `theta` = [`cube_root_free`]`(θ³)` gives
 /// [`advance_with_theta`] the bits it gets from `cbrt_unit(θ³)`, or a θ it does not use.
 // the negated comparison is the step's own `sel(trial.abs() < mu_dn, …)` (NaN included)
 #[cfg(test)]
@@ -546,8 +547,8 @@ pub(crate) fn advance_with_theta(
 
 /// The second half of the step (`advance_with_theta`) given its [`Prelude`]:
 /// the micro-slip increment ΔT = 8G*aθΔδ ± μΔN(1 − θ), the branch changes,
-/// Coulomb. It needs nothing of the state beyond the prelude: a contact left
-/// unchanged is open (memory erased) or virgin (whose memory is 0).
+/// Coulomb. It needs nothing of the state beyond the prelude: a contact the step
+/// does not advance is open or virgin and held, and keeps no memory but N.
 #[inline(always)]
 pub(crate) fn advance_with_prelude(n: f64, p: &Prelude, theta: f64) -> (Lane, f64, f64) {
     let Prelude {
