@@ -151,6 +151,17 @@ impl Block {
             direction: self.direction[l],
         }
     }
+
+    /// Lane `l` set to one contact's state.
+    #[inline(always)]
+    fn set_lane(&mut self, l: usize, st: Lane) {
+        self.force[l] = st.force;
+        self.t_star[l] = st.t_star;
+        self.t_2star[l] = st.t_2star;
+        self.normal_prev[l] = st.normal_prev;
+        self.branch[l] = st.branch;
+        self.direction[l] = st.direction;
+    }
 }
 
 /// How a block of histories moves between the history slice (40-byte
@@ -261,6 +272,38 @@ struct KeptBlock {
     reset_np: [f64; LANES],
 }
 
+impl KeptBlock {
+    /// Lane `l` as one contact's kept prelude.
+    #[inline(always)]
+    fn lane(&self, l: usize) -> Kept {
+        Kept {
+            s: self.s[l],
+            t: self.t[l],
+            dd: self.dd[l],
+            t_star: self.t_star[l],
+            t_2star: self.t_2star[l],
+            branch: self.branch[l],
+            mu_dn: self.mu_dn[l],
+            trial: self.trial[l],
+            reset_np: self.reset_np[l],
+        }
+    }
+
+    /// Lane `l` set to one contact's kept prelude.
+    #[inline(always)]
+    fn set_lane(&mut self, l: usize, kp: Kept) {
+        self.s[l] = kp.s;
+        self.t[l] = kp.t;
+        self.dd[l] = kp.dd;
+        self.t_star[l] = kp.t_star;
+        self.t_2star[l] = kp.t_2star;
+        self.branch[l] = kp.branch;
+        self.mu_dn[l] = kp.mu_dn;
+        self.trial[l] = kp.trial;
+        self.reset_np[l] = kp.reset_np;
+    }
+}
+
 /// θ³ of every lane of a block (`theta_cubed_of` its prelude), whether the lane
 /// needs its cube root (`needs_root_of`), and the prelude's kept part.
 #[inline(always)]
@@ -278,16 +321,7 @@ fn theta_cubed_block(
         let p = prelude(&st, x.n[l], x.a[l], g_star, mu, x.disp[l]);
         theta3[l] = theta_cubed_of(&p);
         need[l] = needs_root_of(&p, theta3[l]);
-        let kp = p.kept();
-        k.s[l] = kp.s;
-        k.t[l] = kp.t;
-        k.dd[l] = kp.dd;
-        k.t_star[l] = kp.t_star;
-        k.t_2star[l] = kp.t_2star;
-        k.branch[l] = kp.branch;
-        k.mu_dn[l] = kp.mu_dn;
-        k.trial[l] = kp.trial;
-        k.reset_np[l] = kp.reset_np;
+        k.set_lane(l, p.kept());
     }
     (theta3, need, k)
 }
@@ -309,25 +343,10 @@ fn finish_block(
     let mut force = [0.0; LANES];
     let mut sliding = [0.0; LANES];
     for l in 0..LANES {
-        let kp = Kept {
-            s: k.s[l],
-            t: k.t[l],
-            dd: k.dd[l],
-            t_star: k.t_star[l],
-            t_2star: k.t_2star[l],
-            branch: k.branch[l],
-            mu_dn: k.mu_dn[l],
-            trial: k.trial[l],
-            reset_np: k.reset_np[l],
-        };
+        let kp = k.lane(l);
         let p = prelude_from_kept(direction[l], x.n[l], x.a[l], g_star, mu, x.disp[l], &kp);
         let (st, f, s) = advance_with_prelude(x.n[l], &p, theta[l]);
-        o.force[l] = st.force;
-        o.t_star[l] = st.t_star;
-        o.t_2star[l] = st.t_2star;
-        o.normal_prev[l] = st.normal_prev;
-        o.branch[l] = st.branch;
-        o.direction[l] = st.direction;
+        o.set_lane(l, st);
         force[l] = f;
         sliding[l] = s;
     }
