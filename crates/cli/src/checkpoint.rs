@@ -14,9 +14,14 @@
 //! comes from a run of one undamped phase without rain, which is what a
 //! runner state made from its tracker alone describes (and its fingerprint
 //! matches only a configuration that uses none of the protocol keys).
+//! Version 5 adds what a phase that ends at the pile's arrest needs (the
+//! runner's `risen`, each closed phase's `arrest_reached`); a version-4
+//! checkpoint is read with both false, which is what it describes (it was
+//! written by a binary without such phases).
 
 use crate::error::CliError;
-use forcechain_core::protocol::RunnerState;
+use forcechain_core::deposit::RainState;
+use forcechain_core::protocol::{PhaseRecord, RunnerState};
 use forcechain_core::stop::StaticTracker;
 use forcechain_core::WorldState;
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
@@ -25,8 +30,10 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 4;
-/// The older format version still read (no phases, no rain).
+pub const VERSION: u32 = 5;
+/// An older format version still read (phases and rain, no arrest).
+pub const VERSION_4: u32 = 4;
+/// The oldest format version still read (no phases, no rain).
 pub const VERSION_3: u32 = 3;
 const HEADER: usize = 8 + 4 + 4 + 8 + 4;
 
@@ -47,6 +54,76 @@ pub struct Payload<H> {
     pub finished: bool,
     /// Why it finished ("static", "max_time"), if it did.
     pub stop_reason: Option<String>,
+}
+
+/// A closed phase as version 4 wrote it (no `arrest_reached`).
+#[derive(Serialize, Deserialize)]
+struct PhaseRecordV4 {
+    name: String,
+    local_damping: f64,
+    steps: u64,
+    sim_time_s: f64,
+    wall_time_s: f64,
+    static_reached: bool,
+}
+
+/// The runner's state as version 4 wrote it (no `risen`).
+#[derive(Serialize, Deserialize)]
+struct RunnerStateV4 {
+    phase: usize,
+    tracker: StaticTracker,
+    phase_start_step: u64,
+    phase_start_wall_s: f64,
+    closed: Vec<PhaseRecordV4>,
+    rain: Option<RainState>,
+}
+
+/// The version-4 payload.
+#[derive(Serialize, Deserialize)]
+struct PayloadV4<H> {
+    law: String,
+    world: WorldState<H>,
+    runner: RunnerStateV4,
+    wall_time_s: f64,
+    trace_bytes: (u64, u64),
+    finished: bool,
+    stop_reason: Option<String>,
+}
+
+impl<H> From<PayloadV4<H>> for Payload<H> {
+    fn from(p: PayloadV4<H>) -> Self {
+        let r = p.runner;
+        let closed = r
+            .closed
+            .into_iter()
+            .map(|c| PhaseRecord {
+                name: c.name,
+                local_damping: c.local_damping,
+                steps: c.steps,
+                sim_time_s: c.sim_time_s,
+                wall_time_s: c.wall_time_s,
+                static_reached: c.static_reached,
+                arrest_reached: false,
+            })
+            .collect();
+        Payload {
+            law: p.law,
+            world: p.world,
+            runner: RunnerState {
+                phase: r.phase,
+                tracker: r.tracker,
+                phase_start_step: r.phase_start_step,
+                phase_start_wall_s: r.phase_start_wall_s,
+                closed,
+                rain: r.rain,
+                risen: false,
+            },
+            wall_time_s: p.wall_time_s,
+            trace_bytes: p.trace_bytes,
+            finished: p.finished,
+            stop_reason: p.stop_reason,
+        }
+    }
 }
 
 /// The version-3 payload (the tracker where version 4 has the runner).
@@ -145,9 +222,9 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().unwrap_or([0; 4]));
     let version = u32_at(8);
-    if version != VERSION && version != VERSION_3 {
+    if ![VERSION, VERSION_4, VERSION_3].contains(&version) {
         return Err(refuse(format!(
-            "checkpoint format version {version}, this forcechain reads versions {VERSION_3} and {VERSION}"
+            "checkpoint format version {version}, this forcechain reads versions {VERSION_3} to {VERSION}"
         )));
     }
     if u32_at(12) != fingerprint {
@@ -169,6 +246,11 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     let damaged = |e: postcard::Error| refuse(format!("damaged: {e}"));
     if version == VERSION_3 {
         return postcard::from_bytes::<PayloadV3<H>>(body)
+            .map(Payload::from)
+            .map_err(damaged);
+    }
+    if version == VERSION_4 {
+        return postcard::from_bytes::<PayloadV4<H>>(body)
             .map(Payload::from)
             .map_err(damaged);
     }

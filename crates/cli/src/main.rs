@@ -113,9 +113,15 @@ enum Command {
         /// Deposition protocol: lattice, rain or gas (`[deposit] protocol`, its keys at their defaults).
         #[arg(long, default_value = "lattice")]
         protocol: String,
-        /// Cundall local damping γ of a first settling phase (`[settle] local_damping`; 0 = none).
+        /// Cundall local damping γ of a settling phase (`[settle] local_damping`; 0 = none: the undamped run).
         #[arg(long, default_value_t = 0.0)]
         local_damping: f64,
+        /// When the damped phase starts: release or arrest (`[settle] damping_start`).
+        #[arg(long)]
+        damping_start: Option<String>,
+        /// With arrest: the mean kinetic energy per grain, in m g d, that marks the arrest (`[settle] arrest_kinetic`).
+        #[arg(long)]
+        arrest_kinetic: Option<f64>,
         /// Floor: flat, rough (a row of fixed grains) or none (`[domain] floor`; default flat).
         #[arg(long)]
         floor: Option<String>,
@@ -423,6 +429,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
             checkpoint_every,
             protocol,
             local_damping,
+            damping_start,
+            arrest_kinetic,
             floor,
             roughness,
             drop_height,
@@ -502,6 +510,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
                     entry_speed,
                     rain_rate,
                     gas_fraction,
+                    damping_start,
+                    arrest_kinetic,
                 },
                 reanalyze,
                 quiet,

@@ -8,7 +8,7 @@ use crate::output::{csv, vtp};
 use forcechain_analysis::number::Shortest;
 use forcechain_core::contact::damping::{clamped_restitution_alpha, NormalDamping};
 use forcechain_core::contact::tangential::LinearStiffness;
-use forcechain_core::protocol::{Phase, PhaseRecord, Runner, Verdict};
+use forcechain_core::protocol::{Phase, PhaseEnd, PhaseRecord, Runner, Verdict};
 use forcechain_core::stop::StaticRule;
 use forcechain_core::timestep::{hertz_contact_time, rayleigh_time};
 use forcechain_core::{
@@ -457,11 +457,12 @@ fn run_law<L: TangentialLaw>(
 
 /// The protocol runner of a configuration: its phases, stop rule and rain.
 pub fn runner(spec: &RunSpec) -> Runner {
-    Runner::new(
-        Phase::settle(spec.settle.local_damping),
-        static_rule(spec),
-        spec.rain(),
-    )
+    let gamma = spec.settle.local_damping;
+    let phases = match spec.settle.arrest() {
+        Some(kinetic) => Phase::settle_after_arrest(gamma, kinetic),
+        None => Phase::settle(gamma),
+    };
+    Runner::new(phases, static_rule(spec), spec.rain())
 }
 
 impl<'a, L: TangentialLaw> Session<'a, L> {
@@ -662,8 +663,12 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 Verdict::Static => self.stop_reason = Some("static".into()),
                 Verdict::NextPhase(k) => {
                     if self.plain_log {
+                        let how = match self.runner.phases[k - 1].end {
+                            PhaseEnd::Static => "static",
+                            PhaseEnd::Arrest { .. } => "arrested",
+                        };
                         eprintln!(
-                            "step {}: phase \"{}\" static, phase \"{}\" begins",
+                            "step {}: phase \"{}\" {how}, phase \"{}\" begins",
                             self.world.step,
                             self.runner.phases[k - 1].name,
                             self.runner.phases[k].name
@@ -717,11 +722,17 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             );
             self.last_log = Instant::now();
         }
+        let goal = match self.runner.phase().end {
+            PhaseEnd::Arrest { kinetic } if self.runner.state.risen => {
+                format!("arrest < {kinetic:.0e}")
+            }
+            PhaseEnd::Arrest { kinetic } => format!("arrest: rise above, then < {kinetic:.0e}"),
+            PhaseEnd::Static => format!("stop < {:.0e}", rule.kinetic),
+        };
         self.bar.set_message(format!(
-            "{:.4} s [{phase}]  KE/(N m g d) = {:.2e} (stop < {:.0e})  unbalanced = {:.2e} (stop < {:.0e})  {steps_per_s:.0} steps/s",
+            "{:.4} s [{phase}]  KE/(N m g d) = {:.2e} ({goal})  unbalanced = {:.2e} (stop < {:.0e})  {steps_per_s:.0} steps/s",
             w.time(),
             d.kinetic_per_grain_mgd,
-            rule.kinetic,
             d.unbalanced_force_ratio,
             rule.unbalanced,
         ));

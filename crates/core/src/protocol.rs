@@ -7,7 +7,10 @@
 //! settling aid of `[settle] local_damping = γ` is two phases — "damped"
 //! (γ) then "undamped" — so every statistic is taken on a final state of the
 //! undamped laws; without it there is the one phase "undamped", the run of
-//! before. A rain deposit ([`Rain`]) feeds grains in between advances; while
+//! before. With `damping_start = "arrest"` ([`Phase::settle_after_arrest`]) a
+//! first undamped phase runs until the pile has arrested ([`PhaseEnd::Arrest`]:
+//! its mean kinetic energy per grain, having risen above a threshold, has
+//! fallen back below it), so that the collapse itself is never damped. A rain deposit ([`Rain`]) feeds grains in between advances; while
 //! grains are still to enter, the stop rule is not applied (its tracker stays
 //! reset).
 //!
@@ -25,6 +28,25 @@ use crate::stop::{StaticRule, StaticTracker};
 use crate::world::{Diagnostics, World};
 use serde::{Deserialize, Serialize};
 
+/// What ends a phase.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PhaseEnd {
+    /// The `static` rule has held over its window.
+    Static,
+    /// The pile has arrested: at a check of the stop rule, the mean kinetic
+    /// energy per grain E_k/(N m g d), having been above `kinetic` at an earlier
+    /// check of the phase, is below it. A pile released at rest first gains
+    /// energy as it falls, so the rise is what tells the collapse from its start.
+    /// For a rain deposit the rain itself is the rise: once the last grain has
+    /// entered, the first check below `kinetic` is the arrest. A pile that never
+    /// rises above `kinetic` is never arrested; if the `static` rule holds first,
+    /// the run is static there (its later phases are not run).
+    Arrest {
+        /// The threshold of E_k/(N m g d).
+        kinetic: f64,
+    },
+}
+
 /// One phase of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Phase {
@@ -32,6 +54,8 @@ pub struct Phase {
     pub name: String,
     /// Local damping during the phase, if any.
     pub local_damping: Option<LocalDamping>,
+    /// What ends it.
+    pub end: PhaseEnd,
 }
 
 impl Phase {
@@ -40,18 +64,38 @@ impl Phase {
         let undamped = Phase {
             name: "undamped".into(),
             local_damping: None,
+            end: PhaseEnd::Static,
         };
         if gamma > 0.0 {
             vec![
                 Phase {
                     name: "damped".into(),
                     local_damping: Some(LocalDamping { gamma }),
+                    end: PhaseEnd::Static,
                 },
                 undamped,
             ]
         } else {
             vec![undamped]
         }
+    }
+
+    /// The phases of a run damped with γ only after it has arrested at the
+    /// threshold `kinetic` of E_k/(N m g d): "undamped" to arrest, "damped" to
+    /// static, "undamped" to static (γ = 0: the one undamped phase).
+    pub fn settle_after_arrest(gamma: f64, kinetic: f64) -> Vec<Phase> {
+        let mut phases = Phase::settle(gamma);
+        if gamma > 0.0 {
+            phases.insert(
+                0,
+                Phase {
+                    name: "undamped".into(),
+                    local_damping: None,
+                    end: PhaseEnd::Arrest { kinetic },
+                },
+            );
+        }
+        phases
     }
 }
 
@@ -70,6 +114,9 @@ pub struct PhaseRecord {
     pub wall_time_s: f64,
     /// Whether it ended because the static rule held.
     pub static_reached: bool,
+    /// Whether it ended because the pile arrested ([`PhaseEnd::Arrest`]).
+    #[serde(default)]
+    pub arrest_reached: bool,
 }
 
 /// Everything of a runner that a checkpoint must hold.
@@ -87,6 +134,9 @@ pub struct RunnerState {
     pub closed: Vec<PhaseRecord>,
     /// The rain's progress, for a rain deposit.
     pub rain: Option<RainState>,
+    /// In a phase that ends at arrest: whether the kinetic energy has risen
+    /// above the threshold at a check of the phase.
+    pub risen: bool,
 }
 
 /// What a check of the stop rule decided.
@@ -174,14 +224,43 @@ impl Runner {
             self.state.tracker = StaticTracker::default();
             return Verdict::Continue;
         }
-        if !self.state.tracker.record(&self.rule, d, world.time()) {
+        let is_static = self.state.tracker.record(&self.rule, d, world.time());
+        if let PhaseEnd::Arrest { kinetic } = self.phase().end {
+            if self.rain.is_some() {
+                // the rain was the rise: every grain has entered
+                self.state.risen = true;
+            }
+            if d.kinetic_per_grain_mgd >= kinetic {
+                self.state.risen = true;
+            } else if self.state.risen {
+                let rec = PhaseRecord {
+                    arrest_reached: true,
+                    ..self.current_record(world, wall_s, false)
+                };
+                self.state.closed.push(rec);
+                return self.next_phase(world, wall_s);
+            }
+            if is_static {
+                // never arrested (never rose): static without any damping
+                self.close_phase(world, wall_s, true);
+                return Verdict::Static;
+            }
+            return Verdict::Continue;
+        }
+        if !is_static {
             return Verdict::Continue;
         }
         self.close_phase(world, wall_s, true);
+        self.next_phase(world, wall_s)
+    }
+
+    /// Starts the phase after the current one (or ends the run after the last).
+    fn next_phase<L: TangentialLaw>(&mut self, world: &mut World<L>, wall_s: f64) -> Verdict {
         if self.state.phase + 1 >= self.phases.len() {
             return Verdict::Static;
         }
         self.state.phase += 1;
+        self.state.risen = false;
         self.state.tracker = StaticTracker::default();
         self.state.phase_start_step = world.step;
         self.state.phase_start_wall_s = wall_s;
@@ -216,6 +295,7 @@ impl Runner {
             sim_time_s: steps as f64 * world.settings.dt,
             wall_time_s: wall_s - self.state.phase_start_wall_s,
             static_reached,
+            arrest_reached: false,
         }
     }
 

@@ -3,11 +3,11 @@
 
 use forcechain_core::contact::damping::NormalDamping;
 use forcechain_core::deposit::{self, Rain, RainState};
-use forcechain_core::protocol::{Phase, Runner, Verdict};
+use forcechain_core::protocol::{Phase, PhaseEnd, Runner, Verdict};
 use forcechain_core::stop::StaticRule;
 use forcechain_core::{
-    Domain, Floor, GrainInit, LocalDamping, Material, MindlinDeresiewicz, Particles, Settings,
-    World,
+    Diagnostics, Domain, Floor, GrainInit, LocalDamping, Material, MindlinDeresiewicz, Particles,
+    Settings, World,
 };
 use proptest::prelude::*;
 
@@ -198,6 +198,128 @@ fn damped_then_undamped_pile_reaches_static_in_both_phases_and_balances() {
     assert!(recs.iter().all(|p| p.static_reached && p.steps > 0));
     assert_eq!(recs[0].steps + recs[1].steps, w.step);
     assert_eq!(recs[0].local_damping, 0.5);
+    let (worst, checked) = worst_imbalance(&w);
+    assert!(
+        checked > 200,
+        "only {checked} grains with two or more contacts"
+    );
+    assert!(worst < 1e-3, "worst |ΣF + mg| = {worst:e} m g");
+}
+
+/// Diagnostics with only the kinetic energy set (and a balance that never passes
+/// the static rule unless `quiet`).
+fn ke(kinetic: f64, quiet: bool) -> Diagnostics {
+    Diagnostics {
+        kinetic_per_grain_mgd: kinetic,
+        unbalanced_force_ratio: if quiet { 0.0 } else { 1.0 },
+        ..Diagnostics::default()
+    }
+}
+
+/// The arrest rule on a given sequence of checks: the first undamped phase ends at the
+/// first check below the threshold after one at or above it (not at the low checks of
+/// the fall before it); the damped phase then runs with γ; a pile that never rises is
+/// never damped and ends static in its first phase.
+#[test]
+fn arrest_ends_the_first_phase_after_the_rise_only() {
+    let g = deposit::lattice(4, D, 4.0 * D, 0.0, 0.1, 1);
+    let mut w = world(&g, Some(4.0 * D), Floor::Flat(material(0.5)));
+    let mut r = Runner::new(Phase::settle_after_arrest(0.3, 1e-3), rule(), None);
+    assert_eq!(r.phases.len(), 3);
+    assert_eq!(r.phases[0].end, PhaseEnd::Arrest { kinetic: 1e-3 });
+    r.enter(&mut w);
+    assert!(w.local_damping.is_none(), "no damping before the arrest");
+    // released at rest: low, rising through, above, then below the threshold
+    for (k, e) in [0.0, 1e-4, 9e-4, 1e-3, 5e-2, 2e-3].into_iter().enumerate() {
+        w.advance(1);
+        assert_eq!(
+            r.check(&mut w, &ke(e, false), k as f64),
+            Verdict::Continue,
+            "check {k}"
+        );
+        assert!(w.local_damping.is_none());
+    }
+    assert!(r.state.risen);
+    w.advance(1);
+    assert_eq!(
+        r.check(&mut w, &ke(9.9e-4, false), 6.0),
+        Verdict::NextPhase(1)
+    );
+    assert_eq!(w.local_damping, Some(LocalDamping { gamma: 0.3 }));
+    let rec = &r.state.closed[0];
+    assert!(rec.arrest_reached && !rec.static_reached);
+    assert_eq!((rec.name.as_str(), rec.steps), ("undamped", 7));
+    assert!(!r.state.risen, "the next phase starts afresh");
+
+    // never above the threshold: undamped until static, then the run ends
+    let mut r = Runner::new(Phase::settle_after_arrest(0.3, 1.0), rule(), None);
+    r.enter(&mut w);
+    let t0 = w.time();
+    let mut t = t0;
+    let mut verdict = Verdict::Continue;
+    while verdict == Verdict::Continue {
+        assert!(t - t0 < 1.0, "never static");
+        w.advance(1);
+        t = w.time();
+        verdict = r.check(&mut w, &ke(1e-9, true), 0.0);
+        assert!(w.local_damping.is_none());
+    }
+    assert_eq!(verdict, Verdict::Static);
+    assert_eq!(r.state.closed.len(), 1);
+    assert!(r.state.closed[0].static_reached && !r.state.closed[0].arrest_reached);
+    assert_eq!(r.records(&w, 0.0).len(), 1, "the damped phases never ran");
+}
+
+/// A 240-grain lattice pile damped only after its arrest at 10⁻³ m g d: three phases
+/// (undamped to arrest, damped to static, undamped to static), no damping before the
+/// arrest, the arrest at the first check below the threshold after the peak, and a
+/// final undamped state that balances to 1e-3 m g.
+#[test]
+fn pile_damped_after_its_arrest_settles_in_three_phases() {
+    let width = 12.0 * D;
+    let g = deposit::lattice(240, D, width, 0.0, 0.1, 5);
+    let mut w = world(&g, Some(width), Floor::Flat(material(0.5)));
+    let mut r = Runner::new(Phase::settle_after_arrest(0.5, 1e-3), rule(), None);
+    r.enter(&mut w);
+    let (mut peak, mut arrest_ke, mut changes) = (0.0f64, None, vec![]);
+    let mut verdict = Verdict::Continue;
+    while verdict != Verdict::Static {
+        assert!(w.step < 600_000, "not static within the step limit");
+        w.advance(100);
+        let d = w.diagnostics();
+        let before = r.state.phase;
+        // the arrest: the first check below the threshold after one at or above it
+        let expect_arrest = before == 0 && peak >= 1e-3 && d.kinetic_per_grain_mgd < 1e-3;
+        if before == 0 {
+            assert!(w.local_damping.is_none(), "damped before the arrest");
+            peak = peak.max(d.kinetic_per_grain_mgd);
+        }
+        verdict = r.check(&mut w, &d, 0.0);
+        assert_eq!(
+            verdict == Verdict::NextPhase(1),
+            expect_arrest,
+            "step {}: E_k = {:e} m g d after a peak of {peak:e}",
+            w.step,
+            d.kinetic_per_grain_mgd
+        );
+        if let Verdict::NextPhase(_) = verdict {
+            changes.push(w.step);
+            if before == 0 {
+                arrest_ke = Some(d.kinetic_per_grain_mgd);
+            }
+        }
+    }
+    assert!(peak >= 1e-3, "the fall reached {peak:e} m g d");
+    assert!(arrest_ke.unwrap() < 1e-3);
+    let recs = r.records(&w, 0.0);
+    let names: Vec<&str> = recs.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["undamped", "damped", "undamped"]);
+    assert!(recs[0].arrest_reached && !recs[0].static_reached);
+    assert!(recs[1].static_reached && recs[2].static_reached);
+    assert_eq!((recs[1].local_damping, recs[2].local_damping), (0.5, 0.0));
+    assert_eq!(recs.iter().map(|p| p.steps).sum::<u64>(), w.step);
+    assert_eq!(changes.len(), 2);
+    assert!(w.local_damping.is_none(), "the last phase is undamped");
     let (worst, checked) = worst_imbalance(&w);
     assert!(
         checked > 200,

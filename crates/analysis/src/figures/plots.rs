@@ -8,9 +8,12 @@ use crate::forces::{mueth, power_exp, radjai};
 use crate::{Analysis, Frame};
 
 /// Width of the colour-bar panel of stress maps (px).
-pub const COLORBAR_PX: u32 = 150;
+pub const COLORBAR_PX: u32 = 250;
 /// Extra height of stress maps for the title and x axis (px).
-pub const MAP_EXTRA_H: u32 = 90;
+pub const MAP_EXTRA_H: u32 = 170;
+/// The smallest text of a stress map (tick labels), in image pixels: large enough to be
+/// read when the 1200-px-wide map is shown at half its width, as the paper's report does.
+pub const MAP_TEXT_PX: u32 = 28;
 
 macro_rules! t {
     ($e:expr) => {
@@ -102,19 +105,20 @@ pub fn draw_stress<DB: DrawingBackend>(
     };
     let (ylo, yhi) = safe_range(frame.y_floor(), frame.y_top());
     let (xlo, xhi) = safe_range(0.0, frame.width);
+    let text = MAP_TEXT_PX as f64;
     let mut chart = t!(ChartBuilder::on(&left)
-        .caption(&title, font(18.0))
+        .caption(&title, font(1.3 * text))
         .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
+        .x_label_area_size((2.7 * text) as u32)
+        .y_label_area_size((4.6 * text) as u32)
         .build_cartesian_2d(xlo..xhi, ylo..yhi));
     t!(chart
         .configure_mesh()
         .disable_mesh()
         .x_desc("x (m)")
         .y_desc("y (m)")
-        .label_style(font(12.0))
-        .axis_desc_style(font(14.0))
+        .label_style(font(text))
+        .axis_desc_style(font(1.1 * text))
         .draw());
     t!(chart.draw_series(rects.iter().map(|&(x0, y0, x1, y1, v)| {
         Rectangle::new(
@@ -123,10 +127,10 @@ pub fn draw_stress<DB: DrawingBackend>(
         )
     })));
     let mut bar = t!(ChartBuilder::on(&right)
-        .margin_top(50)
-        .margin_bottom(50)
+        .margin_top((3.0 * text) as u32)
+        .margin_bottom((3.0 * text) as u32)
         .margin_right(10)
-        .y_label_area_size(90)
+        .y_label_area_size((COLORBAR_PX as f64 - 60.0) as u32)
         .build_cartesian_2d(0.0..1.0, vmin..vmax));
     t!(bar
         .configure_mesh()
@@ -134,7 +138,7 @@ pub fn draw_stress<DB: DrawingBackend>(
         .disable_x_axis()
         .y_labels(8)
         .y_label_formatter(&|v| format!("{v:.3e}"))
-        .label_style(font(12.0))
+        .label_style(font(text))
         .draw());
     let n = 100;
     t!(bar.draw_series((0..n).map(|k| {

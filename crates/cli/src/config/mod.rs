@@ -401,7 +401,7 @@ impl RunSpec {
             return Err(c.fail("grain", "no grains given".into()));
         }
         let deposit = protocol::deposit(&c, raw.deposit, source == "lattice")?;
-        let settle = protocol::settle(&c, raw.settle, &time.stop)?;
+        let settle = protocol::settle(&c, raw.settle, &time.stop, time.static_kinetic)?;
         let spec = RunSpec {
             grains: GrainsSpec {
                 count,

@@ -50,17 +50,38 @@ impl DepositSpec {
     }
 }
 
+/// When the damped phase of `[settle]` starts.
+pub const DAMPING_STARTS: [&str; 2] = ["release", "arrest"];
+
+/// `[settle] arrest_kinetic` when `damping_start = "arrest"` names none:
+/// E_k/(N m g d) at which the pile counts as arrested (see docs/protocols.md
+/// for the study that chose it).
+pub const ARREST_KINETIC: f64 = 1e-3;
+
 /// `[settle]`, resolved.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct SettleSpec {
-    /// Cundall local damping γ of the first phase; 0 = no damped phase.
+    /// Cundall local damping γ of the damped phase; 0 = no damped phase.
     pub local_damping: f64,
+    /// "arrest": the damped phase starts once the pile has arrested (after an
+    /// undamped phase); absent: at release (the damped phase first).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_start: Option<String>,
+    /// With "arrest": the threshold of E_k/(N m g d).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arrest_kinetic: Option<f64>,
 }
 
 impl SettleSpec {
     /// Whether there is no settling aid (then it is not serialized).
     pub fn is_off(&self) -> bool {
         self.local_damping == 0.0
+    }
+
+    /// The threshold of the arrest, when the damped phase starts at arrest.
+    pub fn arrest(&self) -> Option<f64> {
+        (self.damping_start.as_deref() == Some("arrest"))
+            .then(|| self.arrest_kinetic.unwrap_or(ARREST_KINETIC))
     }
 }
 
@@ -139,8 +160,10 @@ pub(super) fn settle(
     c: &Check<'_>,
     raw: Option<RawSettle>,
     stop: &str,
+    static_kinetic: f64,
 ) -> Result<SettleSpec, CliError> {
-    let g = raw.unwrap_or_default().local_damping.unwrap_or(0.0);
+    let raw = raw.unwrap_or_default();
+    let g = raw.local_damping.unwrap_or(0.0);
     let local_damping = c.num(
         "settle.local_damping",
         g,
@@ -153,7 +176,38 @@ pub(super) fn settle(
             format!("the damped phase ends when the static rule holds: needs time.stop = \"static\", got \"{stop}\""),
         ));
     }
-    Ok(SettleSpec { local_damping })
+    let start = raw
+        .damping_start
+        .map(|s| c.choice("settle.damping_start", s, &DAMPING_STARTS))
+        .transpose()?;
+    let arrest = start.as_deref() == Some("arrest");
+    let arrest_kinetic = match raw.arrest_kinetic {
+        Some(_) if !arrest => {
+            return Err(c.fail(
+                "settle.arrest_kinetic",
+                "only used with settle.damping_start = \"arrest\"".to_string(),
+            ))
+        }
+        Some(k) => Some(c.num(
+            "settle.arrest_kinetic",
+            k,
+            k.is_finite() && k > static_kinetic,
+            &format!(
+                "a mean kinetic energy per grain in m g d above time.static_kinetic ({static_kinetic:e})"
+            ),
+        )?),
+        None => None,
+    };
+    if local_damping == 0.0 {
+        // no damped phase: when it would start does not matter (and is not recorded)
+        return Ok(SettleSpec::default());
+    }
+    Ok(SettleSpec {
+        local_damping,
+        // "release" is the meaning of an absent key: recorded as absent
+        damping_start: start.filter(|s| s == "arrest"),
+        arrest_kinetic: arrest.then_some(arrest_kinetic.unwrap_or(ARREST_KINETIC)),
+    })
 }
 
 pub(super) fn roughness(

@@ -49,8 +49,12 @@ pub struct RawDeposit {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawSettle {
-    /// Cundall local damping γ of the first phase (0 = none).
+    /// Cundall local damping γ of the damped phase (0 = none).
     pub local_damping: Option<f64>,
+    /// When the damped phase starts: "release" or "arrest".
+    pub damping_start: Option<String>,
+    /// With "arrest": the threshold of E_k/(N m g d) that marks the arrest.
+    pub arrest_kinetic: Option<f64>,
 }
 
 /// `[grains]`

@@ -3,8 +3,9 @@
 //! "Why the numbers differ" notes written from the verdicts.
 
 use super::ensemble::{verdict, Ensemble, Verdict};
-use super::readings::{quantities, Quantity, Tolerance};
+use super::readings::{families, quantities, Quantity, Tolerance};
 use super::svgplot::esc;
+use serde::Serialize;
 use std::fmt::Write as _;
 
 /// One line of the comparison table.
@@ -70,45 +71,100 @@ fn agrees(r: &Row) -> bool {
     matches!(r.verdict, Some((Verdict::Agrees, _)))
 }
 
-/// The report's opening line: how many of the paper's (printed) numbers agree under at
-/// least one reading, and how many rows of each reading agree.
-pub fn headline(rows: &[Row]) -> String {
+/// How many of the paper's numbers one reading family reproduces.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FamilyCount {
+    /// The family ([`families`]).
+    pub family: &'static str,
+    /// Numbers that agree when every one is read this family's way.
+    pub agree: usize,
+    /// Numbers this sweep measured this family's way.
+    pub of: usize,
+}
+
+/// The "agrees under at least one reading" count.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AnyReading {
+    /// Numbers with at least one agreeing reading.
+    pub agree: usize,
+    /// Numbers measured under at least one reading.
+    pub of: usize,
+    /// Distinct (number, reading) definitions tried over the paper's printed numbers.
+    pub readings_tried: usize,
+}
+
+/// summary.json's `headline`: the count of each reading family, the best one, and
+/// the any-reading count beside them.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Headline {
+    /// One count per family, in [`families`]' order.
+    pub families: Vec<FamilyCount>,
+    /// The family with the most agreeing numbers (the first of equals).
+    pub best_family: Option<&'static str>,
+    /// The count under any reading.
+    pub any_reading: AnyReading,
+    /// The paper's printed numbers (at its μ = 0 and 0.75).
+    pub paper_numbers: usize,
+}
+
+/// The headline counts of `rows`.
+pub fn headline_counts(rows: &[Row]) -> Headline {
     let printed: Vec<&Row> = rows.iter().filter(|r| !r.derived).collect();
     let mut numbers: Vec<(&str, f64)> = printed.iter().map(|r| (r.quantity, r.mu)).collect();
     numbers.dedup();
-    let reproduced = numbers
+    let same = |r: &&&Row, (q, mu): (&str, f64)| r.quantity == q && r.mu == mu;
+    let any_agree = numbers
         .iter()
-        .filter(|(q, mu)| {
-            printed
-                .iter()
-                .any(|r| r.quantity == *q && r.mu == *mu && agrees(r))
-        })
+        .filter(|n| printed.iter().any(|r| same(&r, **n) && agrees(r)))
         .count();
-    let mut labels: Vec<&str> = printed.iter().map(|r| r.reading).collect();
-    labels.sort_unstable();
-    labels.dedup();
-    let mut by: Vec<(usize, usize, &str)> = labels
+    let any_of = numbers
         .iter()
-        .map(|l| {
-            let of: Vec<&&Row> = printed
+        .filter(|n| printed.iter().any(|r| same(&r, **n) && r.ours.is_some()))
+        .count();
+    let mut tried: Vec<(&str, &str)> = printed.iter().map(|r| (r.quantity, r.reading)).collect();
+    tried.sort_unstable();
+    tried.dedup();
+    let fams: Vec<FamilyCount> = families()
+        .iter()
+        .map(|f| {
+            let mine: Vec<&&Row> = printed
                 .iter()
-                .filter(|r| r.reading == *l && r.ours.is_some())
+                .filter(|r| f.keys.contains(&(r.quantity, r.key)) && r.ours.is_some())
                 .collect();
-            (of.iter().filter(|r| agrees(r)).count(), of.len(), *l)
+            FamilyCount {
+                family: f.name,
+                agree: mine.iter().filter(|r| agrees(r)).count(),
+                of: mine.len(),
+            }
         })
-        .filter(|(a, _, _)| *a > 0)
         .collect();
-    by.sort_by(|x, y| y.0.cmp(&x.0).then(x.2.cmp(y.2)));
-    let under = if by.is_empty() {
-        "no reading".to_string()
-    } else {
-        by.iter()
-            .map(|(a, n, l)| format!("{} ({a} of {n})", esc(l)))
-            .collect::<Vec<_>>()
-            .join("; ")
-    };
+    let best = fams
+        .iter()
+        .filter(|f| f.of > 0)
+        .fold(None::<&FamilyCount>, |b, f| match b {
+            Some(b) if b.agree >= f.agree => Some(b),
+            _ => Some(f),
+        })
+        .map(|f| f.family);
+    Headline {
+        families: fams,
+        best_family: best,
+        any_reading: AnyReading {
+            agree: any_agree,
+            of: any_of,
+            readings_tried: tried.len(),
+        },
+        paper_numbers: numbers.len(),
+    }
+}
+
+/// The report's opening: how many of the paper's printed numbers agree under each
+/// consistent reading family, the best family, and the any-reading count beside them.
+pub fn headline(rows: &[Row]) -> String {
+    let c = headline_counts(rows);
+    let printed: Vec<&Row> = rows.iter().filter(|r| !r.derived).collect();
     // the paper's μ, and which of them this sweep has piles at
-    let mut mus: Vec<f64> = numbers.iter().map(|n| n.1).collect();
+    let mut mus: Vec<f64> = printed.iter().map(|r| r.mu).collect();
     mus.sort_by(f64::total_cmp);
     mus.dedup();
     let run = |mu: f64| printed.iter().any(|r| r.mu == mu && r.ours.is_some());
@@ -128,11 +184,33 @@ pub fn headline(rows: &[Row]) -> String {
             list(without)
         ),
     };
-    format!(
-        "<p id=\"headline\"><b>{reproduced} of the paper's {} numbers are reproduced</b> ({at}, \
-agreeing under at least one reading: |ours − paper| ≤ max(2 sd over seeds, tolerance)), under: {under}.</p>",
-        numbers.len()
-    )
+    let mut h = format!(
+        "<div id=\"headline\"><p><b>The paper's {} numbers compared</b> ({at}; a number agrees when \
+|ours − paper| ≤ max(2 sd over seeds, tolerance)), each family reading every number its own way:</p><ul>",
+        c.paper_numbers
+    );
+    for f in &c.families {
+        let best = if Some(f.family) == c.best_family {
+            " <b>(best)</b>"
+        } else {
+            ""
+        };
+        let _ = write!(
+            h,
+            "<li class=\"family\">{}: <b>{} of {}</b> agree{best}</li>",
+            esc(f.family),
+            f.agree,
+            f.of
+        );
+    }
+    let a = &c.any_reading;
+    let _ = write!(
+        h,
+        "</ul><p class=\"note\">Under at least one of the {} readings tried (mixing definitions from one number to \
+the next, so not a consistent reading): {} of {}. The table below shows every reading beside the others.</p></div>",
+        a.readings_tried, a.agree, a.of
+    );
+    h
 }
 
 /// Our value of a row as "m ± sd" for the notes.
@@ -353,14 +431,17 @@ mod tests {
         let h = headline(&rows);
         // printed numbers: φ, z mean, z peak, peak, k, α, β at two μ + θ(0), θ(8) at 0.75 = 16
         assert!(
-            h.contains("<b>2 of the paper's 16 numbers are reproduced</b>"),
+            h.contains("<b>The paper's 16 numbers compared</b> (at μ = 0 and 0.75;"),
             "{h}"
         );
-        assert!(
-            h.contains("bulk window 10 d from floor and surface (2 of 2)"),
-            "{h}"
-        );
-        assert!(h.contains("(at μ = 0 and 0.75, agreeing"), "{h}");
+        // every family reads φ and z the same way: φ at both μ agrees, z at μ = 0 differs
+        let c = headline_counts(&rows);
+        assert_eq!(c.families.len(), 5);
+        for f in &c.families {
+            assert_eq!((f.agree, f.of), (2, 3), "{}", f.family);
+        }
+        assert_eq!((c.any_reading.agree, c.any_reading.of), (2, 3));
+        assert!(h.matches("<b>2 of 3</b> agree").count() == 5, "{h}");
         // a sweep without μ = 0 says so instead of claiming both μ
         let no_zero: Vec<Row> = rows
             .iter()
@@ -371,7 +452,7 @@ mod tests {
             .collect();
         let h = headline(&no_zero);
         assert!(
-            h.contains("(at μ = 0.75; this sweep has no pile at the paper's μ = 0, agreeing"),
+            h.contains("(at μ = 0.75; this sweep has no pile at the paper's μ = 0;"),
             "{h}"
         );
         let notes = notes(&rows, 1500, 2);
@@ -384,5 +465,52 @@ mod tests {
             "{notes}"
         );
         assert!(notes.contains("docs/protocols.md"));
+    }
+
+    /// Families count a paper number only when their own reading agrees: a pile whose
+    /// number-density least-squares fit matches the paper's k, α, β (and so its mode)
+    /// while its force-weighted fit matches α alone gives 4 of 4 to the first family and
+    /// 1 of 3 to the second; with k agreeing only under the MLE and α only under least
+    /// squares, each family has 1 of 4 while "any reading" claims 2 of 4.
+    #[test]
+    fn headline_families_count_only_their_own_readings() {
+        let fit = |k: f64, a: f64, b: f64| serde_json::json!({"k": k, "alpha": a, "beta": b});
+        let one = |a: serde_json::Value| rows(&ensembles(&[pile(0.0, 1, a)]));
+        let r = one(serde_json::json!({
+            "pf": {"fit_least_squares": fit(1.859, 1.590, 1.498)},
+            "pf_weighted": {"fit_least_squares": fit(5.0, 1.590, 9.0)},
+        }));
+        let c = headline_counts(&r);
+        let of = |name: &str| {
+            let f = c.families.iter().find(|f| f.family == name).unwrap();
+            (f.agree, f.of)
+        };
+        // mode 1.590/1.498 = 1.061, |1.061 − 1.1| ≤ 0.2; k, α, β within 15 %
+        assert_eq!(of("number density P(f), least squares"), (4, 4));
+        // α agrees; k (5 against 1.859) and β (9 against 1.498) do not; no mode in the analysis
+        assert_eq!(of("force-weighted f·P(f), least squares"), (1, 3));
+        assert_eq!(of("per-grain force w, least squares"), (0, 0));
+        assert_eq!(c.best_family, Some("number density P(f), least squares"));
+        assert_eq!((c.any_reading.agree, c.any_reading.of), (4, 4));
+
+        let r = one(serde_json::json!({
+            "pf": {"fit_least_squares": fit(9.0, 1.590, 9.0), "fit_mle": fit(1.859, 0.0, 0.1)},
+        }));
+        let c = headline_counts(&r);
+        let fam = |name: &str| c.families.iter().find(|f| f.family == name).unwrap();
+        // LS: α only (mode 1.59/9 = 0.18 differs); MLE: k only (mode 0 differs)
+        assert_eq!(fam("number density P(f), least squares").agree, 1);
+        assert_eq!(fam("number density P(f), Gamma MLE").agree, 1);
+        assert_eq!(fam("number density P(f), least squares").of, 4);
+        assert_eq!((c.any_reading.agree, c.any_reading.of), (2, 4));
+        assert!(c.any_reading.readings_tried > 16);
+        let h = headline(&r);
+        assert!(
+            h.contains(
+                "<li class=\"family\">number density P(f), Gamma MLE: <b>1 of 4</b> agree</li>"
+            ),
+            "{h}"
+        );
+        assert!(h.contains("2 of 4"), "{h}");
     }
 }

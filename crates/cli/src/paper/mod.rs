@@ -88,18 +88,21 @@ pub fn spec(grains: usize, mu: f64, seed: u64, law: &str) -> Result<RunSpec, Cli
     RunSpec::from_str(&spec_text(grains, mu, seed, law), Path::new("<paper pile>"))
 }
 
-/// The configuration text of [`spec`].
+/// The configuration text of [`spec`]: the default configuration with the five
+/// keys set as a structured edit of its TOML document (comments kept).
 fn spec_text(grains: usize, mu: f64, seed: u64, law: &str) -> String {
+    use toml_edit::Value;
     let width = 0.25 * (grains as f64 / 12000.0).sqrt();
-    DEFAULT_TOML
-        .replace("count = 12000 ", &format!("count = {grains} "))
-        .replace("seed = 1 ", &format!("seed = {seed} "))
-        .replace("friction = 0.5 ", &format!("friction = {mu} "))
-        .replace(
-            "tangential = \"mindlin-deresiewicz\"",
-            &format!("tangential = \"{law}\""),
-        )
-        .replace("width = 0.25 ", &format!("width = {width} "))
+    let mut doc: toml_edit::DocumentMut = DEFAULT_TOML
+        .parse()
+        .expect("the default configuration is TOML");
+    let set = preparation::set;
+    set(&mut doc, "grains", "count", Value::from(grains as i64));
+    set(&mut doc, "grains", "seed", Value::from(seed as i64));
+    set(&mut doc, "material", "friction", Value::from(mu));
+    set(&mut doc, "contact", "tangential", Value::from(law));
+    set(&mut doc, "domain", "width", Value::from(width));
+    doc.to_string()
 }
 
 /// [`spec`] with the sweep's preparation ([`preparation::apply`]): the floor,
@@ -111,7 +114,12 @@ pub fn spec_with(args: &PaperArgs, mu: f64, seed: u64) -> Result<RunSpec, CliErr
         &args.protocol,
         args.local_damping,
         &args.keys,
-    );
+    )
+    .map_err(|e| CliError::Invalid {
+        path: PathBuf::from("<paper pile>"),
+        key: "settle".into(),
+        message: e.to_string(),
+    })?;
     RunSpec::from_str(&text, Path::new("<paper pile>"))
 }
 
@@ -427,6 +435,7 @@ fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError>
         "runs": entries.iter().map(|e| serde_json::json!({
             "mu": e.mu, "seed": e.seed, "run": e.run, "analysis": e.analysis, "dir": e.dir,
         })).collect::<Vec<_>>(),
+        "headline": comparison::headline_counts(&comparison::rows(&ensemble::ensembles(entries))),
         "ensembles": ensemble::ensembles(entries),
         "laws": laws::summary_json(args, entries),
     });

@@ -5,9 +5,14 @@
 //! Every key is optional and left at the configuration's default when absent, so
 //! the default sweep's configuration (and so its reuse of finished piles) does not
 //! change. The keys are checked by the configuration itself (`[deposit]`,
-//! `[domain] floor`, `[floor] roughness`): a bad value exits 2 naming the key.
+//! `[settle]`, `[domain] floor`, `[floor] roughness`): a bad value exits 2 naming
+//! the key. The keys are written into the configuration as a structured edit of
+//! its TOML document (`toml_edit`, which keeps every comment and the layout of
+//! the keys it leaves alone), never by replacing substrings.
 
+use crate::config::SettleSpec;
 use serde::Serialize;
+use toml_edit::{DocumentMut, Item, Table, Value};
 
 /// The protocol keys of a sweep beyond `--protocol` and `--local-damping`.
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
@@ -30,59 +35,117 @@ pub struct ProtocolKeys {
     /// `[deposit] gas_fraction` (gas), the initial area fraction.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gas_fraction: Option<f64>,
+    /// `[settle] damping_start`: "release" or "arrest".
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub damping_start: Option<String>,
+    /// `[settle] arrest_kinetic`, in m g d.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub arrest_kinetic: Option<f64>,
 }
 
-impl ProtocolKeys {
-    /// The `[deposit]` lines these keys add (after `protocol = …`).
-    fn deposit_lines(&self) -> String {
-        [
-            ("drop_height", self.drop_height),
-            ("entry_speed", self.entry_speed),
-            ("rate", self.rain_rate),
-            ("gas_fraction", self.gas_fraction),
-        ]
-        .iter()
-        .filter_map(|(k, v)| v.map(|v| format!("{k} = {v:?}\n")))
-        .collect()
-    }
-}
-
-/// The configuration text `text` (the paper's pile, from the default
-/// configuration) with the sweep's preparation: the floor and its roughness
-/// edited in place, `[deposit]` and `[settle]` appended when they differ from the
-/// defaults.
-pub fn apply(text: &str, protocol: &str, local_damping: f64, keys: &ProtocolKeys) -> String {
-    let mut text = text.to_string();
+/// The configuration text `text` (a TOML document: the paper's pile, from the
+/// default configuration) with the sweep's preparation: the floor and its
+/// roughness, `[deposit]` and `[settle]` set where they differ from what the text
+/// says (a key already at the value keeps its line and comment). `local_damping`
+/// 0 removes `[settle]` (the undamped run, recorded as before the table existed).
+/// Fails only on text that is not TOML.
+pub fn apply(
+    text: &str,
+    protocol: &str,
+    local_damping: f64,
+    keys: &ProtocolKeys,
+) -> Result<String, toml_edit::TomlError> {
+    let mut doc: DocumentMut = text.parse()?;
     if let Some(floor) = &keys.floor {
-        text = text.replacen(
-            "floor = \"flat\" ",
-            &format!("floor = {} ", toml_string(floor)),
-            1,
-        );
+        set(&mut doc, "domain", "floor", Value::from(floor.as_str()));
     }
     if let Some(r) = keys.roughness {
-        text = text.replacen("# roughness = 1.0 ", &format!("roughness = {r:?} "), 1);
+        set(&mut doc, "floor", "roughness", Value::from(r));
     }
-    let deposit = keys.deposit_lines();
-    if protocol != "lattice" || !deposit.is_empty() {
-        text += &format!(
-            "\n[deposit]\nprotocol = {}\n{deposit}",
-            toml_string(protocol)
+    let deposit = [
+        ("drop_height", keys.drop_height),
+        ("entry_speed", keys.entry_speed),
+        ("rate", keys.rain_rate),
+        ("gas_fraction", keys.gas_fraction),
+    ];
+    let listed = doc
+        .get("deposit")
+        .and_then(|d| d.get("protocol"))
+        .and_then(|p| p.as_str())
+        .unwrap_or("lattice");
+    if protocol != listed || deposit.iter().any(|(_, v)| v.is_some()) {
+        set(&mut doc, "deposit", "protocol", Value::from(protocol));
+        for (k, v) in deposit {
+            if let Some(v) = v {
+                set(&mut doc, "deposit", k, Value::from(v));
+            }
+        }
+    }
+    if local_damping == 0.0 {
+        doc.remove("settle");
+    } else {
+        set(
+            &mut doc,
+            "settle",
+            "local_damping",
+            Value::from(local_damping),
         );
+        match keys.damping_start.as_deref() {
+            Some("release") => {
+                if let Some(t) = doc.get_mut("settle").and_then(Item::as_table_like_mut) {
+                    t.remove("damping_start");
+                    t.remove("arrest_kinetic");
+                }
+            }
+            Some(start) => set(&mut doc, "settle", "damping_start", Value::from(start)),
+            None => {}
+        }
+        if let Some(k) = keys.arrest_kinetic {
+            set(&mut doc, "settle", "arrest_kinetic", Value::from(k));
+        }
     }
-    if local_damping != 0.0 {
-        text += &format!("\n[settle]\nlocal_damping = {local_damping}\n");
-    }
-    text
+    Ok(doc.to_string())
 }
 
-/// `s` as a TOML basic string (quotes and backslashes escaped).
-fn toml_string(s: &str) -> String {
-    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
+/// Sets `[table] key = v` in `doc`, creating the table after the others if it is
+/// absent; a key already equal to `v` is left as written, a changed one keeps
+/// its trailing comment.
+pub(crate) fn set(doc: &mut DocumentMut, table: &str, key: &str, v: Value) {
+    let t = doc
+        .entry(table)
+        .or_insert_with(|| {
+            let mut t = Table::new();
+            t.set_implicit(false);
+            Item::Table(t)
+        })
+        .as_table_like_mut();
+    let Some(t) = t else { return };
+    if let Some(Item::Value(old)) = t.get_mut(key) {
+        if same(old, &v) {
+            return;
+        }
+        let decor = old.decor().clone();
+        *old = v;
+        *old.decor_mut() = decor;
+        return;
+    }
+    t.insert(key, Item::Value(v));
+}
+
+/// Whether two TOML values are equal as values (not as text).
+fn same(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Float(x), Value::Float(y)) => x.value() == y.value(),
+        (Value::Integer(x), Value::Integer(y)) => x.value() == y.value(),
+        (Value::Integer(x), Value::Float(y)) => (*x.value() as f64) == *y.value(),
+        (Value::String(x), Value::String(y)) => x.value() == y.value(),
+        _ => false,
+    }
 }
 
 /// One sentence for the report: how the piles were made.
-pub fn describe(protocol: &str, local_damping: f64, keys: &ProtocolKeys) -> String {
+pub fn describe(protocol: &str, settle: &SettleSpec, keys: &ProtocolKeys) -> String {
+    let local_damping = settle.local_damping;
     let mut s = match protocol {
         "rain" => format!(
             "rained in one by one at random x ({} grains/s per metre of width, {} d above the local top of the pile, entering at {} m/s)",
@@ -105,7 +168,11 @@ pub fn describe(protocol: &str, local_damping: f64, keys: &ProtocolKeys) -> Stri
         "none" => ", with no floor".to_string(),
         _ => ", onto a flat floor".to_string(),
     };
-    if local_damping != 0.0 {
+    if let (true, Some(k)) = (local_damping != 0.0, settle.arrest()) {
+        s += &format!(
+            ", settled under gravity without damping until the pile arrested (the mean kinetic energy per grain, having risen above {k:e} m g d, fell back below it), then with Cundall local damping γ = {local_damping} until static, and then under the undamped laws until static again (every statistic is of that final undamped state)"
+        );
+    } else if local_damping != 0.0 {
         s += &format!(
             ", settled first with Cundall local damping γ = {local_damping} until static and then under the undamped laws until static again (every statistic is of that final undamped state)"
         );
@@ -126,7 +193,11 @@ mod tests {
 
     #[test]
     fn defaults_leave_the_configuration_unchanged() {
-        let t = apply(DEFAULT_TOML, "lattice", 0.0, &ProtocolKeys::default());
+        let settle = crate::config::RunSpec::from_str(DEFAULT_TOML, std::path::Path::new("d"))
+            .unwrap()
+            .settle
+            .local_damping;
+        let t = apply(DEFAULT_TOML, "lattice", settle, &ProtocolKeys::default()).unwrap();
         assert_eq!(t, DEFAULT_TOML);
     }
 
@@ -139,7 +210,7 @@ mod tests {
             drop_height: Some(2.0),
             ..Default::default()
         };
-        let t = apply(DEFAULT_TOML, "rain", 0.2, &keys);
+        let t = apply(DEFAULT_TOML, "rain", 0.2, &keys).unwrap();
         let v: toml::Value = toml::from_str(&t).expect("valid TOML");
         assert_eq!(v["domain"]["floor"].as_str(), Some("rough"));
         assert_eq!(v["floor"]["roughness"].as_float(), Some(1.5));
@@ -148,7 +219,14 @@ mod tests {
         assert_eq!(v["deposit"]["drop_height"].as_float(), Some(2.0));
         assert!(v["deposit"].get("gas_fraction").is_none());
         assert_eq!(v["settle"]["local_damping"].as_float(), Some(0.2));
-        let d = describe("rain", 0.2, &keys);
+        let d = describe(
+            "rain",
+            &crate::config::SettleSpec {
+                local_damping: 0.2,
+                ..Default::default()
+            },
+            &keys,
+        );
         assert!(d.contains("16000 grains/s") && d.contains("rough floor") && d.contains("γ = 0.2"));
     }
 }

@@ -45,6 +45,15 @@ fn curve_mean(a: &Value, fit: &str) -> Option<f64> {
     (be > 0.0).then(|| (al + 1.0) / be)
 }
 
+/// Mode of the curve k f^α e^{−βf}: max(α, 0)/β (at f = 0 when α ≤ 0).
+fn curve_mode(a: &Value, fit: &str) -> Option<f64> {
+    let (al, be) = (
+        at(a, &format!("{fit}/alpha"))?,
+        at(a, &format!("{fit}/beta"))?,
+    );
+    (be > 0.0).then(|| al.max(0.0) / be)
+}
+
 /// z counting pairs whose surface gap is below `gap` diameters, from
 /// `coordination.by_gap.levels` (entries `{gap_below_d, mean, mean_without_rattlers, …}`).
 fn z_by_gap(a: &Value, gap: f64, field: &str) -> Option<f64> {
@@ -125,6 +134,22 @@ pub fn numbers() -> Vec<Number> {
             get: |a| curve_mean(a, "/pf_weighted/fit_least_squares"),
         },
         ptr!("pw_peak_f", "/pw/peak_f"),
+        Number {
+            key: "pf_ls_mode",
+            get: |a| curve_mode(a, "/pf/fit_least_squares"),
+        },
+        Number {
+            key: "pf_mle_mode",
+            get: |a| curve_mode(a, "/pf/fit_mle"),
+        },
+        Number {
+            key: "pf_weighted_mle_mode",
+            get: |a| curve_mode(a, "/pf_weighted/fit_mle"),
+        },
+        Number {
+            key: "pw_ls_mode",
+            get: |a| curve_mode(a, "/pw/fit_least_squares"),
+        },
         ptr!("pw_k", "/pw/fit_least_squares/k"),
         ptr!("pw_alpha", "/pw/fit_least_squares/alpha"),
         ptr!("pw_beta", "/pw/fit_least_squares/beta"),
@@ -309,6 +334,16 @@ pub fn quantities() -> Vec<Quantity> {
         ),
         r("force-weighted, fullest bin", "pf_weighted_peak_bin_f"),
         r("per-grain force w, fullest bin", "pw_peak_f"),
+        r(
+            "number density, mode max(α,0)/β of the LS curve",
+            "pf_ls_mode",
+        ),
+        r("number density, mode of the Gamma MLE curve", "pf_mle_mode"),
+        r(
+            "force-weighted, mode of the size-biased MLE curve",
+            "pf_weighted_mle_mode",
+        ),
+        r("per-grain force w, mode of the LS curve", "pw_ls_mode"),
     ];
     vec![
         Quantity {
@@ -442,9 +477,90 @@ pub fn quantities() -> Vec<Quantity> {
     ]
 }
 
+/// One consistent reading of every paper number: the same definition of the force
+/// distribution for all of its numbers (the peak is the mode of the family's own
+/// fitted curve, so k, α, β and the peak all come from one fit), and one fixed reading
+/// of the numbers outside P(f) (φ in the bulk window, z at contact with rattlers,
+/// θ(0) and θ(8) from one free-intercept line of the branch vector).
+pub struct Family {
+    /// The family's name, as the report's headline shows it.
+    pub name: &'static str,
+    /// (quantity name, number key): the reading of each paper quantity.
+    pub keys: Vec<(&'static str, &'static str)>,
+}
+
+/// The reading families of the headline, in the order shown.
+pub fn families() -> Vec<Family> {
+    let common = [
+        ("packing (area) fraction φ", "packing_fraction"),
+        ("coordination z, mean", "coordination_mean"),
+        ("coordination z, histogram peak", "coordination_peak"),
+        ("θ(f) at f = 0 (deg)", "theta_branch_free_0_deg"),
+        ("θ(f) at f = 8 (deg)", "theta_branch_free_8_deg"),
+    ];
+    let fam = |name, peak, k, alpha, beta| {
+        let mut keys = common.to_vec();
+        keys.extend([
+            ("P(f) peak position", peak),
+            ("k of P = k f^α e^−βf", k),
+            ("α", alpha),
+            ("β", beta),
+        ]);
+        Family { name, keys }
+    };
+    vec![
+        fam(ND_LS, "pf_ls_mode", "k", "alpha", "beta"),
+        fam(ND_MLE, "pf_mle_mode", "k_mle", "alpha_mle", "beta_mle"),
+        fam(
+            FW_LS,
+            "pf_weighted_peak_f",
+            "pf_weighted_k",
+            "pf_weighted_alpha",
+            "pf_weighted_beta",
+        ),
+        fam(
+            FW_MLE,
+            "pf_weighted_mle_mode",
+            "pf_weighted_k_mle",
+            "pf_weighted_alpha_mle",
+            "pf_weighted_beta_mle",
+        ),
+        fam(PW_LS, "pw_ls_mode", "pw_k", "pw_alpha", "pw_beta"),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every family reads every printed quantity exactly once, through one of that
+    /// quantity's readings (so the table shows it).
+    #[test]
+    fn families_read_every_printed_quantity_once() {
+        let qs = quantities();
+        for f in families() {
+            let printed: Vec<&Quantity> = qs.iter().filter(|q| !q.derived).collect();
+            assert_eq!(f.keys.len(), printed.len(), "{}", f.name);
+            for q in printed {
+                let mine: Vec<_> = f.keys.iter().filter(|(n, _)| *n == q.name).collect();
+                assert_eq!(
+                    mine.len(),
+                    1,
+                    "{} reads {} {} times",
+                    f.name,
+                    q.name,
+                    mine.len()
+                );
+                assert!(
+                    q.readings.iter().any(|r| r.key == mine[0].1),
+                    "{}: {} is not a reading of {}",
+                    f.name,
+                    mine[0].1,
+                    q.name
+                );
+            }
+        }
+    }
 
     #[test]
     fn every_reading_names_a_number() {

@@ -16,8 +16,11 @@ use std::fmt::Write as _;
 const STYLE: &str = r#"<style>
 body{font-family:system-ui,sans-serif;max-width:1400px;margin:auto;padding:1em;color:#222}
 h1{font-size:1.5em}h2{border-bottom:1px solid #ccc;margin-top:1.6em}
-.row{display:grid;grid-template-columns:repeat(auto-fill,minmax(320px,1fr));gap:12px;align-items:start}
-figure{margin:0}figure img{width:100%;border:1px solid #ddd}
+.row{display:grid;grid-template-columns:repeat(auto-fill,minmax(min(100%,400px),1fr));gap:16px;align-items:start}
+.row.maps{grid-template-columns:repeat(auto-fill,minmax(min(100%,560px),1fr))}
+figure{margin:0;min-width:0}figure img{display:block;width:100%;box-sizing:border-box;border:1px solid #ddd}
+figure svg{display:block;width:100%;height:auto}
+#headline ul{margin:.3em 0;padding-left:1.4em}#headline p{margin:.3em 0}
 figcaption{font-size:.9em;color:#555}
 table{border-collapse:collapse;font-size:.9em}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}
 th{background:#f3f3f3}td:first-child,td.l{text-align:left}.bad{color:#b00}.ok{color:#070}.note{font-size:.9em;color:#444}
@@ -70,22 +73,28 @@ pub fn write(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError> {
 fn head(h: &mut String, args: &PaperArgs, entries: &[RunEntry], rows: &[Row]) {
     let _ = write!(
         h,
-        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>forcechain: Sun &amp; Wang (2008) reproduced</title>{STYLE}</head><body>\n<div id=\"img-warning\" hidden></div>\n"
+        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>forcechain: Sun &amp; Wang (2008) compared</title>{STYLE}</head><body>\n<div id=\"img-warning\" hidden></div>\n"
     );
-    h.push_str(&comparison::headline(rows));
     let _ = write!(
         h,
-        "<h1>Force distribution in static granular matter in two dimensions — reproduced by forcechain {}</h1>\
+        "<h1>Force distribution in static granular matter in two dimensions — compared with forcechain {}</h1>{}\
 <p>{} grains per pile (the paper: 12000), tangential law <b>{}</b>, μ ∈ {{{}}}, {} seed(s) per μ (numbers are \
 means over seeds ± sample sd). Each pile is the paper's sand (d = 2.5 mm, ρ = 2650 kg/m³, E = 100 MPa, ν = 0.3) \
 between periodic side boundaries, <b>{}</b> (protocol <code>{}</code>; docs/protocols.md compares the protocols), \
 then analysed. Forces are f = |F|/⟨|F|⟩ over grain–grain contacts (resultant).</p>",
         env!("CARGO_PKG_VERSION"),
+        comparison::headline(rows),
         args.grains,
         args.tangential,
         mus(entries).iter().map(|m| m.to_string()).collect::<Vec<_>>().join(", "),
         args.seeds,
-        super::preparation::describe(&args.protocol, args.local_damping, &args.keys),
+        super::preparation::describe(
+            &args.protocol,
+            &super::spec_with(args, args.friction[0], 1)
+                .map(|s| s.settle)
+                .unwrap_or_default(),
+            &args.keys
+        ),
         args.protocol
     );
 }
@@ -93,7 +102,7 @@ then analysed. Forces are f = |F|/⟨|F|⟩ over grain–grain contacts (resulta
 /// Fig. 4: force network and stress map of the first pile of the lowest and highest μ.
 fn fig4(h: &mut String, args: &PaperArgs, entries: &[RunEntry]) {
     let ms = mus(entries);
-    h.push_str("<h2>Force chains and stress (Fig. 4)</h2><div class=\"row\">");
+    h.push_str("<h2>Force chains and stress (Fig. 4)</h2><div class=\"row maps\">");
     let ends: Vec<f64> = if ms.len() > 1 {
         vec![ms[0], ms[ms.len() - 1]]
     } else {
@@ -112,7 +121,8 @@ fn fig4(h: &mut String, args: &PaperArgs, entries: &[RunEntry]) {
         let _ = write!(
             h,
             "<figure>{}<figcaption>μ = {mu}: pressure (σxx+σyy)/2, N/m, coarse-grained (Gaussian, width 2 d; Goldhirsch 2010); the max/min ratio of eq. 8 on 10 d cells is {} (paper: ≈ 13×) (Fig. 4c,d)</figcaption></figure>",
-            img(&an.join("stress_cg_pressure.png"), &format!("stress map, mu = {mu}")),
+            img(&an.join("stress_cg_pressure.png"), &format!("stress map, mu = {mu}"))
+                .replacen("<img ", &format!("<img data-font-px=\"{}\" ", forcechain_analysis::figures::plots::MAP_TEXT_PX), 1),
             e.analysis["stress"]["range_ratio"].as_f64().map(|r| format!("{r:.1}×")).unwrap_or("n/a".into())
         );
     }
@@ -226,7 +236,7 @@ fn distributions(h: &mut String, entries: &[RunEntry]) {
         ),
     ];
     for p in plots {
-        h.push_str(&p);
+        h.push_str(&figure(&p));
     }
     h.push_str("</div>");
 }
@@ -358,7 +368,7 @@ fn trends(h: &mut String, ens: &[Ensemble]) {
         ),
     ];
     for p in plots {
-        h.push_str(&p);
+        h.push_str(&figure(&p));
     }
     h.push_str("</div>");
 }
@@ -442,6 +452,11 @@ fn runs(h: &mut String, entries: &[RunEntry]) {
             serde_json::to_string_pretty(&e.run["config"]).unwrap_or_default().replace('<', "&lt;")
         );
     }
+}
+
+/// A plot as a grid cell of the report: the `<svg>` inside its own `<figure>`.
+fn figure(svg: &str) -> String {
+    format!("<figure class=\"plot\">{svg}</figure>")
 }
 
 fn img(path: &std::path::Path, alt: &str) -> String {

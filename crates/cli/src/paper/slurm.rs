@@ -99,12 +99,16 @@ fn key_words(k: &super::preparation::ProtocolKeys) -> Vec<String> {
     if let Some(f) = &k.floor {
         w.extend(["--floor".to_string(), f.clone()]);
     }
+    if let Some(s) = &k.damping_start {
+        w.extend(["--damping-start".to_string(), s.clone()]);
+    }
     for (flag, v) in [
         ("--roughness", k.roughness),
         ("--drop-height", k.drop_height),
         ("--entry-speed", k.entry_speed),
         ("--rain-rate", k.rain_rate),
         ("--gas-fraction", k.gas_fraction),
+        ("--arrest-kinetic", k.arrest_kinetic),
     ] {
         if let Some(v) = v {
             w.extend([flag.to_string(), v.to_string()]);

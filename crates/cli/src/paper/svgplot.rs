@@ -176,7 +176,7 @@ impl Plot<'_> {
             mt + ph / 2.0,
             esc(self.ylabel)
         );
-        for (k, se) in self.series.iter().enumerate() {
+        for se in &self.series {
             let ok: Vec<(usize, (f64, f64))> = se
                 .points
                 .iter()
@@ -222,18 +222,36 @@ impl Plot<'_> {
                     }
                 }
             }
-            let ly = mt + 12.0 + 14.0 * k as f64;
-            let lx = ml + pw - 120.0;
+        }
+        // the legend: top right inside the frame, on a white box sized for its longest
+        // label (about 0.62 em per character of the 11-px font)
+        let chars = self
+            .series
+            .iter()
+            .map(|se| se.label.chars().count())
+            .max()
+            .unwrap_or(0);
+        let lw = (26.0 + 6.8 * chars as f64).min(pw - 8.0);
+        let (lx, ly0) = (ml + pw - lw - 4.0, mt + 4.0);
+        let _ = write!(
+            s,
+            r##"<g class="legend"><rect x="{lx:.1}" y="{ly0:.1}" width="{lw:.1}" height="{:.1}" fill="#fff" fill-opacity="0.85" stroke="#ccc"/>"##,
+            6.0 + 14.0 * self.series.len() as f64
+        );
+        for (k, se) in self.series.iter().enumerate() {
+            let ly = ly0 + 10.0 + 14.0 * k as f64;
             let _ = write!(
                 s,
-                r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{}" stroke-width="2"/><text x="{}" y="{}">{}</text>"#,
-                lx + 16.0,
-                se.color,
+                r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
+                lx + 4.0,
                 lx + 20.0,
+                se.color,
+                lx + 24.0,
                 ly + 4.0,
                 esc(&se.label)
             );
         }
+        s.push_str("</g>");
         s.push_str("</svg>");
         s
     }
