@@ -12,7 +12,8 @@
 //! Only the stepping is timed (no I/O).
 
 use crate::checkpoint::{self, Payload};
-use crate::config::{RunSpec, DEFAULT_TOML};
+use crate::config::edit::Edit;
+use crate::config::RunSpec;
 use crate::error::CliError;
 use crate::run::{build, run, RunOptions};
 use forcechain_core::{
@@ -167,20 +168,17 @@ pub struct LammpsSide {
 pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, CliError> {
     let n = args.grains.min(BASE_GRAINS);
     let width = (0.25 * n as f64 / BASE_GRAINS as f64).max(10.0 * 2.5e-3);
-    let text = DEFAULT_TOML
-        .replace("count = 12000 ", &format!("count = {n} "))
-        .replace("seed = 1 ", &format!("seed = {} ", args.seed))
-        .replace("friction = 0.5 ", &format!("friction = {} ", args.friction))
-        .replace(
-            "tangential = \"mindlin-deresiewicz\"",
-            &format!("tangential = \"{}\"", args.law),
-        )
-        .replace("width = 0.25 ", &format!("width = {width} "))
-        .replace(
-            "max_time = 60.0 ",
-            &format!("max_time = {} ", args.settle_time),
-        )
-        .replace("stop = \"static\" ", "stop = \"max_time\" ");
+    // the undamped laws to a fixed time: no settling aid, no stop rule
+    let text = Edit::default_config()
+        .set("grains", "count", n as i64)
+        .set("grains", "seed", args.seed as i64)
+        .set("material", "friction", args.friction)
+        .set("contact", "tangential", args.law.as_str())
+        .set("domain", "width", width)
+        .set("time", "max_time", args.settle_time)
+        .set("time", "stop", "max_time")
+        .remove_table("settle")
+        .text();
     RunSpec::from_str(&text, Path::new("<bench pile>"))
 }
 

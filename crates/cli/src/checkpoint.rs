@@ -318,4 +318,62 @@ mod tests {
         assert_eq!(back.runner, new.runner);
         assert_eq!(back.world, world);
     }
+
+    /// A version-4 file (phases and rain, before the arrest) reads back with its
+    /// phases and tracker, `risen` and every `arrest_reached` false.
+    #[test]
+    fn version_4_checkpoints_are_read_with_their_phases() {
+        let dir = tempfile::tempdir().unwrap();
+        let world = WorldState::<MdHistory> {
+            particles: Particles::from_grains(&[], 2650.0),
+            pairs: Default::default(),
+            walls: Default::default(),
+            ref_x: vec![],
+            ref_y: vec![],
+            step: 900,
+        };
+        let old = PayloadV4 {
+            law: "mindlin-deresiewicz".into(),
+            world: world.clone(),
+            runner: RunnerStateV4 {
+                phase: 1,
+                tracker: StaticTracker { since: Some(0.5) },
+                phase_start_step: 600,
+                phase_start_wall_s: 2.0,
+                closed: vec![PhaseRecordV4 {
+                    name: "damped".into(),
+                    local_damping: 0.2,
+                    steps: 600,
+                    sim_time_s: 0.1,
+                    wall_time_s: 2.0,
+                    static_reached: true,
+                }],
+                rain: None,
+            },
+            wall_time_s: 3.0,
+            trace_bytes: (0, 0),
+            finished: false,
+            stop_reason: None,
+        };
+        let body = postcard::to_stdvec(&old).unwrap();
+        let mut bytes = MAGIC.to_vec();
+        bytes.extend_from_slice(&VERSION_4.to_le_bytes());
+        bytes.extend_from_slice(&9u32.to_le_bytes());
+        bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
+        bytes.extend_from_slice(&body);
+        std::fs::write(path(dir.path()), bytes).unwrap();
+        let p: Payload<MdHistory> = read(dir.path(), 9).unwrap();
+        assert_eq!(p.world, world);
+        let r = &p.runner;
+        assert_eq!((r.phase, r.phase_start_step, r.risen), (1, 600, false));
+        assert_eq!(r.tracker.since, Some(0.5));
+        assert_eq!(r.closed.len(), 1);
+        let c = &r.closed[0];
+        assert_eq!(
+            (c.name.as_str(), c.steps, c.static_reached),
+            ("damped", 600, true)
+        );
+        assert!(!c.arrest_reached);
+    }
 }

@@ -113,13 +113,13 @@ enum Command {
         /// Deposition protocol: lattice, rain or gas (`[deposit] protocol`, its keys at their defaults).
         #[arg(long, default_value = "lattice")]
         protocol: String,
-        /// Cundall local damping γ of a settling phase (`[settle] local_damping`; 0 = none: the undamped run).
-        #[arg(long, default_value_t = 0.0)]
+        /// Cundall local damping γ of the settling (`[settle] local_damping`, as in `config default`); 0: the undamped run.
+        #[arg(long, default_value_t = forcechain::config::protocol::DEFAULT_LOCAL_DAMPING)]
         local_damping: f64,
-        /// When the damped phase starts: release or arrest (`[settle] damping_start`).
+        /// When the damped phase starts: arrest (the default configuration's) or release (`[settle] damping_start`).
         #[arg(long)]
         damping_start: Option<String>,
-        /// With arrest: the mean kinetic energy per grain, in m g d, that marks the arrest (`[settle] arrest_kinetic`).
+        /// With arrest: the mean kinetic energy per grain, in m g d, that marks the arrest (`[settle] arrest_kinetic`; default: the default configuration's).
         #[arg(long)]
         arrest_kinetic: Option<f64>,
         /// Floor: flat, rough (a row of fixed grains) or none (`[domain] floor`; default flat).

@@ -235,8 +235,22 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
     let page = out.join("report/index.html");
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(
-        html.contains("<p id=\"headline\"><b>"),
-        "the report opens with its count"
+        html.contains("<div id=\"headline\"><p><b>The paper's 16 numbers compared</b>"),
+        "the report opens with its counts"
+    );
+    assert_eq!(
+        html.matches("<li class=\"family\">").count(),
+        5,
+        "one line per reading family"
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let head = &s["headline"];
+    assert_eq!(head["families"].as_array().map(Vec::len), Some(5), "{head}");
+    assert!(head["best_family"].is_string(), "{head}");
+    assert!(
+        head["any_reading"]["readings_tried"].as_u64() > Some(16),
+        "{head}"
     );
     let table = &html[html
         .find("<table id=\"comparison\">")
@@ -271,4 +285,50 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
     )
     .unwrap();
     assert_eq!(images_loaded(&broken, &profile), format!("{}/{n}", n - 1));
+
+    // 5. As a reader sees it at 1280 and 1920 px: no two figures overlap, none is wider
+    // than the page, legends inside their plots, every image loaded, map text legible.
+    let (ok, said) = layout(&page);
+    assert!(ok, "the report's layout check failed:\n{said}");
+    // and the check fails on a page whose plots are wider than their cells
+    let wide = tmp.path().join("wide.html");
+    std::fs::write(
+        &wide,
+        html.replace(
+            "figure svg{display:block;width:100%;height:auto}",
+            "figure svg{width:720px}",
+        )
+        .replace("figure{margin:0;min-width:0}", "figure{margin:0}"),
+    )
+    .unwrap();
+    let (ok, said) = layout(&wide);
+    assert!(!ok && said.contains("overlap"), "{said}");
+}
+
+/// Runs tests/browser/layout.mjs (Playwright on the system Chromium) on `page` at 1280
+/// and 1920 px: whether every check passed, and what it printed.
+fn layout(page: &Path) -> (bool, String) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser");
+    assert!(
+        dir.join("node_modules/playwright-core").exists(),
+        "playwright-core is not installed: run `npm ci --prefix {}` (README.md's set-up)",
+        dir.display()
+    );
+    let o = std::process::Command::new("node")
+        .arg(dir.join("layout.mjs"))
+        .arg(page)
+        .args(["1280", "1920"])
+        .env("CHROMIUM", chromium())
+        .output()
+        .expect("node (Debian: apt-get install nodejs)");
+    let said = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        o.status.code() == Some(0) || o.status.code() == Some(1),
+        "the layout check could not run: {said}"
+    );
+    (o.status.success(), said)
 }

@@ -164,8 +164,8 @@ max_time = 20.0
 }
 
 /// `paper --protocol gas --local-damping 0.2` passes both into each pile's
-/// configuration and records them in summary.json; a bad name exits 2 naming
-/// the flag.
+/// configuration (damped after the arrest, the default) and records them in
+/// summary.json; a bad name exits 2 naming the flag.
 #[test]
 fn paper_takes_the_protocol_and_records_it() {
     let dir = tempfile::tempdir().unwrap();
@@ -184,7 +184,9 @@ fn paper_takes_the_protocol_and_records_it() {
     let run = &s["runs"][0]["run"];
     assert_eq!(run["config"]["deposit"]["protocol"], "gas");
     assert_eq!(run["config"]["settle"]["local_damping"], 0.2);
-    assert_eq!(run["phases"].as_array().unwrap().len(), 2);
+    // paper's default: damped only after the arrest (undamped, damped, undamped)
+    assert_eq!(run["config"]["settle"]["damping_start"], "arrest");
+    assert_eq!(run["phases"].as_array().unwrap().len(), 3);
 
     let o = bin()
         .args(["paper", "--grains", "60", "--protocol", "snow", "-o"])
@@ -220,6 +222,8 @@ fn paper_protocol_keys_reach_each_pile_summary_and_report() {
                 "1.5",
                 "--local-damping",
                 "0.2",
+                "--damping-start",
+                "release",
             ])
             .args(extra)
             .arg("-o")
@@ -245,6 +249,11 @@ fn paper_protocol_keys_reach_each_pile_summary_and_report() {
     assert_eq!(set["floor"], "rough");
     assert_eq!(set["rain_rate"], 40000.0);
     assert_eq!(set["local_damping"], 0.2);
+    assert_eq!(set["damping_start"], "release");
+    assert!(
+        c["settle"].get("damping_start").is_none(),
+        "release is recorded as absent"
+    );
     let html = std::fs::read_to_string(out.join("report/index.html")).unwrap();
     assert!(
         html.contains("rained in one by one"),
@@ -262,4 +271,135 @@ fn paper_protocol_keys_reach_each_pile_summary_and_report() {
         .modified()
         .unwrap();
     assert_eq!(before, after, "the same sweep reuses its finished pile");
+}
+
+/// 200 grains on the jittered lattice (μ = 0.5, a 10 d box), damped with γ = 0.3
+/// only once the pile has arrested at 10⁻³ m g d.
+fn arrest_config() -> String {
+    r#"
+[grains]
+count = 200
+seed = 4
+
+[domain]
+width = 0.025
+
+[settle]
+local_damping = 0.3
+damping_start = "arrest"
+arrest_kinetic = 1e-3
+
+[time]
+max_time = 20.0
+
+[output]
+checkpoint_every = 0.02
+"#
+    .to_string()
+}
+
+/// Damping after the arrest: three phases in run.json (undamped to the arrest, damped
+/// to static, undamped to static) whose steps add up to the run's; the same bits on 1
+/// and 2 threads and after an interruption inside each phase; the configuration
+/// records both keys.
+#[test]
+fn arrest_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "arrest.toml", &arrest_config());
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    run_ok(&cfg, &a, &["--threads", "2"]);
+    run_ok(&cfg, &b, &["--threads", "1"]);
+    same_outputs(&a, &b);
+
+    let r = run_json(&a);
+    assert_eq!(r["stop_reason"], "static");
+    let phases = r["phases"].as_array().unwrap();
+    let names: Vec<&str> = phases.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["undamped", "damped", "undamped"]);
+    assert_eq!(phases[0]["arrest_reached"], true);
+    assert_eq!(phases[0]["static_reached"], false);
+    assert_eq!(phases[0]["local_damping"], 0.0);
+    assert_eq!(phases[1]["local_damping"], 0.3);
+    assert!(phases[1..].iter().all(|p| p["static_reached"] == true));
+    let steps: Vec<u64> = phases
+        .iter()
+        .map(|p| p["steps"].as_u64().unwrap())
+        .collect();
+    let total = r["steps"].as_u64().unwrap();
+    assert_eq!(steps.iter().sum::<u64>(), total);
+    assert!(steps.iter().all(|&s| s > 0), "{steps:?}");
+    let s = &r["config"]["settle"];
+    assert_eq!(s["damping_start"], "arrest");
+    assert_eq!(s["arrest_kinetic"], 1e-3);
+
+    // stopped inside each phase, resumed each time
+    let c = dir.path().join("c");
+    let first = steps[0] / 2 + 13;
+    let second = steps[0] + steps[1] / 2 - first;
+    let third = steps[0] + steps[1] + steps[2] / 2 - first - second;
+    run_ok(&cfg, &c, &["--stop-after-steps", &first.to_string()]);
+    for n in [second, third] {
+        run_ok(
+            &cfg,
+            &c,
+            &["--resume", "--stop-after-steps", &n.to_string()],
+        );
+    }
+    run_ok(&cfg, &c, &["--resume", "--threads", "2"]);
+    same_outputs(&a, &c);
+}
+
+/// Bad `[settle]` keys exit 2 naming the key; `local_damping = 0` with the arrest keys
+/// is the undamped run, recorded as one naming no `[settle]` at all.
+#[test]
+fn arrest_keys_are_checked_and_vanish_without_damping() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = "[grains]\ncount = 60\n[domain]\nwidth = 0.02\n[time]\nmax_time = 2.0\n";
+    for (settle, key) in [
+        (
+            "local_damping = 0.2\ndamping_start = \"late\"",
+            "settle.damping_start",
+        ),
+        (
+            "local_damping = 0.2\narrest_kinetic = 1e-3",
+            "settle.arrest_kinetic",
+        ),
+        (
+            "local_damping = 0.2\ndamping_start = \"release\"\narrest_kinetic = 1e-3",
+            "settle.arrest_kinetic",
+        ),
+        (
+            "local_damping = 0.2\ndamping_start = \"arrest\"\narrest_kinetic = 1e-8",
+            "settle.arrest_kinetic",
+        ),
+        (
+            "local_damping = 0.2\ndamping_start = \"arrest\"\narrest_kinetic = -1.0",
+            "settle.arrest_kinetic",
+        ),
+    ] {
+        let cfg = write_config(
+            dir.path(),
+            "bad.toml",
+            &format!("{base}[settle]\n{settle}\n"),
+        );
+        let o = run(&cfg, &dir.path().join("bad"), &[]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{settle}: {err}");
+        assert!(
+            err.contains(key) && err.contains("bad.toml"),
+            "{settle}: {err}"
+        );
+    }
+    let off = write_config(
+        dir.path(),
+        "off.toml",
+        &format!("{base}[settle]\nlocal_damping = 0\ndamping_start = \"arrest\"\narrest_kinetic = 1e-2\n"),
+    );
+    let none = write_config(dir.path(), "none.toml", base);
+    let (p, n) = (dir.path().join("off"), dir.path().join("none"));
+    run_ok(&off, &p, &[]);
+    run_ok(&none, &n, &[]);
+    assert_eq!(run_json(&p)["config"], run_json(&n)["config"]);
+    assert!(run_json(&p)["config"].get("settle").is_none());
+    common::same_outputs(&p, &n);
 }

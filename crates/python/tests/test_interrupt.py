@@ -39,6 +39,7 @@ def test_sigint_while_the_engine_runs_then_resume(tmp_path):
     """A real SIGINT from another thread while the engine holds no GIL and no callback is given."""
     cfg = tiny_config()
     cfg["time"]["stop"] = "max_time"
+    del cfg["settle"]  # a run to max_time has no damped phase (it would end at static)
     cfg["time"]["max_time"] = 2.0  # ~280 000 steps: seconds, well past the SIGINT 0.3 s in
     # A process started in the background by a non-interactive shell (`.ci/run &`) inherits
     # SIGINT ignored, and Python then installs no handler: give it Python's own, as an

@@ -2,6 +2,7 @@
 //! validated, fully resolved configuration (every default filled in), which is
 //! what `run.json` records and what a checkpoint is tied to.
 
+pub mod edit;
 pub mod protocol;
 pub mod raw;
 

@@ -53,6 +53,10 @@ impl DepositSpec {
 /// When the damped phase of `[settle]` starts.
 pub const DAMPING_STARTS: [&str; 2] = ["release", "arrest"];
 
+/// `[settle] local_damping` of the default configuration (and `paper`'s default):
+/// YADE's default γ.
+pub const DEFAULT_LOCAL_DAMPING: f64 = 0.2;
+
 /// `[settle] arrest_kinetic` when `damping_start = "arrest"` names none:
 /// E_k/(N m g d) at which the pile counts as arrested (see docs/protocols.md
 /// for the study that chose it).
@@ -173,7 +177,7 @@ pub(super) fn settle(
     if local_damping > 0.0 && stop != "static" {
         return Err(c.fail(
             "settle.local_damping",
-            format!("the damped phase ends when the static rule holds: needs time.stop = \"static\", got \"{stop}\""),
+            format!("the damped phase ends when the static rule holds: needs time.stop = \"static\", got \"{stop}\" (for a run to max_time set local_damping = 0 or remove [settle])"),
         ));
     }
     let start = raw
@@ -240,6 +244,18 @@ mod tests {
     /// `run.json`'s "config" written by the binary before these keys existed
     /// (commit 0cde287) for the configuration below.
     const BEFORE: &str = r#"{"grains":{"count":400,"diameter":0.0025,"seed":3,"jitter":0.1,"source":"lattice","file":null},"material":{"density":2650.0,"youngs_modulus":100000000.0,"poisson_ratio":0.3,"friction":0.5,"restitution":0.5},"contact":{"tangential":"mindlin-deresiewicz","tangential_damping":0.0,"linear_stiffness":null,"linear_reference_overlap":2.5e-06,"damping":"tsuji"},"domain":{"width":0.05,"periodic":true,"floor":"flat","gravity":9.8},"floor":{"rigid":false,"youngs_modulus":100000000.0,"poisson_ratio":0.3,"friction":0.5},"time":{"step_fraction":0.2,"max_time":0.3,"stop":"static","static_kinetic":1e-07,"static_unbalanced":0.001,"static_window":0.05,"static_max_imbalance":null,"check_every":100},"output":{"checkpoint_every":60.0,"trace":false}}"#;
+
+    /// The default configuration's `[settle]` is the constants' (which `paper`'s flags
+    /// and an absent `arrest_kinetic` use).
+    #[test]
+    fn the_default_configuration_damps_after_the_arrest() {
+        let spec = RunSpec::from_str(crate::config::DEFAULT_TOML, Path::new("d")).unwrap();
+        let s = &spec.settle;
+        assert_eq!(s.local_damping, super::DEFAULT_LOCAL_DAMPING);
+        assert_eq!(s.damping_start.as_deref(), Some("arrest"));
+        assert_eq!(s.arrest_kinetic, Some(super::ARREST_KINETIC));
+        assert_eq!(s.arrest(), Some(super::ARREST_KINETIC));
+    }
 
     const CONFIG: &str = "[grains]\ncount = 400\nseed = 3\n[material]\nfriction = 0.5\n\
                           [domain]\nwidth = 0.05\n[time]\nmax_time = 0.3\nstop = \"static\"\n";

@@ -99,7 +99,8 @@ pub struct AnyReading {
 pub struct Headline {
     /// One count per family, in [`families`]' order.
     pub families: Vec<FamilyCount>,
-    /// The family with the most agreeing numbers (the first of equals).
+    /// The family with the most agreeing numbers (the first of equals; the report marks
+    /// every family tied with it).
     pub best_family: Option<&'static str>,
     /// The count under any reading.
     pub any_reading: AnyReading,
@@ -189,11 +190,18 @@ pub fn headline(rows: &[Row]) -> String {
 |ours − paper| ≤ max(2 sd over seeds, tolerance)), each family reading every number its own way:</p><ul>",
         c.paper_numbers
     );
+    let top = c
+        .families
+        .iter()
+        .filter(|f| f.of > 0)
+        .map(|f| f.agree)
+        .max();
+    let tied = c.families.iter().filter(|f| Some(f.agree) == top).count() > 1;
     for f in &c.families {
-        let best = if Some(f.family) == c.best_family {
-            " <b>(best)</b>"
-        } else {
-            ""
+        let best = match (f.of > 0 && Some(f.agree) == top, tied) {
+            (true, false) => " <b>(best)</b>",
+            (true, true) => " <b>(best, tied)</b>",
+            _ => "",
         };
         let _ = write!(
             h,

@@ -16,7 +16,7 @@ pub mod slurm;
 pub mod svgplot;
 
 use crate::checkpoint;
-use crate::config::{RunSpec, DEFAULT_TOML};
+use crate::config::RunSpec;
 use crate::error::CliError;
 use crate::run::{run, ProgressHook, RunOptions, RunProgress};
 use forcechain_analysis::number::shortest;
@@ -91,18 +91,14 @@ pub fn spec(grains: usize, mu: f64, seed: u64, law: &str) -> Result<RunSpec, Cli
 /// The configuration text of [`spec`]: the default configuration with the five
 /// keys set as a structured edit of its TOML document (comments kept).
 fn spec_text(grains: usize, mu: f64, seed: u64, law: &str) -> String {
-    use toml_edit::Value;
     let width = 0.25 * (grains as f64 / 12000.0).sqrt();
-    let mut doc: toml_edit::DocumentMut = DEFAULT_TOML
-        .parse()
-        .expect("the default configuration is TOML");
-    let set = preparation::set;
-    set(&mut doc, "grains", "count", Value::from(grains as i64));
-    set(&mut doc, "grains", "seed", Value::from(seed as i64));
-    set(&mut doc, "material", "friction", Value::from(mu));
-    set(&mut doc, "contact", "tangential", Value::from(law));
-    set(&mut doc, "domain", "width", Value::from(width));
-    doc.to_string()
+    crate::config::edit::Edit::default_config()
+        .set("grains", "count", grains as i64)
+        .set("grains", "seed", seed as i64)
+        .set("material", "friction", mu)
+        .set("contact", "tangential", law)
+        .set("domain", "width", width)
+        .text()
 }
 
 /// [`spec`] with the sweep's preparation ([`preparation::apply`]): the floor,

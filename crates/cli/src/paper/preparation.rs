@@ -10,9 +10,9 @@
 //! its TOML document (`toml_edit`, which keeps every comment and the layout of
 //! the keys it leaves alone), never by replacing substrings.
 
+use crate::config::edit::Edit;
 use crate::config::SettleSpec;
 use serde::Serialize;
-use toml_edit::{DocumentMut, Item, Table, Value};
 
 /// The protocol keys of a sweep beyond `--protocol` and `--local-damping`.
 #[derive(Clone, Debug, Default, Serialize, PartialEq)]
@@ -46,21 +46,21 @@ pub struct ProtocolKeys {
 /// The configuration text `text` (a TOML document: the paper's pile, from the
 /// default configuration) with the sweep's preparation: the floor and its
 /// roughness, `[deposit]` and `[settle]` set where they differ from what the text
-/// says (a key already at the value keeps its line and comment). `local_damping`
-/// 0 removes `[settle]` (the undamped run, recorded as before the table existed).
-/// Fails only on text that is not TOML.
+/// says (a key already at the value keeps its line and comment; see
+/// [`Edit`]). `local_damping` 0 removes `[settle]` (the undamped run, recorded as
+/// before the table existed). Fails only on text that is not TOML.
 pub fn apply(
     text: &str,
     protocol: &str,
     local_damping: f64,
     keys: &ProtocolKeys,
 ) -> Result<String, toml_edit::TomlError> {
-    let mut doc: DocumentMut = text.parse()?;
+    let mut e = Edit::parse(text)?;
     if let Some(floor) = &keys.floor {
-        set(&mut doc, "domain", "floor", Value::from(floor.as_str()));
+        e.set("domain", "floor", floor.as_str());
     }
     if let Some(r) = keys.roughness {
-        set(&mut doc, "floor", "roughness", Value::from(r));
+        e.set("floor", "roughness", r);
     }
     let deposit = [
         ("drop_height", keys.drop_height),
@@ -68,79 +68,34 @@ pub fn apply(
         ("rate", keys.rain_rate),
         ("gas_fraction", keys.gas_fraction),
     ];
-    let listed = doc
-        .get("deposit")
-        .and_then(|d| d.get("protocol"))
-        .and_then(|p| p.as_str())
-        .unwrap_or("lattice");
+    let listed = e.get_str("deposit", "protocol").unwrap_or("lattice");
     if protocol != listed || deposit.iter().any(|(_, v)| v.is_some()) {
-        set(&mut doc, "deposit", "protocol", Value::from(protocol));
+        e.set("deposit", "protocol", protocol);
         for (k, v) in deposit {
             if let Some(v) = v {
-                set(&mut doc, "deposit", k, Value::from(v));
+                e.set("deposit", k, v);
             }
         }
     }
     if local_damping == 0.0 {
-        doc.remove("settle");
-    } else {
-        set(
-            &mut doc,
-            "settle",
-            "local_damping",
-            Value::from(local_damping),
-        );
-        match keys.damping_start.as_deref() {
-            Some("release") => {
-                if let Some(t) = doc.get_mut("settle").and_then(Item::as_table_like_mut) {
-                    t.remove("damping_start");
-                    t.remove("arrest_kinetic");
-                }
-            }
-            Some(start) => set(&mut doc, "settle", "damping_start", Value::from(start)),
-            None => {}
-        }
-        if let Some(k) = keys.arrest_kinetic {
-            set(&mut doc, "settle", "arrest_kinetic", Value::from(k));
-        }
+        e.remove_table("settle");
+        return Ok(e.text());
     }
-    Ok(doc.to_string())
-}
-
-/// Sets `[table] key = v` in `doc`, creating the table after the others if it is
-/// absent; a key already equal to `v` is left as written, a changed one keeps
-/// its trailing comment.
-pub(crate) fn set(doc: &mut DocumentMut, table: &str, key: &str, v: Value) {
-    let t = doc
-        .entry(table)
-        .or_insert_with(|| {
-            let mut t = Table::new();
-            t.set_implicit(false);
-            Item::Table(t)
-        })
-        .as_table_like_mut();
-    let Some(t) = t else { return };
-    if let Some(Item::Value(old)) = t.get_mut(key) {
-        if same(old, &v) {
-            return;
+    e.set("settle", "local_damping", local_damping);
+    match keys.damping_start.as_deref() {
+        Some("release") => {
+            e.remove("settle", "damping_start")
+                .remove("settle", "arrest_kinetic");
         }
-        let decor = old.decor().clone();
-        *old = v;
-        *old.decor_mut() = decor;
-        return;
+        Some(start) => {
+            e.set("settle", "damping_start", start);
+        }
+        None => {}
     }
-    t.insert(key, Item::Value(v));
-}
-
-/// Whether two TOML values are equal as values (not as text).
-fn same(a: &Value, b: &Value) -> bool {
-    match (a, b) {
-        (Value::Float(x), Value::Float(y)) => x.value() == y.value(),
-        (Value::Integer(x), Value::Integer(y)) => x.value() == y.value(),
-        (Value::Integer(x), Value::Float(y)) => (*x.value() as f64) == *y.value(),
-        (Value::String(x), Value::String(y)) => x.value() == y.value(),
-        _ => false,
+    if let Some(k) = keys.arrest_kinetic {
+        e.set("settle", "arrest_kinetic", k);
     }
+    Ok(e.text())
 }
 
 /// One sentence for the report: how the piles were made.

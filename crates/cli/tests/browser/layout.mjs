@@ -50,7 +50,16 @@ function check(minText) {
   if (document.documentElement.scrollWidth > W + 1) {
     fail.push(`the page scrolls sideways: ${document.documentElement.scrollWidth} px wide in a ${W} px window`);
   }
-  const boxes = figures.map((f) => [f, f.getBoundingClientRect()]);
+  // a figure's box: its own, grown to hold whatever it draws (a plot wider than its cell
+  // covers its neighbour even when the cells themselves do not intersect)
+  const drawn = (f) => [f, ...f.querySelectorAll("svg, img")].filter((e) => e === f || !nested(e));
+  const boxes = figures.map((f) => {
+    const rs = drawn(f).map((e) => e.getBoundingClientRect());
+    const b = { left: Math.min(...rs.map((r) => r.left)), right: Math.max(...rs.map((r) => r.right)),
+      top: Math.min(...rs.map((r) => r.top)), bottom: Math.max(...rs.map((r) => r.bottom)) };
+    b.width = b.right - b.left; b.height = b.bottom - b.top;
+    return [f, b];
+  });
   for (const [f, b] of boxes) {
     if (b.width === 0 || b.height === 0) fail.push(`${name(f)} has no size`);
     if (b.right > W + 1 || b.left < -1) {
