@@ -268,6 +268,41 @@ fn arrest_ends_the_first_phase_after_the_rise_only() {
     assert_eq!(r.state.closed.len(), 1);
     assert!(r.state.closed[0].static_reached && !r.state.closed[0].arrest_reached);
     assert_eq!(r.records(&w, 0.0).len(), 1, "the damped phases never ran");
+
+    // rain: arrest is looked for only once every grain has entered, and the rain was the
+    // rise, so the first check below the threshold after that is the arrest
+    let width = 8.0 * D;
+    let mut w = world(&[], Some(width), Floor::Flat(material(0.5)));
+    let rain = Rain {
+        count: 3,
+        diameter: D,
+        width,
+        drop_height: 1.0,
+        entry_speed: 0.0,
+        rate: 20.0 / D,
+        floor_top: 0.0,
+        seed: 2,
+    };
+    let mut r = Runner::new(Phase::settle_after_arrest(0.3, 1e-3), rule(), Some(rain));
+    r.enter(&mut w);
+    let mut checks = 0;
+    loop {
+        r.feed(&mut w);
+        if r.all_entered() {
+            break;
+        }
+        w.advance(100);
+        assert_eq!(r.check(&mut w, &ke(1e-9, true), 0.0), Verdict::Continue);
+        checks += 1;
+        assert!(checks < 10_000, "the rain never ended");
+    }
+    assert!(checks > 1, "the grains entered over several checks");
+    w.advance(1);
+    assert_eq!(
+        r.check(&mut w, &ke(9e-4, false), 0.0),
+        Verdict::NextPhase(1)
+    );
+    assert!(r.state.closed[0].arrest_reached);
 }
 
 /// A 240-grain lattice pile damped only after its arrest at 10⁻³ m g d: three phases
