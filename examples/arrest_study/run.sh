@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs and analyses every configuration of DIR not yet done, two at a time with one thread
-# each (the lattice piles first), recording wall and CPU seconds in NAME.time; an
-# interrupted pile resumes from its checkpoint. Usage: bash run.sh DIR [FORCECHAIN]
+# each (the lattice piles first; per protocol the undamped piles, then the thresholds
+# nearest the decision), recording wall and CPU seconds in NAME.time; an interrupted pile
+# (SIGTERM, or the script stopped and started again) resumes from its checkpoint.
+# Usage: bash run.sh DIR [FORCECHAIN]
 set -euo pipefail
 dir=$1; export fc=${2:-forcechain}
 cd "$dir"
@@ -14,4 +16,8 @@ one() {
   "$fc" analyze "$j" -o "$j/analysis" --no-figures -q
 }
 export -f one
-printf "%s\n" lattice-*.toml gas-*.toml | xargs -P 2 -I{} bash -c 'one {}'
+for p in lattice gas; do
+  for l in undamped arrest-1e-3 arrest-1e-4 arrest-1e-2 arrest-1e-5 arrest-1e-1; do
+    printf "%s\n" "$p-$l"-mu*.toml
+  done
+done | xargs -P 2 -I{} bash -c 'one {}'

@@ -79,6 +79,14 @@ pub enum CliError {
     /// that cannot be run.
     #[error("{0}")]
     Usage(String),
+    /// Another process is writing the same run directory.
+    #[error("{dir}: another forcechain process{} is writing this directory; wait for it to finish, or stop it (it checkpoints on SIGTERM)", .pid.map(|p| format!(" (PID {p})")).unwrap_or_default())]
+    Busy {
+        /// The run directory.
+        dir: PathBuf,
+        /// The holder's process id, as it wrote it in the lock file.
+        pid: Option<u32>,
+    },
 }
 
 impl CliError {

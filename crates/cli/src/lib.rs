@@ -8,6 +8,7 @@ pub mod checkpoint;
 pub mod config;
 pub mod error;
 pub mod lammps;
+pub mod lock;
 pub mod output;
 pub mod paper;
 pub mod run;

@@ -4,6 +4,7 @@
 use crate::checkpoint::{self, Payload};
 use crate::config::RunSpec;
 use crate::error::CliError;
+use crate::lock::DirLock;
 use crate::output::{csv, vtp};
 use forcechain_analysis::number::Shortest;
 use forcechain_core::contact::damping::{clamped_restitution_alpha, NormalDamping};
@@ -414,6 +415,8 @@ impl Trace {
 /// bookkeeping (bar, clocks, trace, checkpoints). `run_law` is its stage list:
 /// open, then per cycle feed → advance → check, then finish.
 struct Session<'a, L: TangentialLaw> {
+    /// This process's exclusive lock on the output directory, for the session's life.
+    _lock: DirLock,
     spec: &'a RunSpec,
     opts: &'a RunOptions,
     fingerprint: u32,
@@ -469,7 +472,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
     /// A fresh world, or the one of the checkpoint with `--resume`.
     fn open(law: L, spec: &'a RunSpec, opts: &'a RunOptions) -> Result<Self, CliError> {
         let dir = &opts.out;
-        std::fs::create_dir_all(dir).map_err(|e| CliError::write(dir, e))?;
+        let lock = DirLock::acquire(dir)?;
         let fingerprint = spec.fingerprint();
         let (domain, settings, particles0) = build(spec);
         let timing = timing(spec, &particles0);
@@ -507,6 +510,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         let max_steps = (spec.time.max_time / timing.dt).ceil() as u64;
         let bar = progress_bar(opts.quiet, max_steps, world.step);
         Ok(Session {
+            _lock: lock,
             spec,
             opts,
             fingerprint,
@@ -811,17 +815,30 @@ fn record<L: TangentialLaw>(s: &Session<'_, L>, wall: f64, stop_reason: &str) ->
     }
 }
 
+/// Writes `path` whole or not at all: into `path.tmp`, synced, then renamed over `path`
+/// (the temporary file is removed if any write fails), as the checkpoint is written.
 fn write_file(
     path: &Path,
     f: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
 ) -> Result<(), CliError> {
-    let file = File::create(path).map_err(|e| CliError::write(path, e))?;
-    let mut w = BufWriter::new(file);
-    f(&mut w)
-        .and_then(|_| w.flush())
-        .map_err(|e| CliError::write(path, e))
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
+    let written = (|| {
+        let mut w = BufWriter::new(File::create(&tmp)?);
+        f(&mut w)?;
+        let file = w.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(CliError::write(path, e));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| CliError::write(path, e))
 }
 
+/// The output files of a finished run, each written whole ([`write_file`]), run.json
+/// last: a run.json names a complete set of outputs.
 fn write_outputs<L: TangentialLaw>(
     dir: &Path,
     world: &World<L>,
