@@ -17,7 +17,7 @@ one() {
 }
 export -f one
 for p in lattice gas; do
-  for l in undamped arrest-1e-3 arrest-1e-4 arrest-1e-2 arrest-1e-5 arrest-1e-1; do
+  for l in undamped arrest-1e-5 arrest-1e-4 arrest-1e-3 arrest-1e-2 arrest-1e-1; do
     printf "%s\n" "$p-$l"-mu*.toml
   done
 done | xargs -P 2 -I{} bash -c 'one {}'

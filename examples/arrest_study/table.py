@@ -5,8 +5,8 @@ Usage: python3 table.py STUDY_DIR
 STUDY_DIR holds PROTOCOL-LABEL-muMU-sSEED/ (run.json, analysis/analysis.json) and their .time
 files. Prints, per protocol and μ, one row per label (undamped, arrest-1e-1 … arrest-1e-5):
 every statistic as mean ± sample sd over the seeds, the steps to static, their ratio to the
-undamped steps, and the statistics that lie more than 2 sd (of the undamped seeds, or of the
-label's own, whichever is larger) from the undamped mean. Then, per threshold, whether every
+undamped steps, and the statistics whose mean lies more than 2 sd of the undamped seeds
+from the undamped mean. Then, per threshold, whether every
 statistic of every (protocol, μ) stays within that band. Standard library only.
 """
 import glob
@@ -81,7 +81,7 @@ def main():
                     cells.append((f % m) + ("" if sd != sd else " ± " + (f % sd)))
                     if base and label != "undamped":
                         bm, bsd = ms([v[k] for v in base])
-                        band = 2 * max(x for x in (bsd, sd, 0.0) if x == x)
+                        band = 2 * (bsd if bsd == bsd else 0.0)
                         if abs(m - bm) > band:
                             off.append(name)
                 steps = st.mean(v["steps"] for v in vs)

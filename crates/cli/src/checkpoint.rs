@@ -262,6 +262,19 @@ mod tests {
     use super::*;
     use forcechain_core::{GrainInit, MdHistory, Particles};
 
+    /// Writes `payload` into `dir` as a checkpoint of format `version` (as an older
+    /// binary wrote it), with configuration fingerprint `fp`.
+    fn write_as(dir: &Path, version: u32, fp: u32, payload: &impl Serialize) {
+        let body = postcard::to_stdvec(payload).unwrap();
+        let mut bytes = MAGIC.to_vec();
+        bytes.extend_from_slice(&version.to_le_bytes());
+        bytes.extend_from_slice(&fp.to_le_bytes());
+        bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
+        bytes.extend_from_slice(&body);
+        std::fs::write(path(dir), bytes).unwrap();
+    }
+
     /// A version-3 file (as the binary before the protocol runner wrote it) reads
     /// back as a version-4 payload whose runner holds the old tracker, in the one
     /// phase; a version-4 file reads back whole.
@@ -295,14 +308,7 @@ mod tests {
             finished: false,
             stop_reason: None,
         };
-        let body = postcard::to_stdvec(&old).unwrap();
-        let mut bytes = MAGIC.to_vec();
-        bytes.extend_from_slice(&VERSION_3.to_le_bytes());
-        bytes.extend_from_slice(&7u32.to_le_bytes());
-        bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
-        bytes.extend_from_slice(&body);
-        std::fs::write(path(dir.path()), bytes).unwrap();
+        write_as(dir.path(), VERSION_3, 7, &old);
         let p: Payload<MdHistory> = read(dir.path(), 7).unwrap();
         assert_eq!(p.world, world);
         assert_eq!(p.runner.tracker, tracker);
@@ -355,14 +361,7 @@ mod tests {
             finished: false,
             stop_reason: None,
         };
-        let body = postcard::to_stdvec(&old).unwrap();
-        let mut bytes = MAGIC.to_vec();
-        bytes.extend_from_slice(&VERSION_4.to_le_bytes());
-        bytes.extend_from_slice(&9u32.to_le_bytes());
-        bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
-        bytes.extend_from_slice(&body);
-        std::fs::write(path(dir.path()), bytes).unwrap();
+        write_as(dir.path(), VERSION_4, 9, &old);
         let p: Payload<MdHistory> = read(dir.path(), 9).unwrap();
         assert_eq!(p.world, world);
         let r = &p.runner;

@@ -126,7 +126,8 @@ pub struct RunProgress {
     pub sim_time_s: f64,
     /// Mean kinetic energy per grain / (m g d).
     pub kinetic_per_grain_mgd: f64,
-    /// Threshold of `kinetic_per_grain_mgd`.
+    /// Threshold of `kinetic_per_grain_mgd` that ends the current phase: the static
+    /// rule's, or in a phase that ends at the pile's arrest, the arrest's.
     pub kinetic_threshold: f64,
     /// Unbalanced force ratio.
     pub unbalanced_force_ratio: f64,
@@ -706,7 +707,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 step: w.step,
                 sim_time_s: w.time(),
                 kinetic_per_grain_mgd: d.kinetic_per_grain_mgd,
-                kinetic_threshold: rule.kinetic,
+                kinetic_threshold: match self.runner.phase().end {
+                    PhaseEnd::Arrest { kinetic } => kinetic,
+                    PhaseEnd::Static => rule.kinetic,
+                },
                 unbalanced_force_ratio: d.unbalanced_force_ratio,
                 unbalanced_threshold: rule.unbalanced,
                 steps_per_s,

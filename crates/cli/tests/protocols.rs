@@ -6,7 +6,7 @@
 mod common;
 
 use common::{bin, run, run_json, run_ok, write_config};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// 120 grains raining into a 10 d box (rate 40 grains/s per d of width, from
 /// 1 d above the local top), then γ = 0.5 until static, then undamped.
@@ -54,17 +54,38 @@ fn same_outputs(a: &Path, b: &Path) {
     }
 }
 
-#[test]
-fn rain_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions() {
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "rain.toml", &rain_config(""));
-    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+/// Writes `text` as `name` and runs it on 2 and on 1 thread: the same outputs, static.
+/// Returns the configuration and the 2-thread run's directory.
+fn static_on_1_and_2_threads(dir: &Path, name: &str, text: &str) -> (PathBuf, PathBuf) {
+    let cfg = write_config(dir, name, text);
+    let (a, b) = (dir.join("a"), dir.join("b"));
     run_ok(&cfg, &a, &["--threads", "2"]);
     run_ok(&cfg, &b, &["--threads", "1"]);
     same_outputs(&a, &b);
+    assert_eq!(run_json(&a)["stop_reason"], "static");
+    (cfg, a)
+}
 
+/// Runs `cfg` into `out` stopped (checkpoint written, no outputs) after each of `steps` in
+/// turn, resuming each time, then resumed to the end on 2 threads.
+fn stop_and_resume(cfg: &Path, out: &Path, steps: &[u64]) {
+    for (k, n) in steps.iter().enumerate() {
+        let resume: &[&str] = if k == 0 { &[] } else { &["--resume"] };
+        let n = n.to_string();
+        run_ok(cfg, out, &[resume, &["--stop-after-steps", &n]].concat());
+        assert!(
+            !out.join("grains.csv").exists(),
+            "outputs written at a stop"
+        );
+    }
+    run_ok(cfg, out, &["--resume", "--threads", "2"]);
+}
+
+#[test]
+fn rain_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions() {
+    let dir = tempfile::tempdir().unwrap();
+    let (cfg, a) = static_on_1_and_2_threads(dir.path(), "rain.toml", &rain_config(""));
     let r = run_json(&a);
-    assert_eq!(r["stop_reason"], "static");
     assert_eq!(r["grains"], 120);
     let phases = r["phases"].as_array().unwrap();
     assert_eq!(phases.len(), 2);
@@ -91,16 +112,7 @@ fn rain_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions()
     let mid_rain = rain_end / 2 + 37;
     let mid_damped = (rain_end + damped) / 2 - mid_rain;
     let mid_undamped = damped + (total - damped) / 2 - mid_rain - mid_damped;
-    run_ok(&cfg, &c, &["--stop-after-steps", &mid_rain.to_string()]);
-    assert!(!c.join("grains.csv").exists());
-    for n in [mid_damped, mid_undamped] {
-        run_ok(
-            &cfg,
-            &c,
-            &["--resume", "--stop-after-steps", &n.to_string()],
-        );
-    }
-    run_ok(&cfg, &c, &["--resume", "--threads", "2"]);
+    stop_and_resume(&cfg, &c, &[mid_rain, mid_damped, mid_undamped]);
     same_outputs(&a, &c);
 
     // SIGKILL after a checkpoint (during the rain), then resume
@@ -305,14 +317,8 @@ checkpoint_every = 0.02
 #[test]
 fn arrest_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "arrest.toml", &arrest_config());
-    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
-    run_ok(&cfg, &a, &["--threads", "2"]);
-    run_ok(&cfg, &b, &["--threads", "1"]);
-    same_outputs(&a, &b);
-
+    let (cfg, a) = static_on_1_and_2_threads(dir.path(), "arrest.toml", &arrest_config());
     let r = run_json(&a);
-    assert_eq!(r["stop_reason"], "static");
     let phases = r["phases"].as_array().unwrap();
     let names: Vec<&str> = phases.iter().map(|p| p["name"].as_str().unwrap()).collect();
     assert_eq!(names, ["undamped", "damped", "undamped"]);
@@ -337,15 +343,7 @@ fn arrest_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions
     let first = steps[0] / 2 + 13;
     let second = steps[0] + steps[1] / 2 - first;
     let third = steps[0] + steps[1] + steps[2] / 2 - first - second;
-    run_ok(&cfg, &c, &["--stop-after-steps", &first.to_string()]);
-    for n in [second, third] {
-        run_ok(
-            &cfg,
-            &c,
-            &["--resume", "--stop-after-steps", &n.to_string()],
-        );
-    }
-    run_ok(&cfg, &c, &["--resume", "--threads", "2"]);
+    stop_and_resume(&cfg, &c, &[first, second, third]);
     same_outputs(&a, &c);
 }
 

@@ -206,6 +206,21 @@ fn damped_then_undamped_pile_reaches_static_in_both_phases_and_balances() {
     assert!(worst < 1e-3, "worst |ΣF + mg| = {worst:e} m g");
 }
 
+/// A rain of `count` grains over a flat floor, 20 grains per second per d of width, from 1 d
+/// above the local top, at rest.
+fn rain_of(count: usize, width: f64, seed: u64) -> Rain {
+    Rain {
+        count,
+        diameter: D,
+        width,
+        drop_height: 1.0,
+        entry_speed: 0.0,
+        rate: 20.0 / D,
+        floor_top: 0.0,
+        seed,
+    }
+}
+
 /// Diagnostics with only the kinetic energy set (and a balance that never passes
 /// the static rule unless `quiet`).
 fn ke(kinetic: f64, quiet: bool) -> Diagnostics {
@@ -273,16 +288,7 @@ fn arrest_ends_the_first_phase_after_the_rise_only() {
     // rise, so the first check below the threshold after that is the arrest
     let width = 8.0 * D;
     let mut w = world(&[], Some(width), Floor::Flat(material(0.5)));
-    let rain = Rain {
-        count: 3,
-        diameter: D,
-        width,
-        drop_height: 1.0,
-        entry_speed: 0.0,
-        rate: 20.0 / D,
-        floor_top: 0.0,
-        seed: 2,
-    };
+    let rain = rain_of(3, width, 2);
     let mut r = Runner::new(Phase::settle_after_arrest(0.3, 1e-3), rule(), Some(rain));
     r.enter(&mut w);
     let mut checks = 0;
@@ -502,16 +508,7 @@ proptest! {
 #[test]
 fn rain_from_a_saved_state_enters_the_same_grains() {
     let width = 8.0 * D;
-    let rain = Rain {
-        count: 30,
-        diameter: D,
-        width,
-        drop_height: 1.0,
-        entry_speed: 0.0,
-        rate: 20.0 / D,
-        floor_top: 0.0,
-        seed: 4,
-    };
+    let rain = rain_of(30, width, 4);
     let p = Particles::default();
     let mut s = RainState::default();
     let first = rain.enter(&mut s, &p, 0.05);

@@ -60,7 +60,7 @@ pub const DEFAULT_LOCAL_DAMPING: f64 = 0.2;
 /// `[settle] arrest_kinetic` when `damping_start = "arrest"` names none:
 /// E_k/(N m g d) at which the pile counts as arrested (see docs/protocols.md
 /// for the study that chose it).
-pub const ARREST_KINETIC: f64 = 1e-3;
+pub const ARREST_KINETIC: f64 = 1e-5;
 
 /// `[settle]`, resolved.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
