@@ -278,7 +278,8 @@ mod tests {
         let a = RunSpec::from_str(CONFIG, Path::new("t.toml")).unwrap();
         let b = RunSpec::from_str(&named, Path::new("t.toml")).unwrap();
         assert_eq!(a.fingerprint(), b.fingerprint());
-        // the paper's pile has the same fields (values aside)
+        // the paper's pile has the same fields (values aside), and the default
+        // configuration's [settle] (damping after the arrest)
         let paper =
             serde_json::to_value(crate::paper::spec(1500, 0.3, 2, "mindlin-deresiewicz").unwrap())
                 .unwrap();
@@ -294,7 +295,14 @@ mod tests {
                 })
                 .collect()
         };
-        assert_eq!(keys(&paper), keys(&before));
+        let mut expected = keys(&before);
+        expected.extend(
+            ["arrest_kinetic", "damping_start", "local_damping"].map(|k| format!("settle.{k}")),
+        );
+        expected.sort();
+        let mut got = keys(&paper);
+        got.sort();
+        assert_eq!(got, expected);
     }
 
     /// The protocol keys appear in the record when used.

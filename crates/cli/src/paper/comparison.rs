@@ -515,7 +515,7 @@ mod tests {
         let h = headline(&r);
         assert!(
             h.contains(
-                "<li class=\"family\">number density P(f), Gamma MLE: <b>1 of 4</b> agree</li>"
+                "<li class=\"family\">number density P(f), Gamma MLE: <b>1 of 4</b> agree <b>(best, tied)</b></li>"
             ),
             "{h}"
         );
