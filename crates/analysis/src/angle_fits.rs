@@ -13,7 +13,22 @@ use std::f64::consts::FRAC_PI_4;
 
 use serde::Serialize;
 
-use crate::forces::AngleBin;
+/// One bin of θ(f): the mean angle to gravity of the contacts in the bin.
+#[derive(Debug, Clone, Serialize)]
+pub struct AngleBin {
+    /// Lower edge.
+    pub f_lo: f64,
+    /// Upper edge.
+    pub f_hi: f64,
+    /// Centre.
+    pub f_center: f64,
+    /// Number of contacts.
+    pub count: usize,
+    /// ⟨θ⟩ (rad), `None` for an empty bin.
+    pub mean_theta_rad: Option<f64>,
+    /// ⟨θ⟩ (degrees), `None` for an empty bin.
+    pub mean_theta_deg: Option<f64>,
+}
 
 /// The f at which the fitted lines are read for the far end-point (the paper's plot ends at 8).
 pub const THETA_END_F: f64 = 8.0;

@@ -1,11 +1,12 @@
 //! Contact-force statistics: f = |F|/⟨|F|⟩, the distribution P(f) and its fits, the chain length
-//! L(f) and the angle to gravity θ(f) (Sun & Wang 2008 eqs. 9–10; physics.md §6).
+//! L(f) and the angle to gravity θ(f) (Sun & Wang 2008 eqs. 9–10; docs/model.md §6).
 
 use std::collections::BTreeMap;
 use std::f64::consts::FRAC_PI_4;
 
 use serde::Serialize;
 
+pub use crate::angle_fits::AngleBin;
 use crate::angle_fits::{angle_fits, AngleFits};
 use crate::fit::{gamma_mle, levenberg_marquardt, special::ln_gamma};
 use crate::frame::Frame;
@@ -289,23 +290,6 @@ pub struct LengthBin {
     pub count: usize,
     /// L = Σ |r_ij| (m).
     pub sum_length_m: f64,
-}
-
-/// One bin of θ(f): the mean angle to gravity of the contacts in the bin.
-#[derive(Debug, Clone, Serialize)]
-pub struct AngleBin {
-    /// Lower edge.
-    pub f_lo: f64,
-    /// Upper edge.
-    pub f_hi: f64,
-    /// Centre.
-    pub f_center: f64,
-    /// Number of contacts.
-    pub count: usize,
-    /// ⟨θ⟩ (rad), `None` for an empty bin.
-    pub mean_theta_rad: Option<f64>,
-    /// ⟨θ⟩ (degrees), `None` for an empty bin.
-    pub mean_theta_deg: Option<f64>,
 }
 
 /// A fitted curve with its parameters, standard errors and goodness of fit.

@@ -1,11 +1,12 @@
 //! Analysis of saved piles (see ARCHITECTURE.md): the force-chain statistics, stress maps and
-//! figures of Sun & Wang 2008 §4 (definitions: physics.md §6), computed from a run directory
+//! figures of Sun & Wang 2008 §4 (definitions: docs/model.md §6), computed from a run directory
 //! (grains.csv, contacts.csv, run.json), never from the live engine.
 //!
 //! Entry points: [`read_run_dir`] → [`analyze`] → [`write_outputs`], or [`analyze_dir`] for all three.
 //! All quantities are SI; 2D stresses are forces per length (N/m) and packing fractions are area
 //! fractions of the discs' cross-sections.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -340,26 +341,7 @@ fn frob(t: &Tensor2) -> f64 {
 /// carry non-finite numbers) are dropped with a note; an empty frame gives empty statistics.
 pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
     let mut notes = Vec::new();
-    let cleaned;
-    let frame = if frame.validate().is_ok() {
-        frame
-    } else {
-        let n = frame.grains.len();
-        let mut f = frame.clone();
-        f.contacts.retain(|c| {
-            c.i < n
-                && c.j.is_none_or(|j| j < n && j != c.i)
-                && [c.fn_, c.ft, c.nx, c.ny, c.cx, c.cy]
-                    .iter()
-                    .all(|v| v.is_finite())
-        });
-        notes.push(format!(
-            "the frame is inconsistent: {} invalid contacts were dropped",
-            frame.contacts.len() - f.contacts.len()
-        ));
-        cleaned = f;
-        &cleaned
-    };
+    let frame = &*valid_contacts(frame, &mut notes);
     let d = frame.mean_diameter();
     let forces = forces::contact_forces(frame, opts.normal_only);
     let gg = &forces.grain_grain;
@@ -390,18 +372,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
     let pf = forces::pf_analysis(&fs, &pbins);
     let pf_weighted = pf_weighted::pf_weighted(&fs, &pbins);
     let pw = grain_force::grain_force(frame, &forces.magnitude_n, opts.bins, opts.pf_bins);
-    let pf_layer = {
-        let layer = opts.pf_layer_d * d;
-        let mags: Vec<f64> = gg.iter().map(|&k| forces.magnitude_n[k]).collect();
-        let ys: Vec<f64> = gg.iter().map(|&k| frame.contacts[k].cy).collect();
-        let fl = forces::layer_normalised(&mags, &ys, layer);
-        let top = fl.iter().copied().fold(0.0, f64::max);
-        let lbins = FBins::new(opts.bins, if top > 0.0 { top } else { 1.0 });
-        PfLayer {
-            layer_height_m: layer,
-            pf: forces::pf_analysis(&fl, &lbins),
-        }
-    };
+    let pf_layer = layer_pf(frame, &forces, opts, d);
     let chain_length = forces::chain_length(&fs, &lengths, &bins);
     let angle = Angles {
         reference: "theta = arccos(|v.g|/|v|), g = (0,-1), folded into [0, pi/2]".into(),
@@ -414,7 +385,92 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         notes.push("the packing window is empty (pile too thin for the margins)".into());
     }
 
-    // Stress: grid (eq. 8) and coarse-grained field.
+    let (stress, cg_field) = stress_summary(frame, opts, d, &packing);
+    let chains = chains::peters_chains(frame, opts.chain_angle_deg, opts.chain_min_grains);
+    notes.extend(pf.notes.iter().cloned());
+    let figures = figures::plan(frame, opts);
+    Analysis {
+        units: units(),
+        options: opts.clone(),
+        n_grains: frame.grains.len(),
+        n_contacts: frame.contacts.len(),
+        n_grain_grain_contacts: gg.len(),
+        n_wall_contacts: frame.contacts.len() - gg.len(),
+        width_m: frame.width,
+        mean_diameter_m: d,
+        force_measure: if opts.normal_only {
+            "normal |fn|"
+        } else {
+            "resultant sqrt(fn^2+ft^2)"
+        }
+        .into(),
+        mean_force_n: forces.mean_force_n,
+        packing_fraction: packing.packing_fraction,
+        packing,
+        coordination,
+        pf,
+        pf_weighted,
+        pw,
+        pf_layer,
+        chain_length,
+        angle,
+        stress,
+        chains,
+        figures,
+        notes,
+        forces,
+        cg: cg_field,
+    }
+}
+
+/// The frame itself, or (when it fails [`Frame::validate`]) a copy without the contacts
+/// that name missing grains or carry non-finite numbers, with a note saying how many.
+fn valid_contacts<'a>(frame: &'a Frame, notes: &mut Vec<String>) -> Cow<'a, Frame> {
+    if frame.validate().is_ok() {
+        return Cow::Borrowed(frame);
+    }
+    {
+        let n = frame.grains.len();
+        let mut f = frame.clone();
+        f.contacts.retain(|c| {
+            c.i < n
+                && c.j.is_none_or(|j| j < n && j != c.i)
+                && [c.fn_, c.ft, c.nx, c.ny, c.cx, c.cy]
+                    .iter()
+                    .all(|v| v.is_finite())
+        });
+        notes.push(format!(
+            "the frame is inconsistent: {} invalid contacts were dropped",
+            frame.contacts.len() - f.contacts.len()
+        ));
+        Cow::Owned(f)
+    }
+}
+
+/// P(f) of the depth-normalised force: each contact's force over the mean force of
+/// its layer of `opts.pf_layer_d` mean diameters.
+fn layer_pf(frame: &Frame, forces: &ContactForces, opts: &AnalyzeOptions, d: f64) -> PfLayer {
+    let gg = &forces.grain_grain;
+    let layer = opts.pf_layer_d * d;
+    let mags: Vec<f64> = gg.iter().map(|&k| forces.magnitude_n[k]).collect();
+    let ys: Vec<f64> = gg.iter().map(|&k| frame.contacts[k].cy).collect();
+    let fl = forces::layer_normalised(&mags, &ys, layer);
+    let top = fl.iter().copied().fold(0.0, f64::max);
+    let lbins = FBins::new(opts.bins, if top > 0.0 { top } else { 1.0 });
+    PfLayer {
+        layer_height_m: layer,
+        pf: forces::pf_analysis(&fl, &lbins),
+    }
+}
+
+/// The stress of the frame: the grid of cells (paper eq. 8) with its interior and range,
+/// and the coarse-grained field with its check against the total contact dyad.
+fn stress_summary(
+    frame: &Frame,
+    opts: &AnalyzeOptions,
+    d: f64,
+    packing: &Packing,
+) -> (StressSummary, CgField) {
     let (cell, grid_spec, cg_spec_grid, cg) = if frame.grains.is_empty() || d <= 0.0 {
         let g = GridSpec {
             x0: 0.0,
@@ -503,41 +559,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
             range_ratio: cg_range,
         },
     };
-    let chains = chains::peters_chains(frame, opts.chain_angle_deg, opts.chain_min_grains);
-    notes.extend(pf.notes.iter().cloned());
-    let figures = figures::plan(frame, opts);
-    Analysis {
-        units: units(),
-        options: opts.clone(),
-        n_grains: frame.grains.len(),
-        n_contacts: frame.contacts.len(),
-        n_grain_grain_contacts: gg.len(),
-        n_wall_contacts: frame.contacts.len() - gg.len(),
-        width_m: frame.width,
-        mean_diameter_m: d,
-        force_measure: if opts.normal_only {
-            "normal |fn|"
-        } else {
-            "resultant sqrt(fn^2+ft^2)"
-        }
-        .into(),
-        mean_force_n: forces.mean_force_n,
-        packing_fraction: packing.packing_fraction,
-        packing,
-        coordination,
-        pf,
-        pf_weighted,
-        pw,
-        pf_layer,
-        chain_length,
-        angle,
-        stress,
-        chains,
-        figures,
-        notes,
-        forces,
-        cg: cg_field,
-    }
+    (stress, cg_field)
 }
 
 /// Reads `run_dir`, analyses it and writes everything into `out_dir` (see [`write_outputs`]).

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::forces::{mueth, power_exp, radjai, FitReport};
+use crate::forces::{mueth, power_exp, radjai, FitReport, PfAnalysis};
 use crate::number::{shortest, Shortest};
 use crate::{figures, Analysis, AnalysisError, Frame, Written};
 
@@ -51,31 +51,48 @@ pub fn write_outputs(
     })?;
     put("analysis.json", json)?;
 
-    for (name, pf) in [
-        ("pf.csv", &analysis.pf),
-        ("pf_layer.csv", &analysis.pf_layer.pf),
-    ] {
-        let mut s =
-            String::from("f_lo,f_hi,f_center,count,p,p_least_squares,p_mle,p_radjai,p_mueth\n");
-        for b in &pf.histogram {
-            let f = b.f_center;
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{}",
-                Shortest(b.f_lo),
-                Shortest(b.f_hi),
-                Shortest(f),
-                b.count,
-                Shortest(b.p),
-                opt(curve(&pf.fit_least_squares, f, 0)),
-                opt(curve(&pf.fit_mle, f, 0)),
-                opt(curve(&pf.fit_radjai, f, 1)),
-                opt(curve(&pf.fit_mueth, f, 2))
-            );
-        }
-        put(name, s)?;
-    }
+    put("pf.csv", pf_csv(&analysis.pf))?;
+    put("pf_layer.csv", pf_csv(&analysis.pf_layer.pf))?;
+    put("pf_weighted.csv", pf_weighted_csv(analysis))?;
+    put("chain_length.csv", chain_length_csv(analysis))?;
+    put("angle.csv", angle_csv(analysis))?;
+    put("coordination.csv", coordination_csv(analysis))?;
+    put("chain_lengths.csv", chain_lengths_csv(analysis))?;
+    put("chains.csv", chains_csv(analysis))?;
+    put("stress_grid.csv", stress_grid_csv(analysis))?;
+    put("stress_cg.csv", stress_cg_csv(analysis))?;
+    put("contacts_f.csv", contacts_f_csv(analysis, frame))?;
 
+    if analysis.options.figures {
+        files.extend(figures::render_all(analysis, frame, out_dir)?);
+    }
+    Ok(Written { files })
+}
+
+/// pf.csv and pf_layer.csv: the P(f) histogram and each fitted curve at the bin centres.
+fn pf_csv(pf: &PfAnalysis) -> String {
+    let mut s = String::from("f_lo,f_hi,f_center,count,p,p_least_squares,p_mle,p_radjai,p_mueth\n");
+    for b in &pf.histogram {
+        let f = b.f_center;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{}",
+            Shortest(b.f_lo),
+            Shortest(b.f_hi),
+            Shortest(f),
+            b.count,
+            Shortest(b.p),
+            opt(curve(&pf.fit_least_squares, f, 0)),
+            opt(curve(&pf.fit_mle, f, 0)),
+            opt(curve(&pf.fit_radjai, f, 1)),
+            opt(curve(&pf.fit_mueth, f, 2))
+        );
+    }
+    s
+}
+
+/// pf_weighted.csv: the force-weighted density and its fits.
+fn pf_weighted_csv(analysis: &Analysis) -> String {
     let pw = &analysis.pf_weighted;
     let mut s = String::from("f_lo,f_hi,f_center,count,sum_f,p,p_least_squares,p_mle\n");
     for b in &pw.histogram {
@@ -93,8 +110,11 @@ pub fn write_outputs(
             opt(curve(&pw.fit_mle, f, 0))
         );
     }
-    put("pf_weighted.csv", s)?;
+    s
+}
 
+/// chain_length.csv: the chain length per f-bin and its exponential fit.
+fn chain_length_csv(analysis: &Analysis) -> String {
     let cl = &analysis.chain_length;
     let mut s = String::from("f_lo,f_hi,f_center,count,sum_length_m,fit_m\n");
     for b in &cl.bins {
@@ -113,12 +133,15 @@ pub fn write_outputs(
             opt(fit)
         );
     }
-    put("chain_length.csv", s)?;
+    s
+}
 
+/// angle.csv: θ(f) of the branch and force vectors and their fixed-intercept lines.
+fn angle_csv(analysis: &Analysis) -> String {
     let (br, fo) = (&analysis.angle.branch, &analysis.angle.force);
     let mut s = String::from(
-        "f_lo,f_hi,f_center,count,theta_branch_rad,theta_branch_fit_rad,theta_force_rad,theta_force_fit_rad\n",
-    );
+    "f_lo,f_hi,f_center,count,theta_branch_rad,theta_branch_fit_rad,theta_force_rad,theta_force_fit_rad\n",
+);
     for (b, f) in br.bins.iter().zip(&fo.bins) {
         let fit = |k: Option<f64>| k.map(|k| std::f64::consts::FRAC_PI_4 + k * b.f_center);
         let _ = writeln!(
@@ -134,8 +157,11 @@ pub fn write_outputs(
             opt(fit(fo.fit_k))
         );
     }
-    put("angle.csv", s)?;
+    s
+}
 
+/// coordination.csv: the coordination histogram, with and without rattlers.
+fn coordination_csv(analysis: &Analysis) -> String {
     let c = &analysis.coordination;
     let mut s = String::from("z,count,fraction,count_without_rattlers,fraction_without_rattlers\n");
     for z in 0..c.histogram.len().max(c.histogram_without_rattlers.len()) {
@@ -157,14 +183,22 @@ pub fn write_outputs(
             Shortest(b.1)
         );
     }
-    put("coordination.csv", s)?;
+    s
+}
 
+/// chain_lengths.csv: the histogram of chain lengths (grains per chain).
+fn chain_lengths_csv(analysis: &Analysis) -> String {
     let ch = &analysis.chains;
     let mut s = String::from("length,count\n");
     for b in &ch.length_histogram {
         let _ = writeln!(s, "{},{}", b.length, b.count);
     }
-    put("chain_lengths.csv", s)?;
+    s
+}
+
+/// chains.csv: every chain with its grains.
+fn chains_csv(analysis: &Analysis) -> String {
+    let ch = &analysis.chains;
     let mut s = String::from("chain,length,angle_to_gravity_deg,grains\n");
     for (k, chain) in ch.chains.iter().enumerate() {
         let ids: Vec<String> = chain.grains.iter().map(|g| g.to_string()).collect();
@@ -177,8 +211,11 @@ pub fn write_outputs(
             ids.join(" ")
         );
     }
-    put("chains.csv", s)?;
+    s
+}
 
+/// stress_grid.csv: the cell-averaged stress tensor (N/m) of each grid cell.
+fn stress_grid_csv(analysis: &Analysis) -> String {
     let mut s = String::from(
         "ix,iy,x_m,y_m,n_contacts,solid_fraction,sxx,sxy,syx,syy,pressure,deviatoric,interior\n",
     );
@@ -202,8 +239,11 @@ pub fn write_outputs(
             cell.interior as u8
         );
     }
-    put("stress_grid.csv", s)?;
+    s
+}
 
+/// stress_cg.csv: the coarse-grained stress tensor (N/m) at each grid node.
+fn stress_cg_csv(analysis: &Analysis) -> String {
     let cg = &analysis.cg;
     let mut s = String::from("ix,iy,x_m,y_m,sxx,sxy,syx,syy,pressure,deviatoric\n");
     for (k, t) in cg.values.iter().enumerate() {
@@ -224,8 +264,11 @@ pub fn write_outputs(
             Shortest(t.deviatoric())
         );
     }
-    put("stress_cg.csv", s)?;
+    s
+}
 
+/// contacts_f.csv: every contact of the frame with its force, f, branch length and angles.
+fn contacts_f_csv(analysis: &Analysis, frame: &Frame) -> String {
     let fc = &analysis.forces;
     let mut s =
         String::from("contact,i,j,magnitude_N,f,length_m,theta_branch_rad,theta_force_rad\n");
@@ -248,10 +291,5 @@ pub fn write_outputs(
             Shortest(tf)
         );
     }
-    put("contacts_f.csv", s)?;
-
-    if analysis.options.figures {
-        files.extend(figures::render_all(analysis, frame, out_dir)?);
-    }
-    Ok(Written { files })
+    s
 }

@@ -140,8 +140,8 @@ fn lammps_atom_columns_are_read_by_name_in_any_order() {
         ),
     )
     .unwrap();
-    let fa = forcechain::lammps::read_frame(&a, &pairs).unwrap();
-    let fb = forcechain::lammps::read_frame(&b, &pairs).unwrap();
+    let fa = forcechain_run::lammps::read_frame(&a, &pairs).unwrap();
+    let fb = forcechain_run::lammps::read_frame(&b, &pairs).unwrap();
     assert_eq!(fa, fb);
     assert_eq!(fa.contacts.len(), 1);
     // columns dist fx fy fz: the force on atom 1 is (−0.5, 0), so the force on j from i is
@@ -153,7 +153,7 @@ fn lammps_atom_columns_are_read_by_name_in_any_order() {
         format!("{head}ITEM: ATOMS radius y x id\n0.001 0.001 0.0029 2\n0.001 oops 0.001 1\n"),
     )
     .unwrap();
-    let err = forcechain::lammps::read_frame(&b, &pairs)
+    let err = forcechain_run::lammps::read_frame(&b, &pairs)
         .unwrap_err()
         .to_string();
     assert!(
@@ -162,7 +162,7 @@ fn lammps_atom_columns_are_read_by_name_in_any_order() {
     );
     // a missing column
     std::fs::write(&b, format!("{head}ITEM: ATOMS id x y\n1 0.001 0.001\n")).unwrap();
-    let err = forcechain::lammps::read_frame(&b, &pairs)
+    let err = forcechain_run::lammps::read_frame(&b, &pairs)
         .unwrap_err()
         .to_string();
     assert!(

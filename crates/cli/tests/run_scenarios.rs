@@ -9,7 +9,7 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// Hertz head-on impact of two glass spheres at ±10 m/s: physics.md §7, 0.5 %.
+/// Hertz head-on impact of two glass spheres at ±10 m/s: docs/model.md §7, 0.5 %.
 #[test]
 fn glass_head_on_impact_through_the_engine() {
     let dir = tempfile::tempdir().unwrap();
@@ -133,7 +133,7 @@ fn restitution_through_the_engine() {
     }
 }
 
-/// Oblique impact on a rigid wall in the gross-sliding regime (physics.md §7):
+/// Oblique impact on a rigid wall in the gross-sliding regime (docs/model.md §7):
 /// ω' = −(5/2)μ(1+e)v_n/R and v_t'/v_t = 1 − μ(1+e)/tan θ_i, within 2 %.
 #[test]
 fn oblique_impact_on_rigid_wall_gross_sliding() {

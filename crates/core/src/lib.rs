@@ -22,6 +22,7 @@ mod simd;
 pub mod snapshot;
 pub mod stop;
 pub mod timestep;
+pub mod walls;
 pub mod world;
 
 pub use contact::normal::{self as normal, hertz, NormalForce};
@@ -34,4 +35,5 @@ pub use domain::{Domain, Floor};
 pub use integrate::LocalDamping;
 pub use material::{Body, Material, PairParams};
 pub use particles::{GrainInit, Particles};
+pub use walls::{Wall, WallMotion, Walls};
 pub use world::{Diagnostics, Instability, Settings, World, WorldState};

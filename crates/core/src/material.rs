@@ -1,6 +1,6 @@
 //! Materials and the effective ("starred") parameters of a contacting pair.
 //!
-//! For bodies i and j (physics.md §2; a flat wall is a body with R → ∞ and
+//! For bodies i and j (docs/model.md §2; a flat wall is a body with R → ∞ and
 //! m → ∞, a rigid one also has E → ∞):
 //!
 //! * 1/R* = 1/R_i + 1/R_j
@@ -184,7 +184,7 @@ mod tests {
 
     #[test]
     fn identical_grains_stiffness_ratio() {
-        // physics.md §2: 8G*a / (2E*a) = 2(1−ν)/(2−ν) = 0.8235 at ν = 0.3.
+        // docs/model.md §2: 8G*a / (2E*a) = 2(1−ν)/(2−ν) = 0.8235 at ν = 0.3.
         let p = PairParams::identical_spheres(1.25e-3, Material::PAPER_SAND);
         let ratio = (8.0 * p.g_star) / (2.0 * p.e_star);
         assert!((ratio - 2.0 * 0.7 / 1.7).abs() < 1e-12, "ratio {ratio}");

@@ -613,7 +613,7 @@ mod compress {
 }
 
 /// Adds the tangential damping γ_t η v_t to the law's T and caps the sum at the
-/// Coulomb limit μN (physics.md §3).
+/// Coulomb limit μN (docs/model.md §3).
 #[inline]
 fn damp_and_cap(
     s: &Settings,
@@ -662,7 +662,7 @@ pub(crate) fn wall_force<L: TangentialLaw>(
 
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn contact_force<L: TangentialLaw>(
+pub(crate) fn contact_force<L: TangentialLaw>(
     law: &L,
     s: &Settings,
     pp: &PairParams,

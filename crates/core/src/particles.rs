@@ -1,4 +1,4 @@
-//! Grain state as struct-of-arrays (physics.md §1).
+//! Grain state as struct-of-arrays (docs/model.md §1).
 //!
 //! Spheres with coplanar centres: positions and velocities are 2D, ω is a
 //! scalar about z, but m = ρ(4/3)πR³ and I = (2/5)mR² are those of 3D spheres.

@@ -31,7 +31,7 @@ pub struct GrainRow {
 pub struct ContactRow {
     /// First grain.
     pub i: usize,
-    /// Second grain, or −1 for the floor.
+    /// Second grain, −1 for the floor, or −2 − k for wall k beside it.
     pub j: i64,
     /// Normal force (N).
     pub fn_: f64,
@@ -58,7 +58,8 @@ pub struct Frame {
     pub time: f64,
     /// Grains by id.
     pub grains: Vec<GrainRow>,
-    /// Grain–grain contacts sorted by (i, j), then floor contacts by grain.
+    /// Grain–grain contacts sorted by (i, j), then floor contacts by grain, then wall
+    /// contacts wall by wall.
     pub contacts: Vec<ContactRow>,
 }
 
@@ -119,6 +120,22 @@ impl<L: TangentialLaw> World<L> {
                     sliding: f.sliding,
                 });
             }
+        }
+        // the walls beside the floor: j = −2 − k, the contact point on the wall
+        for (k, i, f) in self.boundaries.touching() {
+            let l = p.radius[i] - f.overlap;
+            out.push(ContactRow {
+                i,
+                j: crate::walls::wall_j(k),
+                fn_: f.fn_,
+                ft: f.ft,
+                nx: f.nx,
+                ny: f.ny,
+                cx: p.x[i] + l * f.nx,
+                cy: p.y[i] + l * f.ny,
+                overlap: f.overlap,
+                sliding: f.sliding,
+            });
         }
         out
     }

@@ -1,9 +1,9 @@
-//! Time-step rules (physics.md §5, paper eq. 7).
+//! Time-step rules (docs/model.md §5, paper eq. 7).
 
 /// Rayleigh time T_R = π R √(ρ/G) / (0.1631 ν + 0.8766) of a grain of radius `r` (s).
 ///
 /// ```
-/// // physics.md §5: the paper's sand (d = 2.5 mm) has T_R ≈ 35.2 µs.
+/// // docs/model.md §5: the paper's sand (d = 2.5 mm) has T_R ≈ 35.2 µs.
 /// let m = forcechain_core::Material::PAPER_SAND;
 /// let tr = forcechain_core::timestep::rayleigh_time(1.25e-3, &m);
 /// assert!((tr - 35.22e-6).abs() < 0.05e-6);

@@ -1,4 +1,4 @@
-//! Hertz head-on impact and Tsuji restitution against closed forms (physics.md §3, §7).
+//! Hertz head-on impact and Tsuji restitution against closed forms (docs/model.md §3, §7).
 
 mod common;
 
@@ -15,7 +15,7 @@ fn rel(a: f64, b: f64) -> f64 {
 
 #[test]
 fn glass_impact_matches_physics_md_example() {
-    // physics.md §7: glass, E = 48 GPa, ν = 0.2, ρ = 2800, R = 10 mm, ±10 m/s.
+    // docs/model.md §7: glass, E = 48 GPa, ν = 0.2, ρ = 2800, R = 10 mm, ±10 m/s.
     let glass = Material {
         density: 2800.0,
         youngs_modulus: 48e9,
@@ -54,7 +54,7 @@ fn sand_impact_matches_closed_forms() {
     let alpha_max = (15.0 * p.m_star * v * v / (16.0 * p.e_star * p.r_star.sqrt())).powf(0.4);
     let f_max = p.hertz_k() * alpha_max.powf(1.5);
     let t_c = 2.94328 * alpha_max / v;
-    // physics.md §5's other form of the contact time, ≈ 104 µs for this sand at 1 m/s
+    // docs/model.md §5's other form of the contact time, ≈ 104 µs for this sand at 1 m/s
     let t_c5 = 2.8683 * (p.m_star * p.m_star / (p.r_star * p.e_star * p.e_star * v)).powf(0.2);
     assert!(
         rel(t_c, t_c5) < 1e-3 && (t_c - 104e-6).abs() < 1e-6,
@@ -95,4 +95,33 @@ fn tsuji_damping_gives_requested_restitution() {
             );
         }
     }
+}
+
+/// The resolution behind the run's warning (`MIN_STEPS_PER_COLLISION` = 10 in
+/// forcechain-run): the paper's sand at e = 0.5 (the default), 1 m/s, with n steps
+/// per contact time. Measured (velocity Verlet, contact starting on a step):
+/// n = 8: e = 0.5244 (+4.9 %), 10: 0.5154 (+3.1 %), 12: 0.5091 (+1.8 %),
+/// 15: 0.5079, 20: 0.5043, 30: 0.5022, 60: 0.5007; elastic impacts keep their
+/// energy to 0.09 % at n = 10. So at 10 steps per collision the restitution is
+/// within ~3 % of the requested one (the tolerance of the Tsuji test above), and the
+/// error falls as the resolution grows.
+#[test]
+fn restitution_error_by_steps_per_collision() {
+    let m = Material::PAPER_SAND;
+    let s = Body::sphere(1.25e-3, m);
+    let p = PairParams::mix(&s, &s, m.friction);
+    let e_at =
+        |n: f64| head_on(&p, s.mass, 1.0, NormalDamping::from_restitution(0.5), n).restitution;
+    let err = |n: f64| rel(e_at(n), 0.5);
+    // tolerances: 3.5 % at 10 steps, 2 % at 12, 0.5 % at 30, 0.2 % at 60
+    for (n, tol) in [(10.0, 0.035), (12.0, 0.02), (30.0, 0.005), (60.0, 0.002)] {
+        assert!(err(n) < tol, "n = {n}: e = {}", e_at(n));
+    }
+    // below the threshold the error is larger than at it
+    assert!(err(8.0) > err(10.0), "{} {}", e_at(8.0), e_at(10.0));
+    let elastic = head_on(&p, s.mass, 1.0, NormalDamping::None, 10.0).restitution;
+    assert!(
+        (elastic - 1.0).abs() < 0.002,
+        "elastic e at n = 10: {elastic}"
+    );
 }

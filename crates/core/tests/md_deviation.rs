@@ -175,7 +175,7 @@ fn exact_law_matches_oracle_histories() {
     }
 }
 
-/// The exact law at constant N against the closed forms of physics.md §4:
+/// The exact law at constant N against the closed forms of docs/model.md §4:
 /// loading, unloading to −T*, reloading to T* (1e-3 μN at 4000 steps per
 /// branch), and the energy lost per cycle ΔW (1 %).
 #[test]

@@ -1,5 +1,5 @@
 //! The MDR oracle (tests/common/mdr.rs) against Hertz, the closed forms of
-//! physics.md §4 and §7, and its own refinement (the convergence table).
+//! docs/model.md §4 and §7, and its own refinement (the convergence table).
 //!
 //! Convergence (`oracle_converges -- --nocapture`), alumina sphere on a rigid
 //! wall at 3.9 m/s, e_t and spin ω'R/v_t:
@@ -65,7 +65,7 @@ fn row_reproduces_hertz() {
 }
 
 /// Loading, unloading and reloading at constant N: the oracle follows
-/// Mindlin–Deresiewicz's closed forms (physics.md §4) within 2e-3 μN at 4000
+/// Mindlin–Deresiewicz's closed forms (docs/model.md §4) within 2e-3 μN at 4000
 /// springs and 4000 steps per branch, and the loop closes at T*.
 #[test]
 fn oracle_matches_constant_n_closed_forms() {
@@ -110,7 +110,7 @@ fn oracle_matches_constant_n_closed_forms() {
 }
 
 /// Oblique impacts in gross sliding (tan θ > 3.5μ(1 + e), e = 1): the oracle's
-/// rebound against physics.md §7, v_t'/v_t = 1 − 2μ/tan θ and ω'R/v_t = 5μ/tan θ,
+/// rebound against docs/model.md §7, v_t'/v_t = 1 − 2μ/tan θ and ω'R/v_t = 5μ/tan θ,
 /// within 2e-3 (the short stick phase at the start of the contact is the rest).
 #[test]
 fn oracle_matches_gross_sliding_impacts() {

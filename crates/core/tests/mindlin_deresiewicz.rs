@@ -1,4 +1,4 @@
-//! Thornton's M-D scheme against the closed forms of physics.md §4.
+//! Thornton's M-D scheme against the closed forms of docs/model.md §4.
 //!
 //! Constant N is obtained by holding the overlap α fixed; δ(t) is prescribed.
 

@@ -1,8 +1,8 @@
 //! `analyze`: the statistics, fits, stress and chains of a saved pile, as `forcechain analyze`.
 
 use crate::errors;
-use forcechain::analyze_flags::AnalyzeFlags;
 use forcechain_analysis::Frame;
+use forcechain_run::analyze_flags::AnalyzeFlags;
 use numpy::IntoPyArray;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
@@ -14,7 +14,7 @@ fn frame_of(run_dir: Option<PathBuf>, lammps: Option<(PathBuf, PathBuf)>) -> Res
     match (run_dir, lammps) {
         (Some(dir), None) => forcechain_analysis::read_run_dir(&dir).map_err(errors::analysis),
         (None, Some((atoms, pairs))) => {
-            forcechain::lammps::read_frame(&atoms, &pairs).map_err(errors::cli)
+            forcechain_run::lammps::read_frame(&atoms, &pairs).map_err(errors::cli)
         }
         _ => Err(errors::bad_argument(
             "run_dir",

@@ -6,9 +6,9 @@
 //! shortest round-trip text of the writers gives back the same bits.
 
 use crate::errors;
-use forcechain::error::CliError;
 use forcechain_analysis::io::{CONTACT_COLUMNS, GRAIN_COLUMNS};
 use forcechain_analysis::table::{self, Columns, Table};
+use forcechain_run::error::CliError;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -9,9 +9,9 @@
 //! continues exactly where it stopped.
 
 use crate::errors;
-use forcechain::config::RunSpec;
-use forcechain::error::CliError;
-use forcechain::run::{ProgressHook, RunOptions, RunProgress, RunRecord};
+use forcechain_run::config::RunSpec;
+use forcechain_run::error::CliError;
+use forcechain_run::run::{ProgressHook, RunOptions, RunProgress, RunRecord};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -79,8 +79,8 @@ fn progress_dict<'py>(
 
 /// Steps at most: ⌈max_time / Δt⌉, as the run loop computes it.
 fn max_steps(spec: &RunSpec) -> u64 {
-    let (_, _, particles) = forcechain::run::build(spec);
-    let t = forcechain::run::timing(spec, &particles);
+    let (_, _, particles) = forcechain_run::run::build(spec);
+    let t = forcechain_run::run::timing(spec, &particles);
     (spec.time.max_time / t.dt).ceil() as u64
 }
 
@@ -96,7 +96,7 @@ fn wait(
     let fail = |e: PyErr, pending: &mut Option<PyErr>| {
         if pending.is_none() {
             *pending = Some(e);
-            forcechain::run::request_stop();
+            forcechain_run::run::request_stop();
         }
     };
     loop {
@@ -174,9 +174,9 @@ pub fn run(
         checkpoint_every: None,
         progress: hook,
     };
-    forcechain::run::clear_stop_request();
+    forcechain_run::run::clear_stop_request();
     let worker = std::thread::spawn(move || {
-        let go = || forcechain::run::run(&spec, &opts);
+        let go = || forcechain_run::run::run(&spec, &opts);
         let r = match &pool {
             Some(p) => p.install(go),
             None => go(),
@@ -186,7 +186,7 @@ pub fn run(
     });
     let (result, pending) = wait(py, rx, progress.as_ref(), limit);
     let joined = py.detach(move || worker.join());
-    forcechain::run::clear_stop_request();
+    forcechain_run::run::clear_stop_request();
     if joined.is_err() {
         return Err(PyRuntimeError::new_err("the run's thread panicked"));
     }

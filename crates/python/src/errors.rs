@@ -1,7 +1,7 @@
 //! The command line's errors as Python exceptions, carrying the command line's message.
 
-use forcechain::error::CliError;
 use forcechain_analysis::AnalysisError;
+use forcechain_run::error::CliError;
 use pyo3::exceptions::{PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyValueError};
 use pyo3::PyErr;
 

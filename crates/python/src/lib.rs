@@ -1,7 +1,7 @@
 //! `forcechain._native`: the engine and the analysis of forcechain as a CPython extension
 //! module (PyO3, stable ABI ≥ 3.9). The public Python API lives in `python/forcechain/`,
 //! which wraps these functions; nothing here changes the physics: a run goes through the
-//! same `forcechain::run::run` as the command line, so it gives the same bits.
+//! same `forcechain_run::run::run` as the command line, so it gives the same bits.
 
 mod analyze;
 mod columns;
@@ -13,13 +13,13 @@ use pyo3::prelude::*;
 /// The commented default configuration (the paper's pile) as TOML text.
 #[pyfunction]
 fn default_toml() -> &'static str {
-    forcechain::config::DEFAULT_TOML
+    forcechain_run::config::DEFAULT_TOML
 }
 
 /// The default configuration as JSON text (the TOML file's tables and keys).
 #[pyfunction]
 fn default_json() -> PyResult<String> {
-    let v: toml::Value = toml::from_str(forcechain::config::DEFAULT_TOML)
+    let v: toml::Value = toml::from_str(forcechain_run::config::DEFAULT_TOML)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
     serde_json::to_string(&v).map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
 }

@@ -1,4 +1,4 @@
-//! Normal damping (physics.md §3).
+//! Normal damping (docs/model.md §3).
 //!
 //! Viscous damping of Tsuji et al. (1992): F_d = −η_n v_n with
 //! η_n = α_T(e) √(2 m* (4/3) E* a), a = √(R* α), where
@@ -10,7 +10,7 @@
 //! attraction.
 //!
 //! **The factor 2 under the root.** Tsuji's α_T is defined with the mass of one
-//! of two equal particles, m = 2m*. physics.md §3 (and LAMMPS up to 2022, the
+//! of two equal particles, m = 2m*. docs/model.md §3 (and LAMMPS up to 2022, the
 //! Debian build of the peer) writes √(m* …) instead; with it a requested e = 0.5
 //! gives a measured 0.646 and e = 0.3 gives 0.503 (tests/hertz_impact.rs measured
 //! this). With √2, as current LAMMPS (`damping tsuji` multiplies by √2 "for the
@@ -20,7 +20,7 @@
 //!
 //! **No attraction changes e.** Tsuji's polynomial was fitted to a collision in
 //! which the damped force may pull at the end of the impact. With the clamp
-//! F_n + F_d ≥ 0 that physics.md requires, the grains separate earlier and
+//! F_n + F_d ≥ 0 that docs/model.md §3 requires, the grains separate earlier and
 //! faster: the polynomial's α_T(0.3) then gives e = 0.397, α_T(0.5) gives 0.550
 //! (measured). [`NormalDamping::from_restitution`] therefore solves for the α
 //! that gives exactly the requested e *with* the clamp, by bisection on the
@@ -140,7 +140,7 @@ mod tests {
 
     #[test]
     fn tsuji_reference_values() {
-        // physics.md §3 quotes these to 4 digits.
+        // docs/model.md §3 quotes these to 4 digits.
         assert!((tsuji_alpha(0.9) - 0.0529).abs() < 5e-4);
         assert!((tsuji_alpha(0.5) - 0.3407).abs() < 5e-4);
     }

@@ -1,4 +1,4 @@
-//! Hertz normal contact (physics.md §3).
+//! Hertz normal contact (docs/model.md §3).
 //!
 //! F_n = (4/3) E* √R* α^{3/2},  a = √(R* α),
 //!

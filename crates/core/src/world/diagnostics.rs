@@ -36,7 +36,7 @@ pub enum Instability {
     Overlap {
         /// The grain.
         grain: usize,
-        /// The other grain, or −1 for the floor.
+        /// The other grain, −1 for the floor, or −2 − k for wall k ([`crate::walls::wall_j`]).
         other: i64,
         /// Overlap / smaller radius.
         fraction: f64,
@@ -119,6 +119,15 @@ impl<L: TangentialLaw> World<L> {
                 });
             }
         }
+        for (k, i, f) in self.boundaries.touching() {
+            if f.overlap > max_overlap * p.radius[i] {
+                return Err(Instability::Overlap {
+                    grain: i,
+                    other: crate::walls::wall_j(k),
+                    fraction: f.overlap / p.radius[i],
+                });
+            }
+        }
         Ok(())
     }
 
@@ -148,7 +157,14 @@ impl<L: TangentialLaw> World<L> {
             }
         }
         let (mut fsum, mut nc) = (0.0, 0usize);
-        for f in self.pairs.force.iter().chain(&self.walls.force) {
+        let walls = &self.boundaries.contacts.force;
+        for f in self
+            .pairs
+            .force
+            .iter()
+            .chain(&self.walls.force)
+            .chain(walls)
+        {
             if f.active() {
                 fsum += (f.fn_ * f.fn_ + f.ft * f.ft).sqrt();
                 nc += 1;

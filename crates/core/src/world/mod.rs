@@ -23,7 +23,7 @@
 //! as its N: at rest the two are equal, so the M-D closed forms are unchanged,
 //! and in an impact Coulomb's limit is μ times the force that actually presses
 //! the surfaces together (as LAMMPS caps with μ|F_n,total|); with the elastic N
-//! instead, the oblique-impact spin of physics.md §7 came out 6 % low.
+//! instead, the oblique-impact spin of docs/model.md §7 came out 6 % low.
 //!
 //! `World` owns the state and the order of the stages (this file: construction,
 //! the kick–drift pass, `advance`, local damping, insertion); each stage lives in
@@ -51,6 +51,7 @@ use crate::material::Mixed;
 use crate::neighbor::CellGrid;
 use crate::pair_kernel::Uniform;
 use crate::particles::Particles;
+use crate::walls::{Wall, Walls};
 use block_plan::BlockPlan;
 use forces::RangeScratch;
 use rayon::prelude::*;
@@ -74,6 +75,9 @@ pub struct World<L: TangentialLaw> {
     /// Floor contacts of the mobile grains within a skin of the floor at the last
     /// rebuild (a grain moves less than skin/2 before the next), keyed by grain id.
     pub walls: ContactTable<L::History, u32>,
+    /// Walls beside the floor, with their contacts and the force on each
+    /// ([`Walls`]; none by default).
+    pub boundaries: Walls<L::History>,
     /// Steps taken.
     pub step: u64,
     /// Neighbour-list rebuilds so far (in this process).
@@ -115,7 +119,20 @@ pub struct World<L: TangentialLaw> {
 impl<L: TangentialLaw> World<L> {
     /// Builds a world and evaluates the initial forces (no tangential displacement).
     pub fn new(law: L, domain: Domain, settings: Settings, particles: Particles) -> Self {
+        Self::with_walls(law, domain, settings, particles, Vec::new())
+    }
+
+    /// [`World::new`] with `walls` beside the floor (their contacts are evaluated
+    /// after the pairs' and the floor's, in wall order).
+    pub fn with_walls(
+        law: L,
+        domain: Domain,
+        settings: Settings,
+        particles: Particles,
+        walls: Vec<Wall>,
+    ) -> Self {
         let mut w = Self::empty(law, domain, settings, particles);
+        w.boundaries = Walls::new(walls);
         w.rebuild();
         w.compute_forces(0.0);
         w
@@ -156,6 +173,7 @@ impl<L: TangentialLaw> World<L> {
             particles,
             pairs: ContactTable::default(),
             walls: ContactTable::default(),
+            boundaries: Walls::default(),
             step: 0,
             rebuilds: 0,
             local_damping: None,
@@ -335,6 +353,7 @@ impl<L: TangentialLaw> World<L> {
                 // only the last step's pair forces can be observed
                 let record = s + 1 == steps;
                 self.forces(dt, record, uniform);
+                self.wall_forces((self.step + 1) as f64 * dt, dt, record);
                 self.damp(record);
                 self.step += 1;
             }
@@ -401,6 +420,26 @@ impl<L: TangentialLaw> World<L> {
     /// then reduces them per grain in a fixed order.
     pub fn compute_forces(&mut self, dt: f64) {
         self.forces(dt, true, self.uniform_grains());
+        self.wall_forces(self.step as f64 * self.settings.dt, dt, true);
+    }
+
+    /// Adds the forces of the walls beside the floor at time `t` (a no-op without
+    /// walls); see [`Walls`].
+    fn wall_forces(&mut self, t: f64, dt: f64, record: bool) {
+        if self.boundaries.is_empty() {
+            return;
+        }
+        let m = self.settings.material;
+        self.boundaries.add_forces(
+            &self.law,
+            &self.settings,
+            &m,
+            &mut self.particles,
+            &mut self.contact_count,
+            t,
+            dt,
+            record,
+        );
     }
 }
 

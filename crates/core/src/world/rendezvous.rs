@@ -7,7 +7,7 @@
 //! kernel, and on a virtual machine an idle vCPU halts, so that wake costs tens
 //! of microseconds — measured on the 2-vCPU Intel Xeon VM as 15–35 µs per step
 //! between the end of the slower range and the end of the region, beside a step
-//! of ~500 µs (see ARCHITECTURE.md). A job that ends early therefore waits here,
+//! of ~500 µs (see docs/performance.md). A job that ends early therefore waits here,
 //! spinning, for its siblings — but only while every job of the region has
 //! started (each is then running on a thread of its own and will end, so the
 //! spin cannot wait on a job queued behind it) and for at most [`SPIN_LIMIT`]

@@ -15,7 +15,7 @@
 //! IEEE arithmetic is exact per lane and Rust never fuses a
 //! multiply–add on its own, so every variant gives the same bits.
 
-use super::mindlin_deresiewicz::{
+use super::md_step::{
     advance_with_prelude, cbrt_unit, cube_root_free, needs_root_of, prelude, prelude_from_kept,
     theta_cubed_of, Kept, Lane,
 };
@@ -257,7 +257,7 @@ struct BlockInput {
     disp: [f64; LANES],
 }
 
-/// The part of the [`Prelude`](super::mindlin_deresiewicz::Prelude) of each lane
+/// The part of the [`Prelude`](super::md_step::Prelude) of each lane
 /// of a block that the first pass keeps for the third ([`Kept`]).
 #[derive(Clone, Copy, Default)]
 struct KeptBlock {
@@ -473,7 +473,7 @@ fn store_outputs(
 }
 
 /// One group in three passes, each the same operations per contact as
-/// [`advance`](super::mindlin_deresiewicz::advance), so the same bits:
+/// [`advance`](super::md_step::advance), so the same bits:
 ///
 /// 1. each block's histories gathered into lanes, θ³ computed, and the contacts
 ///    that need a cube root listed (compacted, as the touching pairs are):
@@ -775,7 +775,7 @@ mod tests {
     /// branch, directions −1, 0, +1 and the i8 extremes, signed zeros, NaN and
     /// subnormal forces; the store writes only its `m` rows.
     fn same_bits_as_portable<R: Rows>(fast: R) {
-        use super::super::mindlin_deresiewicz::Branch;
+        use super::super::md_step::Branch;
         let branches = [Branch::Loading, Branch::Unloading, Branch::Reloading];
         let directions = [-1i8, 0, 1, i8::MIN, i8::MAX];
         let odd = [0.0, -0.0, f64::NAN, 5e-324, -1.5e300, 0.03];
@@ -1056,7 +1056,7 @@ mod tests {
     /// by an outside source are cleared, only N is remembered.
     #[test]
     fn virgin_contacts_hold_no_memory() {
-        use super::super::mindlin_deresiewicz::Branch;
+        use super::super::md_step::Branch;
         let stale = MdHistory {
             force: 0.3,
             t_star: -0.2,
@@ -1086,7 +1086,7 @@ mod tests {
     /// (every lane taking its root).
     #[test]
     fn every_length_and_share_of_roots_gives_the_bits_of_the_scalar_law() {
-        use super::super::mindlin_deresiewicz::{needs_cube_root, theta_cubed};
+        use super::super::md_step::{needs_cube_root, theta_cubed};
         let lengths = (1..=4 * LANES + 1).chain([GROUP - 1, GROUP, GROUP + 1, 2 * GROUP + 9]);
         for count in lengths {
             // share of roots: none (Δδ = 0), every lane (contacts loaded to T

@@ -60,7 +60,9 @@
 //! the 1 % the law promises at 280 bytes per contact.
 //!
 //! **Cost.** Scalar (no SIMD batch), O(`MAX_POINTS`) per contact and step, a
-//! division per segment. `forcechain bench`, 12000-grain pile at μ = 0.5, 1
+//! division per segment. Measured at commit 629de9a (2026-12-16), before the
+//! default law's SIMD batch (today's ratios: docs/performance.md):
+//! `forcechain bench`, 12000-grain pile at μ = 0.5, 1
 //! thread, Intel Xeon (2 shared vCPUs), 1000 steps, three alternating rounds
 //! per law: 1.34–1.48e6 grain-steps/s (381–421 ns per contact and step, whole
 //! step) against 0.75–1.01e7 (56–76 ns) for `mindlin-deresiewicz`, about 6×

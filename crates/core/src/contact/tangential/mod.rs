@@ -1,4 +1,4 @@
-//! Tangential contact laws (physics.md §4), selectable by name.
+//! Tangential contact laws (docs/model.md §4), selectable by name.
 //!
 //! In 2D the tangential direction is t = n rotated by +90°, so the tangential
 //! force is a scalar T along t and the spring never needs re-projection. Each
@@ -19,6 +19,7 @@
 
 mod batch;
 mod linear_coulomb;
+mod md_step;
 mod mindlin_deresiewicz;
 mod mindlin_deresiewicz_exact;
 mod mindlin_no_slip;

@@ -5,7 +5,7 @@
 //! A *number* is one scalar read from a pile's analysis.json (a JSON pointer, or
 //! a small formula on several keys); it is the unit of `summary.csv`'s columns and
 //! of `summary.json`'s `ensembles`. A *quantity* is one of the paper's values
-//! (physics.md §6) with every reading of it that we can measure, shown side by
+//! (docs/model.md §6) with every reading of it that we can measure, shown side by
 //! side so that none is chosen silently.
 
 use serde_json::Value;
@@ -320,7 +320,7 @@ fn fit_readings(p: &'static str) -> Vec<Reading> {
     }
 }
 
-/// The paper's values (Sun & Wang 2008 §4; physics.md §6) and their readings.
+/// The paper's values (Sun & Wang 2008 §4; docs/model.md §6) and their readings.
 pub fn quantities() -> Vec<Quantity> {
     let peak = vec![
         r("number density, fullest bin", "pf_peak_f"),

@@ -68,7 +68,47 @@ fn bad(path: &Path, line: usize, message: String) -> CliError {
 
 /// Writes DIR/pile.data and DIR/in.forcechain for the run in `run_dir`.
 pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
-    let run_json = run_dir.join("run.json");
+    let pile = read_pile(&run_dir.join("run.json"))?;
+    let rows = read_grains(&run_dir.join("grains.csv")).map_err(CliError::from_table)?;
+    let d_mean = if rows.is_empty() {
+        2.5e-3
+    } else {
+        2.0 * rows.iter().map(|r| r.radius).sum::<f64>() / rows.len() as f64
+    };
+    let n_fixed = if pile.floor == "rough" {
+        ((pile.width / d_mean).floor() as usize).max(1)
+    } else {
+        0
+    };
+    std::fs::create_dir_all(out).map_err(|e| CliError::write(out, e))?;
+    let p = out.join("pile.data");
+    let data = data_file(run_dir, &rows, n_fixed, &pile);
+    std::fs::write(&p, data).map_err(|e| CliError::write(&p, e))?;
+    let p = out.join("in.forcechain");
+    let script = input_script(run_dir, &pile, d_mean, n_fixed);
+    std::fs::write(&p, script).map_err(|e| CliError::write(&p, e))
+}
+
+/// What the export takes from run.json: the resolved configuration's numbers.
+struct Pile {
+    rho: f64,
+    e_mod: f64,
+    nu: f64,
+    mu: f64,
+    e: f64,
+    width: f64,
+    g: f64,
+    dt: f64,
+    xgt: f64,
+    floor: String,
+    law: String,
+    grain_material: Material,
+    floor_material: Material,
+}
+
+/// Reads the numbers of [`Pile`] from `run_json` (exit code 2 naming a missing key).
+fn read_pile(run_json: &Path) -> Result<Pile, CliError> {
+    let run_json = run_json.to_path_buf();
     let run: Value = serde_json::from_str(&read(&run_json)?).map_err(|e| CliError::Parse {
         path: run_json.clone(),
         message: e.to_string(),
@@ -99,21 +139,46 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
     let floor = c["domain"]["floor"].as_str().unwrap_or("flat");
     let law = c["contact"]["tangential"].as_str().unwrap_or("?");
 
-    let rows = read_grains(&run_dir.join("grains.csv")).map_err(CliError::from_table)?;
-    let d_mean = if rows.is_empty() {
-        2.5e-3
-    } else {
-        2.0 * rows.iter().map(|r| r.radius).sum::<f64>() / rows.len() as f64
+    // the flat floor's material (the grains' where the configuration gives none)
+    let grain = Material {
+        density: rho,
+        youngs_modulus: e_mod,
+        poisson_ratio: nu,
+        friction: mu,
     };
-    let n_fixed = if floor == "rough" {
-        ((width / d_mean).floor() as usize).max(1)
-    } else {
-        0
+    let fm = &c["floor"];
+    let floor_mat = Material {
+        density: rho,
+        youngs_modulus: if fm["rigid"].as_bool().unwrap_or(false) {
+            f64::INFINITY
+        } else {
+            fm["youngs_modulus"].as_f64().unwrap_or(e_mod)
+        },
+        poisson_ratio: fm["poisson_ratio"].as_f64().unwrap_or(nu),
+        friction: fm["friction"].as_f64().unwrap_or(mu),
     };
+    Ok(Pile {
+        rho,
+        e_mod,
+        nu,
+        mu,
+        e,
+        width,
+        g,
+        dt,
+        xgt,
+        floor: floor.into(),
+        law: law.into(),
+        grain_material: grain,
+        floor_material: floor_mat,
+    })
+}
+
+/// pile.data: the grains (type 2: the rough floor's fixed grains) with their velocities.
+fn data_file(run_dir: &Path, rows: &[Grain], n_fixed: usize, pile: &Pile) -> String {
+    let (width, rho) = (pile.width, pile.rho);
     let r_max = rows.iter().map(|r| r.radius).fold(0.0, f64::max);
     let y_top = rows.iter().map(|r| r.y + r.radius).fold(0.0, f64::max);
-
-    std::fs::create_dir_all(out).map_err(|e| CliError::write(out, e))?;
     let mut data = String::new();
     let _ = writeln!(
         data,
@@ -159,9 +224,23 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
             Shortest(r.omega)
         );
     }
-    let p = out.join("pile.data");
-    std::fs::write(&p, data).map_err(|e| CliError::write(&p, e))?;
+    data
+}
 
+/// in.forcechain: the LAMMPS input script of the same pile and contact laws.
+fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> String {
+    let Pile {
+        rho,
+        e_mod,
+        nu,
+        mu,
+        e,
+        g,
+        dt,
+        xgt,
+        ..
+    } = *pile;
+    let (floor, law) = (pile.floor.as_str(), pile.law.as_str());
     // Damping: α_T(e_L) = √2 α_e for LAMMPS 2022, α_T(e_L) = α_e for newer builds.
     let alpha_e = if e >= 1.0 {
         0.0
@@ -176,24 +255,9 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
             tsuji_inverse(alpha_e),
         )
     };
+    let grain = pile.grain_material;
+    let floor_mat = pile.floor_material;
     // Floor: E_in = 2(1 − ν)E*_wall, k = 8G*_wall.
-    let grain = Material {
-        density: rho,
-        youngs_modulus: e_mod,
-        poisson_ratio: nu,
-        friction: mu,
-    };
-    let fm = &c["floor"];
-    let floor_mat = Material {
-        density: rho,
-        youngs_modulus: if fm["rigid"].as_bool().unwrap_or(false) {
-            f64::INFINITY
-        } else {
-            fm["youngs_modulus"].as_f64().unwrap_or(e_mod)
-        },
-        poisson_ratio: fm["poisson_ratio"].as_f64().unwrap_or(nu),
-        friction: fm["friction"].as_f64().unwrap_or(mu),
-    };
     let wp = PairParams::mix(
         &Body::sphere(d_mean / 2.0, grain),
         &Body::flat_wall(floor_mat),
@@ -279,8 +343,7 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
          # for a LAMMPS that multiplies by sqrt(2) itself use e_L = {e_new}. Floor: E_in = 2(1-nu)E*_wall = {e_in},\n\
          # k = 8G*_wall = {k_in} (this version's wall/gran formulas). forcechain's requested e = {e}."
     );
-    let p = out.join("in.forcechain");
-    std::fs::write(&p, s).map_err(|e| CliError::write(&p, e))
+    s
 }
 
 /// The columns read from a `dump custom` of atoms; any others (`type`, ...) are ignored.

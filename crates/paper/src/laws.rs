@@ -84,7 +84,7 @@ pub struct LawEnsemble {
 
 /// This sweep's law (its `entries`, as run) first, then every other law found in
 /// DIR/runs/ with at least one pile of the same configuration, in the order of
-/// [`crate::config::LAWS`] (unknown directory names are skipped).
+/// [`forcechain_run::config::LAWS`] (unknown directory names are skipped).
 pub fn discover(args: &PaperArgs, entries: &[RunEntry]) -> Vec<LawPiles> {
     let mut out = vec![LawPiles {
         law: args.tangential.clone(),
@@ -97,7 +97,7 @@ pub fn discover(args: &PaperArgs, entries: &[RunEntry]) -> Vec<LawPiles> {
                 .collect()
         })
         .unwrap_or_default();
-    let order = |n: &String| crate::config::LAWS.iter().position(|l| l == n);
+    let order = |n: &String| forcechain_run::config::LAWS.iter().position(|l| l == n);
     names.retain(|n| *n != args.tangential && order(n).is_some());
     names.sort_by_key(order);
     for law in names {

@@ -278,11 +278,10 @@ mod tests {
         let a = RunSpec::from_str(CONFIG, Path::new("t.toml")).unwrap();
         let b = RunSpec::from_str(&named, Path::new("t.toml")).unwrap();
         assert_eq!(a.fingerprint(), b.fingerprint());
-        // the paper's pile has the same fields (values aside), and the default
-        // configuration's [settle] (damping after the arrest)
-        let paper =
-            serde_json::to_value(crate::paper::spec(1500, 0.3, 2, "mindlin-deresiewicz").unwrap())
-                .unwrap();
+        // the default configuration (the paper's pile) has the same fields (values
+        // aside), and its [settle] (damping after the arrest); forcechain-paper checks
+        // that its piles have the default's fields
+        let paper = config_json(crate::config::DEFAULT_TOML);
         let keys = |v: &serde_json::Value| -> Vec<String> {
             v.as_object()
                 .unwrap()

@@ -15,11 +15,11 @@ pub mod report;
 pub mod slurm;
 pub mod svgplot;
 
-use crate::checkpoint;
-use crate::config::RunSpec;
-use crate::error::CliError;
-use crate::run::{run, ProgressHook, RunOptions, RunProgress};
 use forcechain_analysis::number::shortest;
+use forcechain_run::checkpoint;
+use forcechain_run::config::RunSpec;
+use forcechain_run::error::CliError;
+use forcechain_run::run::{run, ProgressHook, RunOptions, RunProgress};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use serde_json::Value;
@@ -66,6 +66,52 @@ pub struct PaperArgs {
     pub quiet: bool,
 }
 
+impl PaperArgs {
+    /// Checks the settings as the command line gives them (exit code 2 naming the
+    /// flag), then the first pile's configuration (which checks the protocol's keys
+    /// and names the key).
+    pub fn check(&self) -> Result<(), CliError> {
+        use forcechain_run::analyze_flags::bad_flag as bad;
+        use forcechain_run::config::{protocol::PROTOCOLS, LAWS};
+        if self.threads == Some(0) {
+            return Err(bad("threads", "expected at least 1".into()));
+        }
+        if self.grains < 50 {
+            let n = self.grains;
+            return Err(bad("grains", format!("expected at least 50, got {n}")));
+        }
+        let mu = &self.friction;
+        if mu.is_empty() || mu.iter().any(|m| !(m.is_finite() && *m >= 0.0)) {
+            let m = format!("expected friction values ≥ 0, got {mu:?}");
+            return Err(bad("friction", m));
+        }
+        let every = self.checkpoint_every;
+        if !(every.is_finite() && every > 0.0) {
+            let m = format!("expected seconds > 0, got {every}");
+            return Err(bad("checkpoint-every", m));
+        }
+        let protocol = &self.protocol;
+        if !PROTOCOLS.contains(&protocol.as_str()) {
+            let m = format!("expected one of {PROTOCOLS:?}, got {protocol}");
+            return Err(bad("protocol", m));
+        }
+        let gamma = self.local_damping;
+        if !(0.0..1.0).contains(&gamma) {
+            let m = format!("expected a damping fraction γ in [0, 1), got {gamma}");
+            return Err(bad("local-damping", m));
+        }
+        if self.seeds < 1 || self.jobs < 1 {
+            return Err(bad("seeds", "seeds and jobs must be at least 1".into()));
+        }
+        let law = &self.tangential;
+        if !LAWS.contains(&law.as_str()) {
+            let m = format!("expected one of {LAWS:?}, got {law}");
+            return Err(bad("tangential", m));
+        }
+        spec_with(self, self.friction[0], 1).map(|_| ())
+    }
+}
+
 /// One finished (μ, seed).
 #[derive(Clone, Debug, Serialize)]
 pub struct RunEntry {
@@ -92,7 +138,7 @@ pub fn spec(grains: usize, mu: f64, seed: u64, law: &str) -> Result<RunSpec, Cli
 /// keys set as a structured edit of its TOML document (comments kept).
 fn spec_text(grains: usize, mu: f64, seed: u64, law: &str) -> String {
     let width = 0.25 * (grains as f64 / 12000.0).sqrt();
-    crate::config::edit::Edit::default_config()
+    forcechain_run::config::edit::Edit::default_config()
         .set("grains", "count", grains as i64)
         .set("grains", "seed", seed as i64)
         .set("material", "friction", mu)
@@ -308,7 +354,7 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
                         }
                     });
                     let Some((k, (mu, seed))) = next else { break };
-                    if crate::run::stop_requested() {
+                    if forcechain_run::run::stop_requested() {
                         break; // interrupted: start no further pile
                     }
                     bar.set_message(format!("running μ = {mu} seed {seed}"));
@@ -341,7 +387,7 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     bar.finish_and_clear();
     let mut results = results.into_inner().unwrap_or_default();
     results.sort_by_key(|r| r.0);
-    if crate::run::stop_requested()
+    if forcechain_run::run::stop_requested()
         || results
             .iter()
             .any(|r| matches!(r.1, Err(CliError::Interrupted(_))))
@@ -484,6 +530,34 @@ fn summary_csv(entries: &[RunEntry]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The paper's pile records the fields of the default configuration (values aside):
+    /// it is the default configuration with structured edits, no key added or lost.
+    #[test]
+    fn the_paper_pile_has_the_default_configurations_fields() {
+        let keys = |v: serde_json::Value| -> Vec<String> {
+            let mut k: Vec<String> = v
+                .as_object()
+                .unwrap()
+                .iter()
+                .flat_map(|(t, s)| {
+                    s.as_object()
+                        .unwrap()
+                        .keys()
+                        .map(move |f| format!("{t}.{f}"))
+                })
+                .collect();
+            k.sort();
+            k
+        };
+        let default =
+            RunSpec::from_str(forcechain_run::config::DEFAULT_TOML, Path::new("d")).unwrap();
+        let paper = spec(1500, 0.3, 2, "mindlin-deresiewicz").unwrap();
+        assert_eq!(
+            keys(serde_json::to_value(paper).unwrap()),
+            keys(serde_json::to_value(default).unwrap())
+        );
+    }
 
     #[test]
     fn summary_csv_keeps_its_columns_and_appends_new_ones() {

@@ -8,8 +8,8 @@ use super::comparison::{self, Row};
 use super::ensemble::{ensembles, Ensemble, Verdict};
 use super::svgplot::{color, esc, Plot, Series};
 use super::{PaperArgs, RunEntry};
-use crate::error::CliError;
 use base64::Engine as _;
+use forcechain_run::error::CliError;
 use serde_json::Value;
 use std::fmt::Write as _;
 

@@ -14,12 +14,33 @@
 //! waits for forcechain and does not requeue.
 
 use super::{cells::cells, PaperArgs};
-use crate::error::CliError;
+use forcechain_run::error::CliError;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// Steps to static assumed for the time limit: the default 12000-grain lattice
-/// pile ends after 1,844,600 steps (README); smaller piles take no more.
+/// `--emit-slurm FILE`: writes the sbatch script of the sweep to `file`, with DIR made
+/// absolute (tasks may start in another directory) and its log directory DIR/slurm
+/// created; `opts` are the `--slurm-opt KEY=VALUE` words. Returns the number of cells.
+pub fn emit(args: &PaperArgs, file: &Path, opts: &[String]) -> Result<usize, CliError> {
+    let opts = opts
+        .iter()
+        .map(|o| parse_opt(o))
+        .collect::<Result<Vec<_>, _>>()?;
+    let logs = args.out.join("slurm");
+    std::fs::create_dir_all(&logs).map_err(|e| CliError::write(&logs, e))?;
+    let out = std::fs::canonicalize(&args.out).map_err(|e| CliError::Read {
+        path: args.out.clone(),
+        source: e,
+    })?;
+    let exe = std::env::current_exe()
+        .map_err(|e| CliError::Usage(format!("cannot locate forcechain itself: {e}")))?;
+    std::fs::write(file, script(args, &exe, &out, &opts)).map_err(|e| CliError::write(file, e))?;
+    Ok(cells(args).len())
+}
+
+/// Steps to static assumed for the time limit: the undamped 12000-grain lattice
+/// pile (`--local-damping 0`) ends after 1,844,600 steps, the default (damped after
+/// its arrest) after 175,300; smaller piles take no more.
 const STEPS: f64 = 1.85e6;
 /// Grain-steps per second per thread assumed for the time limit: below the
 /// 1.0–1.4e7 measured on one thread in README.md (12000 to 10⁶ grains), for slower nodes.

@@ -397,8 +397,8 @@ where the peak still sits in the first bins the frictional pile carries a weak n
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::paper::ensemble::ensembles;
-    use crate::paper::RunEntry;
+    use crate::ensemble::ensembles;
+    use crate::RunEntry;
 
     fn pile(mu: f64, seed: u64, a: serde_json::Value) -> RunEntry {
         RunEntry {

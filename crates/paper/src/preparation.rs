@@ -10,8 +10,8 @@
 //! its TOML document (`toml_edit`, which keeps every comment and the layout of
 //! the keys it leaves alone), never by replacing substrings.
 
-use crate::config::edit::Edit;
-use crate::config::SettleSpec;
+use forcechain_run::config::edit::Edit;
+use forcechain_run::config::SettleSpec;
 use serde::Serialize;
 
 /// The protocol keys of a sweep beyond `--protocol` and `--local-damping`.
@@ -144,14 +144,15 @@ fn fmt_or(v: Option<f64>, default: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::DEFAULT_TOML;
+    use forcechain_run::config::DEFAULT_TOML;
 
     #[test]
     fn defaults_leave_the_configuration_unchanged() {
-        let settle = crate::config::RunSpec::from_str(DEFAULT_TOML, std::path::Path::new("d"))
-            .unwrap()
-            .settle
-            .local_damping;
+        let settle =
+            forcechain_run::config::RunSpec::from_str(DEFAULT_TOML, std::path::Path::new("d"))
+                .unwrap()
+                .settle
+                .local_damping;
         let t = apply(DEFAULT_TOML, "lattice", settle, &ProtocolKeys::default()).unwrap();
         assert_eq!(t, DEFAULT_TOML);
     }
@@ -176,7 +177,7 @@ mod tests {
         assert_eq!(v["settle"]["local_damping"].as_float(), Some(0.2));
         let d = describe(
             "rain",
-            &crate::config::SettleSpec {
+            &forcechain_run::config::SettleSpec {
                 local_damping: 0.2,
                 ..Default::default()
             },

@@ -5,6 +5,7 @@
 pub mod edit;
 pub mod protocol;
 pub mod raw;
+mod tables;
 
 use crate::error::CliError;
 use forcechain_analysis::table::{self, Columns, Table};
@@ -225,13 +226,6 @@ impl RunSpec {
     fn validate(raw: RawConfig, path: &Path) -> Result<RunSpec, CliError> {
         let c = Check { path };
         let g = raw.grains.unwrap_or_default();
-        let m = raw.material.unwrap_or_default();
-        let k = raw.contact.unwrap_or_default();
-        let d = raw.domain.unwrap_or_default();
-        let f = raw.floor.unwrap_or_default();
-        let t = raw.time.unwrap_or_default();
-        let o = raw.output.unwrap_or_default();
-
         let diameter = c.positive("grains.diameter", g.diameter.unwrap_or(2.5e-3))?;
         let seed = g.seed.unwrap_or(1);
         if seed < 0 {
@@ -246,161 +240,13 @@ impl RunSpec {
             (0.0..0.125).contains(&g.jitter.unwrap_or(0.1)),
             "a jitter in [0, 0.125) (grains must not overlap at the start)",
         )?;
-        let material = MaterialSpec {
-            density: c.positive("material.density", m.density.unwrap_or(2650.0))?,
-            youngs_modulus: c
-                .positive("material.youngs_modulus", m.youngs_modulus.unwrap_or(100e6))?,
-            poisson_ratio: c.poisson("material.poisson_ratio", m.poisson_ratio.unwrap_or(0.3))?,
-            friction: c.non_negative("material.friction", m.friction.unwrap_or(0.5))?,
-            restitution: {
-                let e = m.restitution.unwrap_or(0.5);
-                c.num(
-                    "material.restitution",
-                    e,
-                    e > 0.0 && e <= 1.0,
-                    "a restitution in (0, 1]",
-                )?
-            },
-        };
-        let tangential = c.choice(
-            "contact.tangential",
-            k.tangential.unwrap_or_else(|| LAWS[0].to_string()),
-            &LAWS,
-        )?;
-        let contact = ContactSpec {
-            tangential,
-            tangential_damping: c.non_negative(
-                "contact.tangential_damping",
-                k.tangential_damping.unwrap_or(0.0),
-            )?,
-            linear_stiffness: k
-                .linear_stiffness
-                .map(|v| c.positive("contact.linear_stiffness", v))
-                .transpose()?,
-            linear_reference_overlap: c.positive(
-                "contact.linear_reference_overlap",
-                k.linear_reference_overlap.unwrap_or(1e-3 * diameter),
-            )?,
-            damping: c.choice(
-                "contact.damping",
-                k.damping.unwrap_or_else(|| "tsuji".into()),
-                &["tsuji", "tsuji-lammps2022"],
-            )?,
-        };
-        let periodic = d.periodic.unwrap_or(true);
-        let domain = DomainSpec {
-            width: c.positive("domain.width", d.width.unwrap_or(0.25))?,
-            periodic,
-            floor: c.choice(
-                "domain.floor",
-                d.floor.unwrap_or_else(|| "flat".into()),
-                &["flat", "rough", "none"],
-            )?,
-            gravity: c.non_negative("domain.gravity", d.gravity.unwrap_or(9.8))?,
-        };
-        let floor = FloorSpec {
-            rigid: f.rigid.unwrap_or(false),
-            youngs_modulus: c.positive(
-                "floor.youngs_modulus",
-                f.youngs_modulus.unwrap_or(material.youngs_modulus),
-            )?,
-            poisson_ratio: c.poisson(
-                "floor.poisson_ratio",
-                f.poisson_ratio.unwrap_or(material.poisson_ratio),
-            )?,
-            friction: c.non_negative("floor.friction", f.friction.unwrap_or(material.friction))?,
-            roughness: protocol::roughness(&c, f.roughness, &domain.floor)?,
-        };
-        let stop = c.choice(
-            "time.stop",
-            t.stop.unwrap_or_else(|| "static".into()),
-            &["static", "max_time"],
-        )?;
-        let step_fraction = t.step_fraction.unwrap_or(0.2);
-        let time = TimeSpec {
-            step_fraction: c.num(
-                "time.step_fraction",
-                step_fraction,
-                step_fraction > 0.0 && step_fraction <= 1.0,
-                "a fraction of the Rayleigh time in (0, 1]",
-            )?,
-            max_time: c.positive("time.max_time", t.max_time.unwrap_or(60.0))?,
-            stop,
-            static_kinetic: c.positive("time.static_kinetic", t.static_kinetic.unwrap_or(1e-7))?,
-            static_unbalanced: c.positive(
-                "time.static_unbalanced",
-                t.static_unbalanced.unwrap_or(1e-3),
-            )?,
-            static_window: c.non_negative("time.static_window", t.static_window.unwrap_or(0.05))?,
-            static_max_imbalance: t
-                .static_max_imbalance
-                .map(|v| c.positive("time.static_max_imbalance", v))
-                .transpose()?,
-            check_every: {
-                let n = t.check_every.unwrap_or(100);
-                if n < 1 {
-                    return Err(c.fail(
-                        "time.check_every",
-                        format!("expected an integer ≥ 1, got {n}"),
-                    ));
-                }
-                n as u64
-            },
-        };
-        let output = OutputSpec {
-            checkpoint_every: c.positive(
-                "output.checkpoint_every",
-                o.checkpoint_every.unwrap_or(60.0),
-            )?,
-            trace: o.trace.unwrap_or(false),
-        };
-
-        // Grains: `[[grain]]` tables, a CSV file, or a deposited lattice.
-        let (source, explicit, count) = match (raw.grain, &g.file) {
-            (Some(_), Some(_)) => {
-                return Err(c.fail(
-                    "grain",
-                    "give either [[grain]] tables or grains.file, not both".into(),
-                ))
-            }
-            (Some(list), None) => {
-                let mut out = Vec::new();
-                for (n, r) in list.iter().enumerate() {
-                    let key = |k: &str| format!("grain[{n}].{k}");
-                    let radius = c.positive(&key("radius"), r.radius.unwrap_or(0.5 * diameter))?;
-                    out.push(GrainInit {
-                        x: c.num(&key("x"), r.x, true, "a number")?,
-                        y: c.num(&key("y"), r.y, true, "a number")?,
-                        vx: c.num(&key("vx"), r.vx.unwrap_or(0.0), true, "a number")?,
-                        vy: c.num(&key("vy"), r.vy.unwrap_or(0.0), true, "a number")?,
-                        omega: c.num(&key("omega"), r.omega.unwrap_or(0.0), true, "a number")?,
-                        radius,
-                        fixed: r.fixed.unwrap_or(false),
-                    });
-                }
-                ("table", out, 0)
-            }
-            (None, Some(file)) => {
-                let p = resolve(path, file);
-                ("file", read_grain_csv(&p)?, 0)
-            }
-            (None, None) => {
-                let n = g.count.unwrap_or(12000);
-                if n < 1 {
-                    return Err(c.fail("grains.count", format!("expected an integer ≥ 1, got {n}")));
-                }
-                ("lattice", Vec::new(), n as usize)
-            }
-        };
-        if g.count.is_some() && source != "lattice" {
-            return Err(c.fail(
-                "grains.count",
-                "not used with explicit grains: remove it".into(),
-            ));
-        }
-        if source != "lattice" && explicit.is_empty() {
-            return Err(c.fail("grain", "no grains given".into()));
-        }
+        let material = tables::material(&c, raw.material.unwrap_or_default())?;
+        let contact = tables::contact(&c, raw.contact.unwrap_or_default(), diameter)?;
+        let domain = tables::domain(&c, raw.domain.unwrap_or_default())?;
+        let floor = tables::floor(&c, raw.floor.unwrap_or_default(), &material, &domain)?;
+        let time = tables::time(&c, raw.time.unwrap_or_default())?;
+        let output = tables::output(&c, raw.output.unwrap_or_default())?;
+        let (source, explicit, count) = tables::grains(&c, raw.grain, &g, path, diameter)?;
         let deposit = protocol::deposit(&c, raw.deposit, source == "lattice")?;
         let settle = protocol::settle(&c, raw.settle, &time.stop, time.static_kinetic)?;
         let spec = RunSpec {
@@ -422,34 +268,7 @@ impl RunSpec {
             settle,
             explicit,
         };
-        if spec.domain.periodic {
-            for (n, gr) in spec.explicit.iter().enumerate() {
-                if gr.x < 0.0 || gr.x >= spec.domain.width {
-                    return Err(c.fail(
-                        &format!("grain[{n}].x"),
-                        format!(
-                            "expected x in [0, domain.width = {}), got {}",
-                            spec.domain.width, gr.x
-                        ),
-                    ));
-                }
-            }
-        }
-        if spec.domain.periodic && spec.domain.width < 3.0 * diameter.max(spec.max_diameter()) {
-            return Err(c.fail(
-                "domain.width",
-                format!(
-                    "expected at least 3 grain diameters, got {}",
-                    spec.domain.width
-                ),
-            ));
-        }
-        if spec.deposit.protocol == "gas" && spec.gas().is_none() {
-            return Err(c.fail(
-                "deposit.gas_fraction",
-                "random sequential addition found no free place for some grain: expected a lower fraction".into(),
-            ));
-        }
+        tables::across_tables(&c, &spec)?;
         Ok(spec)
     }
 

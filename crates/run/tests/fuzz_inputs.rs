@@ -2,7 +2,7 @@
 //! files, run directories for the analysis, LAMMPS dumps, and checkpoint bytes.
 //! Bounded: a few hundred cases each.
 
-use forcechain::config::{read_grain_csv, RunSpec};
+use forcechain_run::config::{read_grain_csv, RunSpec};
 use proptest::prelude::*;
 use std::path::Path;
 
@@ -131,7 +131,7 @@ proptest! {
         let (a, p) = (dir.path().join("atoms.dump"), dir.path().join("pairs.dump"));
         std::fs::write(&a, atoms.join("\n")).unwrap();
         std::fs::write(&p, pairs.join("\n")).unwrap();
-        let _ = forcechain::lammps::read_frame(&a, &p);
+        let _ = forcechain_run::lammps::read_frame(&a, &p);
     }
 
     #[test]
@@ -139,9 +139,9 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let mut b = if magic { b"FCCKPT\0\0\x01\0\0\0".to_vec() } else { Vec::new() };
         b.extend(bytes);
-        std::fs::write(forcechain::checkpoint::path(dir.path()), b).unwrap();
-        let r: Result<forcechain::checkpoint::Payload<forcechain_core::MdHistory>, _> =
-            forcechain::checkpoint::read(dir.path(), 0);
+        std::fs::write(forcechain_run::checkpoint::path(dir.path()), b).unwrap();
+        let r: Result<forcechain_run::checkpoint::Payload<forcechain_core::MdHistory>, _> =
+            forcechain_run::checkpoint::read(dir.path(), 0);
         prop_assert!(r.is_err());
     }
 }

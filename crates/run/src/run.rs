@@ -23,8 +23,13 @@ use std::io::{BufWriter, IsTerminal, Seek, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// Fewest steps per fastest expected collision before a warning.
-pub const MIN_STEPS_PER_COLLISION: f64 = 30.0;
+/// Fewest steps per fastest expected collision before a warning. At 10 steps per
+/// Hertz contact time the restitution of the paper's sand at e = 0.5 comes out 3.1 %
+/// high (12 steps: 1.8 %, 30: 0.4 %) and an elastic impact keeps its energy to 0.1 %
+/// (forcechain-core `tests/hertz_impact.rs`, `restitution_error_by_steps_per_collision`).
+/// The expected speed is a free fall from the pile's top to the floor, an upper
+/// bound: the default 12000-grain pile (step_fraction 0.2) resolves it by 11.8 steps.
+pub const MIN_STEPS_PER_COLLISION: f64 = 10.0;
 
 /// Largest overlap, as a fraction of the smaller radius, before a run is declared unstable.
 pub const MAX_OVERLAP_FRACTION: f64 = 0.1;

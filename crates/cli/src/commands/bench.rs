@@ -1,0 +1,78 @@
+//! `forcechain bench`: the engine's throughput on a dense cached pile, as one JSON line.
+
+use forcechain_run::bench::{bench, BenchArgs};
+use forcechain_run::error::CliError;
+use std::path::PathBuf;
+
+/// Throughput on a dense pile (built once from a seed, then cached); prints one JSON line.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Grains (above 12000: whole copies of the 12000-grain base pile, tiled in x).
+    #[arg(long, default_value_t = 12000)]
+    grains: usize,
+    /// Steps to time.
+    #[arg(long, default_value_t = 2000)]
+    steps: u64,
+    /// Threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Friction μ of the pile.
+    #[arg(long, default_value_t = 0.5)]
+    friction: f64,
+    /// Tangential law.
+    #[arg(long, default_value = "mindlin-deresiewicz")]
+    tangential: String,
+    /// Deposition seed of the pile.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Simulated settling time of the base pile (s).
+    #[arg(long, default_value_t = 0.6)]
+    settle_time: f64,
+    /// Cache of base piles (default: $CARGO_TARGET_DIR or ./target, then forcechain-bench).
+    #[arg(long)]
+    cache: Option<PathBuf>,
+    /// Report the pile build on stderr.
+    #[arg(short, long)]
+    verbose: bool,
+    /// Timed rounds; the JSON line reports the median round and every round's throughput.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    rounds: u64,
+    /// Also time LAMMPS (1 process) on the identical pile in the same rounds
+    /// (base pile only, at most 12000 grains); adds "lammps" with the ratio.
+    #[arg(long)]
+    lammps: bool,
+    /// The LAMMPS binary for --lammps.
+    #[arg(long, default_value = "lmp")]
+    lammps_cmd: String,
+    /// Also time this tangential law (on its own pile) in the same process, the
+    /// two laws' piles advanced in alternating 100-step blocks, so that the load
+    /// of other processes falls on both alike; adds "against" with the ratios.
+    #[arg(long)]
+    against: Option<String>,
+}
+
+/// Times the pile (and LAMMPS or a second law in the same rounds) and prints the JSON.
+pub fn main(a: Args) -> Result<(), CliError> {
+    super::set_threads(a.threads)?;
+    let cache = a.cache.unwrap_or_else(|| {
+        std::env::var_os("CARGO_TARGET_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("target"))
+            .join("forcechain-bench")
+    });
+    let r = bench(&BenchArgs {
+        grains: a.grains,
+        steps: a.steps,
+        friction: a.friction,
+        law: a.tangential,
+        seed: a.seed,
+        settle_time: a.settle_time,
+        cache,
+        verbose: a.verbose,
+        rounds: a.rounds as usize,
+        lammps: a.lammps.then_some(a.lammps_cmd),
+        against: a.against,
+    })?;
+    println!("{}", serde_json::to_string(&r).unwrap_or_default());
+    Ok(())
+}

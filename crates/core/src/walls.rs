@@ -1,0 +1,305 @@
+//! Straight walls beside the floor: side walls of a silo, a piston, a plate moved by a
+//! prescribed motion. Each wall is a line through a point with a unit normal pointing
+//! into the grains; a grain touches it when its centre is closer than its radius.
+//!
+//! Grain–wall contacts use the grain–grain laws with the wall as body j (R* = R_i, the
+//! pair's E*, G* and μ from the two materials, m* = m_i), as the floor does
+//! (docs/model.md §2): overlap α = R_i − (r_i − p(t))·n, contact normal from the grain
+//! to the wall n_ij = −n, tangent t = (−n_ij,y, n_ij,x), lever arm R_i − α, and the
+//! relative velocity (v_w − v_i)·n_ij normal and (v_w − v_i)·t − ω_i (R_i − α)
+//! tangential, where v_w is the wall's velocity at the middle of the step (the
+//! grains' velocities in the force pass are the half-step ones, so that the
+//! tangential displacement (v_w − v_i)·t Δt is the step's relative motion).
+//!
+//! The wall's motion is prescribed (it is not pushed back by the grains): its
+//! displacement from `point` at time t is
+//!
+//! * `Fixed`: 0;
+//! * `Velocity { v }`: v t;
+//! * `Oscillate { amplitude A, frequency f, direction d }`: A sin(2π f t) d,
+//!   velocity 2π f A cos(2π f t) d.
+//!
+//! The contacts are found every step by a scan of the mobile grains (no skin and no
+//! neighbour list: a wall may move any distance between rebuilds), and their forces
+//! are added to the grains after the pairs and the floor, wall by wall and grain by
+//! grain in increasing order: the same sums on any thread count. The force on each
+//! wall is the sum of its contacts' forces on it, in the same order.
+
+use crate::contact::table::{ContactTable, PairForce};
+use crate::contact::tangential::TangentialLaw;
+use crate::material::{Material, Mixed};
+use crate::particles::Particles;
+use crate::Settings;
+use serde::{Deserialize, Serialize};
+
+/// How a wall moves: its displacement from its `point` as a function of time.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum WallMotion {
+    /// At rest.
+    Fixed,
+    /// Constant velocity (m/s), from t = 0.
+    Velocity {
+        /// Velocity (v_x, v_y).
+        v: [f64; 2],
+    },
+    /// Harmonic oscillation A sin(2π f t) d about `point`.
+    Oscillate {
+        /// Amplitude A (m).
+        amplitude: f64,
+        /// Frequency f (Hz).
+        frequency: f64,
+        /// Unit direction d.
+        direction: [f64; 2],
+    },
+}
+
+impl WallMotion {
+    /// Displacement from the wall's point at time `t` (m).
+    pub fn displacement(&self, t: f64) -> [f64; 2] {
+        match *self {
+            WallMotion::Fixed => [0.0, 0.0],
+            WallMotion::Velocity { v } => [v[0] * t, v[1] * t],
+            WallMotion::Oscillate {
+                amplitude,
+                frequency,
+                direction,
+            } => {
+                let s = amplitude * (std::f64::consts::TAU * frequency * t).sin();
+                [s * direction[0], s * direction[1]]
+            }
+        }
+    }
+
+    /// Velocity at time `t` (m/s).
+    pub fn velocity(&self, t: f64) -> [f64; 2] {
+        match *self {
+            WallMotion::Fixed => [0.0, 0.0],
+            WallMotion::Velocity { v } => v,
+            WallMotion::Oscillate {
+                amplitude,
+                frequency,
+                direction,
+            } => {
+                let w = std::f64::consts::TAU * frequency;
+                let c = amplitude * w * (w * t).cos();
+                [c * direction[0], c * direction[1]]
+            }
+        }
+    }
+}
+
+/// A straight wall: the line through `point` (at t = 0) with unit normal `normal`
+/// pointing into the grains, of its own material, moving by `motion`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Wall {
+    /// A point of the wall at t = 0 (m).
+    pub point: [f64; 2],
+    /// Unit normal pointing into the grains.
+    pub normal: [f64; 2],
+    /// The wall's material (E = ∞ for a rigid wall); its friction is the contact's μ.
+    pub material: Material,
+    /// Its prescribed motion.
+    pub motion: WallMotion,
+}
+
+impl Wall {
+    /// The wall's point at time `t`: `point` + the motion's displacement.
+    pub fn position(&self, t: f64) -> [f64; 2] {
+        let d = self.motion.displacement(t);
+        [self.point[0] + d[0], self.point[1] + d[1]]
+    }
+
+    /// Signed distance of (x, y) from the wall at time `t` (positive on the grains' side).
+    #[inline]
+    pub fn distance(&self, x: f64, y: f64, t: f64) -> f64 {
+        let p = self.position(t);
+        (x - p[0]) * self.normal[0] + (y - p[1]) * self.normal[1]
+    }
+}
+
+/// Contact key of grain `grain` with wall `wall`: wall-major, so that a table sorted by
+/// key lists the contacts wall by wall, each in increasing grain order.
+#[inline]
+pub fn wall_key(wall: usize, grain: usize) -> u64 {
+    ((wall as u64) << 32) | grain as u64
+}
+
+/// The wall and the grain of a contact key.
+#[inline]
+pub fn split_key(key: u64) -> (usize, usize) {
+    ((key >> 32) as usize, (key & 0xFFFF_FFFF) as usize)
+}
+
+/// The `j` of wall `k` in contact lists (contacts.csv, instabilities): −2 − k, beside
+/// the grains' j ≥ 0 and the floor's −1.
+#[inline]
+pub fn wall_j(k: usize) -> i64 {
+    -2 - k as i64
+}
+
+/// The walls of a world, their contacts with the grains and the force on each.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Walls<H> {
+    /// The walls, in the order of their contact keys.
+    pub walls: Vec<Wall>,
+    /// The touching contacts at the last evaluation, keyed by [`wall_key`].
+    pub contacts: ContactTable<H, u64>,
+    /// Force on each wall from the grains at the last evaluation (N), (F_x, F_y).
+    pub force: Vec<[f64; 2]>,
+}
+
+impl<H> Default for Walls<H> {
+    fn default() -> Self {
+        Walls {
+            walls: Vec::new(),
+            contacts: ContactTable::default(),
+            force: Vec::new(),
+        }
+    }
+}
+
+impl<H: Copy + Default + PartialEq> Walls<H> {
+    /// Walls without contacts yet.
+    pub fn new(walls: Vec<Wall>) -> Self {
+        let n = walls.len();
+        Walls {
+            walls,
+            contacts: ContactTable::default(),
+            force: vec![[0.0, 0.0]; n],
+        }
+    }
+
+    /// `true` when there is no wall.
+    pub fn is_empty(&self) -> bool {
+        self.walls.is_empty()
+    }
+
+    /// Evaluates every grain–wall contact at time `t` (positions at t, velocities at
+    /// t − Δt/2 with Δt = `dt`; `dt` = 0 for an evaluation without tangential
+    /// displacement) and adds the forces and torques to the grains' sums (and, with
+    /// `counting`, 1 to the contact count of each touching grain). Contacts that open
+    /// lose their history; new ones start fresh.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn add_forces<L: TangentialLaw<History = H>>(
+        &mut self,
+        law: &L,
+        settings: &Settings,
+        grain: &Material,
+        p: &mut Particles,
+        counts: &mut [u32],
+        t: f64,
+        dt: f64,
+        counting: bool,
+    ) {
+        // the touching set, wall by wall, grain by grain
+        let mut keys = Vec::new();
+        for (k, w) in self.walls.iter().enumerate() {
+            let pos = w.position(t);
+            for i in 0..p.len() {
+                if !p.is_mobile(i) {
+                    continue;
+                }
+                let d = (p.x[i] - pos[0]) * w.normal[0] + (p.y[i] - pos[1]) * w.normal[1];
+                if d < p.radius[i] {
+                    keys.push(wall_key(k, i));
+                }
+            }
+        }
+        self.contacts.merge(&keys);
+        self.force.clear();
+        self.force.resize(self.walls.len(), [0.0, 0.0]);
+        let mixed: Vec<Mixed> = self
+            .walls
+            .iter()
+            .map(|w| Mixed::of(grain, &w.material, w.material.friction))
+            .collect();
+        let th = t - 0.5 * dt;
+        let table = &mut self.contacts;
+        for ((&key, h), f) in table
+            .keys
+            .iter()
+            .zip(table.history.iter_mut())
+            .zip(table.force.iter_mut())
+        {
+            let (k, i) = split_key(key);
+            let w = &self.walls[k];
+            let pos = w.position(t);
+            let vw = w.motion.velocity(th);
+            let (r, n) = (p.radius[i], w.normal);
+            let overlap = r - ((p.x[i] - pos[0]) * n[0] + (p.y[i] - pos[1]) * n[1]);
+            // n_ij = −n (grain to wall), t = (−n_ij,y, n_ij,x) = (n_y, −n_x)
+            let (nx, ny) = (-n[0], -n[1]);
+            let (tx, ty) = (-ny, nx);
+            let (dvx, dvy) = (vw[0] - p.vx[i], vw[1] - p.vy[i]);
+            let v_n = dvx * nx + dvy * ny;
+            let v_t = dvx * tx + dvy * ty - p.omega[i] * (r - overlap);
+            let pp = mixed[k].pair(r, p.mass[i]);
+            let nf = crate::contact::normal::hertz(&pp, overlap);
+            *f = crate::pair_kernel::contact_force(
+                law, settings, &pp, &nf, v_n, v_t, h, dt, nx, ny, overlap,
+            );
+            // force on the wall fn n_ij + ft t; on the grain its opposite
+            let (fx, fy) = (f.fn_ * nx + f.ft * tx, f.fn_ * ny + f.ft * ty);
+            p.fx[i] -= fx;
+            p.fy[i] -= fy;
+            p.torque[i] -= (r - overlap) * f.ft;
+            if counting && f.active() {
+                counts[i] += 1;
+            }
+            self.force[k][0] += fx;
+            self.force[k][1] += fy;
+        }
+    }
+
+    /// The wall contacts' forces as `PairForce`s with their wall and grain.
+    pub fn touching(&self) -> impl Iterator<Item = (usize, usize, &PairForce)> {
+        self.contacts
+            .keys
+            .iter()
+            .zip(&self.contacts.force)
+            .filter(|(_, f)| f.active())
+            .map(|(&k, f)| {
+                let (w, i) = split_key(k);
+                (w, i, f)
+            })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn motions_give_their_displacement_and_velocity() {
+        let v = WallMotion::Velocity { v: [0.0, -2e-3] };
+        assert_eq!(v.displacement(0.5), [0.0, -1e-3]);
+        assert_eq!(v.velocity(7.0), [0.0, -2e-3]);
+        let o = WallMotion::Oscillate {
+            amplitude: 1e-3,
+            frequency: 10.0,
+            direction: [1.0, 0.0],
+        };
+        // a quarter period: at the amplitude, at rest
+        let d = o.displacement(0.025);
+        assert!((d[0] - 1e-3).abs() < 1e-15 && d[1] == 0.0, "{d:?}");
+        assert!(o.velocity(0.025)[0].abs() < 1e-15);
+        // the velocity is the derivative of the displacement (central difference)
+        let (t, h) = (0.013, 1e-7);
+        let fd = (o.displacement(t + h)[0] - o.displacement(t - h)[0]) / (2.0 * h);
+        assert!((fd - o.velocity(t)[0]).abs() < 1e-9 * o.velocity(t)[0].abs().max(1e-3));
+        assert_eq!(WallMotion::Fixed.displacement(3.0), [0.0, 0.0]);
+    }
+
+    #[test]
+    fn keys_sort_wall_major() {
+        let mut k = [
+            wall_key(1, 0),
+            wall_key(0, 5),
+            wall_key(0, 2),
+            wall_key(1, 3),
+        ];
+        k.sort();
+        let split: Vec<_> = k.iter().map(|&k| split_key(k)).collect();
+        assert_eq!(split, [(0, 2), (0, 5), (1, 0), (1, 3)]);
+    }
+}
