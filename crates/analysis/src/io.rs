@@ -141,12 +141,13 @@ pub fn read_contacts(path: &Path, n_grains: usize) -> Result<Vec<Contact>, Analy
             return Err(r.err("i", format!("grain index {i} out of range 0..{n_grains}")));
         }
         let j = match r.int("j")? {
-            -1 => None,
-            j if j >= 0 && (j as usize) < n_grains && j != i => Some(j as usize),
+            // −1 the floor, −2 − k wall k beside it
+            j if j < 0 => None,
+            j if (j as usize) < n_grains && j != i => Some(j as usize),
             j => {
                 return Err(r.err(
                     "j",
-                    format!("grain index {j} out of range (−1 = wall, 0..{n_grains}, ≠ i)"),
+                    format!("grain index {j} out of range (< 0 = wall, 0..{n_grains}, ≠ i)"),
                 ))
             }
         };

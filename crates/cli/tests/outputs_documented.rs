@@ -226,6 +226,15 @@ fn config_text_keys(text: &str) -> (Vec<String>, Vec<String>) {
     };
     for line in text.lines() {
         let l = line.strip_prefix('#').map_or(line, str::trim_start);
+        if let Some(rest) = l.strip_prefix("[[") {
+            // an array of tables: its keys are documented as `name[].key`
+            let name = ident(rest);
+            if !name.is_empty() && rest[name.len()..].starts_with("]]") {
+                table = format!("{name}[]");
+                tables.push(format!("[[{name}]]"));
+            }
+            continue;
+        }
         if let Some(rest) = l.strip_prefix('[') {
             let name = ident(rest);
             if !name.is_empty() && rest[name.len()..].starts_with(']') {

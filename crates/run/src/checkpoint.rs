@@ -23,14 +23,16 @@ use crate::error::CliError;
 use forcechain_core::deposit::RainState;
 use forcechain_core::protocol::{PhaseRecord, RunnerState};
 use forcechain_core::stop::StaticTracker;
-use forcechain_core::WorldState;
+use forcechain_core::{Walls, WorldState};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 5;
+pub const VERSION: u32 = 6;
+/// An older format version still read (no walls beside the floor).
+pub const VERSION_5: u32 = 5;
 /// An older format version still read (phases and rain, no arrest).
 pub const VERSION_4: u32 = 4;
 /// The oldest format version still read (no phases, no rain).
@@ -54,6 +56,38 @@ pub struct Payload<H> {
     pub finished: bool,
     /// Why it finished ("static", "max_time"), if it did.
     pub stop_reason: Option<String>,
+    /// The walls beside the floor with their contacts' histories and forces.
+    pub boundaries: Walls<H>,
+    /// Bytes of drivers.csv covered by this state.
+    pub drivers_bytes: u64,
+}
+
+/// The version-5 payload (no walls beside the floor).
+#[derive(Serialize, Deserialize)]
+struct PayloadV5<H> {
+    law: String,
+    world: WorldState<H>,
+    runner: RunnerState,
+    wall_time_s: f64,
+    trace_bytes: (u64, u64),
+    finished: bool,
+    stop_reason: Option<String>,
+}
+
+impl<H> From<PayloadV5<H>> for Payload<H> {
+    fn from(p: PayloadV5<H>) -> Self {
+        Payload {
+            law: p.law,
+            world: p.world,
+            runner: p.runner,
+            wall_time_s: p.wall_time_s,
+            trace_bytes: p.trace_bytes,
+            finished: p.finished,
+            stop_reason: p.stop_reason,
+            boundaries: Walls::default(),
+            drivers_bytes: 0,
+        }
+    }
 }
 
 /// A closed phase as version 4 wrote it (no `arrest_reached`).
@@ -122,6 +156,8 @@ impl<H> From<PayloadV4<H>> for Payload<H> {
             trace_bytes: p.trace_bytes,
             finished: p.finished,
             stop_reason: p.stop_reason,
+            boundaries: Walls::default(),
+            drivers_bytes: 0,
         }
     }
 }
@@ -151,6 +187,8 @@ impl<H> From<PayloadV3<H>> for Payload<H> {
             trace_bytes: p.trace_bytes,
             finished: p.finished,
             stop_reason: p.stop_reason,
+            boundaries: Walls::default(),
+            drivers_bytes: 0,
         }
     }
 }
@@ -222,7 +260,7 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().unwrap_or([0; 4]));
     let version = u32_at(8);
-    if ![VERSION, VERSION_4, VERSION_3].contains(&version) {
+    if ![VERSION, VERSION_5, VERSION_4, VERSION_3].contains(&version) {
         return Err(refuse(format!(
             "checkpoint format version {version}, this forcechain reads versions {VERSION_3} to {VERSION}"
         )));
@@ -251,6 +289,11 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     if version == VERSION_4 {
         return postcard::from_bytes::<PayloadV4<H>>(body)
+            .map(Payload::from)
+            .map_err(damaged);
+    }
+    if version == VERSION_5 {
+        return postcard::from_bytes::<PayloadV5<H>>(body)
             .map(Payload::from)
             .map_err(damaged);
     }

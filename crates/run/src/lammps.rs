@@ -114,6 +114,13 @@ fn read_pile(run_json: &Path) -> Result<Pile, CliError> {
         message: e.to_string(),
     })?;
     let c = &run["config"];
+    if c["walls"].as_array().is_some_and(|w| !w.is_empty()) {
+        return Err(CliError::Invalid {
+            path: run_json,
+            key: "config.walls".into(),
+            message: "export-lammps does not yet write walls beside the floor".into(),
+        });
+    }
     let num = |v: &Value, key: &str| -> Result<f64, CliError> {
         v.as_f64().ok_or_else(|| CliError::Invalid {
             path: run_json.clone(),

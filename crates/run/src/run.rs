@@ -5,6 +5,7 @@ use crate::checkpoint::{self, Payload};
 use crate::config::RunSpec;
 use crate::error::CliError;
 use crate::lock::DirLock;
+use crate::output::drivers::Drivers;
 use crate::output::{csv, vtp};
 use forcechain_analysis::number::Shortest;
 use forcechain_core::contact::damping::{clamped_restitution_alpha, NormalDamping};
@@ -433,6 +434,8 @@ struct Session<'a, L: TangentialLaw> {
     wall_before: f64,
     start: Instant,
     trace: Option<Trace>,
+    /// drivers.csv, when the run has walls beside the floor.
+    drivers: Option<Drivers>,
     stop_reason: Option<String>,
     bar: ProgressBar,
     last_ckpt: Instant,
@@ -483,7 +486,12 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         let (domain, settings, particles0) = build(spec);
         let timing = timing(spec, &particles0);
         let mut runner = runner(spec);
-        let (world, wall_before, trace_at, finished) = if opts.resume {
+        let walls: Vec<_> = spec
+            .walls
+            .iter()
+            .map(|w| w.wall(spec.material.density))
+            .collect();
+        let (world, wall_before, trace_at, finished, drivers_at) = if opts.resume {
             let c: Payload<L::History> = checkpoint::read(dir, fingerprint)?;
             if c.law != L::NAME {
                 return Err(CliError::Checkpoint {
@@ -492,19 +500,24 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 });
             }
             runner.state = c.runner;
-            let w = World::from_state(law, domain, settings, c.world);
+            let mut w = World::from_state(law, domain, settings, c.world);
+            if c.boundaries.walls != walls {
+                return Err(CliError::Checkpoint {
+                    path: checkpoint::path(dir),
+                    message: "its walls are not the configuration's".into(),
+                });
+            }
+            w.boundaries = c.boundaries;
             let fin = c
                 .finished
                 .then(|| c.stop_reason.clone().unwrap_or_default());
-            (w, c.wall_time_s, Some(c.trace_bytes), fin)
+            let drivers = Some(c.drivers_bytes);
+            (w, c.wall_time_s, Some(c.trace_bytes), fin, drivers)
         } else {
             let _ = std::fs::remove_file(checkpoint::path(dir));
-            (
-                World::new(law, domain, settings, particles0),
-                0.0,
-                None,
-                None,
-            )
+            let _ = std::fs::remove_file(dir.join("drivers.csv"));
+            let w = World::with_walls(law, domain, settings, particles0, walls);
+            (w, 0.0, None, None, None)
         };
         let mut world = world;
         runner.enter(&mut world);
@@ -512,6 +525,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         let trace = match spec.output.trace {
             true => Some(Trace::start(dir, trace_at, &world)?),
             false => None,
+        };
+        let drivers = match spec.walls.is_empty() {
+            false => Some(Drivers::start(dir, drivers_at, &world)?),
+            true => None,
         };
         let max_steps = (spec.time.max_time / timing.dt).ceil() as u64;
         let bar = progress_bar(opts.quiet, max_steps, world.step);
@@ -527,6 +544,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             wall_before,
             start: Instant::now(),
             trace,
+            drivers,
             stop_reason: finished,
             bar,
             last_ckpt: Instant::now(),
@@ -562,6 +580,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             Some(t) => t.flush().map_err(|e| CliError::write(dir, e))?,
             None => (0, 0),
         };
+        let drivers_bytes = match &mut self.drivers {
+            Some(d) => d.flush()?,
+            None => 0,
+        };
         checkpoint::write(
             dir,
             self.fingerprint,
@@ -573,6 +595,8 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 trace_bytes,
                 finished: fin.is_some(),
                 stop_reason: fin.cloned(),
+                boundaries: self.world.boundaries.clone(),
+                drivers_bytes,
             },
         )
     }
@@ -635,6 +659,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             return Err(self.interrupted());
         }
         if self.world.step % check_every == 0 {
+            let every = self.spec.output.record_every.unwrap_or(check_every);
+            if let (Some(d), 0) = (&mut self.drivers, self.world.step % every) {
+                d.record(&self.world)?;
+            }
             self.check()?;
         }
         Ok(None)

@@ -6,6 +6,7 @@ pub mod edit;
 pub mod protocol;
 pub mod raw;
 mod tables;
+pub mod walls;
 
 use crate::error::CliError;
 use forcechain_analysis::table::{self, Columns, Table};
@@ -85,6 +86,9 @@ pub struct DomainSpec {
     pub floor: String,
     /// g (m/s²).
     pub gravity: f64,
+    /// "walls" when the sides are walls (recorded only then).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sides: Option<String>,
 }
 
 /// `[floor]`, resolved.
@@ -131,6 +135,9 @@ pub struct OutputSpec {
     pub checkpoint_every: f64,
     /// Per-step trace files.
     pub trace: bool,
+    /// Steps between the rows of drivers.csv (recorded only when given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub record_every: Option<u64>,
 }
 
 /// A validated configuration with every default filled in.
@@ -156,6 +163,10 @@ pub struct RunSpec {
     /// Settling aid (not serialized when off).
     #[serde(default, skip_serializing_if = "SettleSpec::is_off")]
     pub settle: SettleSpec,
+    /// The walls beside the floor: the side walls, then `[[wall]]` (not serialized
+    /// when there is none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub walls: Vec<walls::WallSpec>,
     /// Explicit grains (from `[[grain]]` or the CSV file); not echoed in run.json.
     #[serde(skip)]
     pub explicit: Vec<GrainInit>,
@@ -245,7 +256,8 @@ impl RunSpec {
         let domain = tables::domain(&c, raw.domain.unwrap_or_default())?;
         let floor = tables::floor(&c, raw.floor.unwrap_or_default(), &material, &domain)?;
         let time = tables::time(&c, raw.time.unwrap_or_default())?;
-        let output = tables::output(&c, raw.output.unwrap_or_default())?;
+        let output = tables::output(&c, raw.output.unwrap_or_default(), &time)?;
+        let walls = walls::walls(&c, raw.wall, raw.side_walls, &domain, &material)?;
         let (source, explicit, count) = tables::grains(&c, raw.grain, &g, path, diameter)?;
         let deposit = protocol::deposit(&c, raw.deposit, source == "lattice")?;
         let settle = protocol::settle(&c, raw.settle, &time.stop, time.static_kinetic)?;
@@ -266,6 +278,7 @@ impl RunSpec {
             output,
             deposit,
             settle,
+            walls,
             explicit,
         };
         tables::across_tables(&c, &spec)?;

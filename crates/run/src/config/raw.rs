@@ -11,6 +11,10 @@ pub struct RawConfig {
     pub grains: Option<RawGrains>,
     /// `[[grain]]`
     pub grain: Option<Vec<RawGrain>>,
+    /// `[[wall]]`
+    pub wall: Option<Vec<super::walls::RawWall>>,
+    /// `[side_walls]`
+    pub side_walls: Option<super::walls::RawSideWalls>,
     /// `[material]`
     pub material: Option<RawMaterial>,
     /// `[contact]`
@@ -129,7 +133,7 @@ pub struct RawContact {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawDomain {
-    /// Periodic width (m); absent or 0 for no periodicity... must be set when periodic.
+    /// Width (m): the period in x, or the distance between the side walls.
     pub width: Option<f64>,
     /// "flat", "rough" or "none".
     pub floor: Option<String>,
@@ -137,6 +141,8 @@ pub struct RawDomain {
     pub gravity: Option<f64>,
     /// Whether x is periodic (default true).
     pub periodic: Option<bool>,
+    /// "periodic" (default) or "walls": walls at x = 0 and x = width, no periodicity.
+    pub sides: Option<String>,
 }
 
 /// `[floor]`
@@ -185,4 +191,6 @@ pub struct RawOutput {
     pub checkpoint_every: Option<f64>,
     /// Per-step trace files.
     pub trace: Option<bool>,
+    /// Steps between the rows of drivers.csv (a multiple of time.check_every).
+    pub record_every: Option<i64>,
 }

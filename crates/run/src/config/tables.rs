@@ -66,7 +66,19 @@ pub(super) fn contact(c: &Check, k: RawContact, diameter: f64) -> Result<Contact
 
 /// `[domain]`.
 pub(super) fn domain(c: &Check, d: RawDomain) -> Result<DomainSpec, CliError> {
-    let periodic = d.periodic.unwrap_or(true);
+    let sides = c.choice(
+        "domain.sides",
+        d.sides.unwrap_or_else(|| "periodic".into()),
+        &["periodic", "walls"],
+    )?;
+    let walled = sides == "walls";
+    if walled && d.periodic == Some(true) {
+        return Err(c.fail(
+            "domain.periodic",
+            "sides = \"walls\" is not periodic: remove periodic".into(),
+        ));
+    }
+    let periodic = d.periodic.unwrap_or(!walled);
     let domain = DomainSpec {
         width: c.positive("domain.width", d.width.unwrap_or(0.25))?,
         periodic,
@@ -76,6 +88,7 @@ pub(super) fn domain(c: &Check, d: RawDomain) -> Result<DomainSpec, CliError> {
             &["flat", "rough", "none"],
         )?,
         gravity: c.non_negative("domain.gravity", d.gravity.unwrap_or(9.8))?,
+        sides: walled.then(|| "walls".to_string()),
     };
     Ok(domain)
 }
@@ -145,13 +158,29 @@ pub(super) fn time(c: &Check, t: RawTime) -> Result<TimeSpec, CliError> {
 }
 
 /// `[output]`.
-pub(super) fn output(c: &Check, o: RawOutput) -> Result<OutputSpec, CliError> {
+// `u64::is_multiple_of` is newer than the workspace's rust-version (1.85)
+#[allow(clippy::manual_is_multiple_of)]
+pub(super) fn output(c: &Check, o: RawOutput, time: &TimeSpec) -> Result<OutputSpec, CliError> {
+    let record_every = match o.record_every {
+        None => None,
+        Some(n) if n >= 1 && (n as u64) % time.check_every == 0 => Some(n as u64),
+        Some(n) => {
+            return Err(c.fail(
+                "output.record_every",
+                format!(
+                    "expected a positive multiple of time.check_every = {}, got {n}",
+                    time.check_every
+                ),
+            ))
+        }
+    };
     let output = OutputSpec {
         checkpoint_every: c.positive(
             "output.checkpoint_every",
             o.checkpoint_every.unwrap_or(60.0),
         )?,
         trace: o.trace.unwrap_or(false),
+        record_every,
     };
     Ok(output)
 }
@@ -218,6 +247,13 @@ pub(super) fn grains(
 /// Checks across tables: explicit grains inside a periodic box, a box at least three
 /// diameters wide, and a gas deposit that found room for every grain.
 pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), CliError> {
+    if !spec.walls.is_empty() && spec.deposit.protocol == "rain" {
+        return Err(c.fail(
+            "deposit.protocol",
+            "rain does not yet place its grains clear of the walls: use the lattice, gas or explicit grains".into(),
+        ));
+    }
+    walls_clear_of_grains(c, spec)?;
     if spec.domain.periodic {
         for (n, gr) in spec.explicit.iter().enumerate() {
             if gr.x < 0.0 || gr.x >= spec.domain.width {
@@ -247,6 +283,46 @@ pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), CliError> {
             "deposit.gas_fraction",
             "random sequential addition found no free place for some grain: expected a lower fraction".into(),
         ));
+    }
+    Ok(())
+}
+
+/// The grains at the start (lattice, gas or explicit) clear of every wall: a grain that
+/// overlaps one is refused, naming the grains and the wall's key.
+fn walls_clear_of_grains(c: &Check, spec: &RunSpec) -> Result<(), CliError> {
+    if spec.walls.is_empty() {
+        return Ok(());
+    }
+    let (_, _, p) = crate::run::build(spec);
+    let sides = if spec.domain.sides.is_some() { 2 } else { 0 };
+    for (k, w) in spec.walls.iter().enumerate() {
+        let hit: Vec<usize> = (0..p.len())
+            .filter(|&i| {
+                let d = (p.x[i] - w.point[0]) * w.normal[0] + (p.y[i] - w.point[1]) * w.normal[1];
+                p.is_mobile(i) && d < p.radius[i]
+            })
+            .collect();
+        if let Some(&first) = hit.first() {
+            let key = match k.checked_sub(sides) {
+                Some(t) => format!("wall[{t}]"),
+                None => "domain.sides".into(),
+            };
+            let list: Vec<String> = hit.iter().take(5).map(|i| i.to_string()).collect();
+            let more = if hit.len() > 5 {
+                format!(" and {} more", hit.len() - 5)
+            } else {
+                String::new()
+            };
+            let (x, y) = (p.x[first], p.y[first]);
+            return Err(c.fail(
+                &key,
+                format!(
+                    "grains {}{more} overlap this wall at the start (grain {first} at ({x}, {y})): \
+                     move the wall or the grains",
+                    list.join(", ")
+                ),
+            ));
+        }
     }
     Ok(())
 }

@@ -1,4 +1,5 @@
-//! Writers of a run's outputs: CSV frames, VTK PolyData, traces.
+//! Writers of a run's outputs: CSV frames, VTK PolyData, the walls' record, traces.
 
 pub mod csv;
+pub mod drivers;
 pub mod vtp;

@@ -1,0 +1,195 @@
+//! Walls beside the floor through the command line: `[domain] sides = "walls"` (a silo)
+//! and `[[wall]]` (a moving plate), their contacts in contacts.csv (j = −2 − k), the
+//! walls' record drivers.csv, the force balance read back from the files, and the same
+//! bits on 1 and 2 threads and after interruptions.
+
+mod common;
+
+use common::{read_csv, run, run_json, run_ok, same_outputs, write_config};
+
+const D: f64 = 2.5e-3;
+
+/// A 200-grain silo 12 d wide between two frictional walls, settled damped after its
+/// arrest, then undamped, to static.
+fn silo(extra: &str) -> String {
+    format!(
+        "[grains]\ncount = 200\nseed = 4\n[material]\nfriction = 0.5\n\
+         [domain]\nwidth = {w}\nsides = \"walls\"\n\
+         [settle]\nlocal_damping = 0.2\ndamping_start = \"arrest\"\n\
+         [time]\nmax_time = 3.0\nstop = \"static\"\n{extra}",
+        w = 12.0 * D
+    )
+}
+
+/// Column `name` of a CSV read by `read_csv`.
+fn col<'a>(h: &[String], rows: &'a [Vec<f64>], name: &str) -> impl Iterator<Item = f64> + 'a {
+    let k = h.iter().position(|c| c == name).unwrap();
+    rows.iter().map(move |r| r[k])
+}
+
+#[test]
+fn a_silo_puts_its_weight_on_the_floor_and_its_walls() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "silo.toml", &silo(""));
+    let a = dir.path().join("a");
+    run_ok(&cfg, &a, &["--threads", "1"]);
+    let r = run_json(&a);
+    assert_eq!(r["stop_reason"], "static");
+    // recorded: the side walls (0 and 1), not periodic
+    assert_eq!(r["config"]["domain"]["sides"], "walls");
+    assert_eq!(r["config"]["domain"]["periodic"], false);
+    let walls = r["config"]["walls"].as_array().unwrap();
+    assert_eq!(walls.len(), 2);
+    assert_eq!(walls[1]["point"][0], 12.0 * D);
+    // the grains stay between the walls
+    let (gh, grains) = read_csv(&a.join("grains.csv"));
+    let xs: Vec<f64> = col(&gh, &grains, "x").collect();
+    assert!(
+        xs.iter().all(|&x| x > 0.0 && x < 12.0 * D),
+        "a grain left the silo"
+    );
+    // contacts.csv: both side walls touched, j = −2 and −3
+    let (ch, contacts) = read_csv(&a.join("contacts.csv"));
+    let js: Vec<f64> = col(&ch, &contacts, "j").collect();
+    assert!(
+        js.contains(&-2.0) && js.contains(&-3.0),
+        "no side-wall contact"
+    );
+    assert!(js.iter().all(|&j| j >= -3.0));
+    // balance from the files: Σ over boundary contacts of the force on the boundary,
+    // fn n + ft t with t = (−n_y, n_x), is the weight, within 1e-3 (static)
+    let weight: f64 = col(&gh, &grains, "mass").sum::<f64>() * 9.8;
+    let get = |name: &str| col(&ch, &contacts, name).collect::<Vec<f64>>();
+    let (fnn, ft, nx, ny) = (get("fn"), get("ft"), get("nx"), get("ny"));
+    let on_boundaries: f64 = (0..js.len())
+        .filter(|&k| js[k] < 0.0)
+        .map(|k| fnn[k] * ny[k] + ft[k] * nx[k])
+        .sum();
+    assert!(
+        (on_boundaries + weight).abs() < 1e-3 * weight,
+        "boundaries {on_boundaries} N, weight {weight} N"
+    );
+    // drivers.csv: two rows per record, the last the walls' share of the weight
+    let (dh, drivers) = read_csv(&a.join("drivers.csv"));
+    assert_eq!(dh.join(","), "t,wall,j,x,y,vx,vy,fx,fy");
+    assert_eq!(drivers.len() % 2, 0);
+    let steps = r["steps"].as_f64().unwrap();
+    assert_eq!(drivers.len() as f64, 2.0 * (steps / 100.0 + 1.0));
+    let last = &drivers[drivers.len() - 2..];
+    let walls_y: f64 = last.iter().map(|row| row[8]).sum();
+    let walls_from_contacts: f64 = (0..js.len())
+        .filter(|&k| js[k] <= -2.0)
+        .map(|k| fnn[k] * ny[k] + ft[k] * nx[k])
+        .sum();
+    assert!((walls_y - walls_from_contacts).abs() <= 1e-9 * weight);
+    // analyze reads the wall contacts as boundary contacts
+    let an = dir.path().join("an");
+    let out = common::bin()
+        .args([
+            "analyze",
+            a.to_str().unwrap(),
+            "-o",
+            an.to_str().unwrap(),
+            "-q",
+        ])
+        .arg("--no-figures")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let analysis: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let wall_contacts = js.iter().filter(|&&j| j < 0.0).count();
+    assert_eq!(analysis["n_wall_contacts"], wall_contacts);
+    // the same pile on two threads
+    let b = dir.path().join("b");
+    run_ok(&cfg, &b, &["--threads", "2"]);
+    same_outputs(&a, &b);
+    assert_eq!(
+        std::fs::read(a.join("drivers.csv")).unwrap(),
+        std::fs::read(b.join("drivers.csv")).unwrap()
+    );
+}
+
+/// A plate over a 36-grain pile (4 lattice rows, top at 4.9 d) oscillating about
+/// 5 d by ±1.2 d: stopped twice and resumed,
+/// the run ends with the bits (grains, contacts, drivers.csv) of the uninterrupted one.
+#[test]
+fn a_moving_wall_resumes_with_the_same_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let plate = format!(
+        "[[wall]]\npoint = [0.0, {y}]\nnormal = [0.0, -1.0]\nmotion = \"oscillate\"\n\
+         amplitude = {a}\nfrequency = 40.0\nfriction = 0.3\n",
+        y = 5.0 * D,
+        a = 1.2 * D
+    );
+    let text = format!(
+        "[grains]\ncount = 36\nseed = 2\n[domain]\nwidth = {w}\n\
+         [time]\nmax_time = 0.05\nstop = \"max_time\"\n[output]\nrecord_every = 200\n{plate}",
+        w = 12.0 * D
+    );
+    let cfg = write_config(dir.path(), "plate.toml", &text);
+    let a = dir.path().join("a");
+    run_ok(&cfg, &a, &[]);
+    // the plate pushes the pile up at some records (the force on it points up)
+    let (dh, drivers) = read_csv(&a.join("drivers.csv"));
+    let pushed = col(&dh, &drivers, "fy").filter(|&f| f > 0.0).count();
+    assert!(pushed > 0, "the plate never touched the pile");
+    let b = dir.path().join("b");
+    for (k, n) in [1500u64, 2500].iter().enumerate() {
+        let resume: &[&str] = if k == 0 { &[] } else { &["--resume"] };
+        let n = n.to_string();
+        run_ok(&cfg, &b, &[resume, &["--stop-after-steps", &n]].concat());
+    }
+    run_ok(&cfg, &b, &["--resume", "--threads", "2"]);
+    same_outputs(&a, &b);
+    assert_eq!(
+        std::fs::read(a.join("drivers.csv")).unwrap(),
+        std::fs::read(b.join("drivers.csv")).unwrap()
+    );
+}
+
+/// Bad walls exit 2 naming the key.
+#[test]
+fn bad_walls_name_their_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("[[wall]]\nnormal = [0.0, 1.0]\n", "wall[0].point"),
+        (
+            "[[wall]]\npoint = [0.0, 0.1]\nnormal = [0.0, 0.0]\n",
+            "wall[0].normal",
+        ),
+        (
+            "[[wall]]\npoint = [0.0, 0.1]\nnormal = [0.0, -1.0]\nmotion = \"spin\"\n",
+            "wall[0].motion",
+        ),
+        (
+            "[[wall]]\npoint = [0.0, 0.1]\nnormal = [0.0, -1.0]\nmotion = \"velocity\"\n",
+            "wall[0].velocity",
+        ),
+        (
+            "[[wall]]\npoint = [0.0, 0.1]\nnormal = [0.0, -1.0]\namplitude = 1.0\n",
+            "wall[0].amplitude",
+        ),
+        // through the lattice's grains
+        (
+            "[[wall]]\npoint = [0.0, 0.004]\nnormal = [0.0, -1.0]\n",
+            "wall[0]",
+        ),
+        ("[side_walls]\nfriction = 0.2\n", "side_walls"),
+    ];
+    for (k, (table, key)) in cases.iter().enumerate() {
+        let text = format!(
+            "[grains]\ncount = 40\n[domain]\nwidth = {w}\n{table}",
+            w = 12.0 * D
+        );
+        let cfg = write_config(dir.path(), &format!("bad{k}.toml"), &text);
+        let out = run(&cfg, &dir.path().join(format!("o{k}")), &[]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{table}: {err}");
+        assert!(err.contains(&format!("`{key}`")), "{table}: {err}");
+    }
+}

@@ -1,0 +1,272 @@
+//! The walls beside the floor: `[domain] sides = "walls"` (two walls at x = 0 and
+//! x = width, of the `[side_walls]` material, and no periodicity) and `[[wall]]`
+//! tables (a line through `point` with `normal` pointing into the grains, a material,
+//! a prescribed motion), resolved into [`WallSpec`]s in that order: the side walls
+//! first (walls 0 and 1), then the tables. Wall k is j = −2 − k in contacts.csv.
+
+use super::{Check, DomainSpec, MaterialSpec};
+use crate::error::CliError;
+use forcechain_core::{Material, Wall, WallMotion};
+use serde::{Deserialize, Serialize};
+
+/// `[[wall]]` as written.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawWall {
+    /// A point of the wall at t = 0 (m).
+    pub point: Option<[f64; 2]>,
+    /// Normal pointing into the grains (normalised).
+    pub normal: Option<[f64; 2]>,
+    /// Infinitely stiff.
+    pub rigid: Option<bool>,
+    /// E (Pa); default the grains'.
+    pub youngs_modulus: Option<f64>,
+    /// ν; default the grains'.
+    pub poisson_ratio: Option<f64>,
+    /// μ grain–wall; default the grains'.
+    pub friction: Option<f64>,
+    /// "fixed" (default), "velocity" or "oscillate".
+    pub motion: Option<String>,
+    /// velocity: (v_x, v_y) (m/s).
+    pub velocity: Option<[f64; 2]>,
+    /// oscillate: amplitude (m).
+    pub amplitude: Option<f64>,
+    /// oscillate: frequency (Hz).
+    pub frequency: Option<f64>,
+    /// oscillate: direction (normalised).
+    pub direction: Option<[f64; 2]>,
+}
+
+/// `[side_walls]` as written: the material of the walls of `sides = "walls"`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSideWalls {
+    /// Infinitely stiff.
+    pub rigid: Option<bool>,
+    /// E (Pa); default the grains'.
+    pub youngs_modulus: Option<f64>,
+    /// ν; default the grains'.
+    pub poisson_ratio: Option<f64>,
+    /// μ grain–wall; default the grains'.
+    pub friction: Option<f64>,
+}
+
+/// A wall, resolved (run.json's `config.walls[]`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WallSpec {
+    /// A point of the wall at t = 0 (m).
+    pub point: [f64; 2],
+    /// Unit normal pointing into the grains.
+    pub normal: [f64; 2],
+    /// Infinitely stiff.
+    pub rigid: bool,
+    /// E (Pa).
+    pub youngs_modulus: f64,
+    /// ν.
+    pub poisson_ratio: f64,
+    /// μ grain–wall.
+    pub friction: f64,
+    /// "fixed", "velocity" or "oscillate".
+    pub motion: String,
+    /// velocity: (v_x, v_y) (m/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<[f64; 2]>,
+    /// oscillate: amplitude (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    /// oscillate: frequency (Hz).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<f64>,
+    /// oscillate: unit direction.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<[f64; 2]>,
+}
+
+/// Wall motions accepted by `[[wall]] motion`.
+pub const MOTIONS: [&str; 3] = ["fixed", "velocity", "oscillate"];
+
+impl WallSpec {
+    /// The engine's wall (material density: the grains', unused by a wall).
+    pub fn wall(&self, density: f64) -> Wall {
+        let material = Material {
+            density,
+            youngs_modulus: if self.rigid {
+                f64::INFINITY
+            } else {
+                self.youngs_modulus
+            },
+            poisson_ratio: self.poisson_ratio,
+            friction: self.friction,
+        };
+        let motion = match self.motion.as_str() {
+            "velocity" => WallMotion::Velocity {
+                v: self.velocity.unwrap_or([0.0, 0.0]),
+            },
+            "oscillate" => WallMotion::Oscillate {
+                amplitude: self.amplitude.unwrap_or(0.0),
+                frequency: self.frequency.unwrap_or(0.0),
+                direction: self.direction.unwrap_or([0.0, 0.0]),
+            },
+            _ => WallMotion::Fixed,
+        };
+        Wall {
+            point: self.point,
+            normal: self.normal,
+            material,
+            motion,
+        }
+    }
+}
+
+/// A finite vector of positive length, normalised.
+fn unit(c: &Check, key: &str, v: [f64; 2]) -> Result<[f64; 2], CliError> {
+    let l = v[0].hypot(v[1]);
+    if !(l.is_finite() && l > 0.0) {
+        return Err(c.fail(key, format!("expected a non-zero vector [x, y], got {v:?}")));
+    }
+    Ok([v[0] / l, v[1] / l])
+}
+
+/// A material of a wall: each key defaults to the grains'.
+fn material(
+    c: &Check,
+    table: &str,
+    (rigid, e, nu, mu): (Option<bool>, Option<f64>, Option<f64>, Option<f64>),
+    grains: &MaterialSpec,
+) -> Result<(bool, f64, f64, f64), CliError> {
+    let key = |k: &str| format!("{table}.{k}");
+    Ok((
+        rigid.unwrap_or(false),
+        c.positive(&key("youngs_modulus"), e.unwrap_or(grains.youngs_modulus))?,
+        c.poisson(&key("poisson_ratio"), nu.unwrap_or(grains.poisson_ratio))?,
+        c.non_negative(&key("friction"), mu.unwrap_or(grains.friction))?,
+    ))
+}
+
+/// The walls of the configuration: the side walls of `sides = "walls"` (walls 0 and
+/// 1), then each `[[wall]]` table.
+pub(super) fn walls(
+    c: &Check,
+    tables: Option<Vec<RawWall>>,
+    sides: Option<RawSideWalls>,
+    domain: &DomainSpec,
+    grains: &MaterialSpec,
+) -> Result<Vec<WallSpec>, CliError> {
+    let mut out = Vec::new();
+    match (domain.sides.as_deref(), sides) {
+        (Some("walls"), s) => {
+            let s = s.unwrap_or_default();
+            let m = (s.rigid, s.youngs_modulus, s.poisson_ratio, s.friction);
+            let (rigid, youngs_modulus, poisson_ratio, friction) =
+                material(c, "side_walls", m, grains)?;
+            for (x, nx) in [(0.0, 1.0), (domain.width, -1.0)] {
+                out.push(WallSpec {
+                    point: [x, 0.0],
+                    normal: [nx, 0.0],
+                    rigid,
+                    youngs_modulus,
+                    poisson_ratio,
+                    friction,
+                    motion: "fixed".into(),
+                    velocity: None,
+                    amplitude: None,
+                    frequency: None,
+                    direction: None,
+                });
+            }
+        }
+        (_, Some(_)) => {
+            return Err(c.fail(
+                "side_walls",
+                "only used with [domain] sides = \"walls\": remove it or set sides".into(),
+            ))
+        }
+        (_, None) => {}
+    }
+    for (k, w) in tables.unwrap_or_default().into_iter().enumerate() {
+        let t = format!("wall[{k}]");
+        let key = |name: &str| format!("{t}.{name}");
+        let point = w
+            .point
+            .ok_or_else(|| c.fail(&key("point"), "missing: give point = [x, y] (m)".into()))?;
+        if !(point[0].is_finite() && point[1].is_finite()) {
+            return Err(c.fail(
+                &key("point"),
+                format!("expected finite [x, y], got {point:?}"),
+            ));
+        }
+        let normal = w.normal.ok_or_else(|| {
+            c.fail(
+                &key("normal"),
+                "missing: give normal = [nx, ny], pointing into the grains".into(),
+            )
+        })?;
+        let normal = unit(c, &key("normal"), normal)?;
+        let m = (w.rigid, w.youngs_modulus, w.poisson_ratio, w.friction);
+        let (rigid, youngs_modulus, poisson_ratio, friction) = material(c, &t, m, grains)?;
+        let motion = c.choice(
+            &key("motion"),
+            w.motion.unwrap_or_else(|| "fixed".into()),
+            &MOTIONS,
+        )?;
+        let unused = |name: &str, given: bool| -> Result<(), CliError> {
+            if given {
+                Err(c.fail(
+                    &key(name),
+                    format!("not used with motion = \"{motion}\": remove it"),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        let (mut velocity, mut amplitude, mut frequency, mut direction) = (None, None, None, None);
+        match motion.as_str() {
+            "velocity" => {
+                let v = w.velocity.ok_or_else(|| {
+                    c.fail(
+                        &key("velocity"),
+                        "missing: give velocity = [vx, vy] (m/s)".into(),
+                    )
+                })?;
+                if !(v[0].is_finite() && v[1].is_finite()) {
+                    return Err(c.fail(&key("velocity"), format!("expected finite, got {v:?}")));
+                }
+                velocity = Some(v);
+                unused("amplitude", w.amplitude.is_some())?;
+                unused("frequency", w.frequency.is_some())?;
+                unused("direction", w.direction.is_some())?;
+            }
+            "oscillate" => {
+                let need = |name: &str, v: Option<f64>| {
+                    v.ok_or_else(|| c.fail(&key(name), "missing for motion = \"oscillate\"".into()))
+                };
+                amplitude =
+                    Some(c.non_negative(&key("amplitude"), need("amplitude", w.amplitude)?)?);
+                frequency = Some(c.positive(&key("frequency"), need("frequency", w.frequency)?)?);
+                let d = w.direction.unwrap_or(normal);
+                direction = Some(unit(c, &key("direction"), d)?);
+                unused("velocity", w.velocity.is_some())?;
+            }
+            _ => {
+                unused("velocity", w.velocity.is_some())?;
+                unused("amplitude", w.amplitude.is_some())?;
+                unused("frequency", w.frequency.is_some())?;
+                unused("direction", w.direction.is_some())?;
+            }
+        }
+        out.push(WallSpec {
+            point,
+            normal,
+            rigid,
+            youngs_modulus,
+            poisson_ratio,
+            friction,
+            motion,
+            velocity,
+            amplitude,
+            frequency,
+            direction,
+        });
+    }
+    Ok(out)
+}

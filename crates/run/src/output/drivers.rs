@@ -1,0 +1,89 @@
+//! drivers.csv: the walls beside the floor over time, one row per wall per record
+//! (every `output.record_every` steps, default `time.check_every`, and the start):
+//! `t,wall,j,x,y,vx,vy,fx,fy`: the wall's index and its j in contacts.csv, its point
+//! and velocity at t (m, m/s), and the force on it from the grains at the last
+//! evaluation (N; sign: the force the grains exert on the wall). Appended as the run
+//! goes; a resumed run cuts it back to the checkpoint's length first, so it ends with
+//! the bytes of an uninterrupted run.
+
+use crate::error::CliError;
+use forcechain_analysis::number::Shortest;
+use forcechain_core::contact::tangential::TangentialLaw;
+use forcechain_core::walls::wall_j;
+use forcechain_core::World;
+use std::fs::{File, OpenOptions};
+use std::io::{BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
+
+/// Header of drivers.csv.
+pub const DRIVERS_HEADER: &str = "t,wall,j,x,y,vx,vy,fx,fy";
+
+/// The open drivers.csv of a run.
+pub struct Drivers {
+    file: BufWriter<File>,
+    path: PathBuf,
+}
+
+impl Drivers {
+    /// Opens DIR/drivers.csv: new (header and the first row from `w`), or, resuming,
+    /// cut back to `resume_at` bytes.
+    pub fn start<L: TangentialLaw>(
+        dir: &Path,
+        resume_at: Option<u64>,
+        w: &World<L>,
+    ) -> Result<Drivers, CliError> {
+        let path = dir.join("drivers.csv");
+        let fail = |e| CliError::write(&path, e);
+        let mut f = OpenOptions::new()
+            .create(true)
+            .write(true)
+            .truncate(resume_at.is_none())
+            .open(&path)
+            .map_err(fail)?;
+        if let Some(len) = resume_at {
+            f.set_len(len).map_err(fail)?;
+            f.seek(std::io::SeekFrom::End(0)).map_err(fail)?;
+        }
+        let mut d = Drivers {
+            file: BufWriter::new(f),
+            path: path.clone(),
+        };
+        if resume_at.is_none() {
+            writeln!(d.file, "{DRIVERS_HEADER}").map_err(fail)?;
+            d.record(w)?;
+        }
+        Ok(d)
+    }
+
+    /// One row per wall: its state at the world's time and the force on it.
+    pub fn record<L: TangentialLaw>(&mut self, w: &World<L>) -> Result<(), CliError> {
+        let t = w.time();
+        let b = &w.boundaries;
+        for (k, (wall, f)) in b.walls.iter().zip(&b.force).enumerate() {
+            let p = wall.position(t);
+            let v = wall.motion.velocity(t);
+            writeln!(
+                self.file,
+                "{},{k},{},{},{},{},{},{},{}",
+                Shortest(t),
+                wall_j(k),
+                Shortest(p[0]),
+                Shortest(p[1]),
+                Shortest(v[0]),
+                Shortest(v[1]),
+                Shortest(f[0]),
+                Shortest(f[1])
+            )
+            .map_err(|e| CliError::write(&self.path, e))?;
+        }
+        Ok(())
+    }
+
+    /// Flushes and returns the file's length (for the checkpoint).
+    pub fn flush(&mut self) -> Result<u64, CliError> {
+        let fail = |e| CliError::write(&self.path, e);
+        self.file.flush().map_err(fail)?;
+        self.file.get_mut().sync_data().map_err(fail)?;
+        self.file.get_mut().stream_position().map_err(fail)
+    }
+}
