@@ -193,3 +193,43 @@ fn bad_walls_name_their_key() {
         assert!(err.contains(&format!("`{key}`")), "{table}: {err}");
     }
 }
+
+/// A servo plate (target 0.02 N, about 2.6 times the weight of the 36 grains below it)
+/// settles on the pile at its target within 1 %, and the run stopped twice and resumed
+/// on 2 threads ends with the bits of the uninterrupted one.
+#[test]
+fn a_servo_plate_holds_its_target_and_resumes_with_the_same_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!(
+        "[grains]\ncount = 36\nseed = 5\n[domain]\nwidth = {w}\n\
+         [time]\nmax_time = 0.5\nstop = \"max_time\"\n\
+         [[wall]]\npoint = [0.0, {y}]\nnormal = [0.0, -1.0]\nmotion = \"servo\"\n\
+         target = 0.02\ngain = 0.5\nmax_speed = 0.01\n",
+        w = 12.0 * D,
+        y = 5.0 * D
+    );
+    let cfg = write_config(dir.path(), "servo.toml", &text);
+    let a = dir.path().join("a");
+    run_ok(&cfg, &a, &[]);
+    let (dh, drivers) = read_csv(&a.join("drivers.csv"));
+    let fy: Vec<f64> = col(&dh, &drivers, "fy").collect();
+    let last = *fy.last().unwrap();
+    assert!((last / 0.02 - 1.0).abs() < 0.01, "the plate feels {last} N");
+    let y: Vec<f64> = col(&dh, &drivers, "y").collect();
+    assert!(
+        y.last().unwrap() < &(5.0 * D),
+        "the plate did not move down"
+    );
+    let b = dir.path().join("b");
+    for (k, n) in [20_000u64, 10_000].iter().enumerate() {
+        let resume: &[&str] = if k == 0 { &[] } else { &["--resume"] };
+        let n = n.to_string();
+        run_ok(&cfg, &b, &[resume, &["--stop-after-steps", &n]].concat());
+    }
+    run_ok(&cfg, &b, &["--resume", "--threads", "2"]);
+    same_outputs(&a, &b);
+    assert_eq!(
+        std::fs::read(a.join("drivers.csv")).unwrap(),
+        std::fs::read(b.join("drivers.csv")).unwrap()
+    );
+}

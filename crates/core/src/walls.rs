@@ -11,13 +11,16 @@
 //! grains' velocities in the force pass are the half-step ones, so that the
 //! tangential displacement (v_w − v_i)·t Δt is the step's relative motion).
 //!
-//! The wall's motion is prescribed (it is not pushed back by the grains): its
-//! displacement from `point` at time t is
+//! A wall's motion is prescribed (it has no mass and is not pushed back by the
+//! grains); its displacement from `point` at time t is
 //!
 //! * `Fixed`: 0;
 //! * `Velocity { v }`: v t;
 //! * `Oscillate { amplitude A, frequency f, direction d }`: A sin(2π f t) d,
-//!   velocity 2π f A cos(2π f t) d.
+//!   velocity 2π f A cos(2π f t) d;
+//! * `Servo { target, gain G, max_speed }`: driven by the force it feels, not by the
+//!   time: after each evaluation it moves along n at v = clamp(G (F_target − P), ±v_max)
+//!   for the next step, P the grains' push on it (its state is in [`Walls::servo`]).
 //!
 //! The contacts are found every step by a scan of the mobile grains (no skin and no
 //! neighbour list: a wall may move any distance between rebuilds), and their forces
@@ -51,6 +54,20 @@ pub enum WallMotion {
         /// Unit direction d.
         direction: [f64; 2],
     },
+    /// Force-controlled along its normal (a servo, as PFC's): after each evaluation the
+    /// wall takes the speed v = clamp(G (F_target − P), ±v_max) along n for the next
+    /// step, P = −F·n the grains' push on it. Stable when G k Δt < 1 for the stiffness
+    /// k of what it presses (PFC writes G = α/(k Δt), α ≈ 0.8) and G η < 1 for the
+    /// viscous damping η of its contacts (P includes η times the wall's own speed);
+    /// beyond either it bangs between ±v_max.
+    Servo {
+        /// F_target (N), the normal force the wall should feel.
+        target: f64,
+        /// G (m/(s·N)).
+        gain: f64,
+        /// v_max (m/s).
+        max_speed: f64,
+    },
 }
 
 impl WallMotion {
@@ -67,6 +84,8 @@ impl WallMotion {
                 let s = amplitude * (std::f64::consts::TAU * frequency * t).sin();
                 [s * direction[0], s * direction[1]]
             }
+            // its state, not the time, moves a servo (see `Walls::servo`)
+            WallMotion::Servo { .. } => [0.0, 0.0],
         }
     }
 
@@ -84,6 +103,7 @@ impl WallMotion {
                 let c = amplitude * w * (w * t).cos();
                 [c * direction[0], c * direction[1]]
             }
+            WallMotion::Servo { .. } => [0.0, 0.0],
         }
     }
 }
@@ -146,6 +166,9 @@ pub struct Walls<H> {
     pub contacts: ContactTable<H, u64>,
     /// Force on each wall from the grains at the last evaluation (N), (F_x, F_y).
     pub force: Vec<[f64; 2]>,
+    /// Per wall, a servo's displacement along its normal (m) and its speed for the
+    /// current step (m/s); (0, 0) for the other motions.
+    pub servo: Vec<[f64; 2]>,
 }
 
 impl<H> Default for Walls<H> {
@@ -154,6 +177,7 @@ impl<H> Default for Walls<H> {
             walls: Vec::new(),
             contacts: ContactTable::default(),
             force: Vec::new(),
+            servo: Vec::new(),
         }
     }
 }
@@ -166,12 +190,57 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
             walls,
             contacts: ContactTable::default(),
             force: vec![[0.0, 0.0]; n],
+            servo: vec![[0.0, 0.0]; n],
         }
     }
 
     /// `true` when there is no wall.
     pub fn is_empty(&self) -> bool {
         self.walls.is_empty()
+    }
+
+    /// Wall k's point at time `t`: its motion's, or a servo's by its state.
+    pub fn position(&self, k: usize, t: f64) -> [f64; 2] {
+        let w = &self.walls[k];
+        match (w.motion, self.servo.get(k)) {
+            (WallMotion::Servo { .. }, Some(&[s, _])) => {
+                [w.point[0] + s * w.normal[0], w.point[1] + s * w.normal[1]]
+            }
+            _ => w.position(t),
+        }
+    }
+
+    /// Wall k's velocity at time `t`: its motion's, or a servo's speed of this step.
+    pub fn velocity(&self, k: usize, t: f64) -> [f64; 2] {
+        let w = &self.walls[k];
+        match (w.motion, self.servo.get(k)) {
+            (WallMotion::Servo { .. }, Some(&[_, v])) => [v * w.normal[0], v * w.normal[1]],
+            _ => w.motion.velocity(t),
+        }
+    }
+
+    /// After an evaluation, each servo takes its speed for the next step from the force it
+    /// felt, and moves by it over Δt = `dt` (nothing when `dt` = 0).
+    fn drive_servos(&mut self, dt: f64) {
+        if dt == 0.0 {
+            return;
+        }
+        self.servo.resize(self.walls.len(), [0.0, 0.0]);
+        for (k, w) in self.walls.iter().enumerate() {
+            if let WallMotion::Servo {
+                target,
+                gain,
+                max_speed,
+            } = w.motion
+            {
+                let f = self.force[k];
+                let push = -(f[0] * w.normal[0] + f[1] * w.normal[1]);
+                let v = (gain * (target - push)).clamp(-max_speed, max_speed);
+                let s = &mut self.servo[k];
+                s[1] = v;
+                s[0] += v * dt;
+            }
+        }
     }
 
     /// Evaluates every grain–wall contact at time `t` (positions at t, velocities at
@@ -194,7 +263,7 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
         // the touching set, wall by wall, grain by grain
         let mut keys = Vec::new();
         for (k, w) in self.walls.iter().enumerate() {
-            let pos = w.position(t);
+            let pos = self.position(k, t);
             for i in 0..p.len() {
                 if !p.is_mobile(i) {
                     continue;
@@ -214,6 +283,9 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
             .map(|w| Mixed::of(grain, &w.material, w.material.friction))
             .collect();
         let th = t - 0.5 * dt;
+        let n_walls = self.walls.len();
+        let positions: Vec<[f64; 2]> = (0..n_walls).map(|k| self.position(k, t)).collect();
+        let velocities: Vec<[f64; 2]> = (0..n_walls).map(|k| self.velocity(k, th)).collect();
         let table = &mut self.contacts;
         for ((&key, h), f) in table
             .keys
@@ -222,10 +294,8 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
             .zip(table.force.iter_mut())
         {
             let (k, i) = split_key(key);
-            let w = &self.walls[k];
-            let pos = w.position(t);
-            let vw = w.motion.velocity(th);
-            let (r, n) = (p.radius[i], w.normal);
+            let (pos, vw) = (positions[k], velocities[k]);
+            let (r, n) = (p.radius[i], self.walls[k].normal);
             let overlap = r - ((p.x[i] - pos[0]) * n[0] + (p.y[i] - pos[1]) * n[1]);
             // n_ij = −n (grain to wall), t = (−n_ij,y, n_ij,x) = (n_y, −n_x)
             let (nx, ny) = (-n[0], -n[1]);
@@ -249,6 +319,7 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
             self.force[k][0] += fx;
             self.force[k][1] += fy;
         }
+        self.drive_servos(dt);
     }
 
     /// The wall contacts' forces as `PairForce`s with their wall and grain.

@@ -316,3 +316,51 @@ fn a_static_silo_puts_its_weight_on_the_floor_and_the_walls() {
     }
     assert_eq!(w.boundaries, two.boundaries);
 }
+
+/// A servo wall pressing a grain onto the floor (no gravity) settles at its target force
+/// within 1 %, the floor then carrying the same force, and its speed falls to ~0.
+#[test]
+fn a_servo_wall_settles_at_its_target_force() {
+    let s = settings(0.5);
+    let r = 0.5 * D;
+    let p = Particles::from_grains(&[grain(0.0, r)], s.material.density);
+    let dom = Domain {
+        width: None,
+        floor: Floor::Flat(s.material),
+        gravity: 0.0,
+    };
+    let target = 2e-3; // N, about 10 m g of the grain
+                       // inside both stability bounds: G k Δt ≈ 0.05 (k ≈ 3.4e3 N/m, the contact's
+                       // stiffness at the target) and G η ≈ 0.2 (η ≈ 0.085 N s/m, its viscous damping: the
+                       // force the servo feels includes η times its own speed). With G = 20 the servo
+                       // bangs between ±v_max instead (measured: a period-2 cycle, P = 0 and 3.5e-3 N).
+    let servo = Wall {
+        point: [0.0, 2.0 * r + 1e-6],
+        normal: [0.0, -1.0],
+        material: s.material,
+        motion: WallMotion::Servo {
+            target,
+            gain: 2.0,
+            max_speed: 0.02,
+        },
+    };
+    let mut w = World::with_walls(MindlinDeresiewicz, dom, s, p, vec![servo]);
+    w.advance(60_000);
+    // P = −F·n with n = (0, −1): the force on the wall, y
+    let on_wall = w.boundaries.force[0][1];
+    assert!(
+        (on_wall / target - 1.0).abs() < 0.01,
+        "servo force {on_wall} N, target {target} N"
+    );
+    let floor: f64 = w
+        .walls
+        .force
+        .iter()
+        .filter(|f| f.active())
+        .map(|f| f.fn_)
+        .sum();
+    assert!((floor / target - 1.0).abs() < 0.01, "floor {floor} N");
+    assert!(w.boundaries.servo[0][1].abs() < 1e-6, "servo still moving");
+    // it moved down into the grain from where it started
+    assert!(w.boundaries.servo[0][0] > 0.0);
+}

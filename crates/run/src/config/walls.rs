@@ -25,10 +25,16 @@ pub struct RawWall {
     pub poisson_ratio: Option<f64>,
     /// μ grain–wall; default the grains'.
     pub friction: Option<f64>,
-    /// "fixed" (default), "velocity" or "oscillate".
+    /// "fixed" (default), "velocity", "oscillate" or "servo".
     pub motion: Option<String>,
     /// velocity: (v_x, v_y) (m/s).
     pub velocity: Option<[f64; 2]>,
+    /// servo: the normal force to hold (N).
+    pub target: Option<f64>,
+    /// servo: gain G (m/(s·N)).
+    pub gain: Option<f64>,
+    /// servo: speed limit (m/s).
+    pub max_speed: Option<f64>,
     /// oscillate: amplitude (m).
     pub amplitude: Option<f64>,
     /// oscillate: frequency (Hz).
@@ -66,7 +72,7 @@ pub struct WallSpec {
     pub poisson_ratio: f64,
     /// μ grain–wall.
     pub friction: f64,
-    /// "fixed", "velocity" or "oscillate".
+    /// "fixed", "velocity", "oscillate" or "servo".
     pub motion: String,
     /// velocity: (v_x, v_y) (m/s).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -80,10 +86,19 @@ pub struct WallSpec {
     /// oscillate: unit direction.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub direction: Option<[f64; 2]>,
+    /// servo: the normal force to hold (N).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<f64>,
+    /// servo: gain G (m/(s·N)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gain: Option<f64>,
+    /// servo: speed limit (m/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_speed: Option<f64>,
 }
 
 /// Wall motions accepted by `[[wall]] motion`.
-pub const MOTIONS: [&str; 3] = ["fixed", "velocity", "oscillate"];
+pub const MOTIONS: [&str; 4] = ["fixed", "velocity", "oscillate", "servo"];
 
 impl WallSpec {
     /// The engine's wall (material density: the grains', unused by a wall).
@@ -106,6 +121,11 @@ impl WallSpec {
                 amplitude: self.amplitude.unwrap_or(0.0),
                 frequency: self.frequency.unwrap_or(0.0),
                 direction: self.direction.unwrap_or([0.0, 0.0]),
+            },
+            "servo" => WallMotion::Servo {
+                target: self.target.unwrap_or(0.0),
+                gain: self.gain.unwrap_or(0.0),
+                max_speed: self.max_speed.unwrap_or(0.0),
             },
             _ => WallMotion::Fixed,
         };
@@ -172,6 +192,9 @@ pub(super) fn walls(
                     amplitude: None,
                     frequency: None,
                     direction: None,
+                    target: None,
+                    gain: None,
+                    max_speed: None,
                 });
             }
         }
@@ -220,6 +243,12 @@ pub(super) fn walls(
             }
         };
         let (mut velocity, mut amplitude, mut frequency, mut direction) = (None, None, None, None);
+        let (mut target, mut gain, mut max_speed) = (None, None, None);
+        if motion != "servo" {
+            unused("target", w.target.is_some())?;
+            unused("gain", w.gain.is_some())?;
+            unused("max_speed", w.max_speed.is_some())?;
+        }
         match motion.as_str() {
             "velocity" => {
                 let v = w.velocity.ok_or_else(|| {
@@ -247,6 +276,18 @@ pub(super) fn walls(
                 direction = Some(unit(c, &key("direction"), d)?);
                 unused("velocity", w.velocity.is_some())?;
             }
+            "servo" => {
+                let need = |name: &str, v: Option<f64>| {
+                    v.ok_or_else(|| c.fail(&key(name), "missing for motion = \"servo\"".into()))
+                };
+                target = Some(c.non_negative(&key("target"), need("target", w.target)?)?);
+                gain = Some(c.positive(&key("gain"), need("gain", w.gain)?)?);
+                max_speed = Some(c.positive(&key("max_speed"), need("max_speed", w.max_speed)?)?);
+                unused("velocity", w.velocity.is_some())?;
+                unused("amplitude", w.amplitude.is_some())?;
+                unused("frequency", w.frequency.is_some())?;
+                unused("direction", w.direction.is_some())?;
+            }
             _ => {
                 unused("velocity", w.velocity.is_some())?;
                 unused("amplitude", w.amplitude.is_some())?;
@@ -266,6 +307,9 @@ pub(super) fn walls(
             amplitude,
             frequency,
             direction,
+            target,
+            gain,
+            max_speed,
         });
     }
     Ok(out)

@@ -1,7 +1,7 @@
 //! drivers.csv: the walls beside the floor over time, one row per wall per record
 //! (every `output.record_every` steps, default `time.check_every`, and the start):
 //! `t,wall,j,x,y,vx,vy,fx,fy`: the wall's index and its j in contacts.csv, its point
-//! and velocity at t (m, m/s), and the force on it from the grains at the last
+//! and velocity at t (m, m/s; a servo's speed is that of the step after t), and the force on it from the grains at the last
 //! evaluation (N; sign: the force the grains exert on the wall). Appended as the run
 //! goes; a resumed run cuts it back to the checkpoint's length first, so it ends with
 //! the bytes of an uninterrupted run.
@@ -59,9 +59,9 @@ impl Drivers {
     pub fn record<L: TangentialLaw>(&mut self, w: &World<L>) -> Result<(), CliError> {
         let t = w.time();
         let b = &w.boundaries;
-        for (k, (wall, f)) in b.walls.iter().zip(&b.force).enumerate() {
-            let p = wall.position(t);
-            let v = wall.motion.velocity(t);
+        for (k, f) in b.force.iter().enumerate() {
+            let p = b.position(k, t);
+            let v = b.velocity(k, t);
             writeln!(
                 self.file,
                 "{},{k},{},{},{},{},{},{},{}",
