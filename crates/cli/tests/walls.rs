@@ -233,3 +233,90 @@ fn a_servo_plate_holds_its_target_and_resumes_with_the_same_bits() {
         std::fs::read(b.join("drivers.csv")).unwrap()
     );
 }
+
+/// `run LOAD.toml --from PILE`: a servo plate added over a settled 36-grain pile starts
+/// from the pile's grains and contact histories (time 0), presses it to its target;
+/// a pile still running, another friction, and a plate through the pile are refused.
+#[test]
+fn a_loading_run_starts_from_a_settled_pile() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = format!(
+        "[grains]\ncount = 36\nseed = 5\n[domain]\nwidth = {w}\n",
+        w = 12.0 * D
+    );
+    let pile_cfg = write_config(
+        dir.path(),
+        "pile.toml",
+        &format!("{base}[time]\nmax_time = 3.0\nstop = \"static\"\n"),
+    );
+    let pile = dir.path().join("pile");
+    run_ok(&pile_cfg, &pile, &[]);
+    assert_eq!(run_json(&pile)["stop_reason"], "static");
+    let (gh, grains) = read_csv(&pile.join("grains.csv"));
+    let top = col(&gh, &grains, "y")
+        .zip(col(&gh, &grains, "radius"))
+        .map(|(y, r)| y + r)
+        .fold(0.0, f64::max);
+    let plate = |y: f64| {
+        format!(
+            "[[wall]]\npoint = [0.0, {y}]\nnormal = [0.0, -1.0]\nmotion = \"servo\"\n\
+             target = 0.02\ngain = 0.5\nmax_speed = 0.01\n"
+        )
+    };
+    // the grains of LOAD.toml (the default 12000 would not fit under the plate) are not used
+    let load = format!(
+        "[grains]\ncount = 12000\n[domain]\nwidth = {w}\n\
+         [time]\nmax_time = 0.3\nstop = \"max_time\"\n{p}",
+        w = 12.0 * D,
+        p = plate(top + 0.2 * D)
+    );
+    let load_cfg = write_config(dir.path(), "load.toml", &load);
+    let out = dir.path().join("load");
+    let from = ["--from", pile.to_str().unwrap()];
+    run_ok(&load_cfg, &out, &from);
+    let r = run_json(&out);
+    assert_eq!(r["grains"], 36);
+    let (dh, drivers) = read_csv(&out.join("drivers.csv"));
+    assert_eq!(drivers[0][0], 0.0, "time starts at 0");
+    let fy: Vec<f64> = col(&dh, &drivers, "fy").collect();
+    let last = *fy.last().unwrap();
+    assert!((last / 0.02 - 1.0).abs() < 0.01, "the plate feels {last} N");
+    // the same on 2 threads, and after a stop and --resume
+    let b = dir.path().join("load2");
+    run_ok(
+        &load_cfg,
+        &b,
+        &[&from[..], &["--stop-after-steps", "15000"]].concat(),
+    );
+    run_ok(&load_cfg, &b, &["--resume", "--threads", "2"]);
+    same_outputs(&out, &b);
+    // refused: another friction; a plate through the pile's grains
+    let bad = [
+        (
+            load.replace("[domain]", "[material]\nfriction = 0.3\n[domain]"),
+            "material",
+        ),
+        (
+            load.replace(&format!("{}", top + 0.2 * D), &format!("{}", top - 0.5 * D)),
+            "wall[0]",
+        ),
+    ];
+    for (k, (text, key)) in bad.iter().enumerate() {
+        let cfg = write_config(dir.path(), &format!("bad{k}.toml"), text);
+        let o = run(&cfg, &dir.path().join(format!("bad{k}")), &from);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(&format!("`{key}`")), "{err}");
+    }
+    // refused: a pile that has not finished
+    let unfinished = dir.path().join("unfinished");
+    run_ok(&pile_cfg, &unfinished, &["--stop-after-steps", "1000"]);
+    let o = run(
+        &load_cfg,
+        &dir.path().join("u"),
+        &["--from", unfinished.to_str().unwrap()],
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("has not finished"), "{err}");
+}

@@ -295,6 +295,7 @@ fn one(
             stop_after_steps: None,
             checkpoint_every: Some(args.checkpoint_every),
             progress: Some(hook.clone()),
+            from: None,
         };
         match run(&spec, &opts(resume)) {
             Err(CliError::Checkpoint { .. }) if resume => run(&spec, &opts(false))?,

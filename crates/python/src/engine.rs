@@ -173,6 +173,7 @@ pub fn run(
         stop_after_steps: None,
         checkpoint_every: None,
         progress: hook,
+        from: None,
     };
     forcechain_run::run::clear_stop_request();
     let worker = std::thread::spawn(move || {

@@ -271,6 +271,7 @@ fn ready_pile(args: &BenchArgs) -> Result<(RunSpec, PathBuf), CliError> {
                 stop_after_steps: None,
                 checkpoint_every: None,
                 progress: None,
+                from: None,
             },
         )?;
     }

@@ -121,6 +121,10 @@ pub struct RunOptions {
     pub checkpoint_every: Option<f64>,
     /// Called at every check of the stop rule (every `time.check_every` steps).
     pub progress: Option<ProgressHook>,
+    /// Start from the finished pile of this run directory (its grains and every contact
+    /// history, from its checkpoint) instead of the configuration's grains; time starts
+    /// at 0 and the configuration's walls are added.
+    pub from: Option<PathBuf>,
 }
 
 /// The state of a run at a check of its stop rule, for callers that show progress.
@@ -477,6 +481,110 @@ pub fn runner(spec: &RunSpec) -> Runner {
     Runner::new(phases, static_rule(spec), spec.rain())
 }
 
+/// The configuration keys a loading run must share with the pile it starts from (the
+/// contact histories are those of these laws and materials).
+const SAME_AS_PILE: [(&str, &str); 6] = [
+    ("material", ""),
+    ("contact", ""),
+    ("floor", ""),
+    ("domain", "width"),
+    ("domain", "floor"),
+    ("time", "step_fraction"),
+];
+
+/// The world of a loading run: the finished pile of `pile` (grains, pairs, floor contacts
+/// and their histories from its checkpoint), time reset to 0, the configuration's walls
+/// added (grains that overlap one are refused). Refused: a pile that has not finished,
+/// of another law, or whose material, contact laws, floor, width or time step differ.
+fn start_from<L: TangentialLaw>(
+    law: L,
+    spec: &RunSpec,
+    pile: &Path,
+    domain: Domain,
+    settings: Settings,
+    walls: Vec<forcechain_core::Wall>,
+) -> Result<World<L>, CliError> {
+    let run_json = pile.join("run.json");
+    if !run_json.exists() && checkpoint::path(pile).exists() {
+        return Err(CliError::Checkpoint {
+            path: checkpoint::path(pile),
+            message: format!(
+                "the pile has not finished: continue it first (forcechain run CONFIG -o {} --resume)",
+                pile.display()
+            ),
+        });
+    }
+    let text = std::fs::read_to_string(&run_json).map_err(|e| CliError::Read {
+        path: run_json.clone(),
+        source: e,
+    })?;
+    let rec: serde_json::Value = serde_json::from_str(&text).map_err(|e| CliError::Parse {
+        path: run_json.clone(),
+        message: e.to_string(),
+    })?;
+    let mine = serde_json::to_value(spec).unwrap_or_default();
+    let theirs = &rec["config"];
+    for (table, key) in SAME_AS_PILE {
+        let (a, b) = match key {
+            "" => (&mine[table], &theirs[table]),
+            k => (&mine[table][k], &theirs[table][k]),
+        };
+        if a != b {
+            let name = if key.is_empty() {
+                table.to_string()
+            } else {
+                format!("{table}.{key}")
+            };
+            return Err(CliError::Invalid {
+                path: spec.path.clone(),
+                key: name,
+                message: format!(
+                    "differs from the pile's ({}): {a} against {b}; a loading run keeps the pile's laws and materials",
+                    run_json.display()
+                ),
+            });
+        }
+    }
+    let pile_spec: RunSpec =
+        serde_json::from_value(theirs.clone()).map_err(|e| CliError::Parse {
+            path: run_json.clone(),
+            message: format!("config: {e}"),
+        })?;
+    let c: Payload<L::History> = checkpoint::read(pile, pile_spec.fingerprint())?;
+    let refuse = |message: String| CliError::Checkpoint {
+        path: checkpoint::path(pile),
+        message,
+    };
+    if c.law != L::NAME {
+        return Err(refuse(format!(
+            "written by law {}, the configuration says {}",
+            c.law,
+            L::NAME
+        )));
+    }
+    if !c.finished {
+        return Err(refuse(format!(
+            "the pile has not finished: continue it first (forcechain run CONFIG -o {} --resume)",
+            pile.display()
+        )));
+    }
+    if !c.boundaries.is_empty() {
+        return Err(refuse(
+            "the pile has walls of its own: starting from it is not yet supported".into(),
+        ));
+    }
+    crate::config::walls::clear_of_grains(
+        spec,
+        &c.world.particles,
+        &format!("the pile {}", pile.display()),
+    )?;
+    let mut state = c.world;
+    state.step = 0;
+    let mut w = World::from_state(law, domain, settings, state);
+    w.add_walls(walls);
+    Ok(w)
+}
+
 impl<'a, L: TangentialLaw> Session<'a, L> {
     /// A fresh world, or the one of the checkpoint with `--resume`.
     fn open(law: L, spec: &'a RunSpec, opts: &'a RunOptions) -> Result<Self, CliError> {
@@ -513,9 +621,15 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 .then(|| c.stop_reason.clone().unwrap_or_default());
             let drivers = Some(c.drivers_bytes);
             (w, c.wall_time_s, Some(c.trace_bytes), fin, drivers)
+        } else if let Some(pile) = &opts.from {
+            let _ = std::fs::remove_file(checkpoint::path(dir));
+            let _ = std::fs::remove_file(dir.join("drivers.csv"));
+            let w = start_from(law, spec, pile, domain, settings, walls)?;
+            (w, 0.0, None, None, None)
         } else {
             let _ = std::fs::remove_file(checkpoint::path(dir));
             let _ = std::fs::remove_file(dir.join("drivers.csv"));
+            crate::config::walls::clear_of_grains(spec, &particles0, "the configuration")?;
             let w = World::with_walls(law, domain, settings, particles0, walls);
             (w, 0.0, None, None, None)
         };

@@ -16,6 +16,12 @@ pub struct Args {
     /// Continue an interrupted run from DIR/checkpoint.bin.
     #[arg(long)]
     resume: bool,
+    /// Start from the finished pile in PILE_DIR (its grains and every contact history),
+    /// time 0, with the configuration's walls added: a loading run. The configuration's
+    /// [grains] and [deposit] are not used; its laws, materials, floor, width and time
+    /// step must be the pile's.
+    #[arg(long, value_name = "PILE_DIR", conflicts_with = "resume")]
+    from: Option<PathBuf>,
     /// No progress bar and no warnings.
     #[arg(short, long)]
     quiet: bool,
@@ -40,6 +46,7 @@ pub fn main(a: Args) -> Result<(), CliError> {
             stop_after_steps: a.stop_after_steps,
             checkpoint_every: None,
             progress: None,
+            from: a.from.clone(),
         },
     )?;
     let out = a.out.display();

@@ -423,6 +423,14 @@ impl<L: TangentialLaw> World<L> {
         self.wall_forces(self.step as f64 * self.settings.dt, dt, true);
     }
 
+    /// Replaces the walls beside the floor by `walls` (no contact history) and adds their
+    /// forces at the current time to the grains' (no tangential displacement), as a
+    /// world built with them would have: for a loading run started from a settled pile.
+    pub fn add_walls(&mut self, walls: Vec<Wall>) {
+        self.boundaries = Walls::new(walls);
+        self.wall_forces(self.time(), 0.0, true);
+    }
+
     /// Adds the forces of the walls beside the floor at time `t` (a no-op without
     /// walls); see [`Walls`].
     fn wall_forces(&mut self, t: f64, dt: f64, record: bool) {

@@ -170,6 +170,10 @@ pub struct RunSpec {
     /// Explicit grains (from `[[grain]]` or the CSV file); not echoed in run.json.
     #[serde(skip)]
     pub explicit: Vec<GrainInit>,
+    /// The configuration file it was read from (named in errors found later, by the
+    /// run); not echoed in run.json.
+    #[serde(skip)]
+    pub path: PathBuf,
 }
 
 struct Check<'a> {
@@ -280,6 +284,7 @@ impl RunSpec {
             settle,
             walls,
             explicit,
+            path: path.to_path_buf(),
         };
         tables::across_tables(&c, &spec)?;
         Ok(spec)

@@ -253,7 +253,7 @@ pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), CliError> {
             "rain does not yet place its grains clear of the walls: use the lattice, gas or explicit grains".into(),
         ));
     }
-    walls_clear_of_grains(c, spec)?;
+
     if spec.domain.periodic {
         for (n, gr) in spec.explicit.iter().enumerate() {
             if gr.x < 0.0 || gr.x >= spec.domain.width {
@@ -283,46 +283,6 @@ pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), CliError> {
             "deposit.gas_fraction",
             "random sequential addition found no free place for some grain: expected a lower fraction".into(),
         ));
-    }
-    Ok(())
-}
-
-/// The grains at the start (lattice, gas or explicit) clear of every wall: a grain that
-/// overlaps one is refused, naming the grains and the wall's key.
-fn walls_clear_of_grains(c: &Check, spec: &RunSpec) -> Result<(), CliError> {
-    if spec.walls.is_empty() {
-        return Ok(());
-    }
-    let (_, _, p) = crate::run::build(spec);
-    let sides = if spec.domain.sides.is_some() { 2 } else { 0 };
-    for (k, w) in spec.walls.iter().enumerate() {
-        let hit: Vec<usize> = (0..p.len())
-            .filter(|&i| {
-                let d = (p.x[i] - w.point[0]) * w.normal[0] + (p.y[i] - w.point[1]) * w.normal[1];
-                p.is_mobile(i) && d < p.radius[i]
-            })
-            .collect();
-        if let Some(&first) = hit.first() {
-            let key = match k.checked_sub(sides) {
-                Some(t) => format!("wall[{t}]"),
-                None => "domain.sides".into(),
-            };
-            let list: Vec<String> = hit.iter().take(5).map(|i| i.to_string()).collect();
-            let more = if hit.len() > 5 {
-                format!(" and {} more", hit.len() - 5)
-            } else {
-                String::new()
-            };
-            let (x, y) = (p.x[first], p.y[first]);
-            return Err(c.fail(
-                &key,
-                format!(
-                    "grains {}{more} overlap this wall at the start (grain {first} at ({x}, {y})): \
-                     move the wall or the grains",
-                    list.join(", ")
-                ),
-            ));
-        }
     }
     Ok(())
 }

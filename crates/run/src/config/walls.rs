@@ -314,3 +314,45 @@ pub(super) fn walls(
     }
     Ok(out)
 }
+
+/// The grains clear of every wall at the start of a run: a grain that overlaps one is
+/// refused (exit code 2), naming the grains, the wall's key in `spec`'s file and where
+/// the grains come from (`source`).
+pub fn clear_of_grains(
+    spec: &super::RunSpec,
+    p: &forcechain_core::Particles,
+    source: &str,
+) -> Result<(), CliError> {
+    let sides = if spec.domain.sides.is_some() { 2 } else { 0 };
+    for (k, w) in spec.walls.iter().enumerate() {
+        let hit: Vec<usize> = (0..p.len())
+            .filter(|&i| {
+                let d = (p.x[i] - w.point[0]) * w.normal[0] + (p.y[i] - w.point[1]) * w.normal[1];
+                p.is_mobile(i) && d < p.radius[i]
+            })
+            .collect();
+        if let Some(&first) = hit.first() {
+            let key = match k.checked_sub(sides) {
+                Some(t) => format!("wall[{t}]"),
+                None => "domain.sides".into(),
+            };
+            let list: Vec<String> = hit.iter().take(5).map(|i| i.to_string()).collect();
+            let more = if hit.len() > 5 {
+                format!(" and {} more", hit.len() - 5)
+            } else {
+                String::new()
+            };
+            let (x, y) = (p.x[first], p.y[first]);
+            return Err(CliError::Invalid {
+                path: spec.path.clone(),
+                key,
+                message: format!(
+                    "grains {}{more} of {source} overlap this wall at the start (grain {first} at \
+                     ({x}, {y})): move the wall or the grains",
+                    list.join(", ")
+                ),
+            });
+        }
+    }
+    Ok(())
+}
