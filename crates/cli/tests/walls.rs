@@ -6,6 +6,7 @@
 mod common;
 
 use common::{read_csv, run, run_json, run_ok, same_outputs, write_config};
+use std::path::Path;
 
 const D: f64 = 2.5e-3;
 
@@ -25,6 +26,23 @@ fn silo(extra: &str) -> String {
 fn col<'a>(h: &[String], rows: &'a [Vec<f64>], name: &str) -> impl Iterator<Item = f64> + 'a {
     let k = h.iter().position(|c| c == name).unwrap();
     rows.iter().map(move |r| r[k])
+}
+
+/// Runs `cfg` into `b` (with `first` on its first part), stopped after each of `stops`
+/// steps and resumed, the last part on 2 threads; asserts grains.csv, contacts.csv and
+/// drivers.csv equal those of the uninterrupted run in `a`.
+fn stopped_and_resumed_equals(cfg: &Path, a: &Path, b: &Path, first: &[&str], stops: &[u64]) {
+    for (k, n) in stops.iter().enumerate() {
+        let lead: &[&str] = if k == 0 { first } else { &["--resume"] };
+        let n = n.to_string();
+        run_ok(cfg, b, &[lead, &["--stop-after-steps", &n]].concat());
+    }
+    run_ok(cfg, b, &["--resume", "--threads", "2"]);
+    same_outputs(a, b);
+    assert_eq!(
+        std::fs::read(a.join("drivers.csv")).unwrap(),
+        std::fs::read(b.join("drivers.csv")).unwrap()
+    );
 }
 
 #[test]
@@ -138,18 +156,7 @@ fn a_moving_wall_resumes_with_the_same_bits() {
     let (dh, drivers) = read_csv(&a.join("drivers.csv"));
     let pushed = col(&dh, &drivers, "fy").filter(|&f| f > 0.0).count();
     assert!(pushed > 0, "the plate never touched the pile");
-    let b = dir.path().join("b");
-    for (k, n) in [1500u64, 2500].iter().enumerate() {
-        let resume: &[&str] = if k == 0 { &[] } else { &["--resume"] };
-        let n = n.to_string();
-        run_ok(&cfg, &b, &[resume, &["--stop-after-steps", &n]].concat());
-    }
-    run_ok(&cfg, &b, &["--resume", "--threads", "2"]);
-    same_outputs(&a, &b);
-    assert_eq!(
-        std::fs::read(a.join("drivers.csv")).unwrap(),
-        std::fs::read(b.join("drivers.csv")).unwrap()
-    );
+    stopped_and_resumed_equals(&cfg, &a, &dir.path().join("b"), &[], &[1500, 2500]);
 }
 
 /// Bad walls exit 2 naming the key.
@@ -220,18 +227,7 @@ fn a_servo_plate_holds_its_target_and_resumes_with_the_same_bits() {
         y.last().unwrap() < &(5.0 * D),
         "the plate did not move down"
     );
-    let b = dir.path().join("b");
-    for (k, n) in [20_000u64, 10_000].iter().enumerate() {
-        let resume: &[&str] = if k == 0 { &[] } else { &["--resume"] };
-        let n = n.to_string();
-        run_ok(&cfg, &b, &[resume, &["--stop-after-steps", &n]].concat());
-    }
-    run_ok(&cfg, &b, &["--resume", "--threads", "2"]);
-    same_outputs(&a, &b);
-    assert_eq!(
-        std::fs::read(a.join("drivers.csv")).unwrap(),
-        std::fs::read(b.join("drivers.csv")).unwrap()
-    );
+    stopped_and_resumed_equals(&cfg, &a, &dir.path().join("b"), &[], &[20_000, 10_000]);
 }
 
 /// `run LOAD.toml --from PILE`: a servo plate added over a settled 36-grain pile starts
@@ -282,14 +278,7 @@ fn a_loading_run_starts_from_a_settled_pile() {
     let last = *fy.last().unwrap();
     assert!((last / 0.02 - 1.0).abs() < 0.01, "the plate feels {last} N");
     // the same on 2 threads, and after a stop and --resume
-    let b = dir.path().join("load2");
-    run_ok(
-        &load_cfg,
-        &b,
-        &[&from[..], &["--stop-after-steps", "15000"]].concat(),
-    );
-    run_ok(&load_cfg, &b, &["--resume", "--threads", "2"]);
-    same_outputs(&out, &b);
+    stopped_and_resumed_equals(&load_cfg, &out, &dir.path().join("load2"), &from, &[15_000]);
     // refused: another friction; a plate through the pile's grains
     let bad = [
         (
