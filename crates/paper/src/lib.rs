@@ -18,7 +18,7 @@ pub mod svgplot;
 use forcechain_analysis::number::shortest;
 use forcechain_run::checkpoint;
 use forcechain_run::config::RunSpec;
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use forcechain_run::run::{run, ProgressHook, RunOptions, RunProgress};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
@@ -70,7 +70,7 @@ impl PaperArgs {
     /// Checks the settings as the command line gives them (exit code 2 naming the
     /// flag), then the first pile's configuration (which checks the protocol's keys
     /// and names the key).
-    pub fn check(&self) -> Result<(), CliError> {
+    pub fn check(&self) -> Result<(), RunError> {
         use forcechain_run::analyze_flags::bad_flag as bad;
         use forcechain_run::config::{protocol::PROTOCOLS, LAWS};
         if self.threads == Some(0) {
@@ -130,7 +130,7 @@ pub struct RunEntry {
 /// The pile of the paper at `grains` grains and friction `mu`: the default
 /// configuration with the box width scaled as √(N/12000) (100 d at full size),
 /// so that reduced piles keep the full pile's aspect ratio.
-pub fn spec(grains: usize, mu: f64, seed: u64, law: &str) -> Result<RunSpec, CliError> {
+pub fn spec(grains: usize, mu: f64, seed: u64, law: &str) -> Result<RunSpec, RunError> {
     RunSpec::from_str(&spec_text(grains, mu, seed, law), Path::new("<paper pile>"))
 }
 
@@ -150,14 +150,14 @@ fn spec_text(grains: usize, mu: f64, seed: u64, law: &str) -> String {
 /// [`spec`] with the sweep's preparation ([`preparation::apply`]): the floor,
 /// `[deposit]` and `[settle]` changed only when they differ from the defaults (so
 /// that the default sweep's piles keep their configuration and are reused).
-pub fn spec_with(args: &PaperArgs, mu: f64, seed: u64) -> Result<RunSpec, CliError> {
+pub fn spec_with(args: &PaperArgs, mu: f64, seed: u64) -> Result<RunSpec, RunError> {
     let text = preparation::apply(
         &spec_text(args.grains, mu, seed, &args.tangential),
         &args.protocol,
         args.local_damping,
         &args.keys,
     )
-    .map_err(|e| CliError::Invalid {
+    .map_err(|e| RunError::Invalid {
         path: PathBuf::from("<paper pile>"),
         key: "settle".into(),
         message: e.to_string(),
@@ -266,7 +266,7 @@ fn one(
     seed: u64,
     bar: &ProgressBar,
     hook: ProgressHook,
-) -> Result<RunEntry, CliError> {
+) -> Result<RunEntry, RunError> {
     let spec = spec_with(args, mu, seed)?;
     let rel = run_dir_name(&args.tangential, mu, seed);
     let dir = args.out.join(&rel);
@@ -298,7 +298,7 @@ fn one(
             from: None,
         };
         match run(&spec, &opts(resume)) {
-            Err(CliError::Checkpoint { .. }) if resume => run(&spec, &opts(false))?,
+            Err(RunError::Checkpoint { .. }) if resume => run(&spec, &opts(false))?,
             r => r?,
         };
     }
@@ -307,7 +307,7 @@ fn one(
     if args.reanalyze || !(an_json.exists() && newer(&an_json, &run_json)) {
         say(bar, args, format!("μ = {mu}, seed {seed}: analysing"));
         forcechain_analysis::analyze_dir(&dir, &an_dir, &Default::default())
-            .map_err(|e| CliError::Analysis(e.to_string()))?;
+            .map_err(|e| RunError::Analysis(e.to_string()))?;
     }
     Ok(RunEntry {
         mu,
@@ -319,8 +319,8 @@ fn one(
 }
 
 /// Runs the sweep and writes summary.json, summary.csv and report/index.html.
-pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
-    std::fs::create_dir_all(&args.out).map_err(|e| CliError::write(&args.out, e))?;
+pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, RunError> {
+    std::fs::create_dir_all(&args.out).map_err(|e| RunError::write(&args.out, e))?;
     let tasks: Vec<(f64, u64)> = cells::cells(args).iter().map(|c| (c.mu, c.seed)).collect();
     let bar = if args.quiet {
         ProgressBar::with_draw_target(Some(tasks.len() as u64), ProgressDrawTarget::hidden())
@@ -335,7 +335,7 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     );
     bar.tick();
     let queue = Mutex::new(tasks.iter().copied().enumerate().collect::<Vec<_>>());
-    let results: Mutex<Vec<(usize, Result<RunEntry, CliError>)>> = Mutex::new(Vec::new());
+    let results: Mutex<Vec<(usize, Result<RunEntry, RunError>)>> = Mutex::new(Vec::new());
     let status = Arc::new(Mutex::new(SweepStatus::default()));
     let jobs = args.jobs.max(1).min(tasks.len().max(1));
     let cores = std::thread::available_parallelism()
@@ -391,9 +391,9 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
     if forcechain_run::run::stop_requested()
         || results
             .iter()
-            .any(|r| matches!(r.1, Err(CliError::Interrupted(_))))
+            .any(|r| matches!(r.1, Err(RunError::Interrupted(_))))
     {
-        return Err(CliError::Interrupted(format!(
+        return Err(RunError::Interrupted(format!(
             "the sweep was interrupted: {} of {} piles finished, the others have checkpoints in {}. \
              Run the same `forcechain paper` command again to continue.",
             results.iter().filter(|r| r.1.is_ok()).count(),
@@ -412,9 +412,9 @@ pub fn paper(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
 
 /// Runs cell `k` of [`cells::cells`] only — its pile (resumed from its checkpoint
 /// if it has one) and its analysis — into the sweep's directory layout; no summary.
-pub fn run_cell(args: &PaperArgs, k: usize) -> Result<RunEntry, CliError> {
+pub fn run_cell(args: &PaperArgs, k: usize) -> Result<RunEntry, RunError> {
     let all = cells::cells(args);
-    let cell = all.get(k).ok_or_else(|| CliError::Invalid {
+    let cell = all.get(k).ok_or_else(|| RunError::Invalid {
         path: "--cell".into(),
         key: "cell".into(),
         message: format!(
@@ -422,7 +422,7 @@ pub fn run_cell(args: &PaperArgs, k: usize) -> Result<RunEntry, CliError> {
             all.len() - 1
         ),
     })?;
-    std::fs::create_dir_all(&args.out).map_err(|e| CliError::write(&args.out, e))?;
+    std::fs::create_dir_all(&args.out).map_err(|e| RunError::write(&args.out, e))?;
     let bar = ProgressBar::with_draw_target(Some(1), ProgressDrawTarget::hidden());
     let status = Arc::new(Mutex::new(SweepStatus::default()));
     let hook = progress_hook(&status, &bar, args.quiet, k, cell.mu, cell.seed);
@@ -435,7 +435,7 @@ pub fn run_cell(args: &PaperArgs, k: usize) -> Result<RunEntry, CliError> {
 
 /// The gather step: summary.json, summary.csv and the report from the finished
 /// cells, running no pile. Fails (naming them) when cells are not finished.
-pub fn gather(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
+pub fn gather(args: &PaperArgs) -> Result<Vec<RunEntry>, RunError> {
     let mut entries = Vec::new();
     let mut missing = Vec::new();
     for c in cells::cells(args) {
@@ -455,7 +455,7 @@ pub fn gather(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
         }
     }
     if !missing.is_empty() {
-        return Err(CliError::Usage(format!(
+        return Err(RunError::Usage(format!(
             "{}: --gather: cells {} are not finished (no run.json of this sweep's pile with its \
              analysis); run them with --cell K, or run without --gather",
             args.out.display(),
@@ -471,7 +471,7 @@ pub fn gather(args: &PaperArgs) -> Result<Vec<RunEntry>, CliError> {
 /// [`laws::summary_json`]: the tangential laws run into the same DIR)
 /// and summary.csv (one row per pile: the run's columns, then every number of
 /// [`readings::numbers`]).
-fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError> {
+fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), RunError> {
     let summary = serde_json::json!({
         "settings": args,
         "version": env!("CARGO_PKG_VERSION"),
@@ -487,9 +487,9 @@ fn write_summary(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError>
         &p,
         serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n",
     )
-    .map_err(|e| CliError::write(&p, e))?;
+    .map_err(|e| RunError::write(&p, e))?;
     let p = args.out.join("summary.csv");
-    std::fs::write(&p, summary_csv(entries)).map_err(|e| CliError::write(&p, e))
+    std::fs::write(&p, summary_csv(entries)).map_err(|e| RunError::write(&p, e))
 }
 
 /// The columns of summary.csv that come from run.json, in order.

@@ -9,7 +9,7 @@ use super::ensemble::{ensembles, Ensemble, Verdict};
 use super::svgplot::{color, esc, Plot, Series};
 use super::{PaperArgs, RunEntry};
 use base64::Engine as _;
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use serde_json::Value;
 use std::fmt::Write as _;
 
@@ -50,9 +50,9 @@ fn mus(entries: &[RunEntry]) -> Vec<f64> {
 }
 
 /// Writes DIR/report/index.html.
-pub fn write(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError> {
+pub fn write(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), RunError> {
     let dir = args.out.join("report");
-    std::fs::create_dir_all(&dir).map_err(|e| CliError::write(&dir, e))?;
+    std::fs::create_dir_all(&dir).map_err(|e| RunError::write(&dir, e))?;
     let ens = ensembles(entries);
     let rows = comparison::rows(&ens);
     let mut h = String::new();
@@ -66,7 +66,7 @@ pub fn write(args: &PaperArgs, entries: &[RunEntry]) -> Result<(), CliError> {
     runs(&mut h, entries);
     h.push_str(SCRIPT);
     let p = dir.join("index.html");
-    std::fs::write(&p, h).map_err(|e| CliError::write(&p, e))
+    std::fs::write(&p, h).map_err(|e| RunError::write(&p, e))
 }
 
 /// Title, headline count and the description of the sweep.

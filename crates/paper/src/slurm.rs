@@ -14,27 +14,27 @@
 //! waits for forcechain and does not requeue.
 
 use super::{cells::cells, PaperArgs};
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// `--emit-slurm FILE`: writes the sbatch script of the sweep to `file`, with DIR made
 /// absolute (tasks may start in another directory) and its log directory DIR/slurm
 /// created; `opts` are the `--slurm-opt KEY=VALUE` words. Returns the number of cells.
-pub fn emit(args: &PaperArgs, file: &Path, opts: &[String]) -> Result<usize, CliError> {
+pub fn emit(args: &PaperArgs, file: &Path, opts: &[String]) -> Result<usize, RunError> {
     let opts = opts
         .iter()
         .map(|o| parse_opt(o))
         .collect::<Result<Vec<_>, _>>()?;
     let logs = args.out.join("slurm");
-    std::fs::create_dir_all(&logs).map_err(|e| CliError::write(&logs, e))?;
-    let out = std::fs::canonicalize(&args.out).map_err(|e| CliError::Read {
+    std::fs::create_dir_all(&logs).map_err(|e| RunError::write(&logs, e))?;
+    let out = std::fs::canonicalize(&args.out).map_err(|e| RunError::Read {
         path: args.out.clone(),
         source: e,
     })?;
     let exe = std::env::current_exe()
-        .map_err(|e| CliError::Usage(format!("cannot locate forcechain itself: {e}")))?;
-    std::fs::write(file, script(args, &exe, &out, &opts)).map_err(|e| CliError::write(file, e))?;
+        .map_err(|e| RunError::Usage(format!("cannot locate forcechain itself: {e}")))?;
+    std::fs::write(file, script(args, &exe, &out, &opts)).map_err(|e| RunError::write(file, e))?;
     Ok(cells(args).len())
 }
 
@@ -65,9 +65,9 @@ pub fn sh_quote(s: &str) -> String {
 }
 
 /// One `--slurm-opt KEY=VALUE`, checked: KEY is a long sbatch option name.
-pub fn parse_opt(opt: &str) -> Result<(String, String), CliError> {
+pub fn parse_opt(opt: &str) -> Result<(String, String), RunError> {
     let bad = |m: &str| {
-        CliError::Invalid {
+        RunError::Invalid {
         path: "--slurm-opt".into(),
         key: "slurm-opt".into(),
         message: format!("expected KEY=VALUE with KEY an sbatch long option (e.g. partition=short), {m}, got {opt:?}"),

@@ -8,7 +8,7 @@
 use crate::errors;
 use forcechain_analysis::io::{CONTACT_COLUMNS, GRAIN_COLUMNS};
 use forcechain_analysis::table::{self, Columns, Table};
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -51,8 +51,8 @@ impl Column {
 
 /// Parses the CSV file `path` into named columns with the analysis' table reader (the one
 /// reader of every table): with `columns`, the header must be exactly those (in any order).
-fn parse(path: &Path, columns: Columns) -> Result<Vec<(String, Column)>, CliError> {
-    let mut t = Table::open(path, columns).map_err(CliError::from_table)?;
+fn parse(path: &Path, columns: Columns) -> Result<Vec<(String, Column)>, RunError> {
+    let mut t = Table::open(path, columns).map_err(RunError::from_table)?;
     let mut cols: Vec<(String, Column)> = t
         .header()
         .iter()
@@ -64,7 +64,7 @@ fn parse(path: &Path, columns: Columns) -> Result<Vec<(String, Column)>, CliErro
         }
         Ok(())
     })
-    .map_err(CliError::from_table)?;
+    .map_err(RunError::from_table)?;
     Ok(cols)
 }
 

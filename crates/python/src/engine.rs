@@ -10,7 +10,7 @@
 
 use crate::errors;
 use forcechain_run::config::RunSpec;
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use forcechain_run::run::{ProgressHook, RunOptions, RunProgress, RunRecord};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -56,7 +56,7 @@ enum Msg {
     /// A check of the stop rule; the run waits for the reply.
     Progress(RunProgress, SyncSender<()>),
     /// The run returned.
-    Done(Box<Result<RunRecord, CliError>>),
+    Done(Box<Result<RunRecord, RunError>>),
 }
 
 /// The progress quantities as a dict (those of the command line's progress bar).
@@ -91,7 +91,7 @@ fn wait(
     mut rx: Receiver<Msg>,
     progress: Option<&Bound<'_, PyAny>>,
     max_steps: u64,
-) -> (Result<RunRecord, CliError>, Option<PyErr>) {
+) -> (Result<RunRecord, RunError>, Option<PyErr>) {
     let mut pending: Option<PyErr> = None;
     let fail = |e: PyErr, pending: &mut Option<PyErr>| {
         if pending.is_none() {
@@ -115,7 +115,7 @@ fn wait(
             Ok(Msg::Done(r)) => return (*r, pending),
             Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => {
-                let e = CliError::Usage("the run's thread ended without a result".into());
+                let e = RunError::Usage("the run's thread ended without a result".into());
                 return (Err(e), pending);
             }
         }
@@ -196,9 +196,9 @@ pub fn run(
 
 /// The run's result, or the exception to raise: a KeyboardInterrupt with the command line's
 /// message (and how to resume from Python), the callback's own exception, or the run's error.
-fn finish(result: Result<RunRecord, CliError>, pending: Option<PyErr>) -> PyResult<String> {
+fn finish(result: Result<RunRecord, RunError>, pending: Option<PyErr>) -> PyResult<String> {
     Python::attach(|py| match (result, pending) {
-        (Err(CliError::Interrupted(m)), Some(e)) if e.is_instance_of::<PyKeyboardInterrupt>(py) => {
+        (Err(RunError::Interrupted(m)), Some(e)) if e.is_instance_of::<PyKeyboardInterrupt>(py) => {
             Err(PyKeyboardInterrupt::new_err(format!(
                 "{m} (from Python: forcechain.run(config, out, resume=True))"
             )))

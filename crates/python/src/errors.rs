@@ -1,7 +1,7 @@
 //! The command line's errors as Python exceptions, carrying the command line's message.
 
 use forcechain_analysis::AnalysisError;
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use pyo3::exceptions::{PyFileNotFoundError, PyKeyboardInterrupt, PyOSError, PyValueError};
 use pyo3::PyErr;
 
@@ -16,15 +16,15 @@ pyo3::create_exception!(
 /// Bad input (a configuration, a CSV, a checkpoint, an option) → ValueError; a file that
 /// cannot be read → FileNotFoundError / OSError; writing → OSError; an unstable run →
 /// UnstableError; an interrupted run → KeyboardInterrupt. The text is the command line's.
-pub fn cli(e: CliError) -> PyErr {
+pub fn cli(e: RunError) -> PyErr {
     let msg = e.to_string();
     match &e {
-        CliError::Read { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
+        RunError::Read { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
             PyFileNotFoundError::new_err(msg)
         }
-        CliError::Read { .. } | CliError::Write { .. } => PyOSError::new_err(msg),
-        CliError::Unstable(_) => UnstableError::new_err(msg),
-        CliError::Interrupted(_) => PyKeyboardInterrupt::new_err(msg),
+        RunError::Read { .. } | RunError::Write { .. } => PyOSError::new_err(msg),
+        RunError::Unstable(_) => UnstableError::new_err(msg),
+        RunError::Interrupted(_) => PyKeyboardInterrupt::new_err(msg),
         _ => PyValueError::new_err(msg),
     }
 }
@@ -44,7 +44,7 @@ pub fn analysis(e: AnalysisError) -> PyErr {
 
 /// A bad keyword argument, worded as the command line words a bad flag (`--key: key ...`).
 pub fn bad_argument(key: &str, message: String) -> PyErr {
-    cli(CliError::Invalid {
+    cli(RunError::Invalid {
         path: format!("--{}", key.replace('_', "-")).into(),
         key: key.to_string(),
         message,

@@ -1,7 +1,7 @@
 //! The options of `forcechain analyze`, checked in one place for the command line and for
 //! Python's `forcechain.analyze` (same rules, same messages).
 
-use crate::error::CliError;
+use crate::error::RunError;
 use forcechain_analysis::forces::BinScale;
 use forcechain_analysis::AnalyzeOptions;
 
@@ -27,7 +27,7 @@ pub struct AnalyzeFlags {
 }
 
 /// A bad analysis option: its name as a Python keyword (`cell_size`) and what was wrong.
-/// Into a [`CliError`] it becomes the command line's flag (`--cell-size`).
+/// Into a [`RunError`] it becomes the command line's flag (`--cell-size`).
 #[derive(Debug, Clone)]
 pub struct BadOption {
     /// The option's name, with underscores.
@@ -36,7 +36,7 @@ pub struct BadOption {
     pub message: String,
 }
 
-impl From<BadOption> for CliError {
+impl From<BadOption> for RunError {
     fn from(b: BadOption) -> Self {
         bad_flag(&b.key.replace('_', "-"), b.message)
     }
@@ -47,8 +47,8 @@ fn bad(key: &'static str, message: String) -> BadOption {
 }
 
 /// A bad option: exit code 2, naming the flag (`--key`, underscores as dashes).
-pub fn bad_flag(key: &str, message: String) -> CliError {
-    CliError::Invalid {
+pub fn bad_flag(key: &str, message: String) -> RunError {
+    RunError::Invalid {
         path: format!("--{}", key.replace('_', "-")).into(),
         key: key.into(),
         message,

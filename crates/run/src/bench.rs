@@ -14,7 +14,7 @@
 use crate::checkpoint::{self, Payload};
 use crate::config::edit::Edit;
 use crate::config::RunSpec;
-use crate::error::CliError;
+use crate::error::RunError;
 use crate::run::{build, run, RunOptions};
 use forcechain_core::{
     LinearCoulomb, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip, TangentialLaw,
@@ -165,7 +165,7 @@ pub struct LammpsSide {
 }
 
 /// The base pile's configuration.
-pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, CliError> {
+pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, RunError> {
     let n = args.grains.min(BASE_GRAINS);
     let width = (0.25 * n as f64 / BASE_GRAINS as f64).max(10.0 * 2.5e-3);
     // the undamped laws to a fixed time: no settling aid, no stop rule
@@ -183,9 +183,9 @@ pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, CliError> {
 }
 
 /// Runs the bench.
-pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
+pub fn bench(args: &BenchArgs) -> Result<BenchResult, RunError> {
     if args.lammps.is_some() && args.grains > BASE_GRAINS {
-        return Err(CliError::Usage(format!(
+        return Err(RunError::Usage(format!(
             "--lammps times the base pile only: --grains must be at most {BASE_GRAINS} (asked \
              {}), since larger piles are tiled in memory and never written; to time LAMMPS on \
              a larger pile, export a run with `forcechain export-lammps`",
@@ -194,7 +194,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
     }
     if let Some(other) = &args.against {
         if args.lammps.is_some() {
-            return Err(CliError::Usage(
+            return Err(RunError::Usage(
                 "--against and --lammps cannot be combined: time LAMMPS and the second law \
                  in separate benches"
                     .into(),
@@ -246,7 +246,7 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, CliError> {
 
 /// The configuration and cache directory of the base pile of `args` (its law,
 /// μ, seed and size), building the pile first unless it is cached.
-fn ready_pile(args: &BenchArgs) -> Result<(RunSpec, PathBuf), CliError> {
+fn ready_pile(args: &BenchArgs) -> Result<(RunSpec, PathBuf), RunError> {
     let spec = base_spec(args)?;
     let dir = args.cache.join(format!("pile-{:08x}", spec.fingerprint()));
     // a pile cached by an older checkpoint format is rebuilt
@@ -279,7 +279,7 @@ fn ready_pile(args: &BenchArgs) -> Result<(RunSpec, PathBuf), CliError> {
 }
 
 /// `--against`: both laws' piles timed in alternating blocks in this process.
-fn bench_against(args: &BenchArgs, other: &str) -> Result<BenchResult, CliError> {
+fn bench_against(args: &BenchArgs, other: &str) -> Result<BenchResult, RunError> {
     let second_args = BenchArgs {
         law: other.to_string(),
         ..args.clone()
@@ -413,7 +413,7 @@ impl<L: TangentialLaw> Timed for Loaded<L> {
 }
 
 /// The cached pile of `args`'s law, loaded for timing.
-fn load_timed(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<Box<dyn Timed>, CliError> {
+fn load_timed(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<Box<dyn Timed>, RunError> {
     Ok(match args.law.as_str() {
         "mindlin-no-slip" => Box::new(loaded(MindlinNoSlip, spec, dir, args)?),
         "mindlin-deresiewicz-exact" => Box::new(loaded(MindlinDeresiewiczExact, spec, dir, args)?),
@@ -438,7 +438,7 @@ fn loaded<L: TangentialLaw>(
     spec: &RunSpec,
     dir: &Path,
     args: &BenchArgs,
-) -> Result<Loaded<L>, CliError> {
+) -> Result<Loaded<L>, RunError> {
     let c: Payload<L::History> = checkpoint::read(dir, spec.fingerprint())?;
     let base = c.world.particles.len();
     let copies = args.grains.div_ceil(base).max(1);
@@ -471,7 +471,7 @@ fn median(v: &[f64]) -> f64 {
 
 /// One timed round of the chosen law, in blocks of [`BLOCK_STEPS`] steps (the
 /// same bits as one advance), each timed.
-fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult, CliError> {
+fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult, RunError> {
     let mut w = load_timed(spec, dir, args)?;
     let mut side = Side::default();
     let (c0, t0) = (process_cpu_ns(), Instant::now());

@@ -8,7 +8,7 @@
 //! Its throughput is atoms × steps / "Loop time" from the LAMMPS log, which
 //! times only the steps, as forcechain's bench does.
 
-use crate::error::CliError;
+use crate::error::RunError;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -25,14 +25,14 @@ pub struct LammpsTiming {
 
 /// Exports the pile of `run_dir` for LAMMPS into `run_dir/lammps` (again at
 /// every bench, so that the input always comes from this version's exporter).
-pub fn prepare(run_dir: &Path) -> Result<PathBuf, CliError> {
+pub fn prepare(run_dir: &Path) -> Result<PathBuf, RunError> {
     let out = run_dir.join("lammps");
     crate::lammps::export(run_dir, &out)?;
     Ok(out)
 }
 
 /// Fails early, with the reason, when `command` cannot be started.
-pub fn check(command: &str) -> Result<(), CliError> {
+pub fn check(command: &str) -> Result<(), RunError> {
     Command::new(command)
         .arg("-h")
         .output()
@@ -40,19 +40,19 @@ pub fn check(command: &str) -> Result<(), CliError> {
         .map_err(|e| cannot_run(command, &e))
 }
 
-fn cannot_run(command: &str, e: &std::io::Error) -> CliError {
-    CliError::Usage(format!(
+fn cannot_run(command: &str, e: &std::io::Error) -> RunError {
+    RunError::Usage(format!(
         "--lammps: cannot run `{command}`: {e} (install LAMMPS, e.g. the Debian package \
          `lammps`, or name its binary with --lammps-cmd)"
     ))
 }
 
 /// Runs `command` on the exported pile in `dir` for `steps` steps.
-pub fn time(command: &str, dir: &Path, steps: u64) -> Result<LammpsTiming, CliError> {
+pub fn time(command: &str, dir: &Path, steps: u64) -> Result<LammpsTiming, RunError> {
     let log = dir.join("bench.log");
     // a log left by an earlier run must not be read as this one's
     if log.exists() {
-        std::fs::remove_file(&log).map_err(|e| CliError::write(&log, e))?;
+        std::fs::remove_file(&log).map_err(|e| RunError::write(&log, e))?;
     }
     let output = Command::new(command)
         .current_dir(dir)
@@ -66,7 +66,7 @@ pub fn time(command: &str, dir: &Path, steps: u64) -> Result<LammpsTiming, CliEr
     let text = std::fs::read_to_string(&log).unwrap_or_default();
     if !output.status.success() {
         let tail: Vec<&str> = text.lines().rev().take(5).collect();
-        return Err(CliError::Usage(format!(
+        return Err(RunError::Usage(format!(
             "--lammps: `{command} -in {}` failed ({}); last lines of {}:\n{}",
             dir.join("in.forcechain").display(),
             output.status,
@@ -75,7 +75,7 @@ pub fn time(command: &str, dir: &Path, steps: u64) -> Result<LammpsTiming, CliEr
         )));
     }
     parse_loop_time(&text).ok_or_else(|| {
-        CliError::Usage(format!(
+        RunError::Usage(format!(
             "--lammps: {}: no line \"Loop time of T on P procs for N steps with A atoms\"",
             log.display()
         ))

@@ -19,7 +19,7 @@
 //! checkpoint is read with both false, which is what it describes (it was
 //! written by a binary without such phases).
 
-use crate::error::CliError;
+use crate::error::RunError;
 use forcechain_core::deposit::RainState;
 use forcechain_core::protocol::{PhaseRecord, RunnerState};
 use forcechain_core::stop::StaticTracker;
@@ -203,9 +203,9 @@ pub fn write<H: Serialize>(
     dir: &Path,
     fingerprint: u32,
     payload: &Payload<H>,
-) -> Result<(), CliError> {
+) -> Result<(), RunError> {
     let body =
-        postcard::to_stdvec(payload).map_err(|e| CliError::write(dir, std::io::Error::other(e)))?;
+        postcard::to_stdvec(payload).map_err(|e| RunError::write(dir, std::io::Error::other(e)))?;
     let mut bytes = Vec::with_capacity(HEADER + body.len());
     bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&VERSION.to_le_bytes());
@@ -215,12 +215,12 @@ pub fn write<H: Serialize>(
     bytes.extend_from_slice(&body);
     let tmp = dir.join("checkpoint.bin.tmp");
     let fin = path(dir);
-    let mut f = std::fs::File::create(&tmp).map_err(|e| CliError::write(&tmp, e))?;
-    f.write_all(&bytes).map_err(|e| CliError::write(&tmp, e))?;
-    f.sync_all().map_err(|e| CliError::write(&tmp, e))?;
+    let mut f = std::fs::File::create(&tmp).map_err(|e| RunError::write(&tmp, e))?;
+    f.write_all(&bytes).map_err(|e| RunError::write(&tmp, e))?;
+    f.sync_all().map_err(|e| RunError::write(&tmp, e))?;
     drop(f);
-    std::fs::rename(&tmp, &fin).map_err(|e| CliError::write(&fin, e))?;
-    sync_dir(dir).map_err(|e| CliError::write(dir, e))
+    std::fs::rename(&tmp, &fin).map_err(|e| RunError::write(&fin, e))?;
+    sync_dir(dir).map_err(|e| RunError::write(dir, e))
 }
 
 /// Flushes the directory entry of a rename to disk, so that a power cut after `write`
@@ -244,9 +244,9 @@ pub fn version(dir: &Path) -> Option<u32> {
 }
 
 /// Reads the checkpoint of `dir`, checking magic, version, checksum and fingerprint.
-pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload<H>, CliError> {
+pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload<H>, RunError> {
     let p = path(dir);
-    let refuse = |message: String| CliError::Checkpoint {
+    let refuse = |message: String| RunError::Checkpoint {
         path: p.clone(),
         message,
     };

@@ -1,4 +1,5 @@
-//! Errors of the command line, each with its exit code.
+//! Errors of a run, its configuration and its files (shared by the command line, the
+//! paper study and Python), each with the exit code the command line gives it.
 
 use std::path::PathBuf;
 
@@ -13,7 +14,7 @@ pub const EXIT_INTERRUPTED: i32 = 130;
 
 /// What went wrong, with the file and key that caused it.
 #[derive(Debug, thiserror::Error)]
-pub enum CliError {
+pub enum RunError {
     /// A file could not be read.
     #[error("{path}: cannot read: {source}")]
     Read {
@@ -89,13 +90,13 @@ pub enum CliError {
     },
 }
 
-impl CliError {
+impl RunError {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::Write { .. } => EXIT_RUNTIME,
-            CliError::Unstable(_) => EXIT_UNSTABLE,
-            CliError::Interrupted(_) => EXIT_INTERRUPTED,
+            RunError::Write { .. } => EXIT_RUNTIME,
+            RunError::Unstable(_) => EXIT_UNSTABLE,
+            RunError::Interrupted(_) => EXIT_INTERRUPTED,
             _ => EXIT_BAD_INPUT,
         }
     }
@@ -106,15 +107,15 @@ impl CliError {
     pub fn from_table(e: forcechain_analysis::AnalysisError) -> Self {
         match e {
             forcechain_analysis::AnalysisError::Io { file, source } => {
-                CliError::Read { path: file, source }
+                RunError::Read { path: file, source }
             }
-            e => CliError::Analysis(e.to_string()),
+            e => RunError::Analysis(e.to_string()),
         }
     }
 
-    /// A `CliError::Write` for `path`.
+    /// A `RunError::Write` for `path`.
     pub fn write(path: &std::path::Path, source: std::io::Error) -> Self {
-        CliError::Write {
+        RunError::Write {
             path: path.to_path_buf(),
             source,
         }

@@ -26,7 +26,7 @@
 //! * A rough floor's fixed grains become type 2, excluded from integration and
 //!   from interacting with each other.
 
-use crate::error::CliError;
+use crate::error::RunError;
 use forcechain_analysis::io::read_grains;
 use forcechain_analysis::number::Shortest;
 use forcechain_analysis::table::{self, Columns, Separator, Table};
@@ -51,15 +51,15 @@ pub fn tsuji_inverse(target: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-fn read(path: &Path) -> Result<String, CliError> {
-    std::fs::read_to_string(path).map_err(|source| CliError::Read {
+fn read(path: &Path) -> Result<String, RunError> {
+    std::fs::read_to_string(path).map_err(|source| RunError::Read {
         path: path.to_path_buf(),
         source,
     })
 }
 
-fn bad(path: &Path, line: usize, message: String) -> CliError {
-    CliError::Data {
+fn bad(path: &Path, line: usize, message: String) -> RunError {
+    RunError::Data {
         path: path.to_path_buf(),
         line,
         message,
@@ -67,9 +67,9 @@ fn bad(path: &Path, line: usize, message: String) -> CliError {
 }
 
 /// Writes DIR/pile.data and DIR/in.forcechain for the run in `run_dir`.
-pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
+pub fn export(run_dir: &Path, out: &Path) -> Result<(), RunError> {
     let pile = read_pile(&run_dir.join("run.json"))?;
-    let rows = read_grains(&run_dir.join("grains.csv")).map_err(CliError::from_table)?;
+    let rows = read_grains(&run_dir.join("grains.csv")).map_err(RunError::from_table)?;
     let d_mean = if rows.is_empty() {
         2.5e-3
     } else {
@@ -80,13 +80,13 @@ pub fn export(run_dir: &Path, out: &Path) -> Result<(), CliError> {
     } else {
         0
     };
-    std::fs::create_dir_all(out).map_err(|e| CliError::write(out, e))?;
+    std::fs::create_dir_all(out).map_err(|e| RunError::write(out, e))?;
     let p = out.join("pile.data");
     let data = data_file(run_dir, &rows, n_fixed, &pile);
-    std::fs::write(&p, data).map_err(|e| CliError::write(&p, e))?;
+    std::fs::write(&p, data).map_err(|e| RunError::write(&p, e))?;
     let p = out.join("in.forcechain");
     let script = input_script(run_dir, &pile, d_mean, n_fixed);
-    std::fs::write(&p, script).map_err(|e| CliError::write(&p, e))
+    std::fs::write(&p, script).map_err(|e| RunError::write(&p, e))
 }
 
 /// What the export takes from run.json: the resolved configuration's numbers.
@@ -107,22 +107,22 @@ struct Pile {
 }
 
 /// Reads the numbers of [`Pile`] from `run_json` (exit code 2 naming a missing key).
-fn read_pile(run_json: &Path) -> Result<Pile, CliError> {
+fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
     let run_json = run_json.to_path_buf();
-    let run: Value = serde_json::from_str(&read(&run_json)?).map_err(|e| CliError::Parse {
+    let run: Value = serde_json::from_str(&read(&run_json)?).map_err(|e| RunError::Parse {
         path: run_json.clone(),
         message: e.to_string(),
     })?;
     let c = &run["config"];
     if c["walls"].as_array().is_some_and(|w| !w.is_empty()) {
-        return Err(CliError::Invalid {
+        return Err(RunError::Invalid {
             path: run_json,
             key: "config.walls".into(),
             message: "export-lammps does not yet write walls beside the floor".into(),
         });
     }
-    let num = |v: &Value, key: &str| -> Result<f64, CliError> {
-        v.as_f64().ok_or_else(|| CliError::Invalid {
+    let num = |v: &Value, key: &str| -> Result<f64, RunError> {
+        v.as_f64().ok_or_else(|| RunError::Invalid {
             path: run_json.clone(),
             key: key.into(),
             message: "expected a number".into(),
@@ -370,7 +370,7 @@ fn section(
     lines: &[&str],
     item: &str,
     columns: Columns,
-) -> Result<(Table, usize), CliError> {
+) -> Result<(Table, usize), RunError> {
     let at = lines
         .iter()
         .position(|l| l.starts_with(item))
@@ -386,12 +386,12 @@ fn section(
         text.push_str(l);
     }
     let table = Table::from_text(path, &text, Separator::Whitespace, at as u64 + 1, columns)
-        .map_err(CliError::from_table)?;
+        .map_err(RunError::from_table)?;
     Ok((table, at + 1))
 }
 
 /// The box's x bounds (lo, width) from `ITEM: BOX BOUNDS`.
-fn x_bounds(path: &Path, lines: &[&str]) -> Result<(f64, f64), CliError> {
+fn x_bounds(path: &Path, lines: &[&str]) -> Result<(f64, f64), RunError> {
     let find = |p: &str| lines.iter().position(|l| l.starts_with(p));
     let bounds =
         find("ITEM: BOX BOUNDS").ok_or_else(|| bad(path, 1, "no ITEM: BOX BOUNDS".into()))?;
@@ -413,7 +413,7 @@ fn x_bounds(path: &Path, lines: &[&str]) -> Result<(f64, f64), CliError> {
 }
 
 /// The grains of a `dump custom` of atoms, in the order of their ids, and the periodic width.
-fn read_atoms(atoms: &Path) -> Result<(Vec<Grain>, Vec<i64>, f64), CliError> {
+fn read_atoms(atoms: &Path) -> Result<(Vec<Grain>, Vec<i64>, f64), RunError> {
     let text = read(atoms)?;
     let lines: Vec<&str> = text.lines().collect();
     let (x0, width) = x_bounds(atoms, &lines)?;
@@ -436,7 +436,7 @@ fn read_atoms(atoms: &Path) -> Result<(Vec<Grain>, Vec<i64>, f64), CliError> {
         ));
         Ok(())
     })
-    .map_err(CliError::from_table)?;
+    .map_err(RunError::from_table)?;
     by_id.sort_by_key(|g| g.0);
     let ids = by_id.iter().map(|g| g.0).collect();
     let grains = by_id
@@ -461,7 +461,7 @@ struct PairForce {
 }
 
 /// The pairs of a `dump local`.
-fn read_pairs(pairs: &Path) -> Result<Vec<PairForce>, CliError> {
+fn read_pairs(pairs: &Path) -> Result<Vec<PairForce>, RunError> {
     let text = read(pairs)?;
     let lines: Vec<&str> = text.lines().collect();
     let (mut t, header_line) = section(pairs, &lines, "ITEM: ENTRIES", Columns::ANY)?;
@@ -496,7 +496,7 @@ fn read_pairs(pairs: &Path) -> Result<Vec<PairForce>, CliError> {
         });
         Ok(())
     })
-    .map_err(CliError::from_table)?;
+    .map_err(RunError::from_table)?;
     Ok(out)
 }
 
@@ -507,7 +507,7 @@ fn read_pairs(pairs: &Path) -> Result<Vec<PairForce>, CliError> {
 /// box's x extent is the periodic width. Floor contacts (fix wall/gran) are not
 /// in a pair dump. Both sections are read by the one table reader ([`Table`]): atom
 /// columns by name in any order, errors naming file, line and column.
-pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
+pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, RunError> {
     let (grains, ids, width) = read_atoms(atoms)?;
     let index: std::collections::BTreeMap<i64, usize> =
         ids.iter().enumerate().map(|(k, &id)| (id, k)).collect();
@@ -554,5 +554,5 @@ pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, CliError> {
             sliding: false,
         });
     }
-    Frame::new(grains, contacts, width).map_err(|e| CliError::Analysis(e.to_string()))
+    Frame::new(grains, contacts, width).map_err(|e| RunError::Analysis(e.to_string()))
 }

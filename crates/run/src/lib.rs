@@ -8,7 +8,7 @@
 //! keeps one writer per run directory, the run's output files and their readers
 //! (grains.csv, contacts.csv, VTP, run.json), LAMMPS export and import, the engine's
 //! benchmark (`forcechain bench`) and the check of `analyze`'s options. Every failure is
-//! an [`error::CliError`] that names the file and key and carries an exit code.
+//! an [`error::RunError`] that names the file and key and carries an exit code.
 //!
 //! It must not parse command-line arguments or print anything but the progress a caller
 //! asks for: the engine is `forcechain-core`, the statistics are `forcechain-analysis`,

@@ -4,7 +4,7 @@
 //! it exits (a kill, a Slurm preemption), so a later or requeued run takes the directory over
 //! without any cleanup; a stale PID in the file means nothing while no process holds the lock.
 
-use crate::error::CliError;
+use crate::error::RunError;
 use fs4::{FileExt, TryLockError};
 use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
@@ -20,10 +20,10 @@ pub struct DirLock {
 pub const LOCK_FILE: &str = ".lock";
 
 impl DirLock {
-    /// Takes the lock of `dir` (creating both), or fails with [`CliError::Busy`] naming the
+    /// Takes the lock of `dir` (creating both), or fails with [`RunError::Busy`] naming the
     /// holder's PID if another process holds it.
-    pub fn acquire(dir: &Path) -> Result<DirLock, CliError> {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::write(dir, e))?;
+    pub fn acquire(dir: &Path) -> Result<DirLock, RunError> {
+        std::fs::create_dir_all(dir).map_err(|e| RunError::write(dir, e))?;
         let p = dir.join(LOCK_FILE);
         let mut file = OpenOptions::new()
             .read(true)
@@ -31,18 +31,18 @@ impl DirLock {
             .create(true)
             .truncate(false)
             .open(&p)
-            .map_err(|e| CliError::write(&p, e))?;
+            .map_err(|e| RunError::write(&p, e))?;
         match FileExt::try_lock(&file) {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => return Err(busy(dir, &mut file)),
-            Err(TryLockError::Error(e)) => return Err(CliError::write(&p, e)),
+            Err(TryLockError::Error(e)) => return Err(RunError::write(&p, e)),
         }
         let pid = std::process::id().to_string();
         file.set_len(0)
             .and_then(|_| file.seek(SeekFrom::Start(0)))
             .and_then(|_| file.write_all(pid.as_bytes()))
             .and_then(|_| file.flush())
-            .map_err(|e| CliError::write(&p, e))?;
+            .map_err(|e| RunError::write(&p, e))?;
         Ok(DirLock { file })
     }
 }
@@ -53,10 +53,10 @@ impl Drop for DirLock {
     }
 }
 
-fn busy(dir: &Path, file: &mut File) -> CliError {
+fn busy(dir: &Path, file: &mut File) -> RunError {
     let mut s = String::new();
     let _ = file.read_to_string(&mut s);
-    CliError::Busy {
+    RunError::Busy {
         dir: dir.to_path_buf(),
         pid: s.trim().parse().ok(),
     }
@@ -73,7 +73,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let first = DirLock::acquire(dir.path()).unwrap();
         match DirLock::acquire(dir.path()) {
-            Err(CliError::Busy { pid, .. }) => assert_eq!(pid, Some(std::process::id())),
+            Err(RunError::Busy { pid, .. }) => assert_eq!(pid, Some(std::process::id())),
             other => panic!("expected Busy, got {other:?}"),
         }
         drop(first);

@@ -3,7 +3,7 @@
 
 use crate::checkpoint::{self, Payload};
 use crate::config::RunSpec;
-use crate::error::CliError;
+use crate::error::RunError;
 use crate::lock::DirLock;
 use crate::output::drivers::Drivers;
 use crate::output::{csv, vtp};
@@ -55,7 +55,7 @@ pub fn stop_requested() -> bool {
 }
 
 /// Asks the running runs of this process for the clean stop a SIGINT gives (finish the
-/// step, write the checkpoint, return [`CliError::Interrupted`]), for embedders that
+/// step, write the checkpoint, return [`RunError::Interrupted`]), for embedders that
 /// handle signals themselves (the Python module).
 pub fn request_stop() {
     STOP_REQUESTED.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -210,7 +210,7 @@ pub struct RunRecord {
 }
 
 /// Runs the configuration `spec`, writing into `opts.out`.
-pub fn run(spec: &RunSpec, opts: &RunOptions) -> Result<RunRecord, CliError> {
+pub fn run(spec: &RunSpec, opts: &RunOptions) -> Result<RunRecord, RunError> {
     match spec.contact.tangential.as_str() {
         "mindlin-no-slip" => run_law(MindlinNoSlip, spec, opts),
         "mindlin-deresiewicz-exact" => run_law(MindlinDeresiewiczExact, spec, opts),
@@ -334,23 +334,23 @@ struct Trace {
 }
 
 impl Trace {
-    fn open(dir: &Path, resume_at: Option<(u64, u64)>) -> Result<Trace, CliError> {
+    fn open(dir: &Path, resume_at: Option<(u64, u64)>) -> Result<Trace, RunError> {
         let open =
-            |name: &str, len: Option<u64>, header: &str| -> Result<BufWriter<File>, CliError> {
+            |name: &str, len: Option<u64>, header: &str| -> Result<BufWriter<File>, RunError> {
                 let p = dir.join(name);
                 let mut f = OpenOptions::new()
                     .create(true)
                     .write(true)
                     .truncate(len.is_none())
                     .open(&p)
-                    .map_err(|e| CliError::write(&p, e))?;
+                    .map_err(|e| RunError::write(&p, e))?;
                 match len {
                     Some(l) => {
-                        f.set_len(l).map_err(|e| CliError::write(&p, e))?;
+                        f.set_len(l).map_err(|e| RunError::write(&p, e))?;
                         f.seek(std::io::SeekFrom::End(0))
-                            .map_err(|e| CliError::write(&p, e))?;
+                            .map_err(|e| RunError::write(&p, e))?;
                     }
-                    None => writeln!(f, "{header}").map_err(|e| CliError::write(&p, e))?,
+                    None => writeln!(f, "{header}").map_err(|e| RunError::write(&p, e))?,
                 }
                 Ok(BufWriter::new(f))
             };
@@ -374,10 +374,10 @@ impl Trace {
         dir: &Path,
         resume_at: Option<(u64, u64)>,
         w: &World<L>,
-    ) -> Result<Trace, CliError> {
+    ) -> Result<Trace, RunError> {
         let mut t = Trace::open(dir, resume_at)?;
         if resume_at.is_none() {
-            t.record(w).map_err(|e| CliError::write(dir, e))?;
+            t.record(w).map_err(|e| RunError::write(dir, e))?;
         }
         Ok(t)
     }
@@ -461,7 +461,7 @@ fn run_law<L: TangentialLaw>(
     law: L,
     spec: &RunSpec,
     opts: &RunOptions,
-) -> Result<RunRecord, CliError> {
+) -> Result<RunRecord, RunError> {
     let mut s = Session::open(law, spec, opts)?;
     while s.stop_reason.is_none() {
         if let Some(Early::Paused(r)) = s.cycle()? {
@@ -503,10 +503,10 @@ fn start_from<L: TangentialLaw>(
     domain: Domain,
     settings: Settings,
     walls: Vec<forcechain_core::Wall>,
-) -> Result<World<L>, CliError> {
+) -> Result<World<L>, RunError> {
     let run_json = pile.join("run.json");
     if !run_json.exists() && checkpoint::path(pile).exists() {
-        return Err(CliError::Checkpoint {
+        return Err(RunError::Checkpoint {
             path: checkpoint::path(pile),
             message: format!(
                 "the pile has not finished: continue it first (forcechain run CONFIG -o {} --resume)",
@@ -514,11 +514,11 @@ fn start_from<L: TangentialLaw>(
             ),
         });
     }
-    let text = std::fs::read_to_string(&run_json).map_err(|e| CliError::Read {
+    let text = std::fs::read_to_string(&run_json).map_err(|e| RunError::Read {
         path: run_json.clone(),
         source: e,
     })?;
-    let rec: serde_json::Value = serde_json::from_str(&text).map_err(|e| CliError::Parse {
+    let rec: serde_json::Value = serde_json::from_str(&text).map_err(|e| RunError::Parse {
         path: run_json.clone(),
         message: e.to_string(),
     })?;
@@ -535,7 +535,7 @@ fn start_from<L: TangentialLaw>(
             } else {
                 format!("{table}.{key}")
             };
-            return Err(CliError::Invalid {
+            return Err(RunError::Invalid {
                 path: spec.path.clone(),
                 key: name,
                 message: format!(
@@ -546,12 +546,12 @@ fn start_from<L: TangentialLaw>(
         }
     }
     let pile_spec: RunSpec =
-        serde_json::from_value(theirs.clone()).map_err(|e| CliError::Parse {
+        serde_json::from_value(theirs.clone()).map_err(|e| RunError::Parse {
             path: run_json.clone(),
             message: format!("config: {e}"),
         })?;
     let c: Payload<L::History> = checkpoint::read(pile, pile_spec.fingerprint())?;
-    let refuse = |message: String| CliError::Checkpoint {
+    let refuse = |message: String| RunError::Checkpoint {
         path: checkpoint::path(pile),
         message,
     };
@@ -587,7 +587,7 @@ fn start_from<L: TangentialLaw>(
 
 impl<'a, L: TangentialLaw> Session<'a, L> {
     /// A fresh world, or the one of the checkpoint with `--resume`.
-    fn open(law: L, spec: &'a RunSpec, opts: &'a RunOptions) -> Result<Self, CliError> {
+    fn open(law: L, spec: &'a RunSpec, opts: &'a RunOptions) -> Result<Self, RunError> {
         let dir = &opts.out;
         let lock = DirLock::acquire(dir)?;
         let fingerprint = spec.fingerprint();
@@ -602,7 +602,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         let (world, wall_before, trace_at, finished, drivers_at) = if opts.resume {
             let c: Payload<L::History> = checkpoint::read(dir, fingerprint)?;
             if c.law != L::NAME {
-                return Err(CliError::Checkpoint {
+                return Err(RunError::Checkpoint {
                     path: checkpoint::path(dir),
                     message: format!("written by law {}, configuration says {}", c.law, L::NAME),
                 });
@@ -610,7 +610,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             runner.state = c.runner;
             let mut w = World::from_state(law, domain, settings, c.world);
             if c.boundaries.walls != walls {
-                return Err(CliError::Checkpoint {
+                return Err(RunError::Checkpoint {
                     path: checkpoint::path(dir),
                     message: "its walls are not the configuration's".into(),
                 });
@@ -675,9 +675,9 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         self.wall_before + self.start.elapsed().as_secs_f64()
     }
 
-    fn unstable(&self, i: &forcechain_core::Instability) -> CliError {
+    fn unstable(&self, i: &forcechain_core::Instability) -> RunError {
         let w = &self.world;
-        CliError::Unstable(instability_message(
+        RunError::Unstable(instability_message(
             i,
             w.step,
             w.time(),
@@ -688,10 +688,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
     }
 
     /// Writes the checkpoint (`fin`: the run has finished, for that reason).
-    fn save(&mut self, fin: Option<&String>) -> Result<(), CliError> {
+    fn save(&mut self, fin: Option<&String>) -> Result<(), RunError> {
         let dir = &self.opts.out;
         let trace_bytes = match &mut self.trace {
-            Some(t) => t.flush().map_err(|e| CliError::write(dir, e))?,
+            Some(t) => t.flush().map_err(|e| RunError::write(dir, e))?,
             None => (0, 0),
         };
         let drivers_bytes = match &mut self.drivers {
@@ -736,7 +736,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
     /// request, and at a check apply the stop rule.
     // `u64::is_multiple_of` is newer than the workspace's rust-version (1.85)
     #[allow(clippy::manual_is_multiple_of)]
-    fn cycle(&mut self) -> Result<Option<Early>, CliError> {
+    fn cycle(&mut self) -> Result<Option<Early>, RunError> {
         if self.world.step >= self.max_steps {
             self.stop_reason = Some("max_time".into());
             return Ok(None);
@@ -767,7 +767,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         self.chunk_cap = ((0.5 / per_step.max(1e-9)) as u64).clamp(1, self.spec.time.check_every);
         if let Some(t) = &mut self.trace {
             t.record(&self.world)
-                .map_err(|e| CliError::write(&self.opts.out, e))?;
+                .map_err(|e| RunError::write(&self.opts.out, e))?;
         }
         if stop_requested() {
             return Err(self.interrupted());
@@ -783,7 +783,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
     }
 
     /// SIGINT/SIGTERM: checkpoint and the message to continue.
-    fn interrupted(&mut self) -> CliError {
+    fn interrupted(&mut self) -> RunError {
         if let Err(i) = self.world.check_stability(MAX_OVERLAP_FRACTION) {
             return self.unstable(&i);
         }
@@ -792,7 +792,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         }
         self.bar.finish_and_clear();
         let (w, dir) = (&self.world, &self.opts.out);
-        CliError::Interrupted(format!(
+        RunError::Interrupted(format!(
             "interrupted at step {} (t = {:.6} s); checkpoint written to {}. Continue with: forcechain run CONFIG -o {} --resume",
             w.step,
             w.time(),
@@ -803,7 +803,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
 
     /// At a check of the stop rule: stability, the runner's verdict (the next
     /// phase, or static), progress, and a checkpoint when one is due.
-    fn check(&mut self) -> Result<(), CliError> {
+    fn check(&mut self) -> Result<(), RunError> {
         if let Err(i) = self.world.check_stability(MAX_OVERLAP_FRACTION) {
             self.bar.finish_and_clear();
             return Err(self.unstable(&i));
@@ -894,7 +894,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
     }
 
     /// The end: final checkpoint, run record, output files.
-    fn finish(mut self) -> Result<RunRecord, CliError> {
+    fn finish(mut self) -> Result<RunRecord, RunError> {
         self.bar.finish_and_clear();
         if let Err(i) = self.world.check_stability(MAX_OVERLAP_FRACTION) {
             return Err(self.unstable(&i));
@@ -971,7 +971,7 @@ fn record<L: TangentialLaw>(s: &Session<'_, L>, wall: f64, stop_reason: &str) ->
 fn write_file(
     path: &Path,
     f: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
-) -> Result<(), CliError> {
+) -> Result<(), RunError> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".tmp");
     let tmp = PathBuf::from(tmp);
@@ -983,9 +983,9 @@ fn write_file(
     })();
     if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
-        return Err(CliError::write(path, e));
+        return Err(RunError::write(path, e));
     }
-    std::fs::rename(&tmp, path).map_err(|e| CliError::write(path, e))
+    std::fs::rename(&tmp, path).map_err(|e| RunError::write(path, e))
 }
 
 /// The output files of a finished run, each written whole ([`write_file`]), run.json
@@ -994,7 +994,7 @@ fn write_outputs<L: TangentialLaw>(
     dir: &Path,
     world: &World<L>,
     record: &RunRecord,
-) -> Result<(), CliError> {
+) -> Result<(), RunError> {
     let grains = world.grain_rows();
     let contacts = world.contact_rows();
     write_file(&dir.join("grains.csv"), |w| csv::write_grains(w, &grains))?;

@@ -1,7 +1,7 @@
 //! `forcechain analyze RUN_DIR -o OUT` (or LAMMPS dumps): the force-chain statistics.
 
 use forcechain_run::analyze_flags::AnalyzeFlags;
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use std::path::PathBuf;
 
 /// Force-chain statistics, stress maps and figures of a saved pile (RUN_DIR of `run`,
@@ -53,7 +53,7 @@ pub struct Args {
 }
 
 /// Analyses the pile, writes OUT and prints its headline numbers.
-pub fn main(a: Args) -> Result<(), CliError> {
+pub fn main(a: Args) -> Result<(), RunError> {
     let opts = AnalyzeFlags {
         normal_only: a.normal_only,
         bins: a.bins,
@@ -65,7 +65,7 @@ pub fn main(a: Args) -> Result<(), CliError> {
         figures: !a.no_figures,
     }
     .options()?;
-    let analysis_error = |e: forcechain_analysis::AnalysisError| CliError::Analysis(e.to_string());
+    let analysis_error = |e: forcechain_analysis::AnalysisError| RunError::Analysis(e.to_string());
     let result = match (a.run_dir, a.lammps_atoms, a.lammps_pairs) {
         (Some(dir), _, _) => {
             forcechain_analysis::analyze_dir(&dir, &a.out, &opts).map_err(analysis_error)?
@@ -77,7 +77,7 @@ pub fn main(a: Args) -> Result<(), CliError> {
             result
         }
         _ => {
-            return Err(CliError::Invalid {
+            return Err(RunError::Invalid {
                 path: "analyze".into(),
                 key: "RUN_DIR".into(),
                 message: "give a run directory, or --lammps-atoms and --lammps-pairs".into(),

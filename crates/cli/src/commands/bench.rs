@@ -1,7 +1,7 @@
 //! `forcechain bench`: the engine's throughput on a dense cached pile, as one JSON line.
 
 use forcechain_run::bench::{bench, BenchArgs};
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use std::path::PathBuf;
 
 /// Throughput on a dense pile (built once from a seed, then cached); prints one JSON line.
@@ -52,7 +52,7 @@ pub struct Args {
 }
 
 /// Times the pile (and LAMMPS or a second law in the same rounds) and prints the JSON.
-pub fn main(a: Args) -> Result<(), CliError> {
+pub fn main(a: Args) -> Result<(), RunError> {
     super::set_threads(a.threads)?;
     let cache = a.cache.unwrap_or_else(|| {
         std::env::var_os("CARGO_TARGET_DIR")

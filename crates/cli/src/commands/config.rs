@@ -1,7 +1,7 @@
 //! `forcechain config default | check CONFIG`.
 
 use forcechain_run::config::{RunSpec, DEFAULT_TOML};
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use std::path::PathBuf;
 
 /// Configuration helpers.
@@ -17,7 +17,7 @@ pub enum Args {
 }
 
 /// Prints the default configuration, or the checked one resolved.
-pub fn main(a: Args) -> Result<(), CliError> {
+pub fn main(a: Args) -> Result<(), RunError> {
     match a {
         Args::Default => print!("{DEFAULT_TOML}"),
         Args::Check { config } => {

@@ -1,6 +1,6 @@
 //! `forcechain export-lammps RUN_DIR -o OUT`: a pile as a LAMMPS data file and input script.
 
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use std::path::PathBuf;
 
 /// Export a pile as a LAMMPS data file and an equivalent input script.
@@ -14,7 +14,7 @@ pub struct Args {
 }
 
 /// Writes OUT/pile.data and OUT/in.forcechain and says how to run them.
-pub fn main(a: Args) -> Result<(), CliError> {
+pub fn main(a: Args) -> Result<(), RunError> {
     forcechain_run::lammps::export(&a.run_dir, &a.out)?;
     let out = a.out.display();
     eprintln!(

@@ -9,10 +9,10 @@ pub mod paper;
 pub mod run;
 
 use forcechain_run::analyze_flags::bad_flag;
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 
 /// Sizes the global thread pool (`--threads N`, N ≥ 1); absent: all cores.
-fn set_threads(threads: Option<usize>) -> Result<(), CliError> {
+fn set_threads(threads: Option<usize>) -> Result<(), RunError> {
     if let Some(n) = threads {
         if n == 0 {
             return Err(bad_flag("threads", "expected at least 1".into()));

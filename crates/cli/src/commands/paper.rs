@@ -3,7 +3,7 @@
 
 use forcechain_paper::preparation::ProtocolKeys;
 use forcechain_paper::{cells, slurm, PaperArgs};
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use std::path::PathBuf;
 
 /// The paper's friction sweep end to end: runs, analyses, summary and an HTML report.
@@ -88,7 +88,7 @@ pub struct Args {
 
 /// Checks the sweep's settings, then lists its cells, writes its Slurm script, runs one
 /// cell, gathers, or runs the whole sweep.
-pub fn main(a: Args) -> Result<(), CliError> {
+pub fn main(a: Args) -> Result<(), RunError> {
     let args = PaperArgs {
         out: a.out.clone(),
         grains: a.grains,

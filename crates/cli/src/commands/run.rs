@@ -1,7 +1,7 @@
 //! `forcechain run CONFIG -o DIR`: settle one pile.
 
 use forcechain_run::config::RunSpec;
-use forcechain_run::error::CliError;
+use forcechain_run::error::RunError;
 use forcechain_run::run::{run, RunOptions};
 use std::path::PathBuf;
 
@@ -34,7 +34,7 @@ pub struct Args {
 }
 
 /// Runs the pile and reports how it ended (or how to resume it).
-pub fn main(a: Args) -> Result<(), CliError> {
+pub fn main(a: Args) -> Result<(), RunError> {
     let spec = RunSpec::from_file(&a.config)?;
     super::set_threads(a.threads)?;
     let r = run(

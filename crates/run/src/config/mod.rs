@@ -8,7 +8,7 @@ pub mod raw;
 mod tables;
 pub mod walls;
 
-use crate::error::CliError;
+use crate::error::RunError;
 use forcechain_analysis::table::{self, Columns, Table};
 use forcechain_core::{deposit, GrainInit, Material};
 pub use protocol::{DepositSpec, SettleSpec};
@@ -181,15 +181,15 @@ struct Check<'a> {
 }
 
 impl Check<'_> {
-    fn fail(&self, key: &str, message: String) -> CliError {
-        CliError::Invalid {
+    fn fail(&self, key: &str, message: String) -> RunError {
+        RunError::Invalid {
             path: self.path.to_path_buf(),
             key: key.to_string(),
             message,
         }
     }
 
-    fn num(&self, key: &str, v: f64, ok: bool, expected: &str) -> Result<f64, CliError> {
+    fn num(&self, key: &str, v: f64, ok: bool, expected: &str) -> Result<f64, RunError> {
         if v.is_finite() && ok {
             Ok(v)
         } else {
@@ -197,19 +197,19 @@ impl Check<'_> {
         }
     }
 
-    fn positive(&self, key: &str, v: f64) -> Result<f64, CliError> {
+    fn positive(&self, key: &str, v: f64) -> Result<f64, RunError> {
         self.num(key, v, v > 0.0, "a positive number")
     }
 
-    fn non_negative(&self, key: &str, v: f64) -> Result<f64, CliError> {
+    fn non_negative(&self, key: &str, v: f64) -> Result<f64, RunError> {
         self.num(key, v, v >= 0.0, "a number ≥ 0")
     }
 
-    fn poisson(&self, key: &str, v: f64) -> Result<f64, CliError> {
+    fn poisson(&self, key: &str, v: f64) -> Result<f64, RunError> {
         self.num(key, v, v > -1.0 && v < 0.5, "a Poisson ratio in (−1, 0.5)")
     }
 
-    fn choice(&self, key: &str, v: String, allowed: &[&str]) -> Result<String, CliError> {
+    fn choice(&self, key: &str, v: String, allowed: &[&str]) -> Result<String, RunError> {
         if allowed.contains(&v.as_str()) {
             Ok(v)
         } else {
@@ -220,8 +220,8 @@ impl Check<'_> {
 
 impl RunSpec {
     /// Reads and validates a configuration file.
-    pub fn from_file(path: &Path) -> Result<RunSpec, CliError> {
-        let text = std::fs::read_to_string(path).map_err(|source| CliError::Read {
+    pub fn from_file(path: &Path) -> Result<RunSpec, RunError> {
+        let text = std::fs::read_to_string(path).map_err(|source| RunError::Read {
             path: path.to_path_buf(),
             source,
         })?;
@@ -230,15 +230,15 @@ impl RunSpec {
 
     /// Parses and validates configuration text; `path` names it in errors and
     /// anchors relative file names.
-    pub fn from_str(text: &str, path: &Path) -> Result<RunSpec, CliError> {
-        let raw: RawConfig = toml::from_str(text).map_err(|e| CliError::Parse {
+    pub fn from_str(text: &str, path: &Path) -> Result<RunSpec, RunError> {
+        let raw: RawConfig = toml::from_str(text).map_err(|e| RunError::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })?;
         Self::validate(raw, path)
     }
 
-    fn validate(raw: RawConfig, path: &Path) -> Result<RunSpec, CliError> {
+    fn validate(raw: RawConfig, path: &Path) -> Result<RunSpec, RunError> {
         let c = Check { path };
         let g = raw.grains.unwrap_or_default();
         let diameter = c.positive("grains.diameter", g.diameter.unwrap_or(2.5e-3))?;
@@ -414,8 +414,8 @@ pub const GRAIN_FILE_COLUMNS: Columns = Columns {
 
 /// Reads explicit grains from a CSV file with the columns [`GRAIN_FILE_COLUMNS`], through the
 /// analysis' table reader (the one reader of grains.csv).
-pub fn read_grain_csv(path: &Path) -> Result<Vec<GrainInit>, CliError> {
-    let mut t = Table::open(path, GRAIN_FILE_COLUMNS).map_err(CliError::from_table)?;
+pub fn read_grain_csv(path: &Path) -> Result<Vec<GrainInit>, RunError> {
+    let mut t = Table::open(path, GRAIN_FILE_COLUMNS).map_err(RunError::from_table)?;
     let mut out = Vec::new();
     t.for_each(|r| {
         let radius = r.f64("radius")?;
@@ -436,6 +436,6 @@ pub fn read_grain_csv(path: &Path) -> Result<Vec<GrainInit>, CliError> {
         });
         Ok(())
     })
-    .map_err(CliError::from_table)?;
+    .map_err(RunError::from_table)?;
     Ok(out)
 }

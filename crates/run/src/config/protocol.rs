@@ -6,7 +6,7 @@
 
 use super::raw::{RawDeposit, RawSettle};
 use super::Check;
-use crate::error::CliError;
+use crate::error::RunError;
 use serde::{Deserialize, Serialize};
 
 /// Deposition protocols accepted by `[deposit] protocol`.
@@ -102,7 +102,7 @@ pub(super) fn deposit(
     c: &Check<'_>,
     raw: Option<RawDeposit>,
     counted: bool,
-) -> Result<DepositSpec, CliError> {
+) -> Result<DepositSpec, RunError> {
     let r = raw.unwrap_or_default();
     let protocol = c.choice(
         "deposit.protocol",
@@ -115,7 +115,7 @@ pub(super) fn deposit(
             format!("\"{protocol}\" deposits [grains] count grains: not used with explicit grains"),
         ));
     }
-    let only = |key: &str, given: bool, proto: &str| -> Result<(), CliError> {
+    let only = |key: &str, given: bool, proto: &str| -> Result<(), RunError> {
         if given && protocol != proto {
             return Err(c.fail(
                 key,
@@ -165,7 +165,7 @@ pub(super) fn settle(
     raw: Option<RawSettle>,
     stop: &str,
     static_kinetic: f64,
-) -> Result<SettleSpec, CliError> {
+) -> Result<SettleSpec, RunError> {
     let raw = raw.unwrap_or_default();
     let g = raw.local_damping.unwrap_or(0.0);
     let local_damping = c.num(
@@ -218,7 +218,7 @@ pub(super) fn roughness(
     c: &Check<'_>,
     raw: Option<f64>,
     floor: &str,
-) -> Result<Option<f64>, CliError> {
+) -> Result<Option<f64>, RunError> {
     match raw {
         None => Ok(None),
         Some(_) if floor != "rough" => Err(c.fail(

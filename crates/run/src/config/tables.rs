@@ -10,12 +10,12 @@ use super::{
     protocol, read_grain_csv, resolve, Check, ContactSpec, DomainSpec, FloorSpec, MaterialSpec,
     OutputSpec, RunSpec, TimeSpec, LAWS,
 };
-use crate::error::CliError;
+use crate::error::RunError;
 use forcechain_core::GrainInit;
 use std::path::Path;
 
 /// `[material]`.
-pub(super) fn material(c: &Check, m: RawMaterial) -> Result<MaterialSpec, CliError> {
+pub(super) fn material(c: &Check, m: RawMaterial) -> Result<MaterialSpec, RunError> {
     let material = MaterialSpec {
         density: c.positive("material.density", m.density.unwrap_or(2650.0))?,
         youngs_modulus: c.positive("material.youngs_modulus", m.youngs_modulus.unwrap_or(100e6))?,
@@ -35,7 +35,7 @@ pub(super) fn material(c: &Check, m: RawMaterial) -> Result<MaterialSpec, CliErr
 }
 
 /// `[contact]`; `diameter` sets the default reference overlap of the linear law.
-pub(super) fn contact(c: &Check, k: RawContact, diameter: f64) -> Result<ContactSpec, CliError> {
+pub(super) fn contact(c: &Check, k: RawContact, diameter: f64) -> Result<ContactSpec, RunError> {
     let tangential = c.choice(
         "contact.tangential",
         k.tangential.unwrap_or_else(|| LAWS[0].to_string()),
@@ -65,7 +65,7 @@ pub(super) fn contact(c: &Check, k: RawContact, diameter: f64) -> Result<Contact
 }
 
 /// `[domain]`.
-pub(super) fn domain(c: &Check, d: RawDomain) -> Result<DomainSpec, CliError> {
+pub(super) fn domain(c: &Check, d: RawDomain) -> Result<DomainSpec, RunError> {
     let sides = c.choice(
         "domain.sides",
         d.sides.unwrap_or_else(|| "periodic".into()),
@@ -99,7 +99,7 @@ pub(super) fn floor(
     f: RawFloor,
     material: &MaterialSpec,
     domain: &DomainSpec,
-) -> Result<FloorSpec, CliError> {
+) -> Result<FloorSpec, RunError> {
     let floor = FloorSpec {
         rigid: f.rigid.unwrap_or(false),
         youngs_modulus: c.positive(
@@ -117,7 +117,7 @@ pub(super) fn floor(
 }
 
 /// `[time]`: the step, the time limit and the stop rule.
-pub(super) fn time(c: &Check, t: RawTime) -> Result<TimeSpec, CliError> {
+pub(super) fn time(c: &Check, t: RawTime) -> Result<TimeSpec, RunError> {
     let stop = c.choice(
         "time.stop",
         t.stop.unwrap_or_else(|| "static".into()),
@@ -160,7 +160,7 @@ pub(super) fn time(c: &Check, t: RawTime) -> Result<TimeSpec, CliError> {
 /// `[output]`.
 // `u64::is_multiple_of` is newer than the workspace's rust-version (1.85)
 #[allow(clippy::manual_is_multiple_of)]
-pub(super) fn output(c: &Check, o: RawOutput, time: &TimeSpec) -> Result<OutputSpec, CliError> {
+pub(super) fn output(c: &Check, o: RawOutput, time: &TimeSpec) -> Result<OutputSpec, RunError> {
     let record_every = match o.record_every {
         None => None,
         Some(n) if n >= 1 && (n as u64) % time.check_every == 0 => Some(n as u64),
@@ -194,7 +194,7 @@ pub(super) fn grains(
     g: &RawGrains,
     path: &Path,
     diameter: f64,
-) -> Result<(&'static str, Vec<GrainInit>, usize), CliError> {
+) -> Result<(&'static str, Vec<GrainInit>, usize), RunError> {
     // Grains: `[[grain]]` tables, a CSV file, or a deposited lattice.
     let (source, explicit, count) = match (list, &g.file) {
         (Some(_), Some(_)) => {
@@ -246,7 +246,7 @@ pub(super) fn grains(
 
 /// Checks across tables: explicit grains inside a periodic box, a box at least three
 /// diameters wide, and a gas deposit that found room for every grain.
-pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), CliError> {
+pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), RunError> {
     if !spec.walls.is_empty() && spec.deposit.protocol == "rain" {
         return Err(c.fail(
             "deposit.protocol",

@@ -5,7 +5,7 @@
 //! first (walls 0 and 1), then the tables. Wall k is j = −2 − k in contacts.csv.
 
 use super::{Check, DomainSpec, MaterialSpec};
-use crate::error::CliError;
+use crate::error::RunError;
 use forcechain_core::{Material, Wall, WallMotion};
 use serde::{Deserialize, Serialize};
 
@@ -139,7 +139,7 @@ impl WallSpec {
 }
 
 /// A finite vector of positive length, normalised.
-fn unit(c: &Check, key: &str, v: [f64; 2]) -> Result<[f64; 2], CliError> {
+fn unit(c: &Check, key: &str, v: [f64; 2]) -> Result<[f64; 2], RunError> {
     let l = v[0].hypot(v[1]);
     if !(l.is_finite() && l > 0.0) {
         return Err(c.fail(key, format!("expected a non-zero vector [x, y], got {v:?}")));
@@ -153,7 +153,7 @@ fn material(
     table: &str,
     (rigid, e, nu, mu): (Option<bool>, Option<f64>, Option<f64>, Option<f64>),
     grains: &MaterialSpec,
-) -> Result<(bool, f64, f64, f64), CliError> {
+) -> Result<(bool, f64, f64, f64), RunError> {
     let key = |k: &str| format!("{table}.{k}");
     Ok((
         rigid.unwrap_or(false),
@@ -171,7 +171,7 @@ pub(super) fn walls(
     sides: Option<RawSideWalls>,
     domain: &DomainSpec,
     grains: &MaterialSpec,
-) -> Result<Vec<WallSpec>, CliError> {
+) -> Result<Vec<WallSpec>, RunError> {
     let mut out = Vec::new();
     match (domain.sides.as_deref(), sides) {
         (Some("walls"), s) => {
@@ -232,7 +232,7 @@ pub(super) fn walls(
             w.motion.unwrap_or_else(|| "fixed".into()),
             &MOTIONS,
         )?;
-        let unused = |name: &str, given: bool| -> Result<(), CliError> {
+        let unused = |name: &str, given: bool| -> Result<(), RunError> {
             if given {
                 Err(c.fail(
                     &key(name),
@@ -322,7 +322,7 @@ pub fn clear_of_grains(
     spec: &super::RunSpec,
     p: &forcechain_core::Particles,
     source: &str,
-) -> Result<(), CliError> {
+) -> Result<(), RunError> {
     let sides = if spec.domain.sides.is_some() { 2 } else { 0 };
     for (k, w) in spec.walls.iter().enumerate() {
         let hit: Vec<usize> = (0..p.len())
@@ -343,7 +343,7 @@ pub fn clear_of_grains(
                 String::new()
             };
             let (x, y) = (p.x[first], p.y[first]);
-            return Err(CliError::Invalid {
+            return Err(RunError::Invalid {
                 path: spec.path.clone(),
                 key,
                 message: format!(

@@ -6,7 +6,7 @@
 //! goes; a resumed run cuts it back to the checkpoint's length first, so it ends with
 //! the bytes of an uninterrupted run.
 
-use crate::error::CliError;
+use crate::error::RunError;
 use forcechain_analysis::number::Shortest;
 use forcechain_core::contact::tangential::TangentialLaw;
 use forcechain_core::walls::wall_j;
@@ -31,9 +31,9 @@ impl Drivers {
         dir: &Path,
         resume_at: Option<u64>,
         w: &World<L>,
-    ) -> Result<Drivers, CliError> {
+    ) -> Result<Drivers, RunError> {
         let path = dir.join("drivers.csv");
-        let fail = |e| CliError::write(&path, e);
+        let fail = |e| RunError::write(&path, e);
         let mut f = OpenOptions::new()
             .create(true)
             .write(true)
@@ -56,7 +56,7 @@ impl Drivers {
     }
 
     /// One row per wall: its state at the world's time and the force on it.
-    pub fn record<L: TangentialLaw>(&mut self, w: &World<L>) -> Result<(), CliError> {
+    pub fn record<L: TangentialLaw>(&mut self, w: &World<L>) -> Result<(), RunError> {
         let t = w.time();
         let b = &w.boundaries;
         for (k, f) in b.force.iter().enumerate() {
@@ -74,14 +74,14 @@ impl Drivers {
                 Shortest(f[0]),
                 Shortest(f[1])
             )
-            .map_err(|e| CliError::write(&self.path, e))?;
+            .map_err(|e| RunError::write(&self.path, e))?;
         }
         Ok(())
     }
 
     /// Flushes and returns the file's length (for the checkpoint).
-    pub fn flush(&mut self) -> Result<u64, CliError> {
-        let fail = |e| CliError::write(&self.path, e);
+    pub fn flush(&mut self) -> Result<u64, RunError> {
+        let fail = |e| RunError::write(&self.path, e);
         self.file.flush().map_err(fail)?;
         self.file.get_mut().sync_data().map_err(fail)?;
         self.file.get_mut().stream_position().map_err(fail)
