@@ -96,7 +96,12 @@ fn analyze_a_small_pile() {
         assert!((sum - 1.0).abs() < 1e-9, "{key} integrates to {sum}");
     }
     // Bad values: exit code 2 and the flag named.
-    for (flag, value) in [("--pf-bins", "cubic"), ("--friction", "-1")] {
+    for (flag, value) in [
+        ("--pf-bins", "cubic"),
+        ("--friction", "-1"),
+        ("--f-max", "-1"),
+        ("--f-max", "0"),
+    ] {
         let o = bin()
             .arg("analyze")
             .arg(&run_dir)

@@ -72,6 +72,12 @@ impl AnalyzeFlags {
                 format!("expected at least 2 bins, got {}", self.bins),
             ));
         }
+        if let Some(f) = self.f_max.filter(|f| !(f.is_finite() && *f > 0.0)) {
+            return Err(bad(
+                "f_max",
+                format!("expected an upper end of the f-bins > 0, got {f}"),
+            ));
+        }
         if let Some(mu) = self.friction.filter(|m| !(m.is_finite() && *m >= 0.0)) {
             return Err(bad(
                 "friction",
