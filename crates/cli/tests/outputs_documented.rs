@@ -335,17 +335,32 @@ fn every_output_key_and_column_is_documented() {
          [domain]\nwidth = 0.01\n[time]\nstop = \"max_time\"\nmax_time = 0.002\n\
          [output]\ntrace = true\n",
     );
+    // a silo with a servo lid, a servo body and a free body placed among the grains
+    let drivers = write_config(
+        d,
+        "drivers.toml",
+        "[grains]\ncount = 30\n[domain]\nwidth = 0.015\nsides = \"walls\"\n\
+         [side_walls]\nfriction = 0.3\n[time]\nstop = \"max_time\"\nmax_time = 0.01\n\
+         [output]\nrecord_every = 500\n[start]\nremove_overlapping = true\n\
+         [[wall]]\npoint = [0.0, 0.03]\nnormal = [0.0, -1.0]\nmotion = \"servo\"\n\
+         target = 0.01\ngain = 0.5\nmax_speed = 0.01\n\
+         [[body]]\ncentre = [0.0075, 0.005]\nradius = 0.002\nmotion = \"servo\"\n\
+         direction = [0.0, -1.0]\ntarget = 0.01\ngain = 0.5\nmax_speed = 0.01\n\
+         [[body]]\ncentre = [0.004, 0.01]\nradius = 0.002\nrigid = true\nmotion = \"free\"\nmass = 0.001\n",
+    );
     let default_file = write_config(d, "default.toml", &default);
-    let (run_dir, rain_dir, trace_dir, paper_dir) = (
+    let (run_dir, rain_dir, trace_dir, paper_dir, drivers_dir) = (
         d.join("pile"),
         d.join("rain"),
         d.join("trace"),
         d.join("paper"),
+        d.join("drivers"),
     );
     let children = [
         ("run pile.toml", spawn_run(&pile, &run_dir)),
         ("run rain.toml", spawn_run(&rain, &rain_dir)),
         ("run trace.toml", spawn_run(&trace, &trace_dir)),
+        ("run drivers.toml", spawn_run(&drivers, &drivers_dir)),
         (
             "paper",
             bin()
@@ -366,7 +381,7 @@ fn every_output_key_and_column_is_documented() {
                 .unwrap(),
         ),
     ];
-    let resolved: Vec<Value> = [&default_file, &rain, &gas, &trace]
+    let resolved: Vec<Value> = [&default_file, &rain, &gas, &trace, &drivers]
         .iter()
         .map(|c| serde_json::from_str(&output(bin().arg("config").arg("check").arg(c))).unwrap())
         .collect();
@@ -416,7 +431,7 @@ fn every_output_key_and_column_is_documented() {
 
     // run.json: its `config` is the resolved configuration
     let mut run_keys = BTreeSet::new();
-    for dir in [&run_dir, &rain_dir, &trace_dir] {
+    for dir in [&run_dir, &rain_dir, &trace_dir, &drivers_dir] {
         for p in json_paths(&read_json(&dir.join("run.json"))) {
             match p.strip_prefix("config.") {
                 Some(k) => config_keys.insert(k.to_string()),
@@ -448,7 +463,12 @@ fn every_output_key_and_column_is_documented() {
 
     // CSV columns and VTP arrays, each in its file's section
     let mut csvs = 0;
-    for (dir, skip) in [(&run_dir, "analysis"), (&an_dir, ""), (&trace_dir, "")] {
+    for (dir, skip) in [
+        (&run_dir, "analysis"),
+        (&an_dir, ""),
+        (&trace_dir, ""),
+        (&drivers_dir, ""),
+    ] {
         for f in files(dir, &[skip]) {
             if f.ends_with(".csv") {
                 csvs += 1;
@@ -464,7 +484,7 @@ fn every_output_key_and_column_is_documented() {
 
     // every file written: by name, figures by their figure name
     let mut written = BTreeSet::new();
-    for dir in [&run_dir, &trace_dir, &rain_dir] {
+    for dir in [&run_dir, &trace_dir, &rain_dir, &drivers_dir] {
         written.extend(files(dir, &["analysis"]));
     }
     for f in files(&an_dir, &[]) {

@@ -89,7 +89,7 @@ fn a_silo_puts_its_weight_on_the_floor_and_its_walls() {
     );
     // drivers.csv: two rows per record, the last the walls' share of the weight
     let (dh, drivers) = read_csv(&a.join("drivers.csv"));
-    assert_eq!(dh.join(","), "t,wall,j,x,y,vx,vy,fx,fy");
+    assert_eq!(dh.join(","), "t,wall,j,x,y,vx,vy,fx,fy,torque,target,kind");
     assert_eq!(drivers.len() % 2, 0);
     let steps = r["steps"].as_f64().unwrap();
     assert_eq!(drivers.len() as f64, 2.0 * (steps / 100.0 + 1.0));

@@ -10,6 +10,7 @@
 
 pub mod contact;
 pub mod deposit;
+pub mod discs;
 pub mod domain;
 mod integrate;
 pub mod material;
@@ -31,6 +32,7 @@ pub use contact::tangential::{
     MindlinDeresiewiczExact, MindlinNoSlip, NoSlipHistory, TangentialForce, TangentialInput,
     TangentialLaw,
 };
+pub use discs::Disc;
 pub use domain::{Domain, Floor};
 pub use integrate::LocalDamping;
 pub use material::{Body, Material, PairParams};

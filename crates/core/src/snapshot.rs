@@ -121,9 +121,10 @@ impl<L: TangentialLaw> World<L> {
                 });
             }
         }
-        // the walls beside the floor: j = −2 − k, the contact point on the wall
+        // the walls beside the floor and the discs: j = −2 − k, the contact point on
+        // the wall (on a disc, midway through the overlap)
         for (k, i, f) in self.boundaries.touching() {
-            let l = p.radius[i] - f.overlap;
+            let l = self.boundaries.lever(k, p.radius[i], f.overlap);
             out.push(ContactRow {
                 i,
                 j: crate::walls::wall_j(k),
@@ -131,7 +132,7 @@ impl<L: TangentialLaw> World<L> {
                 ft: f.ft,
                 nx: f.nx,
                 ny: f.ny,
-                cx: p.x[i] + l * f.nx,
+                cx: self.domain.wrap_x(p.x[i] + l * f.nx),
                 cy: p.y[i] + l * f.ny,
                 overlap: f.overlap,
                 sliding: f.sliding,

@@ -30,6 +30,8 @@
 
 use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
+use crate::discs::{Disc, DiscState};
+use crate::domain::Domain;
 use crate::material::{Material, Mixed};
 use crate::particles::Particles;
 use crate::Settings;
@@ -68,6 +70,12 @@ pub enum WallMotion {
         /// v_max (m/s).
         max_speed: f64,
     },
+    /// A disc only ([`crate::discs::Disc`]): moves under gravity and the grains'
+    /// force as a body of mass m, without turning. A wall given it stays at rest.
+    Free {
+        /// m (kg).
+        mass: f64,
+    },
 }
 
 impl WallMotion {
@@ -84,8 +92,8 @@ impl WallMotion {
                 let s = amplitude * (std::f64::consts::TAU * frequency * t).sin();
                 [s * direction[0], s * direction[1]]
             }
-            // its state, not the time, moves a servo (see `Walls::servo`)
-            WallMotion::Servo { .. } => [0.0, 0.0],
+            // its state, not the time, moves a servo or a free disc (see `Walls::servo`)
+            WallMotion::Servo { .. } | WallMotion::Free { .. } => [0.0, 0.0],
         }
     }
 
@@ -103,7 +111,7 @@ impl WallMotion {
                 let c = amplitude * w * (w * t).cos();
                 [c * direction[0], c * direction[1]]
             }
-            WallMotion::Servo { .. } => [0.0, 0.0],
+            WallMotion::Servo { .. } | WallMotion::Free { .. } => [0.0, 0.0],
         }
     }
 }
@@ -150,25 +158,35 @@ pub fn split_key(key: u64) -> (usize, usize) {
     ((key >> 32) as usize, (key & 0xFFFF_FFFF) as usize)
 }
 
-/// The `j` of wall `k` in contact lists (contacts.csv, instabilities): −2 − k, beside
-/// the grains' j ≥ 0 and the floor's −1.
+/// The `j` of driver `k` (wall k, or disc k − n_walls after the walls) in contact
+/// lists (contacts.csv, instabilities): −2 − k, beside the grains' j ≥ 0 and the
+/// floor's −1.
 #[inline]
 pub fn wall_j(k: usize) -> i64 {
     -2 - k as i64
 }
 
-/// The walls of a world, their contacts with the grains and the force on each.
+/// The drivers of a world — the walls beside the floor, then the discs — their
+/// contacts with the grains and the force on each. Driver k is wall k for
+/// k < `walls.len()` and disc k − `walls.len()` after them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Walls<H> {
     /// The walls, in the order of their contact keys.
     pub walls: Vec<Wall>,
     /// The touching contacts at the last evaluation, keyed by [`wall_key`].
     pub contacts: ContactTable<H, u64>,
-    /// Force on each wall from the grains at the last evaluation (N), (F_x, F_y).
+    /// Force on each driver from the grains at the last evaluation (N), (F_x, F_y).
     pub force: Vec<[f64; 2]>,
     /// Per wall, a servo's displacement along its normal (m) and its speed for the
     /// current step (m/s); (0, 0) for the other motions.
     pub servo: Vec<[f64; 2]>,
+    /// The discs, after the walls in the order of the contact keys.
+    pub discs: Vec<Disc>,
+    /// Per disc, its moving state ([`DiscState`]).
+    pub disc_state: Vec<DiscState>,
+    /// Torque on each driver about its point (a disc: its centre) from the grains at
+    /// the last evaluation (N m, counter-clockwise positive); 0 for the walls.
+    pub torque: Vec<f64>,
 }
 
 impl<H> Default for Walls<H> {
@@ -178,6 +196,9 @@ impl<H> Default for Walls<H> {
             contacts: ContactTable::default(),
             force: Vec::new(),
             servo: Vec::new(),
+            discs: Vec::new(),
+            disc_state: Vec::new(),
+            torque: Vec::new(),
         }
     }
 }
@@ -185,22 +206,55 @@ impl<H> Default for Walls<H> {
 impl<H: Copy + Default + PartialEq> Walls<H> {
     /// Walls without contacts yet.
     pub fn new(walls: Vec<Wall>) -> Self {
-        let n = walls.len();
+        Self::with_discs(walls, Vec::new())
+    }
+
+    /// Walls and discs without contacts yet.
+    pub fn with_discs(walls: Vec<Wall>, discs: Vec<Disc>) -> Self {
+        let n = walls.len() + discs.len();
         Walls {
+            servo: vec![[0.0, 0.0]; walls.len()],
+            disc_state: vec![[0.0; 4]; discs.len()],
             walls,
+            discs,
             contacts: ContactTable::default(),
             force: vec![[0.0, 0.0]; n],
-            servo: vec![[0.0, 0.0]; n],
+            torque: vec![0.0; n],
         }
     }
 
-    /// `true` when there is no wall.
+    /// `true` when there is no wall and no disc.
     pub fn is_empty(&self) -> bool {
-        self.walls.is_empty()
+        self.walls.is_empty() && self.discs.is_empty()
     }
 
-    /// Wall k's point at time `t`: its motion's, or a servo's by its state.
+    /// The number of drivers: walls, then discs.
+    pub fn len(&self) -> usize {
+        self.walls.len() + self.discs.len()
+    }
+
+    /// Driver k's disc, if it is one.
+    pub fn disc(&self, k: usize) -> Option<&Disc> {
+        k.checked_sub(self.walls.len())
+            .and_then(|b| self.discs.get(b))
+    }
+
+    /// The lever arm of grain `i`'s contact with driver `k`, from the grain's centre
+    /// to the contact point: R_i − α on a wall, R_i − α/2 on a disc.
+    pub fn lever(&self, k: usize, radius: f64, overlap: f64) -> f64 {
+        if k < self.walls.len() {
+            radius - overlap
+        } else {
+            radius - 0.5 * overlap
+        }
+    }
+
+    /// Driver k's point at time `t` (a disc: its centre): its motion's, or a servo's
+    /// or a free disc's by its state.
     pub fn position(&self, k: usize, t: f64) -> [f64; 2] {
+        if let Some(b) = k.checked_sub(self.walls.len()) {
+            return self.discs[b].position(&self.disc_state[b], t);
+        }
         let w = &self.walls[k];
         match (w.motion, self.servo.get(k)) {
             (WallMotion::Servo { .. }, Some(&[s, _])) => {
@@ -210,8 +264,12 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
         }
     }
 
-    /// Wall k's velocity at time `t`: its motion's, or a servo's speed of this step.
+    /// Driver k's velocity at time `t`: its motion's, or a servo's (or a free disc's)
+    /// of this step.
     pub fn velocity(&self, k: usize, t: f64) -> [f64; 2] {
+        if let Some(b) = k.checked_sub(self.walls.len()) {
+            return self.discs[b].velocity(&self.disc_state[b], t);
+        }
         let w = &self.walls[k];
         match (w.motion, self.servo.get(k)) {
             (WallMotion::Servo { .. }, Some(&[_, v])) => [v * w.normal[0], v * w.normal[1]],
@@ -219,11 +277,27 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
         }
     }
 
+    /// A servo's target force (N), if driver k is one.
+    pub fn target(&self, k: usize) -> Option<f64> {
+        match (self.disc(k), self.walls.get(k)) {
+            (Some(d), _) => d.target(),
+            (None, Some(w)) => match w.motion {
+                WallMotion::Servo { target, .. } => Some(target),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
     /// After an evaluation, each servo takes its speed for the next step from the force it
-    /// felt, and moves by it over Δt = `dt` (nothing when `dt` = 0).
-    fn drive_servos(&mut self, dt: f64) {
+    /// felt, and moves by it over Δt = `dt` (nothing when `dt` = 0); so does a free disc.
+    fn drive_servos(&mut self, dt: f64, gravity: f64) {
         if dt == 0.0 {
             return;
+        }
+        let nw = self.walls.len();
+        for (b, d) in self.discs.iter().enumerate() {
+            d.drive(&mut self.disc_state[b], self.force[nw + b], gravity, dt);
         }
         self.servo.resize(self.walls.len(), [0.0, 0.0]);
         for (k, w) in self.walls.iter().enumerate() {
@@ -254,14 +328,16 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
         law: &L,
         settings: &Settings,
         grain: &Material,
+        domain: &Domain,
         p: &mut Particles,
         counts: &mut [u32],
         t: f64,
         dt: f64,
         counting: bool,
     ) {
-        // the touching set, wall by wall, grain by grain
+        // the touching set, wall by wall, disc by disc, grain by grain
         let mut keys = Vec::new();
+        let nw = self.walls.len();
         for (k, w) in self.walls.iter().enumerate() {
             let pos = self.position(k, t);
             for i in 0..p.len() {
@@ -274,18 +350,43 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
                 }
             }
         }
+        for (b, d) in self.discs.iter().enumerate() {
+            let c = d.position(&self.disc_state[b], t);
+            let cx = domain.wrap_x(c[0]);
+            for i in 0..p.len() {
+                if !p.is_mobile(i) {
+                    continue;
+                }
+                let (dx, dy) = (domain.min_image_dx(cx - p.x[i]), c[1] - p.y[i]);
+                let sum = p.radius[i] + d.radius;
+                if dx * dx + dy * dy < sum * sum {
+                    keys.push(wall_key(nw + b, i));
+                }
+            }
+        }
         self.contacts.merge(&keys);
+        let n = self.len();
         self.force.clear();
-        self.force.resize(self.walls.len(), [0.0, 0.0]);
-        let mixed: Vec<Mixed> = self
-            .walls
-            .iter()
-            .map(|w| Mixed::of(grain, &w.material, w.material.friction))
+        self.force.resize(n, [0.0, 0.0]);
+        self.torque.clear();
+        self.torque.resize(n, 0.0);
+        let mixed: Vec<Mixed> = (self.walls.iter().map(|w| w.material))
+            .chain(self.discs.iter().map(|d| d.material))
+            .map(|m| Mixed::of(grain, &m, m.friction))
             .collect();
         let th = t - 0.5 * dt;
-        let n_walls = self.walls.len();
-        let positions: Vec<[f64; 2]> = (0..n_walls).map(|k| self.position(k, t)).collect();
-        let velocities: Vec<[f64; 2]> = (0..n_walls).map(|k| self.velocity(k, th)).collect();
+        let positions: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let c = self.position(k, t);
+                if k < nw {
+                    c
+                } else {
+                    [domain.wrap_x(c[0]), c[1]]
+                }
+            })
+            .collect();
+        let velocities: Vec<[f64; 2]> = (0..n).map(|k| self.velocity(k, th)).collect();
+        let (walls, discs) = (&self.walls, &self.discs);
         let table = &mut self.contacts;
         for ((&key, h), f) in table
             .keys
@@ -295,31 +396,58 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
         {
             let (k, i) = split_key(key);
             let (pos, vw) = (positions[k], velocities[k]);
-            let (r, n) = (p.radius[i], self.walls[k].normal);
-            let overlap = r - ((p.x[i] - pos[0]) * n[0] + (p.y[i] - pos[1]) * n[1]);
-            // n_ij = −n (grain to wall), t = (−n_ij,y, n_ij,x) = (n_y, −n_x)
-            let (nx, ny) = (-n[0], -n[1]);
+            let r = p.radius[i];
+            // the normal n_ij from the grain to the driver, the overlap, the grain's
+            // lever arm, R* and m*, and the driver's (a disc's radius; 0 for a wall)
+            let (nx, ny, overlap, lever, r_star, m_star, r_b) = match k.checked_sub(nw) {
+                None => {
+                    let n = walls[k].normal;
+                    let overlap = r - ((p.x[i] - pos[0]) * n[0] + (p.y[i] - pos[1]) * n[1]);
+                    (-n[0], -n[1], overlap, r - overlap, r, p.mass[i], 0.0)
+                }
+                Some(b) => {
+                    let d = &discs[b];
+                    let (dx, dy) = (domain.min_image_dx(pos[0] - p.x[i]), pos[1] - p.y[i]);
+                    let dist = (dx * dx + dy * dy).sqrt();
+                    let overlap = r + d.radius - dist;
+                    let (r_star, m_star) = crate::discs::reduced(d, r, p.mass[i]);
+                    let lever = r - 0.5 * overlap;
+                    (
+                        dx / dist,
+                        dy / dist,
+                        overlap,
+                        lever,
+                        r_star,
+                        m_star,
+                        d.radius,
+                    )
+                }
+            };
+            // t = (−n_ij,y, n_ij,x)
             let (tx, ty) = (-ny, nx);
             let (dvx, dvy) = (vw[0] - p.vx[i], vw[1] - p.vy[i]);
             let v_n = dvx * nx + dvy * ny;
-            let v_t = dvx * tx + dvy * ty - p.omega[i] * (r - overlap);
-            let pp = mixed[k].pair(r, p.mass[i]);
+            let v_t = dvx * tx + dvy * ty - p.omega[i] * lever;
+            let pp = mixed[k].pair(r_star, m_star);
             let nf = crate::contact::normal::hertz(&pp, overlap);
             *f = crate::pair_kernel::contact_force(
                 law, settings, &pp, &nf, v_n, v_t, h, dt, nx, ny, overlap,
             );
-            // force on the wall fn n_ij + ft t; on the grain its opposite
+            // force on the driver fn n_ij + ft t; on the grain its opposite
             let (fx, fy) = (f.fn_ * nx + f.ft * tx, f.fn_ * ny + f.ft * ty);
             p.fx[i] -= fx;
             p.fy[i] -= fy;
-            p.torque[i] -= (r - overlap) * f.ft;
+            p.torque[i] -= lever * f.ft;
             if counting && f.active() {
                 counts[i] += 1;
             }
             self.force[k][0] += fx;
             self.force[k][1] += fy;
+            if k >= nw {
+                self.torque[k] -= (r_b - 0.5 * overlap) * f.ft;
+            }
         }
-        self.drive_servos(dt);
+        self.drive_servos(dt, domain.gravity);
     }
 
     /// The wall contacts' forces as `PairForce`s with their wall and grain.

@@ -17,7 +17,9 @@
 //! Version 5 adds what a phase that ends at the pile's arrest needs (the
 //! runner's `risen`, each closed phase's `arrest_reached`); a version-4
 //! checkpoint is read with both false, which is what it describes (it was
-//! written by a binary without such phases).
+//! written by a binary without such phases). Version 6 adds the walls beside the
+//! floor (their contacts, forces and servo states); version 7 the driven discs after
+//! them and each driver's torque, a version-6 checkpoint being read without discs.
 
 use crate::error::RunError;
 use forcechain_core::deposit::RainState;
@@ -30,7 +32,9 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 6;
+pub const VERSION: u32 = 7;
+/// An older format version still read (walls, no discs).
+pub const VERSION_6: u32 = 6;
 /// An older format version still read (no walls beside the floor).
 pub const VERSION_5: u32 = 5;
 /// An older format version still read (phases and rain, no arrest).
@@ -60,6 +64,55 @@ pub struct Payload<H> {
     pub boundaries: Walls<H>,
     /// Bytes of drivers.csv covered by this state.
     pub drivers_bytes: u64,
+}
+
+/// The drivers as version 6 wrote them (walls only).
+#[derive(Serialize, Deserialize)]
+struct WallsV6<H> {
+    walls: Vec<forcechain_core::Wall>,
+    contacts: forcechain_core::contact::table::ContactTable<H, u64>,
+    force: Vec<[f64; 2]>,
+    servo: Vec<[f64; 2]>,
+}
+
+/// The version-6 payload (walls without discs).
+#[derive(Serialize, Deserialize)]
+struct PayloadV6<H> {
+    law: String,
+    world: WorldState<H>,
+    runner: RunnerState,
+    wall_time_s: f64,
+    trace_bytes: (u64, u64),
+    finished: bool,
+    stop_reason: Option<String>,
+    boundaries: WallsV6<H>,
+    drivers_bytes: u64,
+}
+
+impl<H> From<PayloadV6<H>> for Payload<H> {
+    fn from(p: PayloadV6<H>) -> Self {
+        let b = p.boundaries;
+        let n = b.walls.len();
+        Payload {
+            law: p.law,
+            world: p.world,
+            runner: p.runner,
+            wall_time_s: p.wall_time_s,
+            trace_bytes: p.trace_bytes,
+            finished: p.finished,
+            stop_reason: p.stop_reason,
+            boundaries: Walls {
+                walls: b.walls,
+                contacts: b.contacts,
+                force: b.force,
+                servo: b.servo,
+                discs: Vec::new(),
+                disc_state: Vec::new(),
+                torque: vec![0.0; n],
+            },
+            drivers_bytes: p.drivers_bytes,
+        }
+    }
 }
 
 /// The version-5 payload (no walls beside the floor).
@@ -260,7 +313,7 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().unwrap_or([0; 4]));
     let version = u32_at(8);
-    if ![VERSION, VERSION_5, VERSION_4, VERSION_3].contains(&version) {
+    if ![VERSION, VERSION_6, VERSION_5, VERSION_4, VERSION_3].contains(&version) {
         return Err(refuse(format!(
             "checkpoint format version {version}, this forcechain reads versions {VERSION_3} to {VERSION}"
         )));
@@ -289,6 +342,11 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     if version == VERSION_4 {
         return postcard::from_bytes::<PayloadV4<H>>(body)
+            .map(Payload::from)
+            .map_err(damaged);
+    }
+    if version == VERSION_6 {
+        return postcard::from_bytes::<PayloadV6<H>>(body)
             .map(Payload::from)
             .map_err(damaged);
     }
@@ -417,5 +475,61 @@ mod tests {
             ("damped", 600, true)
         );
         assert!(!c.arrest_reached);
+    }
+
+    /// A version-6 file (walls, before the bodies) reads back with its walls, their
+    /// contacts and servo states, no discs and zero torques.
+    #[test]
+    fn version_6_checkpoints_are_read_with_their_walls() {
+        let dir = tempfile::tempdir().unwrap();
+        let world = WorldState::<MdHistory> {
+            particles: Particles::from_grains(&[], 2650.0),
+            pairs: Default::default(),
+            walls: Default::default(),
+            ref_x: vec![],
+            ref_y: vec![],
+            step: 40,
+        };
+        let wall = forcechain_core::Wall {
+            point: [0.0, 0.1],
+            normal: [0.0, -1.0],
+            material: forcechain_core::Material::PAPER_SAND,
+            motion: forcechain_core::WallMotion::Servo {
+                target: 1.0,
+                gain: 0.5,
+                max_speed: 0.01,
+            },
+        };
+        let mut contacts = forcechain_core::contact::table::ContactTable::default();
+        contacts.merge(&[forcechain_core::walls::wall_key(0, 3)]);
+        let old = PayloadV6 {
+            law: "mindlin-deresiewicz".into(),
+            world: world.clone(),
+            runner: RunnerState::default(),
+            wall_time_s: 1.0,
+            trace_bytes: (0, 0),
+            finished: false,
+            stop_reason: None,
+            boundaries: WallsV6 {
+                walls: vec![wall],
+                contacts: contacts.clone(),
+                force: vec![[0.0, 2.0]],
+                servo: vec![[-1e-4, 3e-3]],
+            },
+            drivers_bytes: 77,
+        };
+        write_as(dir.path(), VERSION_6, 5, &old);
+        let p: Payload<MdHistory> = read(dir.path(), 5).unwrap();
+        assert_eq!(p.world, world);
+        let b = &p.boundaries;
+        assert_eq!(b.walls, vec![wall]);
+        assert_eq!(b.contacts, contacts);
+        assert_eq!(
+            (b.force.clone(), b.servo.clone()),
+            (vec![[0.0, 2.0]], vec![[-1e-4, 3e-3]])
+        );
+        assert!(b.discs.is_empty() && b.disc_state.is_empty());
+        assert_eq!(b.torque, vec![0.0]);
+        assert_eq!(p.drivers_bytes, 77);
     }
 }

@@ -503,6 +503,7 @@ fn start_from<L: TangentialLaw>(
     domain: Domain,
     settings: Settings,
     walls: Vec<forcechain_core::Wall>,
+    discs: Vec<forcechain_core::Disc>,
 ) -> Result<World<L>, RunError> {
     let run_json = pile.join("run.json");
     if !run_json.exists() && checkpoint::path(pile).exists() {
@@ -573,16 +574,34 @@ fn start_from<L: TangentialLaw>(
             "the pile has walls of its own: starting from it is not yet supported".into(),
         ));
     }
-    crate::config::walls::clear_of_grains(
+    let remove = crate::config::start::grains_to_remove(
         spec,
         &c.world.particles,
         &format!("the pile {}", pile.display()),
     )?;
     let mut state = c.world;
+    state.remove_grains(&remove);
     state.step = 0;
     let mut w = World::from_state(law, domain, settings, state);
-    w.add_walls(walls);
+    w.add_drivers(walls, discs);
     Ok(w)
+}
+
+/// `p` without the grains `remove`, the others renumbered in order.
+fn without(p: forcechain_core::Particles, remove: &[usize]) -> forcechain_core::Particles {
+    if remove.is_empty() {
+        return p;
+    }
+    let mut s = forcechain_core::WorldState::<()> {
+        ref_x: p.x.clone(),
+        ref_y: p.y.clone(),
+        particles: p,
+        pairs: Default::default(),
+        walls: Default::default(),
+        step: 0,
+    };
+    s.remove_grains(remove);
+    s.particles
 }
 
 impl<'a, L: TangentialLaw> Session<'a, L> {
@@ -599,6 +618,11 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             .iter()
             .map(|w| w.wall(spec.material.density))
             .collect();
+        let discs: Vec<_> = spec
+            .bodies
+            .iter()
+            .map(|b| b.disc(spec.material.density))
+            .collect();
         let (world, wall_before, trace_at, finished, drivers_at) = if opts.resume {
             let c: Payload<L::History> = checkpoint::read(dir, fingerprint)?;
             if c.law != L::NAME {
@@ -609,10 +633,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             }
             runner.state = c.runner;
             let mut w = World::from_state(law, domain, settings, c.world);
-            if c.boundaries.walls != walls {
+            if c.boundaries.walls != walls || c.boundaries.discs != discs {
                 return Err(RunError::Checkpoint {
                     path: checkpoint::path(dir),
-                    message: "its walls are not the configuration's".into(),
+                    message: "its walls or bodies are not the configuration's".into(),
                 });
             }
             w.boundaries = c.boundaries;
@@ -624,13 +648,15 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         } else if let Some(pile) = &opts.from {
             let _ = std::fs::remove_file(checkpoint::path(dir));
             let _ = std::fs::remove_file(dir.join("drivers.csv"));
-            let w = start_from(law, spec, pile, domain, settings, walls)?;
+            let w = start_from(law, spec, pile, domain, settings, walls, discs)?;
             (w, 0.0, None, None, None)
         } else {
             let _ = std::fs::remove_file(checkpoint::path(dir));
             let _ = std::fs::remove_file(dir.join("drivers.csv"));
-            crate::config::walls::clear_of_grains(spec, &particles0, "the configuration")?;
-            let w = World::with_walls(law, domain, settings, particles0, walls);
+            let remove =
+                crate::config::start::grains_to_remove(spec, &particles0, "the configuration")?;
+            let particles0 = without(particles0, &remove);
+            let w = World::with_drivers(law, domain, settings, particles0, walls, discs);
             (w, 0.0, None, None, None)
         };
         let mut world = world;
@@ -640,7 +666,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             true => Some(Trace::start(dir, trace_at, &world)?),
             false => None,
         };
-        let drivers = match spec.walls.is_empty() {
+        let drivers = match spec.walls.is_empty() && spec.bodies.is_empty() {
             false => Some(Drivers::start(dir, drivers_at, &world)?),
             true => None,
         };

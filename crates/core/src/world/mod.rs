@@ -45,6 +45,7 @@ pub use state::WorldState;
 
 use crate::contact::table::ContactTable;
 use crate::contact::tangential::TangentialLaw;
+use crate::discs::Disc;
 use crate::domain::{Domain, Floor};
 use crate::integrate::{kick_drift, GrainRun, KickDrift, LocalDamping};
 use crate::material::Mixed;
@@ -131,8 +132,20 @@ impl<L: TangentialLaw> World<L> {
         particles: Particles,
         walls: Vec<Wall>,
     ) -> Self {
+        Self::with_drivers(law, domain, settings, particles, walls, Vec::new())
+    }
+
+    /// [`World::with_walls`] with driven `discs` after the walls.
+    pub fn with_drivers(
+        law: L,
+        domain: Domain,
+        settings: Settings,
+        particles: Particles,
+        walls: Vec<Wall>,
+        discs: Vec<Disc>,
+    ) -> Self {
         let mut w = Self::empty(law, domain, settings, particles);
-        w.boundaries = Walls::new(walls);
+        w.boundaries = Walls::with_discs(walls, discs);
         w.rebuild();
         w.compute_forces(0.0);
         w
@@ -427,7 +440,12 @@ impl<L: TangentialLaw> World<L> {
     /// forces at the current time to the grains' (no tangential displacement), as a
     /// world built with them would have: for a loading run started from a settled pile.
     pub fn add_walls(&mut self, walls: Vec<Wall>) {
-        self.boundaries = Walls::new(walls);
+        self.add_drivers(walls, Vec::new());
+    }
+
+    /// [`World::add_walls`] with driven `discs` after the walls.
+    pub fn add_drivers(&mut self, walls: Vec<Wall>, discs: Vec<Disc>) {
+        self.boundaries = Walls::with_discs(walls, discs);
         self.wall_forces(self.time(), 0.0, true);
     }
 
@@ -442,6 +460,7 @@ impl<L: TangentialLaw> World<L> {
             &self.law,
             &self.settings,
             &m,
+            &self.domain,
             &mut self.particles,
             &mut self.contact_count,
             t,

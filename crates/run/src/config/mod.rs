@@ -2,9 +2,11 @@
 //! validated, fully resolved configuration (every default filled in), which is
 //! what `run.json` records and what a checkpoint is tied to.
 
+pub mod bodies;
 pub mod edit;
 pub mod protocol;
 pub mod raw;
+pub mod start;
 mod tables;
 pub mod walls;
 
@@ -167,6 +169,13 @@ pub struct RunSpec {
     /// when there is none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub walls: Vec<walls::WallSpec>,
+    /// The driven bodies, `[[body]]`, after the walls (not serialized when there is
+    /// none).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<bodies::BodySpec>,
+    /// How the run starts among its walls and bodies (not serialized when default).
+    #[serde(default, skip_serializing_if = "start::StartSpec::is_default")]
+    pub start: start::StartSpec,
     /// Explicit grains (from `[[grain]]` or the CSV file); not echoed in run.json.
     #[serde(skip)]
     pub explicit: Vec<GrainInit>,
@@ -262,6 +271,7 @@ impl RunSpec {
         let time = tables::time(&c, raw.time.unwrap_or_default())?;
         let output = tables::output(&c, raw.output.unwrap_or_default(), &time)?;
         let walls = walls::walls(&c, raw.wall, raw.side_walls, &domain, &material)?;
+        let bodies = bodies::bodies(&c, raw.body, &material)?;
         let (source, explicit, count) = tables::grains(&c, raw.grain, &g, path, diameter)?;
         let deposit = protocol::deposit(&c, raw.deposit, source == "lattice")?;
         let settle = protocol::settle(&c, raw.settle, &time.stop, time.static_kinetic)?;
@@ -283,6 +293,8 @@ impl RunSpec {
             deposit,
             settle,
             walls,
+            bodies,
+            start: start::StartSpec::from_raw(raw.start),
             explicit,
             path: path.to_path_buf(),
         };

@@ -13,6 +13,10 @@ pub struct RawConfig {
     pub grain: Option<Vec<RawGrain>>,
     /// `[[wall]]`
     pub wall: Option<Vec<super::walls::RawWall>>,
+    /// `[start]`
+    pub start: Option<super::start::RawStart>,
+    /// `[[body]]`
+    pub body: Option<Vec<super::bodies::RawBody>>,
     /// `[side_walls]`
     pub side_walls: Option<super::walls::RawSideWalls>,
     /// `[material]`

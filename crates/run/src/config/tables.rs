@@ -247,7 +247,7 @@ pub(super) fn grains(
 /// Checks across tables: explicit grains inside a periodic box, a box at least three
 /// diameters wide, and a gas deposit that found room for every grain.
 pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), RunError> {
-    if !spec.walls.is_empty() && spec.deposit.protocol == "rain" {
+    if !(spec.walls.is_empty() && spec.bodies.is_empty()) && spec.deposit.protocol == "rain" {
         return Err(c.fail(
             "deposit.protocol",
             "rain does not yet place its grains clear of the walls: use the lattice, gas or explicit grains".into(),

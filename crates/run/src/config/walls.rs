@@ -100,6 +100,9 @@ pub struct WallSpec {
 /// Wall motions accepted by `[[wall]] motion`.
 pub const MOTIONS: [&str; 4] = ["fixed", "velocity", "oscillate", "servo"];
 
+/// Body motions accepted by `[[body]] motion`.
+pub const BODY_MOTIONS: [&str; 5] = ["fixed", "velocity", "oscillate", "servo", "free"];
+
 impl WallSpec {
     /// The engine's wall (material density: the grains', unused by a wall).
     pub fn wall(&self, density: f64) -> Wall {
@@ -113,33 +116,180 @@ impl WallSpec {
             poisson_ratio: self.poisson_ratio,
             friction: self.friction,
         };
-        let motion = match self.motion.as_str() {
-            "velocity" => WallMotion::Velocity {
-                v: self.velocity.unwrap_or([0.0, 0.0]),
-            },
-            "oscillate" => WallMotion::Oscillate {
-                amplitude: self.amplitude.unwrap_or(0.0),
-                frequency: self.frequency.unwrap_or(0.0),
-                direction: self.direction.unwrap_or([0.0, 0.0]),
-            },
-            "servo" => WallMotion::Servo {
-                target: self.target.unwrap_or(0.0),
-                gain: self.gain.unwrap_or(0.0),
-                max_speed: self.max_speed.unwrap_or(0.0),
-            },
-            _ => WallMotion::Fixed,
-        };
         Wall {
             point: self.point,
             normal: self.normal,
             material,
-            motion,
+            motion: engine_motion(
+                &self.motion,
+                self.velocity,
+                self.amplitude,
+                self.frequency,
+                self.direction,
+                self.target,
+                self.gain,
+                self.max_speed,
+                None,
+            ),
         }
     }
 }
 
+/// The engine's motion from a table's resolved keys.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn engine_motion(
+    motion: &str,
+    velocity: Option<[f64; 2]>,
+    amplitude: Option<f64>,
+    frequency: Option<f64>,
+    direction: Option<[f64; 2]>,
+    target: Option<f64>,
+    gain: Option<f64>,
+    max_speed: Option<f64>,
+    mass: Option<f64>,
+) -> WallMotion {
+    match motion {
+        "velocity" => WallMotion::Velocity {
+            v: velocity.unwrap_or([0.0, 0.0]),
+        },
+        "oscillate" => WallMotion::Oscillate {
+            amplitude: amplitude.unwrap_or(0.0),
+            frequency: frequency.unwrap_or(0.0),
+            direction: direction.unwrap_or([0.0, 0.0]),
+        },
+        "servo" => WallMotion::Servo {
+            target: target.unwrap_or(0.0),
+            gain: gain.unwrap_or(0.0),
+            max_speed: max_speed.unwrap_or(0.0),
+        },
+        "free" => WallMotion::Free {
+            mass: mass.unwrap_or(0.0),
+        },
+        _ => WallMotion::Fixed,
+    }
+}
+
+/// The motion keys of a `[[wall]]` or `[[body]]` table, as written.
+pub(super) struct RawMotion {
+    pub motion: Option<String>,
+    pub velocity: Option<[f64; 2]>,
+    pub amplitude: Option<f64>,
+    pub frequency: Option<f64>,
+    pub direction: Option<[f64; 2]>,
+    pub target: Option<f64>,
+    pub gain: Option<f64>,
+    pub max_speed: Option<f64>,
+    pub mass: Option<f64>,
+}
+
+/// A motion, resolved: the name and the keys it uses (the others `None`).
+#[derive(Default)]
+pub(super) struct MotionKeys {
+    pub motion: String,
+    pub velocity: Option<[f64; 2]>,
+    pub amplitude: Option<f64>,
+    pub frequency: Option<f64>,
+    pub direction: Option<[f64; 2]>,
+    pub target: Option<f64>,
+    pub gain: Option<f64>,
+    pub max_speed: Option<f64>,
+    pub mass: Option<f64>,
+}
+
+/// What moves: a wall (a servo along its normal, no free motion) or a body (a servo
+/// along its `direction`, and `free` with a `mass`).
+#[derive(Clone, Copy, PartialEq)]
+pub(super) enum Mover {
+    Wall,
+    Body,
+}
+
+/// Checks table `t`'s motion keys: the motion named, the keys it needs present and
+/// valid, the keys it does not use absent. `normal` is an oscillation's default
+/// direction.
+pub(super) fn motion(
+    c: &Check,
+    t: &str,
+    w: RawMotion,
+    normal: [f64; 2],
+    mover: Mover,
+) -> Result<MotionKeys, RunError> {
+    let key = |name: &str| format!("{t}.{name}");
+    let allowed: &[&str] = match mover {
+        Mover::Wall => &MOTIONS,
+        Mover::Body => &BODY_MOTIONS,
+    };
+    let motion = c.choice(
+        &key("motion"),
+        w.motion.unwrap_or_else(|| "fixed".into()),
+        allowed,
+    )?;
+    let unused = |name: &str, given: bool| -> Result<(), RunError> {
+        if given {
+            Err(c.fail(
+                &key(name),
+                format!("not used with motion = \"{motion}\": remove it"),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    let need = |name: &str, v: Option<f64>| {
+        v.ok_or_else(|| c.fail(&key(name), format!("missing for motion = \"{motion}\"")))
+    };
+    let mut m = MotionKeys::default();
+    let servo = motion == "servo";
+    unused("target", !servo && w.target.is_some())?;
+    unused("gain", !servo && w.gain.is_some())?;
+    unused("max_speed", !servo && w.max_speed.is_some())?;
+    unused("mass", motion != "free" && w.mass.is_some())?;
+    unused("velocity", motion != "velocity" && w.velocity.is_some())?;
+    let directed = motion == "oscillate" || (servo && mover == Mover::Body);
+    unused("direction", !directed && w.direction.is_some())?;
+    unused("amplitude", motion != "oscillate" && w.amplitude.is_some())?;
+    unused("frequency", motion != "oscillate" && w.frequency.is_some())?;
+    match motion.as_str() {
+        "velocity" => {
+            let v = w.velocity.ok_or_else(|| {
+                c.fail(
+                    &key("velocity"),
+                    "missing: give velocity = [vx, vy] (m/s)".into(),
+                )
+            })?;
+            if !(v[0].is_finite() && v[1].is_finite()) {
+                return Err(c.fail(&key("velocity"), format!("expected finite, got {v:?}")));
+            }
+            m.velocity = Some(v);
+        }
+        "oscillate" => {
+            m.amplitude = Some(c.non_negative(&key("amplitude"), need("amplitude", w.amplitude)?)?);
+            m.frequency = Some(c.positive(&key("frequency"), need("frequency", w.frequency)?)?);
+            let d = w.direction.unwrap_or(normal);
+            m.direction = Some(unit(c, &key("direction"), d)?);
+        }
+        "servo" => {
+            m.target = Some(c.non_negative(&key("target"), need("target", w.target)?)?);
+            m.gain = Some(c.positive(&key("gain"), need("gain", w.gain)?)?);
+            m.max_speed = Some(c.positive(&key("max_speed"), need("max_speed", w.max_speed)?)?);
+            if mover == Mover::Body {
+                let d = w.direction.ok_or_else(|| {
+                    c.fail(
+                        &key("direction"),
+                        "missing for motion = \"servo\": the direction it pushes, [x, y]".into(),
+                    )
+                })?;
+                m.direction = Some(unit(c, &key("direction"), d)?);
+            }
+        }
+        "free" => m.mass = Some(c.positive(&key("mass"), need("mass", w.mass)?)?),
+        _ => {}
+    }
+    m.motion = motion;
+    Ok(m)
+}
+
 /// A finite vector of positive length, normalised.
-fn unit(c: &Check, key: &str, v: [f64; 2]) -> Result<[f64; 2], RunError> {
+pub(super) fn unit(c: &Check, key: &str, v: [f64; 2]) -> Result<[f64; 2], RunError> {
     let l = v[0].hypot(v[1]);
     if !(l.is_finite() && l > 0.0) {
         return Err(c.fail(key, format!("expected a non-zero vector [x, y], got {v:?}")));
@@ -148,7 +298,7 @@ fn unit(c: &Check, key: &str, v: [f64; 2]) -> Result<[f64; 2], RunError> {
 }
 
 /// A material of a wall: each key defaults to the grains'.
-fn material(
+pub(super) fn material(
     c: &Check,
     table: &str,
     (rigid, e, nu, mu): (Option<bool>, Option<f64>, Option<f64>, Option<f64>),
@@ -227,74 +377,18 @@ pub(super) fn walls(
         let normal = unit(c, &key("normal"), normal)?;
         let m = (w.rigid, w.youngs_modulus, w.poisson_ratio, w.friction);
         let (rigid, youngs_modulus, poisson_ratio, friction) = material(c, &t, m, grains)?;
-        let motion = c.choice(
-            &key("motion"),
-            w.motion.unwrap_or_else(|| "fixed".into()),
-            &MOTIONS,
-        )?;
-        let unused = |name: &str, given: bool| -> Result<(), RunError> {
-            if given {
-                Err(c.fail(
-                    &key(name),
-                    format!("not used with motion = \"{motion}\": remove it"),
-                ))
-            } else {
-                Ok(())
-            }
+        let raw = RawMotion {
+            motion: w.motion,
+            velocity: w.velocity,
+            amplitude: w.amplitude,
+            frequency: w.frequency,
+            direction: w.direction,
+            target: w.target,
+            gain: w.gain,
+            max_speed: w.max_speed,
+            mass: None,
         };
-        let (mut velocity, mut amplitude, mut frequency, mut direction) = (None, None, None, None);
-        let (mut target, mut gain, mut max_speed) = (None, None, None);
-        if motion != "servo" {
-            unused("target", w.target.is_some())?;
-            unused("gain", w.gain.is_some())?;
-            unused("max_speed", w.max_speed.is_some())?;
-        }
-        match motion.as_str() {
-            "velocity" => {
-                let v = w.velocity.ok_or_else(|| {
-                    c.fail(
-                        &key("velocity"),
-                        "missing: give velocity = [vx, vy] (m/s)".into(),
-                    )
-                })?;
-                if !(v[0].is_finite() && v[1].is_finite()) {
-                    return Err(c.fail(&key("velocity"), format!("expected finite, got {v:?}")));
-                }
-                velocity = Some(v);
-                unused("amplitude", w.amplitude.is_some())?;
-                unused("frequency", w.frequency.is_some())?;
-                unused("direction", w.direction.is_some())?;
-            }
-            "oscillate" => {
-                let need = |name: &str, v: Option<f64>| {
-                    v.ok_or_else(|| c.fail(&key(name), "missing for motion = \"oscillate\"".into()))
-                };
-                amplitude =
-                    Some(c.non_negative(&key("amplitude"), need("amplitude", w.amplitude)?)?);
-                frequency = Some(c.positive(&key("frequency"), need("frequency", w.frequency)?)?);
-                let d = w.direction.unwrap_or(normal);
-                direction = Some(unit(c, &key("direction"), d)?);
-                unused("velocity", w.velocity.is_some())?;
-            }
-            "servo" => {
-                let need = |name: &str, v: Option<f64>| {
-                    v.ok_or_else(|| c.fail(&key(name), "missing for motion = \"servo\"".into()))
-                };
-                target = Some(c.non_negative(&key("target"), need("target", w.target)?)?);
-                gain = Some(c.positive(&key("gain"), need("gain", w.gain)?)?);
-                max_speed = Some(c.positive(&key("max_speed"), need("max_speed", w.max_speed)?)?);
-                unused("velocity", w.velocity.is_some())?;
-                unused("amplitude", w.amplitude.is_some())?;
-                unused("frequency", w.frequency.is_some())?;
-                unused("direction", w.direction.is_some())?;
-            }
-            _ => {
-                unused("velocity", w.velocity.is_some())?;
-                unused("amplitude", w.amplitude.is_some())?;
-                unused("frequency", w.frequency.is_some())?;
-                unused("direction", w.direction.is_some())?;
-            }
-        }
+        let m = motion(c, &t, raw, normal, Mover::Wall)?;
         out.push(WallSpec {
             point,
             normal,
@@ -302,57 +396,15 @@ pub(super) fn walls(
             youngs_modulus,
             poisson_ratio,
             friction,
-            motion,
-            velocity,
-            amplitude,
-            frequency,
-            direction,
-            target,
-            gain,
-            max_speed,
+            motion: m.motion,
+            velocity: m.velocity,
+            amplitude: m.amplitude,
+            frequency: m.frequency,
+            direction: m.direction,
+            target: m.target,
+            gain: m.gain,
+            max_speed: m.max_speed,
         });
     }
     Ok(out)
-}
-
-/// The grains clear of every wall at the start of a run: a grain that overlaps one is
-/// refused (exit code 2), naming the grains, the wall's key in `spec`'s file and where
-/// the grains come from (`source`).
-pub fn clear_of_grains(
-    spec: &super::RunSpec,
-    p: &forcechain_core::Particles,
-    source: &str,
-) -> Result<(), RunError> {
-    let sides = if spec.domain.sides.is_some() { 2 } else { 0 };
-    for (k, w) in spec.walls.iter().enumerate() {
-        let hit: Vec<usize> = (0..p.len())
-            .filter(|&i| {
-                let d = (p.x[i] - w.point[0]) * w.normal[0] + (p.y[i] - w.point[1]) * w.normal[1];
-                p.is_mobile(i) && d < p.radius[i]
-            })
-            .collect();
-        if let Some(&first) = hit.first() {
-            let key = match k.checked_sub(sides) {
-                Some(t) => format!("wall[{t}]"),
-                None => "domain.sides".into(),
-            };
-            let list: Vec<String> = hit.iter().take(5).map(|i| i.to_string()).collect();
-            let more = if hit.len() > 5 {
-                format!(" and {} more", hit.len() - 5)
-            } else {
-                String::new()
-            };
-            let (x, y) = (p.x[first], p.y[first]);
-            return Err(RunError::Invalid {
-                path: spec.path.clone(),
-                key,
-                message: format!(
-                    "grains {}{more} of {source} overlap this wall at the start (grain {first} at \
-                     ({x}, {y})): move the wall or the grains",
-                    list.join(", ")
-                ),
-            });
-        }
-    }
-    Ok(())
 }

@@ -1,8 +1,12 @@
-//! drivers.csv: the walls beside the floor over time, one row per wall per record
-//! (every `output.record_every` steps, default `time.check_every`, and the start):
-//! `t,wall,j,x,y,vx,vy,fx,fy`: the wall's index and its j in contacts.csv, its point
-//! and velocity at t (m, m/s; a servo's speed is that of the step after t), and the force on it from the grains at the last
-//! evaluation (N; sign: the force the grains exert on the wall). Appended as the run
+//! drivers.csv: the walls beside the floor and the bodies over time, one row per
+//! driver per record (every `output.record_every` steps, default `time.check_every`,
+//! and the start): `t,wall,j,x,y,vx,vy,fx,fy,torque,target,kind`: the driver's index
+//! k (walls first, then bodies) and its j = −2 − k in contacts.csv, its point (a
+//! body: its centre) and velocity at t (m, m/s; a servo's or a free body's velocity is
+//! that of the step after t), the force and the torque on it from the grains at the
+//! last evaluation (N, N m about its point, counter-clockwise; sign: what the grains
+//! exert on it; a wall's torque is 0), a servo's target force (N, empty otherwise),
+//! and `wall` or `body`. Appended as the run
 //! goes; a resumed run cuts it back to the checkpoint's length first, so it ends with
 //! the bytes of an uninterrupted run.
 
@@ -16,7 +20,7 @@ use std::io::{BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// Header of drivers.csv.
-pub const DRIVERS_HEADER: &str = "t,wall,j,x,y,vx,vy,fx,fy";
+pub const DRIVERS_HEADER: &str = "t,wall,j,x,y,vx,vy,fx,fy,torque,target,kind";
 
 /// The open drivers.csv of a run.
 pub struct Drivers {
@@ -55,16 +59,18 @@ impl Drivers {
         Ok(d)
     }
 
-    /// One row per wall: its state at the world's time and the force on it.
+    /// One row per driver: its state at the world's time and the force on it.
     pub fn record<L: TangentialLaw>(&mut self, w: &World<L>) -> Result<(), RunError> {
         let t = w.time();
         let b = &w.boundaries;
         for (k, f) in b.force.iter().enumerate() {
             let p = b.position(k, t);
             let v = b.velocity(k, t);
+            let target = b.target(k).map(|f| Shortest(f).to_string());
+            let kind = if b.disc(k).is_some() { "body" } else { "wall" };
             writeln!(
                 self.file,
-                "{},{k},{},{},{},{},{},{},{}",
+                "{},{k},{},{},{},{},{},{},{},{},{},{kind}",
                 Shortest(t),
                 wall_j(k),
                 Shortest(p[0]),
@@ -72,7 +78,9 @@ impl Drivers {
                 Shortest(v[0]),
                 Shortest(v[1]),
                 Shortest(f[0]),
-                Shortest(f[1])
+                Shortest(f[1]),
+                Shortest(b.torque.get(k).copied().unwrap_or(0.0)),
+                target.unwrap_or_default()
             )
             .map_err(|e| RunError::write(&self.path, e))?;
         }
