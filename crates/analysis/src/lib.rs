@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 pub mod angle_fits;
+pub mod boundaries;
 pub mod chains;
 pub mod coordination;
 mod error;
@@ -305,6 +306,10 @@ pub struct Analysis {
     pub figures: Vec<FigureInfo>,
     /// Remarks.
     pub notes: Vec<String>,
+    /// What the floor, the walls and the bodies carry (a run directory on a flat floor
+    /// or none; absent for LAMMPS dumps and rough floors).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub force_balance: Option<boundaries::ForceBalance>,
     /// Per-contact forces (not serialised; see contacts_f.csv).
     #[serde(skip)]
     pub forces: ContactForces,
@@ -418,6 +423,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         chains,
         figures,
         notes,
+        force_balance: None,
         forces,
         cg: cg_field,
     }
@@ -573,7 +579,8 @@ pub fn analyze_dir(
     if opts.friction.is_none() {
         opts.friction = io::read_friction(&run_dir.join("run.json"));
     }
-    let analysis = analyze(&frame, &opts);
+    let mut analysis = analyze(&frame, &opts);
+    analysis.force_balance = boundaries::force_balance(run_dir)?;
     write_outputs(&analysis, &frame, out_dir)?;
     Ok(analysis)
 }

@@ -1,19 +1,22 @@
 //! `paper`'s default settling (Cundall damping only after the pile has arrested, see
 //! docs/protocols.md) against the undamped run (`--local-damping 0`) of the same
-//! 1500-grain μ = 0.75 lattice pile: the same pile within φ ± 0.005, z ± 0.05 and the
+//! μ = 0.75 lattice pile: the same pile within φ ± 0.005, z ± 0.05 and the
 //! force-weighted least-squares α and β within 5 %, in under a third of the steps.
+//! 500 grains in the default test run (about 30 s; 60 800 against 227 600 steps on
+//! 2026-12-18); the 1500-grain measurement of docs/protocols.md is `--ignored`
+//! (about 4 minutes on 2 vCPUs).
 
 mod common;
 
 use common::bin;
 use std::path::Path;
 
-fn sweep(out: &Path, extra: &[&str]) -> serde_json::Value {
+fn sweep(out: &Path, grains: usize, extra: &[&str]) -> serde_json::Value {
     let o = bin()
         .args([
             "paper",
             "--grains",
-            "1500",
+            &grains.to_string(),
             "--friction",
             "0.75",
             "--quiet",
@@ -31,9 +34,23 @@ fn sweep(out: &Path, extra: &[&str]) -> serde_json::Value {
 
 #[test]
 fn damping_after_the_arrest_gives_the_undamped_pile_in_a_third_of_the_steps() {
+    same_pile_in_a_third_of_the_steps(500);
+}
+
+#[test]
+#[ignore = "the 1500-grain measurement, about 4 minutes"]
+fn damping_after_the_arrest_gives_the_undamped_1500_grain_pile_in_a_third_of_the_steps() {
+    same_pile_in_a_third_of_the_steps(1500);
+}
+
+fn same_pile_in_a_third_of_the_steps(grains: usize) {
     let dir = tempfile::tempdir().unwrap();
-    let fast = sweep(&dir.path().join("default"), &[]);
-    let slow = sweep(&dir.path().join("undamped"), &["--local-damping", "0"]);
+    let fast = sweep(&dir.path().join("default"), grains, &[]);
+    let slow = sweep(
+        &dir.path().join("undamped"),
+        grains,
+        &["--local-damping", "0"],
+    );
     let names = |r: &serde_json::Value| -> Vec<String> {
         r["run"]["phases"]
             .as_array()

@@ -122,6 +122,33 @@ fn a_silo_puts_its_weight_on_the_floor_and_its_walls() {
         serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
     let wall_contacts = js.iter().filter(|&&j| j < 0.0).count();
     assert_eq!(analysis["n_wall_contacts"], wall_contacts);
+    // its force balance: the floor and walls carry the weight within 1e-3, the walls
+    // what drivers.csv says, and the line that says so
+    let fb = &analysis["force_balance"];
+    let num = |p: &str| fb.pointer(p).and_then(|v| v.as_f64()).unwrap();
+    assert!((num("/weight_N") / weight - 1.0).abs() < 1e-12);
+    assert!(num("/residual_share").abs() < 1e-3, "{fb}");
+    assert!(((num("/carried_share") - 1.0) - num("/residual_share")).abs() < 1e-12);
+    let walls_share = -walls_y / weight;
+    assert!((num("/walls_share") - walls_share).abs() < 1e-9, "{fb}");
+    assert!(num("/walls_share") > 0.0 && num("/floor_share") < 1.0);
+    let b0 = &fb["boundaries"][1];
+    assert_eq!(
+        (b0["j"].as_i64(), b0["kind"].as_str()),
+        (Some(-2), Some("wall"))
+    );
+    let m = b0["mobilisation_mean"].as_f64().unwrap();
+    assert!(m > 0.0 && m <= 1.0 + 1e-9, "{m}");
+    let out = common::bin()
+        .args(["analyze", a.to_str().unwrap(), "-o", an.to_str().unwrap()])
+        .arg("--no-figures")
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        said.contains("force balance: the boundaries carry") && said.contains("walls 0."),
+        "{said}"
+    );
     // the same pile on two threads
     let b = dir.path().join("b");
     run_ok(&cfg, &b, &["--threads", "2"]);

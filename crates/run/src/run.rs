@@ -1014,6 +1014,54 @@ fn write_file(
     std::fs::rename(&tmp, path).map_err(|e| RunError::write(path, e))
 }
 
+/// The drivers' outlines at the world's time: each wall a segment through its point,
+/// centred on the foot of the grains' centroid and as long as the grains' bounding
+/// box's diagonal; each body a circle.
+fn outlines<L: TangentialLaw>(
+    world: &World<L>,
+    grains: &[forcechain_core::snapshot::GrainRow],
+) -> Vec<vtp::Outline> {
+    let b = &world.boundaries;
+    let t = world.time();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut c = [0.0, 0.0];
+    for g in grains {
+        lo = [lo[0].min(g.x - g.radius), lo[1].min(g.y - g.radius)];
+        hi = [hi[0].max(g.x + g.radius), hi[1].max(g.y + g.radius)];
+        c = [c[0] + g.x, c[1] + g.y];
+    }
+    let n = grains.len().max(1) as f64;
+    let c = [c[0] / n, c[1] / n];
+    let half = 0.5 * (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+    let half = if half.is_finite() && half > 0.0 {
+        half
+    } else {
+        1.0
+    };
+    (0..b.len())
+        .map(|k| {
+            let p = b.position(k, t);
+            match b.disc(k) {
+                Some(d) => vtp::Outline::Circle {
+                    centre: p,
+                    radius: d.radius,
+                },
+                None => {
+                    let nrm = b.walls[k].normal;
+                    let tan = [-nrm[1], nrm[0]];
+                    // the foot of the centroid on the wall
+                    let s = (c[0] - p[0]) * tan[0] + (c[1] - p[1]) * tan[1];
+                    let f = [p[0] + s * tan[0], p[1] + s * tan[1]];
+                    vtp::Outline::Segment {
+                        a: [f[0] - half * tan[0], f[1] - half * tan[1]],
+                        b: [f[0] + half * tan[0], f[1] + half * tan[1]],
+                    }
+                }
+            }
+        })
+        .collect()
+}
+
 /// The output files of a finished run, each written whole ([`write_file`]), run.json
 /// last: a run.json names a complete set of outputs.
 fn write_outputs<L: TangentialLaw>(
@@ -1033,6 +1081,12 @@ fn write_outputs<L: TangentialLaw>(
     write_file(&dir.join("contacts.vtp"), |w| {
         w.write_all(vtp::contacts(&grains, &contacts, world.domain.width).as_bytes())
     })?;
+    if !world.boundaries.is_empty() {
+        let outlines = outlines(world, &grains);
+        write_file(&dir.join("drivers.vtp"), |w| {
+            w.write_all(vtp::drivers(&outlines, &world.boundaries.force).as_bytes())
+        })?;
+    }
     write_file(&dir.join("run.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, record).map_err(std::io::Error::other)?;
         writeln!(w)

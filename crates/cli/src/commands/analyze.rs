@@ -94,6 +94,9 @@ pub fn main(a: Args) -> Result<(), RunError> {
             fmt3(&v["pf"]["peak_f"]),
             a.out.join("analysis.json").display()
         );
+        if let Some(b) = &result.force_balance {
+            eprintln!("{}", b.line());
+        }
     }
     Ok(())
 }

@@ -111,3 +111,74 @@ pub fn contacts(grains: &[GrainRow], rows: &[ContactRow], width: Option<f64>) ->
     s.push_str(TAIL);
     s
 }
+
+/// A driver's outline for drivers.vtp: a wall as a segment, a body as a circle.
+pub enum Outline {
+    /// A wall: the segment from `a` to `b` (m).
+    Segment {
+        /// One end.
+        a: [f64; 2],
+        /// The other end.
+        b: [f64; 2],
+    },
+    /// A disc: its centre and radius (m).
+    Circle {
+        /// Centre.
+        centre: [f64; 2],
+        /// Radius.
+        radius: f64,
+    },
+}
+
+/// Sides of the polygon drawn for a disc.
+const CIRCLE_SIDES: usize = 64;
+
+/// drivers.vtp as a string: one polyline per driver (`outlines[k]` with the force
+/// `force[k]` on it), cell data `driver` (k), `kind` (0 wall, 1 body) and `force`
+/// (F_x, F_y, 0; what the grains exert on it).
+pub fn drivers(outlines: &[Outline], force: &[[f64; 2]]) -> String {
+    let mut pts: Vec<[f64; 2]> = Vec::new();
+    let mut offsets = Vec::new();
+    for o in outlines {
+        match *o {
+            Outline::Segment { a, b } => pts.extend([a, b]),
+            Outline::Circle { centre, radius } => {
+                pts.extend((0..=CIRCLE_SIDES).map(|s| {
+                    let th = std::f64::consts::TAU * s as f64 / CIRCLE_SIDES as f64;
+                    [centre[0] + radius * th.cos(), centre[1] + radius * th.sin()]
+                }));
+            }
+        }
+        offsets.push(pts.len());
+    }
+    let mut s = String::new();
+    head(&mut s, pts.len(), 0, outlines.len());
+    s.push_str("<CellData Vectors=\"force\">\n");
+    int_array(&mut s, "driver", 0..outlines.len());
+    int_array(
+        &mut s,
+        "kind",
+        outlines
+            .iter()
+            .map(|o| matches!(o, Outline::Circle { .. }) as usize),
+    );
+    data_array(
+        &mut s,
+        "force",
+        3,
+        force.iter().flat_map(|f| [f[0], f[1], 0.0]),
+    );
+    s.push_str("</CellData>\n<Points>\n");
+    data_array(
+        &mut s,
+        "Points",
+        3,
+        pts.iter().flat_map(|p| [p[0], p[1], 0.0]),
+    );
+    s.push_str("</Points>\n<Lines>\n");
+    int_array(&mut s, "connectivity", 0..pts.len());
+    int_array(&mut s, "offsets", offsets.into_iter());
+    s.push_str("</Lines>\n");
+    s.push_str(TAIL);
+    s
+}
