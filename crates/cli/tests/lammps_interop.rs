@@ -171,3 +171,113 @@ fn exported_pile_has_the_same_forces_in_lammps_and_the_same_analysis() {
         assert!((x - y).abs() <= 1e-4 * x.abs(), "{p}: ours {x}, LAMMPS {y}");
     }
 }
+
+/// A settled silo exported to LAMMPS (side walls as `fix wall/gran` x planes with the
+/// same-material conversion) and evaluated there at step 0 with the velocities zeroed:
+/// the normal force on each side wall and on the floor is ours (the sum of fn·n over
+/// its contacts in contacts.csv) within 1e-6 relative. A tilted wall is refused,
+/// naming it.
+#[test]
+fn an_exported_silo_has_the_same_wall_forces_in_lammps() {
+    let Some(lmp) = lammps() else {
+        eprintln!(
+            "SKIPPED: LAMMPS (`lmp`) is not installed; apt-get install lammps to run this test"
+        );
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let text = "[grains]\ncount = 200\nseed = 4\n[material]\nfriction = 0.5\n\
+                [domain]\nwidth = 0.03\nsides = \"walls\"\n\
+                [settle]\nlocal_damping = 0.2\ndamping_start = \"arrest\"\n\
+                [time]\nmax_time = 3.0\nstop = \"static\"\n";
+    let cfg = write_config(dir.path(), "silo.toml", text);
+    let run = dir.path().join("run");
+    run_ok(&cfg, &run, &[]);
+    let exp = dir.path().join("lammps");
+    let o = bin()
+        .arg("export-lammps")
+        .arg(&run)
+        .arg("-o")
+        .arg(&exp)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = std::process::Command::new(lmp)
+        .current_dir(&exp)
+        .args([
+            "-in",
+            "in.forcechain",
+            "-var",
+            "zero_velocities",
+            "1",
+            "-log",
+            "none",
+        ])
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{log}");
+    let theirs: BTreeMap<String, [f64; 2]> = log
+        .lines()
+        .filter_map(|l| l.strip_prefix("force on "))
+        .map(|l| {
+            let (name, v) = l.split_once(": ").unwrap();
+            let v: Vec<f64> = v.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            (name.to_string(), [v[0], v[1]])
+        })
+        .collect();
+    // ours: Σ fn n over each boundary's contacts
+    let (h, rows) = common::read_csv(&run.join("contacts.csv"));
+    let c = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let mut ours: BTreeMap<String, [f64; 2]> = BTreeMap::new();
+    for r in &rows {
+        let name = match r[c("j")] as i64 {
+            -1 => "floor".to_string(),
+            j if j <= -2 => format!("wall{}", -2 - j),
+            _ => continue,
+        };
+        let e = ours.entry(name).or_default();
+        e[0] += r[c("fn")] * r[c("nx")];
+        e[1] += r[c("fn")] * r[c("ny")];
+    }
+    assert_eq!(
+        ours.keys().collect::<Vec<_>>(),
+        theirs.keys().collect::<Vec<_>>()
+    );
+    for (name, a) in &ours {
+        let b = theirs[name];
+        // the normal component: x for the side walls, y for the floor
+        let k = if name == "floor" { 1 } else { 0 };
+        assert!(
+            (a[k] - b[k]).abs() <= 1e-6 * a[k].abs(),
+            "{name}: ours {a:?}, LAMMPS {b:?}"
+        );
+        assert!(a[k].abs() > 0.0);
+    }
+    // a tilted wall is refused
+    let tilted = format!("{text}[[wall]]\npoint = [0.0, 0.2]\nnormal = [0.3, -1.0]\n")
+        .replace(
+            "max_time = 3.0\nstop = \"static\"",
+            "max_time = 0.001\nstop = \"max_time\"",
+        )
+        .replace(
+            "local_damping = 0.2\ndamping_start = \"arrest\"",
+            "local_damping = 0.0",
+        );
+    let cfg = write_config(dir.path(), "tilted.toml", &tilted);
+    let run2 = dir.path().join("run2");
+    run_ok(&cfg, &run2, &[]);
+    let o = bin()
+        .arg("export-lammps")
+        .arg(&run2)
+        .arg("-o")
+        .arg(dir.path().join("lammps2"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("config.walls[2]") && err.contains("x or y planes"),
+        "{err}"
+    );
+}

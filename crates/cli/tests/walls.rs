@@ -336,3 +336,51 @@ fn a_loading_run_starts_from_a_settled_pile() {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains("has not finished"), "{err}");
 }
+
+/// `--from` a silo: the loading run's side walls are the pile's, so they take over its
+/// wall contacts with their histories: at t = 0 the walls feel exactly the forces of the
+/// pile's end (drivers.csv's first row against the pile's last), tangential parts
+/// included, and the grains resting on them are not refused as overlapping. A lid
+/// through the pile still is.
+#[test]
+fn a_loading_run_from_a_silo_keeps_its_wall_contacts() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "silo.toml", &silo(""));
+    let pile = dir.path().join("pile");
+    run_ok(&cfg, &pile, &[]);
+    let load = silo("")
+        .replace(
+            "max_time = 3.0\nstop = \"static\"",
+            "max_time = 0.005\nstop = \"max_time\"",
+        )
+        .replace(
+            "local_damping = 0.2\ndamping_start = \"arrest\"",
+            "local_damping = 0.0",
+        );
+    let load_cfg = write_config(dir.path(), "load.toml", &load);
+    let out = dir.path().join("load");
+    let from = ["--from", pile.to_str().unwrap()];
+    run_ok(&load_cfg, &out, &from);
+    let (h, before) = read_csv(&pile.join("drivers.csv"));
+    let (_, after) = read_csv(&out.join("drivers.csv"));
+    let fy = h.iter().position(|c| c == "fy").unwrap();
+    let fx = h.iter().position(|c| c == "fx").unwrap();
+    for k in 0..2 {
+        let (a, b) = (&before[before.len() - 2 + k], &after[k]);
+        assert_eq!((a[fx], a[fy]), (b[fx], b[fy]), "wall {k}");
+        assert!(
+            b[fy] != 0.0,
+            "wall {k} carries nothing: its friction history was lost"
+        );
+    }
+    // a lid inside the pile is refused, naming it
+    let lid = format!(
+        "{load}[[wall]]\npoint = [0.0, {y}]\nnormal = [0.0, -1.0]\n",
+        y = 2.0 * D
+    );
+    let lid_cfg = write_config(dir.path(), "lid.toml", &lid);
+    let o = run(&lid_cfg, &dir.path().join("lid"), &from);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("`wall[0]`"), "{err}");
+}

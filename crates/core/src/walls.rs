@@ -450,6 +450,46 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
         self.drive_servos(dt, domain.gravity);
     }
 
+    /// The contacts of `from` (the drivers of a finished pile) that these drivers take
+    /// over with their histories: those of each wall k of `from` whose normal and
+    /// material are this wall k's and whose line at time `t` passes through this wall
+    /// k's point (within `tol` m), with the grains renumbered by `new_id` (a removed
+    /// grain, `u32::MAX`, loses its contacts). Returns the walls taken over.
+    pub fn take_over(&mut self, from: &Walls<H>, t: f64, new_id: &[u32], tol: f64) -> Vec<usize> {
+        let same = Self::matching(&self.walls, from, t, tol);
+        let mut kept = ContactTable::default();
+        for ((&key, h), f) in from
+            .contacts
+            .keys
+            .iter()
+            .zip(&from.contacts.history)
+            .zip(&from.contacts.force)
+        {
+            let (k, i) = split_key(key);
+            let id = new_id.get(i).copied().unwrap_or(u32::MAX);
+            if same.contains(&k) && id != u32::MAX {
+                kept.keys.push(wall_key(k, id as usize));
+                kept.history.push(*h);
+                kept.force.push(*f);
+            }
+        }
+        self.contacts = kept;
+        same
+    }
+
+    /// The walls k of `walls` that continue wall k of `from` at time `t`: the same normal
+    /// and material, and `walls[k]`'s point on `from`'s wall k's line (within `tol` m).
+    pub fn matching(walls: &[Wall], from: &Walls<H>, t: f64, tol: f64) -> Vec<usize> {
+        (0..walls.len().min(from.walls.len()))
+            .filter(|&k| {
+                let (a, b) = (&walls[k], &from.walls[k]);
+                let p = from.position(k, t);
+                let off = (a.point[0] - p[0]) * b.normal[0] + (a.point[1] - p[1]) * b.normal[1];
+                a.normal == b.normal && a.material == b.material && off.abs() <= tol
+            })
+            .collect()
+    }
+
     /// The wall contacts' forces as `PairForce`s with their wall and grain.
     pub fn touching(&self) -> impl Iterator<Item = (usize, usize, &PairForce)> {
         self.contacts

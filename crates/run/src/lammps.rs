@@ -104,6 +104,97 @@ struct Pile {
     law: String,
     grain_material: Material,
     floor_material: Material,
+    walls: Vec<LammpsWall>,
+}
+
+/// A wall beside the floor as `fix wall/gran` writes it: an x or y plane, its material
+/// and, for an oscillation along its normal, `wiggle`.
+struct LammpsWall {
+    /// `xplane` or `yplane`.
+    style: &'static str,
+    /// `lo hi` with the other NULL: a wall whose normal points to +axis bounds the
+    /// grains from below (lo).
+    bounds: String,
+    material: Material,
+    /// ` wiggle dim A period` or empty.
+    wiggle: String,
+}
+
+/// Config.walls[k] as a [`LammpsWall`]; a wall LAMMPS's `wall/gran` cannot express
+/// (a tilted plane, a velocity or servo motion, an oscillation off its normal) is refused,
+/// naming it.
+fn lammps_wall(
+    run_json: &Path,
+    k: usize,
+    w: &Value,
+    grain: Material,
+) -> Result<LammpsWall, RunError> {
+    let refuse = |message: String| RunError::Invalid {
+        path: run_json.to_path_buf(),
+        key: format!("config.walls[{k}]"),
+        message,
+    };
+    let pair = |v: &Value| Some([v.get(0)?.as_f64()?, v.get(1)?.as_f64()?]);
+    let (Some(point), Some(n)) = (pair(&w["point"]), pair(&w["normal"])) else {
+        return Err(refuse("expected point and normal as [x, y]".into()));
+    };
+    let (style, axis, at) = match n {
+        [a, b] if b == 0.0 && a.abs() == 1.0 => ("xplane", 0, point[0]),
+        [a, b] if a == 0.0 && b.abs() == 1.0 => ("yplane", 1, point[1]),
+        _ => {
+            return Err(refuse(format!(
+                "normal {n:?}: LAMMPS's fix wall/gran planes are x or y planes only"
+            )))
+        }
+    };
+    let bounds = if n[axis] > 0.0 {
+        format!("{} NULL", Shortest(at))
+    } else {
+        format!("NULL {}", Shortest(at))
+    };
+    let wiggle = match w["motion"].as_str().unwrap_or("fixed") {
+        "fixed" => String::new(),
+        "oscillate" => {
+            let d = pair(&w["direction"]).unwrap_or(n);
+            let (a, f) = (w["amplitude"].as_f64(), w["frequency"].as_f64());
+            match (a, f) {
+                (Some(a), Some(f)) if d[axis] == 1.0 && f > 0.0 => format!(
+                    " wiggle {} {} {}",
+                    ["x", "y"][axis],
+                    Shortest(a),
+                    Shortest(1.0 / f)
+                ),
+                _ => {
+                    return Err(refuse(
+                        "an oscillation is written as `wiggle` only along the wall's axis, \
+                         in the +x or +y direction"
+                            .into(),
+                    ))
+                }
+            }
+        }
+        m => {
+            return Err(refuse(format!(
+                "motion \"{m}\": LAMMPS's fix wall/gran moves a plane only by wiggle or shear"
+            )))
+        }
+    };
+    let e = if w["rigid"].as_bool().unwrap_or(false) {
+        f64::INFINITY
+    } else {
+        w["youngs_modulus"].as_f64().unwrap_or(grain.youngs_modulus)
+    };
+    Ok(LammpsWall {
+        style,
+        bounds,
+        material: Material {
+            density: grain.density,
+            youngs_modulus: e,
+            poisson_ratio: w["poisson_ratio"].as_f64().unwrap_or(grain.poisson_ratio),
+            friction: w["friction"].as_f64().unwrap_or(grain.friction),
+        },
+        wiggle,
+    })
 }
 
 /// Reads the numbers of [`Pile`] from `run_json` (exit code 2 naming a missing key).
@@ -114,11 +205,13 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
         message: e.to_string(),
     })?;
     let c = &run["config"];
-    if c["walls"].as_array().is_some_and(|w| !w.is_empty()) {
+    if c["bodies"].as_array().is_some_and(|w| !w.is_empty()) {
         return Err(RunError::Invalid {
             path: run_json,
-            key: "config.walls".into(),
-            message: "export-lammps does not yet write walls beside the floor".into(),
+            key: "config.bodies".into(),
+            message: "export-lammps does not yet write bodies (LAMMPS has no driven disc in \
+                      wall/gran; a region wall would be one)"
+                .into(),
         });
     }
     let num = |v: &Value, key: &str| -> Result<f64, RunError> {
@@ -164,7 +257,16 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
         poisson_ratio: fm["poisson_ratio"].as_f64().unwrap_or(nu),
         friction: fm["friction"].as_f64().unwrap_or(mu),
     };
+    let walls = c["walls"]
+        .as_array()
+        .map(|w| w.as_slice())
+        .unwrap_or_default()
+        .iter()
+        .enumerate()
+        .map(|(k, w)| lammps_wall(&run_json, k, w, grain))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(Pile {
+        walls,
         rho,
         e_mod,
         nu,
@@ -248,6 +350,13 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
         ..
     } = *pile;
     let (floor, law) = (pile.floor.as_str(), pile.law.as_str());
+    // with walls, each wall fix stores its per-grain force (`contacts`) so that the
+    // script can print the force on each
+    let contacts = if pile.walls.is_empty() {
+        ""
+    } else {
+        " contacts"
+    };
     // Damping: α_T(e_L) = √2 α_e for LAMMPS 2022, α_T(e_L) = α_e for newer builds.
     let alpha_e = if e >= 1.0 {
         0.0
@@ -308,7 +417,12 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
         "# forcechain law: {law}; LAMMPS `mindlin` = no-slip 8G*a + Coulomb (not M-D)."
     );
     s.push_str("variable nsteps index 0\nvariable zero_velocities index 0\n");
-    s.push_str("units si\ndimension 2\natom_style sphere\natom_modify map array\nboundary p f p\nnewton off\ncomm_modify vel yes\n");
+    let sides = pile.walls.iter().any(|w| w.style == "xplane");
+    let _ = writeln!(
+        s,
+        "units si\ndimension 2\natom_style sphere\natom_modify map array\nboundary {} f p\nnewton off\ncomm_modify vel yes",
+        if sides { "f" } else { "p" }
+    );
     s.push_str("processors * 1 1   # MPI ranks split the periodic x only: the pile fills the bottom of the box\n");
     s.push_str("read_data pile.data\n");
     let _ = writeln!(
@@ -328,7 +442,25 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     if floor == "flat" {
         let _ = writeln!(
             s,
-            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential mindlin {k_in} {xgt} {floor_mu} damping tsuji limit_damping yplane 0.0 NULL"
+            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential mindlin {k_in} {xgt} {floor_mu} damping tsuji limit_damping yplane 0.0 NULL{contacts}"
+        );
+    }
+    // the walls beside the floor, wall k as fix wall{k}, with the same conversion
+    for (k, w) in pile.walls.iter().enumerate() {
+        let wp = PairParams::mix(
+            &Body::sphere(d_mean / 2.0, grain),
+            &Body::flat_wall(w.material),
+            w.material.friction,
+        );
+        let _ = writeln!(
+            s,
+            "fix wall{k} mobile wall/gran granular hertz/material {} {e_2022} {nu} tangential mindlin {} {xgt} {} damping tsuji limit_damping {} {}{}{contacts}",
+            Shortest(2.0 * (1.0 - pile.nu) * wp.e_star),
+            Shortest(8.0 * wp.g_star),
+            Shortest(w.material.friction),
+            w.style,
+            w.bounds,
+            w.wiggle
         );
     }
     let _ = writeln!(s, "fix grav mobile gravity {g} vector 0 -1 0\nfix integrate mobile nve/sphere\nfix flat all enforce2d");
@@ -339,7 +471,42 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     s.push_str(
         "compute ids all property/local patom1 patom2\ncompute pf all pair/local dist fx fy fz\n",
     );
-    s.push_str("thermo 1000\nrun ${nsteps}\n");
+    if !pile.walls.is_empty() {
+        // the force of the grains on each boundary: minus the sum of its per-grain forces
+        let mut names: Vec<String> = pile
+            .walls
+            .iter()
+            .enumerate()
+            .map(|(k, _)| format!("wall{k}"))
+            .collect();
+        if floor == "flat" {
+            names.insert(0, "floor".into());
+        }
+        for n in &names {
+            let _ = writeln!(
+                s,
+                "compute f_{n} mobile reduce sum f_{n}[2] f_{n}[3]\nvariable {n}_fx equal -c_f_{n}[1]\nvariable {n}_fy equal -c_f_{n}[2]"
+            );
+        }
+        let cols: Vec<String> = names.iter().map(|n| format!("v_{n}_fx v_{n}_fy")).collect();
+        let _ = writeln!(s, "thermo_style custom step time ke {}", cols.join(" "));
+        s.push_str(
+            "# settle until the kinetic energy per grain is below ketol m g d (0: run nsteps)\n",
+        );
+        let m = pile.rho * std::f64::consts::PI * d_mean.powi(3) / 6.0;
+        let _ = writeln!(
+            s,
+            "variable ketol index 0\nvariable kepp equal ke/atoms/{}",
+            Shortest(m * pile.g * d_mean)
+        );
+        s.push_str("if \"${ketol} > 0\" then \"fix settled all halt 1000 v_kepp < ${ketol} error continue\"\n");
+        s.push_str("thermo 1000\nrun ${nsteps}\n");
+        for n in &names {
+            let _ = writeln!(s, "print \"force on {n}: ${{{n}_fx}} ${{{n}_fy}}\"");
+        }
+    } else {
+        s.push_str("thermo 1000\nrun ${nsteps}\n");
+    }
     s.push_str("# the final state: atoms and pair forces (fx fy fz = force on the first atom)\n");
     s.push_str("dump atoms all custom 1 atoms.dump id type x y radius vx vy omegaz\ndump_modify atoms format float %.17g\n");
     s.push_str("dump pairs all local 1 pairs.dump c_ids[1] c_ids[2] c_pf[1] c_pf[2] c_pf[3] c_pf[4]\ndump_modify pairs format float %.17g\n");

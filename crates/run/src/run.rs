@@ -569,21 +569,19 @@ fn start_from<L: TangentialLaw>(
             pile.display()
         )));
     }
-    if !c.boundaries.is_empty() {
-        return Err(refuse(
-            "the pile has walls of its own: starting from it is not yet supported".into(),
-        ));
-    }
+    let t_pile = c.world.step as f64 * settings.dt;
+    let kept = forcechain_core::Walls::matching(&walls, &c.boundaries, t_pile, 1e-9);
     let remove = crate::config::start::grains_to_remove(
         spec,
         &c.world.particles,
         &format!("the pile {}", pile.display()),
+        &kept,
     )?;
     let mut state = c.world;
-    state.remove_grains(&remove);
+    let new_id = state.remove_grains(&remove);
     state.step = 0;
     let mut w = World::from_state(law, domain, settings, state);
-    w.add_drivers(walls, discs);
+    w.add_drivers_from(walls, discs, &c.boundaries, t_pile, &new_id);
     Ok(w)
 }
 
@@ -653,8 +651,12 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         } else {
             let _ = std::fs::remove_file(checkpoint::path(dir));
             let _ = std::fs::remove_file(dir.join("drivers.csv"));
-            let remove =
-                crate::config::start::grains_to_remove(spec, &particles0, "the configuration")?;
+            let remove = crate::config::start::grains_to_remove(
+                spec,
+                &particles0,
+                "the configuration",
+                &[],
+            )?;
             let particles0 = without(particles0, &remove);
             let w = World::with_drivers(law, domain, settings, particles0, walls, discs);
             (w, 0.0, None, None, None)

@@ -449,6 +449,23 @@ impl<L: TangentialLaw> World<L> {
         self.wall_forces(self.time(), 0.0, true);
     }
 
+    /// [`World::add_drivers`], the new walls taking over the contacts and histories of
+    /// the same walls of `from` (see [`Walls::take_over`]; `from` at time `t_from`, its
+    /// grains renumbered by `new_id`). Returns the walls taken over.
+    pub fn add_drivers_from(
+        &mut self,
+        walls: Vec<Wall>,
+        discs: Vec<Disc>,
+        from: &Walls<L::History>,
+        t_from: f64,
+        new_id: &[u32],
+    ) -> Vec<usize> {
+        self.boundaries = Walls::with_discs(walls, discs);
+        let same = self.boundaries.take_over(from, t_from, new_id, 1e-9);
+        self.wall_forces(self.time(), 0.0, true);
+        same
+    }
+
     /// Adds the forces of the walls beside the floor at time `t` (a no-op without
     /// walls); see [`Walls`].
     fn wall_forces(&mut self, t: f64, dt: f64, record: bool) {
@@ -456,6 +473,8 @@ impl<L: TangentialLaw> World<L> {
             return;
         }
         let m = self.settings.material;
+        // a world just restored from a state has no counts yet (the next pair pass sets them)
+        self.contact_count.resize(self.particles.len(), 0);
         self.boundaries.add_forces(
             &self.law,
             &self.settings,

@@ -26,8 +26,9 @@ impl<H: Clone> WorldState<H> {
     /// Removes the grains `remove` (indices, any order) with their contacts; the others
     /// keep their order, state and contact histories and are renumbered 0, 1, …
     /// (grain i becomes i minus the number of removed grains below it). Keys keep their
-    /// order under the renumbering, so the tables stay sorted.
-    pub fn remove_grains(&mut self, remove: &[usize]) {
+    /// order under the renumbering, so the tables stay sorted. Returns the new id of each
+    /// old grain (`u32::MAX` for a removed one).
+    pub fn remove_grains(&mut self, remove: &[usize]) -> Vec<u32> {
         let n = self.particles.len();
         let mut gone = vec![false; n];
         for &i in remove {
@@ -92,5 +93,6 @@ impl<H: Clone> WorldState<H> {
             }
         }
         self.walls = out;
+        new_id
     }
 }

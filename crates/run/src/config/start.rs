@@ -38,10 +38,13 @@ impl StartSpec {
 
 /// Per wall and body of `spec` that a grain of `p` overlaps: its key in the
 /// configuration file and the grains (increasing).
-fn overlaps(spec: &RunSpec, p: &Particles) -> Vec<(String, Vec<usize>)> {
+fn overlaps(spec: &RunSpec, p: &Particles, kept: &[usize]) -> Vec<(String, Vec<usize>)> {
     let mut out = Vec::new();
     let sides = if spec.domain.sides.is_some() { 2 } else { 0 };
     for (k, w) in spec.walls.iter().enumerate() {
+        if kept.contains(&k) {
+            continue;
+        }
         let hit: Vec<usize> = (0..p.len())
             .filter(|&i| {
                 let d = (p.x[i] - w.point[0]) * w.normal[0] + (p.y[i] - w.point[1]) * w.normal[1];
@@ -69,13 +72,15 @@ fn overlaps(spec: &RunSpec, p: &Particles) -> Vec<(String, Vec<usize>)> {
 /// The grains to remove at the start: none when every grain is clear of every wall
 /// and body; those that overlap one with `[start] remove_overlapping = true`;
 /// otherwise a refusal (exit code 2) naming the grains, the wall's or body's key in
-/// `spec`'s file and where the grains come from (`source`).
+/// `spec`'s file and where the grains come from (`source`). The walls of `kept` (walls
+/// of a pile that the run continues, with their contacts) are not checked.
 pub fn grains_to_remove(
     spec: &RunSpec,
     p: &Particles,
     source: &str,
+    kept: &[usize],
 ) -> Result<Vec<usize>, RunError> {
-    let hits = overlaps(spec, p);
+    let hits = overlaps(spec, p, kept);
     if spec.start.remove_overlapping {
         let mut all: Vec<usize> = hits.into_iter().flat_map(|(_, h)| h).collect();
         all.sort_unstable();
