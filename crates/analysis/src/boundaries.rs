@@ -199,15 +199,26 @@ impl ForceBalance {
     /// The line `analyze` prints.
     pub fn line(&self) -> String {
         let mut s = format!(
-            "force balance: the boundaries carry {:.5} of the grains' weight {:.4e} N (floor {:.4}",
-            self.carried_share, self.weight_n, self.floor_share
+            "force balance: the boundaries carry {:.5} of the grains' weight {:.4e} N (",
+            self.carried_share, self.weight_n
         );
-        if self.boundaries.iter().any(|b| b.kind == "wall") {
-            s += &format!(", walls {:.4}", self.walls_share);
+        let mut parts = Vec::new();
+        if self.boundaries.iter().any(|b| b.kind == "floor") {
+            parts.push(format!("floor {:.4}", self.floor_share));
         }
-        if self.boundaries.iter().any(|b| b.kind == "body") {
-            s += &format!(", bodies {:.4}", self.bodies_share);
+        for (kind, total) in [("wall", self.walls_share), ("body", self.bodies_share)] {
+            let each: Vec<String> = self
+                .boundaries
+                .iter()
+                .filter(|b| b.kind == kind)
+                .map(|b| format!("j={} {:.4}", b.j, b.weight_share))
+                .collect();
+            if !each.is_empty() {
+                let name = if kind == "wall" { "walls" } else { "bodies" };
+                parts.push(format!("{name} {total:.4}: {}", each.join(", ")));
+            }
         }
+        s += &parts.join("; ");
         s += &format!("); residual {:.1e} of the weight", self.residual_share);
         let walls: Vec<&BoundaryForce> = self.boundaries.iter().filter(|b| b.j <= -2).collect();
         if let (false, Some(i)) = (walls.is_empty(), self.interior_mobilisation_mean) {

@@ -1,8 +1,8 @@
 //! A run directory's CSV files as columns: each column one numpy array that takes over the
 //! Rust vector it was parsed into (no copy).
 //!
-//! Integer columns (`id`, `i`, `j`, `contact`) become int64, `sliding` and `fixed` bool, every
-//! other column float64 (an empty field, as the analysis writes for "none", is NaN). Numbers are parsed by Rust's correctly rounded parser, so the
+//! Integer columns (`id`, `i`, `j`, `contact`, `wall`) become int64, `sliding` and `fixed`
+//! bool, `kind` (drivers.csv) a list of str, every other column float64 (an empty field, as the analysis writes for "none", is NaN). Numbers are parsed by Rust's correctly rounded parser, so the
 //! shortest round-trip text of the writers gives back the same bits.
 
 use crate::errors;
@@ -15,7 +15,9 @@ use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
 
 /// Columns read as integers.
-const INTEGER: [&str; 4] = ["id", "i", "j", "contact"];
+const INTEGER: [&str; 5] = ["id", "i", "j", "contact", "wall"];
+/// Columns read as text.
+const TEXT: [&str; 1] = ["kind"];
 /// Columns read as booleans (0 or 1).
 const BOOLEAN: [&str; 2] = ["sliding", "fixed"];
 
@@ -24,6 +26,7 @@ enum Column {
     Float(Vec<f64>),
     Int(Vec<i64>),
     Bool(Vec<bool>),
+    Text(Vec<String>),
 }
 
 impl Column {
@@ -32,6 +35,8 @@ impl Column {
             Column::Int(Vec::new())
         } else if BOOLEAN.contains(&name) {
             Column::Bool(Vec::new())
+        } else if TEXT.contains(&name) {
+            Column::Text(Vec::new())
         } else {
             Column::Float(Vec::new())
         }
@@ -44,6 +49,7 @@ impl Column {
             Column::Float(v) => v.push(table::number(text)?),
             Column::Int(v) => v.push(table::integer(text)?),
             Column::Bool(v) => v.push(table::boolean(text)?),
+            Column::Text(v) => v.push(text.to_string()),
         }
         Ok(())
     }
@@ -76,6 +82,7 @@ fn to_dict(py: Python<'_>, cols: Vec<(String, Column)>) -> PyResult<Bound<'_, Py
             Column::Float(v) => d.set_item(name, v.into_pyarray(py))?,
             Column::Int(v) => d.set_item(name, v.into_pyarray(py))?,
             Column::Bool(v) => d.set_item(name, v.into_pyarray(py))?,
+            Column::Text(v) => d.set_item(name, v)?,
         }
     }
     Ok(d)

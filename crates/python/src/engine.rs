@@ -127,9 +127,11 @@ fn wait(
 
 /// Settles a pile: the configuration `config` of kind `kind` (see [`spec_of`]) into `out`,
 /// as `forcechain run CONFIG -o OUT [--resume] [--threads N]`; returns run.json's text.
-/// `progress(dict)` is called at every check of the stop rule.
+/// `progress(dict)` is called at every check of the stop rule; `from_pile` starts a
+/// loading run from a finished pile (`--from PILE_DIR`).
 #[pyfunction]
-#[pyo3(signature = (config, kind, out, threads=None, resume=false, progress=None))]
+#[pyo3(signature = (config, kind, out, threads=None, resume=false, progress=None, from_pile=None))]
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     py: Python<'_>,
     config: &str,
@@ -138,6 +140,7 @@ pub fn run(
     threads: Option<usize>,
     resume: bool,
     progress: Option<Bound<'_, PyAny>>,
+    from_pile: Option<PathBuf>,
 ) -> PyResult<String> {
     let spec = spec_of(config, kind)?;
     let pool = match threads {
@@ -173,7 +176,7 @@ pub fn run(
         stop_after_steps: None,
         checkpoint_every: None,
         progress: hook,
-        from: None,
+        from: from_pile,
     };
     forcechain_run::run::clear_stop_request();
     let worker = std::thread::spawn(move || {

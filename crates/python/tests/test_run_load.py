@@ -167,3 +167,26 @@ def test_grain_file_errors_raise_value_error_with_the_cli_message(tmp_path):
     with pytest.raises(ValueError, match=r"g.csv:1: unknown column `omega_z`") as e:
         forcechain.run(cfg, tmp_path / "o")
     assert "error: " + str(e.value) == r.stderr.strip()
+
+
+def test_a_loading_run_carries_its_drivers(pile, tmp_path):
+    """run(..., from_pile=) starts from the pile with a servo lid; drivers.csv comes back
+    as arrays (kind as str), equal to the file, and the lid holds its target."""
+    cfg, base = pile
+    top = float(np.max(base.grains["y"] + base.grains["radius"]))
+    load = to_toml({k: v for k, v in cfg.items() if k in ("grains", "material", "domain")})
+    load += (
+        '[time]\nmax_time = 0.3\nstop = "max_time"\n'
+        f"[[wall]]\npoint = [0.0, {top + 0.0005!r}]\nnormal = [0.0, -1.0]\n"
+        'motion = "servo"\ntarget = 0.05\ngain = 0.2\nmax_speed = 0.01\n'
+    )
+    run = forcechain.run(load, tmp_path / "load", threads=1, from_pile=base.dir)
+    d = run.drivers
+    assert d is not None and base.drivers is None
+    assert list(d) == ["t", "wall", "j", "x", "y", "vx", "vy", "fx", "fy", "torque", "target", "kind"]
+    assert d["wall"].dtype == np.int64 and d["kind"].tolist() == ["wall"] * len(d["t"])
+    assert d["t"][0] == 0.0 and np.all(d["target"] == 0.05)
+    with open(run.dir / "drivers.csv", newline="") as f:
+        rows = list(csv.reader(f))[1:]
+    assert np.array_equal(d["fy"], np.array([float(r[8]) for r in rows]))
+    assert abs(d["fy"][-1] / 0.05 - 1) < 0.01, d["fy"][-1]

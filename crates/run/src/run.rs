@@ -922,12 +922,24 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
     }
 
     /// The end: final checkpoint, run record, output files.
+    // `u64::is_multiple_of` is newer than the workspace's rust-version (1.85)
+    #[allow(clippy::manual_is_multiple_of)]
     fn finish(mut self) -> Result<RunRecord, RunError> {
         self.bar.finish_and_clear();
         if let Err(i) = self.world.check_stability(MAX_OVERLAP_FRACTION) {
             return Err(self.unstable(&i));
         }
         let reason = self.stop_reason.clone().unwrap_or_default();
+        // drivers.csv ends with the final state, recorded or not by the schedule
+        let every = self.spec.time.check_every;
+        let every_record = self.spec.output.record_every.unwrap_or(every);
+        let step = self.world.step;
+        if let (Some(d), false) = (
+            &mut self.drivers,
+            step % every == 0 && step % every_record == 0,
+        ) {
+            d.record(&self.world)?;
+        }
         self.save(Some(&reason))?;
         let rec = record(&self, self.wall(), &reason);
         write_outputs(&self.opts.out, &self.world, &rec)?;

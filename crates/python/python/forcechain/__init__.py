@@ -105,6 +105,10 @@ class Run:
             ``i, j, fn, ft, nx, ny, cx, cy, overlap, sliding``; n points from i to j,
             t = (−n_y, n_x), the force on j from i is fn·n + ft·t, j = −1 for the floor.
         record: run.json as a dict (steps, stop_reason, dt_s, the resolved config, ...).
+        drivers: for a run with walls beside the floor or bodies, the columns of
+            drivers.csv (``t, wall, j, x, y, vx, vy, fx, fy, torque, target, kind``: one row
+            per driver per record; ``kind`` a str array, ``"wall"`` or ``"body"``, ``target``
+            NaN but for a servo); ``None`` otherwise.
     """
 
     def __init__(self, dir: PathLike):
@@ -117,6 +121,12 @@ class Run:
         )
         with open(self.dir / "run.json", encoding="utf-8") as f:
             self.record: Dict[str, Any] = json.load(f)
+        self.drivers: Optional[Dict[str, np.ndarray]] = None
+        if (self.dir / "drivers.csv").exists():
+            d = read_csv(self.dir / "drivers.csv")
+            if "kind" in d:
+                d["kind"] = np.array(d["kind"], dtype=str)
+            self.drivers = d
 
     def __repr__(self) -> str:
         r = self.record
@@ -153,9 +163,10 @@ def run(
     threads: Optional[int] = None,
     resume: bool = False,
     progress: Optional[Callable[[Dict[str, Any]], Any]] = None,
+    from_pile: Optional[PathLike] = None,
 ) -> Run:
-    """Settles a pile, as ``forcechain run CONFIG -o OUT [--resume] [--threads N]``, and
-    returns it loaded.
+    """Settles a pile, as ``forcechain run CONFIG -o OUT [--resume] [--threads N]
+    [--from PILE]``, and returns it loaded.
 
     Args:
         config: a dict of the TOML tables (see :func:`default_config`), TOML text, or the
@@ -171,6 +182,9 @@ def run(
             (``time.check_every`` steps) with the progress bar's quantities: ``step``,
             ``max_steps``, ``sim_time_s``, ``kinetic_per_grain_mgd``, ``kinetic_threshold``,
             ``unbalanced_force_ratio``, ``unbalanced_threshold``, ``steps_per_s``.
+        from_pile: a loading run: start from the finished pile in this run directory (its
+            grains and contact histories, time 0) with the configuration's walls and
+            bodies, as ``--from``; the result's ``drivers`` holds drivers.csv.
 
     The engine runs without the GIL. Ctrl-C (SIGINT) or an exception raised by ``progress``
     finishes the step, writes the checkpoint and then raises (KeyboardInterrupt, or the
@@ -184,7 +198,8 @@ def run(
         KeyboardInterrupt: interrupted; the checkpoint is written.
     """
     text, kind = _config_source(config)
-    _native.run(text, kind, os.fspath(out), threads, resume, progress)
+    pile = None if from_pile is None else os.fspath(from_pile)
+    _native.run(text, kind, os.fspath(out), threads, resume, progress, pile)
     return Run(out)
 
 

@@ -1,6 +1,6 @@
 //! drivers.csv: the walls beside the floor and the bodies over time, one row per
 //! driver per record (every `output.record_every` steps, default `time.check_every`,
-//! and the start): `t,wall,j,x,y,vx,vy,fx,fy,torque,target,kind`: the driver's index
+//! the start and the end): `t,wall,j,x,y,vx,vy,fx,fy,torque,target,kind`: the driver's index
 //! k (walls first, then bodies) and its j = −2 − k in contacts.csv, its point (a
 //! body: its centre) and velocity at t (m, m/s; a servo's or a free body's velocity is
 //! that of the step after t), the force and the torque on it from the grains at the
