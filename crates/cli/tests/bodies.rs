@@ -244,3 +244,73 @@ fn bad_bodies_name_their_key() {
         assert!(err.contains(key), "{table}: expected {key} in: {err}");
     }
 }
+
+/// `time.stop = "displacement"` ends an intruder's run once it has moved `stop_distance`
+/// (at the first check after it, within one check's travel), and `"force"` once the grains
+/// push on it with `stop_force`; bad stop keys name themselves.
+#[test]
+fn a_loading_run_stops_at_a_displacement_or_a_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let (pile, top) = pile(dir.path());
+    let from = ["--from", pile.to_str().unwrap()];
+    let (r, v) = (1.5 * D, 0.02);
+    let y0 = top + r + 0.1 * D;
+    let body = format!(
+        "[[body]]\ncentre = [{x}, {y0}]\nradius = {r}\nmotion = \"velocity\"\n\
+         velocity = [0.0, -{v}]\n",
+        x = 6.0 * D
+    );
+    let stop =
+        |rule: &str| load(&body, "", 1.0).replace("stop = \"max_time\"", &format!("stop = {rule}"));
+    let cfg = write_config(
+        dir.path(),
+        "disp.toml",
+        &stop(&format!("\"displacement\"\nstop_distance = {}", 0.5 * D)),
+    );
+    let out = dir.path().join("disp");
+    run_ok(&cfg, &out, &from);
+    let rec = run_json(&out);
+    assert_eq!(rec["stop_reason"], "displacement");
+    let t = rec["sim_time_s"].as_f64().unwrap();
+    let dt = rec["dt_s"].as_f64().unwrap();
+    let moved = v * t;
+    assert!(
+        moved >= 0.5 * D && moved < 0.5 * D + v * 100.0 * dt,
+        "moved {moved}"
+    );
+    let cfg = write_config(
+        dir.path(),
+        "force.toml",
+        &stop("\"force\"\nstop_force = 0.002"),
+    );
+    let out = dir.path().join("force");
+    run_ok(&cfg, &out, &from);
+    assert_eq!(run_json(&out)["stop_reason"], "force");
+    let (h, rows) = read_csv(&out.join("drivers.csv"));
+    let last = rows.last().unwrap();
+    let (fx, fy) = (
+        last[h.iter().position(|c| c == "fx").unwrap()],
+        last[h.iter().position(|c| c == "fy").unwrap()],
+    );
+    assert!(fx.hypot(fy) >= 0.002, "{fx} {fy}");
+    for (text, key) in [
+        (stop("\"displacement\""), "time.stop_distance"),
+        (
+            stop("\"force\"\nstop_force = 0.1\nstop_driver = 3"),
+            "time.stop_driver",
+        ),
+        (
+            load(&body, "", 1.0).replace(
+                "stop = \"max_time\"",
+                "stop = \"max_time\"\nstop_force = 1.0",
+            ),
+            "time.stop_force",
+        ),
+    ] {
+        let cfg = write_config(dir.path(), "bad.toml", &text);
+        let o = run(&cfg, &dir.path().join("bad"), &from);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains(key), "{key}: {err}");
+    }
+}

@@ -858,6 +858,9 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 Verdict::Continue => {}
             }
         }
+        if let Some(reason) = driver_stop(self.spec, &self.world) {
+            self.stop_reason = Some(reason.into());
+        }
         self.report(&d);
         if self.last_ckpt.elapsed().as_secs_f64()
             >= self
@@ -1026,6 +1029,31 @@ fn write_file(
         return Err(RunError::write(path, e));
     }
     std::fs::rename(&tmp, path).map_err(|e| RunError::write(path, e))
+}
+
+/// `time.stop = "displacement"` or `"force"`: the reason to stop when driver
+/// `time.stop_driver` has moved `stop_distance` from its position at t = 0 (its `point` or
+/// `centre`), or feels a force of magnitude `stop_force`; `None` otherwise.
+fn driver_stop<L: TangentialLaw>(spec: &RunSpec, world: &World<L>) -> Option<&'static str> {
+    let t = &spec.time;
+    let k = t.stop_driver?;
+    let b = &world.boundaries;
+    match t.stop.as_str() {
+        "displacement" => {
+            let start = match k.checked_sub(spec.walls.len()) {
+                None => spec.walls.get(k)?.point,
+                Some(j) => spec.bodies.get(j)?.centre,
+            };
+            let p = b.position(k, world.time());
+            let moved = (p[0] - start[0]).hypot(p[1] - start[1]);
+            (moved >= t.stop_distance?).then_some("displacement")
+        }
+        "force" => {
+            let f = b.force.get(k)?;
+            (f[0].hypot(f[1]) >= t.stop_force?).then_some("force")
+        }
+        _ => None,
+    }
 }
 
 /// The drivers' outlines at the world's time: each wall a segment through its point,

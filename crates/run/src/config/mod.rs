@@ -116,8 +116,18 @@ pub struct TimeSpec {
     pub step_fraction: f64,
     /// Simulated time limit (s).
     pub max_time: f64,
-    /// "static" or "max_time".
+    /// "static", "max_time", "displacement" or "force".
     pub stop: String,
+    /// "displacement" and "force": the driver k (walls, then bodies) whose displacement
+    /// or force ends the run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_driver: Option<usize>,
+    /// "displacement": the distance (m) from its position at t = 0 that ends the run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_distance: Option<f64>,
+    /// "force": the magnitude (N) of the grains' force on it that ends the run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_force: Option<f64>,
     /// KE threshold (× m g d per grain).
     pub static_kinetic: f64,
     /// Unbalanced-force-ratio threshold.

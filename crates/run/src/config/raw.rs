@@ -173,8 +173,14 @@ pub struct RawTime {
     pub step_fraction: Option<f64>,
     /// Simulated time limit (s).
     pub max_time: Option<f64>,
-    /// "static" or "max_time".
+    /// "static", "max_time", "displacement" or "force".
     pub stop: Option<String>,
+    /// "displacement"/"force": the driver whose motion or force ends the run.
+    pub stop_driver: Option<i64>,
+    /// "displacement": distance (m).
+    pub stop_distance: Option<f64>,
+    /// "force": |F| (N).
+    pub stop_force: Option<f64>,
     /// KE threshold (× m g d per grain).
     pub static_kinetic: Option<f64>,
     /// Unbalanced force ratio threshold.

@@ -121,8 +121,46 @@ pub(super) fn time(c: &Check, t: RawTime) -> Result<TimeSpec, RunError> {
     let stop = c.choice(
         "time.stop",
         t.stop.unwrap_or_else(|| "static".into()),
-        &["static", "max_time"],
+        &["static", "max_time", "displacement", "force"],
     )?;
+    let unused = |key: &str, given: bool| -> Result<(), RunError> {
+        match given {
+            true => Err(c.fail(key, format!("not used with stop = \"{stop}\": remove it"))),
+            false => Ok(()),
+        }
+    };
+    let driven = stop == "displacement" || stop == "force";
+    unused("time.stop_driver", !driven && t.stop_driver.is_some())?;
+    unused(
+        "time.stop_distance",
+        stop != "displacement" && t.stop_distance.is_some(),
+    )?;
+    unused("time.stop_force", stop != "force" && t.stop_force.is_some())?;
+    let stop_driver = match (driven, t.stop_driver) {
+        (false, _) => None,
+        (true, None) => Some(0),
+        (true, Some(k)) if k >= 0 => Some(k as usize),
+        (true, Some(k)) => {
+            return Err(c.fail(
+                "time.stop_driver",
+                format!("expected a driver index ≥ 0 (walls, then bodies), got {k}"),
+            ))
+        }
+    };
+    let need = |key: &str, v: Option<f64>| {
+        v.ok_or_else(|| c.fail(key, format!("missing for stop = \"{stop}\"")))
+    };
+    let stop_distance = match stop.as_str() {
+        "displacement" => Some(c.positive(
+            "time.stop_distance",
+            need("time.stop_distance", t.stop_distance)?,
+        )?),
+        _ => None,
+    };
+    let stop_force = match stop.as_str() {
+        "force" => Some(c.positive("time.stop_force", need("time.stop_force", t.stop_force)?)?),
+        _ => None,
+    };
     let step_fraction = t.step_fraction.unwrap_or(0.2);
     let time = TimeSpec {
         step_fraction: c.num(
@@ -133,6 +171,9 @@ pub(super) fn time(c: &Check, t: RawTime) -> Result<TimeSpec, RunError> {
         )?,
         max_time: c.positive("time.max_time", t.max_time.unwrap_or(60.0))?,
         stop,
+        stop_driver,
+        stop_distance,
+        stop_force,
         static_kinetic: c.positive("time.static_kinetic", t.static_kinetic.unwrap_or(1e-7))?,
         static_unbalanced: c.positive(
             "time.static_unbalanced",
@@ -247,6 +288,17 @@ pub(super) fn grains(
 /// Checks across tables: explicit grains inside a periodic box, a box at least three
 /// diameters wide, and a gas deposit that found room for every grain.
 pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), RunError> {
+    let drivers = spec.walls.len() + spec.bodies.len();
+    if let Some(k) = spec.time.stop_driver {
+        if k >= drivers {
+            return Err(c.fail(
+                "time.stop_driver",
+                format!(
+                    "driver {k} does not exist: the configuration has {drivers} (walls, then bodies, from 0)"
+                ),
+            ));
+        }
+    }
     if !(spec.walls.is_empty() && spec.bodies.is_empty()) && spec.deposit.protocol == "rain" {
         return Err(c.fail(
             "deposit.protocol",
