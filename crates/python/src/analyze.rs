@@ -73,8 +73,14 @@ pub fn analyze<'py>(
         }
     };
     let (json, forces) = py.detach(|| -> PyResult<_> {
+        let dir = run_dir.clone();
         let frame = frame_of(run_dir, lammps)?;
-        let a = forcechain_analysis::analyze(&frame, &opts);
+        let mut a = forcechain_analysis::analyze(&frame, &opts);
+        // as `forcechain analyze DIR`: what the boundaries carry, from the run's files
+        if let Some(dir) = &dir {
+            a.force_balance =
+                forcechain_analysis::boundaries::force_balance(dir).map_err(errors::analysis)?;
+        }
         if let Some(dir) = &out {
             forcechain_analysis::write_outputs(&a, &frame, dir).map_err(errors::analysis)?;
         }
