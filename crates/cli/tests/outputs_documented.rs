@@ -341,7 +341,7 @@ fn every_output_key_and_column_is_documented() {
         "drivers.toml",
         "[grains]\ncount = 30\n[domain]\nwidth = 0.015\nsides = \"walls\"\n\
          [side_walls]\nfriction = 0.3\n[time]\nstop = \"max_time\"\nmax_time = 0.01\n\
-         [output]\nrecord_every = 500\n[start]\nremove_overlapping = true\n\
+         [output]\nrecord_every = 500\nframes_every = 0.005\n[start]\nremove_overlapping = true\n\
          [[wall]]\npoint = [0.0, 0.03]\nnormal = [0.0, -1.0]\nmotion = \"servo\"\n\
          target = 0.01\ngain = 0.5\nmax_speed = 0.01\n\
          [[body]]\ncentre = [0.0075, 0.005]\nradius = 0.002\nmotion = \"servo\"\n\
@@ -501,6 +501,14 @@ fn every_output_key_and_column_is_documented() {
         }
     }
     written.extend(files(&paper_dir, &["runs"]));
+    // the frames store's files by their pattern
+    let written: BTreeSet<String> = written
+        .into_iter()
+        .map(|f| match f.strip_prefix("frames/step_") {
+            Some(_) => "frames/step_SSSSSSSSSSSS.npz".to_string(),
+            None => f,
+        })
+        .collect();
     c.names("Files", written.iter().map(String::as_str));
 
     // forcechain paper: summary.json, summary.csv, --list-cells

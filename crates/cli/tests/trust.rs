@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 fn config(max_time: f64) -> String {
     format!(
         "[grains]\ncount = 400\nseed = 5\n[domain]\nwidth = 0.04\n[time]\nstop = \"max_time\"\nmax_time = {max_time}\n\
-         check_every = 10\n[output]\ncheckpoint_every = 0.001\n"
+         check_every = 10\n[output]\ncheckpoint_every = 0.001\nframes_every = 0.004\n"
     )
 }
 
@@ -18,6 +18,40 @@ fn same_outputs(a: &Path, b: &Path) {
         assert!(
             std::fs::read(a.join(f)).unwrap() == std::fs::read(b.join(f)).unwrap(),
             "{f} differs after interruptions"
+        );
+    }
+    // the frames store too: the same files with the same bytes
+    let list = |d: &Path| {
+        let mut v: Vec<_> = std::fs::read_dir(d.join("frames"))
+            .map(|r| r.flatten().map(|e| e.file_name()).collect())
+            .unwrap_or_default();
+        v.sort();
+        v
+    };
+    assert_eq!(list(a), list(b), "the frames differ after interruptions");
+    for f in list(a) {
+        let (x, y) = (a.join("frames").join(&f), b.join("frames").join(&f));
+        assert!(
+            std::fs::read(x).unwrap() == std::fs::read(y).unwrap(),
+            "{f:?} differs"
+        );
+    }
+}
+
+/// After a kill, every whole line of frames/index.csv names a frame file that exists.
+fn frames_readable(out: &Path) {
+    let Ok(text) = std::fs::read_to_string(out.join("frames/index.csv")) else {
+        return;
+    };
+    let whole = match text.rfind('\n') {
+        Some(k) => &text[..k],
+        None => "",
+    };
+    for line in whole.lines().skip(1) {
+        let file = line.rsplit(',').next().unwrap();
+        assert!(
+            out.join("frames").join(file).exists(),
+            "index lists a missing {file}"
         );
     }
 }
@@ -54,6 +88,7 @@ fn sigkill_at_random_moments_then_resume_is_byte_identical() {
             kills += 1;
         }
         let status = child.wait().unwrap();
+        frames_readable(&out);
         if status.success() {
             break; // finished before the kill
         }

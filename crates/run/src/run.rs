@@ -440,6 +440,8 @@ struct Session<'a, L: TangentialLaw> {
     trace: Option<Trace>,
     /// drivers.csv, when the run has walls beside the floor.
     drivers: Option<Drivers>,
+    /// The frames store, with `output.frames_every`.
+    frames: Option<crate::output::frames::Frames>,
     stop_reason: Option<String>,
     bar: ProgressBar,
     last_ckpt: Instant,
@@ -672,6 +674,18 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             false => Some(Drivers::start(dir, drivers_at, &world)?),
             true => None,
         };
+        let frames = match spec.output.frames_every {
+            Some(every) => {
+                let steps = (every / timing.dt).round().max(1.0) as u64;
+                let resume_at = opts.resume.then_some(world.step);
+                let mut f = crate::output::frames::Frames::open(dir, steps, resume_at)?;
+                if f.due(world.step) {
+                    f.write(&world)?;
+                }
+                Some(f)
+            }
+            None => None,
+        };
         let max_steps = (spec.time.max_time / timing.dt).ceil() as u64;
         let bar = progress_bar(opts.quiet, max_steps, world.step);
         Ok(Session {
@@ -687,6 +701,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             start: Instant::now(),
             trace,
             drivers,
+            frames,
             stop_reason: finished,
             bar,
             last_ckpt: Instant::now(),
@@ -754,6 +769,9 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             chunk = chunk.min((self.steps_at_start + n).saturating_sub(step).max(1));
         }
         chunk = chunk.min(self.chunk_cap);
+        if let Some(f) = &self.frames {
+            chunk = chunk.min(f.every - step % f.every);
+        }
         if self.trace.is_some() {
             chunk = 1;
         }
@@ -796,6 +814,11 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         if let Some(t) = &mut self.trace {
             t.record(&self.world)
                 .map_err(|e| RunError::write(&self.opts.out, e))?;
+        }
+        if let Some(f) = &mut self.frames {
+            if f.due(self.world.step) {
+                f.write(&self.world)?;
+            }
         }
         if stop_requested() {
             return Err(self.interrupted());
@@ -942,6 +965,9 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             step % every == 0 && step % every_record == 0,
         ) {
             d.record(&self.world)?;
+        }
+        if let Some(f) = &mut self.frames {
+            f.write(&self.world)?;
         }
         self.save(Some(&reason))?;
         let rec = record(&self, self.wall(), &reason);

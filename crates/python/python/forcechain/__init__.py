@@ -30,6 +30,7 @@ from . import _native
 from ._native import UnstableError
 
 __all__ = [
+    "Frames",
     "Run",
     "UnstableError",
     "analyze",
@@ -37,6 +38,7 @@ __all__ = [
     "default_config",
     "default_toml",
     "load",
+    "load_frames",
     "read_csv",
     "run",
 ]
@@ -154,6 +156,66 @@ def load(dir: PathLike) -> Run:
     contacts.csv (column order is free; other columns are carried), ValueError naming file,
     line and column."""
     return Run(dir)
+
+
+class Frames:
+    """The frames store of a run (``[output] frames_every``): DIR/frames/index.csv and one
+    NumPy ``.npz`` file per frame, read with numpy alone.
+
+    Attributes:
+        dir: the frames directory (``pathlib.Path``).
+        index: dict of numpy arrays, one entry per frame in time order: ``frame``, ``step``
+            (int64), ``t`` (s), ``grains``, ``contacts`` (int64), and ``file`` (str).
+
+    ``len(frames)`` is the number of frames; ``frames[k]`` (or iterating) gives frame k as a
+    dict of numpy arrays: ``t``, ``step``, the grains' ``x, y, vx, vy, omega, radius``, the
+    contacts' ``i, j`` (int32; j = −1 the floor, −2 − k driver k), ``fn, ft, sliding``, the
+    drivers' ``driver_x, driver_y, driver_fx, driver_fy``. Only the frames a run finished
+    are listed: a run killed while writing one leaves a torn last index line or a temporary
+    file, both skipped here.
+    """
+
+    def __init__(self, dir: PathLike):
+        d = Path(dir)
+        self.dir = d if (d / "index.csv").exists() else d / "frames"
+        path = self.dir / "index.csv"
+        with open(path, encoding="utf-8", newline="") as f:
+            text = f.read()
+        lines = text.split("\n")
+        header = lines[0].split(",")
+        # the last element is "" after a final newline, or a torn line without one
+        rows = [l.split(",") for l in lines[1:-1] if l]
+        rows = [r for r in rows if len(r) == len(header) and (self.dir / r[-1]).exists()]
+        cols = {h: [r[k] for r in rows] for k, h in enumerate(header)}
+        self.index: Dict[str, np.ndarray] = {
+            h: (np.array(v, dtype=str) if h == "file"
+                else np.array(v, dtype=np.float64) if h == "t"
+                else np.array(v, dtype=np.int64))
+            for h, v in cols.items()
+        }
+
+    def __len__(self) -> int:
+        return len(self.index["step"])
+
+    def __getitem__(self, k: int) -> Dict[str, np.ndarray]:
+        if not -len(self) <= k < len(self):
+            raise IndexError(f"frame {k} of {len(self)}")
+        with np.load(self.dir / str(self.index["file"][k])) as z:
+            return {name: z[name] for name in z.files}
+
+    def __iter__(self):
+        return (self[k] for k in range(len(self)))
+
+    def __repr__(self) -> str:
+        n = len(self)
+        span = f", t = {self.index['t'][0]:g} to {self.index['t'][-1]:g} s" if n else ""
+        return f"Frames({str(self.dir)!r}: {n} frames{span})"
+
+
+def load_frames(dir: PathLike) -> Frames:
+    """The frames store of the run directory ``dir`` (or of ``dir/frames`` given directly)
+    as a :class:`Frames`; FileNotFoundError when it has none."""
+    return Frames(dir)
 
 
 def run(

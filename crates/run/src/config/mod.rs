@@ -150,6 +150,9 @@ pub struct OutputSpec {
     /// Steps between the rows of drivers.csv (recorded only when given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record_every: Option<u64>,
+    /// Simulated seconds between the frames of DIR/frames (recorded only when given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frames_every: Option<f64>,
 }
 
 /// A validated configuration with every default filled in.

@@ -203,4 +203,6 @@ pub struct RawOutput {
     pub trace: Option<bool>,
     /// Steps between the rows of drivers.csv (a multiple of time.check_every).
     pub record_every: Option<i64>,
+    /// Simulated seconds between frames of the frames store.
+    pub frames_every: Option<f64>,
 }

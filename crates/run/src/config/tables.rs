@@ -222,6 +222,10 @@ pub(super) fn output(c: &Check, o: RawOutput, time: &TimeSpec) -> Result<OutputS
         )?,
         trace: o.trace.unwrap_or(false),
         record_every,
+        frames_every: o
+            .frames_every
+            .map(|v| c.positive("output.frames_every", v))
+            .transpose()?,
     };
     Ok(output)
 }

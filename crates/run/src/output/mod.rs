@@ -2,4 +2,5 @@
 
 pub mod csv;
 pub mod drivers;
+pub mod frames;
 pub mod vtp;

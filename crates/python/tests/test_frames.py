@@ -1,0 +1,39 @@
+"""The frames store from Python: load_frames reads every frame with numpy alone, the last
+frame is the run's final state bit for bit, and a store torn by a kill (a partial index
+line, a temporary frame file) is read up to its last whole frame."""
+
+import shutil
+
+import numpy as np
+
+import forcechain
+from conftest import tiny_config
+
+
+def test_frames_read_back_and_survive_a_torn_store(tmp_path):
+    cfg = tiny_config(count=60)
+    cfg["time"]["stop"] = "max_time"
+    cfg["time"]["max_time"] = 0.05
+    cfg["output"] = {"frames_every": 0.005}
+    cfg.pop("settle", None)
+    run = forcechain.run(cfg, tmp_path / "run", threads=1)
+    frames = forcechain.load_frames(run.dir)
+    n = len(frames)
+    assert n == 11, frames  # t = 0, every 5 ms (the tenth at the end of the run)
+    assert frames.index["step"][0] == 0 and frames.index["t"][0] == 0.0
+    assert np.all(np.diff(frames.index["step"]) > 0)
+    last = frames[-1]
+    assert last["step"] == run.record["steps"]
+    for k in ["x", "y", "vx", "vy", "omega", "radius"]:
+        assert np.array_equal(last[k].view(np.int64), run.grains[k].view(np.int64)), k
+    assert np.array_equal(last["i"], run.contacts["i"]) and np.array_equal(last["j"], run.contacts["j"])
+    assert np.array_equal(last["fn"], run.contacts["fn"])
+    assert [len(f["x"]) for f in frames] == [60] * n
+    # a kill while writing the next frame: a temporary file and a torn index line
+    torn = tmp_path / "torn"
+    shutil.copytree(run.dir, torn)
+    (torn / "frames" / "step_000000999999.npz.tmp").write_bytes(b"PK\x03\x04 partial")
+    with open(torn / "frames" / "index.csv", "a") as f:
+        f.write("12,999999,0.07,60,")
+    again = forcechain.load_frames(torn)
+    assert len(again) == n and np.array_equal(again[-1]["x"], last["x"])
