@@ -17,6 +17,7 @@ pub mod boundaries;
 pub mod chains;
 pub mod coordination;
 mod error;
+pub mod evolve;
 pub mod figures;
 pub mod fit;
 pub mod forces;

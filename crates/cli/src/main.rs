@@ -27,6 +27,8 @@ enum Command {
     /// Force-chain statistics, stress maps and figures of a saved pile (RUN_DIR of `run`,
     /// or LAMMPS dumps with --lammps-atoms and --lammps-pairs).
     Analyze(commands::analyze::Args),
+    /// How the force network of a run with a frames store changes in time.
+    Evolve(commands::evolve::Args),
     /// The paper's friction sweep end to end: runs, analyses, summary and an HTML report.
     Paper(commands::paper::Args),
     /// Export a pile as a LAMMPS data file and an equivalent input script.
@@ -53,6 +55,7 @@ fn main() -> ExitCode {
     let done = match cli.command {
         Command::Run(a) => commands::run::main(a),
         Command::Analyze(a) => commands::analyze::main(a),
+        Command::Evolve(a) => commands::evolve::main(a),
         Command::Paper(a) => commands::paper::main(a),
         Command::ExportLammps(a) => commands::export_lammps::main(a),
         Command::Bench(a) => commands::bench::main(a),

@@ -20,6 +20,7 @@ pub mod bench_lammps;
 pub mod checkpoint;
 pub mod config;
 pub mod error;
+pub mod evolve;
 pub mod lammps;
 pub mod lock;
 pub mod output;

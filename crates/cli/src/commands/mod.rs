@@ -4,6 +4,7 @@
 pub mod analyze;
 pub mod bench;
 pub mod config;
+pub mod evolve;
 pub mod export_lammps;
 pub mod paper;
 pub mod run;

@@ -189,3 +189,96 @@ impl Frames {
         Ok(())
     }
 }
+
+/// One line of frames/index.csv.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IndexRow {
+    /// Frame number.
+    pub frame: usize,
+    /// Step.
+    pub step: u64,
+    /// Time (s).
+    pub t: f64,
+    /// The frame's file in frames/.
+    pub file: String,
+}
+
+/// The frames of the store in `run_dir` (DIR/frames): every whole index line whose file
+/// exists, in order; a torn last line (a kill while it was written) is skipped.
+pub fn read_index(run_dir: &Path) -> Result<Vec<IndexRow>, RunError> {
+    let dir = run_dir.join("frames");
+    let path = dir.join("index.csv");
+    let text = std::fs::read_to_string(&path).map_err(|e| RunError::Read {
+        path: path.clone(),
+        source: e,
+    })?;
+    let mut out = Vec::new();
+    let whole = match text.rfind('\n') {
+        Some(k) => &text[..k],
+        None => "",
+    };
+    for (n, line) in whole.lines().enumerate().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let bad = || RunError::Data {
+            path: path.clone(),
+            line: n + 1,
+            message: format!("expected {INDEX_HEADER}, got \"{line}\""),
+        };
+        if f.len() != 6 {
+            return Err(bad());
+        }
+        let row = IndexRow {
+            frame: f[0].parse().map_err(|_| bad())?,
+            step: f[1].parse().map_err(|_| bad())?,
+            t: f[2].parse().map_err(|_| bad())?,
+            file: f[5].to_string(),
+        };
+        if dir.join(&row.file).exists() {
+            out.push(row);
+        }
+    }
+    Ok(out)
+}
+
+/// Reads one frame file of the store in `run_dir`.
+pub fn read_frame(
+    run_dir: &Path,
+    row: &IndexRow,
+) -> Result<forcechain_analysis::evolve::FrameData, RunError> {
+    use ndarray_npy::NpzReader;
+    let path = run_dir.join("frames").join(&row.file);
+    let fail = |e: &dyn std::fmt::Display| RunError::Data {
+        path: path.clone(),
+        line: 0,
+        message: format!("not a readable frame: {e}"),
+    };
+    let file = File::open(&path).map_err(|e| fail(&e))?;
+    let mut z = NpzReader::new(file).map_err(|e| fail(&e))?;
+    let mut f64s = |name: &str| -> Result<Vec<f64>, RunError> {
+        let a: Array1<f64> = z.by_name(name).map_err(|e| fail(&e))?;
+        Ok(a.to_vec())
+    };
+    let (x, y, radius, fn_, ft) = (
+        f64s("x")?,
+        f64s("y")?,
+        f64s("radius")?,
+        f64s("fn")?,
+        f64s("ft")?,
+    );
+    let mut i32s = |name: &str| -> Result<Vec<i32>, RunError> {
+        let a: Array1<i32> = z.by_name(name).map_err(|e| fail(&e))?;
+        Ok(a.to_vec())
+    };
+    let (i, j) = (i32s("i")?, i32s("j")?);
+    Ok(forcechain_analysis::evolve::FrameData {
+        step: row.step,
+        t: row.t,
+        x,
+        y,
+        radius,
+        i,
+        j,
+        fn_,
+        ft,
+    })
+}
