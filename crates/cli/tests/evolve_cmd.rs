@@ -6,6 +6,43 @@
 mod common;
 
 use common::{bin, read_csv, run_ok, write_config};
+use std::path::Path;
+
+/// The system's Chromium.
+fn chromium() -> std::path::PathBuf {
+    ["/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/local/bin/chromium"]
+        .iter()
+        .map(std::path::PathBuf::from)
+        .find(|p| p.exists())
+        .expect("no Chromium found: install it (Debian: apt-get install chromium), as README.md's set-up says")
+}
+
+/// Runs tests/browser/player.mjs on `page` with `frames` frames: whether it passed, what it said.
+fn player(page: &Path, frames: usize) -> (bool, String) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser");
+    assert!(
+        dir.join("node_modules/playwright-core").exists(),
+        "playwright-core is not installed: run `npm ci --prefix {}` (README.md's set-up)",
+        dir.display()
+    );
+    let o = std::process::Command::new("node")
+        .arg(dir.join("player.mjs"))
+        .arg(page)
+        .arg(frames.to_string())
+        .env("CHROMIUM", chromium())
+        .output()
+        .expect("node (Debian: apt-get install nodejs)");
+    let said = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        o.status.code() == Some(0) || o.status.code() == Some(1),
+        "the player check could not run: {said}"
+    );
+    (o.status.success(), said)
+}
 
 #[test]
 fn evolve_follows_a_settling_pile_and_reads_a_torn_store() {
@@ -46,6 +83,22 @@ fn evolve_follows_a_settling_pile_and_reads_a_torn_store() {
     let (_, rows) = read_csv(&run.join("contacts.csv"));
     assert_eq!(last as usize, rows.len());
     assert_eq!(e["contact_lifetimes"]["censored"].as_i64().unwrap(), last);
+    // the frame player, used in a real browser: drawn, dragged to the end, played
+    let (ok, said) = player(&out.join("player.html"), n);
+    assert!(ok, "{said}");
+    // and the check fails on a player whose slider does nothing
+    let page = std::fs::read_to_string(out.join("player.html")).unwrap();
+    let broken = out.join("broken.html");
+    std::fs::write(
+        &broken,
+        page.replace(
+            "slider.addEventListener(\"input\"",
+            "slider.addEventListener(\"none\"",
+        ),
+    )
+    .unwrap();
+    let (ok, said) = player(&broken, n);
+    assert!(!ok && said.contains("last frame is labelled"), "{said}");
     let (h, spells) = read_csv(&out.join("spells.csv"));
     assert_eq!(h[0], "kind");
     assert_eq!(

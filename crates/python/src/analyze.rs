@@ -97,3 +97,15 @@ pub fn analyze<'py>(
     d.set_item("grain_grain", forces.2.into_pyarray(py))?;
     Ok((json, d))
 }
+
+/// `forcechain evolve RUN_DIR [-o OUT]`: the network's changes between the frames of the
+/// run's frames store; writes OUT's files when `out` is given; returns evolve.json's text.
+#[pyfunction]
+#[pyo3(signature = (run_dir, out=None))]
+pub fn evolve(py: Python<'_>, run_dir: PathBuf, out: Option<PathBuf>) -> PyResult<String> {
+    py.detach(|| {
+        let e = forcechain_run::evolve::evolve(&run_dir, out.as_deref(), &mut |_, _| {})
+            .map_err(errors::cli)?;
+        serde_json::to_string(&e).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    })
+}

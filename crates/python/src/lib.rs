@@ -41,6 +41,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(columns::read_csv, m)?)?;
     m.add_function(wrap_pyfunction!(columns::read_run_csv, m)?)?;
     m.add_function(wrap_pyfunction!(analyze::analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze::evolve, m)?)?;
     m.add("UnstableError", m.py().get_type::<errors::UnstableError>())?;
     Ok(())
 }

@@ -37,3 +37,21 @@ def test_frames_read_back_and_survive_a_torn_store(tmp_path):
         f.write("12,999999,0.07,60,")
     again = forcechain.load_frames(torn)
     assert len(again) == n and np.array_equal(again[-1]["x"], last["x"])
+
+
+def test_evolve_returns_the_series_as_arrays(tmp_path):
+    cfg = tiny_config(count=60)
+    cfg["time"]["stop"] = "max_time"
+    cfg["time"]["max_time"] = 0.05
+    cfg["output"] = {"frames_every": 0.005}
+    cfg.pop("settle", None)
+    run = forcechain.run(cfg, tmp_path / "run", threads=1)
+    e = forcechain.evolve(run, out=tmp_path / "ev")
+    assert e["n_frames"] == 11
+    iv = e["intervals"]
+    assert isinstance(iv["made"], np.ndarray) and len(iv["made"]) == 10
+    fr = e["frames"]
+    assert int(iv["made"].sum() - iv["lost"].sum()) == int(fr["contacts"][-1] - fr["contacts"][0])
+    assert (tmp_path / "ev" / "evolve.json").exists()
+    again = forcechain.evolve(run.dir)
+    assert np.array_equal(again["intervals"]["lost"], iv["lost"])

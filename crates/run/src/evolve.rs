@@ -13,7 +13,8 @@
 //! statistics.
 //!
 //! Writes OUT/evolve.json (everything), frames.csv, intervals.csv, spells.csv (every
-//! contact's and strong contact's spells) and drops.csv.
+//! contact's and strong contact's spells), drops.csv and player.html (the frame player,
+//! [`crate::evolve_player`]).
 
 use crate::error::RunError;
 use crate::output::frames::{read_frame, read_index};
@@ -127,11 +128,11 @@ fn analysis_frame(f: &FrameData, rho: f64, width: f64, periodic: bool) -> Frame 
     }
 }
 
-/// Evolves the run in `run_dir` into `out`; `progress` is called after each frame with
-/// (frames done, frames in all).
+/// Evolves the run in `run_dir`, writing the files into `out` when given; `progress` is
+/// called after each frame with (frames done, frames in all).
 pub fn evolve(
     run_dir: &Path,
-    out: &Path,
+    out: Option<&Path>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Evolution, RunError> {
     let rows = read_index(run_dir)?;
@@ -198,7 +199,7 @@ pub fn evolve(
         .collect();
     let contact_spells = evolve::spells(&frames, None);
     let strong_spells = evolve::spells(&frames, Some(1.0));
-    let (drops, drop_list) = driver_drops(run_dir)?;
+    let (drops, drop_list, series) = driver_drops(run_dir)?;
     let e = Evolution {
         n_frames: frames.len(),
         frames: stats,
@@ -207,17 +208,42 @@ pub fn evolve(
         strong_lifetimes: evolve::summary(&strong_spells),
         drops,
     };
-    write(out, &e, &contact_spells, &strong_spells, &drop_list)?;
+    if let Some(out) = out {
+        write(out, &e, &contact_spells, &strong_spells, &drop_list)?;
+        let (curves, unit) = if series.is_empty() {
+            let points = e.frames.iter().map(|f| (f.t, f.contacts as f64)).collect();
+            let c = crate::evolve_player::Curve {
+                name: "contacts".into(),
+                points,
+            };
+            (vec![c], "the number of contacts")
+        } else {
+            let c = series
+                .into_iter()
+                .map(|(k, (t, f))| crate::evolve_player::Curve {
+                    name: format!("driver {k} |F|"),
+                    points: t.into_iter().zip(f).collect(),
+                })
+                .collect();
+            (c, "each driver's |F| (N)")
+        };
+        let html = crate::evolve_player::page(&frames, width, periodic, &curves, unit);
+        let p = out.join("player.html");
+        std::fs::write(&p, html).map_err(|x| RunError::write(&p, x))?;
+    }
     Ok(e)
 }
 
-/// The drops of each driver's |F| in drivers.csv (none without it).
-fn driver_drops(run_dir: &Path) -> Result<(Vec<DropSummary>, Vec<evolve::Drop>), RunError> {
+/// Each driver's |F| over time in drivers.csv, by driver.
+type Series = std::collections::BTreeMap<usize, (Vec<f64>, Vec<f64>)>;
+
+/// The drops of each driver's |F| in drivers.csv (none without it), and the series.
+fn driver_drops(run_dir: &Path) -> Result<(Vec<DropSummary>, Vec<evolve::Drop>, Series), RunError> {
     let path = run_dir.join("drivers.csv");
     let Ok(text) = std::fs::read_to_string(&path) else {
-        return Ok((Vec::new(), Vec::new()));
+        return Ok((Vec::new(), Vec::new(), Series::new()));
     };
-    let mut series: std::collections::BTreeMap<usize, (Vec<f64>, Vec<f64>)> = Default::default();
+    let mut series = Series::new();
     for line in text.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
         let num = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok());
@@ -229,8 +255,8 @@ fn driver_drops(run_dir: &Path) -> Result<(Vec<DropSummary>, Vec<evolve::Drop>),
     }
     let mut all = Vec::new();
     let mut sums = Vec::new();
-    for (k, (t, f)) in series {
-        let d = evolve::drops(k, &t, &f);
+    for (&k, (t, f)) in &series {
+        let d = evolve::drops(k, t, f);
         let sizes: Vec<f64> = d.iter().map(|d| d.size_n).collect();
         sums.push(DropSummary {
             driver: k,
@@ -241,7 +267,7 @@ fn driver_drops(run_dir: &Path) -> Result<(Vec<DropSummary>, Vec<evolve::Drop>),
         });
         all.extend(d);
     }
-    Ok((sums, all))
+    Ok((sums, all, series))
 }
 
 fn opt(v: Option<f64>) -> String {

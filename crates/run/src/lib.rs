@@ -21,6 +21,7 @@ pub mod checkpoint;
 pub mod config;
 pub mod error;
 pub mod evolve;
+pub mod evolve_player;
 pub mod lammps;
 pub mod lock;
 pub mod output;

@@ -30,7 +30,7 @@ pub fn main(a: Args) -> Result<(), RunError> {
         );
         b
     };
-    let e = forcechain_run::evolve::evolve(&a.run_dir, &a.out, &mut |done, all| {
+    let e = forcechain_run::evolve::evolve(&a.run_dir, Some(&a.out), &mut |done, all| {
         bar.set_length(all as u64);
         bar.set_position(done as u64);
     })?;

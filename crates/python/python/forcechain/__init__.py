@@ -39,6 +39,7 @@ __all__ = [
     "default_toml",
     "load",
     "load_frames",
+    "evolve",
     "read_csv",
     "run",
 ]
@@ -216,6 +217,17 @@ def load_frames(dir: PathLike) -> Frames:
     """The frames store of the run directory ``dir`` (or of ``dir/frames`` given directly)
     as a :class:`Frames`; FileNotFoundError when it has none."""
     return Frames(dir)
+
+
+def evolve(run: Union[Run, PathLike], out: Optional[PathLike] = None) -> Dict[str, Any]:
+    """How the force network of ``run`` (a :class:`Run` or a run directory with a frames
+    store, ``[output] frames_every``) changes in time, as ``forcechain evolve DIR -o OUT``
+    (writing OUT's files when ``out`` is given). Returns evolve.json as a dict whose
+    ``frames`` and ``intervals`` are dicts of numpy arrays (one per column; ``None`` →
+    NaN), and ``contact_lifetimes``, ``strong_lifetimes``, ``drops`` as in the file."""
+    d = run.dir if isinstance(run, Run) else run
+    o = None if out is None else os.fspath(out)
+    return _columns(json.loads(_native.evolve(os.fspath(d), o)))
 
 
 def run(

@@ -1,0 +1,206 @@
+//! OUT/player.html of `forcechain evolve`: the contact network of each frame on a slider
+//! (play, step, or drag), with a force curve and a cursor at the frame's time: each
+//! driver's |F| from drivers.csv, or, for a run without drivers, the number of contacts.
+//!
+//! One self-contained page (no network access, no library): the frames' grain–grain
+//! contacts with f ≥ 0.5 as segments between the centres (the minimum image across a
+//! periodic side), quantised to 1/10000 of the box, line width and colour by f; at most
+//! 150 frames (evenly chosen when the store has more).
+
+use forcechain_analysis::evolve::FrameData;
+use std::fmt::Write as _;
+
+/// Frames drawn at most.
+const MAX_FRAMES: usize = 150;
+/// Weakest contact drawn (f).
+const MIN_F: f64 = 0.5;
+
+/// A curve under the network: its name and points (t, value).
+pub struct Curve {
+    /// Legend.
+    pub name: String,
+    /// (t, value).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The page for `frames` in a box `width` wide (periodic when `periodic`), with `curves`
+/// (their value axis named `unit`).
+pub fn page(
+    frames: &[FrameData],
+    width: f64,
+    periodic: bool,
+    curves: &[Curve],
+    unit: &str,
+) -> String {
+    let pick: Vec<usize> = if frames.len() <= MAX_FRAMES {
+        (0..frames.len()).collect()
+    } else {
+        (0..MAX_FRAMES)
+            .map(|k| k * (frames.len() - 1) / (MAX_FRAMES - 1))
+            .collect()
+    };
+    let top = frames
+        .iter()
+        .flat_map(|f| f.y.iter().zip(&f.radius).map(|(y, r)| y + r))
+        .fold(0.0_f64, f64::max)
+        .max(1e-9);
+    let (sx, sy) = (10000.0 / width, 10000.0 / top);
+    let mut data = String::from("[");
+    for (n, &k) in pick.iter().enumerate() {
+        let f = &frames[k];
+        let fs = f.f();
+        let _ = write!(
+            data,
+            "{}{{\"t\":{},\"step\":{},\"c\":[",
+            if n > 0 { "," } else { "" },
+            f.t,
+            f.step
+        );
+        let mut first = true;
+        for (c, &fc) in fs.iter().enumerate() {
+            if f.j[c] < 0 || fc < MIN_F {
+                continue;
+            }
+            let (i, j) = (f.i[c] as usize, f.j[c] as usize);
+            let mut dx = f.x[j] - f.x[i];
+            if periodic {
+                dx -= width * (dx / width).round();
+            }
+            let q = |v: f64| v.round() as i64;
+            let _ = write!(
+                data,
+                "{}{},{},{},{},{}",
+                if first { "" } else { "," },
+                q(f.x[i] * sx),
+                q(f.y[i] * sy),
+                q((f.x[i] + dx) * sx),
+                q(f.y[j] * sy),
+                q(fc * 100.0)
+            );
+            first = false;
+        }
+        data.push_str("]}");
+    }
+    data.push(']');
+    let mut curves_js = String::from("[");
+    for (n, c) in curves.iter().enumerate() {
+        let step = (c.points.len() / 2000).max(1);
+        let pts: Vec<String> = c
+            .points
+            .iter()
+            .step_by(step)
+            .map(|(t, v)| format!("[{t},{v}]"))
+            .collect();
+        let _ = write!(
+            curves_js,
+            "{}{{\"name\":{:?},\"p\":[{}]}}",
+            if n > 0 { "," } else { "" },
+            c.name,
+            pts.join(",")
+        );
+    }
+    curves_js.push(']');
+    let aspect = top / width;
+    TEMPLATE
+        .replace("@DATA@", &data)
+        .replace("@CURVES@", &curves_js)
+        .replace("@UNIT@", unit)
+        .replace("@ASPECT@", &format!("{aspect}"))
+}
+
+const TEMPLATE: &str = r##"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>forcechain evolve: frame player</title>
+<style>
+body{font-family:sans-serif;margin:16px;max-width:1100px}
+#network{border:1px solid #999;background:#fff;display:block}
+#controls{display:flex;gap:12px;align-items:center;margin:8px 0}
+#frame{flex:1}
+#curve{width:100%;height:180px;border:1px solid #999;display:block}
+</style></head><body>
+<h1>Force network in time</h1>
+<p>Contacts between grain centres with f = |F|/⟨|F|⟩ ≥ 0.5, width and colour by f (grey to red
+at f ≥ 3). Drag the slider, or play. Below: @UNIT@ against time, the cursor at the frame shown.</p>
+<canvas id="network" aria-label="contact network"></canvas>
+<div id="controls"><button id="play" type="button">play</button>
+<input id="frame" type="range" min="0" value="0" step="1" aria-label="frame">
+<span id="label"></span></div>
+<svg id="curve" aria-label="force curve" viewBox="0 0 1000 180" preserveAspectRatio="none"></svg>
+<script>
+const FRAMES = @DATA@;
+const CURVES = @CURVES@;
+const ASPECT = @ASPECT@;
+const canvas = document.getElementById("network");
+const slider = document.getElementById("frame");
+const label = document.getElementById("label");
+const svg = document.getElementById("curve");
+slider.max = FRAMES.length - 1;
+function colour(f) {
+  const s = Math.min(f / 3, 1);
+  return `rgb(${Math.round(120 + 135 * s)},${Math.round(120 - 100 * s)},${Math.round(120 - 100 * s)})`;
+}
+function size() {
+  // the whole box, at most 60 % of the window's height, so that the controls stay in view
+  const w = Math.min(document.body.clientWidth, 0.6 * innerHeight / ASPECT);
+  const h = Math.max(50, w * ASPECT);
+  canvas.style.width = w + "px";
+  canvas.style.height = h + "px";
+  canvas.width = w * devicePixelRatio;
+  canvas.height = h * devicePixelRatio;
+}
+const ts = CURVES.flatMap((c) => c.p.map((p) => p[0])).concat(FRAMES.map((f) => f.t));
+const t0 = Math.min(...ts), t1 = Math.max(...ts) || 1;
+const vs = CURVES.flatMap((c) => c.p.map((p) => p[1]));
+const v1 = Math.max(...vs, 1e-30);
+const X = (t) => 40 + 950 * (t - t0) / ((t1 - t0) || 1);
+const Y = (v) => 170 - 160 * v / v1;
+const NS = "http://www.w3.org/2000/svg";
+const hues = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"];
+CURVES.forEach((c, k) => {
+  const pl = document.createElementNS(NS, "polyline");
+  pl.setAttribute("points", c.p.map((p) => `${X(p[0])},${Y(p[1])}`).join(" "));
+  pl.setAttribute("fill", "none");
+  pl.setAttribute("stroke", hues[k % hues.length]);
+  pl.setAttribute("vector-effect", "non-scaling-stroke");
+  svg.appendChild(pl);
+  const tx = document.createElementNS(NS, "text");
+  tx.setAttribute("x", 50 + 150 * k); tx.setAttribute("y", 16);
+  tx.setAttribute("font-size", 12); tx.setAttribute("fill", hues[k % hues.length]);
+  tx.textContent = c.name;
+  svg.appendChild(tx);
+});
+const cursor = document.createElementNS(NS, "line");
+cursor.setAttribute("id", "cursor");
+cursor.setAttribute("y1", 0); cursor.setAttribute("y2", 180);
+cursor.setAttribute("stroke", "#000"); cursor.setAttribute("vector-effect", "non-scaling-stroke");
+svg.appendChild(cursor);
+function draw(k) {
+  const f = FRAMES[k], g = canvas.getContext("2d");
+  g.setTransform(1, 0, 0, 1, 0, 0);
+  g.fillStyle = "#fff"; g.fillRect(0, 0, canvas.width, canvas.height);
+  const sx = canvas.width / 10000, sy = canvas.height / 10000;
+  for (let n = 0; n < f.c.length; n += 5) {
+    const fv = f.c[n + 4] / 100;
+    g.strokeStyle = colour(fv);
+    g.lineWidth = Math.max(0.5, Math.min(fv, 4) * canvas.width / 800);
+    g.beginPath();
+    g.moveTo(f.c[n] * sx, canvas.height - f.c[n + 1] * sy);
+    g.lineTo(f.c[n + 2] * sx, canvas.height - f.c[n + 3] * sy);
+    g.stroke();
+  }
+  label.textContent = `frame ${k + 1} of ${FRAMES.length}: t = ${f.t.toPrecision(6)} s, step ${f.step}, ${f.c.length / 5} contacts drawn`;
+  cursor.setAttribute("x1", X(f.t)); cursor.setAttribute("x2", X(f.t));
+}
+let timer = null;
+document.getElementById("play").addEventListener("click", (e) => {
+  if (timer) { clearInterval(timer); timer = null; e.target.textContent = "play"; return; }
+  e.target.textContent = "pause";
+  timer = setInterval(() => {
+    slider.value = (Number(slider.value) + 1) % FRAMES.length;
+    draw(Number(slider.value));
+  }, 120);
+});
+slider.addEventListener("input", () => draw(Number(slider.value)));
+window.addEventListener("resize", () => { size(); draw(Number(slider.value)); });
+size(); draw(0);
+</script></body></html>
+"##;
