@@ -8,40 +8,10 @@ mod common;
 use common::{bin, read_csv, run_ok, write_config};
 use std::path::Path;
 
-/// The system's Chromium.
-fn chromium() -> std::path::PathBuf {
-    ["/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/local/bin/chromium"]
-        .iter()
-        .map(std::path::PathBuf::from)
-        .find(|p| p.exists())
-        .expect("no Chromium found: install it (Debian: apt-get install chromium), as README.md's set-up says")
-}
-
 /// Runs tests/browser/player.mjs on `page` with `frames` frames: whether it passed, what it said.
 fn player(page: &Path, frames: usize) -> (bool, String) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser");
-    assert!(
-        dir.join("node_modules/playwright-core").exists(),
-        "playwright-core is not installed: run `npm ci --prefix {}` (README.md's set-up)",
-        dir.display()
-    );
-    let o = std::process::Command::new("node")
-        .arg(dir.join("player.mjs"))
-        .arg(page)
-        .arg(frames.to_string())
-        .env("CHROMIUM", chromium())
-        .output()
-        .expect("node (Debian: apt-get install nodejs)");
-    let said = format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(
-        o.status.code() == Some(0) || o.status.code() == Some(1),
-        "the player check could not run: {said}"
-    );
-    (o.status.success(), said)
+    let n = frames.to_string();
+    common::browser_check("player.mjs", &[page.as_os_str(), n.as_ref()])
 }
 
 #[test]

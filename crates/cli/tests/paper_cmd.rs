@@ -6,23 +6,11 @@
 
 mod common;
 
-use common::bin;
-use std::path::{Path, PathBuf};
+use common::{bin, chromium};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 const GRAINS: &str = "1500";
-
-fn chromium() -> PathBuf {
-    for c in ["chromium", "chromium-browser", "google-chrome"] {
-        for dir in ["/usr/bin", "/usr/local/bin", "/snap/bin"] {
-            let p = Path::new(dir).join(c);
-            if p.exists() {
-                return p;
-            }
-        }
-    }
-    panic!("no Chromium found: install it (Debian: apt-get install chromium), as README.md's set-up says");
-}
 
 /// Loads `page` in headless Chromium and returns the `data-images` attribute the
 /// report's script sets on load: "loaded/total".
@@ -308,27 +296,8 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
 /// Runs tests/browser/layout.mjs (Playwright on the system Chromium) on `page` at 1280
 /// and 1920 px: whether every check passed, and what it printed.
 fn layout(page: &Path) -> (bool, String) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser");
-    assert!(
-        dir.join("node_modules/playwright-core").exists(),
-        "playwright-core is not installed: run `npm ci --prefix {}` (README.md's set-up)",
-        dir.display()
-    );
-    let o = std::process::Command::new("node")
-        .arg(dir.join("layout.mjs"))
-        .arg(page)
-        .args(["1280", "1920"])
-        .env("CHROMIUM", chromium())
-        .output()
-        .expect("node (Debian: apt-get install nodejs)");
-    let said = format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(
-        o.status.code() == Some(0) || o.status.code() == Some(1),
-        "the layout check could not run: {said}"
-    );
-    (o.status.success(), said)
+    common::browser_check(
+        "layout.mjs",
+        &[page.as_os_str(), "1280".as_ref(), "1920".as_ref()],
+    )
 }

@@ -100,3 +100,44 @@ pub fn kill_after_first_checkpoint(config: &Path, out: &Path, settle_ms: u64) {
         "the run ended before it could be killed; lengthen it"
     );
 }
+
+/// The system's Chromium (the report's and the frame player's browser checks).
+pub fn chromium() -> PathBuf {
+    for c in ["chromium", "chromium-browser", "google-chrome"] {
+        for dir in ["/usr/bin", "/usr/local/bin", "/snap/bin"] {
+            let p = Path::new(dir).join(c);
+            if p.exists() {
+                return p;
+            }
+        }
+    }
+    panic!("no Chromium found: install it (Debian: apt-get install chromium), as README.md's set-up says");
+}
+
+/// Runs the Playwright script tests/browser/`script` with `args` on the system Chromium:
+/// whether every check passed (exit 0; 1 is a failed check), and what it printed. A script
+/// that could not run at all (exit 2, no node, no playwright-core) fails the test.
+pub fn browser_check(script: &str, args: &[&std::ffi::OsStr]) -> (bool, String) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser");
+    assert!(
+        dir.join("node_modules/playwright-core").exists(),
+        "playwright-core is not installed: run `npm ci --prefix {}` (README.md's set-up)",
+        dir.display()
+    );
+    let o = Command::new("node")
+        .arg(dir.join(script))
+        .args(args)
+        .env("CHROMIUM", chromium())
+        .output()
+        .expect("node (Debian: apt-get install nodejs)");
+    let said = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        o.status.code() == Some(0) || o.status.code() == Some(1),
+        "the browser check {script} could not run: {said}"
+    );
+    (o.status.success(), said)
+}

@@ -28,7 +28,7 @@ use forcechain_core::World;
 use ndarray::{arr0, Array1};
 use ndarray_npy::NpzWriter;
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, Seek, Write};
+use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// Header of frames/index.csv.
@@ -63,13 +63,7 @@ impl Frames {
         std::fs::create_dir_all(&dir).map_err(|e| fail(&dir, e))?;
         let path = dir.join("index.csv");
         let mut kept = Vec::new();
-        if let (Some(at), Ok(f)) = (resume_at, File::open(&path)) {
-            let text = {
-                let mut s = String::new();
-                let mut r = BufReader::new(f);
-                while r.read_line(&mut s).map_err(|e| fail(&path, e))? > 0 {}
-                s
-            };
+        if let (Some(at), Ok(text)) = (resume_at, std::fs::read_to_string(&path)) {
             for line in text.split_inclusive('\n').skip(1) {
                 let step = line.split(',').nth(1).and_then(|s| s.parse::<u64>().ok());
                 match (line.ends_with('\n'), step) {
