@@ -1,7 +1,7 @@
 //! Must show 5: angle folding, f-bin sums (Σ over bins of L equals Σ|r_ij|), and the
 //! normalisation ∫P df = 1.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 

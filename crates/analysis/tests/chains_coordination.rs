@@ -1,7 +1,7 @@
 //! Must show 3: Peters finds the one straight strong chain in a weak background and only it;
 //! rattler removal and coordination on a hand-built example match the hand count.
 
-mod common;
+use crate::common;
 
 use forcechain_analysis::chains::peters_chains;
 use forcechain_analysis::coordination::coordination;

@@ -1,7 +1,7 @@
 //! Degenerate inputs (no grains, no contacts, a single wall contact) give empty statistics and
 //! still write every output: nothing panics.
 
-mod common;
+use crate::common;
 
 use forcechain_analysis::{analyze, write_outputs, AnalyzeOptions, Contact, Frame, Grain};
 

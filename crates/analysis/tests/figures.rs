@@ -1,7 +1,7 @@
 //! Must show 6: figures are valid PNG/SVG of the stated size, and the force-chain PNG has black
 //! pixels exactly when some contact has f > 3 (both ways). Also the analysis.json contract keys.
 
-mod common;
+use crate::common;
 
 use forcechain_analysis::{analyze, write_outputs, AnalyzeOptions, Frame};
 

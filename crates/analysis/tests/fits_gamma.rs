@@ -1,7 +1,7 @@
 //! Must show 2: forces drawn from a known Gamma law (seeded) — the MLE recovers α and β within
 //! 3 standard errors, and the least-squares fit recovers them on a large sample.
 
-mod common;
+use crate::common;
 
 use forcechain_analysis::fit::special::{digamma, ln_gamma, trigamma};
 use forcechain_analysis::fit::{gamma_mle, levenberg_marquardt};

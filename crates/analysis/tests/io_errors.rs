@@ -1,7 +1,7 @@
 //! Reading run directories: a round trip, and malformed input gives an error naming the file,
 //! the line and the column, never a panic.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

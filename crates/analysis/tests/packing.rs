@@ -1,7 +1,7 @@
 //! Must show 4: packing fraction of a square and of a hexagonal lattice within 1e-6 of π/4 and
 //! π/(2√3) in the window, with exact clipping of the discs cut by the window's edges.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

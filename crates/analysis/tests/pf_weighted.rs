@@ -3,7 +3,7 @@
 //! squares on the histogram, size-biased maximum likelihood) recover shape s + 1 (α = s) and the
 //! rate b; log-spaced bins give the same least-squares fit as linear bins.
 
-mod common;
+use crate::common;
 
 use forcechain_analysis::fit::gamma_mle_weighted;
 use forcechain_analysis::forces::{BinScale, FBins, LOG_DECADES};

@@ -1,7 +1,7 @@
 //! Issue 13, items 2–4: the per-grain force `pw`, the three θ(f) fits and `coordination.by_gap`,
 //! on constructed inputs with exact (or seeded statistical) expected values.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::FRAC_PI_4;
 

@@ -2,7 +2,7 @@
 //! σ = (√3 F / a) I (grid and coarse-grained, away from edges), and the coarse-grained field
 //! integrates back to Σ F ⊗ r.
 
-mod common;
+use crate::common;
 
 use forcechain_analysis::stress::{
     coarse_grained_stress, grid_stress, total_dyad, CgSpec, GridSpec,

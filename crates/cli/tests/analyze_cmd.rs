@@ -1,7 +1,7 @@
 //! `forcechain analyze` on a pile made by `forcechain run`: the contract keys of
 //! analysis.json, the figures, and a clear error for a bad run directory.
 
-mod common;
+use crate::common;
 
 use common::{bin, run_ok, write_config};
 

@@ -6,7 +6,7 @@
 //! 2026-12-18); the 1500-grain measurement of docs/protocols.md is `--ignored`
 //! (about 4 minutes on 2 vCPUs).
 
-mod common;
+use crate::common;
 
 use common::bin;
 use std::path::Path;

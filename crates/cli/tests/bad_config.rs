@@ -2,7 +2,7 @@
 //! (issue 3, test 6). Each fixture in tests/bad_configs/ states on its first
 //! line, `# expect: TEXT`, what the message must contain.
 
-mod common;
+use crate::common;
 
 use common::bin;
 use std::path::Path;

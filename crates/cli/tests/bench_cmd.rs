@@ -3,7 +3,7 @@
 //! rounds (`--lammps`; the LAMMPS part needs `lmp`, which .ci/run installs, and
 //! says SKIPPED without it).
 
-mod common;
+use crate::common;
 
 use common::bin;
 use std::path::Path;

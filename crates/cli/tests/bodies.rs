@@ -4,7 +4,7 @@
 //! grains, `[start] remove_overlapping`, the same bits on 1 and 2 threads and after
 //! interruptions with a servo wall and a moving body, and bad `[[body]]` keys.
 
-mod common;
+use crate::common;
 
 use common::{read_csv, run, run_json, run_ok, same_outputs, write_config};
 use std::path::{Path, PathBuf};

@@ -3,7 +3,7 @@
 //! censored spells are the last frame's contacts), a store torn by a kill read to its last
 //! whole frame, and a run without a store refused with exit 2.
 
-mod common;
+use crate::common;
 
 use common::{bin, read_csv, run_ok, write_config};
 use std::path::Path;
@@ -53,6 +53,14 @@ fn evolve_follows_a_settling_pile_and_reads_a_torn_store() {
     let (_, rows) = read_csv(&run.join("contacts.csv"));
     assert_eq!(last as usize, rows.len());
     assert_eq!(e["contact_lifetimes"]["censored"].as_i64().unwrap(), last);
+    // the figures, each a PNG and an SVG; no drivers, so no drivers' figure
+    for name in ["evolve_frames", "evolve_intervals", "evolve_lifetimes"] {
+        let png = std::fs::read(out.join(format!("{name}.png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{name}.png");
+        let svg = std::fs::read_to_string(out.join(format!("{name}.svg"))).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("<path"), "{name}.svg");
+    }
+    assert!(!out.join("evolve_drivers.png").exists());
     // the frame player, used in a real browser: drawn, dragged to the end, played
     let (ok, said) = player(&out.join("player.html"), n);
     assert!(ok, "{said}");

@@ -2,7 +2,7 @@
 //! configuration, the same bits on 1 and 2 threads, and a run interrupted and
 //! resumed from its checkpoint ends with the bits of an uninterrupted one.
 
-mod common;
+use crate::common;
 
 use common::{bin, read_csv, run_json, run_ok, same_outputs, write_config};
 

@@ -1,6 +1,6 @@
 //! Full-size workflows, too long for the default test run (`cargo test --release -- --ignored`).
 
-mod common;
+use crate::common;
 
 use common::{bin, run_json, run_ok, write_config};
 

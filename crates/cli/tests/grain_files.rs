@@ -2,7 +2,7 @@
 //! run's grains.csv starts another run whatever the order of its columns, the LAMMPS export
 //! reads grains.csv the same way, and a LAMMPS dump's atom columns are read by name.
 
-mod common;
+use crate::common;
 
 use common::{bin, run_ok, same_outputs, write_config};
 use std::path::Path;

@@ -4,7 +4,7 @@
 //! analysis.json numbers as ours. Needs `lmp` (Debian package `lammps`, which
 //! .ci/run installs); without it the test says so and passes without checking.
 
-mod common;
+use crate::common;
 
 use common::{bin, run_ok, write_config};
 use std::collections::BTreeMap;

@@ -4,7 +4,7 @@
 //! fails part-way (an output file that is /dev/full) leaves no partial file, and a later
 //! `--resume` writes the right bits.
 
-mod common;
+use crate::common;
 
 use common::{bin, run, run_json, run_ok, same_outputs, write_config};
 use std::time::{Duration, Instant};

@@ -25,7 +25,7 @@
 //! numbers of a pile (summary.csv's columns and the laws' `steps_to_static`, `wall_time_s`):
 //! their keys are checked as names anywhere in the `forcechain paper` section.
 
-mod common;
+use crate::common;
 
 use common::{bin, write_config};
 use forcechain_run::config::edit::Edit;

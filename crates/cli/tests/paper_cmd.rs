@@ -4,7 +4,7 @@
 //! reading; the report has sd, verdict columns and error bars, and loads in
 //! headless Chromium with every figure present.
 
-mod common;
+use crate::common;
 
 use common::{bin, chromium};
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! and summary.json a `laws` block with both laws' numbers on the same piles,
 //! without recomputing the first law's pile.
 
-mod common;
+use crate::common;
 
 use common::bin;
 use std::path::Path;

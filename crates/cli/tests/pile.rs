@@ -1,7 +1,7 @@
 //! Piles through the command line: static state and force balance (issue 3,
 //! test 4), determinism across runs, thread counts and interruptions (test 5).
 
-mod common;
+use crate::common;
 
 use common::{bin, read_csv, run, run_json, run_ok, same_outputs, write_config};
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! and after interruptions in the rain and in each phase; run.json records the
 //! phases; the gas deposit and the rough floor's roughness run.
 
-mod common;
+use crate::common;
 
 use common::{bin, run, run_json, run_ok, write_config};
 use std::path::{Path, PathBuf};

@@ -1,7 +1,7 @@
 //! Two-grain and grain–wall scenarios driven from `[[grain]]` configs through
 //! the whole engine reproduce the contact-law tests (issue 3, test 3).
 
-mod common;
+use crate::common;
 
 use common::{read_csv, run_ok, write_config};
 

@@ -11,7 +11,7 @@
 //! same sweep run locally with `--jobs 2`, and summary.json equal but for the
 //! wall-clock fields and the output directory.
 
-mod common;
+use crate::common;
 
 use common::bin;
 use serde_json::Value;

@@ -1,6 +1,6 @@
 //! Crash safety, clean interruption and instability diagnostics (issue 7).
 
-mod common;
+use crate::common;
 
 use common::{bin, run_ok, write_config};
 use std::path::Path;

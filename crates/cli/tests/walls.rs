@@ -3,7 +3,7 @@
 //! walls' record drivers.csv, the force balance read back from the files, and the same
 //! bits on 1 and 2 threads and after interruptions.
 
-mod common;
+use crate::common;
 
 use common::{read_csv, run, run_json, run_ok, same_outputs, write_config};
 use std::path::Path;

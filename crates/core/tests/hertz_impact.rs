@@ -1,6 +1,6 @@
 //! Hertz head-on impact and Tsuji restitution against closed forms (docs/model.md §3, §7).
 
-mod common;
+use crate::common;
 
 use common::head_on;
 use forcechain_core::contact::damping::NormalDamping;

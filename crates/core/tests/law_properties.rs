@@ -1,7 +1,7 @@
 //! Property tests over random histories of δ and N for every tangential law
 //! (issue 2, test 5).
 
-mod common;
+use crate::common;
 
 use common::{drive, work};
 use forcechain_core::contact::tangential::LinearStiffness;

@@ -5,7 +5,7 @@
 //!
 //! Run with `--nocapture` for the deviation tables.
 
-mod common;
+use crate::common;
 
 use common::mdr::{
     alumina_on_wall, deviation, forces, history, law_force, max_overlap, oblique_impact, row_force,

@@ -20,7 +20,7 @@
 //! exact for a path linear within each step), and differs from 4000 springs by
 //! 3.3e-6, 4.2e-7, 1.2e-7 μN_max at 500, 1000, 2000 springs.
 
-mod common;
+use crate::common;
 
 use common::mdr::{
     alumina_on_wall, forces, history, max_overlap, oblique_impact, row_force, History, MdrRow,

@@ -2,7 +2,7 @@
 //!
 //! Constant N is obtained by holding the overlap α fixed; δ(t) is prescribed.
 
-mod common;
+use crate::common;
 
 use common::{drive, ramp, work};
 use forcechain_core::{hertz, Material, MdHistory, MindlinDeresiewicz, PairParams};

@@ -98,13 +98,21 @@ pub fn analyze<'py>(
     Ok((json, d))
 }
 
-/// `forcechain evolve RUN_DIR [-o OUT]`: the network's changes between the frames of the
-/// run's frames store; writes OUT's files when `out` is given; returns evolve.json's text.
+/// `forcechain evolve RUN_DIR [-o OUT] [--min-drop S] [--no-figures]`: the network's
+/// changes between the frames of the run's frames store; writes OUT's files when `out`
+/// is given; returns evolve.json's text.
 #[pyfunction]
-#[pyo3(signature = (run_dir, out=None))]
-pub fn evolve(py: Python<'_>, run_dir: PathBuf, out: Option<PathBuf>) -> PyResult<String> {
+#[pyo3(signature = (run_dir, out=None, min_drop=0.0, figures=true))]
+pub fn evolve(
+    py: Python<'_>,
+    run_dir: PathBuf,
+    out: Option<PathBuf>,
+    min_drop: f64,
+    figures: bool,
+) -> PyResult<String> {
     py.detach(|| {
-        let e = forcechain_run::evolve::evolve(&run_dir, out.as_deref(), &mut |_, _| {})
+        let o = forcechain_run::evolve::EvolveOptions { min_drop, figures };
+        let e = forcechain_run::evolve::evolve_with(&run_dir, out.as_deref(), &o, &mut |_, _| {})
             .map_err(errors::cli)?;
         serde_json::to_string(&e).map_err(|e| PyRuntimeError::new_err(e.to_string()))
     })

@@ -128,13 +128,50 @@ fn analysis_frame(f: &FrameData, rho: f64, width: f64, periodic: bool) -> Frame 
     }
 }
 
-/// Evolves the run in `run_dir`, writing the files into `out` when given; `progress` is
-/// called after each frame with (frames done, frames in all).
+/// What `evolve` does beyond its defaults.
+#[derive(Clone, Debug)]
+pub struct EvolveOptions {
+    /// Keep only the drops of a driver's |F| at least this share of the driver's mean |F|
+    /// over the run (0: every maximal decrease, the default).
+    pub min_drop: f64,
+    /// Draw OUT's figures (PNG + SVG).
+    pub figures: bool,
+}
+
+impl Default for EvolveOptions {
+    fn default() -> Self {
+        EvolveOptions {
+            min_drop: 0.0,
+            figures: true,
+        }
+    }
+}
+
+/// Evolves the run in `run_dir` with the default options ([`evolve_with`]).
 pub fn evolve(
     run_dir: &Path,
     out: Option<&Path>,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Evolution, RunError> {
+    evolve_with(run_dir, out, &EvolveOptions::default(), progress)
+}
+
+/// Evolves the run in `run_dir`, writing the files (and, with `opts.figures`, the
+/// figures) into `out` when given; `progress` is called after each frame with (frames
+/// done, frames in all).
+pub fn evolve_with(
+    run_dir: &Path,
+    out: Option<&Path>,
+    eo: &EvolveOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Evolution, RunError> {
+    if !(eo.min_drop.is_finite() && eo.min_drop >= 0.0) {
+        return Err(RunError::Invalid {
+            path: run_dir.to_path_buf(),
+            key: "min_drop".into(),
+            message: format!("expected a share >= 0, got {}", eo.min_drop),
+        });
+    }
     let rows = read_index(run_dir)?;
     if rows.is_empty() {
         return Err(RunError::Invalid {
@@ -151,6 +188,7 @@ pub fn evolve(
     let c = &rec["config"];
     let rho = c["material"]["density"].as_f64().unwrap_or(2650.0);
     let width = c["domain"]["width"].as_f64().unwrap_or(1.0);
+    let diameter = c["grains"]["diameter"].as_f64().unwrap_or(2.5e-3);
     let periodic = c["domain"]["periodic"].as_bool().unwrap_or(true);
     let opts = AnalyzeOptions {
         friction: c["material"]["friction"].as_f64(),
@@ -199,7 +237,7 @@ pub fn evolve(
         .collect();
     let contact_spells = evolve::spells(&frames, None);
     let strong_spells = evolve::spells(&frames, Some(1.0));
-    let (drops, drop_list, series) = driver_drops(run_dir)?;
+    let (drops, drop_list, series) = driver_drops(run_dir, eo.min_drop)?;
     let e = Evolution {
         n_frames: frames.len(),
         frames: stats,
@@ -210,6 +248,17 @@ pub fn evolve(
     };
     if let Some(out) = out {
         write(out, &e, &contact_spells, &strong_spells, &drop_list)?;
+        if eo.figures {
+            let f = Figures {
+                e: &e,
+                contacts: &contact_spells,
+                strong: &strong_spells,
+                drops: &drop_list,
+                series: &series,
+                diameter,
+            };
+            f.render(out)?;
+        }
         let (curves, unit) = if series.is_empty() {
             let points = e.frames.iter().map(|f| (f.t, f.contacts as f64)).collect();
             let c = crate::evolve_player::Curve {
@@ -220,9 +269,9 @@ pub fn evolve(
         } else {
             let c = series
                 .into_iter()
-                .map(|(k, (t, f))| crate::evolve_player::Curve {
+                .map(|(k, d)| crate::evolve_player::Curve {
                     name: format!("driver {k} |F|"),
-                    points: t.into_iter().zip(f).collect(),
+                    points: d.t.into_iter().zip(d.f).collect(),
                 })
                 .collect();
             (c, "each driver's |F| (N)")
@@ -234,11 +283,36 @@ pub fn evolve(
     Ok(e)
 }
 
-/// Each driver's |F| over time in drivers.csv, by driver.
-type Series = std::collections::BTreeMap<usize, (Vec<f64>, Vec<f64>)>;
+/// One driver's rows of drivers.csv: time, |F|, and its point (m).
+#[derive(Clone, Debug, Default)]
+struct DriverSeries {
+    t: Vec<f64>,
+    f: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
 
-/// The drops of each driver's |F| in drivers.csv (none without it), and the series.
-fn driver_drops(run_dir: &Path) -> Result<(Vec<DropSummary>, Vec<evolve::Drop>, Series), RunError> {
+impl DriverSeries {
+    /// The distance of the driver from its first point at each row (m).
+    fn displacement(&self) -> Vec<f64> {
+        let (x0, y0) = (self.x[0], self.y[0]);
+        self.x
+            .iter()
+            .zip(&self.y)
+            .map(|(x, y)| (x - x0).hypot(y - y0))
+            .collect()
+    }
+}
+
+/// Each driver's series in drivers.csv, by driver.
+type Series = std::collections::BTreeMap<usize, DriverSeries>;
+
+/// The drops of each driver's |F| in drivers.csv (none without it) of at least `min_drop`
+/// times the driver's mean |F|, and the series.
+fn driver_drops(
+    run_dir: &Path,
+    min_drop: f64,
+) -> Result<(Vec<DropSummary>, Vec<evolve::Drop>, Series), RunError> {
     let path = run_dir.join("drivers.csv");
     let Ok(text) = std::fs::read_to_string(&path) else {
         return Ok((Vec::new(), Vec::new(), Series::new()));
@@ -247,16 +321,24 @@ fn driver_drops(run_dir: &Path) -> Result<(Vec<DropSummary>, Vec<evolve::Drop>, 
     for line in text.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
         let num = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok());
-        if let (Some(t), Some(k), Some(fx), Some(fy)) = (num(0), num(1), num(7), num(8)) {
+        if let (Some(t), Some(k), Some(x), Some(y), Some(fx), Some(fy)) =
+            (num(0), num(1), num(3), num(4), num(7), num(8))
+        {
             let e = series.entry(k as usize).or_default();
-            e.0.push(t);
-            e.1.push(fx.hypot(fy));
+            e.t.push(t);
+            e.f.push(fx.hypot(fy));
+            e.x.push(x);
+            e.y.push(y);
         }
     }
     let mut all = Vec::new();
     let mut sums = Vec::new();
-    for (&k, (t, f)) in &series {
-        let d = evolve::drops(k, t, f);
+    for (&k, s) in &series {
+        let mean = s.f.iter().sum::<f64>() / s.f.len().max(1) as f64;
+        let d: Vec<evolve::Drop> = evolve::drops(k, &s.t, &s.f)
+            .into_iter()
+            .filter(|d| d.size_n >= min_drop * mean)
+            .collect();
         let sizes: Vec<f64> = d.iter().map(|d| d.size_n).collect();
         sums.push(DropSummary {
             driver: k,
@@ -268,6 +350,194 @@ fn driver_drops(run_dir: &Path) -> Result<(Vec<DropSummary>, Vec<evolve::Drop>, 
         all.extend(d);
     }
     Ok((sums, all, series))
+}
+
+/// What OUT's figures are drawn from.
+struct Figures<'a> {
+    e: &'a Evolution,
+    contacts: &'a [Spell],
+    strong: &'a [Spell],
+    drops: &'a [evolve::Drop],
+    series: &'a Series,
+    diameter: f64,
+}
+
+impl Figures<'_> {
+    /// OUT/evolve_frames, evolve_intervals, evolve_lifetimes and (with drivers)
+    /// evolve_drivers, each as .png and .svg.
+    fn render(&self, out: &Path) -> Result<(), RunError> {
+        use forcechain_analysis::figures::lines::{ccdf, Panel, Series as S};
+        use forcechain_analysis::figures::{render, Figure};
+        let e = self.e;
+        let per_frame = |g: &dyn Fn(&FrameStats) -> Option<f64>| -> Vec<(f64, f64)> {
+            e.frames
+                .iter()
+                .filter_map(|f| g(f).map(|v| (f.t, v)))
+                .collect()
+        };
+        let mid = |i: &Interval| 0.5 * (i.t0 + i.t1);
+        let per_interval = |g: &dyn Fn(&Interval) -> Option<f64>| -> Vec<(f64, f64)> {
+            e.intervals
+                .iter()
+                .filter_map(|i| g(i).map(|v| (mid(i), v)))
+                .collect()
+        };
+        let panel = |title: &str, x: &str, y: &str, series: Vec<S>| Panel {
+            title: title.into(),
+            x_label: x.into(),
+            y_label: y.into(),
+            series,
+            ..Panel::default()
+        };
+        let ts = "time t (s)";
+        let frames = [
+            panel(
+                "mean coordination z",
+                ts,
+                "z",
+                vec![S::line("z", per_frame(&|f| f.z))],
+            ),
+            panel(
+                "packing fraction",
+                ts,
+                "φ",
+                vec![S::line("φ", per_frame(&|f| f.packing_fraction))],
+            ),
+            panel(
+                "P(f): Gamma-law MLE",
+                ts,
+                "α, β",
+                vec![
+                    S::line("α", per_frame(&|f| f.pf_mle_alpha)),
+                    S::line("β", per_frame(&|f| f.pf_mle_beta)),
+                ],
+            ),
+            panel(
+                "θ(f): slope",
+                ts,
+                "dθ/df (rad)",
+                vec![S::line("slope", per_frame(&|f| f.theta_k))],
+            ),
+            panel(
+                "Peters chains",
+                ts,
+                "chains",
+                vec![S::line("chains", per_frame(&|f| Some(f.chains as f64)))],
+            ),
+            panel(
+                "grains in a chain",
+                ts,
+                "share",
+                vec![S::line(
+                    "share",
+                    per_frame(&|f| Some(f.chain_grain_fraction)),
+                )],
+            ),
+        ];
+        let intervals = [
+            panel(
+                "contacts made and lost per interval",
+                ts,
+                "contacts",
+                vec![
+                    S::line("made", per_interval(&|i| Some(i.made as f64))),
+                    S::line("lost", per_interval(&|i| Some(i.lost as f64))),
+                ],
+            ),
+            panel(
+                "still strong (or in a chain) one interval later",
+                ts,
+                "share",
+                vec![
+                    S::line("f > 1", per_interval(&|i| i.strong_kept_share)),
+                    S::line("f > 3", per_interval(&|i| i.strong3_kept_share)),
+                    S::line("chain members", per_interval(&|i| i.chain_kept_share)),
+                ],
+            ),
+            panel(
+                "displacement per interval",
+                ts,
+                "rms (d)",
+                vec![
+                    S::line("all", per_interval(&|i| i.displacement_rms_d)),
+                    S::line("non-affine", per_interval(&|i| i.nonaffine_rms_d)),
+                ],
+            ),
+        ];
+        let complete = |s: &[Spell]| -> Vec<f64> {
+            s.iter()
+                .filter(|p| !p.censored)
+                .map(|p| p.duration_s)
+                .collect()
+        };
+        let lifetimes = [panel(
+            "lifetimes of complete spells (CCDF)",
+            "lifetime (s)",
+            "share ≥ lifetime",
+            vec![
+                S::dots("contacts", ccdf(&complete(self.contacts))),
+                S::dots("strong contacts (f > 1)", ccdf(&complete(self.strong))),
+            ],
+        )];
+        let lifetimes = [Panel {
+            log_x: true,
+            log_y: true,
+            ..lifetimes[0].clone()
+        }];
+        let fig = |panels: &[Panel], cols: usize, name: &str, size: (u32, u32)| {
+            render(&Figure::Panels(panels, cols), out, name, size)
+                .map(|_| ())
+                .map_err(|x| RunError::write(&out.join(name), std::io::Error::other(x.to_string())))
+        };
+        fig(&frames, 3, "evolve_frames", (1500, 800))?;
+        fig(&intervals, 3, "evolve_intervals", (1500, 420))?;
+        fig(&lifetimes, 1, "evolve_lifetimes", (700, 500))?;
+        if !self.series.is_empty() {
+            let d = self.diameter;
+            let mut curves = Vec::new();
+            let mut marks = Vec::new();
+            for (&k, s) in self.series {
+                let u = s.displacement();
+                curves.push(S::line(
+                    format!("driver {k}"),
+                    u.iter().map(|u| u / d).zip(s.f.iter().copied()).collect(),
+                ));
+                // each drop's start, at the driver's displacement then
+                let at: Vec<(f64, f64)> = self
+                    .drops
+                    .iter()
+                    .filter(|p| p.driver == k)
+                    .filter_map(|p| {
+                        let r = s.t.iter().position(|&t| t >= p.start_s)?;
+                        Some((u[r] / d, p.from_n))
+                    })
+                    .collect();
+                marks.push(S::crosses(format!("driver {k}: drops"), at));
+            }
+            curves.extend(marks);
+            let sizes: Vec<f64> = self.drops.iter().map(|p| p.size_n).collect();
+            let panels = [
+                panel(
+                    "force on each driver against its displacement",
+                    "displacement from its start (d)",
+                    "|F| (N)",
+                    curves,
+                ),
+                Panel {
+                    log_x: true,
+                    log_y: true,
+                    ..panel(
+                        "drop sizes (CCDF)",
+                        "drop size (N)",
+                        "share ≥ size",
+                        vec![S::dots("all drivers", ccdf(&sizes))],
+                    )
+                },
+            ];
+            fig(&panels, 2, "evolve_drivers", (1500, 550))?;
+        }
+        Ok(())
+    }
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -368,4 +638,66 @@ fn write(
         );
     }
     put("drops.csv", s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A drivers.csv of one driver moving 1 mm per row with |F| = 0, 5, 4, 6, 1, 2 N.
+    fn run_dir() -> tempfile::TempDir {
+        let d = tempfile::tempdir().unwrap();
+        let mut s = String::from(crate::output::drivers::DRIVERS_HEADER);
+        s.push('\n');
+        for (k, f) in [0.0, 5.0, 4.0, 6.0, 1.0, 2.0].iter().enumerate() {
+            let x = 1e-3 * k as f64;
+            s += &format!("{k},0,-2,{x},0,0,0,0,{f},0,,body\n");
+        }
+        std::fs::write(d.path().join("drivers.csv"), s).unwrap();
+        d
+    }
+
+    #[test]
+    fn drops_above_the_share_of_the_mean_are_kept() {
+        let d = run_dir();
+        // every maximal decrease: 5 → 4 and 6 → 1
+        let (sum, all, series) = driver_drops(d.path(), 0.0).unwrap();
+        let sizes: Vec<f64> = all.iter().map(|p| p.size_n).collect();
+        assert_eq!(sizes, vec![1.0, 5.0]);
+        assert_eq!((sum[0].count, sum[0].max_size_n), (2, Some(5.0)));
+        assert_eq!(series[&0].displacement()[3], 3e-3);
+        // the mean |F| is 3 N: a share of 0.5 keeps the drops of at least 1.5 N
+        let (sum, all, _) = driver_drops(d.path(), 0.5).unwrap();
+        assert_eq!(all.len(), 1);
+        assert_eq!((all[0].start_s, all[0].size_n), (3.0, 5.0));
+        assert_eq!(sum[0].mean_size_n, Some(5.0));
+    }
+
+    #[test]
+    fn the_drivers_figure_is_drawn_from_drivers_csv() {
+        let d = run_dir();
+        let (drops, list, series) = driver_drops(d.path(), 0.0).unwrap();
+        let e = Evolution {
+            n_frames: 0,
+            frames: Vec::new(),
+            intervals: Vec::new(),
+            contact_lifetimes: evolve::summary(&[]),
+            strong_lifetimes: evolve::summary(&[]),
+            drops,
+        };
+        let f = Figures {
+            e: &e,
+            contacts: &[],
+            strong: &[],
+            drops: &list,
+            series: &series,
+            diameter: 1e-3,
+        };
+        f.render(d.path()).unwrap();
+        for name in ["evolve_drivers", "evolve_frames", "evolve_lifetimes"] {
+            let png = std::fs::read(d.path().join(format!("{name}.png"))).unwrap();
+            assert_eq!(&png[1..4], b"PNG", "{name}");
+            assert!(d.path().join(format!("{name}.svg")).exists());
+        }
+    }
 }

@@ -4,6 +4,7 @@
 //! Text uses DejaVu Sans from the `dejavu` crate: registered with plotters' ab_glyph renderer for
 //! PNG and written as glyph outlines in SVG ([`svg_text`]), so nothing depends on system fonts.
 
+pub mod lines;
 pub mod network;
 pub mod plots;
 pub mod svg_text;
@@ -145,6 +146,8 @@ pub enum Figure<'a> {
     Angle(&'a Analysis),
     /// Coordination histogram.
     Coordination(&'a Analysis),
+    /// Line charts in a grid of this many columns ([`lines`]).
+    Panels(&'a [lines::Panel], usize),
 }
 
 impl Figure<'_> {
@@ -166,6 +169,7 @@ impl Figure<'_> {
             Figure::ChainLength(a) => plots::draw_chain_length(root, a),
             Figure::Angle(a) => plots::draw_angle(root, a),
             Figure::Coordination(a) => plots::draw_coordination(root, a),
+            Figure::Panels(p, cols) => lines::draw_panels(root, p, *cols),
         }
     }
 }

@@ -10,9 +10,17 @@ use std::path::PathBuf;
 pub struct Args {
     /// A run directory with a frames store (`[output] frames_every`).
     run_dir: PathBuf,
-    /// Output directory (evolve.json, frames.csv, intervals.csv, spells.csv, drops.csv).
+    /// Output directory (evolve.json, frames.csv, intervals.csv, spells.csv, drops.csv,
+    /// player.html and the figures).
     #[arg(short, long)]
     out: PathBuf,
+    /// Count only the drops of a driver's |F| of at least this share of its mean |F| over
+    /// the run (0: every decrease between a maximum and the next minimum).
+    #[arg(long, default_value_t = 0.0, value_name = "SHARE")]
+    min_drop: f64,
+    /// Write no figures (evolve_*.png / .svg).
+    #[arg(long)]
+    no_figures: bool,
     /// Print nothing but errors.
     #[arg(short, long)]
     quiet: bool,
@@ -30,10 +38,15 @@ pub fn main(a: Args) -> Result<(), RunError> {
         );
         b
     };
-    let e = forcechain_run::evolve::evolve(&a.run_dir, Some(&a.out), &mut |done, all| {
-        bar.set_length(all as u64);
-        bar.set_position(done as u64);
-    })?;
+    let opts = forcechain_run::evolve::EvolveOptions {
+        min_drop: a.min_drop,
+        figures: !a.no_figures,
+    };
+    let e =
+        forcechain_run::evolve::evolve_with(&a.run_dir, Some(&a.out), &opts, &mut |done, all| {
+            bar.set_length(all as u64);
+            bar.set_position(done as u64);
+        })?;
     bar.finish_and_clear();
     if !a.quiet {
         let made: usize = e.intervals.iter().map(|i| i.made).sum();

@@ -219,15 +219,23 @@ def load_frames(dir: PathLike) -> Frames:
     return Frames(dir)
 
 
-def evolve(run: Union[Run, PathLike], out: Optional[PathLike] = None) -> Dict[str, Any]:
+def evolve(
+    run: Union[Run, PathLike],
+    out: Optional[PathLike] = None,
+    *,
+    min_drop: float = 0.0,
+    figures: bool = True,
+) -> Dict[str, Any]:
     """How the force network of ``run`` (a :class:`Run` or a run directory with a frames
     store, ``[output] frames_every``) changes in time, as ``forcechain evolve DIR -o OUT``
-    (writing OUT's files when ``out`` is given). Returns evolve.json as a dict whose
+    (writing OUT's files, and with ``figures`` its figures, when ``out`` is given).
+    ``min_drop`` keeps only the drops of a driver's |F| of at least that share of its mean
+    |F| (``--min-drop``). Returns evolve.json as a dict whose
     ``frames`` and ``intervals`` are dicts of numpy arrays (one per column; ``None`` →
     NaN), and ``contact_lifetimes``, ``strong_lifetimes``, ``drops`` as in the file."""
     d = run.dir if isinstance(run, Run) else run
     o = None if out is None else os.fspath(out)
-    return _columns(json.loads(_native.evolve(os.fspath(d), o)))
+    return _columns(json.loads(_native.evolve(os.fspath(d), o, float(min_drop), bool(figures))))
 
 
 def run(

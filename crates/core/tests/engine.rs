@@ -1,0 +1,22 @@
+//! The engine's integration tests, one test binary (one link instead of one per file).
+//! Each file below is a module; `cargo test --release -p forcechain-core --test engine FILE::` runs one.
+
+mod common;
+#[path = "engine_conservation.rs"]
+mod engine_conservation;
+#[path = "exact_law_threads.rs"]
+mod exact_law_threads;
+#[path = "hertz_impact.rs"]
+mod hertz_impact;
+#[path = "law_properties.rs"]
+mod law_properties;
+#[path = "md_deviation.rs"]
+mod md_deviation;
+#[path = "mdr_oracle.rs"]
+mod mdr_oracle;
+#[path = "mindlin_deresiewicz.rs"]
+mod mindlin_deresiewicz;
+#[path = "protocols.rs"]
+mod protocols;
+#[path = "walls.rs"]
+mod walls;
