@@ -464,3 +464,31 @@ pub fn read_grain_csv(path: &Path) -> Result<Vec<GrainInit>, RunError> {
     .map_err(RunError::from_table)?;
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A loading run started `--from` another reads that run's configuration back from its
+    /// run.json and checks the checkpoint's fingerprint against it: every number must come
+    /// back with its bits (serde_json's `float_roundtrip`; without it 28.279059471229118
+    /// came back as 28.27905947122912 and the checkpoint was refused).
+    #[test]
+    fn the_fingerprint_survives_run_json() {
+        let text = "[grains]\ncount = 10\n[time]\nmax_time = 28.279059471229118\n\
+                    stop_unused = 0\n";
+        // the unknown key is refused: the configuration is strict
+        assert!(RunSpec::from_str(text, Path::new("c.toml")).is_err());
+        let text = "[grains]\ncount = 10\n[material]\nfriction = 0.30000000000000004\n\
+                    [time]\nmax_time = 28.279059471229118\nstatic_window = 0.07000000000000001\n";
+        let spec = RunSpec::from_str(text, Path::new("c.toml")).unwrap();
+        let json = serde_json::to_string_pretty(&spec).unwrap();
+        let value: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let back: RunSpec = serde_json::from_value(value).unwrap();
+        assert_eq!(
+            back.time.max_time.to_bits(),
+            28.279059471229118f64.to_bits()
+        );
+        assert_eq!(back.fingerprint(), spec.fingerprint());
+    }
+}
