@@ -36,6 +36,11 @@ pub struct FrameData {
     pub fn_: Vec<f64>,
     /// Tangential force (N).
     pub ft: Vec<f64>,
+    /// Each driver's point (a wall) or centre (a body), x (m), in driver order (empty for
+    /// a run without drivers).
+    pub driver_x: Vec<f64>,
+    /// The same, y (m).
+    pub driver_y: Vec<f64>,
 }
 
 impl FrameData {

@@ -53,5 +53,15 @@ def test_evolve_returns_the_series_as_arrays(tmp_path):
     fr = e["frames"]
     assert int(iv["made"].sum() - iv["lost"].sum()) == int(fr["contacts"][-1] - fr["contacts"][0])
     assert (tmp_path / "ev" / "evolve.json").exists()
+    assert (tmp_path / "ev" / "evolve_frames.png").exists()
     again = forcechain.evolve(run.dir)
     assert np.array_equal(again["intervals"]["lost"], iv["lost"])
+    # without figures, and a bad drop share refused with the key named
+    forcechain.evolve(run, out=tmp_path / "ev2", figures=False, min_drop=0.5)
+    assert (tmp_path / "ev2" / "evolve.json").exists()
+    assert not (tmp_path / "ev2" / "evolve_frames.png").exists()
+    try:
+        forcechain.evolve(run, min_drop=-1.0)
+        raise AssertionError("a negative min_drop was accepted")
+    except ValueError as e:
+        assert "min_drop" in str(e)

@@ -276,11 +276,31 @@ pub fn evolve_with(
                 .collect();
             (c, "each driver's |F| (N)")
         };
-        let html = crate::evolve_player::page(&frames, width, periodic, &curves, unit);
+        let shapes = shapes(c);
+        let html = crate::evolve_player::page(&frames, width, periodic, &shapes, &curves, unit);
         let p = out.join("player.html");
         std::fs::write(&p, html).map_err(|x| RunError::write(&p, x))?;
     }
     Ok(e)
+}
+
+/// The drivers' shapes from run.json's resolved configuration: its walls (side walls
+/// included), then its bodies.
+fn shapes(config: &serde_json::Value) -> Vec<crate::evolve_player::Shape> {
+    use crate::evolve_player::Shape;
+    let mut out = Vec::new();
+    for w in config["walls"].as_array().into_iter().flatten() {
+        let n = |k: usize| w["normal"][k].as_f64().unwrap_or(0.0);
+        out.push(Shape::Wall {
+            normal: [n(0), n(1)],
+        });
+    }
+    for b in config["bodies"].as_array().into_iter().flatten() {
+        out.push(Shape::Disc {
+            radius: b["radius"].as_f64().unwrap_or(0.0),
+        });
+    }
+    out
 }
 
 /// One driver's rows of drivers.csv: time, |F|, and its point (m).

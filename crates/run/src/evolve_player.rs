@@ -2,10 +2,11 @@
 //! (play, step, or drag), with a force curve and a cursor at the frame's time: each
 //! driver's |F| from drivers.csv, or, for a run without drivers, the number of contacts.
 //!
-//! One self-contained page (no network access, no library): the frames' grain–grain
-//! contacts with f ≥ 0.5 as segments between the centres (the minimum image across a
-//! periodic side), quantised to 1/10000 of the box, line width and colour by f; at most
-//! 150 frames (evenly chosen when the store has more).
+//! One self-contained page (no network access, no library): the frames' contacts with
+//! f ≥ 0.5 as segments between the centres (the minimum image across a periodic side), or
+//! from a grain's centre to its contact point with the floor, a wall or a body, quantised
+//! to 1/10000 of the box, line width and colour by f; the walls and bodies where each frame
+//! has them; at most 150 frames (evenly chosen when the store has more).
 
 use forcechain_analysis::evolve::FrameData;
 use std::fmt::Write as _;
@@ -15,6 +16,21 @@ const MAX_FRAMES: usize = 150;
 /// Weakest contact drawn (f).
 const MIN_F: f64 = 0.5;
 
+/// A driver as the player draws it (in driver order: the walls, then the bodies).
+#[derive(Clone, Copy, Debug)]
+pub enum Shape {
+    /// A wall: a line through its point, normal to `normal`.
+    Wall {
+        /// The wall's normal (unit).
+        normal: [f64; 2],
+    },
+    /// A disc of this radius (m) about its centre.
+    Disc {
+        /// R_b (m).
+        radius: f64,
+    },
+}
+
 /// A curve under the network: its name and points (t, value).
 pub struct Curve {
     /// Legend.
@@ -23,12 +39,14 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
 }
 
-/// The page for `frames` in a box `width` wide (periodic when `periodic`), with `curves`
-/// (their value axis named `unit`).
+/// The page for `frames` in a box `width` wide (periodic when `periodic`), with the
+/// drivers `shapes` drawn where each frame has them, and `curves` (their value axis named
+/// `unit`).
 pub fn page(
     frames: &[FrameData],
     width: f64,
     periodic: bool,
+    shapes: &[Shape],
     curves: &[Curve],
     unit: &str,
 ) -> String {
@@ -39,42 +57,92 @@ pub fn page(
             .map(|k| k * (frames.len() - 1) / (MAX_FRAMES - 1))
             .collect()
     };
+    // the box's height: the highest grain, disc or (not vertical) wall of any frame
+    let driver_tops = frames.iter().flat_map(|f| {
+        f.driver_y.iter().zip(shapes).map(|(y, s)| match s {
+            Shape::Disc { radius } => y + radius,
+            Shape::Wall { normal } if normal[1].abs() > 1e-9 => *y,
+            Shape::Wall { .. } => 0.0,
+        })
+    });
     let top = frames
         .iter()
         .flat_map(|f| f.y.iter().zip(&f.radius).map(|(y, r)| y + r))
+        .chain(driver_tops)
         .fold(0.0_f64, f64::max)
-        .max(1e-9);
+        .max(1e-9)
+        * 1.02;
     let (sx, sy) = (10000.0 / width, 10000.0 / top);
     let mut data = String::from("[");
     for (n, &k) in pick.iter().enumerate() {
         let f = &frames[k];
         let fs = f.f();
+        let mut d = String::new();
+        for (n, (x, y)) in f.driver_x.iter().zip(&f.driver_y).enumerate() {
+            let _ = write!(
+                d,
+                "{}{},{}",
+                if n > 0 { "," } else { "" },
+                (x * sx).round(),
+                (y * sy).round()
+            );
+        }
         let _ = write!(
             data,
-            "{}{{\"t\":{},\"step\":{},\"c\":[",
+            "{}{{\"t\":{},\"step\":{},\"d\":[{d}],\"c\":[",
             if n > 0 { "," } else { "" },
             f.t,
             f.step
         );
         let mut first = true;
         for (c, &fc) in fs.iter().enumerate() {
-            if f.j[c] < 0 || fc < MIN_F {
+            if fc < MIN_F {
                 continue;
             }
-            let (i, j) = (f.i[c] as usize, f.j[c] as usize);
-            let mut dx = f.x[j] - f.x[i];
-            if periodic {
-                dx -= width * (dx / width).round();
-            }
+            let i = f.i[c] as usize;
+            let (xi, yi, ri) = (f.x[i], f.y[i], f.radius[i]);
+            // the other end: the other grain's centre (by the minimum image), or, for a
+            // boundary, the contact point: under the grain for the floor, along the
+            // normal for a wall, towards the centre for a disc
+            let end = match f.j[c] {
+                j if j >= 0 => {
+                    let j = j as usize;
+                    let mut dx = f.x[j] - xi;
+                    if periodic {
+                        dx -= width * (dx / width).round();
+                    }
+                    Some((xi + dx, f.y[j]))
+                }
+                -1 => Some((xi, yi - ri)),
+                j => {
+                    let k = (-2 - j) as usize;
+                    let at = f.driver_x.get(k).zip(f.driver_y.get(k));
+                    match (shapes.get(k), at) {
+                        (Some(Shape::Wall { normal }), _) => {
+                            Some((xi - ri * normal[0], yi - ri * normal[1]))
+                        }
+                        (Some(Shape::Disc { .. }), Some((&bx, &by))) => {
+                            let mut dx = bx - xi;
+                            if periodic {
+                                dx -= width * (dx / width).round();
+                            }
+                            let l = dx.hypot(by - yi).max(1e-300);
+                            Some((xi + ri * dx / l, yi + ri * (by - yi) / l))
+                        }
+                        _ => None,
+                    }
+                }
+            };
+            let Some((xe, ye)) = end else { continue };
             let q = |v: f64| v.round() as i64;
             let _ = write!(
                 data,
                 "{}{},{},{},{},{}",
                 if first { "" } else { "," },
-                q(f.x[i] * sx),
-                q(f.y[i] * sy),
-                q((f.x[i] + dx) * sx),
-                q(f.y[j] * sy),
+                q(xi * sx),
+                q(yi * sy),
+                q(xe * sx),
+                q(ye * sy),
                 q(fc * 100.0)
             );
             first = false;
@@ -100,8 +168,22 @@ pub fn page(
         );
     }
     curves_js.push(']');
+    // each shape in the quantised units: a wall's direction along it, long enough to
+    // cross the box; a disc's radius in units of x (the canvas keeps the box's aspect)
+    let shapes_js: Vec<String> = shapes
+        .iter()
+        .map(|s| match s {
+            Shape::Wall { normal } => format!(
+                "{{\"w\":[{},{}]}}",
+                (-normal[1] * 1e6).round(),
+                (normal[0] * 1e6 * sy / sx).round()
+            ),
+            Shape::Disc { radius } => format!("{{\"r\":{}}}", (radius * sx).round()),
+        })
+        .collect();
     let aspect = top / width;
     TEMPLATE
+        .replace("@SHAPES@", &format!("[{}]", shapes_js.join(",")))
         .replace("@DATA@", &data)
         .replace("@CURVES@", &curves_js)
         .replace("@UNIT@", unit)
@@ -118,8 +200,8 @@ body{font-family:sans-serif;margin:16px;max-width:1100px}
 #curve{width:100%;height:180px;border:1px solid #999;display:block}
 </style></head><body>
 <h1>Force network in time</h1>
-<p>Contacts between grain centres with f = |F|/⟨|F|⟩ ≥ 0.5, width and colour by f (grey to red
-at f ≥ 3). Drag the slider, or play. Below: @UNIT@ against time, the cursor at the frame shown.</p>
+<p>Contacts with f = |F|/⟨|F|⟩ ≥ 0.5 between grain centres (or from a grain's centre to a
+boundary), width and colour by f (grey to red at f ≥ 3); walls grey, bodies blue. Drag the slider, or play. Below: @UNIT@ against time, the cursor at the frame shown.</p>
 <canvas id="network" aria-label="contact network"></canvas>
 <div id="controls"><button id="play" type="button">play</button>
 <input id="frame" type="range" min="0" value="0" step="1" aria-label="frame">
@@ -128,6 +210,7 @@ at f ≥ 3). Drag the slider, or play. Below: @UNIT@ against time, the cursor at
 <script>
 const FRAMES = @DATA@;
 const CURVES = @CURVES@;
+const SHAPES = @SHAPES@;
 const ASPECT = @ASPECT@;
 const canvas = document.getElementById("network");
 const slider = document.getElementById("frame");
@@ -187,6 +270,22 @@ function draw(k) {
     g.lineTo(f.c[n + 2] * sx, canvas.height - f.c[n + 3] * sy);
     g.stroke();
   }
+  // the walls (grey lines) and bodies (blue discs) where this frame has them
+  (f.d || []).forEach((v, n) => {
+    if (n % 2 || !SHAPES[n / 2]) return;
+    const s = SHAPES[n / 2], px = v * sx, py = canvas.height - f.d[n + 1] * sy;
+    g.lineWidth = Math.max(1.5, canvas.width / 400);
+    if (s.w) {
+      g.strokeStyle = "#555";
+      g.beginPath();
+      g.moveTo(px - s.w[0] * sx, py + s.w[1] * sy);
+      g.lineTo(px + s.w[0] * sx, py - s.w[1] * sy);
+      g.stroke();
+    } else {
+      g.fillStyle = "rgba(31,119,180,0.35)"; g.strokeStyle = "#1f77b4";
+      g.beginPath(); g.arc(px, py, s.r * sx, 0, 2 * Math.PI); g.fill(); g.stroke();
+    }
+  });
   label.textContent = `frame ${k + 1} of ${FRAMES.length}: t = ${f.t.toPrecision(6)} s, step ${f.step}, ${f.c.length / 5} contacts drawn`;
   cursor.setAttribute("x1", X(f.t)); cursor.setAttribute("x2", X(f.t));
 }
@@ -204,3 +303,38 @@ window.addEventListener("resize", () => { size(); draw(Number(slider.value)); })
 size(); draw(0);
 </script></body></html>
 "##;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two grains side by side on the floor, the right one touching a disc of radius 1 to
+    /// its right: the page carries the disc's shape and centre, and draws the grain–grain,
+    /// floor and disc contacts, the disc's from the grain's centre to its contact point.
+    #[test]
+    fn a_frame_draws_its_drivers_and_their_contacts() {
+        let f = FrameData {
+            t: 0.0,
+            x: vec![1.0, 2.0],
+            y: vec![0.5, 0.5],
+            radius: vec![0.5, 0.5],
+            i: vec![0, 0, 1],
+            j: vec![1, -1, -2],
+            fn_: vec![1.0, 1.0, 1.0],
+            ft: vec![0.0; 3],
+            driver_x: vec![3.5],
+            driver_y: vec![0.5],
+            ..Default::default()
+        };
+        let html = page(&[f], 10.0, false, &[Shape::Disc { radius: 1.0 }], &[], "x");
+        // the box is 2 m high (the disc's top at 1.5 m, times 1.02): 10000/10 per m in x
+        assert!(html.contains("const SHAPES = [{\"r\":1000}];"), "shape");
+        assert!(html.contains("\"d\":[3500,"), "the disc's centre");
+        // the disc contact: from (2, 0.5) to (2.5, 0.5), f = 1 (the one grain–grain contact's)
+        let c = html.split("\"c\":[").nth(1).unwrap();
+        let c: Vec<&str> = c.split(']').next().unwrap().split(',').collect();
+        assert_eq!(c.len(), 15, "three contacts of five numbers");
+        assert_eq!((c[10], c[12], c[14]), ("2000", "2500", "100"));
+        assert_eq!(c[11], c[13], "the disc contact is horizontal");
+    }
+}

@@ -264,6 +264,13 @@ pub fn read_frame(
         Ok(a.to_vec())
     };
     let (i, j) = (i32s("i")?, i32s("j")?);
+    // the drivers' arrays are in a frame only when the run has drivers
+    let mut opt = |name: &str| -> Vec<f64> {
+        z.by_name::<ndarray::OwnedRepr<f64>, ndarray::Ix1>(name)
+            .map(|a| a.to_vec())
+            .unwrap_or_default()
+    };
+    let (driver_x, driver_y) = (opt("driver_x"), opt("driver_y"));
     Ok(forcechain_analysis::evolve::FrameData {
         step: row.step,
         t: row.t,
@@ -274,5 +281,7 @@ pub fn read_frame(
         j,
         fn_,
         ft,
+        driver_x,
+        driver_y,
     })
 }
