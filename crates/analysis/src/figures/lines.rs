@@ -107,7 +107,11 @@ fn range(v: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
         (a.min(x), b.max(x))
     });
     if log {
-        let (lo, hi) = safe_range(lo, hi.max(lo * 10.0));
+        // no positive value: a decade to draw the empty axes on
+        if !(lo.is_finite() && lo > 0.0) {
+            return (1.0, 10.0);
+        }
+        let hi = if hi > lo { hi } else { lo * 10.0 };
         (lo / 1.2, hi * 1.2)
     } else {
         let (lo, hi) = if lo == hi && lo.is_finite() {
