@@ -103,6 +103,11 @@ def surface_near(run_dir, x0, half):
     return max(g["y"] + g["radius"] for g in grains(run_dir) if abs(g["x"] - x0) <= half)
 
 
+def mass(run_dir):
+    """The grains' mass (kg), from grains.csv's radii and the density RHO."""
+    return sum(RHO * 4 / 3 * math.pi * g["radius"] ** 3 for g in grains(run_dir))
+
+
 def top(run_dir):
     """The highest grain top (m)."""
     return max(g["y"] + g["radius"] for g in grains(run_dir))

@@ -105,10 +105,8 @@ def main():
 def reading(top, name, h_d, v, s, pdir, width, ev, curves):
     d = os.path.join(top, f"{name}-s{s}")
     R = R_D * c.D
-    g = c.grains(pdir)
     H = c.top(pdir)
-    mass = sum(c.RHO * 4 / 3 * math.pi * q["radius"] ** 3 for q in g)
-    rho_a = mass / (width * H)
+    rho_a = c.mass(pdir) / (width * H)
     dr = c.drivers(d, 0)
     x0 = dr["x"][0]
     u = [(x - x0) / c.D for x in dr["x"]]

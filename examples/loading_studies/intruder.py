@@ -97,10 +97,8 @@ def main():
 def reading(top, name, mu, r_d, v, s, pdir, width, curves):
     d = os.path.join(top, f"{name}-s{s}")
     R = r_d * c.D
-    g = c.grains(pdir)
     H = c.top(pdir)
-    mass = sum(c.RHO * 4 / 3 * math.pi * q["radius"] ** 3 for q in g)
-    rho_a = mass / (width * H)
+    rho_a = c.mass(pdir) / (width * H)
     dr = c.drivers(d, 0)
     y0 = dr["y"][0]
     z0 = y0 - R  # the disc's bottom at the start

@@ -101,7 +101,7 @@ def reading(top, s, pdir, width, curves):
     delta = [y1 - y for y in dl["y"]]
     F = dl["fy"]  # the grains push the lid up (+y)
     fmax = max(F)
-    mg = sum(c.RHO * 4 / 3 * math.pi * q["radius"] ** 3 for q in c.grains(pdir)) * c.G
+    mg = c.mass(pdir) * c.G
     # the jamming point: the lid first carries the pile's weight
     kj = next(k for k, f in enumerate(F) if f >= mg)
     dj = delta[kj]

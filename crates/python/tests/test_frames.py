@@ -10,13 +10,18 @@ import forcechain
 from conftest import tiny_config
 
 
-def test_frames_read_back_and_survive_a_torn_store(tmp_path):
+def frames_run(tmp_path):
+    """A 60-grain pile settling for 50 ms, a frame every 5 ms."""
     cfg = tiny_config(count=60)
     cfg["time"]["stop"] = "max_time"
     cfg["time"]["max_time"] = 0.05
     cfg["output"] = {"frames_every": 0.005}
     cfg.pop("settle", None)
-    run = forcechain.run(cfg, tmp_path / "run", threads=1)
+    return forcechain.run(cfg, tmp_path / "run", threads=1)
+
+
+def test_frames_read_back_and_survive_a_torn_store(tmp_path):
+    run = frames_run(tmp_path)
     frames = forcechain.load_frames(run.dir)
     n = len(frames)
     assert n == 11, frames  # t = 0, every 5 ms (the tenth at the end of the run)
@@ -40,12 +45,7 @@ def test_frames_read_back_and_survive_a_torn_store(tmp_path):
 
 
 def test_evolve_returns_the_series_as_arrays(tmp_path):
-    cfg = tiny_config(count=60)
-    cfg["time"]["stop"] = "max_time"
-    cfg["time"]["max_time"] = 0.05
-    cfg["output"] = {"frames_every": 0.005}
-    cfg.pop("settle", None)
-    run = forcechain.run(cfg, tmp_path / "run", threads=1)
+    run = frames_run(tmp_path)
     e = forcechain.evolve(run, out=tmp_path / "ev")
     assert e["n_frames"] == 11
     iv = e["intervals"]

@@ -490,7 +490,12 @@ impl Figures<'_> {
                 .map(|p| p.duration_s)
                 .collect()
         };
-        let lifetimes = [panel(
+        let loglog = |p: Panel| Panel {
+            log_x: true,
+            log_y: true,
+            ..p
+        };
+        let lifetimes = [loglog(panel(
             "lifetimes of complete spells (CCDF)",
             "lifetime (s)",
             "share ≥ lifetime",
@@ -498,12 +503,7 @@ impl Figures<'_> {
                 S::dots("contacts", ccdf(&complete(self.contacts))),
                 S::dots("strong contacts (f > 1)", ccdf(&complete(self.strong))),
             ],
-        )];
-        let lifetimes = [Panel {
-            log_x: true,
-            log_y: true,
-            ..lifetimes[0].clone()
-        }];
+        ))];
         let fig = |panels: &[Panel], cols: usize, name: &str, size: (u32, u32)| {
             render(&Figure::Panels(panels, cols), out, name, size)
                 .map(|_| ())
@@ -543,16 +543,12 @@ impl Figures<'_> {
                     "|F| (N)",
                     curves,
                 ),
-                Panel {
-                    log_x: true,
-                    log_y: true,
-                    ..panel(
-                        "drop sizes (CCDF)",
-                        "drop size (N)",
-                        "share ≥ size",
-                        vec![S::dots("all drivers", ccdf(&sizes))],
-                    )
-                },
+                loglog(panel(
+                    "drop sizes (CCDF)",
+                    "drop size (N)",
+                    "share ≥ size",
+                    vec![S::dots("all drivers", ccdf(&sizes))],
+                )),
             ];
             fig(&panels, 2, "evolve_drivers", (1500, 550))?;
         }
