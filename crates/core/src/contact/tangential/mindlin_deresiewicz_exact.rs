@@ -59,18 +59,28 @@
 //! 1.7e-3 and 6.8e-4 with 12, 16, 20 and 30 points; 16 keeps it a third of
 //! the 1 % the law promises at 280 bytes per contact.
 //!
-//! **Cost.** Scalar (no SIMD batch), O(`MAX_POINTS`) per contact and step, a
-//! division per segment. Measured at commit 629de9a (2026-12-16), before the
-//! default law's SIMD batch (today's ratios: docs/performance.md):
-//! `forcechain bench`, 12000-grain pile at μ = 0.5, 1
-//! thread, Intel Xeon (2 shared vCPUs), 1000 steps, three alternating rounds
-//! per law: 1.34–1.48e6 grain-steps/s (381–421 ns per contact and step, whole
-//! step) against 0.75–1.01e7 (56–76 ns) for `mindlin-deresiewicz`, about 6×
-//! slower (medians 1.43e6 and 8.45e6). A 1500-grain pile (default
-//! configuration, 35 d wide, μ = 0.5) settled to static in 366 300 steps and
-//! 863 s against 360 200 steps and 98 s (same machine, one after the other).
+//! **Cost.** O(`MAX_POINTS`) per contact and step. The breakpoints are kept
+//! as arrays and a step runs over them in chunks of 8 lanes, compiled for
+//! AVX-512 and AVX2 ([`Isa`]): the clamp, the crossing test, the segment
+//! integrals and, on overflow, the chords. The few crossings, the compactions
+//! and the sum of the integrals (in the order of x) stay scalar. Every
+//! instruction set gives the bits of the first, point-by-point form
+//! (`reference.rs`, held to them by the tests). Timings: docs/performance.md.
+//!
+//! **What settling piles use.** On the 12000-grain bench pile at μ = 0.5
+//! (0.6 s settled, then 300 steps: 6.4·10⁶ contact-steps), 67 % of the
+//! contacts enter a step with all 16 breakpoints. A crossing is inserted in
+//! 92 % of the steps, a run on a limit line is merged in 56 %, and the store
+//! overflows (a lossy merge) in 41 %. Only 4 % of the steps stick everywhere
+//! and 2 % slide fully. A smaller store would therefore be lossy in most steps
+//! of a settling pile, and no common case is frequent enough to be worth a
+//! path of its own.
 
-use super::{positive, TangentialForce, TangentialInput, TangentialLaw};
+use super::{positive, Isa, TangentialBatch, TangentialForce, TangentialInput, TangentialLaw};
+use crate::simd::sel;
+
+#[cfg(test)]
+mod reference;
 
 /// Breakpoints of the displacement field kept per contact (the edge excluded).
 pub const MAX_POINTS: usize = 16;
@@ -107,202 +117,456 @@ pub struct ExactHistory {
     pub lossy: u16,
 }
 
-/// Which limit line a working point lies on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum On {
-    Free,
-    Upper,
-    Lower,
-    /// The edge, where both lines meet (u = 0).
-    Edge,
-}
+/// Where a working point lies: inside the limit lines, on one of them, or at
+/// the edge, where both meet (u = 0). Bytes, so that a field's flags are
+/// compared in SIMD lanes.
+const FREE: u8 = 0;
+const UPPER: u8 = 1;
+const LOWER: u8 = 2;
+const EDGE: u8 = 3;
 
-impl On {
-    /// `self` may sit in a run on line `line` (Upper or Lower).
-    fn joins(self, line: On) -> bool {
-        self == line || self == On::Edge
-    }
-}
+/// Lanes of the working arrays' chunks: the loops over points run in whole
+/// chunks, which the compiler turns into SIMD code.
+const CHUNK: usize = 8;
+/// Capacity of the shifted field's arrays (≥ [`SHIFTED`] + 1, whole chunks).
+const SW: usize = 32;
+/// Capacity of the clamped field's arrays (≥ [`CLAMPED`] + 2, whole chunks).
+const CW: usize = 64;
+#[allow(clippy::manual_is_multiple_of)] // rust-version 1.85
+const _: () = assert!(SW > SHIFTED && SW % CHUNK == 0 && CW >= CLAMPED + 2 && CW % CHUNK == 0);
 
-#[derive(Clone, Copy, Debug)]
-struct Pt {
-    x: f64,
-    u: f64,
-    on: On,
-}
-
-const ZERO: Pt = Pt {
-    x: 0.0,
-    u: 0.0,
-    on: On::Free,
-};
-
-/// A fixed-capacity list of working points.
-struct Work<const N: usize> {
-    p: [Pt; N],
+/// A working field: points (x\[i\], u\[i\]) with their flags, `i < n`, stored
+/// as arrays so that a step runs over all points in SIMD lanes. Entries at
+/// `n` and beyond are finite and unused.
+#[derive(Clone, Copy)]
+struct Field<const N: usize> {
+    x: [f64; N],
+    u: [f64; N],
+    on: [u8; N],
     n: usize,
 }
 
-impl<const N: usize> Work<N> {
+impl<const N: usize> Field<N> {
+    #[inline(always)]
     fn new() -> Self {
-        Work { p: [ZERO; N], n: 0 }
-    }
-
-    fn push(&mut self, x: f64, u: f64, on: On) {
-        self.p[self.n] = Pt { x, u, on };
-        self.n += 1;
-    }
-
-    fn pts(&self) -> &[Pt] {
-        &self.p[..self.n]
+        Field {
+            x: [0.0; N],
+            u: [0.0; N],
+            on: [FREE; N],
+            n: 0,
+        }
     }
 }
 
-/// ∫ u q^{−1/2} dq over the segment from (x0, u0) to (x1, u1), u linear in q = x².
-#[inline]
-fn segment(x0: f64, u0: f64, x1: f64, u1: f64) -> f64 {
-    if x1 <= x0 {
-        return 0.0;
+/// Working space of a step, reused from contact to contact (a step reads
+/// nothing it has not written for the contact at hand).
+#[derive(Clone, Copy)]
+struct Work {
+    shifted: Field<SW>,
+    clamped: Field<CW>,
+    lim: [f64; SW],
+    flags: [f64; SW],
+    cross: [Crossings; SW / CHUNK],
+    inside: [bool; CW],
+    seg: [f64; CW],
+    chord: [f64; CW],
+    change: [f64; CW],
+}
+
+/// For a chunk of segments, the two candidate breakpoints where each crosses
+/// a limit line, in the order of x: x, u, the line, and whether it is kept
+/// (it lies inside the segment).
+#[derive(Clone, Copy, Default)]
+struct Crossings {
+    x: [[f64; CHUNK]; 2],
+    u: [[f64; CHUNK]; 2],
+    on: [[u8; CHUNK]; 2],
+    keep: [[u8; CHUNK]; 2],
+}
+
+impl Work {
+    #[inline(always)]
+    fn new() -> Self {
+        Work {
+            shifted: Field::new(),
+            clamped: Field::new(),
+            lim: [0.0; SW],
+            flags: [0.0; SW],
+            cross: [Crossings::default(); SW / CHUNK],
+            inside: [false; CW],
+            seg: [0.0; CW],
+            chord: [0.0; CW],
+            change: [0.0; CW],
+        }
     }
-    2.0 * (x1 - x0) * (u0 * (2.0 * x1 + x0) + u1 * (x1 + 2.0 * x0)) / (3.0 * (x1 + x0))
+}
+
+/// Whole chunks covering `n` entries.
+#[inline(always)]
+fn chunks(n: usize) -> usize {
+    n.div_ceil(CHUNK)
+}
+
+/// ∫ u q^{−1/2} dq over the segment from (x0, u0) to (x1, u1), u linear in q = x²
+/// (0 unless x1 > x0), written without a branch for SIMD lanes.
+#[inline(always)]
+fn segment(x0: f64, u0: f64, x1: f64, u1: f64) -> f64 {
+    let s = 2.0 * (x1 - x0) * (u0 * (2.0 * x1 + x0) + u1 * (x1 + 2.0 * x0)) / (3.0 * (x1 + x0));
+    sel(x1 <= x0, 0.0, s)
 }
 
 /// The stored field shifted by Δδ and carried to the new edge `a`: extended by
-/// the springs entering during the step, or cut at `a` (linear in q).
-fn shifted(h: &ExactHistory, a: f64, d: f64) -> Work<SHIFTED> {
-    let mut w = Work::new();
-    if h.len == 0 {
-        w.push(0.0, d, On::Free);
-    } else {
-        for i in 0..h.len as usize {
-            w.push(h.x[i], h.u[i] + d, On::Free);
-        }
+/// the springs entering during the step, or cut at `a` (linear in q). The
+/// flags are left free: clamping sets them all.
+#[inline(always)]
+fn shifted(w: &mut Field<SW>, h: &ExactHistory, a: f64, d: f64) {
+    for i in 0..MAX_POINTS {
+        w.x[i] = h.x[i];
+        w.u[i] = h.u[i] + d;
+    }
+    let mut n = usize::from(h.len).min(MAX_POINTS);
+    if n == 0 {
+        w.x[0] = 0.0;
+        w.u[0] = d;
+        n = 1;
     }
     if h.edge > 0.0 {
-        w.push(h.edge, d, On::Free);
+        w.x[n] = h.edge;
+        w.u[n] = d;
+        n += 1;
     }
-    if a > w.p[w.n - 1].x {
+    if a > w.x[n - 1] {
         // entering springs: u = Δδ (a² − q)/(a² − a₀²), the segment to (a, 0)
-        w.push(a, 0.0, On::Edge);
-        return w;
+        w.x[n] = a;
+        w.u[n] = 0.0;
+        w.n = n + 1;
+        return;
     }
     // shrinking: cut at the first point at or beyond a (point 0 has x = 0 < a)
-    let k = (1..w.n).find(|&i| w.p[i].x >= a).unwrap_or(w.n - 1);
-    let (p0, p1) = (w.p[k - 1], w.p[k]);
-    let (q0, q1) = (p0.x * p0.x, p1.x * p1.x);
+    let k = (1..n).find(|&i| w.x[i] >= a).unwrap_or(n - 1);
+    let (x0, u0, x1, u1) = (w.x[k - 1], w.u[k - 1], w.x[k], w.u[k]);
+    let (q0, q1) = (x0 * x0, x1 * x1);
     let t = (a * a - q0) / (q1 - q0);
-    w.n = k;
-    w.push(a, p0.u + t * (p1.u - p0.u), On::Free);
-    w
+    w.x[k] = a;
+    w.u[k] = u0 + t * (u1 - u0);
+    w.n = k + 1;
 }
 
-/// `p` clamped to the limit lines ±λ(a² − x²).
-#[inline]
-fn clamp_point(p: Pt, lambda: f64, a2: f64) -> Pt {
-    let lim = lambda * (a2 - p.x * p.x);
-    if lim <= 0.0 {
-        Pt {
-            x: p.x,
-            u: 0.0,
-            on: On::Edge,
+/// The field of `w` clamped to the limit lines ±λ(a² − x²), with a breakpoint
+/// wherever a segment crosses one (u and the lines are linear in q between
+/// points), in the order of x.
+#[inline(always)]
+fn clamped(work: &mut Work, lambda: f64, a2: f64) {
+    let Work {
+        shifted: w,
+        clamped: c,
+        lim,
+        flags,
+        cross,
+        ..
+    } = work;
+    let n = w.n;
+    // per point: the limit, the clamped value and its flag
+    for ch in 0..chunks(n) {
+        let at = ch * CHUNK;
+        let (wx, wu) = (&w.x[at..at + CHUNK], &w.u[at..at + CHUNK]);
+        let li = &mut lim[at..at + CHUNK];
+        let (cx, cu) = (&mut c.x[at..at + CHUNK], &mut c.u[at..at + CHUNK]);
+        let con = &mut c.on[at..at + CHUNK];
+        for l in 0..CHUNK {
+            let (x, u) = (wx[l], wu[l]);
+            let lm = lambda * (a2 - x * x);
+            li[l] = lm;
+            // masks combined without short circuits, so that the lanes run in SIMD
+            let edge = lm <= 0.0;
+            let upper = !edge & (u >= lm);
+            let lower = !edge & !upper & (u <= -lm);
+            cx[l] = x;
+            cu[l] = sel(edge, 0.0, sel(upper, lm, sel(lower, -lm, u)));
+            con[l] =
+                (u8::from(edge) * EDGE) | (u8::from(upper) * UPPER) | (u8::from(lower) * LOWER);
         }
-    } else if p.u >= lim {
-        Pt {
-            x: p.x,
-            u: lim,
-            on: On::Upper,
-        }
-    } else if p.u <= -lim {
-        Pt {
-            x: p.x,
-            u: -lim,
-            on: On::Lower,
-        }
-    } else {
-        Pt { on: On::Free, ..p }
     }
-}
-
-/// The field of `w` clamped to the limit lines, with a breakpoint wherever a
-/// segment crosses one (u and the lines are linear in q between points).
-fn clamped(w: &Work<SHIFTED>, lambda: f64, a2: f64) -> Work<CLAMPED> {
-    let mut c = Work::new();
-    let pts = w.pts();
-    for (i, &p) in pts.iter().enumerate() {
-        let cp = clamp_point(p, lambda, a2);
-        c.push(cp.x, cp.u, cp.on);
-        let Some(&p1) = pts.get(i + 1) else { break };
-        let (q0, q1) = (p.x * p.x, p1.x * p1.x);
-        let (l0, l1) = (lambda * (a2 - q0), lambda * (a2 - q1));
-        let (up0, up1) = (p.u - l0, p1.u - l1);
-        let (lo0, lo1) = (p.u + l0, p1.u + l1);
-        let cross = |f0: f64, f1: f64| {
-            ((f0 > 0.0) != (f1 > 0.0) && f0 != 0.0 && f1 != 0.0).then(|| f0 / (f0 - f1))
-        };
-        let mut ts = [(cross(up0, up1), 1.0), (cross(lo0, lo1), -1.0)];
-        if ts[1].0 < ts[0].0 || ts[0].0.is_none() {
-            ts.swap(0, 1);
+    // per segment i (points i, i + 1): whether it crosses a line (the sign of
+    // u ∓ lim changes between its ends): 1 the upper, 2 the lower, 3 both
+    let segments = n - 1;
+    for ch in 0..chunks(segments) {
+        let at = ch * CHUNK;
+        let wu = &w.u[at..at + CHUNK + 1];
+        let li = &lim[at..at + CHUNK + 1];
+        let fl = &mut flags[at..at + CHUNK];
+        for l in 0..CHUNK {
+            let (u0, u1) = (wu[l], wu[l + 1]);
+            let (l0, l1) = (li[l], li[l + 1]);
+            let (up0, up1) = (u0 - l0, u1 - l1);
+            let (lo0, lo1) = (u0 + l0, u1 + l1);
+            let crosses = |f0: f64, f1: f64| ((f0 > 0.0) != (f1 > 0.0)) & (f0 != 0.0) & (f1 != 0.0);
+            fl[l] = sel(crosses(up0, up1), 1.0, 0.0) + sel(crosses(lo0, lo1), 2.0, 0.0);
         }
-        for (t, side) in ts {
-            let Some(t) = t else { continue };
-            let q = q0 + t * (q1 - q0);
-            if q > q0 && q < q1 {
-                let u = side * lambda * (a2 - q);
-                let on = if side > 0.0 { On::Upper } else { On::Lower };
-                c.push(q.sqrt(), u, on);
+    }
+    let mut any = false;
+    for i in 0..n {
+        let k = &mut cross[i / CHUNK];
+        k.keep[0][i % CHUNK] = 0;
+        k.keep[1][i % CHUNK] = 0;
+        any |= i < segments && flags[i] != 0.0;
+    }
+    if any {
+        // where the (few) crossing segments cross, in the order of q; a tie
+        // puts the upper line first
+        for i in 0..segments {
+            let (ch, l) = (i / CHUNK, i % CHUNK);
+            let f = flags[i];
+            if f == 0.0 {
+                continue;
+            }
+            let (cu, cl) = (f != 2.0, f != 1.0);
+            let (x0, x1, u0, u1) = (w.x[i], w.x[i + 1], w.u[i], w.u[i + 1]);
+            let (q0, q1) = (x0 * x0, x1 * x1);
+            let (l0, l1) = (lim[i], lim[i + 1]);
+            let (up0, up1) = (u0 - l0, u1 - l1);
+            let (lo0, lo1) = (u0 + l0, u1 + l1);
+            let (tu, tl) = (up0 / (up0 - up1), lo0 / (lo0 - lo1));
+            let (qu, ql) = (q0 + tu * (q1 - q0), q0 + tl * (q1 - q0));
+            let vu = cu && qu > q0 && qu < q1;
+            let vl = cl && ql > q0 && ql < q1;
+            let upper = (qu.sqrt(), lambda * (a2 - qu), UPPER, vu);
+            let lower = (ql.sqrt(), -lambda * (a2 - ql), LOWER, vl);
+            let lower_first = cl && (!cu || tl < tu);
+            let order = if lower_first {
+                [lower, upper]
+            } else {
+                [upper, lower]
+            };
+            let k = &mut cross[ch];
+            for (j, (x, u, on, keep)) in order.into_iter().enumerate() {
+                k.x[j][l] = x;
+                k.u[j][l] = u;
+                k.on[j][l] = on;
+                k.keep[j][l] = u8::from(keep);
             }
         }
     }
-    c
+    c.n = n;
+    if !any {
+        return;
+    }
+    // the points and crossings in order: from the last crossing segment down,
+    // each block of points moved up past the crossings kept before it
+    let kept = |i: usize| {
+        let k = &cross[i / CHUNK];
+        usize::from(k.keep[0][i % CHUNK]) + usize::from(k.keep[1][i % CHUNK])
+    };
+    let total: usize = (0..segments).map(kept).sum();
+    let mut m = n + total;
+    c.n = m;
+    let mut end = n;
+    for i in (0..segments).rev() {
+        if m == end {
+            break;
+        }
+        if kept(i) == 0 {
+            continue;
+        }
+        let len = end - (i + 1);
+        m -= len;
+        c.x.copy_within(i + 1..end, m);
+        c.u.copy_within(i + 1..end, m);
+        c.on.copy_within(i + 1..end, m);
+        let (ch, l) = (i / CHUNK, i % CHUNK);
+        let k = &cross[ch];
+        for j in [1, 0] {
+            if k.keep[j][l] != 0 {
+                m -= 1;
+                c.x[m] = k.x[j][l];
+                c.u[m] = k.u[j][l];
+                c.on[m] = k.on[j][l];
+            }
+        }
+        end = i + 1;
+    }
+    debug_assert_eq!(m, end);
+}
+
+/// `on` may sit in a run on line `line` (UPPER or LOWER).
+#[inline(always)]
+fn joins(on: u8, line: u8) -> bool {
+    on == line || on == EDGE
 }
 
 /// Drops the interior points of runs lying on one limit line (exact).
-fn merge_runs(c: &mut Work<CLAMPED>) {
+#[inline(always)]
+fn merge_runs(c: &mut Field<CW>, inside: &mut [bool; CW]) {
     let n = c.n;
-    let mut k = 1;
-    for i in 1..n {
-        let (prev, here) = (c.p[i - 1].on, c.p[i].on);
-        let line = matches!(here, On::Upper | On::Lower);
-        let inside = i + 1 < n && line && prev.joins(here) && c.p[i + 1].on.joins(here);
-        if !inside {
-            c.p[k] = c.p[i];
-            k += 1;
+    let mut any = false;
+    #[allow(clippy::needless_range_loop)] // three neighbours per entry
+    for i in 1..n - 1 {
+        let (prev, here, next) = (c.on[i - 1], c.on[i], c.on[i + 1]);
+        let line = here == UPPER || here == LOWER;
+        let v = line && joins(prev, here) && joins(next, here);
+        inside[i] = v;
+        any |= v;
+    }
+    inside[0] = false;
+    inside[n - 1] = false;
+    if !any {
+        return;
+    }
+    // the runs of kept points moved down over the removed ones
+    let mut i = (1..n).find(|&i| inside[i]).unwrap_or(n);
+    let mut k = i;
+    while i < n {
+        if inside[i] {
+            i += 1;
+            continue;
         }
+        let start = i;
+        while i < n && !inside[i] {
+            i += 1;
+        }
+        c.x.copy_within(start..i, k);
+        c.u.copy_within(start..i, k);
+        c.on.copy_within(start..i, k);
+        k += i - start;
     }
     c.n = k;
 }
 
+/// The segment integrals of `c` (`seg[i]` from point i to i + 1, for i < n − 1).
+#[inline(always)]
+fn segments(c: &Field<CW>, seg: &mut [f64; CW]) {
+    for ch in 0..chunks(c.n - 1) {
+        let at = ch * CHUNK;
+        let (x, u) = (&c.x[at..at + CHUNK + 1], &c.u[at..at + CHUNK + 1]);
+        let s = &mut seg[at..at + CHUNK];
+        for l in 0..CHUNK {
+            s[l] = segment(x[l], u[l], x[l + 1], u[l + 1]);
+        }
+    }
+}
+
 /// Removes interior points, least change of ∫u q^{−1/2}dq first, until at most
-/// `MAX_POINTS` remain besides the edge. Returns the number removed.
-fn fit(c: &mut Work<CLAMPED>) -> u16 {
-    if c.n <= MAX_POINTS + 1 {
-        return 0;
-    }
-    // integrals of the segments (seg[i] from point i to i + 1), kept up to date
-    let mut seg = [0.0; CLAMPED];
-    for (s, w) in seg.iter_mut().zip(c.pts().windows(2)) {
-        *s = segment(w[0].x, w[0].u, w[1].x, w[1].u);
-    }
+/// `MAX_POINTS` remain besides the edge; `seg` holds the segment integrals of
+/// `c` on entry and on return (unless it returns `false` in the second place:
+/// then they are to be recomputed). Returns the number removed.
+#[inline(always)]
+fn fit(work: &mut Work) -> (u16, bool) {
+    let Work {
+        clamped: c,
+        seg,
+        chord,
+        change,
+        ..
+    } = work;
     let mut removed = 0;
+    let mut exact = true;
     while c.n > MAX_POINTS + 1 {
-        let p = &c.p;
-        let mut best = (f64::INFINITY, 1, 0.0);
-        for i in 1..c.n - 1 {
-            let (l, r) = (p[i - 1], p[i + 1]);
-            let chord = segment(l.x, l.u, r.x, r.u);
-            let change = (seg[i - 1] + seg[i] - chord).abs();
-            if change < best.0 {
-                best = (change, i, chord);
+        let n = c.n;
+        // candidate i = j + 1, between points j and j + 2
+        for ch in 0..chunks(n - 2) {
+            let at = ch * CHUNK;
+            let (x, u) = (&c.x[at..at + CHUNK + 2], &c.u[at..at + CHUNK + 2]);
+            let sg = &seg[at..at + CHUNK + 1];
+            let (cd, cg) = (&mut chord[at..at + CHUNK], &mut change[at..at + CHUNK]);
+            for l in 0..CHUNK {
+                let s = segment(x[l], u[l], x[l + 2], u[l + 2]);
+                cd[l] = s;
+                cg[l] = (sg[l] + sg[l + 1] - s).abs();
             }
         }
-        let (_, i, chord) = best;
-        c.p.copy_within(i + 1..c.n, i);
-        seg.copy_within(i + 1..c.n - 1, i);
-        seg[i - 1] = chord;
-        c.n -= 1;
+        let mut best = (f64::INFINITY, 0, 0.0);
+        for j in 0..n - 2 {
+            if change[j] < best.0 {
+                best = (change[j], j, chord[j]);
+            }
+        }
+        // none finite: the first point goes, as the point-by-point form does
+        exact &= best.0 < f64::INFINITY;
+        let (_, j, s) = best;
+        let i = j + 1;
+        c.x.copy_within(i + 1..n, i);
+        c.u.copy_within(i + 1..n, i);
+        c.on.copy_within(i + 1..n, i);
+        seg.copy_within(i + 1..n - 1, i);
+        seg[i - 1] = s;
+        c.n = n - 1;
         removed += 1;
     }
-    removed
+    (removed, exact)
+}
+
+/// One step of the law on `h`: the arithmetic of the point-by-point form (the
+/// tests hold it to the same bits), laid out as arrays over the breakpoints.
+#[inline(always)]
+fn step(h: &mut ExactHistory, input: &TangentialInput, work: &mut Work) -> TangentialForce {
+    let a = input.contact_radius;
+    let mu_n = input.friction * input.normal_force;
+    let lambda = 3.0 * mu_n / (16.0 * input.g_star * a * a * a);
+    let d = input.displacement;
+    if !positive(mu_n) || !positive(a) || !lambda.is_finite() || !d.is_finite() {
+        // μ = 0, an open contact or non-finite input: no force, fresh memory
+        *h = ExactHistory::default();
+        return TangentialForce::default();
+    }
+    let a2 = a * a;
+    shifted(&mut work.shifted, h, a, d);
+    clamped(work, lambda, a2);
+    merge_runs(&mut work.clamped, &mut work.inside);
+    segments(&work.clamped, &mut work.seg);
+    let (lossy, exact) = fit(work);
+    if !exact {
+        segments(&work.clamped, &mut work.seg);
+    }
+    let (c, seg) = (&work.clamped, &work.seg);
+    let n = c.n;
+    let slides = n == 2 && (c.on[0] == UPPER || c.on[0] == LOWER);
+    let t = if slides {
+        if c.on[0] == UPPER {
+            mu_n
+        } else {
+            -mu_n
+        }
+    } else {
+        let s: f64 = seg[..n - 1].iter().sum();
+        (4.0 * input.g_star * s).clamp(-mu_n, mu_n)
+    };
+    let len = n - 1;
+    for i in 0..MAX_POINTS {
+        h.x[i] = sel(i < len, c.x[i], 0.0);
+        h.u[i] = sel(i < len, c.u[i], 0.0);
+    }
+    h.len = len as u8;
+    h.edge = a;
+    h.force = t;
+    h.lossy = h.lossy.saturating_add(lossy);
+    TangentialForce {
+        force: t,
+        sliding: slides,
+    }
+}
+
+/// [`step`] for every contact of a batch, compiled for AVX-512.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+fn batch_avx512(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
+    batch_body(h, b)
+}
+
+/// [`step`] for every contact of a batch, compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn batch_avx2(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
+    batch_body(h, b)
+}
+
+#[inline(always)]
+fn batch_body(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
+    let mut work = Work::new();
+    for k in 0..b.len() {
+        let out = step(&mut h[b.index[k] as usize], &b.input(k), &mut work);
+        b.force[k] = out.force;
+        b.sliding[k] = out.sliding;
+    }
 }
 
 impl TangentialLaw for MindlinDeresiewiczExact {
@@ -310,50 +574,20 @@ impl TangentialLaw for MindlinDeresiewiczExact {
     const NAME: &'static str = "mindlin-deresiewicz-exact";
 
     fn update(&self, h: &mut ExactHistory, input: &TangentialInput) -> TangentialForce {
-        let a = input.contact_radius;
-        let mu_n = input.friction * input.normal_force;
-        let lambda = 3.0 * mu_n / (16.0 * input.g_star * a * a * a);
-        let d = input.displacement;
-        if !positive(mu_n) || !positive(a) || !lambda.is_finite() || !d.is_finite() {
-            // μ = 0, an open contact or non-finite input: no force, fresh memory
-            *h = ExactHistory::default();
-            return TangentialForce::default();
-        }
-        let a2 = a * a;
-        let mut c = clamped(&shifted(h, a, d), lambda, a2);
-        merge_runs(&mut c);
-        let lossy = fit(&mut c);
+        step(h, input, &mut Work::new())
+    }
 
-        let pts = c.pts();
-        let slides = pts.len() == 2 && matches!(pts[0].on, On::Upper | On::Lower);
-        let t = if slides {
-            if pts[0].on == On::Upper {
-                mu_n
-            } else {
-                -mu_n
-            }
-        } else {
-            let s: f64 = pts
-                .windows(2)
-                .map(|s| segment(s[0].x, s[0].u, s[1].x, s[1].u))
-                .sum();
-            (4.0 * input.g_star * s).clamp(-mu_n, mu_n)
-        };
-        let len = pts.len() - 1;
-        for (i, p) in pts[..len].iter().enumerate() {
-            h.x[i] = p.x;
-            h.u[i] = p.u;
+    #[allow(unsafe_code)]
+    fn update_batch(&self, h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
+        #[cfg(target_arch = "x86_64")]
+        match Isa::detect() {
+            // SAFETY: Isa::detect reports only features detected on this CPU.
+            Isa::Avx512 => return unsafe { batch_avx512(h, b) },
+            // SAFETY: as above.
+            Isa::Avx2 => return unsafe { batch_avx2(h, b) },
+            Isa::Baseline => {}
         }
-        h.x[len..].fill(0.0);
-        h.u[len..].fill(0.0);
-        h.len = len as u8;
-        h.edge = a;
-        h.force = t;
-        h.lossy = h.lossy.saturating_add(lossy);
-        TangentialForce {
-            force: t,
-            sliding: slides,
-        }
+        batch_body(h, b)
     }
 
     #[inline]
@@ -365,6 +599,181 @@ impl TangentialLaw for MindlinDeresiewiczExact {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// A random drive of one contact: the radius a random walk (growing and
+    /// shrinking, now and then opening), N from Hertz with a little noise, Δδ
+    /// of random sign and size relative to the slip displacement λa², so that
+    /// sticking, partial and full slip, reversals and overflow all occur.
+    fn drive(seed: u64, steps: usize) -> Vec<TangentialInput> {
+        let mut state = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64) / ((1u64 << 53) as f64)
+        };
+        let mut a: f64 = 1e-4;
+        let mut out = Vec::with_capacity(steps);
+        let (mut trend, mut spell) = (0.0, 1.0);
+        for k in 0..steps {
+            if k % 100 == 0 {
+                // spells of steady growth (which add a breakpoint a step), of
+                // shrinking, and of jitter
+                trend = [0.002, -0.001, 0.0][(next() * 3.0) as usize % 3];
+                spell = [1e-4, 1e-2, 1.0][(next() * 3.0) as usize % 3];
+            }
+            let r = next();
+            a *= 1.0 + trend + 0.004 * (next() - 0.5) * if r < 0.1 { 10.0 } else { 1.0 };
+            let open = next() < 0.005;
+            let n = (a / 1e-4).powi(3) * (1.0 + 0.01 * (next() - 0.5));
+            let slip = 3.0 * 0.5 * n / (16.0 * 1.0e9 * a);
+            let scale = spell * [1e-4, 1e-2, 0.3, 3.0][(next() * 4.0) as usize % 4];
+            let d = slip * scale * (next() - 0.45);
+            let mut i = input(if open { 0.0 } else { n }, a, d);
+            if next() < 0.02 {
+                i.displacement = 0.0;
+            }
+            out.push(i);
+        }
+        out
+    }
+
+    fn bits(h: &ExactHistory) -> Vec<u64> {
+        h.x.iter()
+            .chain(&h.u)
+            .chain([&h.edge, &h.force])
+            .map(|v| v.to_bits())
+            .chain([u64::from(h.len), u64::from(h.lossy)])
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// The array form gives the bits of the point-by-point form, step by
+        /// step, on random drives (every case of the step is visited: see
+        /// `random_drives_visit_every_case`).
+        #[test]
+        fn array_form_gives_the_bits_of_the_point_form(seed in any::<u64>()) {
+            let (mut new, mut old) = (ExactHistory::default(), ExactHistory::default());
+            for (k, i) in drive(seed, 600).iter().enumerate() {
+                let (a, b) = (
+                    step(&mut new, i, &mut Work::new()),
+                    reference::update(&mut old, i),
+                );
+                prop_assert_eq!(a.force.to_bits(), b.force.to_bits(), "step {}", k);
+                prop_assert_eq!(a.sliding, b.sliding, "step {}", k);
+                prop_assert_eq!(bits(&new), bits(&old), "step {}", k);
+            }
+        }
+    }
+
+    /// Every instruction set's batch gives the bits of the scalar step.
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let contacts = 40;
+        let drives: Vec<_> = (0..contacts).map(|c| drive(c as u64, 300)).collect();
+        let run = |batch: &dyn Fn(&mut [ExactHistory], &mut TangentialBatch<'_>)| {
+            let mut h = vec![ExactHistory::default(); contacts];
+            let mut out = Vec::new();
+            let mut scratch = super::super::BatchScratch::default();
+            #[allow(clippy::needless_range_loop)] // step k of every drive
+            for k in 0..300 {
+                // contacts in reverse order through the index
+                let index: Vec<u32> = (0..contacts as u32).rev().collect();
+                let pick = |f: fn(&TangentialInput) -> f64| -> Vec<f64> {
+                    index.iter().map(|&c| f(&drives[c as usize][k])).collect()
+                };
+                let (nf, ca, rs, dd) = (
+                    pick(|i| i.normal_force),
+                    pick(|i| i.contact_radius),
+                    pick(|i| i.r_star),
+                    pick(|i| i.displacement),
+                );
+                let mut force = vec![0.0; contacts];
+                let mut sliding = vec![false; contacts];
+                let mut b = TangentialBatch {
+                    index: &index,
+                    normal_force: &nf,
+                    contact_radius: &ca,
+                    r_star: &rs,
+                    displacement: &dd,
+                    g_star: 1.0e9,
+                    friction: 0.5,
+                    force: &mut force,
+                    sliding: &mut sliding,
+                    scratch: &mut scratch,
+                };
+                batch(&mut h, &mut b);
+                out.extend(force.iter().map(|f| f.to_bits()));
+                out.extend(sliding.iter().map(|&s| u64::from(s)));
+                out.extend(h.iter().flat_map(bits));
+            }
+            out
+        };
+        let scalar = run(&|h, b| super::super::update_each(&MindlinDeresiewiczExact, h, b));
+        let dispatched = run(&|h, b| MindlinDeresiewiczExact.update_batch(h, b));
+        assert_eq!(scalar, dispatched, "{:?}", Isa::detect());
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        {
+            if Isa::best_supported() == Isa::Avx512 {
+                // SAFETY: the CPU has AVX-512 F, DQ and VL
+                let v = run(&|h, b| unsafe { batch_avx512(h, b) });
+                assert_eq!(scalar, v, "avx512");
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2
+                let v = run(&|h, b| unsafe { batch_avx2(h, b) });
+                assert_eq!(scalar, v, "avx2");
+            }
+        }
+    }
+
+    /// The random drives reach every branch of a step: crossings inserted,
+    /// runs merged, overflow, full sliding, sticking, reset.
+    #[test]
+    fn random_drives_visit_every_case() {
+        let (mut crossings, mut merged, mut lossy, mut slides, mut sticks, mut resets) =
+            (0, 0, 0, 0, 0, 0);
+        for seed in 0..16 {
+            let mut h = ExactHistory::default();
+            for i in drive(seed, 600) {
+                let before = h;
+                let a2 = i.contact_radius * i.contact_radius;
+                let mut work = Work::new();
+                let out = step(&mut h, &i, &mut work);
+                if h.len == 0 {
+                    resets += 1;
+                    continue;
+                }
+                let mu_n = i.friction * i.normal_force;
+                let lambda = 3.0 * mu_n / (16.0 * i.g_star * a2 * i.contact_radius);
+                shifted(&mut work.shifted, &before, i.contact_radius, i.displacement);
+                clamped(&mut work, lambda, a2);
+                let (w, c) = (work.shifted, work.clamped);
+                crossings += usize::from(c.n > w.n);
+                let mut m = c;
+                merge_runs(&mut m, &mut work.inside);
+                merged += usize::from(m.n < c.n);
+                lossy += usize::from(h.lossy > before.lossy);
+                slides += usize::from(out.sliding);
+                sticks += usize::from(c.on[..c.n - 1].iter().all(|&o| o == FREE));
+            }
+        }
+        for (name, k) in [
+            ("crossings", crossings),
+            ("merged runs", merged),
+            ("lossy", lossy),
+            ("slides", slides),
+            ("sticks", sticks),
+            ("resets", resets),
+        ] {
+            assert!(k > 20, "{name}: {k}");
+        }
+    }
 
     fn input(n: f64, a: f64, d: f64) -> TangentialInput {
         TangentialInput {
