@@ -482,8 +482,9 @@ fn store_outputs(
 ///    ([`root_block`]): independent iterations, so that the divisions of the
 ///    Halley steps of several blocks are in flight at once;
 /// 3. each block's θ taken back from the list ([`Rows::take`], the inverse of
-///    the listing: on AVX-512 one expanding load), the others' θ without a
-///    root, and the block finished and scattered back: [`third_pass`].
+///    the listing: on AVX-512 one expanding load, on AVX2 two table-driven
+///    permutes and blends), the others' θ without a root, and the block
+///    finished and scattered back: [`third_pass`].
 ///
 /// Passes 2 and 3 run interleaved: the roots of list block `b + ROOTS_AHEAD`
 /// are taken while block `b` is finished (a block's listed contacts lie in
@@ -841,6 +842,24 @@ mod tests {
     #[allow(unsafe_code)]
     fn avx512_roots_have_the_bits_of_cbrt_unit() {
         let Some(rows) = avx512_rows() else { return };
+        roots_have_the_bits_of_cbrt_unit(rows);
+    }
+
+    /// The AVX2 cube roots (the u64 ↔ f64 conversions by the 2⁵² bias) have
+    /// the bits of `cbrt_unit` on the inputs of the AVX-512 test.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn avx2_roots_have_the_bits_of_cbrt_unit() {
+        let Some(rows) = avx2_rows_if_any() else {
+            return;
+        };
+        roots_have_the_bits_of_cbrt_unit(rows);
+    }
+
+    /// `fast.roots` has the bits of `cbrt_unit` lane by lane (the inputs of
+    /// `avx512_roots_have_the_bits_of_cbrt_unit`).
+    fn roots_have_the_bits_of_cbrt_unit<R: Rows>(rows: R) {
         let edges = [
             0.0,
             1.0,
@@ -918,6 +937,41 @@ mod tests {
     #[allow(unsafe_code)]
     fn avx512_list_and_take_match_portable() {
         let Some(fast) = avx512_rows() else { return };
+        list_and_take_match_portable(fast);
+    }
+
+    /// The AVX2 listing and taking (table-driven permutes per 4-lane half)
+    /// equal the portable ones, as in `avx512_list_and_take_match_portable`.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    #[allow(unsafe_code)]
+    fn avx2_list_and_take_match_portable() {
+        let Some(fast) = avx2_rows_if_any() else {
+            return;
+        };
+        list_and_take_match_portable(fast);
+    }
+
+    /// The AVX2 token where this CPU has the feature, else `None` (the test
+    /// that asks is then skipped, saying so).
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    fn avx2_rows_if_any() -> Option<rows_avx2::Avx2Rows> {
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the feature was detected just above.
+            Some(unsafe { avx2_rows() })
+        } else {
+            eprintln!("no AVX2 on this CPU: test skipped");
+            None
+        }
+    }
+
+    /// `fast`'s listing and taking back equal the portable ones for every
+    /// mask of 8 lanes, every block length and a list already partly filled
+    /// (at every offset of a block, and at the last block of a group); taking
+    /// back what was listed gives each listed lane its own value and the
+    /// others `free`.
+    fn list_and_take_match_portable<R: Rows>(fast: R) {
         let theta3: [f64; LANES] = by_lane(|l| 0.1 * (l + 1) as f64);
         let free: [f64; LANES] = by_lane(|l| -(l as f64) - 0.5);
         for bits in 0u32..256 {
@@ -926,7 +980,7 @@ mod tests {
                 let (mask, count) = need_mask(&need, m);
                 assert_eq!(u32::from(mask), bits & ((1 << m) - 1), "need_mask");
                 assert_eq!(count, mask.count_ones() as usize, "need_mask's count");
-                for listed in [0, 5, GROUP - LANES] {
+                for listed in (0..LANES).chain([GROUP - LANES]) {
                     let mut a = [f64::NAN; LISTED];
                     let mut b = a;
                     PortableRows.list(&theta3, mask, &mut a, listed);

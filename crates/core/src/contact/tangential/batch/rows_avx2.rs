@@ -1,8 +1,12 @@
 //! The AoS ↔ lane transposition of [`MdHistory`] records with AVX2: as
 //! [`super::rows_avx512`] with 4-lane registers (two per field), the rows of each half
-//! block transposed by `unpck{l,h}pd` + `vperm2f128`; the list lane by lane.
+//! block transposed by `unpck{l,h}pd` + `vperm2f128`. The list of the lanes that
+//! take their root and its inverse by table-driven permutes (`vpermps`) per
+//! 4-lane half, where AVX-512 has `vcompresspd` / `vexpandpd`; the cube roots in
+//! vectors, the first guess's u64 division by 3 as in `rows_avx512::cbrt` with
+//! the u64 ↔ f64 conversions AVX2 lacks done by the 2⁵² bias.
 
-use super::{Block, MdHistory, Rows, LANES};
+use super::{Block, MdHistory, Rows, LANES, LISTED};
 use core::arch::x86_64::*;
 
 /// Byte offset of the tag bytes (`direction`, `branch`; checked in
@@ -37,6 +41,212 @@ impl Rows for Avx2Rows {
         // SAFETY: as above (AVX2 implies AVX).
         unsafe { write_rows(h, rows, &f64s, &tags) };
     }
+
+    #[inline(always)]
+    fn roots(self, x: &[f64; LANES]) -> [f64; LANES] {
+        // SAFETY: the token exists only where AVX2 is available.
+        unsafe { cbrt(x) }
+    }
+
+    #[inline(always)]
+    fn list(self, theta3: &[f64; LANES], need: u8, roots: &mut [f64; LISTED], listed: usize) {
+        let at: &mut [f64; LANES] = (&mut roots[listed..listed + LANES])
+            .try_into()
+            .expect("a block of room");
+        // SAFETY: as above.
+        unsafe { list(theta3, need, at) };
+    }
+
+    #[inline(always)]
+    fn take(self, y: &[f64; LISTED], from: usize, need: u8, free: &[f64; LANES]) -> [f64; LANES] {
+        let y: &[f64; LANES] = y[from..from + LANES].try_into().expect("a block");
+        // SAFETY: as above.
+        unsafe { take(y, need, free) }
+    }
+}
+
+/// Set lanes of each 4-bit mask, as the nibbles of one word (no `popcnt`,
+/// which AVX2 does not imply).
+const NIBBLE_COUNTS: u64 = 0x4332_3221_3221_2110;
+
+/// The number of set bits of a 4-bit mask `m`.
+#[inline(always)]
+fn count4(m: u8) -> usize {
+    (NIBBLE_COUNTS >> (4 * (m & 15)) & 15) as usize
+}
+
+/// Per 4-bit mask, the `vpermps` indices (two 32-bit halves per f64) that pack
+/// the set lanes of a 4-lane vector to its front, in lane order (the slots past
+/// them take lane 0).
+static PACK: [[i32; 8]; 16] = pack_table();
+
+/// Per 4-bit mask, the `vpermps` indices that send the front entries of a
+/// 4-lane vector, in order, to its set lanes (the inverse of [`PACK`]; the
+/// other lanes take entry 0 and are blended away).
+static EXPAND: [[i32; 8]; 16] = expand_table();
+
+/// Per 4-bit mask, all ones in the f64 lanes it sets (`vblendvpd`'s selector).
+static LANE_MASK: [[i64; 4]; 16] = lane_mask_table();
+
+const fn pack_table() -> [[i32; 8]; 16] {
+    let mut t = [[0; 8]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let (mut l, mut j) = (0usize, 0usize);
+        while l < 4 {
+            if m >> l & 1 == 1 {
+                t[m][2 * j] = 2 * l as i32;
+                t[m][2 * j + 1] = 2 * l as i32 + 1;
+                j += 1;
+            }
+            l += 1;
+        }
+        m += 1;
+    }
+    t
+}
+
+const fn expand_table() -> [[i32; 8]; 16] {
+    let mut t = [[0; 8]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let (mut l, mut j) = (0usize, 0usize);
+        while l < 4 {
+            if m >> l & 1 == 1 {
+                t[m][2 * l] = 2 * j as i32;
+                t[m][2 * l + 1] = 2 * j as i32 + 1;
+                j += 1;
+            }
+            l += 1;
+        }
+        m += 1;
+    }
+    t
+}
+
+const fn lane_mask_table() -> [[i64; 4]; 16] {
+    let mut t = [[0; 4]; 16];
+    let mut m = 0;
+    while m < 16 {
+        let mut l = 0;
+        while l < 4 {
+            if m >> l & 1 == 1 {
+                t[m][l] = -1;
+            }
+            l += 1;
+        }
+        m += 1;
+    }
+    t
+}
+
+/// Row `m` of a table of 32 bytes as a vector.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn row<T>(t: &[T; 16], m: u8) -> __m256i {
+    const { assert!(core::mem::size_of::<T>() == 32) };
+    // SAFETY: `m & 15` is in bounds and each row is 32 bytes of integers.
+    unsafe { _mm256_loadu_si256((&t[usize::from(m & 15)] as *const T).cast::<__m256i>()) }
+}
+
+/// The lanes of `mask` packed to the front of `roots`, in lane order: the
+/// set lanes of each half permuted to its front ([`PACK`]) and stored, the
+/// high half's just after the low half's; the rest is overwritten.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn list(theta3: &[f64; LANES], mask: u8, roots: &mut [f64; LANES]) {
+    let [lo, hi] = vectors(theta3);
+    let pack = |v: __m256d, m: u8| {
+        _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), row(&PACK, m)))
+    };
+    let (lo, hi) = (pack(lo, mask & 15), pack(hi, mask >> 4));
+    let p = roots.as_mut_ptr();
+    // SAFETY: 4 f64 at entry 0 and 4 at entry count4(..) ≤ 4: within the 8 of `roots`.
+    unsafe {
+        _mm256_storeu_pd(p, lo);
+        _mm256_storeu_pd(p.add(count4(mask)), hi);
+    }
+}
+
+/// `free` with the lanes of `mask` replaced by the entries of `y` in lane
+/// order (the inverse of [`list`]): each half's entries loaded from where its
+/// first one lies, sent to its set lanes ([`EXPAND`]) and blended into `free`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn take(y: &[f64; LANES], mask: u8, free: &[f64; LANES]) -> [f64; LANES] {
+    let [free_lo, free_hi] = vectors(free);
+    let p = y.as_ptr();
+    // SAFETY: 4 f64 at entry 0 and 4 at entry count4(..) ≤ 4: within the 8 of `y`.
+    let (y_lo, y_hi) = unsafe { (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(count4(mask)))) };
+    let expand = |y: __m256d, free: __m256d, m: u8| {
+        let x = _mm256_permutevar8x32_ps(_mm256_castpd_ps(y), row(&EXPAND, m));
+        _mm256_blendv_pd(
+            free,
+            _mm256_castps_pd(x),
+            _mm256_castsi256_pd(row(&LANE_MASK, m)),
+        )
+    };
+    lanes([
+        expand(y_lo, free_lo, mask & 15),
+        expand(y_hi, free_hi, mask >> 4),
+    ])
+}
+
+/// [`cbrt_unit`](super::super::md_step::cbrt_unit) of eight lanes in two
+/// 4-lane vectors: the operations of `rows_avx512::cbrt` (whose comment shows
+/// the first guess's ⌊t/3⌋ exact), with the conversions of integers below 2⁵²
+/// to f64 as bits(v | 2⁵²) − 2⁵², and of the truncated quotients (integers
+/// below 2⁵²) back as bits(q + 2⁵²) − bits(2⁵²): each exact, so the same bits.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn cbrt(x: &[f64; LANES]) -> [f64; LANES] {
+    const B: i64 = 0x3FF0_0000_0000_0000;
+    /// bits(2⁵²)
+    const P52: i64 = 0x4330_0000_0000_0000;
+    let p52 = _mm256_set1_epi64x(P52);
+    let to_f64 = |v: __m256i| {
+        _mm256_sub_pd(
+            _mm256_castsi256_pd(_mm256_or_si256(v, p52)),
+            _mm256_castsi256_pd(p52),
+        )
+    };
+    let to_int = |f: __m256d| {
+        let q = _mm256_round_pd::<{ _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC }>(f);
+        _mm256_sub_epi64(
+            _mm256_castpd_si256(_mm256_add_pd(q, _mm256_castsi256_pd(p52))),
+            p52,
+        )
+    };
+    let third = |v: __m256i| {
+        // ⌊v/3⌋ of an integer v below 2³⁴: v·fl(1/3) + fl(1/6), truncated
+        let f = _mm256_mul_pd(to_f64(v), _mm256_set1_pd(1.0 / 3.0));
+        to_int(_mm256_add_pd(f, _mm256_set1_pd(1.0 / 6.0)))
+    };
+    let root = |xv: __m256d| {
+        let t = _mm256_add_epi64(_mm256_castpd_si256(xv), _mm256_set1_epi64x(2 * B));
+        let (h, l) = (
+            _mm256_srli_epi64::<32>(t),
+            _mm256_and_si256(t, _mm256_set1_epi64x(0xFFFF_FFFF)),
+        );
+        let q = third(h);
+        // r = h − 3q, 3q as q + 2q
+        let r = _mm256_sub_epi64(h, _mm256_add_epi64(q, _mm256_slli_epi64::<1>(q)));
+        let low = third(_mm256_or_si256(_mm256_slli_epi64::<32>(r), l));
+        let mut y = _mm256_castsi256_pd(_mm256_add_epi64(_mm256_slli_epi64::<32>(q), low));
+        let two = _mm256_set1_pd(2.0);
+        for _ in 0..3 {
+            let y3 = _mm256_mul_pd(_mm256_mul_pd(y, y), y);
+            let ratio = _mm256_div_pd(
+                _mm256_add_pd(y3, _mm256_mul_pd(two, xv)),
+                _mm256_add_pd(_mm256_mul_pd(two, y3), xv),
+            );
+            y = _mm256_mul_pd(y, ratio);
+        }
+        let at_most_zero = _mm256_cmp_pd::<_CMP_LE_OQ>(xv, _mm256_setzero_pd());
+        _mm256_blendv_pd(y, _mm256_setzero_pd(), at_most_zero)
+    };
+    let [lo, hi] = vectors(x);
+    lanes([root(lo), root(hi)])
 }
 
 /// Writes record `rows[l]` of `h` from lane `l`'s four f64 (`f64s`) and tag
