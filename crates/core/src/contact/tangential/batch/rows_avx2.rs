@@ -88,6 +88,7 @@ static EXPAND: [[i32; 8]; 16] = expand_table();
 /// Per 4-bit mask, all ones in the f64 lanes it sets (`vblendvpd`'s selector).
 static LANE_MASK: [[i64; 4]; 16] = lane_mask_table();
 
+/// Builds [`PACK`]: for mask `m`, slot `j` takes the `j`-th set lane.
 const fn pack_table() -> [[i32; 8]; 16] {
     let mut t = [[0; 8]; 16];
     let mut m = 0;
@@ -106,6 +107,7 @@ const fn pack_table() -> [[i32; 8]; 16] {
     t
 }
 
+/// Builds [`EXPAND`]: for mask `m`, the `j`-th set lane takes slot `j`.
 const fn expand_table() -> [[i32; 8]; 16] {
     let mut t = [[0; 8]; 16];
     let mut m = 0;
@@ -124,6 +126,7 @@ const fn expand_table() -> [[i32; 8]; 16] {
     t
 }
 
+/// Builds [`LANE_MASK`]: for mask `m`, −1 in the lanes it sets, 0 elsewhere.
 const fn lane_mask_table() -> [[i64; 4]; 16] {
     let mut t = [[0; 4]; 16];
     let mut m = 0;
