@@ -658,11 +658,10 @@ mod tests {
         #[test]
         fn array_form_gives_the_bits_of_the_point_form(seed in any::<u64>()) {
             let (mut new, mut old) = (ExactHistory::default(), ExactHistory::default());
+            // one working space for the whole drive, as a batch reuses it
+            let mut work = Work::new();
             for (k, i) in drive(seed, 600).iter().enumerate() {
-                let (a, b) = (
-                    step(&mut new, i, &mut Work::new()),
-                    reference::update(&mut old, i),
-                );
+                let (a, b) = (step(&mut new, i, &mut work), reference::update(&mut old, i));
                 prop_assert_eq!(a.force.to_bits(), b.force.to_bits(), "step {}", k);
                 prop_assert_eq!(a.sliding, b.sliding, "step {}", k);
                 prop_assert_eq!(bits(&new), bits(&old), "step {}", k);
@@ -713,7 +712,17 @@ mod tests {
             }
             out
         };
-        let scalar = run(&|h, b| super::super::update_each(&MindlinDeresiewiczExact, h, b));
+        let scalar = run(&|h, b| {
+            for k in 0..b.len() {
+                let out = reference::update(&mut h[b.index[k] as usize], &b.input(k));
+                b.force[k] = out.force;
+                b.sliding[k] = out.sliding;
+            }
+        });
+        let each = run(&|h, b| super::super::update_each(&MindlinDeresiewiczExact, h, b));
+        assert_eq!(scalar, each, "update");
+        let body = run(&|h, b| batch_body(h, b));
+        assert_eq!(scalar, body, "baseline batch");
         let dispatched = run(&|h, b| MindlinDeresiewiczExact.update_batch(h, b));
         assert_eq!(scalar, dispatched, "{:?}", Isa::detect());
         #[cfg(target_arch = "x86_64")]
@@ -732,12 +741,43 @@ mod tests {
         }
     }
 
+    /// A jagged stuck field (a growing contact whose Δδ alternates in sign,
+    /// 40 steps) unloaded 1000-fold in one step: most of its points leave the
+    /// shrunken limit lines, crossings are inserted on most segments and the
+    /// store sheds many points in one step, as the point-by-point form does.
+    #[test]
+    fn a_sudden_unloading_removes_many_points_as_the_point_form_does() {
+        let (mut new, mut old) = (ExactHistory::default(), ExactHistory::default());
+        let mut work = Work::new();
+        let mut a: f64 = 1e-4;
+        let mut inputs = Vec::new();
+        for k in 0..40 {
+            a *= 1.002;
+            let n = (a / 1e-4).powi(3);
+            let slip = 3.0 * 0.5 * n / (16.0 * 1.0e9 * a);
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            inputs.push(input(n, a, sign * 1e-4 * slip));
+        }
+        let n_last = (a / 1e-4).powi(3);
+        inputs.push(input(1e-3 * n_last, a, 0.0));
+        let mut removed = 0;
+        for (k, i) in inputs.iter().enumerate() {
+            let before = new.lossy;
+            let (x, y) = (step(&mut new, i, &mut work), reference::update(&mut old, i));
+            assert_eq!(x.force.to_bits(), y.force.to_bits(), "step {k}");
+            assert_eq!(bits(&new), bits(&old), "step {k}");
+            removed = new.lossy - before;
+        }
+        assert!(removed > 4, "the last step removed {removed}");
+    }
+
     /// The random drives reach every branch of a step: crossings inserted,
     /// runs merged, overflow, full sliding, sticking, reset.
     #[test]
     fn random_drives_visit_every_case() {
         let (mut crossings, mut merged, mut lossy, mut slides, mut sticks, mut resets) =
             (0, 0, 0, 0, 0, 0);
+        let (mut both_lines, mut cuts) = (0, 0);
         for seed in 0..16 {
             let mut h = ExactHistory::default();
             for i in drive(seed, 600) {
@@ -755,6 +795,8 @@ mod tests {
                 clamped(&mut work, lambda, a2);
                 let (w, c) = (work.shifted, work.clamped);
                 crossings += usize::from(c.n > w.n);
+                both_lines += usize::from(work.flags[..w.n - 1].contains(&3.0));
+                cuts += usize::from(i.contact_radius < before.edge);
                 let mut m = c;
                 merge_runs(&mut m, &mut work.inside);
                 merged += usize::from(m.n < c.n);
@@ -770,6 +812,8 @@ mod tests {
             ("slides", slides),
             ("sticks", sticks),
             ("resets", resets),
+            ("segments crossing both lines", both_lines),
+            ("shrinking cuts", cuts),
         ] {
             assert!(k > 20, "{name}: {k}");
         }
