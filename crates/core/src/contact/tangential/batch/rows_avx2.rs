@@ -78,45 +78,29 @@ fn count4(m: u8) -> usize {
 /// Per 4-bit mask, the `vpermps` indices (two 32-bit halves per f64) that pack
 /// the set lanes of a 4-lane vector to its front, in lane order (the slots past
 /// them take lane 0).
-static PACK: [[i32; 8]; 16] = pack_table();
+static PACK: [[i32; 8]; 16] = permute_table(false);
 
 /// Per 4-bit mask, the `vpermps` indices that send the front entries of a
 /// 4-lane vector, in order, to its set lanes (the inverse of [`PACK`]; the
 /// other lanes take entry 0 and are blended away).
-static EXPAND: [[i32; 8]; 16] = expand_table();
+static EXPAND: [[i32; 8]; 16] = permute_table(true);
 
 /// Per 4-bit mask, all ones in the f64 lanes it sets (`vblendvpd`'s selector).
 static LANE_MASK: [[i64; 4]; 16] = lane_mask_table();
 
-/// Builds [`PACK`]: for mask `m`, slot `j` takes the `j`-th set lane.
-const fn pack_table() -> [[i32; 8]; 16] {
+/// Builds [`PACK`] (`expand` false: for mask `m`, slot `j` takes the `j`-th
+/// set lane) or [`EXPAND`] (true: the `j`-th set lane takes slot `j`), as
+/// pairs of 32-bit indices per f64.
+const fn permute_table(expand: bool) -> [[i32; 8]; 16] {
     let mut t = [[0; 8]; 16];
     let mut m = 0;
     while m < 16 {
         let (mut l, mut j) = (0usize, 0usize);
         while l < 4 {
             if m >> l & 1 == 1 {
-                t[m][2 * j] = 2 * l as i32;
-                t[m][2 * j + 1] = 2 * l as i32 + 1;
-                j += 1;
-            }
-            l += 1;
-        }
-        m += 1;
-    }
-    t
-}
-
-/// Builds [`EXPAND`]: for mask `m`, the `j`-th set lane takes slot `j`.
-const fn expand_table() -> [[i32; 8]; 16] {
-    let mut t = [[0; 8]; 16];
-    let mut m = 0;
-    while m < 16 {
-        let (mut l, mut j) = (0usize, 0usize);
-        while l < 4 {
-            if m >> l & 1 == 1 {
-                t[m][2 * l] = 2 * j as i32;
-                t[m][2 * l + 1] = 2 * j as i32 + 1;
+                let (to, from) = if expand { (l, j) } else { (j, l) };
+                t[m][2 * to] = 2 * from as i32;
+                t[m][2 * to + 1] = 2 * from as i32 + 1;
                 j += 1;
             }
             l += 1;
