@@ -63,7 +63,11 @@
 //! as arrays and a step runs over them in chunks of 8 lanes, compiled for
 //! AVX-512 and AVX2 ([`Isa`]): the clamp, the crossing test, the segment
 //! integrals and, on overflow, the chords. The few crossings, the compactions
-//! and the sum of the integrals (in the order of x) stay scalar. Every
+//! and the sum of the integrals (in the order of x) stay scalar. On a CPU with
+//! AVX-512 the batch runs the step of `avx512.rs` instead: the same
+//! arithmetic in intrinsics, the line flags as bit masks over the points, so
+//! that the per-segment tests, the merges and the search for the least change
+//! are mask operations and only the crossings found are computed. Every
 //! instruction set gives the bits of the first, point-by-point form
 //! (`reference.rs`, held to them by the tests). Timings: docs/performance.md.
 //!
@@ -79,6 +83,9 @@
 use super::{positive, Isa, TangentialBatch, TangentialForce, TangentialInput, TangentialLaw};
 use crate::simd::sel;
 
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+mod avx512;
 #[cfg(test)]
 mod reference;
 
@@ -581,6 +588,9 @@ impl TangentialLaw for MindlinDeresiewiczExact {
     fn update_batch(&self, h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
         #[cfg(target_arch = "x86_64")]
         match Isa::detect() {
+            // SAFETY: Isa::detect reports only features detected on this CPU,
+            // and POPCNT is detected here.
+            Isa::Avx512 if avx512::supported() => return unsafe { avx512::batch(h, b) },
             // SAFETY: Isa::detect reports only features detected on this CPU.
             Isa::Avx512 => return unsafe { batch_avx512(h, b) },
             // SAFETY: as above.
@@ -667,6 +677,26 @@ mod tests {
                 prop_assert_eq!(bits(&new), bits(&old), "step {}", k);
             }
         }
+
+        /// The AVX-512 step gives the bits of the point-by-point form, step by
+        /// step, on the same random drives (where this CPU runs it).
+        #[test]
+        fn avx512_step_gives_the_bits_of_the_point_form(seed in any::<u64>()) {
+            #[cfg(target_arch = "x86_64")]
+            if avx512::supported() {
+                let (mut new, mut old) = (ExactHistory::default(), ExactHistory::default());
+                let mut scratch = avx512::Scratch::new();
+                for (k, i) in drive(seed, 600).iter().enumerate() {
+                    // SAFETY: avx512::supported() checked the CPU's features.
+                    #[allow(unsafe_code)]
+                    let a = unsafe { avx512::step(&mut new, i, &mut scratch) };
+                    let b = reference::update(&mut old, i);
+                    prop_assert_eq!(a.force.to_bits(), b.force.to_bits(), "step {}", k);
+                    prop_assert_eq!(a.sliding, b.sliding, "step {}", k);
+                    prop_assert_eq!(bits(&new), bits(&old), "step {}", k);
+                }
+            }
+        }
     }
 
     /// Every instruction set's batch gives the bits of the scalar step.
@@ -733,6 +763,11 @@ mod tests {
                 let v = run(&|h, b| unsafe { batch_avx512(h, b) });
                 assert_eq!(scalar, v, "avx512");
             }
+            if avx512::supported() {
+                // SAFETY: the CPU has AVX-512 F, DQ and VL and POPCNT
+                let v = run(&|h, b| unsafe { avx512::batch(h, b) });
+                assert_eq!(scalar, v, "avx512 intrinsics");
+            }
             if std::is_x86_feature_detected!("avx2") {
                 // SAFETY: the CPU has AVX2
                 let v = run(&|h, b| unsafe { batch_avx2(h, b) });
@@ -761,11 +796,21 @@ mod tests {
         let n_last = (a / 1e-4).powi(3);
         inputs.push(input(1e-3 * n_last, a, 0.0));
         let mut removed = 0;
+        #[cfg(target_arch = "x86_64")]
+        let (mut vec, mut scratch) = (ExactHistory::default(), avx512::Scratch::new());
         for (k, i) in inputs.iter().enumerate() {
             let before = new.lossy;
             let (x, y) = (step(&mut new, i, &mut work), reference::update(&mut old, i));
             assert_eq!(x.force.to_bits(), y.force.to_bits(), "step {k}");
             assert_eq!(bits(&new), bits(&old), "step {k}");
+            #[cfg(target_arch = "x86_64")]
+            if avx512::supported() {
+                // SAFETY: avx512::supported() checked the CPU's features.
+                #[allow(unsafe_code)]
+                let v = unsafe { avx512::step(&mut vec, i, &mut scratch) };
+                assert_eq!(v.force.to_bits(), y.force.to_bits(), "avx512 step {k}");
+                assert_eq!(bits(&vec), bits(&old), "avx512 step {k}");
+            }
             removed = new.lossy - before;
         }
         assert!(removed > 4, "the last step removed {removed}");

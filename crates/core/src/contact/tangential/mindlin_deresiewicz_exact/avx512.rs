@@ -1,0 +1,536 @@
+//! The step of `mindlin-deresiewicz-exact` written with AVX-512 instructions:
+//! the same operations in the same order as the portable array form (so the
+//! same bits, held to the point-by-point form by the tests), with the field's
+//! line flags kept as bit masks over its points instead of bytes.
+//!
+//! - **Shifted field:** the 16 stored points in two registers, the fresh point,
+//!   the old edge and the new edge blended in at their lanes.
+//! - **Clamp and crossing tests:** three registers of points; the per-segment
+//!   test "the sign of u ∓ λ(a² − q) changes" is a shift and an exclusive or of
+//!   the per-point masks (bit i against bit i + 1).
+//! - **Crossings:** computed only for the set bits, in order; the clamped
+//!   field is assembled forward in blocks of 8 lanes, the flags by shifts.
+//! - **Runs on a limit line:** the interior points are found by shifts of the
+//!   masks and dropped by `vcompresspd`. After that only point 0's flag is
+//!   read (full sliding), and point 0 is never dropped, so the masks are not
+//!   carried further.
+//! - **Overflow:** the least change is found by a vector minimum and the first
+//!   lane equal to it (the portable form's strict `<` keeps the first).
+//!
+//! The sum of the segment integrals stays sequential, in the order of x.
+
+use super::{
+    positive, ExactHistory, TangentialBatch, TangentialForce, TangentialInput, CW, MAX_POINTS, SW,
+};
+use core::arch::x86_64::*;
+
+/// Lanes of a register of `f64`.
+const L: usize = 8;
+
+/// The low `n` bits set (`n` ≤ 63).
+#[inline(always)]
+fn low(n: usize) -> u64 {
+    (1u64 << n) - 1
+}
+
+/// Working space of a step, reused from contact to contact.
+pub(super) struct Scratch {
+    /// The shifted field (x, u) and the limit λ(a² − x²) at its points.
+    wx: [f64; SW],
+    wu: [f64; SW],
+    lim: [f64; SW],
+    /// The shifted field's points clamped to the limit lines.
+    pu: [f64; SW],
+    /// The clamped field, with its crossings.
+    cx: [f64; CW],
+    cu: [f64; CW],
+    /// Segment integrals, chords and changes of the overflow.
+    seg: [f64; CW],
+    chord: [f64; CW],
+    change: [f64; CW],
+}
+
+impl Scratch {
+    pub(super) fn new() -> Self {
+        Scratch {
+            wx: [0.0; SW],
+            wu: [0.0; SW],
+            lim: [0.0; SW],
+            pu: [0.0; SW],
+            cx: [0.0; CW],
+            cu: [0.0; CW],
+            seg: [0.0; CW],
+            chord: [0.0; CW],
+            change: [0.0; CW],
+        }
+    }
+}
+
+/// The clamped field's line flags: bit i for point i.
+#[derive(Clone, Copy)]
+struct Flags {
+    upper: u64,
+    lower: u64,
+    edge: u64,
+}
+
+/// Whether this CPU runs [`batch`]: AVX-512 F, DQ and VL, and POPCNT.
+pub(super) fn supported() -> bool {
+    super::Isa::best_supported() == super::Isa::Avx512 && std::is_x86_feature_detected!("popcnt")
+}
+
+/// [`super::step`] for every contact of a batch.
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,popcnt")]
+pub(super) fn batch(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
+    let mut s = Scratch::new();
+    for k in 0..b.len() {
+        let out = step(&mut h[b.index[k] as usize], &b.input(k), &mut s);
+        b.force[k] = out.force;
+        b.sliding[k] = out.sliding;
+    }
+}
+
+/// One step of the law on `h`, with the bits of [`super::step`].
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,popcnt")]
+#[inline]
+pub(super) fn step(
+    h: &mut ExactHistory,
+    input: &TangentialInput,
+    s: &mut Scratch,
+) -> TangentialForce {
+    let a = input.contact_radius;
+    let mu_n = input.friction * input.normal_force;
+    let lambda = 3.0 * mu_n / (16.0 * input.g_star * a * a * a);
+    let d = input.displacement;
+    if !positive(mu_n) || !positive(a) || !lambda.is_finite() || !d.is_finite() {
+        // μ = 0, an open contact or non-finite input: no force, fresh memory
+        *h = ExactHistory::default();
+        return TangentialForce::default();
+    }
+    let a2 = a * a;
+    let (x, u, n) = shifted(h, a, d);
+    let (mut n, flags) = clamped(s, &x, &u, n, lambda, a2);
+    let inside = interior_of_runs(flags, n);
+    if inside != 0 {
+        let keep = low(n) & !inside;
+        compress(&mut s.cx, keep, n);
+        compress(&mut s.cu, keep, n);
+        n = keep.count_ones() as usize;
+    }
+    // from here on only point 0's flag is read, and point 0 stays
+    segments(s, n);
+    let mut lossy = 0u16;
+    let mut exact = true;
+    while n > MAX_POINTS + 1 {
+        let (j, chord) = least_change(s, n);
+        exact &= j.is_some();
+        let i = j.unwrap_or(0) + 1;
+        shift_down(&mut s.cx, i, n);
+        shift_down(&mut s.cu, i, n);
+        shift_down(&mut s.seg, i, n - 1);
+        s.seg[i - 1] = chord;
+        n -= 1;
+        lossy += 1;
+    }
+    if !exact {
+        segments(s, n);
+    }
+    let on_line = (flags.upper | flags.lower) & 1 != 0;
+    let slides = n == 2 && on_line;
+    let t = if slides {
+        if flags.upper & 1 != 0 {
+            mu_n
+        } else {
+            -mu_n
+        }
+    } else {
+        let sum: f64 = s.seg[..n - 1].iter().sum();
+        (4.0 * input.g_star * sum).clamp(-mu_n, mu_n)
+    };
+    let len = n - 1;
+    let m = low(len);
+    // SAFETY: cx and cu hold CW ≥ 16 entries; h.x and h.u 16.
+    unsafe {
+        for r in 0..MAX_POINTS / L {
+            let k = (m >> (L * r)) as u8;
+            let vx = _mm512_maskz_loadu_pd(k, s.cx.as_ptr().add(L * r));
+            let vu = _mm512_maskz_loadu_pd(k, s.cu.as_ptr().add(L * r));
+            _mm512_storeu_pd(h.x.as_mut_ptr().add(L * r), vx);
+            _mm512_storeu_pd(h.u.as_mut_ptr().add(L * r), vu);
+        }
+    }
+    h.len = len as u8;
+    h.edge = a;
+    h.force = t;
+    h.lossy = h.lossy.saturating_add(lossy);
+    TangentialForce {
+        force: t,
+        sliding: slides,
+    }
+}
+
+/// Sets lane `k` of the three registers `r` to `v`.
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn put(r: &mut [__m512d; 3], k: usize, v: f64) {
+    let m = 1u32 << k;
+    let v = _mm512_set1_pd(v);
+    for (c, reg) in r.iter_mut().enumerate() {
+        *reg = _mm512_mask_mov_pd(*reg, (m >> (L * c)) as u8, v);
+    }
+}
+
+/// The stored field shifted by Δδ and carried to the new edge `a` (the
+/// portable `shifted`): three registers of x and of u, and the point count.
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+#[inline]
+fn shifted(h: &ExactHistory, a: f64, d: f64) -> ([__m512d; 3], [__m512d; 3], usize) {
+    let dv = _mm512_set1_pd(d);
+    // SAFETY: h.x and h.u hold 16 entries.
+    let (mut x, mut u) = unsafe {
+        (
+            [
+                _mm512_loadu_pd(h.x.as_ptr()),
+                _mm512_loadu_pd(h.x.as_ptr().add(L)),
+                _mm512_setzero_pd(),
+            ],
+            [
+                _mm512_add_pd(_mm512_loadu_pd(h.u.as_ptr()), dv),
+                _mm512_add_pd(_mm512_loadu_pd(h.u.as_ptr().add(L)), dv),
+                dv,
+            ],
+        )
+    };
+    let stored = usize::from(h.len).min(MAX_POINTS);
+    // the points before the old edge, and the scalar x, u of point i < n
+    let base = stored.max(1);
+    if stored == 0 {
+        put(&mut x, 0, 0.0);
+        put(&mut u, 0, d);
+    }
+    let point = |i: usize| -> (f64, f64) {
+        if i < base {
+            if stored == 0 {
+                (0.0, d)
+            } else {
+                (h.x[i], h.u[i] + d)
+            }
+        } else {
+            (h.edge, d)
+        }
+    };
+    let mut n = base;
+    if h.edge > 0.0 {
+        put(&mut x, n, h.edge);
+        put(&mut u, n, d);
+        n += 1;
+    }
+    if a > point(n - 1).0 {
+        // entering springs: the segment to (a, 0)
+        put(&mut x, n, a);
+        put(&mut u, n, 0.0);
+        return (x, u, n + 1);
+    }
+    // shrinking: cut at the first point at or beyond a (point 0 has x = 0 < a)
+    let av = _mm512_set1_pd(a);
+    let mut beyond = 0u64;
+    for (c, r) in x.iter().enumerate() {
+        beyond |= u64::from(_mm512_cmp_pd_mask::<_CMP_GE_OQ>(*r, av)) << (L * c);
+    }
+    beyond &= low(n) & !1;
+    let k = if beyond != 0 {
+        beyond.trailing_zeros() as usize
+    } else {
+        n - 1
+    };
+    let ((x0, u0), (x1, u1)) = (point(k - 1), point(k));
+    let (q0, q1) = (x0 * x0, x1 * x1);
+    let t = (a * a - q0) / (q1 - q0);
+    put(&mut x, k, a);
+    put(&mut u, k, u0 + t * (u1 - u0));
+    (x, u, k + 1)
+}
+
+/// The field clamped to the limit lines ±λ(a² − x²), with a breakpoint
+/// wherever a segment crosses one (the portable `clamped`), written to
+/// `s.cx`, `s.cu`: its point count and flags.
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,popcnt")]
+#[inline]
+fn clamped(
+    s: &mut Scratch,
+    x: &[__m512d; 3],
+    u: &[__m512d; 3],
+    n: usize,
+    lambda: f64,
+    a2: f64,
+) -> (usize, Flags) {
+    let (lv, a2v, zero) = (
+        _mm512_set1_pd(lambda),
+        _mm512_set1_pd(a2),
+        _mm512_setzero_pd(),
+    );
+    let sign = _mm512_set1_pd(-0.0);
+    let (mut edge, mut upper, mut lower) = (0u64, 0u64, 0u64);
+    let (mut up_pos, mut up_nz, mut lo_pos, mut lo_nz) = (0u64, 0u64, 0u64, 0u64);
+    let mut held = [zero; 3];
+    for c in 0..3 {
+        let (xr, ur) = (x[c], u[c]);
+        let lm = _mm512_mul_pd(lv, _mm512_sub_pd(a2v, _mm512_mul_pd(xr, xr)));
+        let neg = _mm512_xor_pd(lm, sign);
+        let e = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(lm, zero);
+        let up = !e & _mm512_cmp_pd_mask::<_CMP_GE_OQ>(ur, lm);
+        let lo = !e & !up & _mm512_cmp_pd_mask::<_CMP_LE_OQ>(ur, neg);
+        let mut v = _mm512_mask_mov_pd(ur, lo, neg);
+        v = _mm512_mask_mov_pd(v, up, lm);
+        v = _mm512_mask_mov_pd(v, e, zero);
+        held[c] = v;
+        let (fu, fl) = (_mm512_sub_pd(ur, lm), _mm512_add_pd(ur, lm));
+        let at = L * c;
+        edge |= u64::from(e) << at;
+        upper |= u64::from(up) << at;
+        lower |= u64::from(lo) << at;
+        up_pos |= u64::from(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(fu, zero)) << at;
+        up_nz |= u64::from(_mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(fu, zero)) << at;
+        lo_pos |= u64::from(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(fl, zero)) << at;
+        lo_nz |= u64::from(_mm512_cmp_pd_mask::<_CMP_NEQ_UQ>(fl, zero)) << at;
+        // SAFETY: the scratch arrays hold SW ≥ 24 entries.
+        unsafe {
+            _mm512_storeu_pd(s.lim.as_mut_ptr().add(at), lm);
+        }
+    }
+    let points = low(n);
+    let flags = Flags {
+        upper: upper & points,
+        lower: lower & points,
+        edge: edge & points,
+    };
+    // segment i (points i, i + 1) crosses a line where the sign of u ∓ lim
+    // changes between its ends, neither end on the line
+    let segs = low(n - 1);
+    let cross_up = (up_pos ^ (up_pos >> 1)) & up_nz & (up_nz >> 1) & segs;
+    let cross_lo = (lo_pos ^ (lo_pos >> 1)) & lo_nz & (lo_nz >> 1) & segs;
+    let crossing = cross_up | cross_lo;
+    if crossing == 0 {
+        // SAFETY: cx and cu hold CW ≥ 24 entries.
+        unsafe {
+            for (c, v) in held.iter().enumerate() {
+                _mm512_storeu_pd(s.cx.as_mut_ptr().add(L * c), x[c]);
+                _mm512_storeu_pd(s.cu.as_mut_ptr().add(L * c), *v);
+            }
+        }
+        return (n, flags);
+    }
+    // SAFETY: the scratch arrays hold SW ≥ 24 entries.
+    unsafe {
+        for c in 0..3 {
+            _mm512_storeu_pd(s.wx.as_mut_ptr().add(L * c), x[c]);
+            _mm512_storeu_pd(s.wu.as_mut_ptr().add(L * c), u[c]);
+            _mm512_storeu_pd(s.pu.as_mut_ptr().add(L * c), held[c]);
+        }
+    }
+    let mut out = Flags {
+        upper: 0,
+        lower: 0,
+        edge: 0,
+    };
+    let (mut m, mut next) = (0usize, 0usize);
+    let mut bits = crossing;
+    while bits != 0 {
+        let i = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        let (cu, cl) = (cross_up >> i & 1 != 0, cross_lo >> i & 1 != 0);
+        let (x0, x1, u0, u1) = (s.wx[i], s.wx[i + 1], s.wu[i], s.wu[i + 1]);
+        let (q0, q1) = (x0 * x0, x1 * x1);
+        let (l0, l1) = (s.lim[i], s.lim[i + 1]);
+        let (up0, up1) = (u0 - l0, u1 - l1);
+        let (lo0, lo1) = (u0 + l0, u1 + l1);
+        let (tu, tl) = (up0 / (up0 - up1), lo0 / (lo0 - lo1));
+        let (qu, ql) = (q0 + tu * (q1 - q0), q0 + tl * (q1 - q0));
+        let vu = cu && qu > q0 && qu < q1;
+        let vl = cl && ql > q0 && ql < q1;
+        if !vu && !vl {
+            continue;
+        }
+        let upper = (qu, lambda * (a2 - qu), true, vu);
+        let lower = (ql, -lambda * (a2 - ql), false, vl);
+        let lower_first = cl && (!cu || tl < tu);
+        let order = if lower_first {
+            [lower, upper]
+        } else {
+            [upper, lower]
+        };
+        // the points up to i, then the crossings kept
+        m = copy_block(s, &mut out, flags, next, i + 1, m);
+        next = i + 1;
+        for (q, cu_value, on_upper, keep) in order {
+            if keep {
+                s.cx[m] = q.sqrt();
+                s.cu[m] = cu_value;
+                if on_upper {
+                    out.upper |= 1 << m;
+                } else {
+                    out.lower |= 1 << m;
+                }
+                m += 1;
+            }
+        }
+    }
+    m = copy_block(s, &mut out, flags, next, n, m);
+    (m, out)
+}
+
+/// Copies the clamped points `from..to` of the shifted field to the clamped
+/// field at `at`, with their flags; returns the position after them.
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn copy_block(
+    s: &mut Scratch,
+    out: &mut Flags,
+    flags: Flags,
+    from: usize,
+    to: usize,
+    at: usize,
+) -> usize {
+    let len = to - from;
+    let mut k = 0;
+    while k < len {
+        // SAFETY: from + k + 8 ≤ n + 7 < SW and at + k + 8 ≤ at + len + 7 < CW
+        // (at most 3·18 − 2 points); the lanes beyond `len` are written over later.
+        unsafe {
+            let vx = _mm512_loadu_pd(s.wx.as_ptr().add(from + k));
+            let vu = _mm512_loadu_pd(s.pu.as_ptr().add(from + k));
+            _mm512_storeu_pd(s.cx.as_mut_ptr().add(at + k), vx);
+            _mm512_storeu_pd(s.cu.as_mut_ptr().add(at + k), vu);
+        }
+        k += L;
+    }
+    let take = |f: u64| ((f >> from) & low(len)) << at;
+    out.upper |= take(flags.upper);
+    out.lower |= take(flags.lower);
+    out.edge |= take(flags.edge);
+    at + len
+}
+
+/// The interior points of runs on one limit line (each neighbour on the same
+/// line or at the edge): bits 1..n − 1.
+#[inline(always)]
+fn interior_of_runs(f: Flags, n: usize) -> u64 {
+    let ue = f.upper | f.edge;
+    let le = f.lower | f.edge;
+    let inside = (f.upper & (ue << 1) & (ue >> 1)) | (f.lower & (le << 1) & (le >> 1));
+    inside & low(n - 1) & !1
+}
+
+/// Keeps the entries of `keep` among the first `n` of `v`, in order, at its start.
+#[target_feature(enable = "avx512f,popcnt")]
+#[inline]
+fn compress(v: &mut [f64; CW], keep: u64, n: usize) {
+    let mut out = 0usize;
+    let mut c = 0;
+    while c < n {
+        let m = (keep >> c) as u8;
+        // SAFETY: c < n ≤ CW − 8 (at most 3·18 − 2 points); the stores of block
+        // c end at or before its start, so no block is written before it is read.
+        unsafe {
+            let r = _mm512_loadu_pd(v.as_ptr().add(c));
+            _mm512_mask_compressstoreu_pd(v.as_mut_ptr().add(out).cast(), m, r);
+        }
+        out += m.count_ones() as usize;
+        c += L;
+    }
+}
+
+/// Moves entries `i + 1..n` of `v` down by one.
+#[target_feature(enable = "avx512f")]
+#[inline]
+fn shift_down(v: &mut [f64; CW], i: usize, n: usize) {
+    let mut k = i;
+    while k + 1 < n {
+        // SAFETY: k + 9 ≤ n + 7 < CW; each block is read before the next is written.
+        unsafe {
+            let r = _mm512_loadu_pd(v.as_ptr().add(k + 1));
+            _mm512_storeu_pd(v.as_mut_ptr().add(k), r);
+        }
+        k += L;
+    }
+}
+
+/// The segment integrals of the clamped field (`seg[i]` from point i to i + 1).
+#[target_feature(enable = "avx512f,avx512dq")]
+#[inline]
+fn segments(s: &mut Scratch, n: usize) {
+    let mut at = 0;
+    while at < n - 1 {
+        // SAFETY: at + 9 ≤ n + 7 < CW.
+        unsafe {
+            let x0 = _mm512_loadu_pd(s.cx.as_ptr().add(at));
+            let x1 = _mm512_loadu_pd(s.cx.as_ptr().add(at + 1));
+            let u0 = _mm512_loadu_pd(s.cu.as_ptr().add(at));
+            let u1 = _mm512_loadu_pd(s.cu.as_ptr().add(at + 1));
+            _mm512_storeu_pd(s.seg.as_mut_ptr().add(at), integral(x0, u0, x1, u1));
+        }
+        at += L;
+    }
+}
+
+/// [`segment`] in eight lanes: the same operations in the same order.
+#[target_feature(enable = "avx512f,avx512dq")]
+#[inline]
+fn integral(x0: __m512d, u0: __m512d, x1: __m512d, u1: __m512d) -> __m512d {
+    let (two, three) = (_mm512_set1_pd(2.0), _mm512_set1_pd(3.0));
+    let width = _mm512_mul_pd(two, _mm512_sub_pd(x1, x0));
+    let w0 = _mm512_mul_pd(u0, _mm512_add_pd(_mm512_mul_pd(two, x1), x0));
+    let w1 = _mm512_mul_pd(u1, _mm512_add_pd(x1, _mm512_mul_pd(two, x0)));
+    let num = _mm512_mul_pd(width, _mm512_add_pd(w0, w1));
+    let s = _mm512_div_pd(num, _mm512_mul_pd(three, _mm512_add_pd(x1, x0)));
+    let empty = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(x1, x0);
+    _mm512_mask_mov_pd(s, empty, _mm512_setzero_pd())
+}
+
+/// For the overflow: the first j < n − 2 whose point j + 1, replaced by the
+/// chord of its neighbours, changes ∫u q^{−1/2}dq the least (`None` if no
+/// change is finite), and that chord's integral (0 for `None`).
+#[target_feature(enable = "avx512f,avx512dq")]
+#[inline]
+fn least_change(s: &mut Scratch, n: usize) -> (Option<usize>, f64) {
+    let inf = _mm512_set1_pd(f64::INFINITY);
+    let mut best = inf;
+    let mut at = 0;
+    let mut finite = 0u64;
+    while at < n - 2 {
+        // SAFETY: at + 10 ≤ n + 8 < CW.
+        unsafe {
+            let x0 = _mm512_loadu_pd(s.cx.as_ptr().add(at));
+            let x2 = _mm512_loadu_pd(s.cx.as_ptr().add(at + 2));
+            let u0 = _mm512_loadu_pd(s.cu.as_ptr().add(at));
+            let u2 = _mm512_loadu_pd(s.cu.as_ptr().add(at + 2));
+            let chord = integral(x0, u0, x2, u2);
+            let s0 = _mm512_loadu_pd(s.seg.as_ptr().add(at));
+            let s1 = _mm512_loadu_pd(s.seg.as_ptr().add(at + 1));
+            let change = _mm512_abs_pd(_mm512_sub_pd(_mm512_add_pd(s0, s1), chord));
+            let valid = (low(n - 2) >> at) as u8;
+            let ok = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(valid, change, inf);
+            finite |= u64::from(ok) << at;
+            best = _mm512_mask_min_pd(best, ok, best, change);
+            _mm512_storeu_pd(s.chord.as_mut_ptr().add(at), chord);
+            _mm512_storeu_pd(s.change.as_mut_ptr().add(at), change);
+        }
+        at += L;
+    }
+    if finite == 0 {
+        return (None, 0.0);
+    }
+    let least = _mm512_reduce_min_pd(best);
+    let lv = _mm512_set1_pd(least);
+    let mut at = 0;
+    loop {
+        // SAFETY: as above; a lane equal to the least exists below n − 2.
+        let change = unsafe { _mm512_loadu_pd(s.change.as_ptr().add(at)) };
+        let eq = u64::from(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(change, lv)) & (finite >> at);
+        if eq != 0 {
+            let j = at + eq.trailing_zeros() as usize;
+            return (Some(j), s.chord[j]);
+        }
+        at += L;
+    }
+}
