@@ -124,88 +124,77 @@ pub struct ExactHistory {
     pub lossy: u16,
 }
 
-/// Where a working point lies: inside the limit lines, on one of them, or at
-/// the edge, where both meet (u = 0). Bytes, so that a field's flags are
-/// compared in SIMD lanes.
-const FREE: u8 = 0;
-const UPPER: u8 = 1;
-const LOWER: u8 = 2;
-const EDGE: u8 = 3;
-
 /// Lanes of the working arrays' chunks: the loops over points run in whole
 /// chunks, which the compiler turns into SIMD code.
 const CHUNK: usize = 8;
-/// Capacity of the shifted field's arrays (≥ [`SHIFTED`] + 1, whole chunks).
+/// Capacity of the shifted field's arrays (≥ [`SHIFTED`] + 7, whole chunks).
 const SW: usize = 32;
-/// Capacity of the clamped field's arrays (≥ [`CLAMPED`] + 2, whole chunks).
+/// Capacity of the clamped field's arrays (≥ [`CLAMPED`] + 8, whole chunks).
 const CW: usize = 64;
 #[allow(clippy::manual_is_multiple_of)] // rust-version 1.85
-const _: () = assert!(SW > SHIFTED && SW % CHUNK == 0 && CW >= CLAMPED + 2 && CW % CHUNK == 0);
-
-/// A working field: points (x\[i\], u\[i\]) with their flags, `i < n`, stored
-/// as arrays so that a step runs over all points in SIMD lanes. Entries at
-/// `n` and beyond are finite and unused.
-#[derive(Clone, Copy)]
-struct Field<const N: usize> {
-    x: [f64; N],
-    u: [f64; N],
-    on: [u8; N],
-    n: usize,
-}
-
-impl<const N: usize> Field<N> {
-    #[inline(always)]
-    fn new() -> Self {
-        Field {
-            x: [0.0; N],
-            u: [0.0; N],
-            on: [FREE; N],
-            n: 0,
-        }
-    }
-}
+const _: () = assert!(SW >= SHIFTED + 7 && SW % CHUNK == 0 && CW >= CLAMPED + 8 && CW % CHUNK == 0);
 
 /// Working space of a step, reused from contact to contact (a step reads
-/// nothing it has not written for the contact at hand).
+/// nothing it has not written for the contact at hand). Entries beyond a
+/// field's points are finite and unused.
 #[derive(Clone, Copy)]
 struct Work {
-    shifted: Field<SW>,
-    clamped: Field<CW>,
+    /// The shifted field (x, u), the limit λ(a² − x²) at its points and its
+    /// points clamped to the limit lines.
+    wx: [f64; SW],
+    wu: [f64; SW],
     lim: [f64; SW],
-    flags: [f64; SW],
-    cross: [Crossings; SW / CHUNK],
-    inside: [bool; CW],
+    pu: [f64; SW],
+    /// The clamped field, with its crossings.
+    cx: [f64; CW],
+    cu: [f64; CW],
+    /// Segment integrals, and the chords and changes of the overflow.
     seg: [f64; CW],
     chord: [f64; CW],
     change: [f64; CW],
-}
-
-/// For a chunk of segments, the two candidate breakpoints where each crosses
-/// a limit line, in the order of x: x, u, the line, and whether it is kept
-/// (it lies inside the segment).
-#[derive(Clone, Copy, Default)]
-struct Crossings {
-    x: [[f64; CHUNK]; 2],
-    u: [[f64; CHUNK]; 2],
-    on: [[u8; CHUNK]; 2],
-    keep: [[u8; CHUNK]; 2],
 }
 
 impl Work {
     #[inline(always)]
     fn new() -> Self {
         Work {
-            shifted: Field::new(),
-            clamped: Field::new(),
+            wx: [0.0; SW],
+            wu: [0.0; SW],
             lim: [0.0; SW],
-            flags: [0.0; SW],
-            cross: [Crossings::default(); SW / CHUNK],
-            inside: [false; CW],
+            pu: [0.0; SW],
+            cx: [0.0; CW],
+            cu: [0.0; CW],
             seg: [0.0; CW],
             chord: [0.0; CW],
             change: [0.0; CW],
         }
     }
+}
+
+/// The line flags of a field: bit i for point i, on the upper line, on the
+/// lower one, or at the edge (where both meet, u = 0); neither is free.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Flags {
+    upper: u64,
+    lower: u64,
+    edge: u64,
+}
+
+/// The clamped field's point count and flags, and the segments of the shifted
+/// field that cross the upper and the lower line (bit i: points i, i + 1).
+#[derive(Clone, Copy, Debug)]
+#[cfg_attr(not(test), allow(dead_code))] // the crossings are counted by the tests
+struct Clamp {
+    n: usize,
+    flags: Flags,
+    cross_upper: u64,
+    cross_lower: u64,
+}
+
+/// The low `n` bits set (`n` ≤ 63).
+#[inline(always)]
+fn low(n: usize) -> u64 {
+    (1u64 << n) - 1
 }
 
 /// Whole chunks covering `n` entries.
@@ -222,259 +211,214 @@ fn segment(x0: f64, u0: f64, x1: f64, u1: f64) -> f64 {
     sel(x1 <= x0, 0.0, s)
 }
 
-/// The stored field shifted by Δδ and carried to the new edge `a`: extended by
-/// the springs entering during the step, or cut at `a` (linear in q). The
-/// flags are left free: clamping sets them all.
+/// The stored field shifted by Δδ and carried to the new edge `a`, in
+/// `w.wx`, `w.wu`: extended by the springs entering during the step, or cut
+/// at `a` (linear in q). Returns its point count.
 #[inline(always)]
-fn shifted(w: &mut Field<SW>, h: &ExactHistory, a: f64, d: f64) {
+fn shifted(w: &mut Work, h: &ExactHistory, a: f64, d: f64) -> usize {
     for i in 0..MAX_POINTS {
-        w.x[i] = h.x[i];
-        w.u[i] = h.u[i] + d;
+        w.wx[i] = h.x[i];
+        w.wu[i] = h.u[i] + d;
     }
     let mut n = usize::from(h.len).min(MAX_POINTS);
     if n == 0 {
-        w.x[0] = 0.0;
-        w.u[0] = d;
+        w.wx[0] = 0.0;
+        w.wu[0] = d;
         n = 1;
     }
     if h.edge > 0.0 {
-        w.x[n] = h.edge;
-        w.u[n] = d;
+        w.wx[n] = h.edge;
+        w.wu[n] = d;
         n += 1;
     }
-    if a > w.x[n - 1] {
+    if a > w.wx[n - 1] {
         // entering springs: u = Δδ (a² − q)/(a² − a₀²), the segment to (a, 0)
-        w.x[n] = a;
-        w.u[n] = 0.0;
-        w.n = n + 1;
-        return;
+        w.wx[n] = a;
+        w.wu[n] = 0.0;
+        return n + 1;
     }
     // shrinking: cut at the first point at or beyond a (point 0 has x = 0 < a)
-    let k = (1..n).find(|&i| w.x[i] >= a).unwrap_or(n - 1);
-    let (x0, u0, x1, u1) = (w.x[k - 1], w.u[k - 1], w.x[k], w.u[k]);
+    let k = (1..n).find(|&i| w.wx[i] >= a).unwrap_or(n - 1);
+    let (x0, u0, x1, u1) = (w.wx[k - 1], w.wu[k - 1], w.wx[k], w.wu[k]);
     let (q0, q1) = (x0 * x0, x1 * x1);
     let t = (a * a - q0) / (q1 - q0);
-    w.x[k] = a;
-    w.u[k] = u0 + t * (u1 - u0);
-    w.n = k + 1;
+    w.wx[k] = a;
+    w.wu[k] = u0 + t * (u1 - u0);
+    k + 1
 }
 
-/// The field of `w` clamped to the limit lines ±λ(a² − x²), with a breakpoint
-/// wherever a segment crosses one (u and the lines are linear in q between
-/// points), in the order of x.
+/// The `n`-point shifted field clamped to the limit lines ±λ(a² − x²), with a
+/// breakpoint wherever a segment crosses one (u and the lines are linear in q
+/// between points), in the order of x, in `w.cx`, `w.cu`.
 #[inline(always)]
-fn clamped(work: &mut Work, lambda: f64, a2: f64) {
-    let Work {
-        shifted: w,
-        clamped: c,
-        lim,
-        flags,
-        cross,
-        ..
-    } = work;
-    let n = w.n;
-    // per point: the limit, the clamped value and its flag
+fn clamped(w: &mut Work, n: usize, lambda: f64, a2: f64) -> Clamp {
+    let (mut edge, mut upper, mut lower) = (0u64, 0u64, 0u64);
+    let (mut up_pos, mut up_nz, mut lo_pos, mut lo_nz) = (0u64, 0u64, 0u64, 0u64);
+    // per point: the limit, the clamped value, its flag, and the signs of
+    // u ∓ lim; masks combined without short circuits, so that the lanes run in SIMD
     for ch in 0..chunks(n) {
         let at = ch * CHUNK;
-        let (wx, wu) = (&w.x[at..at + CHUNK], &w.u[at..at + CHUNK]);
-        let li = &mut lim[at..at + CHUNK];
-        let (cx, cu) = (&mut c.x[at..at + CHUNK], &mut c.u[at..at + CHUNK]);
-        let con = &mut c.on[at..at + CHUNK];
+        let (mut e, mut up, mut lo) = (0u8, 0u8, 0u8);
+        let (mut upp, mut upz, mut lop, mut loz) = (0u8, 0u8, 0u8, 0u8);
         for l in 0..CHUNK {
-            let (x, u) = (wx[l], wu[l]);
+            let (x, u) = (w.wx[at + l], w.wu[at + l]);
             let lm = lambda * (a2 - x * x);
-            li[l] = lm;
-            // masks combined without short circuits, so that the lanes run in SIMD
-            let edge = lm <= 0.0;
-            let upper = !edge & (u >= lm);
-            let lower = !edge & !upper & (u <= -lm);
-            cx[l] = x;
-            cu[l] = sel(edge, 0.0, sel(upper, lm, sel(lower, -lm, u)));
-            con[l] =
-                (u8::from(edge) * EDGE) | (u8::from(upper) * UPPER) | (u8::from(lower) * LOWER);
+            w.lim[at + l] = lm;
+            let on_edge = lm <= 0.0;
+            let on_upper = !on_edge & (u >= lm);
+            let on_lower = !on_edge & !on_upper & (u <= -lm);
+            w.pu[at + l] = sel(on_edge, 0.0, sel(on_upper, lm, sel(on_lower, -lm, u)));
+            e |= u8::from(on_edge) << l;
+            up |= u8::from(on_upper) << l;
+            lo |= u8::from(on_lower) << l;
+            let (fu, fl) = (u - lm, u + lm);
+            upp |= u8::from(fu > 0.0) << l;
+            upz |= u8::from(fu != 0.0) << l;
+            lop |= u8::from(fl > 0.0) << l;
+            loz |= u8::from(fl != 0.0) << l;
         }
+        edge |= u64::from(e) << at;
+        upper |= u64::from(up) << at;
+        lower |= u64::from(lo) << at;
+        up_pos |= u64::from(upp) << at;
+        up_nz |= u64::from(upz) << at;
+        lo_pos |= u64::from(lop) << at;
+        lo_nz |= u64::from(loz) << at;
     }
-    // per segment i (points i, i + 1): whether it crosses a line (the sign of
-    // u ∓ lim changes between its ends): 1 the upper, 2 the lower, 3 both
-    let segments = n - 1;
-    for ch in 0..chunks(segments) {
-        let at = ch * CHUNK;
-        let wu = &w.u[at..at + CHUNK + 1];
-        let li = &lim[at..at + CHUNK + 1];
-        let fl = &mut flags[at..at + CHUNK];
-        for l in 0..CHUNK {
-            let (u0, u1) = (wu[l], wu[l + 1]);
-            let (l0, l1) = (li[l], li[l + 1]);
-            let (up0, up1) = (u0 - l0, u1 - l1);
-            let (lo0, lo1) = (u0 + l0, u1 + l1);
-            let crosses = |f0: f64, f1: f64| ((f0 > 0.0) != (f1 > 0.0)) & (f0 != 0.0) & (f1 != 0.0);
-            fl[l] = sel(crosses(up0, up1), 1.0, 0.0) + sel(crosses(lo0, lo1), 2.0, 0.0);
-        }
-    }
-    let mut any = false;
-    for i in 0..n {
-        let k = &mut cross[i / CHUNK];
-        k.keep[0][i % CHUNK] = 0;
-        k.keep[1][i % CHUNK] = 0;
-        any |= i < segments && flags[i] != 0.0;
-    }
-    if any {
-        // where the (few) crossing segments cross, in the order of q; a tie
-        // puts the upper line first
-        for i in 0..segments {
-            let (ch, l) = (i / CHUNK, i % CHUNK);
-            let f = flags[i];
-            if f == 0.0 {
-                continue;
-            }
-            let (cu, cl) = (f != 2.0, f != 1.0);
-            let (x0, x1, u0, u1) = (w.x[i], w.x[i + 1], w.u[i], w.u[i + 1]);
-            let (q0, q1) = (x0 * x0, x1 * x1);
-            let (l0, l1) = (lim[i], lim[i + 1]);
-            let (up0, up1) = (u0 - l0, u1 - l1);
-            let (lo0, lo1) = (u0 + l0, u1 + l1);
-            let (tu, tl) = (up0 / (up0 - up1), lo0 / (lo0 - lo1));
-            let (qu, ql) = (q0 + tu * (q1 - q0), q0 + tl * (q1 - q0));
-            let vu = cu && qu > q0 && qu < q1;
-            let vl = cl && ql > q0 && ql < q1;
-            let upper = (qu.sqrt(), lambda * (a2 - qu), UPPER, vu);
-            let lower = (ql.sqrt(), -lambda * (a2 - ql), LOWER, vl);
-            let lower_first = cl && (!cu || tl < tu);
-            let order = if lower_first {
-                [lower, upper]
-            } else {
-                [upper, lower]
-            };
-            let k = &mut cross[ch];
-            for (j, (x, u, on, keep)) in order.into_iter().enumerate() {
-                k.x[j][l] = x;
-                k.u[j][l] = u;
-                k.on[j][l] = on;
-                k.keep[j][l] = u8::from(keep);
-            }
-        }
-    }
-    c.n = n;
-    if !any {
-        return;
-    }
-    // the points and crossings in order: from the last crossing segment down,
-    // each block of points moved up past the crossings kept before it
-    let kept = |i: usize| {
-        let k = &cross[i / CHUNK];
-        usize::from(k.keep[0][i % CHUNK]) + usize::from(k.keep[1][i % CHUNK])
+    let points = low(n);
+    let flags = Flags {
+        upper: upper & points,
+        lower: lower & points,
+        edge: edge & points,
     };
-    let total: usize = (0..segments).map(kept).sum();
-    let mut m = n + total;
-    c.n = m;
-    let mut end = n;
-    for i in (0..segments).rev() {
-        if m == end {
-            break;
-        }
-        if kept(i) == 0 {
+    // segment i (points i, i + 1) crosses a line where the sign of u ∓ lim
+    // changes between its ends, neither end on the line
+    let segs = low(n - 1);
+    let cross_upper = (up_pos ^ (up_pos >> 1)) & up_nz & (up_nz >> 1) & segs;
+    let cross_lower = (lo_pos ^ (lo_pos >> 1)) & lo_nz & (lo_nz >> 1) & segs;
+    let mut out = Flags::default();
+    let (mut m, mut next) = (0, 0);
+    let mut bits = cross_upper | cross_lower;
+    while bits != 0 {
+        let i = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        let (cu, cl) = (cross_upper >> i & 1 != 0, cross_lower >> i & 1 != 0);
+        let (x0, x1, u0, u1) = (w.wx[i], w.wx[i + 1], w.wu[i], w.wu[i + 1]);
+        let (q0, q1) = (x0 * x0, x1 * x1);
+        let (l0, l1) = (w.lim[i], w.lim[i + 1]);
+        let (up0, up1) = (u0 - l0, u1 - l1);
+        let (lo0, lo1) = (u0 + l0, u1 + l1);
+        let (tu, tl) = (up0 / (up0 - up1), lo0 / (lo0 - lo1));
+        let (qu, ql) = (q0 + tu * (q1 - q0), q0 + tl * (q1 - q0));
+        let vu = cu && qu > q0 && qu < q1;
+        let vl = cl && ql > q0 && ql < q1;
+        if !vu && !vl {
             continue;
         }
-        let len = end - (i + 1);
-        m -= len;
-        c.x.copy_within(i + 1..end, m);
-        c.u.copy_within(i + 1..end, m);
-        c.on.copy_within(i + 1..end, m);
-        let (ch, l) = (i / CHUNK, i % CHUNK);
-        let k = &cross[ch];
-        for j in [1, 0] {
-            if k.keep[j][l] != 0 {
-                m -= 1;
-                c.x[m] = k.x[j][l];
-                c.u[m] = k.u[j][l];
-                c.on[m] = k.on[j][l];
+        // where the segment crosses, in the order of q; a tie puts the upper
+        // line first
+        let upper = (qu, lambda * (a2 - qu), true, vu);
+        let lower = (ql, -lambda * (a2 - ql), false, vl);
+        let order = if cl && (!cu || tl < tu) {
+            [lower, upper]
+        } else {
+            [upper, lower]
+        };
+        // the points up to i, then the crossings kept
+        m = copy_block(w, &mut out, flags, next, i + 1, m);
+        next = i + 1;
+        for (q, u, on_upper, keep) in order {
+            if keep {
+                w.cx[m] = q.sqrt();
+                w.cu[m] = u;
+                if on_upper {
+                    out.upper |= 1 << m;
+                } else {
+                    out.lower |= 1 << m;
+                }
+                m += 1;
             }
         }
-        end = i + 1;
     }
-    debug_assert_eq!(m, end);
+    Clamp {
+        n: copy_block(w, &mut out, flags, next, n, m),
+        flags: out,
+        cross_upper,
+        cross_lower,
+    }
 }
 
-/// `on` may sit in a run on line `line` (UPPER or LOWER).
+/// Copies the clamped points `from..to` of the shifted field to the clamped
+/// field at `at`, with their flags; returns the position after them.
 #[inline(always)]
-fn joins(on: u8, line: u8) -> bool {
-    on == line || on == EDGE
+fn copy_block(
+    w: &mut Work,
+    out: &mut Flags,
+    flags: Flags,
+    from: usize,
+    to: usize,
+    at: usize,
+) -> usize {
+    let len = to - from;
+    w.cx[at..at + len].copy_from_slice(&w.wx[from..to]);
+    w.cu[at..at + len].copy_from_slice(&w.pu[from..to]);
+    let take = |f: u64| ((f >> from) & low(len)) << at;
+    out.upper |= take(flags.upper);
+    out.lower |= take(flags.lower);
+    out.edge |= take(flags.edge);
+    at + len
 }
 
-/// Drops the interior points of runs lying on one limit line (exact).
+/// The interior points of runs lying on one limit line (each neighbour on the
+/// same line or at the edge), whose removal is exact: bits 1..n − 1.
 #[inline(always)]
-fn merge_runs(c: &mut Field<CW>, inside: &mut [bool; CW]) {
-    let n = c.n;
-    let mut any = false;
-    #[allow(clippy::needless_range_loop)] // three neighbours per entry
-    for i in 1..n - 1 {
-        let (prev, here, next) = (c.on[i - 1], c.on[i], c.on[i + 1]);
-        let line = here == UPPER || here == LOWER;
-        let v = line && joins(prev, here) && joins(next, here);
-        inside[i] = v;
-        any |= v;
-    }
-    inside[0] = false;
-    inside[n - 1] = false;
-    if !any {
-        return;
-    }
-    // the runs of kept points moved down over the removed ones
-    let mut i = (1..n).find(|&i| inside[i]).unwrap_or(n);
-    let mut k = i;
-    while i < n {
-        if inside[i] {
-            i += 1;
-            continue;
-        }
-        let start = i;
-        while i < n && !inside[i] {
-            i += 1;
-        }
-        c.x.copy_within(start..i, k);
-        c.u.copy_within(start..i, k);
-        c.on.copy_within(start..i, k);
-        k += i - start;
-    }
-    c.n = k;
+fn interior_of_runs(f: Flags, n: usize) -> u64 {
+    let ue = f.upper | f.edge;
+    let le = f.lower | f.edge;
+    let inside = (f.upper & (ue << 1) & (ue >> 1)) | (f.lower & (le << 1) & (le >> 1));
+    inside & low(n - 1) & !1
 }
 
-/// The segment integrals of `c` (`seg[i]` from point i to i + 1, for i < n − 1).
+/// Keeps the entries of `keep` among the first `n` of `v`, in order, at its start.
 #[inline(always)]
-fn segments(c: &Field<CW>, seg: &mut [f64; CW]) {
-    for ch in 0..chunks(c.n - 1) {
+fn compress(v: &mut [f64; CW], keep: u64, n: usize) {
+    let mut out = 0;
+    for i in 0..n {
+        v[out] = v[i];
+        out += (keep >> i & 1) as usize;
+    }
+}
+
+/// The segment integrals of the clamped field (`seg[i]` from point i to i + 1,
+/// for i < n − 1).
+#[inline(always)]
+fn segments(w: &mut Work, n: usize) {
+    for ch in 0..chunks(n - 1) {
         let at = ch * CHUNK;
-        let (x, u) = (&c.x[at..at + CHUNK + 1], &c.u[at..at + CHUNK + 1]);
-        let s = &mut seg[at..at + CHUNK];
+        let (x, u) = (&w.cx[at..at + CHUNK + 1], &w.cu[at..at + CHUNK + 1]);
+        let s = &mut w.seg[at..at + CHUNK];
         for l in 0..CHUNK {
             s[l] = segment(x[l], u[l], x[l + 1], u[l + 1]);
         }
     }
 }
 
-/// Removes interior points, least change of ∫u q^{−1/2}dq first, until at most
-/// `MAX_POINTS` remain besides the edge; `seg` holds the segment integrals of
-/// `c` on entry and on return (unless it returns `false` in the second place:
-/// then they are to be recomputed). Returns the number removed.
+/// Removes interior points of the `n`-point clamped field, least change of
+/// ∫u q^{−1/2}dq first, until at most `MAX_POINTS` remain besides the edge;
+/// `seg` holds the segment integrals on entry and on return (unless it returns
+/// `false` in the third place: then they are to be recomputed). Returns the
+/// point count and the number removed.
 #[inline(always)]
-fn fit(work: &mut Work) -> (u16, bool) {
-    let Work {
-        clamped: c,
-        seg,
-        chord,
-        change,
-        ..
-    } = work;
+fn fit(w: &mut Work, mut n: usize) -> (usize, u16, bool) {
     let mut removed = 0;
     let mut exact = true;
-    while c.n > MAX_POINTS + 1 {
-        let n = c.n;
+    while n > MAX_POINTS + 1 {
         // candidate i = j + 1, between points j and j + 2
         for ch in 0..chunks(n - 2) {
             let at = ch * CHUNK;
-            let (x, u) = (&c.x[at..at + CHUNK + 2], &c.u[at..at + CHUNK + 2]);
-            let sg = &seg[at..at + CHUNK + 1];
-            let (cd, cg) = (&mut chord[at..at + CHUNK], &mut change[at..at + CHUNK]);
+            let (x, u) = (&w.cx[at..at + CHUNK + 2], &w.cu[at..at + CHUNK + 2]);
+            let sg = &w.seg[at..at + CHUNK + 1];
+            let (cd, cg) = (&mut w.chord[at..at + CHUNK], &mut w.change[at..at + CHUNK]);
             for l in 0..CHUNK {
                 let s = segment(x[l], u[l], x[l + 2], u[l + 2]);
                 cd[l] = s;
@@ -483,29 +427,29 @@ fn fit(work: &mut Work) -> (u16, bool) {
         }
         let mut best = (f64::INFINITY, 0, 0.0);
         for j in 0..n - 2 {
-            if change[j] < best.0 {
-                best = (change[j], j, chord[j]);
+            if w.change[j] < best.0 {
+                best = (w.change[j], j, w.chord[j]);
             }
         }
         // none finite: the first point goes, as the point-by-point form does
         exact &= best.0 < f64::INFINITY;
         let (_, j, s) = best;
         let i = j + 1;
-        c.x.copy_within(i + 1..n, i);
-        c.u.copy_within(i + 1..n, i);
-        c.on.copy_within(i + 1..n, i);
-        seg.copy_within(i + 1..n - 1, i);
-        seg[i - 1] = s;
-        c.n = n - 1;
+        w.cx.copy_within(i + 1..n, i);
+        w.cu.copy_within(i + 1..n, i);
+        w.seg.copy_within(i + 1..n - 1, i);
+        w.seg[i - 1] = s;
+        n -= 1;
         removed += 1;
     }
-    (removed, exact)
+    (n, removed, exact)
 }
 
 /// One step of the law on `h`: the arithmetic of the point-by-point form (the
-/// tests hold it to the same bits), laid out as arrays over the breakpoints.
+/// tests hold it to the same bits), laid out as arrays over the breakpoints
+/// with the line flags as bit masks.
 #[inline(always)]
-fn step(h: &mut ExactHistory, input: &TangentialInput, work: &mut Work) -> TangentialForce {
+fn step(h: &mut ExactHistory, input: &TangentialInput, w: &mut Work) -> TangentialForce {
     let a = input.contact_radius;
     let mu_n = input.friction * input.normal_force;
     let lambda = 3.0 * mu_n / (16.0 * input.g_star * a * a * a);
@@ -516,31 +460,36 @@ fn step(h: &mut ExactHistory, input: &TangentialInput, work: &mut Work) -> Tange
         return TangentialForce::default();
     }
     let a2 = a * a;
-    shifted(&mut work.shifted, h, a, d);
-    clamped(work, lambda, a2);
-    merge_runs(&mut work.clamped, &mut work.inside);
-    segments(&work.clamped, &mut work.seg);
-    let (lossy, exact) = fit(work);
-    if !exact {
-        segments(&work.clamped, &mut work.seg);
+    let n = shifted(w, h, a, d);
+    let Clamp { mut n, flags, .. } = clamped(w, n, lambda, a2);
+    let inside = interior_of_runs(flags, n);
+    if inside != 0 {
+        let keep = low(n) & !inside;
+        compress(&mut w.cx, keep, n);
+        compress(&mut w.cu, keep, n);
+        n = keep.count_ones() as usize;
     }
-    let (c, seg) = (&work.clamped, &work.seg);
-    let n = c.n;
-    let slides = n == 2 && (c.on[0] == UPPER || c.on[0] == LOWER);
+    // from here on only point 0's flag is read, and point 0 stays
+    segments(w, n);
+    let (n, lossy, exact) = fit(w, n);
+    if !exact {
+        segments(w, n);
+    }
+    let slides = n == 2 && (flags.upper | flags.lower) & 1 != 0;
     let t = if slides {
-        if c.on[0] == UPPER {
+        if flags.upper & 1 != 0 {
             mu_n
         } else {
             -mu_n
         }
     } else {
-        let s: f64 = seg[..n - 1].iter().sum();
+        let s: f64 = w.seg[..n - 1].iter().sum();
         (4.0 * input.g_star * s).clamp(-mu_n, mu_n)
     };
     let len = n - 1;
     for i in 0..MAX_POINTS {
-        h.x[i] = sel(i < len, c.x[i], 0.0);
-        h.u[i] = sel(i < len, c.u[i], 0.0);
+        h.x[i] = sel(i < len, w.cx[i], 0.0);
+        h.u[i] = sel(i < len, w.cu[i], 0.0);
     }
     h.len = len as u8;
     h.edge = a;
@@ -685,7 +634,7 @@ mod tests {
             #[cfg(target_arch = "x86_64")]
             if avx512::supported() {
                 let (mut new, mut old) = (ExactHistory::default(), ExactHistory::default());
-                let mut scratch = avx512::Scratch::new();
+                let mut scratch = Work::new();
                 for (k, i) in drive(seed, 600).iter().enumerate() {
                     // SAFETY: avx512::supported() checked the CPU's features.
                     #[allow(unsafe_code)]
@@ -797,7 +746,7 @@ mod tests {
         inputs.push(input(1e-3 * n_last, a, 0.0));
         let mut removed = 0;
         #[cfg(target_arch = "x86_64")]
-        let (mut vec, mut scratch) = (ExactHistory::default(), avx512::Scratch::new());
+        let (mut vec, mut scratch) = (ExactHistory::default(), Work::new());
         for (k, i) in inputs.iter().enumerate() {
             let before = new.lossy;
             let (x, y) = (step(&mut new, i, &mut work), reference::update(&mut old, i));
@@ -836,18 +785,16 @@ mod tests {
                 }
                 let mu_n = i.friction * i.normal_force;
                 let lambda = 3.0 * mu_n / (16.0 * i.g_star * a2 * i.contact_radius);
-                shifted(&mut work.shifted, &before, i.contact_radius, i.displacement);
-                clamped(&mut work, lambda, a2);
-                let (w, c) = (work.shifted, work.clamped);
-                crossings += usize::from(c.n > w.n);
-                both_lines += usize::from(work.flags[..w.n - 1].contains(&3.0));
+                let n = shifted(&mut work, &before, i.contact_radius, i.displacement);
+                let c = clamped(&mut work, n, lambda, a2);
+                crossings += usize::from(c.n > n);
+                both_lines += usize::from(c.cross_upper & c.cross_lower != 0);
                 cuts += usize::from(i.contact_radius < before.edge);
-                let mut m = c;
-                merge_runs(&mut m, &mut work.inside);
-                merged += usize::from(m.n < c.n);
+                merged += usize::from(interior_of_runs(c.flags, c.n) != 0);
                 lossy += usize::from(h.lossy > before.lossy);
                 slides += usize::from(out.sliding);
-                sticks += usize::from(c.on[..c.n - 1].iter().all(|&o| o == FREE));
+                let f = c.flags;
+                sticks += usize::from((f.upper | f.lower | f.edge) & low(c.n - 1) == 0);
             }
         }
         for (name, k) in [

@@ -20,59 +20,13 @@
 //! The sum of the segment integrals stays sequential, in the order of x.
 
 use super::{
-    positive, ExactHistory, TangentialBatch, TangentialForce, TangentialInput, CW, MAX_POINTS, SW,
+    interior_of_runs, low, positive, ExactHistory, Flags, TangentialBatch, TangentialForce,
+    TangentialInput, Work, CW, MAX_POINTS,
 };
 use core::arch::x86_64::*;
 
 /// Lanes of a register of `f64`.
 const L: usize = 8;
-
-/// The low `n` bits set (`n` ≤ 63).
-#[inline(always)]
-fn low(n: usize) -> u64 {
-    (1u64 << n) - 1
-}
-
-/// Working space of a step, reused from contact to contact.
-pub(super) struct Scratch {
-    /// The shifted field (x, u) and the limit λ(a² − x²) at its points.
-    wx: [f64; SW],
-    wu: [f64; SW],
-    lim: [f64; SW],
-    /// The shifted field's points clamped to the limit lines.
-    pu: [f64; SW],
-    /// The clamped field, with its crossings.
-    cx: [f64; CW],
-    cu: [f64; CW],
-    /// Segment integrals, chords and changes of the overflow.
-    seg: [f64; CW],
-    chord: [f64; CW],
-    change: [f64; CW],
-}
-
-impl Scratch {
-    pub(super) fn new() -> Self {
-        Scratch {
-            wx: [0.0; SW],
-            wu: [0.0; SW],
-            lim: [0.0; SW],
-            pu: [0.0; SW],
-            cx: [0.0; CW],
-            cu: [0.0; CW],
-            seg: [0.0; CW],
-            chord: [0.0; CW],
-            change: [0.0; CW],
-        }
-    }
-}
-
-/// The clamped field's line flags: bit i for point i.
-#[derive(Clone, Copy)]
-struct Flags {
-    upper: u64,
-    lower: u64,
-    edge: u64,
-}
 
 /// Whether this CPU runs [`batch`]: AVX-512 F, DQ and VL, and POPCNT.
 pub(super) fn supported() -> bool {
@@ -82,7 +36,7 @@ pub(super) fn supported() -> bool {
 /// [`super::step`] for every contact of a batch.
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,popcnt")]
 pub(super) fn batch(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
-    let mut s = Scratch::new();
+    let mut s = Work::new();
     for k in 0..b.len() {
         let out = step(&mut h[b.index[k] as usize], &b.input(k), &mut s);
         b.force[k] = out.force;
@@ -93,11 +47,7 @@ pub(super) fn batch(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
 /// One step of the law on `h`, with the bits of [`super::step`].
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,popcnt")]
 #[inline]
-pub(super) fn step(
-    h: &mut ExactHistory,
-    input: &TangentialInput,
-    s: &mut Scratch,
-) -> TangentialForce {
+pub(super) fn step(h: &mut ExactHistory, input: &TangentialInput, s: &mut Work) -> TangentialForce {
     let a = input.contact_radius;
     let mu_n = input.friction * input.normal_force;
     let lambda = 3.0 * mu_n / (16.0 * input.g_star * a * a * a);
@@ -257,7 +207,7 @@ fn shifted(h: &ExactHistory, a: f64, d: f64) -> ([__m512d; 3], [__m512d; 3], usi
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,popcnt")]
 #[inline]
 fn clamped(
-    s: &mut Scratch,
+    s: &mut Work,
     x: &[__m512d; 3],
     u: &[__m512d; 3],
     n: usize,
@@ -328,11 +278,7 @@ fn clamped(
             _mm512_storeu_pd(s.pu.as_mut_ptr().add(L * c), held[c]);
         }
     }
-    let mut out = Flags {
-        upper: 0,
-        lower: 0,
-        edge: 0,
-    };
+    let mut out = Flags::default();
     let (mut m, mut next) = (0usize, 0usize);
     let mut bits = crossing;
     while bits != 0 {
@@ -384,7 +330,7 @@ fn clamped(
 #[target_feature(enable = "avx512f")]
 #[inline]
 fn copy_block(
-    s: &mut Scratch,
+    s: &mut Work,
     out: &mut Flags,
     flags: Flags,
     from: usize,
@@ -409,16 +355,6 @@ fn copy_block(
     out.lower |= take(flags.lower);
     out.edge |= take(flags.edge);
     at + len
-}
-
-/// The interior points of runs on one limit line (each neighbour on the same
-/// line or at the edge): bits 1..n − 1.
-#[inline(always)]
-fn interior_of_runs(f: Flags, n: usize) -> u64 {
-    let ue = f.upper | f.edge;
-    let le = f.lower | f.edge;
-    let inside = (f.upper & (ue << 1) & (ue >> 1)) | (f.lower & (le << 1) & (le >> 1));
-    inside & low(n - 1) & !1
 }
 
 /// Keeps the entries of `keep` among the first `n` of `v`, in order, at its start.
@@ -458,7 +394,7 @@ fn shift_down(v: &mut [f64; CW], i: usize, n: usize) {
 /// The segment integrals of the clamped field (`seg[i]` from point i to i + 1).
 #[target_feature(enable = "avx512f,avx512dq")]
 #[inline]
-fn segments(s: &mut Scratch, n: usize) {
+fn segments(s: &mut Work, n: usize) {
     let mut at = 0;
     while at < n - 1 {
         // SAFETY: at + 9 ≤ n + 7 < CW.
@@ -492,7 +428,7 @@ fn integral(x0: __m512d, u0: __m512d, x1: __m512d, u1: __m512d) -> __m512d {
 /// change is finite), and that chord's integral (0 for `None`).
 #[target_feature(enable = "avx512f,avx512dq")]
 #[inline]
-fn least_change(s: &mut Scratch, n: usize) -> (Option<usize>, f64) {
+fn least_change(s: &mut Work, n: usize) -> (Option<usize>, f64) {
     let inf = _mm512_set1_pd(f64::INFINITY);
     let mut best = inf;
     let mut at = 0;
