@@ -220,7 +220,13 @@ fn shifted(w: &mut Work, h: &ExactHistory, a: f64, d: f64) -> usize {
         w.wx[i] = h.x[i];
         w.wu[i] = h.u[i] + d;
     }
-    let mut n = usize::from(h.len).min(MAX_POINTS);
+    // a history without an edge holds no field (a step always leaves edge = a
+    // > 0 with its points; a hand-made or corrupted one may not)
+    let mut n = if h.edge > 0.0 {
+        usize::from(h.len).min(MAX_POINTS)
+    } else {
+        0
+    };
     if n == 0 {
         w.wx[0] = 0.0;
         w.wu[0] = d;
@@ -820,6 +826,43 @@ mod tests {
             friction: 0.5,
             displacement: d,
         }
+    }
+
+    /// A history that lists points but has no edge (hand-made or corrupted:
+    /// every step leaves edge = a > 0) is stepped as a fresh contact by every
+    /// form, without a panic.
+    #[test]
+    fn a_history_without_an_edge_steps_as_a_fresh_contact() {
+        let i = input(1.0, 0.5e-4, 1e-9);
+        let mut fresh = ExactHistory::default();
+        let expected = step(&mut fresh, &i, &mut Work::new());
+        for edge in [0.0, -1.0, f64::NAN] {
+            let mut bad = ExactHistory {
+                len: 1,
+                edge,
+                ..ExactHistory::default()
+            };
+            bad.x[0] = 1.0;
+            bad.u[0] = 1e-9;
+            let mut h = bad;
+            let out = step(&mut h, &i, &mut Work::new());
+            assert_eq!(out.force.to_bits(), expected.force.to_bits(), "edge {edge}");
+            assert_eq!(bits(&h), bits(&fresh), "edge {edge}");
+            #[cfg(target_arch = "x86_64")]
+            if avx512::supported() {
+                let mut h = bad;
+                // SAFETY: avx512::supported() checked the CPU's features.
+                #[allow(unsafe_code)]
+                let out = unsafe { avx512::step(&mut h, &i, &mut Work::new()) };
+                assert_eq!(
+                    out.force.to_bits(),
+                    expected.force.to_bits(),
+                    "avx512, edge {edge}"
+                );
+                assert_eq!(bits(&h), bits(&fresh), "avx512, edge {edge}");
+            }
+        }
+        assert!(expected.force > 0.0);
     }
 
     #[test]

@@ -151,7 +151,12 @@ fn shifted(h: &ExactHistory, a: f64, d: f64) -> ([__m512d; 3], [__m512d; 3], usi
             ],
         )
     };
-    let stored = usize::from(h.len).min(MAX_POINTS);
+    // a history without an edge holds no field (as in the portable form)
+    let stored = if h.edge > 0.0 {
+        usize::from(h.len).min(MAX_POINTS)
+    } else {
+        0
+    };
     // the points before the old edge, and the scalar x, u of point i < n
     let base = stored.max(1);
     if stored == 0 {
@@ -365,8 +370,9 @@ fn compress(v: &mut [f64; CW], keep: u64, n: usize) {
     let mut c = 0;
     while c < n {
         let m = (keep >> c) as u8;
-        // SAFETY: c < n ≤ CW − 8 (at most 3·18 − 2 points); the stores of block
-        // c end at or before its start, so no block is written before it is read.
+        // SAFETY: c < n ≤ CW − 8 (at most 3·18 − 2 points); block c is loaded
+        // before its store, which (out ≤ c) ends at or before c + 8, the start
+        // of the next block, so no block is written before it is read.
         unsafe {
             let r = _mm512_loadu_pd(v.as_ptr().add(c));
             _mm512_mask_compressstoreu_pd(v.as_mut_ptr().add(out).cast(), m, r);
@@ -459,8 +465,8 @@ fn least_change(s: &mut Work, n: usize) -> (Option<usize>, f64) {
     let least = _mm512_reduce_min_pd(best);
     let lv = _mm512_set1_pd(least);
     let mut at = 0;
-    loop {
-        // SAFETY: as above; a lane equal to the least exists below n − 2.
+    while at < n - 2 {
+        // SAFETY: as above.
         let change = unsafe { _mm512_loadu_pd(s.change.as_ptr().add(at)) };
         let eq = u64::from(_mm512_cmp_pd_mask::<_CMP_EQ_OQ>(change, lv)) & (finite >> at);
         if eq != 0 {
@@ -469,4 +475,6 @@ fn least_change(s: &mut Work, n: usize) -> (Option<usize>, f64) {
         }
         at += L;
     }
+    // not reached: the least is one of the finite lanes
+    (None, 0.0)
 }
