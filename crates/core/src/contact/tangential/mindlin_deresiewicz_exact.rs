@@ -60,14 +60,14 @@
 //! the 1 % the law promises at 280 bytes per contact.
 //!
 //! **Cost.** O(`MAX_POINTS`) per contact and step. The breakpoints are kept
-//! as arrays and a step runs over them in chunks of 8 lanes, compiled for
-//! AVX-512 and AVX2 ([`Isa`]): the clamp, the crossing test, the segment
-//! integrals and, on overflow, the chords. The few crossings, the compactions
-//! and the sum of the integrals (in the order of x) stay scalar. On a CPU with
-//! AVX-512 the batch runs the step of `avx512.rs` instead: the same
-//! arithmetic in intrinsics, the line flags as bit masks over the points, so
-//! that the per-segment tests, the merges and the search for the least change
-//! are mask operations and only the crossings found are computed. Every
+//! as arrays and the line flags as bit masks over the points: a step clamps
+//! every point in chunks of 8 lanes, finds the segments that cross a limit
+//! line by shifts of the masks, computes only those crossings, drops the
+//! interior points of runs on a line by the masks and integrates the segments
+//! in chunks; the sum of the integrals stays sequential in the order of x. It
+//! is compiled for AVX-512 and AVX2 ([`Isa`]), the per-point clamp in AVX2
+//! instructions there (`avx2.rs`); on a CPU with AVX-512 the batch runs the
+//! whole step in intrinsics instead (`avx512.rs`). Every
 //! instruction set gives the bits of the first, point-by-point form
 //! (`reference.rs`, held to them by the tests). Timings: docs/performance.md.
 //!
@@ -83,6 +83,9 @@
 use super::{positive, Isa, TangentialBatch, TangentialForce, TangentialInput, TangentialLaw};
 use crate::simd::sel;
 
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+mod avx2;
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 mod avx512;
@@ -253,55 +256,120 @@ fn shifted(w: &mut Work, h: &ExactHistory, a: f64, d: f64) -> usize {
     k + 1
 }
 
+/// The per-point part of the clamp, as bit masks over the shifted field's
+/// points: the flags, and where u − lim and u + lim are positive and nonzero.
+#[derive(Clone, Copy, Debug, Default)]
+struct PointMasks {
+    edge: u64,
+    upper: u64,
+    lower: u64,
+    up_pos: u64,
+    up_nz: u64,
+    lo_pos: u64,
+    lo_nz: u64,
+}
+
+/// How the per-point clamp runs: in portable lanes, or in AVX2 instructions
+/// (`avx2.rs`); both give the same bits.
+trait ClampPoints: Copy {
+    /// For each of the `n` points of `w.wx`, `w.wu`: the limit λ(a² − x²) into
+    /// `w.lim`, the value clamped to ±lim into `w.pu` (whole chunks written),
+    /// and the masks.
+    fn clamp(self, w: &mut Work, n: usize, lambda: f64, a2: f64) -> PointMasks;
+}
+
+/// The per-point clamp in portable lanes.
+#[derive(Clone, Copy)]
+struct Portable;
+
+impl ClampPoints for Portable {
+    #[inline(always)]
+    fn clamp(self, w: &mut Work, n: usize, lambda: f64, a2: f64) -> PointMasks {
+        let mut m = PointMasks::default();
+        // masks combined without short circuits, so that the lanes run in SIMD
+        for ch in 0..chunks(n) {
+            let at = ch * CHUNK;
+            let (mut e, mut up, mut lo) = (0u8, 0u8, 0u8);
+            let (mut upp, mut upz, mut lop, mut loz) = (0u8, 0u8, 0u8, 0u8);
+            for l in 0..CHUNK {
+                let (x, u) = (w.wx[at + l], w.wu[at + l]);
+                let lm = lambda * (a2 - x * x);
+                w.lim[at + l] = lm;
+                let on_edge = lm <= 0.0;
+                let on_upper = !on_edge & (u >= lm);
+                let on_lower = !on_edge & !on_upper & (u <= -lm);
+                w.pu[at + l] = sel(on_edge, 0.0, sel(on_upper, lm, sel(on_lower, -lm, u)));
+                e |= u8::from(on_edge) << l;
+                up |= u8::from(on_upper) << l;
+                lo |= u8::from(on_lower) << l;
+                let (fu, fl) = (u - lm, u + lm);
+                upp |= u8::from(fu > 0.0) << l;
+                upz |= u8::from(fu != 0.0) << l;
+                lop |= u8::from(fl > 0.0) << l;
+                loz |= u8::from(fl != 0.0) << l;
+            }
+            m.edge |= u64::from(e) << at;
+            m.upper |= u64::from(up) << at;
+            m.lower |= u64::from(lo) << at;
+            m.up_pos |= u64::from(upp) << at;
+            m.up_nz |= u64::from(upz) << at;
+            m.lo_pos |= u64::from(lop) << at;
+            m.lo_nz |= u64::from(loz) << at;
+        }
+        m
+    }
+}
+
+impl PointMasks {
+    /// The flags of the `n` points, and the segments i (points i, i + 1) that
+    /// cross the upper and the lower line: where the sign of u ∓ lim changes
+    /// between the ends, neither end on the line.
+    #[inline(always)]
+    fn segments(self, n: usize) -> (Flags, u64, u64) {
+        let points = low(n);
+        let flags = Flags {
+            upper: self.upper & points,
+            lower: self.lower & points,
+            edge: self.edge & points,
+        };
+        let segs = low(n - 1);
+        let cross = |pos: u64, nz: u64| (pos ^ (pos >> 1)) & nz & (nz >> 1) & segs;
+        (
+            flags,
+            cross(self.up_pos, self.up_nz),
+            cross(self.lo_pos, self.lo_nz),
+        )
+    }
+}
+
 /// The `n`-point shifted field clamped to the limit lines ±λ(a² − x²), with a
 /// breakpoint wherever a segment crosses one (u and the lines are linear in q
 /// between points), in the order of x, in `w.cx`, `w.cu`.
 #[inline(always)]
-fn clamped(w: &mut Work, n: usize, lambda: f64, a2: f64) -> Clamp {
-    let (mut edge, mut upper, mut lower) = (0u64, 0u64, 0u64);
-    let (mut up_pos, mut up_nz, mut lo_pos, mut lo_nz) = (0u64, 0u64, 0u64, 0u64);
-    // per point: the limit, the clamped value, its flag, and the signs of
-    // u ∓ lim; masks combined without short circuits, so that the lanes run in SIMD
-    for ch in 0..chunks(n) {
-        let at = ch * CHUNK;
-        let (mut e, mut up, mut lo) = (0u8, 0u8, 0u8);
-        let (mut upp, mut upz, mut lop, mut loz) = (0u8, 0u8, 0u8, 0u8);
-        for l in 0..CHUNK {
-            let (x, u) = (w.wx[at + l], w.wu[at + l]);
-            let lm = lambda * (a2 - x * x);
-            w.lim[at + l] = lm;
-            let on_edge = lm <= 0.0;
-            let on_upper = !on_edge & (u >= lm);
-            let on_lower = !on_edge & !on_upper & (u <= -lm);
-            w.pu[at + l] = sel(on_edge, 0.0, sel(on_upper, lm, sel(on_lower, -lm, u)));
-            e |= u8::from(on_edge) << l;
-            up |= u8::from(on_upper) << l;
-            lo |= u8::from(on_lower) << l;
-            let (fu, fl) = (u - lm, u + lm);
-            upp |= u8::from(fu > 0.0) << l;
-            upz |= u8::from(fu != 0.0) << l;
-            lop |= u8::from(fl > 0.0) << l;
-            loz |= u8::from(fl != 0.0) << l;
-        }
-        edge |= u64::from(e) << at;
-        upper |= u64::from(up) << at;
-        lower |= u64::from(lo) << at;
-        up_pos |= u64::from(upp) << at;
-        up_nz |= u64::from(upz) << at;
-        lo_pos |= u64::from(lop) << at;
-        lo_nz |= u64::from(loz) << at;
+fn clamped<P: ClampPoints>(p: P, w: &mut Work, n: usize, lambda: f64, a2: f64) -> Clamp {
+    let (flags, cross_upper, cross_lower) = p.clamp(w, n, lambda, a2).segments(n);
+    let (n, flags) = insert_crossings(w, n, flags, (cross_upper, cross_lower), lambda, a2);
+    Clamp {
+        n,
+        flags,
+        cross_upper,
+        cross_lower,
     }
-    let points = low(n);
-    let flags = Flags {
-        upper: upper & points,
-        lower: lower & points,
-        edge: edge & points,
-    };
-    // segment i (points i, i + 1) crosses a line where the sign of u ∓ lim
-    // changes between its ends, neither end on the line
-    let segs = low(n - 1);
-    let cross_upper = (up_pos ^ (up_pos >> 1)) & up_nz & (up_nz >> 1) & segs;
-    let cross_lower = (lo_pos ^ (lo_pos >> 1)) & lo_nz & (lo_nz >> 1) & segs;
+}
+
+/// The clamped points (`w.wx`, `w.pu`, with `flags`) and the crossings of the
+/// segments of `cross` (upper, lower) that lie inside them, in the order of x,
+/// into `w.cx`, `w.cu`: the point count and flags. Reads `w.wu` and `w.lim`.
+#[inline(always)]
+fn insert_crossings(
+    w: &mut Work,
+    n: usize,
+    flags: Flags,
+    cross: (u64, u64),
+    lambda: f64,
+    a2: f64,
+) -> (usize, Flags) {
+    let (cross_upper, cross_lower) = cross;
     let mut out = Flags::default();
     let (mut m, mut next) = (0, 0);
     let mut bits = cross_upper | cross_lower;
@@ -346,16 +414,12 @@ fn clamped(w: &mut Work, n: usize, lambda: f64, a2: f64) -> Clamp {
             }
         }
     }
-    Clamp {
-        n: copy_block(w, &mut out, flags, next, n, m),
-        flags: out,
-        cross_upper,
-        cross_lower,
-    }
+    (copy_block(w, &mut out, flags, next, n, m), out)
 }
 
 /// Copies the clamped points `from..to` of the shifted field to the clamped
-/// field at `at`, with their flags; returns the position after them.
+/// field at `at`, with their flags; returns the position after them. Copies
+/// whole chunks: the entries beyond are written over later or unused.
 #[inline(always)]
 fn copy_block(
     w: &mut Work,
@@ -366,8 +430,14 @@ fn copy_block(
     at: usize,
 ) -> usize {
     let len = to - from;
-    w.cx[at..at + len].copy_from_slice(&w.wx[from..to]);
-    w.cu[at..at + len].copy_from_slice(&w.pu[from..to]);
+    let mut k = 0;
+    while k < len {
+        // from + k + 8 ≤ n + 7 ≤ SW and at + k + 8 ≤ at + len + 7 ≤ CW
+        let (src, dst) = (from + k, at + k);
+        w.cx[dst..dst + CHUNK].copy_from_slice(&w.wx[src..src + CHUNK]);
+        w.cu[dst..dst + CHUNK].copy_from_slice(&w.pu[src..src + CHUNK]);
+        k += CHUNK;
+    }
     let take = |f: u64| ((f >> from) & low(len)) << at;
     out.upper |= take(flags.upper);
     out.lower |= take(flags.lower);
@@ -455,7 +525,12 @@ fn fit(w: &mut Work, mut n: usize) -> (usize, u16, bool) {
 /// tests hold it to the same bits), laid out as arrays over the breakpoints
 /// with the line flags as bit masks.
 #[inline(always)]
-fn step(h: &mut ExactHistory, input: &TangentialInput, w: &mut Work) -> TangentialForce {
+fn step<P: ClampPoints>(
+    p: P,
+    h: &mut ExactHistory,
+    input: &TangentialInput,
+    w: &mut Work,
+) -> TangentialForce {
     let a = input.contact_radius;
     let mu_n = input.friction * input.normal_force;
     let lambda = 3.0 * mu_n / (16.0 * input.g_star * a * a * a);
@@ -467,7 +542,7 @@ fn step(h: &mut ExactHistory, input: &TangentialInput, w: &mut Work) -> Tangenti
     }
     let a2 = a * a;
     let n = shifted(w, h, a, d);
-    let Clamp { mut n, flags, .. } = clamped(w, n, lambda, a2);
+    let Clamp { mut n, flags, .. } = clamped(p, w, n, lambda, a2);
     let inside = interior_of_runs(flags, n);
     if inside != 0 {
         let keep = low(n) & !inside;
@@ -511,21 +586,22 @@ fn step(h: &mut ExactHistory, input: &TangentialInput, w: &mut Work) -> Tangenti
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
 fn batch_avx512(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
-    batch_body(h, b)
+    batch_body(Portable, h, b)
 }
 
-/// [`step`] for every contact of a batch, compiled for AVX2.
+/// [`step`] for every contact of a batch, compiled for AVX2, its per-point
+/// clamp in AVX2 instructions.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn batch_avx2(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
-    batch_body(h, b)
+    batch_body(avx2::Avx2::new(), h, b)
 }
 
 #[inline(always)]
-fn batch_body(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
+fn batch_body<P: ClampPoints>(p: P, h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
     let mut work = Work::new();
     for k in 0..b.len() {
-        let out = step(&mut h[b.index[k] as usize], &b.input(k), &mut work);
+        let out = step(p, &mut h[b.index[k] as usize], &b.input(k), &mut work);
         b.force[k] = out.force;
         b.sliding[k] = out.sliding;
     }
@@ -536,7 +612,7 @@ impl TangentialLaw for MindlinDeresiewiczExact {
     const NAME: &'static str = "mindlin-deresiewicz-exact";
 
     fn update(&self, h: &mut ExactHistory, input: &TangentialInput) -> TangentialForce {
-        step(h, input, &mut Work::new())
+        step(Portable, h, input, &mut Work::new())
     }
 
     #[allow(unsafe_code)]
@@ -552,7 +628,7 @@ impl TangentialLaw for MindlinDeresiewiczExact {
             Isa::Avx2 => return unsafe { batch_avx2(h, b) },
             Isa::Baseline => {}
         }
-        batch_body(h, b)
+        batch_body(Portable, h, b)
     }
 
     #[inline]
@@ -626,10 +702,34 @@ mod tests {
             // one working space for the whole drive, as a batch reuses it
             let mut work = Work::new();
             for (k, i) in drive(seed, 600).iter().enumerate() {
-                let (a, b) = (step(&mut new, i, &mut work), reference::update(&mut old, i));
+                let (a, b) = (step(Portable, &mut new, i, &mut work), reference::update(&mut old, i));
                 prop_assert_eq!(a.force.to_bits(), b.force.to_bits(), "step {}", k);
                 prop_assert_eq!(a.sliding, b.sliding, "step {}", k);
                 prop_assert_eq!(bits(&new), bits(&old), "step {}", k);
+            }
+        }
+
+        /// The step with the AVX2 clamp gives the bits of the point-by-point
+        /// form, step by step, on the same random drives (where this CPU runs it).
+        #[test]
+        fn avx2_step_gives_the_bits_of_the_point_form(seed in any::<u64>()) {
+            #[cfg(target_arch = "x86_64")]
+            if std::is_x86_feature_detected!("avx2") {
+                #[target_feature(enable = "avx2")]
+                fn avx2_step(h: &mut ExactHistory, i: &TangentialInput, w: &mut Work) -> TangentialForce {
+                    step(avx2::Avx2::new(), h, i, w)
+                }
+                let (mut new, mut old) = (ExactHistory::default(), ExactHistory::default());
+                let mut work = Work::new();
+                for (k, i) in drive(seed, 600).iter().enumerate() {
+                    // SAFETY: the CPU has AVX2.
+                    #[allow(unsafe_code)]
+                    let a = unsafe { avx2_step(&mut new, i, &mut work) };
+                    let b = reference::update(&mut old, i);
+                    prop_assert_eq!(a.force.to_bits(), b.force.to_bits(), "step {}", k);
+                    prop_assert_eq!(a.sliding, b.sliding, "step {}", k);
+                    prop_assert_eq!(bits(&new), bits(&old), "step {}", k);
+                }
             }
         }
 
@@ -706,7 +806,7 @@ mod tests {
         });
         let each = run(&|h, b| super::super::update_each(&MindlinDeresiewiczExact, h, b));
         assert_eq!(scalar, each, "update");
-        let body = run(&|h, b| batch_body(h, b));
+        let body = run(&|h, b| batch_body(Portable, h, b));
         assert_eq!(scalar, body, "baseline batch");
         let dispatched = run(&|h, b| MindlinDeresiewiczExact.update_batch(h, b));
         assert_eq!(scalar, dispatched, "{:?}", Isa::detect());
@@ -755,7 +855,10 @@ mod tests {
         let (mut vec, mut scratch) = (ExactHistory::default(), Work::new());
         for (k, i) in inputs.iter().enumerate() {
             let before = new.lossy;
-            let (x, y) = (step(&mut new, i, &mut work), reference::update(&mut old, i));
+            let (x, y) = (
+                step(Portable, &mut new, i, &mut work),
+                reference::update(&mut old, i),
+            );
             assert_eq!(x.force.to_bits(), y.force.to_bits(), "step {k}");
             assert_eq!(bits(&new), bits(&old), "step {k}");
             #[cfg(target_arch = "x86_64")]
@@ -784,7 +887,7 @@ mod tests {
                 let before = h;
                 let a2 = i.contact_radius * i.contact_radius;
                 let mut work = Work::new();
-                let out = step(&mut h, &i, &mut work);
+                let out = step(Portable, &mut h, &i, &mut work);
                 if h.len == 0 {
                     resets += 1;
                     continue;
@@ -792,7 +895,7 @@ mod tests {
                 let mu_n = i.friction * i.normal_force;
                 let lambda = 3.0 * mu_n / (16.0 * i.g_star * a2 * i.contact_radius);
                 let n = shifted(&mut work, &before, i.contact_radius, i.displacement);
-                let c = clamped(&mut work, n, lambda, a2);
+                let c = clamped(Portable, &mut work, n, lambda, a2);
                 crossings += usize::from(c.n > n);
                 both_lines += usize::from(c.cross_upper & c.cross_lower != 0);
                 cuts += usize::from(i.contact_radius < before.edge);
@@ -835,7 +938,7 @@ mod tests {
     fn a_history_without_an_edge_steps_as_a_fresh_contact() {
         let i = input(1.0, 0.5e-4, 1e-9);
         let mut fresh = ExactHistory::default();
-        let expected = step(&mut fresh, &i, &mut Work::new());
+        let expected = step(Portable, &mut fresh, &i, &mut Work::new());
         for edge in [0.0, -1.0, f64::NAN] {
             let mut bad = ExactHistory {
                 len: 1,
@@ -845,7 +948,7 @@ mod tests {
             bad.x[0] = 1.0;
             bad.u[0] = 1e-9;
             let mut h = bad;
-            let out = step(&mut h, &i, &mut Work::new());
+            let out = step(Portable, &mut h, &i, &mut Work::new());
             assert_eq!(out.force.to_bits(), expected.force.to_bits(), "edge {edge}");
             assert_eq!(bits(&h), bits(&fresh), "edge {edge}");
             #[cfg(target_arch = "x86_64")]

@@ -20,8 +20,8 @@
 //! The sum of the segment integrals stays sequential, in the order of x.
 
 use super::{
-    interior_of_runs, low, positive, ExactHistory, Flags, TangentialBatch, TangentialForce,
-    TangentialInput, Work, CW, MAX_POINTS,
+    insert_crossings, interior_of_runs, low, positive, ExactHistory, Flags, PointMasks,
+    TangentialBatch, TangentialForce, TangentialInput, Work, CW, MAX_POINTS,
 };
 use core::arch::x86_64::*;
 
@@ -253,19 +253,17 @@ fn clamped(
             _mm512_storeu_pd(s.lim.as_mut_ptr().add(at), lm);
         }
     }
-    let points = low(n);
-    let flags = Flags {
-        upper: upper & points,
-        lower: lower & points,
-        edge: edge & points,
+    let m = PointMasks {
+        edge,
+        upper,
+        lower,
+        up_pos,
+        up_nz,
+        lo_pos,
+        lo_nz,
     };
-    // segment i (points i, i + 1) crosses a line where the sign of u ∓ lim
-    // changes between its ends, neither end on the line
-    let segs = low(n - 1);
-    let cross_up = (up_pos ^ (up_pos >> 1)) & up_nz & (up_nz >> 1) & segs;
-    let cross_lo = (lo_pos ^ (lo_pos >> 1)) & lo_nz & (lo_nz >> 1) & segs;
-    let crossing = cross_up | cross_lo;
-    if crossing == 0 {
+    let (flags, cross_upper, cross_lower) = m.segments(n);
+    if cross_upper | cross_lower == 0 {
         // SAFETY: cx and cu hold CW ≥ 24 entries.
         unsafe {
             for (c, v) in held.iter().enumerate() {
@@ -283,83 +281,7 @@ fn clamped(
             _mm512_storeu_pd(s.pu.as_mut_ptr().add(L * c), held[c]);
         }
     }
-    let mut out = Flags::default();
-    let (mut m, mut next) = (0usize, 0usize);
-    let mut bits = crossing;
-    while bits != 0 {
-        let i = bits.trailing_zeros() as usize;
-        bits &= bits - 1;
-        let (cu, cl) = (cross_up >> i & 1 != 0, cross_lo >> i & 1 != 0);
-        let (x0, x1, u0, u1) = (s.wx[i], s.wx[i + 1], s.wu[i], s.wu[i + 1]);
-        let (q0, q1) = (x0 * x0, x1 * x1);
-        let (l0, l1) = (s.lim[i], s.lim[i + 1]);
-        let (up0, up1) = (u0 - l0, u1 - l1);
-        let (lo0, lo1) = (u0 + l0, u1 + l1);
-        let (tu, tl) = (up0 / (up0 - up1), lo0 / (lo0 - lo1));
-        let (qu, ql) = (q0 + tu * (q1 - q0), q0 + tl * (q1 - q0));
-        let vu = cu && qu > q0 && qu < q1;
-        let vl = cl && ql > q0 && ql < q1;
-        if !vu && !vl {
-            continue;
-        }
-        let upper = (qu, lambda * (a2 - qu), true, vu);
-        let lower = (ql, -lambda * (a2 - ql), false, vl);
-        let lower_first = cl && (!cu || tl < tu);
-        let order = if lower_first {
-            [lower, upper]
-        } else {
-            [upper, lower]
-        };
-        // the points up to i, then the crossings kept
-        m = copy_block(s, &mut out, flags, next, i + 1, m);
-        next = i + 1;
-        for (q, cu_value, on_upper, keep) in order {
-            if keep {
-                s.cx[m] = q.sqrt();
-                s.cu[m] = cu_value;
-                if on_upper {
-                    out.upper |= 1 << m;
-                } else {
-                    out.lower |= 1 << m;
-                }
-                m += 1;
-            }
-        }
-    }
-    m = copy_block(s, &mut out, flags, next, n, m);
-    (m, out)
-}
-
-/// Copies the clamped points `from..to` of the shifted field to the clamped
-/// field at `at`, with their flags; returns the position after them.
-#[target_feature(enable = "avx512f")]
-#[inline]
-fn copy_block(
-    s: &mut Work,
-    out: &mut Flags,
-    flags: Flags,
-    from: usize,
-    to: usize,
-    at: usize,
-) -> usize {
-    let len = to - from;
-    let mut k = 0;
-    while k < len {
-        // SAFETY: from + k + 8 ≤ n + 7 < SW and at + k + 8 ≤ at + len + 7 < CW
-        // (at most 3·18 − 2 points); the lanes beyond `len` are written over later.
-        unsafe {
-            let vx = _mm512_loadu_pd(s.wx.as_ptr().add(from + k));
-            let vu = _mm512_loadu_pd(s.pu.as_ptr().add(from + k));
-            _mm512_storeu_pd(s.cx.as_mut_ptr().add(at + k), vx);
-            _mm512_storeu_pd(s.cu.as_mut_ptr().add(at + k), vu);
-        }
-        k += L;
-    }
-    let take = |f: u64| ((f >> from) & low(len)) << at;
-    out.upper |= take(flags.upper);
-    out.lower |= take(flags.lower);
-    out.edge |= take(flags.edge);
-    at + len
+    insert_crossings(s, n, flags, (cross_upper, cross_lower), lambda, a2)
 }
 
 /// Keeps the entries of `keep` among the first `n` of `v`, in order, at its start.
