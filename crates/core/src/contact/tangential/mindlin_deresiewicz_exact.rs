@@ -521,28 +521,97 @@ fn fit(w: &mut Work, mut n: usize) -> (usize, u16, bool) {
     (n, removed, exact)
 }
 
-/// One step of the law on `h`: the arithmetic of the point-by-point form (the
-/// tests hold it to the same bits), laid out as arrays over the breakpoints
-/// with the line flags as bit masks.
+/// What a step needs of its input besides the history.
+#[derive(Clone, Copy)]
+struct Params {
+    /// The contact radius a and a².
+    a: f64,
+    a2: f64,
+    /// μN, the force of full sliding.
+    mu_n: f64,
+    /// λ = 3μN/(16 G* a³), the slope of the limit lines in q.
+    lambda: f64,
+    /// Δδ.
+    d: f64,
+    /// G*.
+    g_star: f64,
+}
+
+/// The parameters of a step, or `None` after resetting `h` (μ = 0, an open
+/// contact or non-finite input: no force, fresh memory).
 #[inline(always)]
-fn step<P: ClampPoints>(
-    p: P,
-    h: &mut ExactHistory,
-    input: &TangentialInput,
-    w: &mut Work,
-) -> TangentialForce {
+fn begin(h: &mut ExactHistory, input: &TangentialInput) -> Option<Params> {
     let a = input.contact_radius;
     let mu_n = input.friction * input.normal_force;
     let lambda = 3.0 * mu_n / (16.0 * input.g_star * a * a * a);
     let d = input.displacement;
     if !positive(mu_n) || !positive(a) || !lambda.is_finite() || !d.is_finite() {
-        // μ = 0, an open contact or non-finite input: no force, fresh memory
         *h = ExactHistory::default();
-        return TangentialForce::default();
+        return None;
     }
-    let a2 = a * a;
-    let n = shifted(w, h, a, d);
-    let Clamp { mut n, flags, .. } = clamped(p, w, n, lambda, a2);
+    Some(Params {
+        a,
+        a2: a * a,
+        mu_n,
+        lambda,
+        d,
+        g_star: input.g_star,
+    })
+}
+
+/// The end of a step: T from the `n`-point field of `w` (its segment
+/// integrals in `w.seg`; `flags` read at point 0 only), written back to `h`
+/// with the `lossy` merges of the step.
+#[inline(always)]
+fn finish(
+    h: &mut ExactHistory,
+    w: &Work,
+    n: usize,
+    flags: Flags,
+    lossy: u16,
+    p: &Params,
+) -> TangentialForce {
+    let slides = n == 2 && (flags.upper | flags.lower) & 1 != 0;
+    let t = if slides {
+        if flags.upper & 1 != 0 {
+            p.mu_n
+        } else {
+            -p.mu_n
+        }
+    } else {
+        let s: f64 = w.seg[..n - 1].iter().sum();
+        (4.0 * p.g_star * s).clamp(-p.mu_n, p.mu_n)
+    };
+    let len = n - 1;
+    for i in 0..MAX_POINTS {
+        h.x[i] = sel(i < len, w.cx[i], 0.0);
+        h.u[i] = sel(i < len, w.cu[i], 0.0);
+    }
+    h.len = len as u8;
+    h.edge = p.a;
+    h.force = t;
+    h.lossy = h.lossy.saturating_add(lossy);
+    TangentialForce {
+        force: t,
+        sliding: slides,
+    }
+}
+
+/// One step of the law on `h`: the arithmetic of the point-by-point form (the
+/// tests hold it to the same bits), laid out as arrays over the breakpoints
+/// with the line flags as bit masks.
+#[inline(always)]
+fn step<P: ClampPoints>(
+    clamp: P,
+    h: &mut ExactHistory,
+    input: &TangentialInput,
+    w: &mut Work,
+) -> TangentialForce {
+    let Some(p) = begin(h, input) else {
+        return TangentialForce::default();
+    };
+    let n = shifted(w, h, p.a, p.d);
+    let Clamp { mut n, flags, .. } = clamped(clamp, w, n, p.lambda, p.a2);
     let inside = interior_of_runs(flags, n);
     if inside != 0 {
         let keep = low(n) & !inside;
@@ -556,30 +625,7 @@ fn step<P: ClampPoints>(
     if !exact {
         segments(w, n);
     }
-    let slides = n == 2 && (flags.upper | flags.lower) & 1 != 0;
-    let t = if slides {
-        if flags.upper & 1 != 0 {
-            mu_n
-        } else {
-            -mu_n
-        }
-    } else {
-        let s: f64 = w.seg[..n - 1].iter().sum();
-        (4.0 * input.g_star * s).clamp(-mu_n, mu_n)
-    };
-    let len = n - 1;
-    for i in 0..MAX_POINTS {
-        h.x[i] = sel(i < len, w.cx[i], 0.0);
-        h.u[i] = sel(i < len, w.cu[i], 0.0);
-    }
-    h.len = len as u8;
-    h.edge = a;
-    h.force = t;
-    h.lossy = h.lossy.saturating_add(lossy);
-    TangentialForce {
-        force: t,
-        sliding: slides,
-    }
+    finish(h, w, n, flags, lossy, &p)
 }
 
 /// [`step`] for every contact of a batch, compiled for AVX-512.

@@ -20,7 +20,7 @@
 //! The sum of the segment integrals stays sequential, in the order of x.
 
 use super::{
-    insert_crossings, interior_of_runs, low, positive, ExactHistory, Flags, PointMasks,
+    begin, finish, insert_crossings, interior_of_runs, low, ExactHistory, Flags, PointMasks,
     TangentialBatch, TangentialForce, TangentialInput, Work, CW, MAX_POINTS,
 };
 use core::arch::x86_64::*;
@@ -48,18 +48,11 @@ pub(super) fn batch(h: &mut [ExactHistory], b: &mut TangentialBatch<'_>) {
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,popcnt")]
 #[inline]
 pub(super) fn step(h: &mut ExactHistory, input: &TangentialInput, s: &mut Work) -> TangentialForce {
-    let a = input.contact_radius;
-    let mu_n = input.friction * input.normal_force;
-    let lambda = 3.0 * mu_n / (16.0 * input.g_star * a * a * a);
-    let d = input.displacement;
-    if !positive(mu_n) || !positive(a) || !lambda.is_finite() || !d.is_finite() {
-        // μ = 0, an open contact or non-finite input: no force, fresh memory
-        *h = ExactHistory::default();
+    let Some(p) = begin(h, input) else {
         return TangentialForce::default();
-    }
-    let a2 = a * a;
-    let (x, u, n) = shifted(h, a, d);
-    let (mut n, flags) = clamped(s, &x, &u, n, lambda, a2);
+    };
+    let (x, u, n) = shifted(h, p.a, p.d);
+    let (mut n, flags) = clamped(s, &x, &u, n, p.lambda, p.a2);
     let inside = interior_of_runs(flags, n);
     if inside != 0 {
         let keep = low(n) & !inside;
@@ -85,38 +78,7 @@ pub(super) fn step(h: &mut ExactHistory, input: &TangentialInput, s: &mut Work) 
     if !exact {
         segments(s, n);
     }
-    let on_line = (flags.upper | flags.lower) & 1 != 0;
-    let slides = n == 2 && on_line;
-    let t = if slides {
-        if flags.upper & 1 != 0 {
-            mu_n
-        } else {
-            -mu_n
-        }
-    } else {
-        let sum: f64 = s.seg[..n - 1].iter().sum();
-        (4.0 * input.g_star * sum).clamp(-mu_n, mu_n)
-    };
-    let len = n - 1;
-    let m = low(len);
-    // SAFETY: cx and cu hold CW ≥ 16 entries; h.x and h.u 16.
-    unsafe {
-        for r in 0..MAX_POINTS / L {
-            let k = (m >> (L * r)) as u8;
-            let vx = _mm512_maskz_loadu_pd(k, s.cx.as_ptr().add(L * r));
-            let vu = _mm512_maskz_loadu_pd(k, s.cu.as_ptr().add(L * r));
-            _mm512_storeu_pd(h.x.as_mut_ptr().add(L * r), vx);
-            _mm512_storeu_pd(h.u.as_mut_ptr().add(L * r), vu);
-        }
-    }
-    h.len = len as u8;
-    h.edge = a;
-    h.force = t;
-    h.lossy = h.lossy.saturating_add(lossy);
-    TangentialForce {
-        force: t,
-        sliding: slides,
-    }
+    finish(h, s, n, flags, lossy, &p)
 }
 
 /// Sets lane `k` of the three registers `r` to `v`.
