@@ -455,6 +455,27 @@ fn interior_of_runs(f: Flags, n: usize) -> u64 {
     inside & low(n - 1) & !1
 }
 
+/// Drops the interior points of runs on one limit line from the `n`-point
+/// clamped field (exact: they are collinear), moving the others down by
+/// `compress`; returns the point count. The flags are not updated: from here
+/// on only point 0's is read, and point 0 stays.
+#[inline(always)]
+fn merge_runs(
+    w: &mut Work,
+    flags: Flags,
+    n: usize,
+    compress: impl Fn(&mut [f64; CW], u64, usize),
+) -> usize {
+    let inside = interior_of_runs(flags, n);
+    if inside == 0 {
+        return n;
+    }
+    let keep = low(n) & !inside;
+    compress(&mut w.cx, keep, n);
+    compress(&mut w.cu, keep, n);
+    keep.count_ones() as usize
+}
+
 /// Keeps the entries of `keep` among the first `n` of `v`, in order, at its start.
 #[inline(always)]
 fn compress(v: &mut [f64; CW], keep: u64, n: usize) {
@@ -611,15 +632,8 @@ fn step<P: ClampPoints>(
         return TangentialForce::default();
     };
     let n = shifted(w, h, p.a, p.d);
-    let Clamp { mut n, flags, .. } = clamped(clamp, w, n, p.lambda, p.a2);
-    let inside = interior_of_runs(flags, n);
-    if inside != 0 {
-        let keep = low(n) & !inside;
-        compress(&mut w.cx, keep, n);
-        compress(&mut w.cu, keep, n);
-        n = keep.count_ones() as usize;
-    }
-    // from here on only point 0's flag is read, and point 0 stays
+    let Clamp { n, flags, .. } = clamped(clamp, w, n, p.lambda, p.a2);
+    let n = merge_runs(w, flags, n, compress);
     segments(w, n);
     let (n, lossy, exact) = fit(w, n);
     if !exact {

@@ -20,7 +20,7 @@
 //! The sum of the segment integrals stays sequential, in the order of x.
 
 use super::{
-    begin, finish, insert_crossings, interior_of_runs, low, ExactHistory, Flags, PointMasks,
+    begin, finish, insert_crossings, low, merge_runs, ExactHistory, Flags, PointMasks,
     TangentialBatch, TangentialForce, TangentialInput, Work, CW, MAX_POINTS,
 };
 use core::arch::x86_64::*;
@@ -52,15 +52,8 @@ pub(super) fn step(h: &mut ExactHistory, input: &TangentialInput, s: &mut Work) 
         return TangentialForce::default();
     };
     let (x, u, n) = shifted(h, p.a, p.d);
-    let (mut n, flags) = clamped(s, &x, &u, n, p.lambda, p.a2);
-    let inside = interior_of_runs(flags, n);
-    if inside != 0 {
-        let keep = low(n) & !inside;
-        compress(&mut s.cx, keep, n);
-        compress(&mut s.cu, keep, n);
-        n = keep.count_ones() as usize;
-    }
-    // from here on only point 0's flag is read, and point 0 stays
+    let (n, flags) = clamped(s, &x, &u, n, p.lambda, p.a2);
+    let mut n = merge_runs(s, flags, n, |v, keep, n| compress(v, keep, n));
     segments(s, n);
     let mut lossy = 0u16;
     let mut exact = true;
