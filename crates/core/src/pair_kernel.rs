@@ -41,11 +41,20 @@ pub(crate) struct Kinematics<'a> {
 }
 
 /// Whether the pair kernel of this CPU reads the grains' packed (x, y, v_x, v_y)
-/// records (the AVX-512 build, whose shuffles turn eight records into four
-/// vectors) rather than the columns.
+/// records (the AVX-512 and AVX2 builds, whose shuffles turn eight records into
+/// four columns) rather than the columns.
 pub(crate) fn reads_packed() -> bool {
-    Isa::detect() == Isa::Avx512
+    matches!(Isa::detect(), Isa::Avx512 | Isa::Avx2)
 }
+
+/// The vector instructions a build of the pair kernel uses for its gathers and
+/// its compaction (the const parameter `V` of [`pair_block`] and
+/// [`pair_chunk_body`]): none (the baseline build, lane by lane) …
+const PORTABLE: u8 = 0;
+/// … AVX2 ([`packed4::transpose_avx2`], [`compress::block_avx2`]) …
+const AVX2: u8 = 1;
+/// … or AVX-512 ([`packed4::transpose`], [`compress::block`]).
+const AVX512: u8 = 2;
 
 /// Radius R (m) and inverse mass 1/m (1/kg) shared by every grain of a pile.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -168,7 +177,7 @@ struct PairBlock {
 // one index into many arrays is the SIMD lane; the negated comparison keeps NaN
 #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 #[inline(always)]
-fn pair_block<const U: bool, const G: bool>(
+fn pair_block<const U: bool, const V: u8>(
     p: &Kinematics<'_>,
     u: Uniform,
     d: &Domain,
@@ -183,15 +192,19 @@ fn pair_block<const U: bool, const G: bool>(
     let at =
         |v: &[f64], idx: &[usize; LANES]| -> [f64; LANES] { std::array::from_fn(|l| v[idx[l]]) };
     let g = match p.packed {
-        Some(pk) if G && keys.len() == LANES => {
-            // SAFETY: G is set only by the AVX-512 build of the kernel, which runs
-            // only where Isa::detect found AVX-512 F; `pk[i]` is bounds-checked.
+        Some(pk) if V != PORTABLE && keys.len() == LANES => {
+            let ri: [&[f64; 4]; LANES] = std::array::from_fn(|l| &pk[ii[l]]);
+            let rj: [&[f64; 4]; LANES] = std::array::from_fn(|l| &pk[jj[l]]);
+            // SAFETY: V is AVX512 only in the AVX-512 build of the kernel, which
+            // runs only where Isa::detect found AVX-512 F, and AVX2 only in the
+            // AVX2 build, run where it found AVX2; `pk[i]` is bounds-checked.
             #[allow(unsafe_code)]
             let (qi, qj) = unsafe {
-                (
-                    packed4::transpose(std::array::from_fn(|l| &pk[ii[l]])),
-                    packed4::transpose(std::array::from_fn(|l| &pk[jj[l]])),
-                )
+                if V == AVX512 {
+                    (packed4::transpose(ri), packed4::transpose(rj))
+                } else {
+                    (packed4::transpose_avx2(ri), packed4::transpose_avx2(rj))
+                }
             };
             [
                 qi[0],
@@ -306,7 +319,7 @@ fn pair_block<const U: bool, const G: bool>(
 /// give it, whatever the chunking or the instruction set.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn pair_chunk_body<L: TangentialLaw, const G: bool>(
+fn pair_chunk_body<L: TangentialLaw, const V: u8>(
     law: &L,
     p: &Kinematics<'_>,
     d: &Domain,
@@ -345,8 +358,8 @@ fn pair_chunk_body<L: TangentialLaw, const G: bool>(
         crate::simd::prefetch(&h[block * LANES..block * LANES + kb.len()]);
         // equal grains: R and 1/m as constants (a loop-invariant branch)
         let b = match p.uniform {
-            Some(u) => pair_block::<true, G>(p, u, d, s, mixed, kb),
-            None => pair_block::<false, G>(p, Uniform::default(), d, s, mixed, kb),
+            Some(u) => pair_block::<true, V>(p, u, d, s, mixed, kb),
+            None => pair_block::<false, V>(p, Uniform::default(), d, s, mixed, kb),
         };
         if let Some(out) = out.as_deref_mut() {
             for l in 0..kb.len() {
@@ -361,7 +374,7 @@ fn pair_chunk_body<L: TangentialLaw, const G: bool>(
                 };
             }
         }
-        if G && kb.len() == LANES {
+        if V != PORTABLE && kb.len() == LANES {
             let dst = Compacted {
                 index: &mut index[..],
                 idle: &mut idle[..],
@@ -375,11 +388,17 @@ fn pair_chunk_body<L: TangentialLaw, const G: bool>(
                 ny: &mut nys[..],
                 overlap: &mut overlaps[..],
             };
-            // SAFETY: G is set only by the AVX-512 build of the kernel, which runs
-            // only where Isa::detect found AVX-512 F, DQ and VL.
+            let k0 = (block * LANES) as u32;
+            // SAFETY: V is AVX512 only in the AVX-512 build of the kernel, which
+            // runs only where Isa::detect found AVX-512 F, DQ and VL, and AVX2
+            // only in the AVX2 build, run where it found AVX2.
             #[allow(unsafe_code)]
             unsafe {
-                (m, z) = compress::block(&b, (block * LANES) as u32, dt, dst, m, z);
+                (m, z) = if V == AVX512 {
+                    compress::block(&b, k0, dt, dst, m, z)
+                } else {
+                    compress::block_avx2(&b, k0, dt, dst, m, z)
+                };
             }
             continue;
         }
@@ -439,7 +458,7 @@ fn pair_chunk_body<L: TangentialLaw, const G: bool>(
 }
 
 macro_rules! pair_chunk_variant {
-    ($name:ident, $features:literal, $compress:literal) => {
+    ($name:ident, $features:literal, $vector:ident) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
         #[allow(clippy::too_many_arguments)]
@@ -455,12 +474,12 @@ macro_rules! pair_chunk_variant {
             scratch: &mut ChunkScratch,
             dt: f64,
         ) -> usize {
-            pair_chunk_body::<L, $compress>(law, p, d, s, mixed, keys, h, out, scratch, dt)
+            pair_chunk_body::<L, $vector>(law, p, d, s, mixed, keys, h, out, scratch, dt)
         }
     };
 }
-pair_chunk_variant!(pair_chunk_avx512, "avx512f,avx512dq,avx512vl", true);
-pair_chunk_variant!(pair_chunk_avx2, "avx2", false);
+pair_chunk_variant!(pair_chunk_avx512, "avx512f,avx512dq,avx512vl", AVX512);
+pair_chunk_variant!(pair_chunk_avx2, "avx2", AVX2);
 
 /// [`pair_chunk_body`] compiled for the best instruction set of this CPU (see
 /// [`Isa::detect`]); every variant gives the same bits. Returns the number of
@@ -491,7 +510,7 @@ pub(crate) fn pair_chunk<L: TangentialLaw>(
         }
         Isa::Baseline => {}
     }
-    pair_chunk_body::<L, false>(law, p, d, s, mixed, keys, h, out, scratch, dt)
+    pair_chunk_body::<L, PORTABLE>(law, p, d, s, mixed, keys, h, out, scratch, dt)
 }
 
 /// Eight grains' (x, y, v_x, v_y) records turned into four columns of eight.
@@ -531,6 +550,44 @@ mod packed4 {
             col(_mm512_permutex2var_pd(b0, hi, b1)),
         ]
     }
+
+    /// As [`transpose`] with AVX2: each half of four records transposed by
+    /// four unpacks and four 128-bit permutes (eight loads and 16 shuffles).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[allow(unsafe_code)]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn transpose_avx2(r: [&[f64; 4]; LANES]) -> [[f64; LANES]; 4] {
+        let ld = |k: usize| _mm256_loadu_pd(r[k].as_ptr());
+        // records k0..k0 + 4 as [x…], [y…], [vx…], [vy…] of four lanes
+        let quarter = |k0: usize| {
+            let (r0, r1, r2, r3) = (ld(k0), ld(k0 + 1), ld(k0 + 2), ld(k0 + 3));
+            // [x0 x1 vx0 vx1], [y0 y1 vy0 vy1], and of records 2, 3
+            let (a0, b0) = (_mm256_unpacklo_pd(r0, r1), _mm256_unpackhi_pd(r0, r1));
+            let (a1, b1) = (_mm256_unpacklo_pd(r2, r3), _mm256_unpackhi_pd(r2, r3));
+            [
+                _mm256_permute2f128_pd::<0x20>(a0, a1),
+                _mm256_permute2f128_pd::<0x20>(b0, b1),
+                _mm256_permute2f128_pd::<0x31>(a0, a1),
+                _mm256_permute2f128_pd::<0x31>(b0, b1),
+            ]
+        };
+        let (lo, hi) = (quarter(0), quarter(4));
+        let col = |a: __m256d, b: __m256d| {
+            let mut o = [0.0; LANES];
+            _mm256_storeu_pd(o.as_mut_ptr(), a);
+            _mm256_storeu_pd(o.as_mut_ptr().add(4), b);
+            o
+        };
+        [
+            col(lo[0], hi[0]),
+            col(lo[1], hi[1]),
+            col(lo[2], hi[2]),
+            col(lo[3], hi[3]),
+        ]
+    }
 }
 
 /// The compacted arrays of a chunk ([`ChunkScratch`]), each [`SLACK`] long.
@@ -548,7 +605,8 @@ struct Compacted<'a> {
     overlap: &'a mut [f64],
 }
 
-/// The compaction of a full block by AVX-512 compress instructions.
+/// The compaction of a full block by AVX-512 compress instructions, or by
+/// their table-driven stand-ins with AVX2.
 #[cfg(target_arch = "x86_64")]
 mod compress {
     use super::{Compacted, PairBlock, LANES};
@@ -608,6 +666,63 @@ mod compress {
             _mm256_maskz_compress_epi32(!mask, ks),
         );
         let t = mask.count_ones() as usize;
+        (m + t, z + LANES - t)
+    }
+
+    /// As [`block`] with AVX2, the compress instructions replaced by the
+    /// table-driven permutes of [`crate::simd::avx2`]: two permutes and two
+    /// stores per f64 array, one of each per u32 array.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[allow(unsafe_code)]
+    #[inline]
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn block_avx2(
+        b: &PairBlock,
+        k0: u32,
+        dt: f64,
+        d: Compacted<'_>,
+        m: usize,
+        z: usize,
+    ) -> (usize, usize) {
+        use crate::simd::avx2;
+        let mask = b
+            .touching
+            .iter()
+            .enumerate()
+            .fold(0u8, |acc, (l, &t)| acc | (u8::from(t) << l));
+        let put = |dst: &mut [f64], v: [__m256d; 2]| {
+            // bounds-checked: the compacted lanes and the slack the stores overwrite
+            let dst: &mut [f64; LANES] = (&mut dst[m..m + LANES]).try_into().expect("8");
+            avx2::compress_f64(v, mask, dst);
+        };
+        let ld = |a: &[f64; LANES]| {
+            [
+                _mm256_loadu_pd(a.as_ptr()),
+                _mm256_loadu_pd(a.as_ptr().add(4)),
+            ]
+        };
+        put(d.normal, ld(&b.fn_));
+        put(d.radius, ld(&b.radius));
+        put(d.r_star, ld(&b.r_star));
+        let [v0, v1] = ld(&b.v_t);
+        let dt4 = _mm256_set1_pd(dt);
+        put(d.disp, [_mm256_mul_pd(v0, dt4), _mm256_mul_pd(v1, dt4)]);
+        put(d.eta, ld(&b.eta));
+        put(d.v_t, [v0, v1]);
+        put(d.nx, ld(&b.nx));
+        put(d.ny, ld(&b.ny));
+        put(d.overlap, ld(&b.overlap));
+        let ks = _mm256_add_epi32(
+            _mm256_set1_epi32(k0 as i32),
+            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        );
+        let index: &mut [u32; LANES] = (&mut d.index[m..m + LANES]).try_into().expect("8");
+        avx2::compress_u32(ks, mask, index);
+        let idle: &mut [u32; LANES] = (&mut d.idle[z..z + LANES]).try_into().expect("8");
+        avx2::compress_u32(ks, !mask, idle);
+        let t = avx2::count8(mask);
         (m + t, z + LANES - t)
     }
 }

@@ -1,5 +1,9 @@
 //! Helpers of the branch-free code that runs in SIMD lanes.
 
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+pub(crate) mod avx2;
+
 /// `if c { a } else { b }`, written so that the compiler emits a select (a blend
 /// across lanes), not a branch.
 #[inline(always)]

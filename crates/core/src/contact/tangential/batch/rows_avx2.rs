@@ -1,12 +1,13 @@
 //! The AoS ↔ lane transposition of [`MdHistory`] records with AVX2: as
 //! [`super::rows_avx512`] with 4-lane registers (two per field), the rows of each half
 //! block transposed by `unpck{l,h}pd` + `vperm2f128`. The list of the lanes that
-//! take their root and its inverse by table-driven permutes (`vpermps`) per
-//! 4-lane half, where AVX-512 has `vcompresspd` / `vexpandpd`; the cube roots in
+//! take their root and its inverse by the table-driven permutes of
+//! [`crate::simd::avx2`], where AVX-512 has `vcompresspd` / `vexpandpd`; the cube roots in
 //! vectors, the first guess's u64 division by 3 as in `rows_avx512::cbrt` with
 //! the u64 ↔ f64 conversions AVX2 lacks done by the 2⁵² bias.
 
 use super::{Block, MdHistory, Rows, LANES, LISTED};
+use crate::simd::avx2;
 use core::arch::x86_64::*;
 
 /// Byte offset of the tag bytes (`direction`, `branch`; checked in
@@ -65,118 +66,20 @@ impl Rows for Avx2Rows {
     }
 }
 
-/// Set lanes of each 4-bit mask, as the nibbles of one word (no `popcnt`,
-/// which AVX2 does not imply).
-const NIBBLE_COUNTS: u64 = 0x4332_3221_3221_2110;
-
-/// The number of set bits of a 4-bit mask `m`.
-#[inline(always)]
-fn count4(m: u8) -> usize {
-    (NIBBLE_COUNTS >> (4 * (m & 15)) & 15) as usize
-}
-
-/// Per 4-bit mask, the `vpermps` indices (two 32-bit halves per f64) that pack
-/// the set lanes of a 4-lane vector to its front, in lane order (the slots past
-/// them take lane 0).
-static PACK: [[i32; 8]; 16] = permute_table(false);
-
-/// Per 4-bit mask, the `vpermps` indices that send the front entries of a
-/// 4-lane vector, in order, to its set lanes (the inverse of [`PACK`]; the
-/// other lanes take entry 0 and are blended away).
-static EXPAND: [[i32; 8]; 16] = permute_table(true);
-
-/// Per 4-bit mask, all ones in the f64 lanes it sets (`vblendvpd`'s selector).
-static LANE_MASK: [[i64; 4]; 16] = lane_mask_table();
-
-/// Builds [`PACK`] (`expand` false: for mask `m`, slot `j` takes the `j`-th
-/// set lane) or [`EXPAND`] (true: the `j`-th set lane takes slot `j`), as
-/// pairs of 32-bit indices per f64.
-const fn permute_table(expand: bool) -> [[i32; 8]; 16] {
-    let mut t = [[0; 8]; 16];
-    let mut m = 0;
-    while m < 16 {
-        let (mut l, mut j) = (0usize, 0usize);
-        while l < 4 {
-            if m >> l & 1 == 1 {
-                let (to, from) = if expand { (l, j) } else { (j, l) };
-                t[m][2 * to] = 2 * from as i32;
-                t[m][2 * to + 1] = 2 * from as i32 + 1;
-                j += 1;
-            }
-            l += 1;
-        }
-        m += 1;
-    }
-    t
-}
-
-/// Builds [`LANE_MASK`]: for mask `m`, −1 in the lanes it sets, 0 elsewhere.
-const fn lane_mask_table() -> [[i64; 4]; 16] {
-    let mut t = [[0; 4]; 16];
-    let mut m = 0;
-    while m < 16 {
-        let mut l = 0;
-        while l < 4 {
-            if m >> l & 1 == 1 {
-                t[m][l] = -1;
-            }
-            l += 1;
-        }
-        m += 1;
-    }
-    t
-}
-
-/// Row `m` of a table of 32 bytes as a vector.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn row<T>(t: &[T; 16], m: u8) -> __m256i {
-    const { assert!(core::mem::size_of::<T>() == 32) };
-    // SAFETY: `m & 15` is in bounds and each row is 32 bytes of integers.
-    unsafe { _mm256_loadu_si256((&t[usize::from(m & 15)] as *const T).cast::<__m256i>()) }
-}
-
-/// The lanes of `mask` packed to the front of `roots`, in lane order: the
-/// set lanes of each half permuted to its front ([`PACK`]) and stored, the
-/// high half's just after the low half's; the rest is overwritten.
+/// The lanes of `mask` packed to the front of `roots`, in lane order
+/// ([`avx2::compress_f64`]); the rest is overwritten.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn list(theta3: &[f64; LANES], mask: u8, roots: &mut [f64; LANES]) {
-    let [lo, hi] = vectors(theta3);
-    let pack = |v: __m256d, m: u8| {
-        _mm256_castps_pd(_mm256_permutevar8x32_ps(_mm256_castpd_ps(v), row(&PACK, m)))
-    };
-    let (lo, hi) = (pack(lo, mask & 15), pack(hi, mask >> 4));
-    let p = roots.as_mut_ptr();
-    // SAFETY: 4 f64 at entry 0 and 4 at entry count4(..) ≤ 4: within the 8 of `roots`.
-    unsafe {
-        _mm256_storeu_pd(p, lo);
-        _mm256_storeu_pd(p.add(count4(mask)), hi);
-    }
+    avx2::compress_f64(vectors(theta3), mask, roots);
 }
 
 /// `free` with the lanes of `mask` replaced by the entries of `y` in lane
-/// order (the inverse of [`list`]): each half's entries loaded from where its
-/// first one lies, sent to its set lanes ([`EXPAND`]) and blended into `free`.
+/// order (the inverse of [`list`], [`avx2::expand_f64`]).
 #[target_feature(enable = "avx2")]
 #[inline]
 fn take(y: &[f64; LANES], mask: u8, free: &[f64; LANES]) -> [f64; LANES] {
-    let [free_lo, free_hi] = vectors(free);
-    let p = y.as_ptr();
-    // SAFETY: 4 f64 at entry 0 and 4 at entry count4(..) ≤ 4: within the 8 of `y`.
-    let (y_lo, y_hi) = unsafe { (_mm256_loadu_pd(p), _mm256_loadu_pd(p.add(count4(mask)))) };
-    let expand = |y: __m256d, free: __m256d, m: u8| {
-        let x = _mm256_permutevar8x32_ps(_mm256_castpd_ps(y), row(&EXPAND, m));
-        _mm256_blendv_pd(
-            free,
-            _mm256_castps_pd(x),
-            _mm256_castsi256_pd(row(&LANE_MASK, m)),
-        )
-    };
-    lanes([
-        expand(y_lo, free_lo, mask & 15),
-        expand(y_hi, free_hi, mask >> 4),
-    ])
+    lanes(avx2::expand_f64(y, mask, vectors(free)))
 }
 
 /// [`cbrt_unit`](super::super::md_step::cbrt_unit) of eight lanes in two
