@@ -18,7 +18,7 @@ use crate::material::Mixed;
 use crate::material::PairParams;
 use crate::normal::hertz;
 use crate::settings::Settings;
-use crate::simd::sel;
+use crate::simd::{by_lane, sel};
 
 /// The grain columns the pair kernel reads (borrowed from [`Particles`](crate::particles::Particles), so that
 /// the force columns can be written while the kernel runs).
@@ -158,7 +158,11 @@ impl ChunkScratch {
 /// Geometry, normal force and relative velocity of a block of up to [`LANES`]
 /// pairs, one array per quantity, computed for every lane without branches (so
 /// the block runs in SIMD lanes); lanes past the block's pairs are padding.
-#[repr(align(64))]
+///
+/// `repr(C)`: each array starts on a cache line (with the default layout the
+/// compiler put `touching` first, so that every vector access to the other
+/// arrays was off the line by 8 bytes, a line split for each 64-byte access).
+#[repr(C, align(64))]
 struct PairBlock {
     overlap: [f64; LANES],
     nx: [f64; LANES],
@@ -170,6 +174,8 @@ struct PairBlock {
     v_t: [f64; LANES],
     touching: [bool; LANES],
 }
+const _: () = assert!(core::mem::offset_of!(PairBlock, overlap) == 0);
+const _: () = assert!(core::mem::offset_of!(PairBlock, v_t) == 7 * 64);
 
 /// Per lane, exactly the operations of the pair-by-pair formulas (same bits):
 /// α = R_i + R_j − |r_ij|, n = r_ij/|r_ij|, Hertz F = (4/3)E* a α with
@@ -187,14 +193,24 @@ fn pair_block<const U: bool, const V: u8>(
 ) -> PairBlock {
     // the grains' state gathered lane by lane first, so that the arithmetic
     // below runs on plain arrays (in SIMD lanes)
-    let ii: [usize; LANES] = std::array::from_fn(|l| keys[l.min(keys.len() - 1)].0 as usize);
-    let jj: [usize; LANES] = std::array::from_fn(|l| keys[l.min(keys.len() - 1)].1 as usize);
-    let at =
-        |v: &[f64], idx: &[usize; LANES]| -> [f64; LANES] { std::array::from_fn(|l| v[idx[l]]) };
+    let (ii, jj): ([usize; LANES], [usize; LANES]) = match keys.try_into() {
+        // a whole block: the keys in place, no clamped lane index
+        Ok(kb) => {
+            let kb: &[(u32, u32); LANES] = kb;
+            (by_lane(|l| kb[l].0 as usize), by_lane(|l| kb[l].1 as usize))
+        }
+        Err(_) => (
+            by_lane(|l| keys[l.min(keys.len() - 1)].0 as usize),
+            by_lane(|l| keys[l.min(keys.len() - 1)].1 as usize),
+        ),
+    };
+    let at = |v: &[f64], idx: &[usize; LANES]| -> [f64; LANES] { by_lane(|l| v[idx[l]]) };
     let g = match p.packed {
         Some(pk) if V != PORTABLE && keys.len() == LANES => {
-            let ri: [&[f64; 4]; LANES] = std::array::from_fn(|l| &pk[ii[l]]);
-            let rj: [&[f64; 4]; LANES] = std::array::from_fn(|l| &pk[jj[l]]);
+            // ω cut to the records' length: one bounds check per grain covers both
+            let omega = &p.omega[..pk.len()];
+            let ri: [&[f64; 4]; LANES] = by_lane(|l| &pk[ii[l]]);
+            let rj: [&[f64; 4]; LANES] = by_lane(|l| &pk[jj[l]]);
             // SAFETY: V is AVX512 only in the AVX-512 build of the kernel, which
             // runs only where Isa::detect found AVX-512 F, and AVX2 only in the
             // AVX2 build, run where it found AVX2; `pk[i]` is bounds-checked.
@@ -215,8 +231,8 @@ fn pair_block<const U: bool, const V: u8>(
                 qj[2],
                 qi[3],
                 qj[3],
-                at(p.omega, &ii),
-                at(p.omega, &jj),
+                at(omega, &ii),
+                at(omega, &jj),
             ]
         }
         _ => [
@@ -260,18 +276,11 @@ fn pair_block<const U: bool, const V: u8>(
         NormalDamping::TsujiReducedMass { alpha } => (true, alpha, false),
     };
     let (e_star, k43) = (mixed.e_star, 4.0 / 3.0);
-    // every element is written below, so these zeros cost nothing once compiled
-    let mut b = PairBlock {
-        overlap: [0.0; LANES],
-        nx: [0.0; LANES],
-        ny: [0.0; LANES],
-        fn_: [0.0; LANES],
-        radius: [0.0; LANES],
-        r_star: [0.0; LANES],
-        eta: [0.0; LANES],
-        v_t: [0.0; LANES],
-        touching: [false; LANES],
-    };
+    // every field of every lane is written by the loop below: a zeroed block
+    // (a 520-byte memset the AVX2 build did not remove, 3 % of its step) is not
+    // needed
+    let mut block = core::mem::MaybeUninit::<PairBlock>::uninit();
+    let bp = block.as_mut_ptr();
     for l in 0..LANES {
         let raw = g[1][l] - g[0][l];
         let wrapped = sel(raw >= 0.5 * w, raw - w, sel(raw < -0.5 * w, raw + w, raw));
@@ -297,18 +306,28 @@ fn pair_block<const U: bool, const V: u8>(
         // NormalDamping::coefficient
         let c = sel(two, 2.0 * m_star, m_star);
         let eta = sel(damped, alpha * (c * k43 * e_star * a).sqrt(), 0.0);
-        // written as the negation so that NaN counts as touching, as before
-        b.touching[l] = !(r2 >= sum * sum);
-        b.overlap[l] = overlap;
-        b.nx[l] = nx;
-        b.ny[l] = ny;
-        b.fn_[l] = (elastic - eta * v_n).max(0.0);
-        b.radius[l] = a;
-        b.r_star[l] = r_star;
-        b.eta[l] = eta;
-        b.v_t[l] = v_t;
+        // SAFETY: `bp` points to the block's storage; each place is an array
+        // element of a field (no reference to uninitialised memory is made)
+        #[allow(unsafe_code)]
+        unsafe {
+            // written as the negation so that NaN counts as touching, as before
+            (*bp).touching[l] = !(r2 >= sum * sum);
+            (*bp).overlap[l] = overlap;
+            (*bp).nx[l] = nx;
+            (*bp).ny[l] = ny;
+            (*bp).fn_[l] = (elastic - eta * v_n).max(0.0);
+            (*bp).radius[l] = a;
+            (*bp).r_star[l] = r_star;
+            (*bp).eta[l] = eta;
+            (*bp).v_t[l] = v_t;
+        }
     }
-    b
+    // SAFETY: the loop wrote every element of every field (lanes 0..LANES);
+    // only the padding is left, which need not be initialised
+    #[allow(unsafe_code)]
+    unsafe {
+        block.assume_init()
+    }
 }
 
 /// Forces of a chunk of pairs, in three passes: geometry and normal force in

@@ -4,6 +4,16 @@
 #[allow(unsafe_code)]
 pub(crate) mod avx2;
 
+/// `[f(0), f(1), …, f(7)]`, a block of eight SIMD lanes built element by
+/// element like `std::array::from_fn` but always inlined: an outlined
+/// `from_fn` is compiled without the caller's target features (its loop then
+/// ran in SSE2). Arrays built so, rather than stored lane by lane into a
+/// zeroed block, stay in registers.
+#[inline(always)]
+pub(crate) fn by_lane<T, F: Fn(usize) -> T>(f: F) -> [T; 8] {
+    [f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7)]
+}
+
 /// `if c { a } else { b }`, written so that the compiler emits a select (a blend
 /// across lanes), not a branch.
 #[inline(always)]

@@ -20,7 +20,7 @@ use super::md_step::{
     theta_cubed_of, Kept, Lane,
 };
 use super::{MdHistory, TangentialInput, TangentialLaw};
-use crate::simd::sel;
+use crate::simd::{by_lane, sel};
 
 /// Contacts advanced together by the lane-parallel M-D update.
 pub const LANES: usize = 8;
@@ -118,14 +118,7 @@ pub fn update_each<L: TangentialLaw>(law: &L, h: &mut [L::History], b: &mut Tang
     }
 }
 
-/// `[f(0), f(1), …, f(LANES − 1)]`, built element by element like
-/// `std::array::from_fn` but always inlined: an outlined `from_fn` is compiled
-/// without the caller's target features (its loop then ran in SSE2).
-#[inline(always)]
-fn by_lane<T, F: Fn(usize) -> T>(f: F) -> [T; LANES] {
-    const _: () = assert!(LANES == 8);
-    [f(0), f(1), f(2), f(3), f(4), f(5), f(6), f(7)]
-}
+const _: () = assert!(LANES == 8, "by_lane builds blocks of 8 lanes");
 
 /// M-D state of a block of contacts, one array per field.
 #[derive(Clone, Copy, Default)]

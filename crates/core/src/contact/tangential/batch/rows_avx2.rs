@@ -30,7 +30,7 @@ impl Avx2Rows {
 impl Rows for Avx2Rows {
     #[inline(always)]
     fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block {
-        let r: [&MdHistory; LANES] = super::by_lane(|l| &h[rows[l]]);
+        let r: [&MdHistory; LANES] = crate::simd::by_lane(|l| &h[rows[l]]);
         // SAFETY: the token exists only where AVX2 is available.
         unsafe { load(&r) }
     }

@@ -33,7 +33,7 @@ impl Avx512Rows {
 impl Rows for Avx512Rows {
     #[inline(always)]
     fn load(self, h: &[MdHistory], rows: &[usize; LANES]) -> Block {
-        let r: [&MdHistory; LANES] = super::by_lane(|l| &h[rows[l]]);
+        let r: [&MdHistory; LANES] = crate::simd::by_lane(|l| &h[rows[l]]);
         // SAFETY: the token exists only where the features are available.
         unsafe { load(&r) }
     }
