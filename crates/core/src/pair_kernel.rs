@@ -693,10 +693,12 @@ mod compress {
     /// stores per f64 array, one of each per u32 array.
     ///
     /// # Safety
-    /// The CPU must support AVX2.
+    /// The CPU must support AVX2, and the caller be compiled for it: the
+    /// function is always inlined into the AVX2 build of the kernel (out of
+    /// line, as LLVM left it, the call reloaded the 22 words of `d` and the
+    /// block each time) and takes its target features from there.
     #[allow(unsafe_code)]
-    #[inline]
-    #[target_feature(enable = "avx2")]
+    #[inline(always)]
     pub(super) unsafe fn block_avx2(
         b: &PairBlock,
         k0: u32,
