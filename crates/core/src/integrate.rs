@@ -70,13 +70,6 @@ fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
     );
     let x = c.x;
     let packed = c.packed.map(|p| &mut p[..n]);
-    // the wrap and the minimum image as selects on every lane (Domain::wrap_x
-    // and Domain::min_image_dx, the same operations), so that the AVX2 build
-    // vectorizes the loop as the AVX-512 one does with masks
-    let (periodic, wd) = match d.width {
-        Some(w) => (true, w),
-        None => (false, 0.0),
-    };
     let mut moved = false;
     for q in 0..n {
         let mobile = im[q] > 0.0;
@@ -89,21 +82,14 @@ fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
         u += h * fx[q] * im[q];
         v += h * (fy[q] * im[q] - g);
         o += h * t[q] * ii[q];
-        let free = x[q] + dt * u;
-        let r = free - wd * (free / wd).floor();
-        let nx = sel(periodic, sel(r >= wd, r - wd, r), free);
+        let nx = d.wrap_x(x[q] + dt * u);
         let ny = y[q] + dt * v;
         vx[q] = sel(mobile, u, vx[q]);
         vy[q] = sel(mobile, v, vy[q]);
         w[q] = sel(mobile, o, w[q]);
         x[q] = sel(mobile, nx, x[q]);
         y[q] = sel(mobile, ny, y[q]);
-        let dx = x[q] - rx[q];
-        let ex = sel(
-            periodic,
-            sel(dx >= 0.5 * wd, dx - wd, sel(dx < -0.5 * wd, dx + wd, dx)),
-            dx,
-        );
+        let ex = d.min_image_dx(x[q] - rx[q]);
         let ey = y[q] - ry[q];
         moved |= ex * ex + ey * ey > k.limit;
     }

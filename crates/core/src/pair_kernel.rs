@@ -174,6 +174,18 @@ struct PairBlock {
     v_t: [f64; LANES],
     touching: [bool; LANES],
 }
+
+impl PairBlock {
+    /// The touching lanes as a mask, bit `l` for lane `l`.
+    #[inline(always)]
+    fn touching_mask(&self) -> u8 {
+        self.touching
+            .iter()
+            .enumerate()
+            .fold(0u8, |acc, (l, &t)| acc | (u8::from(t) << l))
+    }
+}
+
 const _: () = assert!(core::mem::offset_of!(PairBlock, overlap) == 0);
 const _: () = assert!(core::mem::offset_of!(PairBlock, v_t) == 7 * 64);
 
@@ -631,6 +643,20 @@ mod compress {
     use super::{Compacted, PairBlock, LANES};
     use std::arch::x86_64::*;
 
+    /// The pair positions `k0..k0 + LANES` of a block, one per u32 lane.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2, and the caller be compiled for it (both
+    /// compactions inline it).
+    #[allow(unsafe_code)]
+    #[inline(always)]
+    unsafe fn positions(k0: u32) -> __m256i {
+        _mm256_add_epi32(
+            _mm256_set1_epi32(k0 as i32),
+            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        )
+    }
+
     /// Appends the touching lanes of `b` (pair positions `k0..k0 + LANES`) to the
     /// compacted arrays at `m`, and the others' positions to `idle` at `z`; the
     /// same values as the scalar loop (Δδ = v_t Δt is the same product), in one
@@ -650,11 +676,7 @@ mod compress {
         m: usize,
         z: usize,
     ) -> (usize, usize) {
-        let mask = b
-            .touching
-            .iter()
-            .enumerate()
-            .fold(0u8, |acc, (l, &t)| acc | (u8::from(t) << l));
+        let mask = b.touching_mask();
         let put = |dst: &mut [f64], v: __m512d| {
             // bounds-checked: the compacted lanes and the slack the full store overwrites
             let dst = &mut dst[m..m + LANES];
@@ -670,10 +692,7 @@ mod compress {
         put(d.nx, ld(&b.nx));
         put(d.ny, ld(&b.ny));
         put(d.overlap, ld(&b.overlap));
-        let ks = _mm256_add_epi32(
-            _mm256_set1_epi32(k0 as i32),
-            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-        );
+        let ks = positions(k0);
         let index = &mut d.index[m..m + LANES];
         _mm256_storeu_si256(
             index.as_mut_ptr().cast(),
@@ -708,11 +727,7 @@ mod compress {
         z: usize,
     ) -> (usize, usize) {
         use crate::simd::avx2;
-        let mask = b
-            .touching
-            .iter()
-            .enumerate()
-            .fold(0u8, |acc, (l, &t)| acc | (u8::from(t) << l));
+        let mask = b.touching_mask();
         let put = |dst: &mut [f64], v: [__m256d; 2]| {
             // bounds-checked: the compacted lanes and the slack the stores overwrite
             let dst: &mut [f64; LANES] = (&mut dst[m..m + LANES]).try_into().expect("8");
@@ -735,10 +750,7 @@ mod compress {
         put(d.nx, ld(&b.nx));
         put(d.ny, ld(&b.ny));
         put(d.overlap, ld(&b.overlap));
-        let ks = _mm256_add_epi32(
-            _mm256_set1_epi32(k0 as i32),
-            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
-        );
+        let ks = positions(k0);
         let index: &mut [u32; LANES] = (&mut d.index[m..m + LANES]).try_into().expect("8");
         avx2::compress_u32(ks, mask, index);
         let idle: &mut [u32; LANES] = (&mut d.idle[z..z + LANES]).try_into().expect("8");
