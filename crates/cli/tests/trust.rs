@@ -103,6 +103,58 @@ fn sigkill_at_random_moments_then_resume_is_byte_identical() {
     same_outputs(&reference, &out);
 }
 
+/// A kill at a chosen moment of a resumed run's frames store: `strace` (Debian's
+/// package `strace`, installed by .ci/run) delivers SIGKILL at the `k`-th call of one
+/// system call touching frames/index.csv or its temporary, before that call runs: the
+/// resume's rewrite of the index (shortened to the checkpoint's frames; its write and
+/// its rename), then the next frames' index lines. A second resume must end as an
+/// uninterrupted run. An index rewritten in place (truncated, then written) fails the
+/// first case: the frames before the checkpoint lose their lines while their files stay.
+#[test]
+fn a_kill_at_each_write_of_the_frame_index_then_resume_is_byte_identical() {
+    let strace = std::process::Command::new("strace").arg("-V").output();
+    assert!(
+        strace.is_ok_and(|o| o.status.success()),
+        "this test needs strace (Debian package strace; .ci/run installs it)"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "i.toml", &config(0.05));
+    let reference = dir.path().join("ref");
+    run_ok(&cfg, &reference, &[]);
+    // (system call, its k-th call): strace counts each call of the set on its own
+    for (n, (call, k)) in [("write", 1), ("rename", 1), ("write", 2), ("write", 3)]
+        .into_iter()
+        .enumerate()
+    {
+        let out = dir.path().join(format!("cut{n}"));
+        run_ok(&cfg, &out, &["--stop-after-steps", "3000"]);
+        let frames = out.join("frames");
+        let o = std::process::Command::new("strace")
+            .args(["-f", "-qq", "-o", "/dev/null", "-P"])
+            .arg(frames.join("index.csv"))
+            .arg("-P")
+            .arg(frames.join("index.csv.tmp"))
+            .arg(format!("--inject={call}:error=EIO:signal=KILL:when={k}"))
+            .arg(env!("CARGO_BIN_EXE_forcechain"))
+            .arg("run")
+            .arg(&cfg)
+            .arg("-o")
+            .arg(&out)
+            .args(["--quiet", "--resume"])
+            .output()
+            .unwrap();
+        assert!(
+            !o.status.success(),
+            "{call} {k}: the run was not killed: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        frames_readable(&out);
+        let o = common::run(&cfg, &out, &["--resume"]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        same_outputs(&reference, &out);
+    }
+}
+
 /// SIGTERM: the step is finished, a checkpoint written, exit code 130 with a
 /// message saying how to resume; resuming ends where an uninterrupted run ends.
 #[test]

@@ -14,7 +14,8 @@
 //! in the index (a line written whole and flushed), so a killed run leaves every frame it
 //! finished readable and at worst an unlisted temporary file or a torn last index line,
 //! which readers skip. A resumed run first drops the frames after its checkpoint's step
-//! (files and index lines), then writes on: the store ends as an uninterrupted run's.
+//! (files and index lines; the shortened index replaces the old one by a rename), then
+//! writes on: the store ends as an uninterrupted run's.
 //!
 //! Why NPZ files in a directory: NumPy reads them with no other package; one file per
 //! frame makes appending and crash safety a rename (a single archive or Arrow/Parquet
@@ -28,7 +29,7 @@ use forcechain_core::World;
 use ndarray::{arr0, Array1};
 use ndarray_npy::NpzWriter;
 use std::fs::{File, OpenOptions};
-use std::io::{Seek, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Header of frames/index.csv.
@@ -87,22 +88,24 @@ impl Frames {
                 }
             }
         }
-        let mut index = OpenOptions::new()
-            .create(true)
-            .write(true)
-            .truncate(true)
-            .open(&path)
-            .map_err(|e| fail(&path, e))?;
+        // The kept index is written whole to a temporary file, synced and renamed over
+        // the old one: a kill at any moment leaves either index, never a truncated one
+        // (an index emptied in place would lose the frames before the checkpoint).
         let mut text = format!("{INDEX_HEADER}\n");
         for (_, l) in &kept {
             text.push_str(l);
         }
-        index
-            .write_all(text.as_bytes())
-            .map_err(|e| fail(&path, e))?;
-        index.sync_data().map_err(|e| fail(&path, e))?;
-        index
-            .seek(std::io::SeekFrom::End(0))
+        let tmp = dir.join("index.csv.tmp");
+        (|| {
+            let mut f = File::create(&tmp)?;
+            f.write_all(text.as_bytes())?;
+            f.sync_data()
+        })()
+        .map_err(|e| fail(&tmp, e))?;
+        std::fs::rename(&tmp, &path).map_err(|e| fail(&path, e))?;
+        let index = OpenOptions::new()
+            .append(true)
+            .open(&path)
             .map_err(|e| fail(&path, e))?;
         Ok(Frames {
             dir,
