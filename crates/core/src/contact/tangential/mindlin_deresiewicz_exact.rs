@@ -934,6 +934,109 @@ mod tests {
         assert!(removed > 4, "the last step removed {removed}");
     }
 
+    /// Overflow with a tie: a full store whose field is zero at its 16 points
+    /// (u = −Δδ before the shift, 0 after it, exactly), the old edge at u = Δδ
+    /// and a growing contact give 18 points; removing any of points 1 to 14
+    /// changes the integral by exactly 0. Every form removes the first of them,
+    /// point 1, and gives the same bits (a "last of the least" rule would remove
+    /// point 14).
+    #[test]
+    fn an_overflow_tie_removes_the_first_of_the_least_changes_in_every_form() {
+        let (a, d) = (1e-4, 1e-9);
+        let mut h = ExactHistory {
+            len: MAX_POINTS as u8,
+            edge: 9e-5,
+            ..ExactHistory::default()
+        };
+        for k in 0..MAX_POINTS {
+            h.x[k] = k as f64 * 5e-6;
+            h.u[k] = -d;
+        }
+        let i = input(1.0, a, d);
+        let mut forms = vec![("point form", h)];
+        let mut portable = h;
+        step(Portable, &mut portable, &i, &mut Work::new());
+        forms.push(("array form", portable));
+        #[cfg(target_arch = "x86_64")]
+        #[allow(unsafe_code)]
+        {
+            if avx512::supported() {
+                let mut v = h;
+                // SAFETY: avx512::supported() checked the CPU's features.
+                unsafe { avx512::step(&mut v, &i, &mut Work::new()) };
+                forms.push(("avx512", v));
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                let mut v = h;
+                // SAFETY: the CPU has AVX2.
+                unsafe { step(avx2::Avx2::new(), &mut v, &i, &mut Work::new()) };
+                forms.push(("avx2", v));
+            }
+        }
+        reference::update(&mut forms[0].1, &i);
+        let want = forms[0].1;
+        assert_eq!(want.lossy, 1, "one point removed");
+        assert_eq!(usize::from(want.len), MAX_POINTS);
+        assert_eq!(want.x[1], h.x[2], "point 1 removed: {:?}", want.x);
+        assert_eq!(want.x[MAX_POINTS - 1], h.edge, "the old edge kept");
+        for (name, v) in &forms {
+            assert_eq!(bits(v), bits(&want), "{name}");
+        }
+    }
+
+    /// Overflow where changes are not finite (a field holding NaN): those
+    /// candidates are passed over; when none is finite the first interior point
+    /// goes and the segments are to be recomputed. The array form's and the
+    /// AVX-512 form's removals agree bit for bit.
+    #[test]
+    fn an_overflow_without_finite_changes_removes_the_first_point_in_every_form() {
+        let n = MAX_POINTS + 3;
+        // (the NaN points, the point the fit must remove first)
+        for (nan, first) in [
+            (vec![], None),
+            ((0..n - 1).collect::<Vec<_>>(), Some(1)),
+            ((0..9).collect(), None),
+        ] {
+            let mut w = Work::new();
+            for k in 0..n {
+                w.cx[k] = k as f64 * 1e-5;
+                // a bumpy field, so that the finite changes differ
+                w.cu[k] = if nan.contains(&k) {
+                    f64::NAN
+                } else {
+                    1e-9 * ((k * 7 % 5) as f64 - 2.0)
+                };
+            }
+            w.cu[n - 1] = 0.0;
+            segments(&mut w, n);
+            let before = w;
+            let (m, removed, exact) = fit(&mut w, n);
+            assert_eq!((m, removed), (MAX_POINTS + 1, 2), "NaN at {nan:?}");
+            assert_eq!(exact, first.is_none(), "NaN at {nan:?}");
+            if let Some(i) = first {
+                // the first point, twice: 1 and then the old 2
+                assert_eq!(w.cx[i], before.cx[i + 2], "NaN at {nan:?}");
+            }
+            #[cfg(target_arch = "x86_64")]
+            if avx512::supported() {
+                let mut v = before;
+                // SAFETY: avx512::supported() checked the CPU's features.
+                #[allow(unsafe_code)]
+                let got = unsafe { avx512::fit(&mut v, n) };
+                assert_eq!(got, (m, removed, exact), "NaN at {nan:?}");
+                let b = |w: &Work| -> Vec<u64> {
+                    w.cx[..m]
+                        .iter()
+                        .chain(&w.cu[..m])
+                        .chain(&w.seg[..m - 1])
+                        .map(|x| x.to_bits())
+                        .collect()
+                };
+                assert_eq!(b(&v), b(&w), "NaN at {nan:?}");
+            }
+        }
+    }
+
     /// The random drives reach every branch of a step: crossings inserted,
     /// runs merged, overflow, full sliding, sticking, reset.
     #[test]

@@ -53,8 +53,23 @@ pub(super) fn step(h: &mut ExactHistory, input: &TangentialInput, s: &mut Work) 
     };
     let (x, u, n) = shifted(h, p.a, p.d);
     let (n, flags) = clamped(s, &x, &u, n, p.lambda, p.a2);
-    let mut n = merge_runs(s, flags, n, |v, keep, n| compress(v, keep, n));
+    let n = merge_runs(s, flags, n, |v, keep, n| compress(v, keep, n));
     segments(s, n);
+    let (n, lossy, exact) = fit(s, n);
+    if !exact {
+        segments(s, n);
+    }
+    finish(h, s, n, flags, lossy, &p)
+}
+
+/// [`super::fit`]: removes interior points of the `n`-point clamped field, least
+/// change first (the first of equal changes; the first point when no change is
+/// finite), until at most `MAX_POINTS` remain besides the edge. Returns the point
+/// count, the number removed and whether every change was finite (if not, `seg`
+/// is to be recomputed).
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,popcnt")]
+#[inline]
+pub(super) fn fit(s: &mut Work, mut n: usize) -> (usize, u16, bool) {
     let mut lossy = 0u16;
     let mut exact = true;
     while n > MAX_POINTS + 1 {
@@ -68,10 +83,7 @@ pub(super) fn step(h: &mut ExactHistory, input: &TangentialInput, s: &mut Work) 
         n -= 1;
         lossy += 1;
     }
-    if !exact {
-        segments(s, n);
-    }
-    finish(h, s, n, flags, lossy, &p)
+    (n, lossy, exact)
 }
 
 /// Sets lane `k` of the three registers `r` to `v`.
