@@ -174,7 +174,7 @@ fn same_bits_twice_on_any_thread_count_and_after_interruptions() {
     assert_eq!(run_json(&a)["steps"], run_json(&c)["steps"]);
 
     // SIGKILL mid-way, after at least one checkpoint, then resume
-    common::kill_after_first_checkpoint(&cfg, &k, 150);
+    common::kill_midway(&cfg, &k, &a);
     assert!(!k.join("run.json").exists());
     let o = run(&cfg, &k, &["--resume"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

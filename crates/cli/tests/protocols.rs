@@ -115,9 +115,9 @@ fn rain_then_damped_then_undamped_same_bits_on_threads_and_after_interruptions()
     stop_and_resume(&cfg, &c, &[mid_rain, mid_damped, mid_undamped]);
     same_outputs(&a, &c);
 
-    // SIGKILL after a checkpoint (during the rain), then resume
+    // SIGKILL mid-way, after a checkpoint, then resume
     let k = dir.path().join("k");
-    common::kill_after_first_checkpoint(&cfg, &k, 100);
+    common::kill_midway(&cfg, &k, &a);
     let o = run(&cfg, &k, &["--resume"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     same_outputs(&a, &k);

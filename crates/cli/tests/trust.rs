@@ -173,10 +173,17 @@ fn sigterm_checkpoints_and_says_how_to_resume() {
         .spawn()
         .unwrap();
     let t0 = Instant::now();
-    while !out.join("checkpoint.bin").exists() && t0.elapsed() < Duration::from_secs(30) {
-        std::thread::sleep(Duration::from_millis(5));
+    // after the first checkpoint and a third of the uninterrupted run's wall time, so
+    // that the signal lands mid-run on a quick machine as on a slow one
+    let whole = common::run_json(&reference)["wall_time_s"]
+        .as_f64()
+        .unwrap();
+    let at = Duration::from_secs_f64(whole / 3.0);
+    while !(out.join("checkpoint.bin").exists() && t0.elapsed() >= at)
+        && t0.elapsed() < Duration::from_secs(30)
+    {
+        std::thread::sleep(Duration::from_millis(2));
     }
-    std::thread::sleep(Duration::from_millis(100));
     let st = std::process::Command::new("kill")
         .args(["-TERM", &child.id().to_string()])
         .status()

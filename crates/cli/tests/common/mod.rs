@@ -2,6 +2,7 @@
 //! written into a temporary directory, and read its CSV outputs back.
 #![allow(dead_code)]
 
+use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -77,28 +78,46 @@ pub fn same_outputs(a: &Path, b: &Path) {
     }
 }
 
-/// Starts `forcechain run CONFIG -o OUT --quiet`, waits for its first checkpoint (60 s at
-/// most) and `settle_ms` more, SIGKILLs it and asserts it had not ended on its own.
-pub fn kill_after_first_checkpoint(config: &Path, out: &Path, settle_ms: u64) {
-    let mut child = bin()
-        .arg("run")
-        .arg(config)
-        .arg("-o")
-        .arg(out)
-        .arg("--quiet")
-        .spawn()
-        .unwrap();
-    let t0 = std::time::Instant::now();
-    while !out.join("checkpoint.bin").exists() && t0.elapsed().as_secs() < 60 {
-        std::thread::sleep(std::time::Duration::from_millis(5));
+/// Starts `forcechain run CONFIG -o OUT --quiet` and SIGKILLs it mid-way: after its
+/// first checkpoint and once half the wall time of `reference` (an uninterrupted run
+/// of the same configuration, its run.json) has passed, so that the moment scales with
+/// the machine. A run that ends first (quicker this time than the reference) is
+/// started again on an emptied OUT and killed at half that moment, up to five tries;
+/// asserts that a kill landed.
+pub fn kill_midway(config: &Path, out: &Path, reference: &Path) {
+    let whole = run_json(reference)["wall_time_s"].as_f64().unwrap();
+    let mut at = std::time::Duration::from_secs_f64(0.5 * whole);
+    for _ in 0..5 {
+        let _ = std::fs::remove_dir_all(out);
+        let mut child = bin()
+            .arg("run")
+            .arg(config)
+            .arg("-o")
+            .arg(out)
+            .arg("--quiet")
+            .spawn()
+            .unwrap();
+        let t0 = std::time::Instant::now();
+        let ended = |c: &mut std::process::Child| c.try_wait().unwrap().is_some();
+        while !(out.join("checkpoint.bin").exists() && t0.elapsed() >= at)
+            && t0.elapsed().as_secs() < 60
+            && !ended(&mut child)
+        {
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        let _ = child.kill();
+        let status = child.wait().unwrap();
+        if status.signal() == Some(9) {
+            assert!(
+                out.join("checkpoint.bin").exists(),
+                "killed before a checkpoint"
+            );
+            return;
+        }
+        assert!(status.success(), "the run failed: {status}");
+        at /= 2;
     }
-    std::thread::sleep(std::time::Duration::from_millis(settle_ms));
-    child.kill().unwrap();
-    let status = child.wait().unwrap();
-    assert!(
-        !status.success(),
-        "the run ended before it could be killed; lengthen it"
-    );
+    panic!("the run ended before it could be killed five times over; lengthen it");
 }
 
 /// The system's Chromium (the report's and the frame player's browser checks).
