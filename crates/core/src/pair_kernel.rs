@@ -664,10 +664,12 @@ mod compress {
     /// Returns the new (m, z).
     ///
     /// # Safety
-    /// The CPU must support AVX-512 F, DQ and VL.
+    /// The CPU must support AVX-512 F, DQ and VL, and the caller be compiled for
+    /// them: the function is always inlined into the AVX-512 build of the kernel
+    /// and takes its target features from there (out of line, as LLVM left it,
+    /// it took 8 % of a step: see docs/performance.md).
     #[allow(unsafe_code)]
-    #[inline]
-    #[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+    #[inline(always)]
     pub(super) unsafe fn block(
         b: &PairBlock,
         k0: u32,
