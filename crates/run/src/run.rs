@@ -6,7 +6,7 @@ use crate::config::RunSpec;
 use crate::error::RunError;
 use crate::lock::DirLock;
 use crate::output::drivers::Drivers;
-use crate::output::{csv, vtp};
+use crate::output::{csv, vtp, write_file};
 use forcechain_analysis::number::Shortest;
 use forcechain_core::contact::damping::{clamped_restitution_alpha, NormalDamping};
 use forcechain_core::contact::tangential::LinearStiffness;
@@ -1033,28 +1033,6 @@ fn record<L: TangentialLaw>(s: &Session<'_, L>, wall: f64, stop_reason: &str) ->
         rain_complete_step: s.runner.state.rain.and_then(|r| r.complete_step),
         config: spec.clone(),
     }
-}
-
-/// Writes `path` whole or not at all: into `path.tmp`, synced, then renamed over `path`
-/// (the temporary file is removed if any write fails), as the checkpoint is written.
-fn write_file(
-    path: &Path,
-    f: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
-) -> Result<(), RunError> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    let written = (|| {
-        let mut w = BufWriter::new(File::create(&tmp)?);
-        f(&mut w)?;
-        let file = w.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()
-    })();
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(RunError::write(path, e));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| RunError::write(path, e))
 }
 
 /// `time.stop = "displacement"` or `"force"`: the reason to stop when driver

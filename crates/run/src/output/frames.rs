@@ -88,21 +88,14 @@ impl Frames {
                 }
             }
         }
-        // The kept index is written whole to a temporary file, synced and renamed over
-        // the old one: a kill at any moment leaves either index, never a truncated one
-        // (an index emptied in place would lose the frames before the checkpoint).
+        // The kept index replaces the old one whole (index.csv.tmp, synced, renamed): a
+        // kill at any moment leaves either index, never a truncated one (an index emptied
+        // in place would lose the frames before the checkpoint).
         let mut text = format!("{INDEX_HEADER}\n");
         for (_, l) in &kept {
             text.push_str(l);
         }
-        let tmp = dir.join("index.csv.tmp");
-        (|| {
-            let mut f = File::create(&tmp)?;
-            f.write_all(text.as_bytes())?;
-            f.sync_data()
-        })()
-        .map_err(|e| fail(&tmp, e))?;
-        std::fs::rename(&tmp, &path).map_err(|e| fail(&path, e))?;
+        super::write_file(&path, |w| w.write_all(text.as_bytes()))?;
         let index = OpenOptions::new()
             .append(true)
             .open(&path)
