@@ -1,19 +1,12 @@
 //! `forcechain bench`: the JSON line, rounds, a second law timed in the same
 //! process (`--against`), and LAMMPS timed on the identical pile in the same
-//! rounds (`--lammps`; the LAMMPS part needs `lmp`, which .ci/run installs, and
-//! says SKIPPED without it).
+//! rounds (`--lammps`; the LAMMPS part needs `lmp`, in README.md's install block, and
+//! says SKIPPED without it, or fails with `CI` set).
 
 use crate::common;
 
 use common::bin;
 use std::path::Path;
-
-fn has_lammps() -> bool {
-    std::process::Command::new("lmp")
-        .arg("-h")
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
 
 /// `forcechain bench` on a small, briefly settled pile cached in `cache`.
 fn bench(cache: &Path, extra: &[&str]) -> std::process::Output {
@@ -152,10 +145,7 @@ fn rounds_are_reported_with_their_median() {
 
 #[test]
 fn lammps_is_timed_on_the_same_pile_in_the_same_rounds() {
-    if !has_lammps() {
-        eprintln!(
-            "SKIPPED: LAMMPS (`lmp`) is not installed; apt-get install lammps to run this test"
-        );
+    if !common::have_lammps() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

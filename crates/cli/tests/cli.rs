@@ -26,6 +26,8 @@ mod lammps_interop;
 mod one_writer;
 #[path = "outputs_documented.rs"]
 mod outputs_documented;
+#[path = "outside_programs.rs"]
+mod outside_programs;
 #[path = "paper_cmd.rs"]
 mod paper_cmd;
 #[path = "paper_laws.rs"]

@@ -16,6 +16,9 @@ fn player(page: &Path, frames: usize) -> (bool, String) {
 
 #[test]
 fn evolve_follows_a_settling_pile_and_reads_a_torn_store() {
+    // the frame player's check needs Chromium, Node.js and playwright-core: without them
+    // the rest runs and the player's part is SKIPPED (a failure with `CI` set)
+    let browser = common::have_browser();
     let dir = tempfile::tempdir().unwrap();
     let cfg = write_config(
         dir.path(),
@@ -62,21 +65,23 @@ fn evolve_follows_a_settling_pile_and_reads_a_torn_store() {
     }
     assert!(!out.join("evolve_drivers.png").exists());
     // the frame player, used in a real browser: drawn, dragged to the end, played
-    let (ok, said) = player(&out.join("player.html"), n);
-    assert!(ok, "{said}");
-    // and the check fails on a player whose slider does nothing
-    let page = std::fs::read_to_string(out.join("player.html")).unwrap();
-    let broken = out.join("broken.html");
-    std::fs::write(
-        &broken,
-        page.replace(
-            "slider.addEventListener(\"input\"",
-            "slider.addEventListener(\"none\"",
-        ),
-    )
-    .unwrap();
-    let (ok, said) = player(&broken, n);
-    assert!(!ok && said.contains("last frame is labelled"), "{said}");
+    if browser {
+        let (ok, said) = player(&out.join("player.html"), n);
+        assert!(ok, "{said}");
+        // and the check fails on a player whose slider does nothing
+        let page = std::fs::read_to_string(out.join("player.html")).unwrap();
+        let broken = out.join("broken.html");
+        std::fs::write(
+            &broken,
+            page.replace(
+                "slider.addEventListener(\"input\"",
+                "slider.addEventListener(\"none\"",
+            ),
+        )
+        .unwrap();
+        let (ok, said) = player(&broken, n);
+        assert!(!ok && said.contains("last frame is labelled"), "{said}");
+    }
     let (h, spells) = read_csv(&out.join("spells.csv"));
     assert_eq!(h[0], "kind");
     assert_eq!(

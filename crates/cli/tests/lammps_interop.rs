@@ -1,8 +1,8 @@
 //! LAMMPS interoperability (issue 7, test 4): a pile exported to LAMMPS and
 //! evaluated by LAMMPS at step 0 gives the same normal force on every contact
 //! within 1e-9 relative, and analysing LAMMPS's dump of that pile gives the same
-//! analysis.json numbers as ours. Needs `lmp` (Debian package `lammps`, which
-//! .ci/run installs); without it the test says so and passes without checking.
+//! analysis.json numbers as ours. Needs `lmp` (Debian package `lammps`, in README.md's
+//! install block); without it the test prints SKIPPED and passes, or fails with `CI` set.
 
 use crate::common;
 
@@ -10,13 +10,9 @@ use common::{bin, run_ok, write_config};
 use std::collections::BTreeMap;
 use std::path::Path;
 
+/// `lmp` when LAMMPS is on PATH; otherwise the test skips (or fails with `CI` set).
 fn lammps() -> Option<&'static str> {
-    std::process::Command::new("lmp")
-        .arg("-h")
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .map(|_| "lmp")
+    common::have_lammps().then_some("lmp")
 }
 
 fn analysis(dir: &Path) -> serde_json::Value {
@@ -26,9 +22,6 @@ fn analysis(dir: &Path) -> serde_json::Value {
 #[test]
 fn exported_pile_has_the_same_forces_in_lammps_and_the_same_analysis() {
     let Some(lmp) = lammps() else {
-        eprintln!(
-            "SKIPPED: LAMMPS (`lmp`) is not installed; apt-get install lammps to run this test"
-        );
         return;
     };
     let dir = tempfile::tempdir().unwrap();
@@ -180,9 +173,6 @@ fn exported_pile_has_the_same_forces_in_lammps_and_the_same_analysis() {
 #[test]
 fn an_exported_silo_has_the_same_wall_forces_in_lammps() {
     let Some(lmp) = lammps() else {
-        eprintln!(
-            "SKIPPED: LAMMPS (`lmp`) is not installed; apt-get install lammps to run this test"
-        );
         return;
     };
     let dir = tempfile::tempdir().unwrap();

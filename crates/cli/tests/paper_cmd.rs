@@ -49,6 +49,9 @@ fn mtime(p: &Path) -> std::time::SystemTime {
 
 #[test]
 fn paper_sweep_resumes_makes_sense_and_renders() {
+    // the report's checks in a browser need Chromium, Node.js and playwright-core: without
+    // them the sweep's checks run and the browser's are SKIPPED (a failure with `CI` set)
+    let browser = common::have_browser();
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("paper");
     let args = [
@@ -260,6 +263,9 @@ fn paper_sweep_resumes_makes_sense_and_renders() {
         n >= 4,
         "the report has {n} images, expected the Fig. 4 panels for both μ"
     );
+    if !browser {
+        return;
+    }
     let profile = tmp.path().join("chromium-profile");
     assert_eq!(images_loaded(&page, &profile), format!("{n}/{n}"));
     let broken = tmp.path().join("broken.html");

@@ -2,7 +2,8 @@
 //!
 //! The fast tests check the cell listing, `--cell`, `--gather` and the emitted
 //! script's content. `sweep_on_a_real_single_node_slurm` starts a real Slurm
-//! (Debian's slurm-wlm and munge; `.ci/run` installs them): munged, slurmctld and
+//! (Debian's slurm-wlm and munge, in README.md's install block; it needs root, and
+//! without either it prints SKIPPED and passes, or fails with `CI` set): munged, slurmctld and
 //! slurmd with a generated slurm.conf in a temporary directory, stopped by their
 //! pids at the end. It submits the emitted array for a 600-grain sweep of two μ,
 //! signals the running μ = 0.75 task as Slurm does before its time limit (it
@@ -136,17 +137,6 @@ fn must(c: &mut Command) -> String {
 
 impl Cluster {
     fn start(dir: &Path) -> Cluster {
-        for b in ["munged", "slurmctld", "slurmd", "sbatch"] {
-            let found = ["/usr/sbin", "/usr/bin"]
-                .iter()
-                .any(|d| Path::new(d).join(b).exists());
-            assert!(
-                found,
-                "no {b}: install Debian's slurm-wlm and munge (.ci/run does)"
-            );
-        }
-        let uid = must(Command::new("id").arg("-u"));
-        assert_eq!(uid.trim(), "0", "slurmd must run as root here, as in CI");
         let m = dir.join("munge");
         std::fs::create_dir_all(&m).unwrap();
         std::fs::create_dir_all(dir.join("state")).unwrap();
@@ -266,6 +256,9 @@ fn same_sweep(a: &Path, b: &Path) -> Result<(), String> {
 
 #[test]
 fn sweep_on_a_real_single_node_slurm() {
+    if !common::have_slurm() {
+        return;
+    }
     let tmp = tempfile::tempdir().unwrap();
     let local = tmp.path().join("local");
     let t = Instant::now();

@@ -104,7 +104,7 @@ fn sigkill_at_random_moments_then_resume_is_byte_identical() {
 }
 
 /// A kill at a chosen moment of a resumed run's frames store: `strace` (Debian's
-/// package `strace`, installed by .ci/run) delivers SIGKILL at the `k`-th call of one
+/// package `strace`, in README.md's install block) delivers SIGKILL at the `k`-th call of one
 /// system call touching frames/index.csv or its temporary, before that call runs: the
 /// resume's rewrite of the index (shortened to the checkpoint's frames; its write and
 /// its rename), then the next frames' index lines. A second resume must end as an
@@ -112,11 +112,9 @@ fn sigkill_at_random_moments_then_resume_is_byte_identical() {
 /// first case: the frames before the checkpoint lose their lines while their files stay.
 #[test]
 fn a_kill_at_each_write_of_the_frame_index_then_resume_is_byte_identical() {
-    let strace = std::process::Command::new("strace").arg("-V").output();
-    assert!(
-        strace.is_ok_and(|o| o.status.success()),
-        "this test needs strace (Debian package strace; .ci/run installs it)"
-    );
+    if !common::have_strace() {
+        return;
+    }
     let dir = tempfile::tempdir().unwrap();
     let cfg = write_config(dir.path(), "i.toml", &config(0.05));
     let reference = dir.path().join("ref");

@@ -2,6 +2,9 @@
 //! written into a temporary directory, and read its CSV outputs back.
 #![allow(dead_code)]
 
+mod outside;
+pub use outside::*;
+
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -120,35 +123,23 @@ pub fn kill_midway(config: &Path, out: &Path, reference: &Path) {
     panic!("the run ended before it could be killed five times over; lengthen it");
 }
 
-/// The system's Chromium (the report's and the frame player's browser checks).
+/// The Chromium on PATH (the report's and the frame player's browser checks); callers ask
+/// [`have_chromium`] or [`have_browser`] first.
 pub fn chromium() -> PathBuf {
-    for c in ["chromium", "chromium-browser", "google-chrome"] {
-        for dir in ["/usr/bin", "/usr/local/bin", "/snap/bin"] {
-            let p = Path::new(dir).join(c);
-            if p.exists() {
-                return p;
-            }
-        }
-    }
-    panic!("no Chromium found: install it (Debian: apt-get install chromium), as README.md's set-up says");
+    find_chromium().expect("no Chromium on PATH: ask have_chromium() first")
 }
 
 /// Runs the Playwright script tests/browser/`script` with `args` on the system Chromium:
 /// whether every check passed (exit 0; 1 is a failed check), and what it printed. A script
-/// that could not run at all (exit 2, no node, no playwright-core) fails the test.
+/// that could not run at all (exit 2) fails the test; callers ask [`have_browser`] first.
 pub fn browser_check(script: &str, args: &[&std::ffi::OsStr]) -> (bool, String) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser");
-    assert!(
-        dir.join("node_modules/playwright-core").exists(),
-        "playwright-core is not installed: run `npm ci --prefix {}` (README.md's set-up)",
-        dir.display()
-    );
+    let dir = browser_dir();
     let o = Command::new("node")
         .arg(dir.join(script))
         .args(args)
         .env("CHROMIUM", chromium())
         .output()
-        .expect("node (Debian: apt-get install nodejs)");
+        .expect("node: ask have_browser() first");
     let said = format!(
         "{}{}",
         String::from_utf8_lossy(&o.stdout),
