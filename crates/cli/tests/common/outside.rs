@@ -10,7 +10,10 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// README.md's install line for the Debian packages the tests use (its "Install" block).
-pub const APT: &str = "sudo apt-get install -y chromium lammps slurm-wlm munge nodejs npm strace";
+pub const APT: &str = "sudo apt-get install -y chromium lammps slurm-wlm munge strace";
+
+/// README.md's line for Node.js and npm (skipped there when an npm is already installed).
+pub const NODE: &str = "sudo apt-get install -y nodejs npm";
 
 /// Whether `CI` is set to anything but empty, `0` or `false` (`.ci/run` runs with `CI=true`).
 pub fn ci() -> bool {
@@ -84,7 +87,7 @@ pub fn have_browser() -> bool {
     if !have(
         on_path("node").is_some(),
         "Node.js (`node`) is not on PATH",
-        &format!("`{APT}` (README.md's install block)"),
+        &format!("`{NODE}` (README.md's install block)"),
     ) {
         return false;
     }
