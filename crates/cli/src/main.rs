@@ -30,7 +30,7 @@ enum Command {
     /// How the force network of a run with a frames store changes in time.
     Evolve(commands::evolve::Args),
     /// The paper's friction sweep end to end: runs, analyses, summary and an HTML report.
-    Paper(commands::paper::Args),
+    Paper(Box<commands::paper::Args>),
     /// Export a pile as a LAMMPS data file and an equivalent input script.
     ExportLammps(commands::export_lammps::Args),
     /// Throughput on a dense pile (built once from a seed, then cached); prints one JSON line.
@@ -56,7 +56,7 @@ fn main() -> ExitCode {
         Command::Run(a) => commands::run::main(a),
         Command::Analyze(a) => commands::analyze::main(a),
         Command::Evolve(a) => commands::evolve::main(a),
-        Command::Paper(a) => commands::paper::main(a),
+        Command::Paper(a) => commands::paper::main(*a),
         Command::ExportLammps(a) => commands::export_lammps::main(a),
         Command::Bench(a) => commands::bench::main(a),
         Command::Config { what } => commands::config::main(what),

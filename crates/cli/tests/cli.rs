@@ -38,6 +38,8 @@ mod pile;
 mod protocols;
 #[path = "run_scenarios.rs"]
 mod run_scenarios;
+#[path = "set_keys.rs"]
+mod set_keys;
 #[path = "slurm.rs"]
 mod slurm;
 #[path = "trust.rs"]

@@ -18,5 +18,7 @@ mod mdr_oracle;
 mod mindlin_deresiewicz;
 #[path = "protocols.rs"]
 mod protocols;
+#[path = "registry_documented.rs"]
+mod registry_documented;
 #[path = "walls.rs"]
 mod walls;

@@ -81,6 +81,7 @@ mod tests {
             keys: Default::default(),
             reanalyze: false,
             quiet: true,
+            sets: vec![],
         }
     }
 

@@ -297,6 +297,7 @@ mod tests {
             keys: Default::default(),
             reanalyze: false,
             quiet: true,
+            sets: vec![],
         }
     }
 

@@ -58,6 +58,9 @@ pub struct PaperArgs {
     /// The protocol's other keys and the floor (absent: the configuration's defaults).
     #[serde(flatten)]
     pub keys: preparation::ProtocolKeys,
+    /// `--set KEY=VALUE` edits of every pile's configuration, applied last, in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sets: Vec<String>,
     /// Recompute every analysis (the settled piles are still reused).
     #[serde(skip)]
     pub reanalyze: bool,
@@ -162,7 +165,11 @@ pub fn spec_with(args: &PaperArgs, mu: f64, seed: u64) -> Result<RunSpec, RunErr
         key: "settle".into(),
         message: e.to_string(),
     })?;
-    RunSpec::from_str(&text, Path::new("<paper pile>"))
+    let path = Path::new("<paper pile>");
+    RunSpec::from_str(
+        &forcechain_run::config::with_sets(&text, &args.sets, path)?,
+        path,
+    )
 }
 
 /// Directory of one run, relative to DIR.

@@ -111,6 +111,11 @@ fn paper_words(args: &PaperArgs, out: &Path) -> Vec<String> {
     .iter()
     .map(|s| s.to_string())
     .chain(key_words(&args.keys))
+    .chain(
+        args.sets
+            .iter()
+            .flat_map(|s| ["--set".to_string(), s.clone()]),
+    )
     .collect()
 }
 

@@ -15,11 +15,9 @@ use crate::checkpoint::{self, Payload};
 use crate::config::edit::Edit;
 use crate::config::RunSpec;
 use crate::error::RunError;
-use crate::run::{build, run, RunOptions};
-use forcechain_core::{
-    LinearCoulomb, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip, TangentialLaw,
-    World, WorldState,
-};
+use crate::run::{build, run, with_law, RunOptions};
+use forcechain_core::contact::registry::WithTangential;
+use forcechain_core::{TangentialLaw, World, WorldState};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -414,21 +412,15 @@ impl<L: TangentialLaw> Timed for Loaded<L> {
 
 /// The cached pile of `args`'s law, loaded for timing.
 fn load_timed(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<Box<dyn Timed>, RunError> {
-    Ok(match args.law.as_str() {
-        "mindlin-no-slip" => Box::new(loaded(MindlinNoSlip, spec, dir, args)?),
-        "mindlin-deresiewicz-exact" => Box::new(loaded(MindlinDeresiewiczExact, spec, dir, args)?),
-        "linear-coulomb" => Box::new(loaded(
-            LinearCoulomb {
-                stiffness: forcechain_core::contact::tangential::LinearStiffness::HertzAtOverlap(
-                    spec.contact.linear_reference_overlap,
-                ),
-            },
-            spec,
-            dir,
-            args,
-        )?),
-        _ => Box::new(loaded(MindlinDeresiewicz, spec, dir, args)?),
-    })
+    struct Load<'a>(&'a RunSpec, &'a Path, &'a BenchArgs);
+    impl WithTangential for Load<'_> {
+        type Output = Result<Box<dyn Timed>, RunError>;
+        fn with<L: TangentialLaw>(self, law: L) -> Self::Output {
+            Ok(Box::new(loaded(law, self.0, self.1, self.2)?))
+        }
+    }
+    // the law of the bench pile's configuration, whose tangential is args.law
+    with_law(spec, Load(spec, dir, args))?
 }
 
 /// The pile cached in `dir` (tiled to `args.grains`) as a world of `law`, its

@@ -12,7 +12,9 @@
 //!   α_T(e_L) = √2 α_e for the e_L it writes, and adds `limit_damping` (the clamp),
 //!   so the damping coefficients are the same. (Newer LAMMPS multiplies by √2
 //!   itself: there, e_L must solve α_T(e_L) = α_e; the script prints both.)
-//! * Tangential: LAMMPS `mindlin` is the no-slip stiffness 8G*a with a Coulomb cap
+//!   `contact.damping = "tsuji-lammps2022"` is LAMMPS 2022's own form: e_L = e.
+//! * Tangential: the keyword is the registry's (`contact::registry`, `mindlin` for every
+//!   law today). LAMMPS `mindlin` is the no-slip stiffness 8G*a with a Coulomb cap
 //!   on the total displacement: our `mindlin-no-slip` without the unloading
 //!   rescale. It is **not** the Mindlin–Deresiewicz scheme (micro-slip, memory):
 //!   only `forcechain run` with `mindlin-deresiewicz` has that. Tangential
@@ -31,7 +33,8 @@ use forcechain_analysis::io::read_grains;
 use forcechain_analysis::number::Shortest;
 use forcechain_analysis::table::{self, Columns, Separator, Table};
 use forcechain_analysis::{Contact, Frame, Grain};
-use forcechain_core::contact::damping::{clamped_restitution_alpha, tsuji_alpha};
+use forcechain_core::contact::damping::{tsuji_alpha, NormalDamping};
+use forcechain_core::contact::registry::{self, Slot};
 use forcechain_core::{Body, Material, PairParams};
 use serde_json::Value;
 use std::fmt::Write as _;
@@ -102,6 +105,10 @@ struct Pile {
     xgt: f64,
     floor: String,
     law: String,
+    /// The registry's LAMMPS keyword of `law`.
+    tangential: &'static str,
+    /// Our normal damping (`contact.damping` at restitution `e`).
+    damping: NormalDamping,
     grain_material: Material,
     floor_material: Material,
     walls: Vec<LammpsWall>,
@@ -238,6 +245,21 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
     let xgt = c["contact"]["tangential_damping"].as_f64().unwrap_or(0.0);
     let floor = c["domain"]["floor"].as_str().unwrap_or("flat");
     let law = c["contact"]["tangential"].as_str().unwrap_or("?");
+    let unknown = |key: &str, e: registry::UnknownSubModel| RunError::Invalid {
+        path: run_json.clone(),
+        key: key.into(),
+        message: e.to_string(),
+    };
+    let tangential = registry::find(Slot::Tangential, law)
+        .map_err(|e| unknown("config.contact.tangential", e))?
+        .lammps
+        .ok_or_else(|| RunError::Invalid {
+            path: run_json.clone(),
+            key: "config.contact.tangential".into(),
+            message: format!("LAMMPS has no tangential law near `{law}`"),
+        })?;
+    let damping = registry::damping(c["contact"]["damping"].as_str().unwrap_or("tsuji"), e)
+        .map_err(|err| unknown("config.contact.damping", err))?;
 
     // the flat floor's material (the grains' where the configuration gives none)
     let grain = Material {
@@ -278,6 +300,8 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
         xgt,
         floor: floor.into(),
         law: law.into(),
+        tangential,
+        damping,
         grain_material: grain,
         floor_material: floor_mat,
     })
@@ -357,20 +381,8 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     } else {
         " contacts"
     };
-    // Damping: α_T(e_L) = √2 α_e for LAMMPS 2022, α_T(e_L) = α_e for newer builds.
-    let alpha_e = if e >= 1.0 {
-        0.0
-    } else {
-        clamped_restitution_alpha(e)
-    };
-    let (e_2022, e_new) = if e >= 1.0 {
-        (1.0, 1.0)
-    } else {
-        (
-            tsuji_inverse(std::f64::consts::SQRT_2 * alpha_e),
-            tsuji_inverse(alpha_e),
-        )
-    };
+    let (e_2022, e_new, alpha_2022) = lammps_restitutions(&pile.damping);
+    let tangential = pile.tangential;
     let grain = pile.grain_material;
     let floor_mat = pile.floor_material;
     // Floor: E_in = 2(1 − ν)E*_wall, k = 8G*_wall.
@@ -383,7 +395,7 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     let k_in = 8.0 * wp.g_star;
 
     // every number of the script in the one form of all writers (shortest round trip)
-    let [rho, e_mod, nu, mu, xgt, g, dt, e, alpha_e, e_2022, e_new, e_in, k_in, floor_mu, skin] = [
+    let [rho, e_mod, nu, mu, xgt, g, dt, e, e_2022, e_new, e_in, k_in, floor_mu, skin] = [
         rho,
         e_mod,
         nu,
@@ -392,7 +404,6 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
         g,
         dt,
         e,
-        alpha_e,
         e_2022,
         e_new,
         e_in,
@@ -437,12 +448,12 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     let _ = writeln!(s, "pair_style granular");
     let _ = writeln!(
         s,
-        "pair_coeff * * hertz/material {e_mod} {e_2022} {nu} tangential mindlin NULL {xgt} {mu} damping tsuji limit_damping"
+        "pair_coeff * * hertz/material {e_mod} {e_2022} {nu} tangential {tangential} NULL {xgt} {mu} damping tsuji limit_damping"
     );
     if floor == "flat" {
         let _ = writeln!(
             s,
-            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential mindlin {k_in} {xgt} {floor_mu} damping tsuji limit_damping yplane 0.0 NULL{contacts}"
+            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential {tangential} {k_in} {xgt} {floor_mu} damping tsuji limit_damping yplane 0.0 NULL{contacts}"
         );
     }
     // the walls beside the floor, wall k as fix wall{k}, with the same conversion
@@ -454,7 +465,7 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
         );
         let _ = writeln!(
             s,
-            "fix wall{k} mobile wall/gran granular hertz/material {} {e_2022} {nu} tangential mindlin {} {xgt} {} damping tsuji limit_damping {} {}{}{contacts}",
+            "fix wall{k} mobile wall/gran granular hertz/material {} {e_2022} {nu} tangential {tangential} {} {xgt} {} damping tsuji limit_damping {} {}{}{contacts}",
             Shortest(2.0 * (1.0 - pile.nu) * wp.e_star),
             Shortest(8.0 * wp.g_star),
             Shortest(w.material.friction),
@@ -513,11 +524,33 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     s.push_str("run 0\nundump atoms\nundump pairs\n");
     let _ = writeln!(
         s,
-        "# Notes: damping e_L = {e_2022} solves alpha_T(e_L) = sqrt(2)*{alpha_e} for LAMMPS 2022 (no sqrt 2 in its tsuji);\n\
+        "# Notes: damping e_L = {e_2022} solves alpha_T(e_L) = {alpha_2022} for LAMMPS 2022 (no sqrt 2 in its tsuji);\n\
          # for a LAMMPS that multiplies by sqrt(2) itself use e_L = {e_new}. Floor: E_in = 2(1-nu)E*_wall = {e_in},\n\
          # k = 8G*_wall = {k_in} (this version's wall/gran formulas). forcechain's requested e = {e}."
     );
     s
+}
+
+/// The restitutions `e_L` that make LAMMPS's `damping tsuji` give our damping coefficient,
+/// for LAMMPS 2022 (η = α_T(e_L) √(m* k_n)) and for newer builds (η = α_T(e_L) √(2 m* k_n)),
+/// and α_T(e_L) for LAMMPS 2022 as the script's note writes it: `tsuji` (η = α √(2 m* k_n))
+/// needs α_T(e_L) = √2 α there and α_T(e_L) = α in newer builds; `tsuji-lammps2022`
+/// (η = α √(m* k_n)) needs α and α/√2.
+fn lammps_restitutions(damping: &NormalDamping) -> (f64, f64, String) {
+    use std::f64::consts::SQRT_2;
+    match *damping {
+        NormalDamping::None => (1.0, 1.0, "0".into()),
+        NormalDamping::Tsuji { alpha } => (
+            tsuji_inverse(SQRT_2 * alpha),
+            tsuji_inverse(alpha),
+            format!("sqrt(2)*{}", Shortest(alpha)),
+        ),
+        NormalDamping::TsujiReducedMass { alpha } => (
+            tsuji_inverse(alpha),
+            tsuji_inverse(alpha / SQRT_2),
+            format!("{} (contact.damping = tsuji-lammps2022)", Shortest(alpha)),
+        ),
+    }
 }
 
 /// The columns read from a `dump custom` of atoms; any others (`type`, ...) are ignored.
@@ -722,4 +755,30 @@ pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, RunError> {
         });
     }
     Frame::new(grains, contacts, width).map_err(|e| RunError::Analysis(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use forcechain_core::contact::damping::clamped_restitution_alpha;
+
+    /// Each damping's e_L for LAMMPS 2022 gives, through Tsuji's polynomial without √2,
+    /// the coefficient η/√(m* k_n) of ours (to the bisection's 1e-12).
+    #[test]
+    fn each_damping_is_written_as_the_restitution_lammps_needs() {
+        use std::f64::consts::SQRT_2;
+        let e = 0.5;
+        let (e22, e_new, note) = lammps_restitutions(&registry::damping("tsuji", e).unwrap());
+        let alpha = clamped_restitution_alpha(e);
+        assert!((tsuji_alpha(e22) - SQRT_2 * alpha).abs() < 1e-12, "{e22}");
+        assert!((tsuji_alpha(e_new) - alpha).abs() < 1e-12, "{e_new}");
+        assert!(note.starts_with("sqrt(2)*"), "{note}");
+        // LAMMPS 2022's own form: the requested e itself
+        let (e22, e_new, note) =
+            lammps_restitutions(&registry::damping("tsuji-lammps2022", e).unwrap());
+        assert!((e22 - e).abs() < 1e-12, "{e22}");
+        assert!((tsuji_alpha(e_new) - tsuji_alpha(e) / SQRT_2).abs() < 1e-12);
+        assert!(note.contains("tsuji-lammps2022"), "{note}");
+        assert_eq!(lammps_restitutions(&NormalDamping::None).0, 1.0);
+    }
 }

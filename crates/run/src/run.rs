@@ -8,14 +8,12 @@ use crate::lock::DirLock;
 use crate::output::drivers::Drivers;
 use crate::output::{csv, vtp, write_file};
 use forcechain_analysis::number::Shortest;
-use forcechain_core::contact::damping::{clamped_restitution_alpha, NormalDamping};
-use forcechain_core::contact::tangential::LinearStiffness;
+use forcechain_core::contact::registry::{self, WithTangential};
 use forcechain_core::protocol::{Phase, PhaseEnd, PhaseRecord, Runner, Verdict};
 use forcechain_core::stop::StaticRule;
 use forcechain_core::timestep::{hertz_contact_time, rayleigh_time};
 use forcechain_core::{
-    Domain, Floor, LinearCoulomb, Material, MindlinDeresiewicz, MindlinDeresiewiczExact,
-    MindlinNoSlip, PairParams, Particles, Settings, TangentialLaw, World,
+    Domain, Floor, Material, PairParams, Particles, Settings, TangentialLaw, World,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -211,18 +209,26 @@ pub struct RunRecord {
 
 /// Runs the configuration `spec`, writing into `opts.out`.
 pub fn run(spec: &RunSpec, opts: &RunOptions) -> Result<RunRecord, RunError> {
-    match spec.contact.tangential.as_str() {
-        "mindlin-no-slip" => run_law(MindlinNoSlip, spec, opts),
-        "mindlin-deresiewicz-exact" => run_law(MindlinDeresiewiczExact, spec, opts),
-        "linear-coulomb" => {
-            let stiffness = match spec.contact.linear_stiffness {
-                Some(k) => LinearStiffness::Fixed(k),
-                None => LinearStiffness::HertzAtOverlap(spec.contact.linear_reference_overlap),
-            };
-            run_law(LinearCoulomb { stiffness }, spec, opts)
+    struct Run<'a>(&'a RunSpec, &'a RunOptions);
+    impl WithTangential for Run<'_> {
+        type Output = Result<RunRecord, RunError>;
+        fn with<L: TangentialLaw>(self, law: L) -> Self::Output {
+            run_law(law, self.0, self.1)
         }
-        _ => run_law(MindlinDeresiewicz, spec, opts),
     }
+    with_law(spec, Run(spec, opts))?
+}
+
+/// The tangential law of `spec.contact`, built by the registry and handed to `v`. A
+/// name the registry does not know (a configuration is checked against it when read, so
+/// only a hand-made spec can have one) is a usage error naming the key; the damping's
+/// name is checked here too, for [`build`].
+pub fn with_law<V: WithTangential>(spec: &RunSpec, v: V) -> Result<V::Output, RunError> {
+    let c = &spec.contact;
+    let bad = |key: &str, e: registry::UnknownSubModel| RunError::Usage(format!("{key}: {e}"));
+    registry::find(registry::Slot::Damping, &c.damping).map_err(|e| bad("contact.damping", e))?;
+    registry::with_tangential(&c.tangential, &c.tangential_params(), v)
+        .map_err(|e| bad("contact.tangential", e))
 }
 
 /// Time step, Rayleigh time and the collision check of a configuration.
@@ -295,18 +301,9 @@ pub fn build(spec: &RunSpec) -> (Domain, Settings, Particles) {
         gravity: spec.domain.gravity,
     };
     let particles = Particles::from_grains(&spec.initial_grains(), m.density);
-    let e = spec.material.restitution;
-    let damping = if e >= 1.0 {
-        NormalDamping::None
-    } else if spec.contact.damping == "tsuji-lammps2022" {
-        NormalDamping::TsujiReducedMass {
-            alpha: forcechain_core::contact::damping::tsuji_alpha(e),
-        }
-    } else {
-        NormalDamping::Tsuji {
-            alpha: clamped_restitution_alpha(e),
-        }
-    };
+    // the name was checked against the registry with the configuration (and by with_law)
+    let damping = registry::damping(&spec.contact.damping, spec.material.restitution)
+        .expect("contact.damping is checked against the registry before a pile is built");
     let t = timing(spec, &particles);
     let settings = Settings {
         dt: t.dt,

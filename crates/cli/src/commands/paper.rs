@@ -84,6 +84,10 @@ pub struct Args {
     /// No progress on stderr.
     #[arg(short, long)]
     quiet: bool,
+    /// Set a key of every pile's configuration, e.g. `--set material.restitution=0.3`
+    /// (repeatable; applied after the options above; checked as a file is).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
 }
 
 /// Checks the sweep's settings, then lists its cells, writes its Slurm script, runs one
@@ -112,6 +116,7 @@ pub fn main(a: Args) -> Result<(), RunError> {
         },
         reanalyze: a.reanalyze,
         quiet: a.quiet,
+        sets: a.sets,
     };
     args.check()?;
     if a.list_cells {

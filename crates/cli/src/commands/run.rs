@@ -13,6 +13,10 @@ pub struct Args {
     /// Output directory.
     #[arg(short, long)]
     out: PathBuf,
+    /// Set a key of the configuration, e.g. `--set grains.count=500` (repeatable; a dotted
+    /// key as in the file, `wall.0.friction` for the first `[[wall]]`; checked as the file is).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
     /// Continue an interrupted run from DIR/checkpoint.bin.
     #[arg(long)]
     resume: bool,
@@ -35,7 +39,7 @@ pub struct Args {
 
 /// Runs the pile and reports how it ended (or how to resume it).
 pub fn main(a: Args) -> Result<(), RunError> {
-    let spec = RunSpec::from_file(&a.config)?;
+    let spec = RunSpec::from_file_with(&a.config, &a.sets)?;
     super::set_threads(a.threads)?;
     let r = run(
         &spec,
@@ -52,9 +56,13 @@ pub fn main(a: Args) -> Result<(), RunError> {
     let out = a.out.display();
     if r.stop_reason == "interrupted" {
         eprintln!(
-            "{out}: stopped at step {} (checkpoint written); continue with: forcechain run {} -o {out} --resume",
+            "{out}: stopped at step {} (checkpoint written); continue with: forcechain run {}{} -o {out} --resume",
             r.steps,
             a.config.display(),
+            a.sets
+                .iter()
+                .map(|s| format!(" --set '{s}'"))
+                .collect::<String>(),
         );
     } else if !a.quiet {
         eprintln!(

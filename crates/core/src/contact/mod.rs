@@ -3,12 +3,16 @@
 //! * [`normal`]: Hertz elastic normal force, computed from the overlap directly.
 //! * [`damping`]: viscous normal damping (Tsuji form) or none.
 //! * [`tangential`]: the tangential laws (`mindlin-deresiewicz`,
-//!   `mindlin-no-slip`, `linear-coulomb`), each with its own per-contact history.
+//!   `mindlin-no-slip`, `linear-coulomb`, `mindlin-deresiewicz-exact`), each with its
+//!   own per-contact history.
+//! * [`registry`]: the one list of these sub-models by slot and name, which the
+//!   configuration, `run`, `bench`, `export-lammps` and docs/contact-models.md read.
 //!
 //! The laws are pure functions of their inputs and of a small `Copy` history
 //! owned by the caller (the engine's contact table).
 
 pub mod damping;
 pub mod normal;
+pub mod registry;
 pub mod table;
 pub mod tangential;

@@ -12,6 +12,7 @@ pub mod walls;
 
 use crate::error::RunError;
 use forcechain_analysis::table::{self, Columns, Table};
+use forcechain_core::contact::registry::{self, TangentialParams};
 use forcechain_core::{deposit, GrainInit, Material};
 pub use protocol::{DepositSpec, SettleSpec};
 use raw::RawConfig;
@@ -21,13 +22,12 @@ use std::path::{Path, PathBuf};
 /// The commented default configuration (the paper's pile).
 pub const DEFAULT_TOML: &str = include_str!("default.toml");
 
-/// Tangential law names accepted by `[contact] tangential`.
-pub const LAWS: [&str; 4] = [
-    "mindlin-deresiewicz",
-    "mindlin-no-slip",
-    "linear-coulomb",
-    "mindlin-deresiewicz-exact",
-];
+/// Tangential law names accepted by `[contact] tangential`, the default first: those of
+/// the core's registry ([`forcechain_core::contact::registry::TANGENTIAL`]).
+pub const LAWS: [&str; registry::TANGENTIAL.len()] = registry::names(&registry::TANGENTIAL);
+
+/// Normal damping names accepted by `[contact] damping`, the default first.
+pub const DAMPINGS: [&str; registry::DAMPING.len()] = registry::names(&registry::DAMPING);
 
 /// `[grains]`, resolved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -75,6 +75,16 @@ pub struct ContactSpec {
     pub linear_reference_overlap: f64,
     /// "tsuji" or "tsuji-lammps2022".
     pub damping: String,
+}
+
+impl ContactSpec {
+    /// The keys the registry builds the tangential law from.
+    pub fn tangential_params(&self) -> TangentialParams {
+        TangentialParams {
+            linear_stiffness: self.linear_stiffness,
+            linear_reference_overlap: self.linear_reference_overlap,
+        }
+    }
 }
 
 /// `[domain]`, resolved.
@@ -240,6 +250,16 @@ impl Check<'_> {
     }
 }
 
+/// `text` with the `--set` edits `sets` applied; `path` names it in errors.
+pub fn with_sets(text: &str, sets: &[String], path: &Path) -> Result<String, RunError> {
+    let mut e = edit::Edit::parse(text).map_err(|e| RunError::Parse {
+        path: path.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    e.apply_sets(sets).map_err(RunError::Usage)?;
+    Ok(e.text())
+}
+
 impl RunSpec {
     /// Reads and validates a configuration file.
     pub fn from_file(path: &Path) -> Result<RunSpec, RunError> {
@@ -248,6 +268,20 @@ impl RunSpec {
             source,
         })?;
         Self::from_str(&text, path)
+    }
+
+    /// Reads a configuration file with the `--set KEY=VALUE` edits `sets` applied
+    /// ([`edit::Edit::apply_sets`]), then validates it: a value out of range is the same
+    /// error, naming the file and the key, as when written in the file.
+    pub fn from_file_with(path: &Path, sets: &[String]) -> Result<RunSpec, RunError> {
+        if sets.is_empty() {
+            return Self::from_file(path);
+        }
+        let text = std::fs::read_to_string(path).map_err(|source| RunError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_str(&with_sets(&text, sets, path)?, path)
     }
 
     /// Parses and validates configuration text; `path` names it in errors and

@@ -8,7 +8,7 @@ use super::raw::{
 };
 use super::{
     protocol, read_grain_csv, resolve, Check, ContactSpec, DomainSpec, FloorSpec, MaterialSpec,
-    OutputSpec, RunSpec, TimeSpec, LAWS,
+    OutputSpec, RunSpec, TimeSpec, DAMPINGS, LAWS,
 };
 use crate::error::RunError;
 use forcechain_core::GrainInit;
@@ -57,8 +57,8 @@ pub(super) fn contact(c: &Check, k: RawContact, diameter: f64) -> Result<Contact
         )?,
         damping: c.choice(
             "contact.damping",
-            k.damping.unwrap_or_else(|| "tsuji".into()),
-            &["tsuji", "tsuji-lammps2022"],
+            k.damping.unwrap_or_else(|| DAMPINGS[0].into()),
+            &DAMPINGS,
         )?,
     };
     Ok(contact)
