@@ -221,7 +221,140 @@ impl LocalDamping {
     /// subtracts m g). Grain by grain independent, so the same bits on any
     /// thread count.
     pub(crate) fn apply(&self, p: &mut Particles, g: f64) {
-        let gamma = self.gamma;
+        let n = p.len();
+        let Particles {
+            vx,
+            vy,
+            omega,
+            mass,
+            inv_mass,
+            fx,
+            fy,
+            torque,
+            ..
+        } = p;
+        let c = n
+            .div_ceil(rayon::current_num_threads())
+            .max(MIN_CHUNK)
+            .max(1);
+        let run = |(((fx, fy), t), (((vx, vy), w), (m, im))): Chunk<'_>| {
+            damp(
+                DampRun {
+                    fx,
+                    fy,
+                    torque: t,
+                    vx,
+                    vy,
+                    omega: w,
+                    mass: m,
+                    inv_mass: im,
+                },
+                self.gamma,
+                g,
+            )
+        };
+        if n <= c {
+            // one chunk: no parallel region
+            run((
+                ((&mut fx[..], &mut fy[..]), &mut torque[..]),
+                (((&vx[..], &vy[..]), &omega[..]), (&mass[..], &inv_mass[..])),
+            ));
+        } else {
+            fx.par_chunks_mut(c)
+                .zip(fy.par_chunks_mut(c))
+                .zip(torque.par_chunks_mut(c))
+                .zip(
+                    vx.par_chunks(c)
+                        .zip(vy.par_chunks(c))
+                        .zip(omega.par_chunks(c))
+                        .zip(mass.par_chunks(c).zip(inv_mass.par_chunks(c))),
+                )
+                .for_each(run);
+        }
+    }
+}
+
+/// One chunk of the damping pass's columns, as the parallel iterator yields it.
+type Chunk<'a> = (
+    ((&'a mut [f64], &'a mut [f64]), &'a mut [f64]),
+    (((&'a [f64], &'a [f64]), &'a [f64]), (&'a [f64], &'a [f64])),
+);
+
+/// The columns of the damping pass, for a run of consecutive grains.
+struct DampRun<'a> {
+    fx: &'a mut [f64],
+    fy: &'a mut [f64],
+    torque: &'a mut [f64],
+    vx: &'a [f64],
+    vy: &'a [f64],
+    omega: &'a [f64],
+    mass: &'a [f64],
+    inv_mass: &'a [f64],
+}
+
+/// sgn(v) with sgn(0) = 0 (and NaN), as selects.
+#[inline(always)]
+fn sgn(v: f64) -> f64 {
+    sel(v > 0.0, 1.0, sel(v < 0.0, -1.0, 0.0))
+}
+
+/// [`LocalDamping::apply`] on a run of grains, branch-free so that it runs in SIMD lanes:
+/// per mobile grain F_x ← F_x − γ|F_x| sgn(v_x), F_y ← F_y − γ|F_y − m g| sgn(v_y),
+/// τ ← τ − γ|τ| sgn(ω), the operations of the scalar form in its order (the same bits).
+// one index into many columns is the SIMD lane
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn damp_body(c: DampRun<'_>, gamma: f64, g: f64) {
+    let n = c.fx.len();
+    let (vx, vy, w) = (&c.vx[..n], &c.vy[..n], &c.omega[..n]);
+    let (m, im) = (&c.mass[..n], &c.inv_mass[..n]);
+    let (fy, t) = (&mut c.fy[..n], &mut c.torque[..n]);
+    let fx = c.fx;
+    for q in 0..n {
+        let mobile = im[q] > 0.0;
+        let net_y = fy[q] - m[q] * g;
+        let dx = fx[q] - gamma * fx[q].abs() * sgn(vx[q]);
+        let dy = fy[q] - gamma * net_y.abs() * sgn(vy[q]);
+        let dt = t[q] - gamma * t[q].abs() * sgn(w[q]);
+        fx[q] = sel(mobile, dx, fx[q]);
+        fy[q] = sel(mobile, dy, fy[q]);
+        t[q] = sel(mobile, dt, t[q]);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl")]
+fn damp_avx512(c: DampRun<'_>, gamma: f64, g: f64) {
+    damp_body(c, gamma, g)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn damp_avx2(c: DampRun<'_>, gamma: f64, g: f64) {
+    damp_body(c, gamma, g)
+}
+
+/// The damping pass over a run of grains, compiled for this CPU's best instruction set.
+#[allow(unsafe_code)]
+fn damp(c: DampRun<'_>, gamma: f64, g: f64) {
+    #[cfg(target_arch = "x86_64")]
+    match Isa::detect() {
+        // SAFETY: Isa::detect reports only features detected on this CPU.
+        Isa::Avx512 => return unsafe { damp_avx512(c, gamma, g) },
+        // SAFETY: as above.
+        Isa::Avx2 => return unsafe { damp_avx2(c, gamma, g) },
+        Isa::Baseline => {}
+    }
+    damp_body(c, gamma, g)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// The scalar form of Cundall's damping, grain by grain with branches.
+    fn reference(p: &mut Particles, gamma: f64, g: f64) {
         let sgn = |v: f64| {
             if v > 0.0 {
                 1.0
@@ -239,5 +372,74 @@ impl LocalDamping {
                 p.torque[i] -= gamma * p.torque[i].abs() * sgn(p.omega[i]);
             }
         }
+    }
+
+    /// The lane form gives the scalar form's bits, for every ISA this CPU has and on
+    /// 1 and 3 threads, with zero and signed-zero velocities and fixed grains among them.
+    #[test]
+    fn the_damping_pass_has_the_scalar_bits() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let n = 3000;
+        let pick = |rng: &mut rand_chacha::ChaCha8Rng| match rng.random_range(0..8) {
+            0 => 0.0,
+            1 => -0.0,
+            _ => rng.random_range(-1.0..1.0),
+        };
+        let mut p = Particles::default();
+        for _ in 0..n {
+            p.vx.push(pick(&mut rng));
+            p.vy.push(pick(&mut rng));
+            p.omega.push(pick(&mut rng));
+            p.fx.push(pick(&mut rng));
+            p.fy.push(pick(&mut rng));
+            p.torque.push(pick(&mut rng));
+            let m = rng.random_range(0.5..2.0);
+            p.mass.push(m);
+            p.inv_mass
+                .push(if rng.random_bool(0.1) { 0.0 } else { 1.0 / m });
+            for c in [&mut p.x, &mut p.y, &mut p.radius, &mut p.inv_inertia] {
+                c.push(0.0);
+            }
+        }
+        let mut want = p.clone();
+        reference(&mut want, 0.2, 9.81);
+        let bits = |p: &Particles| -> Vec<u64> {
+            [&p.fx, &p.fy, &p.torque]
+                .iter()
+                .flat_map(|c| c.iter().map(|v| v.to_bits()))
+                .collect()
+        };
+        for threads in [1, 3] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut got = p.clone();
+            pool.install(|| LocalDamping { gamma: 0.2 }.apply(&mut got, 9.81));
+            assert_eq!(bits(&got), bits(&want), "{threads} threads");
+        }
+        // each compiled form on its own
+        let run = |q: &mut Particles, f: fn(DampRun<'_>, f64, f64)| {
+            f(
+                DampRun {
+                    fx: &mut q.fx,
+                    fy: &mut q.fy,
+                    torque: &mut q.torque,
+                    vx: &q.vx,
+                    vy: &q.vy,
+                    omega: &q.omega,
+                    mass: &q.mass,
+                    inv_mass: &q.inv_mass,
+                },
+                0.2,
+                9.81,
+            )
+        };
+        let mut base = p.clone();
+        run(&mut base, damp_body);
+        assert_eq!(bits(&base), bits(&want), "baseline");
+        let mut best = p.clone();
+        run(&mut best, damp);
+        assert_eq!(bits(&best), bits(&want), "{:?}", Isa::detect());
     }
 }
