@@ -28,6 +28,7 @@
 //! * A rough floor's fixed grains become type 2, excluded from integration and
 //!   from interacting with each other.
 
+use crate::config::walls::{Motion, WallSpec};
 use crate::error::RunError;
 use forcechain_analysis::io::read_grains;
 use forcechain_analysis::number::Shortest;
@@ -133,7 +134,7 @@ struct LammpsWall {
 fn lammps_wall(
     run_json: &Path,
     k: usize,
-    w: &Value,
+    w: &WallSpec,
     grain: Material,
 ) -> Result<LammpsWall, RunError> {
     let refuse = |message: String| RunError::Invalid {
@@ -141,10 +142,7 @@ fn lammps_wall(
         key: format!("config.walls[{k}]"),
         message,
     };
-    let pair = |v: &Value| Some([v.get(0)?.as_f64()?, v.get(1)?.as_f64()?]);
-    let (Some(point), Some(n)) = (pair(&w["point"]), pair(&w["normal"])) else {
-        return Err(refuse("expected point and normal as [x, y]".into()));
-    };
+    let (point, n) = (w.point, w.normal);
     let (style, axis, at) = match n {
         [a, b] if b == 0.0 && a.abs() == 1.0 => ("xplane", 0, point[0]),
         [a, b] if a == 0.0 && b.abs() == 1.0 => ("yplane", 1, point[1]),
@@ -159,47 +157,36 @@ fn lammps_wall(
     } else {
         format!("NULL {}", Shortest(at))
     };
-    let wiggle = match w["motion"].as_str().unwrap_or("fixed") {
-        "fixed" => String::new(),
-        "oscillate" => {
-            let d = pair(&w["direction"]).unwrap_or(n);
-            let (a, f) = (w["amplitude"].as_f64(), w["frequency"].as_f64());
-            match (a, f) {
-                (Some(a), Some(f)) if d[axis] == 1.0 && f > 0.0 => format!(
-                    " wiggle {} {} {}",
-                    ["x", "y"][axis],
-                    Shortest(a),
-                    Shortest(1.0 / f)
-                ),
-                _ => {
-                    return Err(refuse(
-                        "an oscillation is written as `wiggle` only along the wall's axis, \
-                         in the +x or +y direction"
-                            .into(),
-                    ))
-                }
-            }
+    let wiggle = match w.motion {
+        Motion::Fixed => String::new(),
+        Motion::Oscillate {
+            amplitude: a,
+            frequency: f,
+            direction: d,
+        } if d[axis] == 1.0 && f > 0.0 => format!(
+            " wiggle {} {} {}",
+            ["x", "y"][axis],
+            Shortest(a),
+            Shortest(1.0 / f)
+        ),
+        Motion::Oscillate { .. } => {
+            return Err(refuse(
+                "an oscillation is written as `wiggle` only along the wall's axis, \
+                 in the +x or +y direction"
+                    .into(),
+            ))
         }
-        m => {
+        ref m => {
             return Err(refuse(format!(
-                "motion \"{m}\": LAMMPS's fix wall/gran moves a plane only by wiggle or shear"
+                "motion \"{}\": LAMMPS's fix wall/gran moves a plane only by wiggle or shear",
+                m.name()
             )))
         }
-    };
-    let e = if w["rigid"].as_bool().unwrap_or(false) {
-        f64::INFINITY
-    } else {
-        w["youngs_modulus"].as_f64().unwrap_or(grain.youngs_modulus)
     };
     Ok(LammpsWall {
         style,
         bounds,
-        material: Material {
-            density: grain.density,
-            youngs_modulus: e,
-            poisson_ratio: w["poisson_ratio"].as_f64().unwrap_or(grain.poisson_ratio),
-            friction: w["friction"].as_f64().unwrap_or(grain.friction),
-        },
+        material: w.wall(grain.density).material,
         wiggle,
     })
 }
@@ -279,10 +266,16 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
         poisson_ratio: fm["poisson_ratio"].as_f64().unwrap_or(nu),
         friction: fm["friction"].as_f64().unwrap_or(mu),
     };
-    let walls = c["walls"]
-        .as_array()
-        .map(|w| w.as_slice())
-        .unwrap_or_default()
+    // the resolved walls, read back through their own type
+    let specs: Vec<WallSpec> = match c.get("walls") {
+        None | Some(Value::Null) => Vec::new(),
+        Some(w) => serde_json::from_value(w.clone()).map_err(|e| RunError::Invalid {
+            path: run_json.clone(),
+            key: "config.walls".into(),
+            message: e.to_string(),
+        })?,
+    };
+    let walls = specs
         .iter()
         .enumerate()
         .map(|(k, w)| lammps_wall(&run_json, k, w, grain))

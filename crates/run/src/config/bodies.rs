@@ -3,7 +3,7 @@
 //! comes after the walls: with n walls it is driver n + b, j = −2 − n − b in
 //! contacts.csv and drivers.csv.
 
-use super::walls::{engine_motion, material, motion, unit, Mover, RawMotion};
+use super::walls::{material, motion, Motion, Mover, RawMotion};
 use super::{Check, MaterialSpec};
 use crate::error::RunError;
 use forcechain_core::{Disc, Material};
@@ -64,32 +64,9 @@ pub struct BodySpec {
     pub poisson_ratio: f64,
     /// μ grain–body.
     pub friction: f64,
-    /// "fixed", "velocity", "oscillate", "servo" or "free".
-    pub motion: String,
-    /// velocity: (v_x, v_y) (m/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub velocity: Option<[f64; 2]>,
-    /// oscillate: amplitude (m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub amplitude: Option<f64>,
-    /// oscillate: frequency (Hz).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub frequency: Option<f64>,
-    /// oscillate: unit direction; servo: the unit direction it pushes.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub direction: Option<[f64; 2]>,
-    /// servo: the force to hold (N).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub target: Option<f64>,
-    /// servo: gain G (m/(s·N)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain: Option<f64>,
-    /// servo: speed limit (m/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_speed: Option<f64>,
-    /// free: mass (kg).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass: Option<f64>,
+    /// How it moves: `motion` and the keys of that motion, written beside the others.
+    #[serde(flatten)]
+    pub motion: Motion,
 }
 
 impl BodySpec {
@@ -105,24 +82,15 @@ impl BodySpec {
             poisson_ratio: self.poisson_ratio,
             friction: self.friction,
         };
-        let motion = engine_motion(
-            &self.motion,
-            self.velocity,
-            self.amplitude,
-            self.frequency,
-            self.direction,
-            self.target,
-            self.gain,
-            self.max_speed,
-            self.mass,
-        );
         Disc {
             centre: self.centre,
             radius: self.radius,
             material,
-            motion,
-            axis: match self.motion.as_str() {
-                "servo" => self.direction.unwrap_or([0.0, -1.0]),
+            motion: self.motion.engine(),
+            axis: match self.motion {
+                Motion::Servo {
+                    direction: Some(d), ..
+                } => d,
                 _ => [0.0, -1.0],
             },
         }
@@ -171,9 +139,6 @@ pub(super) fn bodies(
             mass: b.mass,
         };
         let m = motion(c, &t, raw, [0.0, -1.0], Mover::Body)?;
-        if let Some(d) = m.direction {
-            unit(c, &key("direction"), d)?;
-        }
         out.push(BodySpec {
             shape,
             centre,
@@ -182,15 +147,7 @@ pub(super) fn bodies(
             youngs_modulus,
             poisson_ratio,
             friction,
-            motion: m.motion,
-            velocity: m.velocity,
-            amplitude: m.amplitude,
-            frequency: m.frequency,
-            direction: m.direction,
-            target: m.target,
-            gain: m.gain,
-            max_speed: m.max_speed,
-            mass: m.mass,
+            motion: m,
         });
     }
     Ok(out)

@@ -525,4 +525,44 @@ mod tests {
         );
         assert_eq!(back.fingerprint(), spec.fingerprint());
     }
+
+    /// Walls and bodies of every motion come back from run.json as they went in (their
+    /// motion written flat beside their other keys, read back through its own type).
+    #[test]
+    fn every_motion_survives_run_json() {
+        let text = "[grains]\ncount = 10\n[domain]\nsides = \"walls\"\n\
+            [[wall]]\npoint = [0.0, 0.05]\nnormal = [0.0, -1.0]\nmotion = \"servo\"\n\
+            target = 1.0\ngain = 0.0010000000000000002\nmax_speed = 0.01\n\
+            [[wall]]\npoint = [0.0, 0.06]\nnormal = [0.0, -1.0]\nmotion = \"oscillate\"\n\
+            amplitude = 0.001\nfrequency = 10.000000000000002\n\
+            [[wall]]\npoint = [0.0, 0.07]\nnormal = [0.0, -1.0]\nmotion = \"velocity\"\n\
+            velocity = [0.0, -0.01]\n\
+            [[body]]\ncentre = [0.01, 0.09]\nradius = 0.003\nmotion = \"servo\"\ntarget = 1.0\n\
+            gain = 0.001\nmax_speed = 0.01\ndirection = [0.0, -2.0]\n\
+            [[body]]\ncentre = [0.02, 0.09]\nradius = 0.003\nmotion = \"free\"\nmass = 0.01\n\
+            [[body]]\ncentre = [0.02, 0.15]\nradius = 0.003\n";
+        let spec = RunSpec::from_str(text, Path::new("c.toml")).unwrap();
+        let names: Vec<&str> = spec.walls.iter().map(|w| w.motion.name()).collect();
+        assert_eq!(names, ["fixed", "fixed", "servo", "oscillate", "velocity"]);
+        let json = serde_json::to_value(&spec).unwrap();
+        // flat, as the configuration writes them
+        assert_eq!(json["walls"][2]["motion"], "servo");
+        assert_eq!(json["walls"][2]["gain"], 0.0010000000000000002);
+        assert!(json["walls"][2].get("direction").is_none());
+        assert_eq!(
+            json["walls"][3]["direction"],
+            serde_json::json!([0.0, -1.0])
+        );
+        assert_eq!(
+            json["bodies"][0]["direction"],
+            serde_json::json!([0.0, -1.0])
+        );
+        assert_eq!(json["bodies"][1]["mass"], 0.01);
+        assert_eq!(json["bodies"][2]["motion"], "fixed");
+        let mut back: RunSpec = serde_json::from_str(&json.to_string()).unwrap();
+        back.path = spec.path.clone(); // not written (the file it was read from)
+        assert_eq!(back, spec);
+        assert_eq!(back.fingerprint(), spec.fingerprint());
+        assert_eq!(back.bodies[0].disc(1.0).axis, [0.0, -1.0]);
+    }
 }

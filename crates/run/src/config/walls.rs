@@ -72,29 +72,90 @@ pub struct WallSpec {
     pub poisson_ratio: f64,
     /// μ grain–wall.
     pub friction: f64,
-    /// "fixed", "velocity", "oscillate" or "servo".
-    pub motion: String,
-    /// velocity: (v_x, v_y) (m/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub velocity: Option<[f64; 2]>,
-    /// oscillate: amplitude (m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub amplitude: Option<f64>,
-    /// oscillate: frequency (Hz).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub frequency: Option<f64>,
-    /// oscillate: unit direction.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub direction: Option<[f64; 2]>,
-    /// servo: the normal force to hold (N).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub target: Option<f64>,
-    /// servo: gain G (m/(s·N)).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gain: Option<f64>,
-    /// servo: speed limit (m/s).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_speed: Option<f64>,
+    /// How it moves: `motion` and the keys of that motion, written beside the others.
+    #[serde(flatten)]
+    pub motion: Motion,
+}
+
+/// A wall's or a body's motion, resolved: run.json writes `motion` (its name) and the keys
+/// it uses beside the table's other keys, as the configuration does.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "motion", rename_all = "lowercase")]
+pub enum Motion {
+    /// At rest.
+    Fixed,
+    /// Constant velocity from t = 0.
+    Velocity {
+        /// (v_x, v_y) (m/s).
+        velocity: [f64; 2],
+    },
+    /// A sin(2π f t) d about its start.
+    Oscillate {
+        /// A (m).
+        amplitude: f64,
+        /// f (Hz).
+        frequency: f64,
+        /// The unit direction d.
+        direction: [f64; 2],
+    },
+    /// Force-controlled (see [`WallMotion::Servo`]).
+    Servo {
+        /// A body's unit direction it pushes along (a wall pushes along its normal).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        direction: Option<[f64; 2]>,
+        /// The force to hold (N).
+        target: f64,
+        /// G (m/(s·N)).
+        gain: f64,
+        /// The speed limit (m/s).
+        max_speed: f64,
+    },
+    /// A body only: moves under gravity and the grains' force.
+    Free {
+        /// m (kg).
+        mass: f64,
+    },
+}
+
+impl Motion {
+    /// The name in configuration files (`motion = "…"`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Motion::Fixed => "fixed",
+            Motion::Velocity { .. } => "velocity",
+            Motion::Oscillate { .. } => "oscillate",
+            Motion::Servo { .. } => "servo",
+            Motion::Free { .. } => "free",
+        }
+    }
+
+    /// The engine's motion.
+    pub fn engine(&self) -> WallMotion {
+        match *self {
+            Motion::Fixed => WallMotion::Fixed,
+            Motion::Velocity { velocity } => WallMotion::Velocity { v: velocity },
+            Motion::Oscillate {
+                amplitude,
+                frequency,
+                direction,
+            } => WallMotion::Oscillate {
+                amplitude,
+                frequency,
+                direction,
+            },
+            Motion::Servo {
+                target,
+                gain,
+                max_speed,
+                ..
+            } => WallMotion::Servo {
+                target,
+                gain,
+                max_speed,
+            },
+            Motion::Free { mass } => WallMotion::Free { mass },
+        }
+    }
 }
 
 /// Wall motions accepted by `[[wall]] motion`.
@@ -120,72 +181,14 @@ impl WallSpec {
             point: self.point,
             normal: self.normal,
             material,
-            motion: engine_motion(
-                &self.motion,
-                self.velocity,
-                self.amplitude,
-                self.frequency,
-                self.direction,
-                self.target,
-                self.gain,
-                self.max_speed,
-                None,
-            ),
+            motion: self.motion.engine(),
         }
-    }
-}
-
-/// The engine's motion from a table's resolved keys.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn engine_motion(
-    motion: &str,
-    velocity: Option<[f64; 2]>,
-    amplitude: Option<f64>,
-    frequency: Option<f64>,
-    direction: Option<[f64; 2]>,
-    target: Option<f64>,
-    gain: Option<f64>,
-    max_speed: Option<f64>,
-    mass: Option<f64>,
-) -> WallMotion {
-    match motion {
-        "velocity" => WallMotion::Velocity {
-            v: velocity.unwrap_or([0.0, 0.0]),
-        },
-        "oscillate" => WallMotion::Oscillate {
-            amplitude: amplitude.unwrap_or(0.0),
-            frequency: frequency.unwrap_or(0.0),
-            direction: direction.unwrap_or([0.0, 0.0]),
-        },
-        "servo" => WallMotion::Servo {
-            target: target.unwrap_or(0.0),
-            gain: gain.unwrap_or(0.0),
-            max_speed: max_speed.unwrap_or(0.0),
-        },
-        "free" => WallMotion::Free {
-            mass: mass.unwrap_or(0.0),
-        },
-        _ => WallMotion::Fixed,
     }
 }
 
 /// The motion keys of a `[[wall]]` or `[[body]]` table, as written.
 pub(super) struct RawMotion {
     pub motion: Option<String>,
-    pub velocity: Option<[f64; 2]>,
-    pub amplitude: Option<f64>,
-    pub frequency: Option<f64>,
-    pub direction: Option<[f64; 2]>,
-    pub target: Option<f64>,
-    pub gain: Option<f64>,
-    pub max_speed: Option<f64>,
-    pub mass: Option<f64>,
-}
-
-/// A motion, resolved: the name and the keys it uses (the others `None`).
-#[derive(Default)]
-pub(super) struct MotionKeys {
-    pub motion: String,
     pub velocity: Option<[f64; 2]>,
     pub amplitude: Option<f64>,
     pub frequency: Option<f64>,
@@ -213,7 +216,7 @@ pub(super) fn motion(
     w: RawMotion,
     normal: [f64; 2],
     mover: Mover,
-) -> Result<MotionKeys, RunError> {
+) -> Result<Motion, RunError> {
     let key = |name: &str| format!("{t}.{name}");
     let allowed: &[&str] = match mover {
         Mover::Wall => &MOTIONS,
@@ -237,7 +240,6 @@ pub(super) fn motion(
     let need = |name: &str, v: Option<f64>| {
         v.ok_or_else(|| c.fail(&key(name), format!("missing for motion = \"{motion}\"")))
     };
-    let mut m = MotionKeys::default();
     let servo = motion == "servo";
     unused("target", !servo && w.target.is_some())?;
     unused("gain", !servo && w.gain.is_some())?;
@@ -248,7 +250,7 @@ pub(super) fn motion(
     unused("direction", !directed && w.direction.is_some())?;
     unused("amplitude", motion != "oscillate" && w.amplitude.is_some())?;
     unused("frequency", motion != "oscillate" && w.frequency.is_some())?;
-    match motion.as_str() {
+    Ok(match motion.as_str() {
         "velocity" => {
             let v = w.velocity.ok_or_else(|| {
                 c.fail(
@@ -259,33 +261,42 @@ pub(super) fn motion(
             if !(v[0].is_finite() && v[1].is_finite()) {
                 return Err(c.fail(&key("velocity"), format!("expected finite, got {v:?}")));
             }
-            m.velocity = Some(v);
+            Motion::Velocity { velocity: v }
         }
-        "oscillate" => {
-            m.amplitude = Some(c.non_negative(&key("amplitude"), need("amplitude", w.amplitude)?)?);
-            m.frequency = Some(c.positive(&key("frequency"), need("frequency", w.frequency)?)?);
-            let d = w.direction.unwrap_or(normal);
-            m.direction = Some(unit(c, &key("direction"), d)?);
-        }
+        "oscillate" => Motion::Oscillate {
+            amplitude: c.non_negative(&key("amplitude"), need("amplitude", w.amplitude)?)?,
+            frequency: c.positive(&key("frequency"), need("frequency", w.frequency)?)?,
+            direction: unit(c, &key("direction"), w.direction.unwrap_or(normal))?,
+        },
         "servo" => {
-            m.target = Some(c.non_negative(&key("target"), need("target", w.target)?)?);
-            m.gain = Some(c.positive(&key("gain"), need("gain", w.gain)?)?);
-            m.max_speed = Some(c.positive(&key("max_speed"), need("max_speed", w.max_speed)?)?);
-            if mover == Mover::Body {
-                let d = w.direction.ok_or_else(|| {
-                    c.fail(
-                        &key("direction"),
-                        "missing for motion = \"servo\": the direction it pushes, [x, y]".into(),
-                    )
-                })?;
-                m.direction = Some(unit(c, &key("direction"), d)?);
+            let target = c.non_negative(&key("target"), need("target", w.target)?)?;
+            let gain = c.positive(&key("gain"), need("gain", w.gain)?)?;
+            let max_speed = c.positive(&key("max_speed"), need("max_speed", w.max_speed)?)?;
+            let direction = match mover {
+                Mover::Body => {
+                    let d = w.direction.ok_or_else(|| {
+                        c.fail(
+                            &key("direction"),
+                            "missing for motion = \"servo\": the direction it pushes, [x, y]"
+                                .into(),
+                        )
+                    })?;
+                    Some(unit(c, &key("direction"), d)?)
+                }
+                Mover::Wall => None,
+            };
+            Motion::Servo {
+                direction,
+                target,
+                gain,
+                max_speed,
             }
         }
-        "free" => m.mass = Some(c.positive(&key("mass"), need("mass", w.mass)?)?),
-        _ => {}
-    }
-    m.motion = motion;
-    Ok(m)
+        "free" => Motion::Free {
+            mass: c.positive(&key("mass"), need("mass", w.mass)?)?,
+        },
+        _ => Motion::Fixed,
+    })
 }
 
 /// A finite vector of positive length, normalised.
@@ -337,14 +348,7 @@ pub(super) fn walls(
                     youngs_modulus,
                     poisson_ratio,
                     friction,
-                    motion: "fixed".into(),
-                    velocity: None,
-                    amplitude: None,
-                    frequency: None,
-                    direction: None,
-                    target: None,
-                    gain: None,
-                    max_speed: None,
+                    motion: Motion::Fixed,
                 });
             }
         }
@@ -388,7 +392,6 @@ pub(super) fn walls(
             max_speed: w.max_speed,
             mass: None,
         };
-        let m = motion(c, &t, raw, normal, Mover::Wall)?;
         out.push(WallSpec {
             point,
             normal,
@@ -396,14 +399,7 @@ pub(super) fn walls(
             youngs_modulus,
             poisson_ratio,
             friction,
-            motion: m.motion,
-            velocity: m.velocity,
-            amplitude: m.amplitude,
-            frequency: m.frequency,
-            direction: m.direction,
-            target: m.target,
-            gain: m.gain,
-            max_speed: m.max_speed,
+            motion: motion(c, &t, raw, normal, Mover::Wall)?,
         });
     }
     Ok(out)
