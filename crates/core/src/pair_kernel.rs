@@ -8,7 +8,7 @@
 //! and the baseline and chosen at run time; every variant, and the pair-by-pair
 //! [`contact_force`] used for the floor, give the same bits.
 
-use crate::contact::damping::NormalDamping;
+use crate::contact::damping::damped_normal;
 use crate::contact::table::PairForce;
 use crate::contact::tangential::{
     BatchScratch, Isa, TangentialBatch, TangentialInput, TangentialLaw, LANES,
@@ -16,7 +16,7 @@ use crate::contact::tangential::{
 use crate::domain::Domain;
 use crate::material::Mixed;
 use crate::material::PairParams;
-use crate::normal::hertz;
+use crate::normal::{hertz, hertz_lane};
 use crate::settings::Settings;
 use crate::simd::{by_lane, sel};
 
@@ -191,7 +191,9 @@ const _: () = assert!(core::mem::offset_of!(PairBlock, v_t) == 7 * 64);
 
 /// Per lane, exactly the operations of the pair-by-pair formulas (same bits):
 /// α = R_i + R_j − |r_ij|, n = r_ij/|r_ij|, Hertz F = (4/3)E* a α with
-/// a = √(R*α), F_n = max(0, F − η v_n), v_t = v_rel·t − ω_i(R_i − α/2) − ω_j(R_j − α/2).
+/// a = √(R*α), F_n = max(0, F − η v_n), v_t = v_rel·t − ω_i(R_i − α/2) − ω_j(R_j − α/2);
+/// Hertz, η and the clamp are the functions every other contact calls
+/// ([`hertz_lane`], [`crate::contact::damping::DampingLanes::eta`], [`damped_normal`]).
 // one index into many arrays is the SIMD lane; the negated comparison keeps NaN
 #[allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 #[inline(always)]
@@ -282,12 +284,8 @@ fn pair_block<const U: bool, const V: u8>(
         None => (false, 0.0),
     };
     // Tsuji η = α √(c m* (4/3) E* a) with c = 2 (particle-mass convention) or 1
-    let (damped, alpha, two) = match s.damping {
-        NormalDamping::None => (false, 0.0, false),
-        NormalDamping::Tsuji { alpha } => (true, alpha, true),
-        NormalDamping::TsujiReducedMass { alpha } => (true, alpha, false),
-    };
-    let (e_star, k43) = (mixed.e_star, 4.0 / 3.0);
+    let damping = s.damping.lanes();
+    let e_star = mixed.e_star;
     // every field of every lane is written by the loop below: a zeroed block
     // (a 520-byte memset the AVX2 build did not remove, 3 % of its step) is not
     // needed
@@ -306,18 +304,12 @@ fn pair_block<const U: bool, const V: u8>(
         let (nx, ny) = (dx * inv_r, dy * inv_r);
         let overlap = sum - r;
         let (r_star, m_star) = (ri * rj / sum, 1.0 / (im_i[l] + im_j[l]));
-        // Hertz (contact::normal::hertz)
-        let pos = overlap > 0.0;
-        let a_raw = (r_star * overlap).sqrt();
-        let a = sel(pos, a_raw, 0.0);
-        let elastic = sel(pos, k43 * e_star * a_raw * overlap, 0.0);
+        let (a, elastic) = hertz_lane(e_star, r_star, overlap);
         let (dvx, dvy) = (g[5][l] - g[4][l], g[7][l] - g[6][l]);
         let v_n = dvx * nx + dvy * ny;
         let half = 0.5 * overlap;
         let v_t = -dvx * ny + dvy * nx - g[8][l] * (ri - half) - g[9][l] * (rj - half);
-        // NormalDamping::coefficient
-        let c = sel(two, 2.0 * m_star, m_star);
-        let eta = sel(damped, alpha * (c * k43 * e_star * a).sqrt(), 0.0);
+        let eta = damping.eta(m_star, e_star, a);
         // SAFETY: `bp` points to the block's storage; each place is an array
         // element of a field (no reference to uninitialised memory is made)
         #[allow(unsafe_code)]
@@ -327,7 +319,7 @@ fn pair_block<const U: bool, const V: u8>(
             (*bp).overlap[l] = overlap;
             (*bp).nx[l] = nx;
             (*bp).ny[l] = ny;
-            (*bp).fn_[l] = (elastic - eta * v_n).max(0.0);
+            (*bp).fn_[l] = damped_normal(elastic, eta, v_n);
             (*bp).radius[l] = a;
             (*bp).r_star[l] = r_star;
             (*bp).eta[l] = eta;
@@ -826,7 +818,7 @@ pub(crate) fn contact_force<L: TangentialLaw>(
     overlap: f64,
 ) -> PairForce {
     let eta = s.damping.coefficient(pp, nf.contact_radius);
-    let fn_ = (nf.elastic - eta * v_n).max(0.0);
+    let fn_ = damped_normal(nf.elastic, eta, v_n);
     // The tangential law sees the total normal force (damping included), so that
     // Coulomb's limit is μ times the force actually pressing the surfaces together.
     let total = crate::NormalForce {

@@ -28,6 +28,7 @@
 //! force clamped ≥ 0), which holds for every material, size and speed.
 
 use crate::material::PairParams;
+use crate::simd::sel;
 
 /// How the normal contact dissipates energy.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -62,15 +63,53 @@ impl NormalDamping {
     /// Damping coefficient η_n = α_T √(2 m* (4/3) E* a) (kg/s) at contact radius `a`.
     #[inline]
     pub fn coefficient(&self, p: &PairParams, a: f64) -> f64 {
+        self.lanes().eta(p.m_star, p.e_star, a)
+    }
+
+    /// The constants of [`DampingLanes::eta`], found once per force pass.
+    #[inline]
+    pub fn lanes(&self) -> DampingLanes {
         match *self {
-            NormalDamping::None => 0.0,
-            NormalDamping::Tsuji { alpha } => {
-                alpha * (2.0 * p.m_star * (4.0 / 3.0) * p.e_star * a).sqrt()
-            }
-            NormalDamping::TsujiReducedMass { alpha } => {
-                alpha * (p.m_star * (4.0 / 3.0) * p.e_star * a).sqrt()
-            }
+            NormalDamping::None => DampingLanes {
+                damped: false,
+                alpha: 0.0,
+                two: false,
+            },
+            NormalDamping::Tsuji { alpha } => DampingLanes {
+                damped: true,
+                alpha,
+                two: true,
+            },
+            NormalDamping::TsujiReducedMass { alpha } => DampingLanes {
+                damped: true,
+                alpha,
+                two: false,
+            },
         }
+    }
+}
+
+/// A [`NormalDamping`] as the pair kernel's lanes use it: η = α √(c (4/3) E* a) with
+/// c = 2 m* (`tsuji`) or m* (`tsuji-lammps2022`), 0 undamped, chosen by selects.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DampingLanes {
+    damped: bool,
+    alpha: f64,
+    two: bool,
+}
+
+impl DampingLanes {
+    /// The one formula of η_n (kg/s) for a pair of reduced mass `m_star` and modulus
+    /// `e_star` at contact radius `a`; [`NormalDamping::coefficient`] and the pair kernel
+    /// call it, so every contact has the same bits.
+    #[inline(always)]
+    pub fn eta(&self, m_star: f64, e_star: f64, a: f64) -> f64 {
+        let c = sel(self.two, 2.0 * m_star, m_star);
+        sel(
+            self.damped,
+            self.alpha * (c * (4.0 / 3.0) * e_star * a).sqrt(),
+            0.0,
+        )
     }
 }
 
@@ -129,7 +168,8 @@ pub fn clamped_restitution_alpha(e: f64) -> f64 {
 /// Total normal force F_n = max(0, N − η_n v_n) for elastic force `elastic` = N,
 /// damping coefficient `eta` and separation rate `v_n` = d(|r_j − r_i|)/dt
 /// (positive when the grains move apart).
-#[inline]
+/// The one no-attraction clamp: the pair kernel and every boundary call it.
+#[inline(always)]
 pub fn damped_normal(elastic: f64, eta: f64, v_n: f64) -> f64 {
     (elastic - eta * v_n).max(0.0)
 }

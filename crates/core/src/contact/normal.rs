@@ -6,6 +6,7 @@
 //! drift. Its derivative dF_n/dα = 2 E* a is the tangent normal stiffness.
 
 use crate::material::PairParams;
+use crate::simd::sel;
 
 /// Elastic normal force and contact radius at one overlap.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -30,16 +31,24 @@ pub struct NormalForce {
 /// ```
 #[inline]
 pub fn hertz(p: &PairParams, overlap: f64) -> NormalForce {
-    if overlap > 0.0 {
-        let a = (p.r_star * overlap).sqrt();
-        NormalForce {
-            // K α^{3/2} = (4/3)E*√R* α^{3/2} = (4/3)E* a α: one square root for both
-            elastic: (4.0 / 3.0) * p.e_star * a * overlap,
-            contact_radius: a,
-        }
-    } else {
-        NormalForce::default()
+    let (contact_radius, elastic) = hertz_lane(p.e_star, p.r_star, overlap);
+    NormalForce {
+        elastic,
+        contact_radius,
     }
+}
+
+/// The one Hertz formula, for a pair of effective modulus `e_star` and radius `r_star`:
+/// (a, F_n) = (√(R* α), (4/3) E* a α) for α > 0, (0, 0) otherwise (NaN too). Written with
+/// selects, without a branch, so that the pair kernel runs it in SIMD lanes; [`hertz`] and
+/// every boundary call it, so every contact has the same bits.
+#[inline(always)]
+pub fn hertz_lane(e_star: f64, r_star: f64, overlap: f64) -> (f64, f64) {
+    let pos = overlap > 0.0;
+    let a = (r_star * overlap).sqrt();
+    // K α^{3/2} = (4/3)E*√R* α^{3/2} = (4/3)E* a α: one square root for both
+    let elastic = (4.0 / 3.0) * e_star * a * overlap;
+    (sel(pos, a, 0.0), sel(pos, elastic, 0.0))
 }
 
 /// Tangent normal stiffness dF_n/dα = 2 E* a (N/m).
