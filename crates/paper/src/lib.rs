@@ -30,6 +30,17 @@ use std::time::Instant;
 /// The paper's friction sweep.
 pub const DEFAULT_FRICTION: [f64; 6] = [0.0, 0.15, 0.3, 0.45, 0.6, 0.75];
 
+/// `paper`'s default `--jobs`: one pile per core, each on one thread. On 2 vCPUs of an AMD
+/// EPYC of family 26 the full sweep took 262 s against 298 s one pile at a time on two
+/// threads (2026-12-25, the same steps and bits); on an Intel Xeon of family 6 model 85 two
+/// one-thread piles gave as much as one two-thread pile (docs/results.md). A sweep of fewer
+/// piles than cores gives each pile the cores left (see [`paper`]).
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+}
+
 /// Settings of a sweep.
 #[derive(Clone, Debug, Serialize)]
 pub struct PaperArgs {

@@ -24,9 +24,10 @@ pub struct Args {
     /// Tangential law.
     #[arg(long, default_value = "mindlin-deresiewicz")]
     tangential: String,
-    /// Piles run at once (threads are shared among them).
-    #[arg(long, default_value_t = 1)]
-    jobs: usize,
+    /// Piles run at once, the cores shared among them (default: one per core, each on one
+    /// thread, as measured fastest: docs/results.md). Results do not depend on it.
+    #[arg(long)]
+    jobs: Option<usize>,
     /// Wall-clock seconds between checkpoints of each pile.
     #[arg(long, default_value_t = 60.0)]
     checkpoint_every: f64,
@@ -99,7 +100,7 @@ pub fn main(a: Args) -> Result<(), RunError> {
         friction: a.friction,
         seeds: a.seeds,
         tangential: a.tangential,
-        jobs: a.jobs,
+        jobs: a.jobs.unwrap_or_else(forcechain_paper::default_jobs),
         threads: a.threads,
         checkpoint_every: a.checkpoint_every,
         protocol: a.protocol,
