@@ -180,18 +180,16 @@ pub fn evolve_with(
             message: "the store has no frame: run with [output] frames_every".into(),
         });
     }
-    let run_json = run_dir.join("run.json");
-    let rec: serde_json::Value = std::fs::read_to_string(&run_json)
-        .ok()
-        .and_then(|t| serde_json::from_str(&t).ok())
-        .unwrap_or_default();
-    let c = &rec["config"];
-    let rho = c["material"]["density"].as_f64().unwrap_or(2650.0);
-    let width = c["domain"]["width"].as_f64().unwrap_or(1.0);
-    let diameter = c["grains"]["diameter"].as_f64().unwrap_or(2.5e-3);
-    let periodic = c["domain"]["periodic"].as_bool().unwrap_or(true);
+    // the run's own record: a missing or foreign run.json is an error naming it, not a
+    // silent default width or density
+    let rec = crate::run::RunRecord::read(&run_dir.join("run.json"))?;
+    let c = &rec.config;
+    let rho = c.material.density;
+    let width = c.domain.width;
+    let diameter = c.grains.diameter;
+    let periodic = c.domain.periodic;
     let opts = AnalyzeOptions {
-        friction: c["material"]["friction"].as_f64(),
+        friction: Some(c.material.friction),
         ..AnalyzeOptions::default()
     };
     let mut frames = Vec::new();
@@ -286,21 +284,17 @@ pub fn evolve_with(
 
 /// The drivers' shapes from run.json's resolved configuration: its walls (side walls
 /// included), then its bodies.
-fn shapes(config: &serde_json::Value) -> Vec<crate::evolve_player::Shape> {
+fn shapes(config: &crate::config::RunSpec) -> Vec<crate::evolve_player::Shape> {
     use crate::evolve_player::Shape;
-    let mut out = Vec::new();
-    for w in config["walls"].as_array().into_iter().flatten() {
-        let n = |k: usize| w["normal"][k].as_f64().unwrap_or(0.0);
-        out.push(Shape::Wall {
-            normal: [n(0), n(1)],
-        });
-    }
-    for b in config["bodies"].as_array().into_iter().flatten() {
-        out.push(Shape::Disc {
-            radius: b["radius"].as_f64().unwrap_or(0.0),
-        });
-    }
-    out
+    let walls = config
+        .walls
+        .iter()
+        .map(|w| Shape::Wall { normal: w.normal });
+    let bodies = config
+        .bodies
+        .iter()
+        .map(|b| Shape::Disc { radius: b.radius });
+    walls.chain(bodies).collect()
 }
 
 /// One driver's rows of drivers.csv: time, |F|, and its point (m).

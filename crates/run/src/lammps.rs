@@ -30,6 +30,7 @@
 
 use crate::config::walls::{Motion, WallSpec};
 use crate::error::RunError;
+use crate::run::RunRecord;
 use forcechain_analysis::io::read_grains;
 use forcechain_analysis::number::Shortest;
 use forcechain_analysis::table::{self, Columns, Separator, Table};
@@ -37,7 +38,6 @@ use forcechain_analysis::{Contact, Frame, Grain};
 use forcechain_core::contact::damping::{tsuji_alpha, NormalDamping};
 use forcechain_core::contact::registry::{self, Slot};
 use forcechain_core::{Body, Material, PairParams};
-use serde_json::Value;
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -191,107 +191,73 @@ fn lammps_wall(
     })
 }
 
-/// Reads the numbers of [`Pile`] from `run_json` (exit code 2 naming a missing key).
+/// Reads the numbers of [`Pile`] from `run_json`, through the run's own record
+/// ([`RunRecord::read`]: a missing or malformed key is exit code 2 naming it).
 fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
     let run_json = run_json.to_path_buf();
-    let run: Value = serde_json::from_str(&read(&run_json)?).map_err(|e| RunError::Parse {
-        path: run_json.clone(),
-        message: e.to_string(),
-    })?;
-    let c = &run["config"];
-    if c["bodies"].as_array().is_some_and(|w| !w.is_empty()) {
-        return Err(RunError::Invalid {
-            path: run_json,
-            key: "config.bodies".into(),
-            message: "export-lammps does not yet write bodies (LAMMPS has no driven disc in \
-                      wall/gran; a region wall would be one)"
-                .into(),
-        });
-    }
-    let num = |v: &Value, key: &str| -> Result<f64, RunError> {
-        v.as_f64().ok_or_else(|| RunError::Invalid {
-            path: run_json.clone(),
-            key: key.into(),
-            message: "expected a number".into(),
-        })
-    };
-    let rho = num(&c["material"]["density"], "config.material.density")?;
-    let e_mod = num(
-        &c["material"]["youngs_modulus"],
-        "config.material.youngs_modulus",
-    )?;
-    let nu = num(
-        &c["material"]["poisson_ratio"],
-        "config.material.poisson_ratio",
-    )?;
-    let mu = num(&c["material"]["friction"], "config.material.friction")?;
-    let e = num(&c["material"]["restitution"], "config.material.restitution")?;
-    let width = num(&c["domain"]["width"], "config.domain.width")?;
-    let g = num(&c["domain"]["gravity"], "config.domain.gravity")?;
-    let dt = num(&run["dt_s"], "dt_s")?;
-    let xgt = c["contact"]["tangential_damping"].as_f64().unwrap_or(0.0);
-    let floor = c["domain"]["floor"].as_str().unwrap_or("flat");
-    let law = c["contact"]["tangential"].as_str().unwrap_or("?");
-    let unknown = |key: &str, e: registry::UnknownSubModel| RunError::Invalid {
+    let rec = RunRecord::read(&run_json)?;
+    let c = &rec.config;
+    let invalid = |key: &str, message: String| RunError::Invalid {
         path: run_json.clone(),
         key: key.into(),
-        message: e.to_string(),
+        message,
     };
+    if !c.bodies.is_empty() {
+        return Err(invalid(
+            "config.bodies",
+            "export-lammps does not yet write bodies (LAMMPS has no driven disc in \
+             wall/gran; a region wall would be one)"
+                .into(),
+        ));
+    }
+    let m = &c.material;
+    let law = c.contact.tangential.as_str();
     let tangential = registry::find(Slot::Tangential, law)
-        .map_err(|e| unknown("config.contact.tangential", e))?
+        .map_err(|e| invalid("config.contact.tangential", e.to_string()))?
         .lammps
-        .ok_or_else(|| RunError::Invalid {
-            path: run_json.clone(),
-            key: "config.contact.tangential".into(),
-            message: format!("LAMMPS has no tangential law near `{law}`"),
+        .ok_or_else(|| {
+            invalid(
+                "config.contact.tangential",
+                format!("LAMMPS has no tangential law near `{law}`"),
+            )
         })?;
-    let damping = registry::damping(c["contact"]["damping"].as_str().unwrap_or("tsuji"), e)
-        .map_err(|err| unknown("config.contact.damping", err))?;
-
-    // the flat floor's material (the grains' where the configuration gives none)
+    let damping = registry::damping(&c.contact.damping, m.restitution)
+        .map_err(|e| invalid("config.contact.damping", e.to_string()))?;
     let grain = Material {
-        density: rho,
-        youngs_modulus: e_mod,
-        poisson_ratio: nu,
-        friction: mu,
+        density: m.density,
+        youngs_modulus: m.youngs_modulus,
+        poisson_ratio: m.poisson_ratio,
+        friction: m.friction,
     };
-    let fm = &c["floor"];
+    // the flat floor's material, resolved in the configuration
     let floor_mat = Material {
-        density: rho,
-        youngs_modulus: if fm["rigid"].as_bool().unwrap_or(false) {
+        density: m.density,
+        youngs_modulus: if c.floor.rigid {
             f64::INFINITY
         } else {
-            fm["youngs_modulus"].as_f64().unwrap_or(e_mod)
+            c.floor.youngs_modulus
         },
-        poisson_ratio: fm["poisson_ratio"].as_f64().unwrap_or(nu),
-        friction: fm["friction"].as_f64().unwrap_or(mu),
+        poisson_ratio: c.floor.poisson_ratio,
+        friction: c.floor.friction,
     };
-    // the resolved walls, read back through their own type
-    let specs: Vec<WallSpec> = match c.get("walls") {
-        None | Some(Value::Null) => Vec::new(),
-        Some(w) => serde_json::from_value(w.clone()).map_err(|e| RunError::Invalid {
-            path: run_json.clone(),
-            key: "config.walls".into(),
-            message: e.to_string(),
-        })?,
-    };
-    let walls = specs
+    let walls = c
+        .walls
         .iter()
         .enumerate()
         .map(|(k, w)| lammps_wall(&run_json, k, w, grain))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Pile {
         walls,
-        rho,
-        e_mod,
-        nu,
-        mu,
-        e,
-        width,
-        g,
-        dt,
-        xgt,
-        floor: floor.into(),
+        rho: m.density,
+        e_mod: m.youngs_modulus,
+        nu: m.poisson_ratio,
+        mu: m.friction,
+        e: m.restitution,
+        width: c.domain.width,
+        g: c.domain.gravity,
+        dt: rec.dt_s,
+        xgt: c.contact.tangential_damping,
+        floor: c.domain.floor.clone(),
         law: law.into(),
         tangential,
         damping,

@@ -176,10 +176,13 @@ pub struct RunRecord {
     #[serde(rename = "kinetic_energy_J")]
     pub kinetic_energy_j: f64,
     /// Mean kinetic energy per grain / (m g d) at the end.
+    #[serde(deserialize_with = "nan_if_null")]
     pub kinetic_per_grain_mgd: f64,
-    /// Unbalanced force ratio at the end.
+    /// Unbalanced force ratio at the end (NaN, written null, when no grain has a force).
+    #[serde(deserialize_with = "nan_if_null")]
     pub unbalanced_force_ratio: f64,
     /// Worst |ΣF + mg|/(mg) of grains with ≥ 2 contacts at the end.
+    #[serde(deserialize_with = "nan_if_null")]
     pub max_imbalance_mg: f64,
     /// Grains (fixed floor grains included).
     pub grains: usize,
@@ -190,10 +193,13 @@ pub struct RunRecord {
     /// forcechain version.
     pub version: String,
     /// Mobile grain-steps per wall second over the whole run.
+    #[serde(deserialize_with = "nan_if_null")]
     pub grain_steps_per_s: f64,
     /// Estimated fastest collision speed (m/s): initial speed + free fall from the top.
+    #[serde(deserialize_with = "nan_if_null")]
     pub fastest_collision_speed_m_s: f64,
     /// Steps resolving the Hertz contact at that speed.
+    #[serde(deserialize_with = "nan_if_null")]
     pub steps_per_fastest_collision: f64,
     /// Threads of the force computation.
     pub threads: usize,
@@ -205,6 +211,28 @@ pub struct RunRecord {
     pub rain_complete_step: Option<u64>,
     /// The resolved configuration.
     pub config: RunSpec,
+}
+
+/// A number of run.json that JSON writes as null when it is not finite (a ratio of nothing
+/// to nothing): read back as NaN.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+impl RunRecord {
+    /// DIR/run.json read back as the record it is: a file that cannot be read, or that is
+    /// not a run's record (a missing key, a wrong type), names the file and serde's
+    /// message (exit code 2).
+    pub fn read(path: &Path) -> Result<RunRecord, RunError> {
+        let text = std::fs::read_to_string(path).map_err(|source| RunError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        serde_json::from_str(&text).map_err(|e| RunError::Parse {
+            path: path.to_path_buf(),
+            message: format!("not a forcechain run record: {e}"),
+        })
+    }
 }
 
 /// Runs the configuration `spec`, writing into `opts.out`.
@@ -1134,4 +1162,45 @@ fn write_outputs<L: TangentialLaw>(
         serde_json::to_writer_pretty(&mut *w, record).map_err(std::io::Error::other)?;
         writeln!(w)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run that ends before any contact writes its force ratio as null (not finite);
+    /// its record still reads back, with NaN there and every other field as written.
+    #[test]
+    fn a_record_with_no_contact_reads_back() {
+        let tmp = tempfile::tempdir().unwrap();
+        let text = "[grains]\ncount = 20\n[domain]\nwidth = 0.02\n[time]\nmax_time = 0.001\n\
+                    stop = \"max_time\"\n[settle]\nlocal_damping = 0.0\n";
+        let spec = RunSpec::from_str(text, Path::new("c.toml")).unwrap();
+        let opts = RunOptions {
+            out: tmp.path().join("r"),
+            resume: false,
+            quiet: true,
+            stop_after_steps: None,
+            checkpoint_every: None,
+            progress: None,
+            from: None,
+        };
+        let written = run(&spec, &opts).unwrap();
+        let text = std::fs::read_to_string(tmp.path().join("r/run.json")).unwrap();
+        assert!(text.contains("\"unbalanced_force_ratio\": null"), "{text}");
+        let back = RunRecord::read(&tmp.path().join("r/run.json")).unwrap();
+        assert!(back.unbalanced_force_ratio.is_nan());
+        assert_eq!(back.steps, written.steps);
+        assert_eq!(back.dt_s.to_bits(), written.dt_s.to_bits());
+        assert_eq!(back.config.fingerprint(), spec.fingerprint());
+        // a file that is not a record names itself
+        std::fs::write(tmp.path().join("x.json"), "{\"steps\": 3}").unwrap();
+        let e = RunRecord::read(&tmp.path().join("x.json")).unwrap_err();
+        assert!(
+            e.to_string().contains("x.json")
+                && e.to_string().contains("not a forcechain run record"),
+            "{e}"
+        );
+        assert_eq!(e.exit_code(), 2);
+    }
 }
