@@ -30,6 +30,7 @@ pub mod packing;
 pub mod pf_weighted;
 pub mod stress;
 pub mod table;
+pub mod topology;
 
 pub use error::AnalysisError;
 pub use frame::{Contact, Frame, Grain};
@@ -303,6 +304,8 @@ pub struct Analysis {
     pub stress: StressSummary,
     /// Peters chains.
     pub chains: Chains,
+    /// β₀ and β₁ of the force network's flag complex over f, and its 0-dimensional diagram.
+    pub topology: topology::Topology,
     /// Figures (drawn by [`write_outputs`]).
     pub figures: Vec<FigureInfo>,
     /// Remarks.
@@ -393,6 +396,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
 
     let (stress, cg_field) = stress_summary(frame, opts, d, &packing);
     let chains = chains::peters_chains(frame, opts.chain_angle_deg, opts.chain_min_grains);
+    let topology = topology::topology(frame, &forces.f);
     notes.extend(pf.notes.iter().cloned());
     let figures = figures::plan(frame, opts);
     Analysis {
@@ -422,6 +426,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         angle,
         stress,
         chains,
+        topology,
         figures,
         notes,
         force_balance: None,

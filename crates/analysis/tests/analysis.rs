@@ -24,3 +24,5 @@ mod pf_weighted;
 mod readings;
 #[path = "stress_lattice.rs"]
 mod stress_lattice;
+#[path = "topology.rs"]
+mod topology;

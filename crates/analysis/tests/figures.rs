@@ -66,7 +66,7 @@ fn all_figures_are_valid_png_and_svg_of_the_stated_size() {
     let out = common::scratch("fig_all");
     let a = analyze(&frame, &AnalyzeOptions::default());
     let written = write_outputs(&a, &frame, &out).unwrap();
-    assert_eq!(a.figures.len(), 11);
+    assert_eq!(a.figures.len(), 12);
     for info in &a.figures {
         let png = out.join(format!("{}.png", info.name));
         let (w, h, px) = decode(&png);

@@ -125,6 +125,55 @@ pub fn plan(frame: &Frame, opts: &AnalyzeOptions) -> Vec<FigureInfo> {
             600,
         ),
         f("coordination", "coordination number histogram with and without rattlers", 900, 600),
+        f(
+            "topology",
+            "Betti numbers beta0 (clusters) and beta1 (loops) of the force network's flag complex against the threshold f, and its 0-dimensional persistence diagram",
+            1400,
+            600,
+        ),
+    ]
+}
+
+/// The two charts of the `topology` figure: the Betti curves, and the clusters' (birth, death).
+fn topology_panels(a: &Analysis) -> Vec<lines::Panel> {
+    let t = &a.topology;
+    let curve = |g: fn(&crate::topology::BettiPoint) -> f64| -> Vec<(f64, f64)> {
+        t.betti_curve.iter().map(|p| (p.f, g(p))).collect()
+    };
+    let finite: Vec<(f64, f64)> = t
+        .diagram0
+        .iter()
+        .filter_map(|p| p.death.map(|d| (p.birth, d)))
+        .collect();
+    let essential: Vec<(f64, f64)> = t
+        .diagram0
+        .iter()
+        .filter(|p| p.death.is_none())
+        .map(|p| (p.birth, 0.0))
+        .collect();
+    let diagonal = finite.iter().map(|p| p.0).fold(0.0, f64::max);
+    vec![
+        lines::Panel {
+            title: "Betti curves of the flag complex at f_c >= f".into(),
+            x_label: "threshold f = |F|/<|F|>".into(),
+            y_label: "count".into(),
+            series: vec![
+                lines::Series::line("beta0 (clusters)", curve(|p| p.beta0 as f64)),
+                lines::Series::line("beta1 (loops)", curve(|p| p.beta1 as f64)),
+            ],
+            ..lines::Panel::default()
+        },
+        lines::Panel {
+            title: "0-dimensional persistence (elder rule)".into(),
+            x_label: "birth f".into(),
+            y_label: "death f".into(),
+            series: vec![
+                lines::Series::dots("clusters", finite),
+                lines::Series::crosses("essential (drawn at death 0)", essential),
+                lines::Series::line("birth = death", vec![(0.0, 0.0), (diagonal, diagonal)]),
+            ],
+            ..lines::Panel::default()
+        },
     ]
 }
 
@@ -227,6 +276,7 @@ pub fn render_all(
     out: &Path,
 ) -> Result<Vec<PathBuf>, AnalysisError> {
     let mut files = Vec::new();
+    let topology = topology_panels(analysis);
     for info in &analysis.figures {
         let fig = match info.name.as_str() {
             "force_network" => Figure::Network(analysis, frame),
@@ -240,6 +290,7 @@ pub fn render_all(
             "chain_length" => Figure::ChainLength(analysis),
             "angle" => Figure::Angle(analysis),
             "coordination" => Figure::Coordination(analysis),
+            "topology" => Figure::Panels(&topology, 2),
             _ => continue,
         };
         files.extend(render(
