@@ -1,6 +1,6 @@
 //! The force network's topology on complexes whose counts are known by hand.
 
-use forcechain_analysis::topology::{topology, Persistence};
+use forcechain_analysis::topology::{topology, BettiPoint, Persistence};
 use forcechain_analysis::{Contact, Frame, Grain};
 
 /// A frame of unit-radius grains at `pos` with grain–grain contacts `(i, j, |F|)` (normal force
@@ -24,6 +24,11 @@ fn frame(pos: &[[f64; 2]], contacts: &[(usize, usize, f64)]) -> (Frame, Vec<f64>
     (Frame::new(grains, cs, 1000.0).unwrap(), f)
 }
 
+/// (V, E, T, β₀, β₁) of a point of the curve.
+fn counts(p: &BettiPoint) -> (usize, usize, usize, usize, i64) {
+    (p.vertices, p.edges, p.triangles, p.beta0, p.beta1)
+}
+
 /// A centre and six neighbours of a triangular lattice, every contact of force 1: V 7, E 12
 /// (6 spokes, 6 rim), T 6, one cluster, no loop left (the triangles fill the hexagon).
 #[test]
@@ -39,16 +44,7 @@ fn a_hexagon_is_one_cluster_without_a_loop() {
     let t = topology(&fr, &f);
     let last = t.betti_curve.last().unwrap();
     assert_eq!(last.f, 0.0);
-    assert_eq!(
-        (
-            last.vertices,
-            last.edges,
-            last.triangles,
-            last.beta0,
-            last.beta1
-        ),
-        (7, 12, 6, 1, 0)
-    );
+    assert_eq!(counts(last), (7, 12, 6, 1, 0));
     assert_eq!(t.tetrahedra, 0);
     // the grid runs from f = 1 (all forces equal the mean) down to 0
     assert_eq!(t.betti_curve.first().unwrap().f, 1.0);
@@ -88,16 +84,7 @@ fn a_ring_is_one_loop_and_its_halves_merge_at_the_weak_force() {
     let mean = c.iter().map(|x| x.2).sum::<f64>() / 8.0;
     let (f3, f2, fw) = (3.0 / mean, 2.0 / mean, 0.5 / mean);
     let last = t.betti_curve.last().unwrap();
-    assert_eq!(
-        (
-            last.vertices,
-            last.edges,
-            last.triangles,
-            last.beta0,
-            last.beta1
-        ),
-        (8, 8, 0, 1, 1)
-    );
+    assert_eq!(counts(last), (8, 8, 0, 1, 1));
     // between the weak and the middle force: two clusters of three grains, no loop
     let mid = t
         .betti_curve
