@@ -12,7 +12,9 @@
 //! The engine is generic over the tangential law (static calls, exact history
 //! size), so a law is handed to a [`WithTangential`] visitor rather than returned.
 
-use super::damping::{clamped_restitution_alpha, tsuji_alpha, NormalDamping};
+#[cfg(test)]
+use super::damping::clamped_restitution_alpha;
+use super::damping::{tsuji_alpha, NormalDamping};
 use super::tangential::{
     LinearCoulomb, LinearStiffness, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip,
     TangentialLaw,
@@ -199,22 +201,19 @@ pub fn find(slot: Slot, name: &str) -> Result<&'static SubModel, UnknownSubModel
 /// The damping `name` for coefficient of restitution `e` ∈ (0, 1]; e ≥ 1 is no damping.
 pub fn damping(name: &str, e: f64) -> Result<NormalDamping, UnknownSubModel> {
     find(Slot::Damping, name)?;
-    Ok(if e >= 1.0 {
-        NormalDamping::None
-    } else if name == "tsuji-lammps2022" {
+    Ok(if name == "tsuji-lammps2022" && e < 1.0 {
         NormalDamping::TsujiReducedMass {
             alpha: tsuji_alpha(e),
         }
     } else {
-        NormalDamping::Tsuji {
-            alpha: clamped_restitution_alpha(e),
-        }
+        NormalDamping::from_restitution(e)
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::contact::damping::clamped_restitution_alpha;
 
     /// Records which law a visit received.
     struct Name;
