@@ -12,8 +12,6 @@
 //! The engine is generic over the tangential law (static calls, exact history
 //! size), so a law is handed to a [`WithTangential`] visitor rather than returned.
 
-#[cfg(test)]
-use super::damping::clamped_restitution_alpha;
 use super::damping::{tsuji_alpha, NormalDamping};
 use super::tangential::{
     LinearCoulomb, LinearStiffness, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip,
