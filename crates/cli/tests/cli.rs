@@ -36,6 +36,8 @@ mod paper_laws;
 mod pile;
 #[path = "protocols.rs"]
 mod protocols;
+#[path = "rolling.rs"]
+mod rolling;
 #[path = "run_scenarios.rs"]
 mod run_scenarios;
 #[path = "set_keys.rs"]

@@ -54,6 +54,7 @@ fn pile<L: TangentialLaw>(law: L) -> World<L> {
             damping: NormalDamping::from_restitution(0.5),
             tangential_damping: 0.0,
             material: m,
+            rolling: None,
         },
         Particles::from_grains(&g, m.density),
     )

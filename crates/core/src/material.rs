@@ -19,6 +19,11 @@ pub struct Material {
     pub poisson_ratio: f64,
     /// Coulomb friction coefficient μ of this material's surface.
     pub friction: f64,
+    /// Rolling-resistance coefficient μ_r of this material's surface (dimensionless):
+    /// a contact carries a rolling moment of at most μ_r R_r F_n
+    /// ([`crate::contact::rolling`]); used only when a rolling law is on.
+    #[serde(default)]
+    pub rolling_friction: f64,
 }
 
 impl Material {
@@ -28,6 +33,7 @@ impl Material {
         youngs_modulus: 100.0e6,
         poisson_ratio: 0.3,
         friction: 0.5,
+        rolling_friction: 0.0,
     };
 
     /// Shear modulus G = E / (2(1 + ν)) (Pa).
@@ -153,6 +159,9 @@ pub(crate) struct Mixed {
     pub(crate) e_star: f64,
     pub(crate) g_star: f64,
     pub(crate) friction: f64,
+    /// μ_r of the pair: the second material's (as μ is the caller's choice, the wall's
+    /// for a wall).
+    pub(crate) rolling_friction: f64,
 }
 
 impl Mixed {
@@ -163,6 +172,7 @@ impl Mixed {
             e_star: p.e_star,
             g_star: p.g_star,
             friction,
+            rolling_friction: b.rolling_friction,
         }
     }
 

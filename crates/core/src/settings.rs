@@ -1,6 +1,7 @@
 //! Numerical and dissipation settings of a world (time step, skin, damping, material).
 
 use crate::contact::damping::NormalDamping;
+use crate::contact::rolling::Rolling;
 use crate::material::Material;
 use serde::{Deserialize, Serialize};
 
@@ -17,4 +18,7 @@ pub struct Settings {
     pub tangential_damping: f64,
     /// The grains' material (all grains share it).
     pub material: Material,
+    /// Rolling resistance at every contact ([`Rolling`]), or none (no moment).
+    #[serde(default)]
+    pub rolling: Option<Rolling>,
 }

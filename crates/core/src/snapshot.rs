@@ -49,6 +49,9 @@ pub struct ContactRow {
     pub overlap: f64,
     /// Whether the contact slides.
     pub sliding: bool,
+    /// Rolling moment on j from i (N m, counter-clockwise positive; on i its
+    /// opposite); 0 without a rolling law.
+    pub mr: f64,
 }
 
 /// A frame: the grains and the contacts in force.
@@ -85,7 +88,11 @@ impl<L: TangentialLaw> World<L> {
     pub fn contact_rows(&self) -> Vec<ContactRow> {
         let p = &self.particles;
         let mut out = Vec::new();
-        for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
+        // the moment on i, M_r, is the history's; on j (the row's) −M_r
+        let mr = |rolling: &[crate::contact::rolling::RollingHistory], k: usize| {
+            rolling.get(k).map_or(0.0, |h| -h.moment)
+        };
+        for (k, (&(i, j), f)) in self.pairs.keys.iter().zip(&self.pairs.force).enumerate() {
             if !f.active() {
                 continue;
             }
@@ -102,9 +109,10 @@ impl<L: TangentialLaw> World<L> {
                 cy: p.y[i] + l * f.ny,
                 overlap: f.overlap,
                 sliding: f.sliding,
+                mr: mr(&self.pairs.rolling, k),
             });
         }
-        for (&i, f) in self.walls.keys.iter().zip(&self.walls.force) {
+        for (k, (&i, f)) in self.walls.keys.iter().zip(&self.walls.force).enumerate() {
             let i = i as usize;
             if f.active() {
                 out.push(ContactRow {
@@ -118,12 +126,13 @@ impl<L: TangentialLaw> World<L> {
                     cy: 0.0,
                     overlap: f.overlap,
                     sliding: f.sliding,
+                    mr: mr(&self.walls.rolling, k),
                 });
             }
         }
         // the walls beside the floor and the discs: j = −2 − k, the contact point on
         // the wall (on a disc, midway through the overlap)
-        for (k, i, f) in self.boundaries.touching() {
+        for (c, (k, i, f)) in self.boundaries.touching_indexed() {
             let l = self.boundaries.lever(k, p.radius[i], f.overlap);
             out.push(ContactRow {
                 i,
@@ -136,6 +145,7 @@ impl<L: TangentialLaw> World<L> {
                 cy: p.y[i] + l * f.ny,
                 overlap: f.overlap,
                 sliding: f.sliding,
+                mr: mr(&self.boundaries.contacts.rolling, c),
             });
         }
         out

@@ -458,12 +458,13 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
     pub fn take_over(&mut self, from: &Walls<H>, t: f64, new_id: &[u32], tol: f64) -> Vec<usize> {
         let same = Self::matching(&self.walls, from, t, tol);
         let mut kept = ContactTable::default();
-        for ((&key, h), f) in from
+        for (c, ((&key, h), f)) in from
             .contacts
             .keys
             .iter()
             .zip(&from.contacts.history)
             .zip(&from.contacts.force)
+            .enumerate()
         {
             let (k, i) = split_key(key);
             let id = new_id.get(i).copied().unwrap_or(u32::MAX);
@@ -471,6 +472,9 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
                 kept.keys.push(wall_key(k, id as usize));
                 kept.history.push(*h);
                 kept.force.push(*f);
+                if let Some(r) = from.contacts.rolling.get(c) {
+                    kept.rolling.push(*r);
+                }
             }
         }
         self.contacts = kept;
@@ -488,6 +492,17 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
                 a.normal == b.normal && a.material == b.material && off.abs() <= tol
             })
             .collect()
+    }
+
+    /// [`touching`](Self::touching) with each contact's index in the table.
+    pub fn touching_indexed(&self) -> impl Iterator<Item = (usize, (usize, usize, &PairForce))> {
+        (self.contacts.keys.iter().zip(&self.contacts.force))
+            .enumerate()
+            .filter(|(_, (_, f))| f.active())
+            .map(|(c, (&k, f))| {
+                let (w, i) = split_key(k);
+                (c, (w, i, f))
+            })
     }
 
     /// The wall contacts' forces as `PairForce`s with their wall and grain.

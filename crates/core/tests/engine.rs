@@ -20,5 +20,7 @@ mod mindlin_deresiewicz;
 mod protocols;
 #[path = "registry_documented.rs"]
 mod registry_documented;
+#[path = "rolling.rs"]
+mod rolling;
 #[path = "walls.rs"]
 mod walls;

@@ -33,6 +33,7 @@ fn world() -> World<MindlinDeresiewiczExact> {
         damping: NormalDamping::from_restitution(0.5),
         tangential_damping: 0.0,
         material: m,
+        rolling: None,
     };
     let domain = Domain {
         width: Some(width),

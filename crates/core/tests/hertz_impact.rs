@@ -21,6 +21,7 @@ fn glass_impact_matches_physics_md_example() {
         youngs_modulus: 48e9,
         poisson_ratio: 0.2,
         friction: 0.0,
+        rolling_friction: 0.0,
     };
     let s = Body::sphere(0.01, glass);
     let p = PairParams::mix(&s, &s, 0.0);

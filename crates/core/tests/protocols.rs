@@ -28,6 +28,7 @@ fn settings(m: Material) -> Settings {
         damping: NormalDamping::from_restitution(0.5),
         tangential_damping: 0.0,
         material: m,
+        rolling: None,
     }
 }
 

@@ -23,6 +23,7 @@ fn settings(mu: f64) -> Settings {
         damping: NormalDamping::from_restitution(0.5),
         tangential_damping: 0.0,
         material: m,
+        rolling: None,
     }
 }
 

@@ -19,12 +19,14 @@
 //! checkpoint is read with both false, which is what it describes (it was
 //! written by a binary without such phases). Version 6 adds the walls beside the
 //! floor (their contacts, forces and servo states); version 7 the driven discs after
-//! them and each driver's torque, a version-6 checkpoint being read without discs.
+//! them and each driver's torque, a version-6 checkpoint being read without discs;
+//! version 8 the rolling law's histories (a version-7 checkpoint: none).
 
 use crate::error::RunError;
 use forcechain_core::deposit::RainState;
 use forcechain_core::protocol::{PhaseRecord, RunnerState};
 use forcechain_core::stop::StaticTracker;
+use forcechain_core::world::RollingColumns;
 use forcechain_core::{Walls, WorldState};
 use serde::{de::DeserializeOwned, Deserialize, Serialize};
 use std::io::Write;
@@ -32,7 +34,9 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 7;
+pub const VERSION: u32 = 8;
+/// An older format version still read (no rolling histories).
+pub const VERSION_7: u32 = 7;
 /// An older format version still read (walls, no discs).
 pub const VERSION_6: u32 = 6;
 /// An older format version still read (no walls beside the floor).
@@ -64,6 +68,39 @@ pub struct Payload<H> {
     pub boundaries: Walls<H>,
     /// Bytes of drivers.csv covered by this state.
     pub drivers_bytes: u64,
+    /// The rolling law's histories (empty columns without one).
+    pub rolling: RollingColumns,
+}
+
+/// The version-7 payload (no rolling histories).
+#[derive(Serialize, Deserialize)]
+struct PayloadV7<H> {
+    law: String,
+    world: WorldState<H>,
+    runner: RunnerState,
+    wall_time_s: f64,
+    trace_bytes: (u64, u64),
+    finished: bool,
+    stop_reason: Option<String>,
+    boundaries: Walls<H>,
+    drivers_bytes: u64,
+}
+
+impl<H> From<PayloadV7<H>> for Payload<H> {
+    fn from(p: PayloadV7<H>) -> Self {
+        Payload {
+            law: p.law,
+            world: p.world,
+            runner: p.runner,
+            wall_time_s: p.wall_time_s,
+            trace_bytes: p.trace_bytes,
+            finished: p.finished,
+            stop_reason: p.stop_reason,
+            boundaries: p.boundaries,
+            drivers_bytes: p.drivers_bytes,
+            rolling: RollingColumns::default(),
+        }
+    }
 }
 
 /// The drivers as version 6 wrote them (walls only).
@@ -111,6 +148,7 @@ impl<H> From<PayloadV6<H>> for Payload<H> {
                 torque: vec![0.0; n],
             },
             drivers_bytes: p.drivers_bytes,
+            rolling: RollingColumns::default(),
         }
     }
 }
@@ -139,6 +177,7 @@ impl<H> From<PayloadV5<H>> for Payload<H> {
             stop_reason: p.stop_reason,
             boundaries: Walls::default(),
             drivers_bytes: 0,
+            rolling: RollingColumns::default(),
         }
     }
 }
@@ -211,6 +250,7 @@ impl<H> From<PayloadV4<H>> for Payload<H> {
             stop_reason: p.stop_reason,
             boundaries: Walls::default(),
             drivers_bytes: 0,
+            rolling: RollingColumns::default(),
         }
     }
 }
@@ -242,6 +282,7 @@ impl<H> From<PayloadV3<H>> for Payload<H> {
             stop_reason: p.stop_reason,
             boundaries: Walls::default(),
             drivers_bytes: 0,
+            rolling: RollingColumns::default(),
         }
     }
 }
@@ -313,7 +354,11 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().unwrap_or([0; 4]));
     let version = u32_at(8);
-    if ![VERSION, VERSION_6, VERSION_5, VERSION_4, VERSION_3].contains(&version) {
+    if ![
+        VERSION, VERSION_7, VERSION_6, VERSION_5, VERSION_4, VERSION_3,
+    ]
+    .contains(&version)
+    {
         return Err(refuse(format!(
             "checkpoint format version {version}, this forcechain reads versions {VERSION_3} to {VERSION}"
         )));
@@ -347,6 +392,11 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     if version == VERSION_6 {
         return postcard::from_bytes::<PayloadV6<H>>(body)
+            .map(Payload::from)
+            .map_err(damaged);
+    }
+    if version == VERSION_7 {
+        return postcard::from_bytes::<PayloadV7<H>>(body)
             .map(Payload::from)
             .map_err(damaged);
     }

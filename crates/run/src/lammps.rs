@@ -113,6 +113,31 @@ struct Pile {
     grain_material: Material,
     floor_material: Material,
     walls: Vec<LammpsWall>,
+    /// With `contact.rolling = "epsd"`: η_r and the reference overlap α_ref at which
+    /// LAMMPS's constant k_roll is ours (`contact.linear_reference_overlap`).
+    rolling: Option<(f64, f64)>,
+}
+
+/// ` rolling sds k_roll γ_roll μ_r` for `pair_coeff` or `wall/gran`: our `epsd` law at
+/// the contact radius a = √(R_r α_ref) (LAMMPS's stiffness is constant, ours follows a):
+/// k_roll = k_r / R_r² = 2.25 μ_r² · 2 E* a and γ_roll = C_r / R_r² = η_r 2 √(I_r k_r) / R_r²,
+/// with I_r of two equal grains of mass m and radius R (0.7 m R²) or of a grain on a wall
+/// (1.4 m R²). Empty without a rolling law.
+fn rolling_sds(pile: &Pile, p: &PairParams, mu_r: f64, on_wall: bool, r: f64, m: f64) -> String {
+    let Some((eta, alpha_ref)) = pile.rolling else {
+        return String::new();
+    };
+    let a = (p.r_star * alpha_ref).sqrt();
+    let k_roll = 2.25 * mu_r * mu_r * 2.0 * p.e_star * a;
+    let k_r = k_roll * p.r_star * p.r_star;
+    let i_r = if on_wall { 1.4 } else { 0.7 } * m * r * r;
+    let gamma = eta * 2.0 * (i_r * k_r).sqrt() / (p.r_star * p.r_star);
+    format!(
+        " rolling sds {} {} {}",
+        Shortest(k_roll),
+        Shortest(gamma),
+        Shortest(mu_r)
+    )
 }
 
 /// A wall beside the floor as `fix wall/gran` writes it: an x or y plane, its material
@@ -228,6 +253,7 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
         youngs_modulus: m.youngs_modulus,
         poisson_ratio: m.poisson_ratio,
         friction: m.friction,
+        rolling_friction: m.rolling_friction,
     };
     // the flat floor's material, resolved in the configuration
     let floor_mat = Material {
@@ -239,6 +265,7 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
         },
         poisson_ratio: c.floor.poisson_ratio,
         friction: c.floor.friction,
+        rolling_friction: c.floor.rolling_friction,
     };
     let walls = c
         .walls
@@ -263,6 +290,12 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
         damping,
         grain_material: grain,
         floor_material: floor_mat,
+        rolling: c.contact.rolling.as_ref().map(|_| {
+            (
+                c.contact.rolling_damping.unwrap_or(0.0),
+                c.contact.linear_reference_overlap,
+            )
+        }),
     })
 }
 
@@ -352,6 +385,18 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     );
     let e_in = 2.0 * (1.0 - nu) * wp.e_star;
     let k_in = 8.0 * wp.g_star;
+    // rolling resistance (empty without it): grain–grain, the floor, each wall
+    let (r_mean, m_mean) = (
+        0.5 * d_mean,
+        pile.rho * 4.0 / 3.0 * std::f64::consts::PI * (0.5 * d_mean).powi(3),
+    );
+    let gp = PairParams::mix(
+        &Body::sphere(r_mean, grain),
+        &Body::sphere(r_mean, grain),
+        grain.friction,
+    );
+    let roll_pair = rolling_sds(pile, &gp, grain.rolling_friction, false, r_mean, m_mean);
+    let roll_floor = rolling_sds(pile, &wp, floor_mat.rolling_friction, true, r_mean, m_mean);
 
     // every number of the script in the one form of all writers (shortest round trip)
     let [rho, e_mod, nu, mu, xgt, g, dt, e, e_2022, e_new, e_in, k_in, floor_mu, skin] = [
@@ -407,12 +452,12 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     let _ = writeln!(s, "pair_style granular");
     let _ = writeln!(
         s,
-        "pair_coeff * * hertz/material {e_mod} {e_2022} {nu} tangential {tangential} NULL {xgt} {mu} damping tsuji limit_damping"
+        "pair_coeff * * hertz/material {e_mod} {e_2022} {nu} tangential {tangential} NULL {xgt} {mu} damping tsuji{roll_pair} limit_damping"
     );
     if floor == "flat" {
         let _ = writeln!(
             s,
-            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential {tangential} {k_in} {xgt} {floor_mu} damping tsuji limit_damping yplane 0.0 NULL{contacts}"
+            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential {tangential} {k_in} {xgt} {floor_mu} damping tsuji{roll_floor} limit_damping yplane 0.0 NULL{contacts}"
         );
     }
     // the walls beside the floor, wall k as fix wall{k}, with the same conversion
@@ -422,9 +467,10 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
             &Body::flat_wall(w.material),
             w.material.friction,
         );
+        let roll = rolling_sds(pile, &wp, w.material.rolling_friction, true, r_mean, m_mean);
         let _ = writeln!(
             s,
-            "fix wall{k} mobile wall/gran granular hertz/material {} {e_2022} {nu} tangential {tangential} {} {xgt} {} damping tsuji limit_damping {} {}{}{contacts}",
+            "fix wall{k} mobile wall/gran granular hertz/material {} {e_2022} {nu} tangential {tangential} {} {xgt} {} damping tsuji{roll} limit_damping {} {}{}{contacts}",
             Shortest(2.0 * (1.0 - pile.nu) * wp.e_star),
             Shortest(8.0 * wp.g_star),
             Shortest(w.material.friction),

@@ -319,6 +319,7 @@ pub fn build(spec: &RunSpec) -> (Domain, Settings, Particles) {
             },
             poisson_ratio: spec.floor.poisson_ratio,
             friction: spec.floor.friction,
+            rolling_friction: spec.floor.rolling_friction,
         }),
         "rough" => Floor::Rough,
         _ => Floor::None,
@@ -339,6 +340,11 @@ pub fn build(spec: &RunSpec) -> (Domain, Settings, Particles) {
         damping,
         tangential_damping: spec.contact.tangential_damping,
         material: m,
+        rolling: spec.contact.rolling.as_deref().map(|name| {
+            registry::rolling(name, spec.contact.rolling_damping.unwrap_or(0.0))
+                .expect("contact.rolling is checked against the registry before a pile is built")
+                .expect("a rolling name other than none builds a law")
+        }),
     };
     (domain, settings, particles)
 }
@@ -605,10 +611,16 @@ fn start_from<L: TangentialLaw>(
         &kept,
     )?;
     let mut state = c.world;
+    let mut from = c.boundaries;
+    // the rolling histories go with their contacts (dropped where the pile had none)
+    let fit = |col: Vec<_>, n: usize| if col.len() == n { col } else { Vec::new() };
+    state.pairs.rolling = fit(c.rolling.pairs, state.pairs.keys.len());
+    state.walls.rolling = fit(c.rolling.floor, state.walls.keys.len());
+    from.contacts.rolling = fit(c.rolling.drivers, from.contacts.keys.len());
     let new_id = state.remove_grains(&remove);
     state.step = 0;
     let mut w = World::from_state(law, domain, settings, state);
-    w.add_drivers_from(walls, discs, &c.boundaries, t_pile, &new_id);
+    w.add_drivers_from(walls, discs, &from, t_pile, &new_id);
     Ok(w)
 }
 
@@ -665,6 +677,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 });
             }
             w.boundaries = c.boundaries;
+            w.restore_rolling(c.rolling);
             let fin = c
                 .finished
                 .then(|| c.stop_reason.clone().unwrap_or_default());
@@ -779,6 +792,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 stop_reason: fin.cloned(),
                 boundaries: self.world.boundaries.clone(),
                 drivers_bytes,
+                rolling: self.world.rolling_columns(),
             },
         )
     }
@@ -1142,15 +1156,16 @@ fn write_outputs<L: TangentialLaw>(
 ) -> Result<(), RunError> {
     let grains = world.grain_rows();
     let contacts = world.contact_rows();
+    let rolling = world.settings.rolling.is_some();
     write_file(&dir.join("grains.csv"), |w| csv::write_grains(w, &grains))?;
     write_file(&dir.join("contacts.csv"), |w| {
-        csv::write_contacts(w, &contacts)
+        csv::write_contacts(w, &contacts, rolling)
     })?;
     write_file(&dir.join("grains.vtp"), |w| {
         w.write_all(vtp::grains(&grains).as_bytes())
     })?;
     write_file(&dir.join("contacts.vtp"), |w| {
-        w.write_all(vtp::contacts(&grains, &contacts, world.domain.width).as_bytes())
+        w.write_all(vtp::contacts(&grains, &contacts, world.domain.width, rolling).as_bytes())
     })?;
     if !world.boundaries.is_empty() {
         let outlines = outlines(world, &grains);

@@ -5,6 +5,7 @@
 //! * [`tangential`]: the tangential laws (`mindlin-deresiewicz`,
 //!   `mindlin-no-slip`, `linear-coulomb`, `mindlin-deresiewicz-exact`), each with its
 //!   own per-contact history.
+//! * [`rolling`]: rolling resistance (`epsd`), a moment with its own history.
 //! * [`registry`]: the one list of these sub-models by slot and name, which the
 //!   configuration, `run`, `bench`, `export-lammps` and docs/contact-models.md read.
 //!
@@ -14,5 +15,6 @@
 pub mod damping;
 pub mod normal;
 pub mod registry;
+pub mod rolling;
 pub mod table;
 pub mod tangential;

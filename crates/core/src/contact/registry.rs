@@ -1,7 +1,7 @@
 //! The one list of contact sub-models, by slot and name (docs/contact-models.md).
 //!
-//! A contact model is composed of one sub-model per slot: normal, damping and
-//! tangential today. Each registered sub-model is one line of the macro below: its
+//! A contact model is composed of one sub-model per slot: normal, damping,
+//! tangential and rolling. Each registered sub-model is one line of the macro below: its
 //! configuration name, a one-line summary (the row of docs/contact-models.md, checked
 //! by a test), the keyword of LAMMPS `pair granular` that `export-lammps` writes for it
 //! (the same law or the nearest), and, for a tangential law, how it is built from [`TangentialParams`].
@@ -13,6 +13,7 @@
 //! size), so a law is handed to a [`WithTangential`] visitor rather than returned.
 
 use super::damping::{tsuji_alpha, NormalDamping};
+use super::rolling::Rolling;
 use super::tangential::{
     LinearCoulomb, LinearStiffness, MindlinDeresiewicz, MindlinDeresiewiczExact, MindlinNoSlip,
     TangentialLaw,
@@ -27,6 +28,8 @@ pub enum Slot {
     Damping,
     /// The tangential law with its per-contact history, `contact.tangential`.
     Tangential,
+    /// Rolling resistance, a moment with its own history, `contact.rolling`.
+    Rolling,
 }
 
 impl Slot {
@@ -36,6 +39,7 @@ impl Slot {
             Slot::Normal => "normal",
             Slot::Damping => "damping",
             Slot::Tangential => "tangential",
+            Slot::Rolling => "rolling",
         }
     }
 }
@@ -176,9 +180,29 @@ pub const DAMPING: [SubModel; 2] = [
     },
 ];
 
+/// The rolling-resistance laws, "none" (the default) first.
+pub const ROLLING: [SubModel; 2] = [
+    SubModel {
+        slot: Slot::Rolling,
+        name: "none",
+        summary: "no rolling moment: grains roll freely",
+        lammps: None,
+    },
+    SubModel {
+        slot: Slot::Rolling,
+        name: "epsd",
+        summary: "Ai et al.'s type C: spring k_r = 2.25 μ_r² R_r² k_n, dashpot η_r, moment at most μ_r R_r F_n, 16 bytes",
+        lammps: Some("sds"),
+    },
+];
+
 /// Every registered sub-model, slot by slot.
 pub fn all() -> impl Iterator<Item = &'static SubModel> {
-    NORMAL.iter().chain(DAMPING.iter()).chain(TANGENTIAL.iter())
+    NORMAL
+        .iter()
+        .chain(DAMPING.iter())
+        .chain(TANGENTIAL.iter())
+        .chain(ROLLING.iter())
 }
 
 /// The sub-models of `slot`.
@@ -206,6 +230,12 @@ pub fn damping(name: &str, e: f64) -> Result<NormalDamping, UnknownSubModel> {
     } else {
         NormalDamping::from_restitution(e)
     })
+}
+
+/// The rolling law `name` with dashpot ratio `damping_ratio` (η_r); `None` for "none".
+pub fn rolling(name: &str, damping_ratio: f64) -> Result<Option<Rolling>, UnknownSubModel> {
+    find(Slot::Rolling, name)?;
+    Ok((name == "epsd").then_some(Rolling::Epsd { damping_ratio }))
 }
 
 #[cfg(test)]
@@ -272,5 +302,11 @@ mod tests {
             }
         );
         assert!(damping("hertzian", 0.5).is_err());
+        assert_eq!(rolling("none", 0.3).unwrap(), None);
+        assert_eq!(
+            rolling("epsd", 0.3).unwrap(),
+            Some(Rolling::Epsd { damping_ratio: 0.3 })
+        );
+        assert!(rolling("sds", 0.3).is_err());
     }
 }

@@ -7,6 +7,7 @@
 //! farther apart than R_i + R_j + skin, so it was not touching and its history
 //! was already the fresh default.
 
+use super::rolling::RollingHistory;
 use serde::{Deserialize, Serialize};
 
 /// Force of one contact at the last evaluation (zero when the pair is not touching).
@@ -44,6 +45,12 @@ pub struct ContactTable<H, K = (u32, u32)> {
     pub history: Vec<H>,
     /// Force of each pair at the last evaluation.
     pub force: Vec<PairForce>,
+    /// The rolling law's history of each pair, when a rolling law is on; empty
+    /// otherwise (and until its first evaluation). Not serialized with the table: a
+    /// checkpoint carries it apart ([`crate::world::RollingColumns`]), so that the
+    /// tables of a run without rolling keep their format.
+    #[serde(skip)]
+    pub rolling: Vec<RollingHistory>,
 }
 
 impl<H, K> Default for ContactTable<H, K> {
@@ -52,6 +59,7 @@ impl<H, K> Default for ContactTable<H, K> {
             keys: Vec::new(),
             history: Vec::new(),
             force: Vec::new(),
+            rolling: Vec::new(),
         }
     }
 }
@@ -67,6 +75,10 @@ impl<H: Copy + Default + PartialEq, K: Copy + Ord> ContactTable<H, K> {
         }
         merge_in_place(&self.keys, &mut self.history, new_pairs, H::default());
         merge_in_place(&self.keys, &mut self.force, new_pairs, PairForce::default());
+        if !self.rolling.is_empty() {
+            let fresh = RollingHistory::default();
+            merge_in_place(&self.keys, &mut self.rolling, new_pairs, fresh);
+        }
         self.keys.clear();
         self.keys.extend_from_slice(new_pairs);
     }
@@ -132,6 +144,7 @@ mod tests {
             keys: vec![(0, 1), (0, 3), (2, 5)],
             history: vec![7, 8, 9],
             force: vec![PairForce::default(); 3],
+            rolling: Vec::new(),
         };
         t.merge(&[(0, 1), (1, 2), (2, 5), (3, 4)]);
         assert_eq!(t.keys, vec![(0, 1), (1, 2), (2, 5), (3, 4)]);

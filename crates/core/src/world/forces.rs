@@ -100,6 +100,7 @@ impl<L: TangentialLaw> World<L> {
             keys,
             history,
             force,
+            ..
         } = &mut self.pairs;
         let walls = &mut self.walls;
         let pb = &plan.pair_bounds;

@@ -7,7 +7,9 @@
 //!    list, histories merged;
 //! 3. forces: each pair and each floor contact, Δδ = v_t Δt with the half-step
 //!    velocities, summed per grain in the fixed order of the sorted pair list,
-//!    the floor last (same bits on any thread count; see `BlockPlan`);
+//!    the floor last (same bits on any thread count; see `BlockPlan`); then the
+//!    walls' and the discs', and with a rolling law each contact's rolling moment
+//!    (`rolling`);
 //! 4. v ← v + ½Δt (F/m − g ŷ), ω ← ω + ½Δt τ/I.
 //!
 //! [`World::advance`] runs several steps with stage 4 of one step and stage 1 of
@@ -37,10 +39,12 @@ mod diagnostics;
 mod forces;
 mod rebuild;
 mod rendezvous;
+mod rolling;
 mod state;
 
 pub use crate::settings::Settings;
 pub use diagnostics::{Diagnostics, Instability};
+pub use rolling::RollingColumns;
 pub use state::WorldState;
 
 use crate::contact::table::ContactTable;
@@ -353,6 +357,7 @@ impl<L: TangentialLaw> World<L> {
         // R and 1/m do not change within an advance (checked at each one, as
         // `particles` is public)
         let uniform = self.uniform_grains();
+        let rolls = self.settings.rolling.is_some();
         // the steps run on a worker thread of the pool, so that each parallel
         // region below is a cheap join rather than a job injected from outside
         // and waited for on a lock
@@ -363,10 +368,12 @@ impl<L: TangentialLaw> World<L> {
                 if self.kick_drift(0.5 * dt, dt, pending) {
                     self.rebuild();
                 }
-                // only the last step's pair forces can be observed
+                // only the last step's pair forces can be observed (a rolling law
+                // reads every step's)
                 let record = s + 1 == steps;
-                self.forces(dt, record, uniform);
+                self.forces(dt, record || rolls, uniform);
                 self.wall_forces((self.step + 1) as f64 * dt, dt, record);
+                self.rolling_moments(dt);
                 self.damp(record);
                 self.step += 1;
             }
@@ -434,6 +441,7 @@ impl<L: TangentialLaw> World<L> {
     pub fn compute_forces(&mut self, dt: f64) {
         self.forces(dt, true, self.uniform_grains());
         self.wall_forces(self.step as f64 * self.settings.dt, dt, true);
+        self.rolling_moments(dt);
     }
 
     /// Replaces the walls beside the floor by `walls` (no contact history) and adds their
@@ -447,6 +455,7 @@ impl<L: TangentialLaw> World<L> {
     pub fn add_drivers(&mut self, walls: Vec<Wall>, discs: Vec<Disc>) {
         self.boundaries = Walls::with_discs(walls, discs);
         self.wall_forces(self.time(), 0.0, true);
+        self.driver_rolling_moments(0.0);
     }
 
     /// [`World::add_drivers`], the new walls taking over the contacts and histories of
@@ -463,6 +472,7 @@ impl<L: TangentialLaw> World<L> {
         self.boundaries = Walls::with_discs(walls, discs);
         let same = self.boundaries.take_over(from, t_from, new_id, 1e-9);
         self.wall_forces(self.time(), 0.0, true);
+        self.driver_rolling_moments(0.0);
         same
     }
 

@@ -79,6 +79,9 @@ impl<H: Clone> WorldState<H> {
                 out.keys.push((a, b));
                 out.history.push(t.history[k].clone());
                 out.force.push(t.force[k]);
+                if let Some(r) = t.rolling.get(k) {
+                    out.rolling.push(*r);
+                }
             }
         }
         self.pairs = out;
@@ -90,6 +93,9 @@ impl<H: Clone> WorldState<H> {
                 out.keys.push(a);
                 out.history.push(t.history[k].clone());
                 out.force.push(t.force[k]);
+                if let Some(r) = t.rolling.get(k) {
+                    out.rolling.push(*r);
+                }
             }
         }
         self.walls = out;

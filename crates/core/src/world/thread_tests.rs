@@ -51,6 +51,7 @@ fn world_with(shuffle: bool, extra: Option<f64>) -> World<MindlinDeresiewicz> {
         damping: NormalDamping::from_restitution(0.5),
         tangential_damping: 0.0,
         material: m,
+        rolling: None,
     };
     let domain = Domain {
         width: Some(width),

@@ -192,6 +192,7 @@ pub fn alumina_on_wall() -> (PairParams, f64, f64) {
         youngs_modulus: 380e9,
         poisson_ratio: 0.23,
         friction: 0.092,
+        rolling_friction: 0.0,
     };
     let rigid = Material {
         youngs_modulus: f64::INFINITY,

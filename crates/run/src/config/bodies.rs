@@ -3,7 +3,7 @@
 //! comes after the walls: with n walls it is driver n + b, j = −2 − n − b in
 //! contacts.csv and drivers.csv.
 
-use super::walls::{material, motion, Motion, Mover, RawMotion};
+use super::walls::{material, motion, rolling, Motion, Mover, RawMotion};
 use super::{Check, MaterialSpec};
 use crate::error::RunError;
 use forcechain_core::{Disc, Material};
@@ -27,6 +27,8 @@ pub struct RawBody {
     pub poisson_ratio: Option<f64>,
     /// μ grain–body; default the grains'.
     pub friction: Option<f64>,
+    /// μ_r grain–body; default the grains'.
+    pub rolling_friction: Option<f64>,
     /// "fixed" (default), "velocity", "oscillate", "servo" or "free".
     pub motion: Option<String>,
     /// velocity: (v_x, v_y) (m/s).
@@ -64,6 +66,9 @@ pub struct BodySpec {
     pub poisson_ratio: f64,
     /// μ grain–body.
     pub friction: f64,
+    /// μ_r grain–body (recorded when not 0).
+    #[serde(default, skip_serializing_if = "super::is_zero")]
+    pub rolling_friction: f64,
     /// How it moves: `motion` and the keys of that motion, written beside the others.
     #[serde(flatten)]
     pub motion: Motion,
@@ -81,6 +86,7 @@ impl BodySpec {
             },
             poisson_ratio: self.poisson_ratio,
             friction: self.friction,
+            rolling_friction: self.rolling_friction,
         };
         Disc {
             centre: self.centre,
@@ -127,6 +133,7 @@ pub(super) fn bodies(
         let radius = c.positive(&key("radius"), radius)?;
         let m = (b.rigid, b.youngs_modulus, b.poisson_ratio, b.friction);
         let (rigid, youngs_modulus, poisson_ratio, friction) = material(c, &t, m, grains)?;
+        let rolling_friction = rolling(c, &t, b.rolling_friction, grains)?;
         let raw = RawMotion {
             motion: b.motion,
             velocity: b.velocity,
@@ -147,6 +154,7 @@ pub(super) fn bodies(
             youngs_modulus,
             poisson_ratio,
             friction,
+            rolling_friction,
             motion: m,
         });
     }

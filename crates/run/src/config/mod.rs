@@ -29,6 +29,12 @@ pub const LAWS: [&str; registry::TANGENTIAL.len()] = registry::names(&registry::
 /// Normal damping names accepted by `[contact] damping`, the default first.
 pub const DAMPINGS: [&str; registry::DAMPING.len()] = registry::names(&registry::DAMPING);
 
+/// The names `contact.rolling` accepts, `"none"` (the default) first.
+pub const ROLLINGS: [&str; registry::ROLLING.len()] = registry::names(&registry::ROLLING);
+
+/// The default η_r of `contact.rolling_damping` (docs/contact-models.md).
+pub const ROLLING_DAMPING: f64 = 0.3;
+
 /// `[grains]`, resolved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GrainsSpec {
@@ -58,8 +64,16 @@ pub struct MaterialSpec {
     pub poisson_ratio: f64,
     /// μ.
     pub friction: f64,
+    /// μ_r (recorded when not 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub rolling_friction: f64,
     /// e.
     pub restitution: f64,
+}
+
+/// `true` for 0 (a key recorded in run.json only when it is set).
+pub(crate) fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// `[contact]`, resolved.
@@ -75,6 +89,12 @@ pub struct ContactSpec {
     pub linear_reference_overlap: f64,
     /// "tsuji" or "tsuji-lammps2022".
     pub damping: String,
+    /// The rolling law, `"epsd"` (recorded only then; absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rolling: Option<String>,
+    /// η_r of the rolling dashpot (with `rolling`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rolling_damping: Option<f64>,
 }
 
 impl ContactSpec {
@@ -114,6 +134,9 @@ pub struct FloorSpec {
     pub poisson_ratio: f64,
     /// μ grain–floor.
     pub friction: f64,
+    /// μ_r grain–floor (recorded when not 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub rolling_friction: f64,
     /// Rough floor: its fixed grains' diameter in units of d (absent: 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub roughness: Option<f64>,
@@ -406,6 +429,7 @@ impl RunSpec {
             youngs_modulus: self.material.youngs_modulus,
             poisson_ratio: self.material.poisson_ratio,
             friction: self.material.friction,
+            rolling_friction: self.material.rolling_friction,
         }
     }
 

@@ -113,6 +113,8 @@ pub struct RawMaterial {
     pub poisson_ratio: Option<f64>,
     /// μ.
     pub friction: Option<f64>,
+    /// μ_r, the rolling-resistance coefficient.
+    pub rolling_friction: Option<f64>,
     /// e.
     pub restitution: Option<f64>,
 }
@@ -131,6 +133,10 @@ pub struct RawContact {
     pub linear_reference_overlap: Option<f64>,
     /// Damping convention: "tsuji" (default) or "tsuji-lammps2022".
     pub damping: Option<String>,
+    /// Rolling resistance: "none" (default) or "epsd".
+    pub rolling: Option<String>,
+    /// η_r, the rolling dashpot's fraction of critical damping.
+    pub rolling_damping: Option<f64>,
 }
 
 /// `[domain]`
@@ -161,6 +167,8 @@ pub struct RawFloor {
     pub poisson_ratio: Option<f64>,
     /// μ grain–floor.
     pub friction: Option<f64>,
+    /// μ_r grain–floor.
+    pub rolling_friction: Option<f64>,
     /// Rough floor: its fixed grains' diameter in units of d.
     pub roughness: Option<f64>,
 }

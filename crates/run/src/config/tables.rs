@@ -8,7 +8,7 @@ use super::raw::{
 };
 use super::{
     protocol, read_grain_csv, resolve, Check, ContactSpec, DomainSpec, FloorSpec, MaterialSpec,
-    OutputSpec, RunSpec, TimeSpec, DAMPINGS, LAWS,
+    OutputSpec, RunSpec, TimeSpec, DAMPINGS, LAWS, ROLLINGS, ROLLING_DAMPING,
 };
 use crate::error::RunError;
 use forcechain_core::GrainInit;
@@ -21,6 +21,10 @@ pub(super) fn material(c: &Check, m: RawMaterial) -> Result<MaterialSpec, RunErr
         youngs_modulus: c.positive("material.youngs_modulus", m.youngs_modulus.unwrap_or(100e6))?,
         poisson_ratio: c.poisson("material.poisson_ratio", m.poisson_ratio.unwrap_or(0.3))?,
         friction: c.non_negative("material.friction", m.friction.unwrap_or(0.5))?,
+        rolling_friction: c.non_negative(
+            "material.rolling_friction",
+            m.rolling_friction.unwrap_or(0.0),
+        )?,
         restitution: {
             let e = m.restitution.unwrap_or(0.5);
             c.num(
@@ -60,6 +64,30 @@ pub(super) fn contact(c: &Check, k: RawContact, diameter: f64) -> Result<Contact
             k.damping.unwrap_or_else(|| DAMPINGS[0].into()),
             &DAMPINGS,
         )?,
+        rolling: match c.choice(
+            "contact.rolling",
+            k.rolling.unwrap_or_else(|| ROLLINGS[0].into()),
+            &ROLLINGS,
+        )? {
+            none if none == ROLLINGS[0] => None,
+            law => Some(law),
+        },
+        rolling_damping: None,
+    };
+    let contact = match (&contact.rolling, k.rolling_damping) {
+        (None, Some(_)) => {
+            return Err(c.fail(
+                "contact.rolling_damping",
+                "used only with a rolling law: set contact.rolling = \"epsd\" or remove it".into(),
+            ))
+        }
+        (None, None) => contact,
+        (Some(_), eta) => ContactSpec {
+            rolling_damping: Some(
+                c.non_negative("contact.rolling_damping", eta.unwrap_or(ROLLING_DAMPING))?,
+            ),
+            ..contact
+        },
     };
     Ok(contact)
 }
@@ -111,6 +139,10 @@ pub(super) fn floor(
             f.poisson_ratio.unwrap_or(material.poisson_ratio),
         )?,
         friction: c.non_negative("floor.friction", f.friction.unwrap_or(material.friction))?,
+        rolling_friction: c.non_negative(
+            "floor.rolling_friction",
+            f.rolling_friction.unwrap_or(material.rolling_friction),
+        )?,
         roughness: protocol::roughness(c, f.roughness, &domain.floor)?,
     };
     Ok(floor)

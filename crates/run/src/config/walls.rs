@@ -25,6 +25,8 @@ pub struct RawWall {
     pub poisson_ratio: Option<f64>,
     /// μ grain–wall; default the grains'.
     pub friction: Option<f64>,
+    /// μ_r grain–wall; default the grains'.
+    pub rolling_friction: Option<f64>,
     /// "fixed" (default), "velocity", "oscillate" or "servo".
     pub motion: Option<String>,
     /// velocity: (v_x, v_y) (m/s).
@@ -55,6 +57,8 @@ pub struct RawSideWalls {
     pub poisson_ratio: Option<f64>,
     /// μ grain–wall; default the grains'.
     pub friction: Option<f64>,
+    /// μ_r grain–wall; default the grains'.
+    pub rolling_friction: Option<f64>,
 }
 
 /// A wall, resolved (run.json's `config.walls[]`).
@@ -72,6 +76,9 @@ pub struct WallSpec {
     pub poisson_ratio: f64,
     /// μ grain–wall.
     pub friction: f64,
+    /// μ_r grain–wall (recorded when not 0).
+    #[serde(default, skip_serializing_if = "super::is_zero")]
+    pub rolling_friction: f64,
     /// How it moves: `motion` and the keys of that motion, written beside the others.
     #[serde(flatten)]
     pub motion: Motion,
@@ -176,6 +183,7 @@ impl WallSpec {
             },
             poisson_ratio: self.poisson_ratio,
             friction: self.friction,
+            rolling_friction: self.rolling_friction,
         };
         Wall {
             point: self.point,
@@ -324,6 +332,17 @@ pub(super) fn material(
     ))
 }
 
+/// A wall's or body's μ_r, `{table}.rolling_friction`: the grains' by default, ≥ 0.
+pub(super) fn rolling(
+    c: &Check,
+    table: &str,
+    mu_r: Option<f64>,
+    grains: &MaterialSpec,
+) -> Result<f64, RunError> {
+    let key = format!("{table}.rolling_friction");
+    c.non_negative(&key, mu_r.unwrap_or(grains.rolling_friction))
+}
+
 /// The walls of the configuration: the side walls of `sides = "walls"` (walls 0 and
 /// 1), then each `[[wall]]` table.
 pub(super) fn walls(
@@ -340,6 +359,7 @@ pub(super) fn walls(
             let m = (s.rigid, s.youngs_modulus, s.poisson_ratio, s.friction);
             let (rigid, youngs_modulus, poisson_ratio, friction) =
                 material(c, "side_walls", m, grains)?;
+            let rolling_friction = rolling(c, "side_walls", s.rolling_friction, grains)?;
             for (x, nx) in [(0.0, 1.0), (domain.width, -1.0)] {
                 out.push(WallSpec {
                     point: [x, 0.0],
@@ -348,6 +368,7 @@ pub(super) fn walls(
                     youngs_modulus,
                     poisson_ratio,
                     friction,
+                    rolling_friction,
                     motion: Motion::Fixed,
                 });
             }
@@ -381,6 +402,7 @@ pub(super) fn walls(
         let normal = unit(c, &key("normal"), normal)?;
         let m = (w.rigid, w.youngs_modulus, w.poisson_ratio, w.friction);
         let (rigid, youngs_modulus, poisson_ratio, friction) = material(c, &t, m, grains)?;
+        let rolling_friction = rolling(c, &t, w.rolling_friction, grains)?;
         let raw = RawMotion {
             motion: w.motion,
             velocity: w.velocity,
@@ -399,6 +421,7 @@ pub(super) fn walls(
             youngs_modulus,
             poisson_ratio,
             friction,
+            rolling_friction,
             motion: motion(c, &t, raw, normal, Mover::Wall)?,
         });
     }

@@ -5,7 +5,8 @@
 //!
 //! * grains.csv: `id,x,y,vx,vy,omega,radius,mass` (SI)
 //! * contacts.csv: `i,j,fn,ft,nx,ny,cx,cy,overlap,sliding`; n from i to j,
-//!   t = (−n_y, n_x), force on j from i = fn·n + ft·t, j = −1 for the floor.
+//!   t = (−n_y, n_x), force on j from i = fn·n + ft·t, j = −1 for the floor; with a
+//!   rolling law a last column `mr`, the rolling moment on j from i (N m).
 
 use forcechain_analysis::number::Shortest;
 use forcechain_core::snapshot::{ContactRow, GrainRow};
@@ -36,11 +37,16 @@ pub fn write_grains(w: &mut impl Write, rows: &[GrainRow]) -> std::io::Result<()
     Ok(())
 }
 
-/// Writes contacts.csv rows.
-pub fn write_contacts(w: &mut impl Write, rows: &[ContactRow]) -> std::io::Result<()> {
-    writeln!(w, "{CONTACTS_HEADER}")?;
+/// Writes contacts.csv rows; with `rolling`, the `mr` column after the others.
+pub fn write_contacts(
+    w: &mut impl Write,
+    rows: &[ContactRow],
+    rolling: bool,
+) -> std::io::Result<()> {
+    let mr = if rolling { ",mr" } else { "" };
+    writeln!(w, "{CONTACTS_HEADER}{mr}")?;
     for c in rows {
-        writeln!(
+        write!(
             w,
             "{},{},{},{},{},{},{},{},{},{}",
             c.i,
@@ -54,6 +60,10 @@ pub fn write_contacts(w: &mut impl Write, rows: &[ContactRow]) -> std::io::Resul
             Shortest(c.overlap),
             c.sliding as u8
         )?;
+        if rolling {
+            write!(w, ",{}", Shortest(c.mr))?;
+        }
+        writeln!(w)?;
     }
     Ok(())
 }

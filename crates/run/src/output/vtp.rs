@@ -74,8 +74,14 @@ pub fn grains(rows: &[GrainRow]) -> String {
     s
 }
 
-/// contacts.vtp as a string; `width` is the periodic width (for the minimum image).
-pub fn contacts(grains: &[GrainRow], rows: &[ContactRow], width: Option<f64>) -> String {
+/// contacts.vtp as a string; `width` is the periodic width (for the minimum image); with
+/// `rolling`, a cell array `mr` (the rolling moment on j from i, N m).
+pub fn contacts(
+    grains: &[GrainRow],
+    rows: &[ContactRow],
+    width: Option<f64>,
+    rolling: bool,
+) -> String {
     let mut s = String::new();
     head(&mut s, 2 * rows.len(), 0, rows.len());
     s.push_str("<CellData Scalars=\"force\">\n");
@@ -88,6 +94,9 @@ pub fn contacts(grains: &[GrainRow], rows: &[ContactRow], width: Option<f64>) ->
         1,
         rows.iter().map(|c| c.sliding as u8 as f64),
     );
+    if rolling {
+        data_array(&mut s, "mr", 1, rows.iter().map(|c| c.mr));
+    }
     s.push_str("</CellData>\n<Points>\n");
     let pts = rows.iter().flat_map(|c| {
         let gi = &grains[c.i];

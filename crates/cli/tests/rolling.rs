@@ -1,0 +1,118 @@
+//! Rolling resistance (`[contact] rolling = "epsd"`) through the whole program: the
+//! configuration records it, contacts.csv and contacts.vtp gain the `mr` column (and
+//! only then: a run without it keeps its bytes), the bits are the same on 1 and 2
+//! threads, and a run interrupted and resumed from its checkpoint ends with the bits of
+//! an uninterrupted one (the rolling histories are in the checkpoint).
+
+use crate::common;
+
+use common::{read_csv, run_json, run_ok, same_outputs, write_config};
+
+const PILE: &str = r#"
+[grains]
+count = 500
+seed = 3
+
+[material]
+friction = 0.5
+rolling_friction = 0.1
+
+[contact]
+rolling = "epsd"
+
+[floor]
+rolling_friction = 0.2
+
+[domain]
+width = 0.05
+
+[time]
+max_time = 0.06
+stop = "max_time"
+
+[output]
+checkpoint_every = 0.05
+"#;
+
+#[test]
+fn rolling_resistance_same_bits_on_threads_and_after_resume() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "rolling.toml", PILE);
+    let (a, b, c) = (
+        dir.path().join("a"),
+        dir.path().join("b"),
+        dir.path().join("c"),
+    );
+    run_ok(&cfg, &a, &["--threads", "1"]);
+    run_ok(&cfg, &b, &["--threads", "2"]);
+    same_outputs(&a, &b);
+    let rec = run_json(&a);
+    let k = &rec["config"]["contact"];
+    assert_eq!(k["rolling"], "epsd");
+    assert_eq!(k["rolling_damping"], 0.3);
+    assert_eq!(rec["config"]["material"]["rolling_friction"], 0.1);
+    assert_eq!(rec["config"]["floor"]["rolling_friction"], 0.2);
+
+    // the moments: bounded by μ_r R_r F_n, many of them carried below it
+    let (head, rows) = read_csv(&a.join("contacts.csv"));
+    assert_eq!(head.last().map(String::as_str), Some("mr"));
+    let col = |name: &str| head.iter().position(|h| h == name).unwrap();
+    let (j, fn_, mr, ov) = (col("j"), col("fn"), col("mr"), col("overlap"));
+    let r = 0.5 * 0.0025;
+    let (mut carried, mut saturated) = (0, 0);
+    for c in &rows {
+        let (mu_r, r_r) = if c[j] < 0.0 { (0.2, r) } else { (0.1, 0.5 * r) };
+        let limit = mu_r * r_r * c[fn_];
+        assert!(
+            c[mr].abs() <= limit * (1.0 + 1e-12),
+            "|M_r| {} above μ_r R_r F_n {limit} (overlap {})",
+            c[mr],
+            c[ov]
+        );
+        if c[mr] != 0.0 {
+            carried += 1;
+        }
+        if c[mr].abs() > 0.999 * limit {
+            saturated += 1;
+        }
+    }
+    assert!(
+        carried > rows.len() / 2,
+        "{carried} of {} contacts carry a moment",
+        rows.len()
+    );
+    println!(
+        "{carried} of {} contacts carry a rolling moment, {saturated} at the limit",
+        rows.len()
+    );
+    let vtp = std::fs::read_to_string(a.join("contacts.vtp")).unwrap();
+    assert!(vtp.contains("Name=\"mr\""), "contacts.vtp has no mr array");
+
+    common::run_ok(&cfg, &c, &["--threads", "2", "--stop-after-steps", "1500"]);
+    assert!(!c.join("grains.csv").exists());
+    run_ok(&cfg, &c, &["--resume", "--threads", "1"]);
+    same_outputs(&a, &c);
+    assert_eq!(rec["steps"], run_json(&c)["steps"]);
+
+    // without the law: no mr column, and μ_r alone changes nothing
+    let plain = write_config(
+        dir.path(),
+        "plain.toml",
+        &PILE.replace("rolling = \"epsd\"", ""),
+    );
+    let none = write_config(
+        dir.path(),
+        "none.toml",
+        &PILE
+            .replace("rolling = \"epsd\"", "rolling = \"none\"")
+            .replace("rolling_friction = 0.1", "")
+            .replace("rolling_friction = 0.2", ""),
+    );
+    let (p, n) = (dir.path().join("p"), dir.path().join("n"));
+    run_ok(&plain, &p, &[]);
+    run_ok(&none, &n, &[]);
+    same_outputs(&p, &n);
+    let (head, _) = read_csv(&p.join("contacts.csv"));
+    assert!(!head.iter().any(|h| h == "mr"), "{head:?}");
+    assert!(run_json(&n)["config"]["contact"].get("rolling").is_none());
+}

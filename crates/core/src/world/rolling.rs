@@ -1,0 +1,183 @@
+//! The rolling moments: after the contact forces and the drivers' forces of a step, each
+//! touching contact's rolling law ([`crate::contact::rolling`]) is advanced and its
+//! moment added to the torques, pairs in pair order, then the floor's contacts, then the
+//! drivers' (walls, then discs), in key order: one serial pass, so the sums do not depend
+//! on the thread count. Without a rolling law nothing here runs and no column exists.
+//!
+//! The pass reads each contact's force record (F_n with damping and the overlap), so a
+//! world with a rolling law keeps the pairs' records on every step
+//! ([`World::advance`](super::World::advance)).
+
+use super::World;
+use crate::contact::rolling::{inverse_rolling_inertia, Rolling, RollingHistory, RollingInput};
+use crate::contact::table::{ContactTable, PairForce};
+use crate::contact::tangential::TangentialLaw;
+use crate::material::Mixed;
+use crate::particles::Particles;
+use crate::walls::split_key;
+use serde::{Deserialize, Serialize};
+
+/// The rolling histories of a world's three contact tables, as a checkpoint saves them
+/// (each column in its table's key order; empty without a rolling law).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RollingColumns {
+    /// Grain–grain contacts.
+    pub pairs: Vec<RollingHistory>,
+    /// Floor contacts.
+    pub floor: Vec<RollingHistory>,
+    /// Contacts with the drivers (walls, then discs).
+    pub drivers: Vec<RollingHistory>,
+}
+
+/// A table's rolling column, made (fresh) on first use: empty or one per key.
+fn column<H, K>(t: &mut ContactTable<H, K>) {
+    if t.rolling.len() != t.keys.len() {
+        t.rolling.clear();
+        t.rolling.resize(t.keys.len(), RollingHistory::default());
+    }
+}
+
+/// 1/(I + m R²) of grain `i`.
+#[inline]
+fn inv_rolling(p: &Particles, i: usize) -> f64 {
+    inverse_rolling_inertia(p.inv_inertia[i], p.mass[i], p.radius[i])
+}
+
+/// Advances one contact's rolling law: R_r `radius`, the pair's E* and μ_r from `mixed`,
+/// 1/I_r `inv_inertia`, ω_i − ω_j `spin`. Returns M_r on i (0 when not touching).
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn moment(
+    law: &Rolling,
+    h: &mut RollingHistory,
+    f: &PairForce,
+    mixed: &Mixed,
+    radius: f64,
+    inv_inertia: f64,
+    spin: f64,
+    dt: f64,
+) -> f64 {
+    if !f.active() {
+        *h = RollingHistory::default();
+        return 0.0;
+    }
+    let a = (radius * f.overlap).sqrt();
+    law.update(
+        h,
+        &RollingInput {
+            friction: mixed.rolling_friction,
+            radius,
+            normal_force: f.fn_,
+            normal_stiffness: 2.0 * mixed.e_star * a,
+            inv_inertia,
+            relative_spin: spin,
+            dt,
+        },
+    )
+}
+
+impl<L: TangentialLaw> World<L> {
+    /// Adds the rolling moments of every contact over a step of `dt` (module docs).
+    pub(super) fn rolling_moments(&mut self, dt: f64) {
+        let Some(law) = self.settings.rolling else {
+            return;
+        };
+        let gp = self.grain_pair;
+        let p = &mut self.particles;
+        let t = &mut self.pairs;
+        column(t);
+        for ((&(i, j), f), h) in t.keys.iter().zip(&t.force).zip(t.rolling.iter_mut()) {
+            let (i, j) = (i as usize, j as usize);
+            let (ri, rj) = (p.radius[i], p.radius[j]);
+            let r_star = ri * rj / (ri + rj);
+            let inv = inv_rolling(p, i) + inv_rolling(p, j);
+            let m = moment(&law, h, f, &gp, r_star, inv, p.omega[i] - p.omega[j], dt);
+            if m != 0.0 {
+                p.torque[i] += m;
+                p.torque[j] -= m;
+            }
+        }
+        if let Some(wp) = self.wall_pair {
+            let t = &mut self.walls;
+            column(t);
+            for ((&i, f), h) in t.keys.iter().zip(&t.force).zip(t.rolling.iter_mut()) {
+                let i = i as usize;
+                let m = moment(
+                    &law,
+                    h,
+                    f,
+                    &wp,
+                    p.radius[i],
+                    inv_rolling(p, i),
+                    p.omega[i],
+                    dt,
+                );
+                p.torque[i] += m;
+            }
+        }
+        self.driver_rolling_moments(dt);
+    }
+
+    /// The drivers' part of [`rolling_moments`](Self::rolling_moments): each grain–wall
+    /// and grain–disc contact (R_r = R_i on a wall, R* on a disc; neither turns). The
+    /// moment on a disc, −M_r, is added to its torque.
+    pub(super) fn driver_rolling_moments(&mut self, dt: f64) {
+        let Some(law) = self.settings.rolling else {
+            return;
+        };
+        let b = &mut self.boundaries;
+        if b.is_empty() {
+            return;
+        }
+        let grain = self.settings.material;
+        let nw = b.walls.len();
+        let mixed: Vec<Mixed> = (b.walls.iter().map(|w| w.material))
+            .chain(b.discs.iter().map(|d| d.material))
+            .map(|m| Mixed::of(&grain, &m, m.friction))
+            .collect();
+        let p = &mut self.particles;
+        let t = &mut b.contacts;
+        column(t);
+        for ((&key, f), h) in t.keys.iter().zip(&t.force).zip(t.rolling.iter_mut()) {
+            let (k, i) = split_key(key);
+            let radius = match k.checked_sub(nw) {
+                None => p.radius[i],
+                Some(d) => crate::discs::reduced(&b.discs[d], p.radius[i], p.mass[i]).0,
+            };
+            let m = moment(
+                &law,
+                h,
+                f,
+                &mixed[k],
+                radius,
+                inv_rolling(p, i),
+                p.omega[i],
+                dt,
+            );
+            p.torque[i] += m;
+            if k >= nw {
+                b.torque[k] -= m;
+            }
+        }
+    }
+
+    /// The rolling histories, for a checkpoint.
+    pub fn rolling_columns(&self) -> RollingColumns {
+        RollingColumns {
+            pairs: self.pairs.rolling.clone(),
+            floor: self.walls.rolling.clone(),
+            drivers: self.boundaries.contacts.rolling.clone(),
+        }
+    }
+
+    /// Restores the rolling histories of a checkpoint, after its tables (each column
+    /// whose length is not its table's is dropped: those contacts start fresh).
+    pub fn restore_rolling(&mut self, c: RollingColumns) {
+        let fit =
+            |col: Vec<RollingHistory>, n: usize| if col.len() == n { col } else { Vec::new() };
+        self.pairs.rolling = fit(c.pairs, self.pairs.keys.len());
+        self.walls.rolling = fit(c.floor, self.walls.keys.len());
+        let n = self.boundaries.contacts.keys.len();
+        self.boundaries.contacts.rolling = fit(c.drivers, n);
+    }
+}
