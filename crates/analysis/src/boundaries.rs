@@ -7,7 +7,9 @@
 //! Σ_b (−F_b) − M g ŷ = Σ m a, so in a static pile Σ_b C_b = M g to the residual Σ m a_y
 //! (a free body's own load passes through the grains to the floor and cancels against
 //! the grains' push on the body). The mobilisation of a contact is |f_t| / (μ f_n),
-//! 1 at the Coulomb limit.
+//! 1 at the Coulomb limit; with a rolling law (contacts.csv's `mr`) its rolling
+//! mobilisation is |M_r| / (μ_r R_r f_n), 1 at the rolling limit, with R_r = R_i R_j /
+//! (R_i + R_j) between grains and R_i on a boundary (on a body: with its radius).
 
 use crate::table::{Columns, Table};
 use crate::AnalysisError;
@@ -35,6 +37,15 @@ pub struct BoundaryForce {
     pub mobilisation_mean: Option<f64>,
     /// The share of its contacts with |f_t| ≥ 0.99 μ f_n (at the Coulomb limit).
     pub at_coulomb_share: Option<f64>,
+    /// μ_r of its contacts, from run.json (with a rolling law).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_friction: Option<f64>,
+    /// Mean of |M_r| / (μ_r R_r f_n) over its contacts (with a rolling law).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_mobilisation_mean: Option<f64>,
+    /// The share of its contacts with |M_r| ≥ 0.99 μ_r R_r f_n (with a rolling law).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub at_rolling_limit_share: Option<f64>,
 }
 
 /// The force balance of the pile and what each boundary carries.
@@ -59,28 +70,53 @@ pub struct ForceBalance {
     pub interior_mobilisation_mean: Option<f64>,
     /// The share of grain–grain contacts at the Coulomb limit.
     pub interior_at_coulomb_share: Option<f64>,
+    /// Mean |M_r| / (μ_r R_r f_n) over the grain–grain contacts (with a rolling law).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interior_rolling_mobilisation_mean: Option<f64>,
+    /// The share of grain–grain contacts at the rolling limit (with a rolling law).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interior_at_rolling_limit_share: Option<f64>,
 }
 
 const COLUMNS: Columns = Columns {
     required: &["i", "j", "fn", "ft", "nx", "ny", "sliding"],
-    optional: &[],
+    optional: &["mr"],
     unused: &[],
     others_allowed: true,
 };
 
 const MASS: Columns = Columns {
-    required: &["mass"],
+    required: &["mass", "radius"],
     optional: &[],
     unused: &[],
     others_allowed: true,
 };
 
-/// The kind and μ of each boundary named by run.json's configuration: the floor (j =
-/// −1), then the walls and the bodies (j = −2 − k).
-fn boundaries(config: &serde_json::Value) -> BTreeMap<i64, (&'static str, Option<f64>)> {
+/// What run.json says of one boundary: its kind, μ, μ_r (with a rolling law; the grains'
+/// where the table does not say) and a body's radius.
+#[derive(Clone, Copy)]
+struct Known {
+    kind: &'static str,
+    mu: Option<f64>,
+    mu_r: Option<f64>,
+    radius: Option<f64>,
+}
+
+/// The boundaries named by run.json's configuration: the floor (j = −1), then the walls
+/// and the bodies (j = −2 − k).
+fn boundaries(config: &serde_json::Value) -> BTreeMap<i64, Known> {
     let mut out = BTreeMap::new();
-    let mu = |v: &serde_json::Value| v.get("friction").and_then(|f| f.as_f64());
-    out.insert(-1, ("floor", config.get("floor").and_then(mu)));
+    let rolls = config["contact"]
+        .get("rolling")
+        .is_some_and(|r| r.is_string());
+    let get = |v: &serde_json::Value, k: &str| v.get(k).and_then(|f| f.as_f64());
+    let known = |kind, v: &serde_json::Value| Known {
+        kind,
+        mu: get(v, "friction"),
+        mu_r: rolls.then(|| get(v, "rolling_friction").unwrap_or(0.0)),
+        radius: get(v, "radius"),
+    };
+    out.insert(-1, known("floor", &config["floor"]));
     let mut k = 0;
     for (name, kind) in [("walls", "wall"), ("bodies", "body")] {
         for d in config
@@ -89,7 +125,7 @@ fn boundaries(config: &serde_json::Value) -> BTreeMap<i64, (&'static str, Option
             .into_iter()
             .flatten()
         {
-            out.insert(-2 - k, (kind, mu(d)));
+            out.insert(-2 - k, known(kind, d));
             k += 1;
         }
     }
@@ -134,35 +170,64 @@ pub fn force_balance(dir: &Path) -> Result<Option<ForceBalance>, AnalysisError> 
     }
     let known = boundaries(config);
     let grain_mu = config["material"]["friction"].as_f64();
+    let grain_mu_r = known[&-1].mu_r.map(|_| {
+        config["material"]["rolling_friction"]
+            .as_f64()
+            .unwrap_or(0.0)
+    });
     let mut mass = 0.0;
+    let mut radius = Vec::new();
     Table::open(&dir.join("grains.csv"), MASS)?.for_each(|r| {
         mass += r.f64("mass")?;
+        radius.push(r.f64("radius")?);
         Ok(())
     })?;
     let weight = mass * g;
-    let mut per: BTreeMap<i64, ([f64; 2], usize, Mobilised)> = BTreeMap::new();
-    let mut interior = Mobilised::default();
+    let mut per: BTreeMap<i64, ([f64; 2], usize, Mobilised, Mobilised)> = BTreeMap::new();
+    let (mut interior, mut interior_rolling) = (Mobilised::default(), Mobilised::default());
+    let r_of = |k: i64| -> f64 { radius.get(k as usize).copied().unwrap_or(f64::NAN) };
     Table::open(&dir.join("contacts.csv"), COLUMNS)?.for_each(|r| {
         let j = r.int("j")?;
         let (fn_, ft, nx, ny) = (r.f64("fn")?, r.f64("ft")?, r.f64("nx")?, r.f64("ny")?);
         let sliding = r.bool("sliding")?;
+        let mr = r.parse_or("mr", None, |s| crate::table::finite(s).map(Some))?;
+        let ri = r_of(r.int("i")?);
         if j >= 0 {
             interior.add(fn_, ft, grain_mu, sliding);
+            if let Some(mr) = mr {
+                let rj = r_of(j);
+                let r_r = ri * rj / (ri + rj);
+                interior_rolling.add(fn_, mr / r_r, grain_mu_r, false);
+            }
             return Ok(());
         }
+        let b = known.get(&j).copied();
         let e = per.entry(j).or_default();
         e.0[0] += fn_ * nx - ft * ny;
         e.0[1] += fn_ * ny + ft * nx;
         e.1 += 1;
-        e.2.add(fn_, ft, known.get(&j).and_then(|k| k.1), sliding);
+        e.2.add(fn_, ft, b.and_then(|k| k.mu), sliding);
+        if let Some(mr) = mr {
+            let r_r = match b.and_then(|k| k.radius) {
+                Some(rb) => ri * rb / (ri + rb),
+                None => ri,
+            };
+            e.3.add(fn_, mr / r_r, b.and_then(|k| k.mu_r), false);
+        }
         Ok(())
     })?;
     let mut shares = [0.0; 3];
     let boundaries: Vec<BoundaryForce> = per
         .into_iter()
         .rev()
-        .map(|(j, (f, n, m))| {
-            let (kind, friction) = known.get(&j).copied().unwrap_or(("wall", None));
+        .map(|(j, (f, n, m, mr))| {
+            let b = known.get(&j).copied().unwrap_or(Known {
+                kind: "wall",
+                mu: None,
+                mu_r: None,
+                radius: None,
+            });
+            let (kind, friction) = (b.kind, b.mu);
             let share = -f[1] / weight;
             shares[match kind {
                 "floor" => 0,
@@ -178,6 +243,9 @@ pub fn force_balance(dir: &Path) -> Result<Option<ForceBalance>, AnalysisError> 
                 friction,
                 mobilisation_mean: m.mean(),
                 at_coulomb_share: m.at_limit(),
+                rolling_friction: b.mu_r,
+                rolling_mobilisation_mean: mr.mean(),
+                at_rolling_limit_share: mr.at_limit(),
             }
         })
         .collect();
@@ -192,6 +260,8 @@ pub fn force_balance(dir: &Path) -> Result<Option<ForceBalance>, AnalysisError> 
         boundaries,
         interior_mobilisation_mean: interior.mean(),
         interior_at_coulomb_share: interior.at_limit(),
+        interior_rolling_mobilisation_mean: interior_rolling.mean(),
+        interior_at_rolling_limit_share: interior_rolling.at_limit(),
     }))
 }
 
@@ -231,6 +301,32 @@ impl ForceBalance {
                 m.join(", ")
             );
         }
+        if let Some(i) = self.interior_rolling_mobilisation_mean {
+            let m: Vec<String> = (self.boundaries.iter())
+                .filter_map(|b| {
+                    b.rolling_mobilisation_mean
+                        .map(|m| format!("{} {m:.2}", b.kind_j()))
+                })
+                .collect();
+            let at = self.interior_at_rolling_limit_share.unwrap_or(0.0);
+            let sliding = self.interior_mobilisation_mean.unwrap_or(f64::NAN);
+            s += &format!(
+                "\nrolling mobilisation |mr|/(mu_r R_r fn): interior {i:.2} ({:.1} % at the limit; \
+                 sliding |ft|/(mu fn) {sliding:.2}); {}",
+                100.0 * at,
+                m.join(", ")
+            );
+        }
         s
+    }
+}
+
+impl BoundaryForce {
+    /// "floor", or "j=K" for a wall or body.
+    fn kind_j(&self) -> String {
+        match self.kind.as_str() {
+            "floor" => "floor".into(),
+            _ => format!("j={}", self.j),
+        }
     }
 }

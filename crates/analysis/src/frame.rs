@@ -70,6 +70,8 @@ pub struct Contact {
     pub overlap: f64,
     /// Whether the contact slides (|f_t| = μ f_n).
     pub sliding: bool,
+    /// Rolling moment on j from i (N m); 0 where contacts.csv has no `mr` column.
+    pub mr: f64,
 }
 
 impl Contact {
@@ -92,6 +94,7 @@ impl Contact {
             cy: c[1],
             overlap: 0.0,
             sliding: false,
+            mr: 0.0,
         }
     }
 

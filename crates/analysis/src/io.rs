@@ -10,7 +10,8 @@ use crate::AnalysisError;
 /// Reads RUN_DIR/grains.csv, RUN_DIR/contacts.csv and RUN_DIR/run.json into a [`Frame`].
 ///
 /// - grains.csv: header `id,x,y,vx,vy,omega,radius,mass`, id = row index.
-/// - contacts.csv: header `i,j,fn,ft,nx,ny,cx,cy,overlap,sliding`; j = −1 is the floor wall;
+/// - contacts.csv: header `i,j,fn,ft,nx,ny,cx,cy,overlap,sliding`, optionally `mr` (the
+///   rolling moment on j from i, N m; 0 when absent); j = −1 is the floor wall;
 ///   sliding is 0/1 or true/false. Column order is free; a missing or unknown column is an
 ///   error naming it (the reader is [`Table`], the one of every table forcechain reads).
 /// - run.json: the periodic width is `config.domain.width`, else a top-level `domain_width_m`;
@@ -95,7 +96,7 @@ pub const CONTACT_COLUMNS: Columns = Columns {
     required: &[
         "i", "j", "fn", "ft", "nx", "ny", "cx", "cy", "overlap", "sliding",
     ],
-    optional: &[],
+    optional: &["mr"],
     unused: &[],
     others_allowed: true,
 };
@@ -167,6 +168,7 @@ pub fn read_contacts(path: &Path, n_grains: usize) -> Result<Vec<Contact>, Analy
             cy: r.f64("cy")?,
             overlap: r.f64("overlap")?,
             sliding: r.bool("sliding")?,
+            mr: r.parse_or("mr", 0.0, crate::table::finite)?,
         });
         Ok(())
     })?;

@@ -85,6 +85,33 @@ fn rolling_resistance_same_bits_on_threads_and_after_resume() {
         "{carried} of {} contacts carry a rolling moment, {saturated} at the limit",
         rows.len()
     );
+    // analyze: the rolling mobilisation |M_r| / (μ_r R_r f_n) of the grain–grain contacts,
+    // against the same mean taken here from contacts.csv (equal grains: R_r = R/2)
+    let an = dir.path().join("an");
+    let o = common::bin()
+        .args(["analyze", "--quiet"])
+        .arg(&a)
+        .arg("--out")
+        .arg(&an)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let fb = &v["force_balance"];
+    let interior: Vec<f64> = rows
+        .iter()
+        .filter(|c| c[j] >= 0.0 && c[fn_] > 0.0)
+        .map(|c| c[mr].abs() / (0.1 * 0.5 * r * c[fn_]))
+        .collect();
+    let want = interior.iter().sum::<f64>() / interior.len() as f64;
+    let got = fb["interior_rolling_mobilisation_mean"].as_f64().unwrap();
+    assert!((got - want).abs() < 1e-9 * want, "{got} against {want}");
+    let floor = &fb["boundaries"][0];
+    assert_eq!(floor["kind"], "floor");
+    assert_eq!(floor["rolling_friction"], 0.2);
+    let m = floor["rolling_mobilisation_mean"].as_f64().unwrap();
+    assert!((0.0..=1.0 + 1e-9).contains(&m), "floor {m}");
     let vtp = std::fs::read_to_string(a.join("contacts.vtp")).unwrap();
     assert!(vtp.contains("Name=\"mr\""), "contacts.vtp has no mr array");
 

@@ -52,6 +52,8 @@ pub struct BenchArgs {
     /// A second tangential law to time in the same process (on its own pile),
     /// the two piles advanced in alternating blocks of [`BLOCK_STEPS`] steps.
     pub against: Option<String>,
+    /// With Some(μ_r): the `epsd` rolling law with that μ_r (grains and floor).
+    pub rolling_friction: Option<f64>,
 }
 
 /// One JSON line of results.
@@ -110,6 +112,9 @@ pub struct BenchResult {
     /// LAMMPS on the identical pile in the same rounds (with `--lammps`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub lammps: Option<LammpsSide>,
+    /// μ_r of the `epsd` rolling law benched (with `--rolling-friction`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rolling_friction: Option<f64>,
     /// A second law timed in the same process and rounds (with `--against`);
     /// this line's other fields are then the first law's from the same blocks.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -167,16 +172,20 @@ pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, RunError> {
     let n = args.grains.min(BASE_GRAINS);
     let width = (0.25 * n as f64 / BASE_GRAINS as f64).max(10.0 * 2.5e-3);
     // the undamped laws to a fixed time: no settling aid, no stop rule
-    let text = Edit::default_config()
-        .set("grains", "count", n as i64)
+    let mut edit = Edit::default_config();
+    edit.set("grains", "count", n as i64)
         .set("grains", "seed", args.seed as i64)
         .set("material", "friction", args.friction)
         .set("contact", "tangential", args.law.as_str())
         .set("domain", "width", width)
         .set("time", "max_time", args.settle_time)
         .set("time", "stop", "max_time")
-        .remove_table("settle")
-        .text();
+        .remove_table("settle");
+    if let Some(mu_r) = args.rolling_friction {
+        edit.set("contact", "rolling", "epsd")
+            .set("material", "rolling_friction", mu_r);
+    }
+    let text = edit.text();
     RunSpec::from_str(&text, Path::new("<bench pile>"))
 }
 
@@ -220,24 +229,27 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, RunError> {
     order.sort_by(|&a, &b| rates[a].total_cmp(&rates[b]));
     let mut result = ours.swap_remove(order[order.len() / 2]);
     result.rounds = rates.len();
-    result.lammps = lammps.map(|(cmd, _)| {
-        let l: Vec<f64> = theirs.iter().map(|t| t.grain_steps_per_s).collect();
-        let ratios: Vec<f64> = rates.iter().zip(&l).map(|(a, b)| a / b).collect();
-        LammpsSide {
-            command: cmd.to_string(),
-            processes: theirs.first().map_or(1, |t| t.processes),
-            grain_steps_per_s: median(&l),
-            grain_steps_per_s_rounds: l,
-            ratio: median(&ratios),
-            note: format!(
-                "forcechain {} on {} thread(s) against LAMMPS pair granular hertz/material + \
-                 tangential mindlin (no-slip, no M-D memory) + damping tsuji on 1 process, \
+    result.lammps =
+        lammps.map(|(cmd, _)| {
+            let l: Vec<f64> = theirs.iter().map(|t| t.grain_steps_per_s).collect();
+            let ratios: Vec<f64> = rates.iter().zip(&l).map(|(a, b)| a / b).collect();
+            LammpsSide {
+                command: cmd.to_string(),
+                processes: theirs.first().map_or(1, |t| t.processes),
+                grain_steps_per_s: median(&l),
+                grain_steps_per_s_rounds: l,
+                ratio: median(&ratios),
+                note: format!(
+                "forcechain {}{} on {} thread(s) against LAMMPS pair granular hertz/material + \
+                 tangential mindlin (no-slip, no M-D memory) + damping tsuji{} on 1 process, \
                  identical pile and time step",
                 args.law,
-                rayon::current_num_threads()
+                if args.rolling_friction.is_some() { " + rolling epsd" } else { "" },
+                rayon::current_num_threads(),
+                if args.rolling_friction.is_some() { " + rolling sds" } else { "" },
             ),
-        }
-    });
+            }
+        });
     result.grain_steps_per_s_rounds = rates;
     Ok(result)
 }
@@ -406,6 +418,10 @@ impl<L: TangentialLaw> Timed for Loaded<L> {
             grain_steps_per_s_rounds: Vec::new(),
             lammps: None,
             against: None,
+            rolling_friction: world
+                .settings
+                .rolling
+                .map(|_| world.settings.material.rolling_friction),
         }
     }
 }

@@ -757,6 +757,7 @@ pub fn read_frame(atoms: &Path, pairs: &Path) -> Result<Frame, RunError> {
             cy: gi.y + li * ny,
             overlap,
             sliding: false,
+            mr: 0.0,
         });
     }
     Frame::new(grains, contacts, width).map_err(|e| RunError::Analysis(e.to_string()))

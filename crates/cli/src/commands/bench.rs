@@ -49,6 +49,10 @@ pub struct Args {
     /// of other processes falls on both alike; adds "against" with the ratios.
     #[arg(long)]
     against: Option<String>,
+    /// Rolling resistance: the `epsd` law with this μ_r on the grains and the floor
+    /// (its own pile, settled with it); with --lammps, LAMMPS runs `rolling sds`.
+    #[arg(long)]
+    rolling_friction: Option<f64>,
 }
 
 /// Times the pile (and LAMMPS or a second law in the same rounds) and prints the JSON.
@@ -72,6 +76,7 @@ pub fn main(a: Args) -> Result<(), RunError> {
         rounds: a.rounds as usize,
         lammps: a.lammps.then_some(a.lammps_cmd),
         against: a.against,
+        rolling_friction: a.rolling_friction,
     })?;
     println!("{}", serde_json::to_string(&r).unwrap_or_default());
     Ok(())
