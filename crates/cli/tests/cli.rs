@@ -12,6 +12,8 @@ mod bench_cmd;
 #[path = "bodies.rs"]
 mod bodies;
 mod common;
+#[path = "contact_models.rs"]
+mod contact_models;
 #[path = "evolve_cmd.rs"]
 mod evolve_cmd;
 #[path = "exact_law.rs"]
@@ -36,8 +38,6 @@ mod paper_laws;
 mod pile;
 #[path = "protocols.rs"]
 mod protocols;
-#[path = "rolling.rs"]
-mod rolling;
 #[path = "run_scenarios.rs"]
 mod run_scenarios;
 #[path = "set_keys.rs"]

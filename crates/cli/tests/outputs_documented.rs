@@ -335,12 +335,15 @@ fn every_output_key_and_column_is_documented() {
          [domain]\nwidth = 0.01\n[time]\nstop = \"max_time\"\nmax_time = 0.002\n\
          [output]\ntrace = true\n",
     );
-    // a silo with a servo lid, a servo body and a free body placed among the grains
+    // a silo with a servo lid, a servo body and a free body placed among the grains, with
+    // rolling resistance and cohesion (the keys, columns and records they add)
     let drivers = write_config(
         d,
         "drivers.toml",
         "[grains]\ncount = 30\n[domain]\nwidth = 0.015\nsides = \"walls\"\n\
-         [side_walls]\nfriction = 0.3\n[time]\nstop = \"max_time\"\nmax_time = 0.01\n\
+         [material]\nrolling_friction = 0.05\nsurface_energy = 0.01\n\
+         [contact]\nrolling = \"epsd\"\ncohesion = \"dmt\"\n[floor]\nrolling_friction = 0.1\n\
+         [side_walls]\nfriction = 0.3\nrolling_friction = 0.02\n[time]\nstop = \"max_time\"\nmax_time = 0.01\n\
          [output]\nrecord_every = 500\nframes_every = 0.005\n[start]\nremove_overlapping = true\n\
          [[wall]]\npoint = [0.0, 0.03]\nnormal = [0.0, -1.0]\nmotion = \"servo\"\n\
          target = 0.01\ngain = 0.5\nmax_speed = 0.01\n\
@@ -402,14 +405,23 @@ fn every_output_key_and_column_is_documented() {
         wait(name, child);
     }
     let an_dir = run_dir.join("analysis");
-    output(
-        bin()
+    let drivers_an = drivers_dir.join("analysis");
+    for (run, an, figures) in [
+        (&run_dir, &an_dir, true),
+        (&drivers_dir, &drivers_an, false),
+    ] {
+        let mut analyze = bin();
+        analyze
             .arg("analyze")
-            .arg(&run_dir)
+            .arg(run)
             .arg("-o")
-            .arg(&an_dir)
-            .arg("--quiet"),
-    );
+            .arg(an)
+            .arg("--quiet");
+        if !figures {
+            analyze.arg("--no-figures");
+        }
+        output(&mut analyze);
+    }
 
     let doc = doc();
     let mut c = Checks {
@@ -451,7 +463,8 @@ fn every_output_key_and_column_is_documented() {
 
     // analysis.json
     let analysis = read_json(&an_dir.join("analysis.json"));
-    let analysis_keys = json_paths(&analysis);
+    let mut analysis_keys = json_paths(&analysis);
+    analysis_keys.extend(json_paths(&read_json(&drivers_an.join("analysis.json"))));
     c.names("`analysis.json`", analysis_keys.iter().map(String::as_str));
     let figures: Vec<&str> = analysis["figures"]
         .as_array()
@@ -467,7 +480,7 @@ fn every_output_key_and_column_is_documented() {
         (&run_dir, "analysis"),
         (&an_dir, ""),
         (&trace_dir, ""),
-        (&drivers_dir, ""),
+        (&drivers_dir, "analysis"),
     ] {
         for f in files(dir, &[skip]) {
             if f.ends_with(".csv") {

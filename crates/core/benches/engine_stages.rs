@@ -55,6 +55,7 @@ fn pile<L: TangentialLaw>(law: L) -> World<L> {
             tangential_damping: 0.0,
             material: m,
             rolling: None,
+            cohesion: None,
         },
         Particles::from_grains(&g, m.density),
     )

@@ -286,6 +286,9 @@ fn pair_block<const U: bool, const V: u8>(
     // Tsuji η = α √(c m* (4/3) E* a) with c = 2 (particle-mass convention) or 1
     let damping = s.damping.lanes();
     let e_star = mixed.e_star;
+    // cohesion: the tangential and rolling limits take F_Hertz + F_c (F_c = κ R*)
+    let kappa = crate::contact::cohesion::per_radius(s.cohesion);
+    let cohesive = kappa != 0.0;
     // every field of every lane is written by the loop below: a zeroed block
     // (a 520-byte memset the AVX2 build did not remove, 3 % of its step) is not
     // needed
@@ -319,7 +322,10 @@ fn pair_block<const U: bool, const V: u8>(
             (*bp).overlap[l] = overlap;
             (*bp).nx[l] = nx;
             (*bp).ny[l] = ny;
-            (*bp).fn_[l] = damped_normal(elastic, eta, v_n);
+            // with cohesion, the load of the Coulomb limit F_Hertz + F_c (the force
+            // itself is that less 2 F_c)
+            let f = damped_normal(elastic, eta, v_n);
+            (*bp).fn_[l] = if cohesive { f + kappa * r_star } else { f };
             (*bp).radius[l] = a;
             (*bp).r_star[l] = r_star;
             (*bp).eta[l] = eta;
@@ -370,6 +376,9 @@ fn pair_chunk_body<L: TangentialLaw, const V: u8>(
         overlap: overlaps,
         batch,
     } = scratch;
+    // with cohesion the block's fn_ is the load F_Hertz + F_c; the force is it − 2 F_c
+    let kappa = crate::contact::cohesion::per_radius(s.cohesion);
+    let cohesive = kappa != 0.0;
     // the touching pairs compacted without a branch on touching (a quarter of the
     // candidates do not touch, at random: the branch was mispredicted often):
     // every lane is written, the counts move on by the flag
@@ -387,8 +396,14 @@ fn pair_chunk_body<L: TangentialLaw, const V: u8>(
         if let Some(out) = out.as_deref_mut() {
             for l in 0..kb.len() {
                 let touch = b.touching[l];
+                let load = b.fn_[l];
+                let f = if cohesive {
+                    load - 2.0 * kappa * b.r_star[l]
+                } else {
+                    load
+                };
                 out[block * LANES + l] = PairForce {
-                    fn_: sel(touch, b.fn_[l], 0.0),
+                    fn_: sel(touch, f, 0.0),
                     ft: 0.0,
                     nx: sel(touch, b.nx[l], 0.0),
                     ny: sel(touch, b.ny[l], 0.0),
@@ -475,6 +490,12 @@ fn pair_chunk_body<L: TangentialLaw, const V: u8>(
             let f = &mut out[index[q] as usize];
             f.ft = -tt;
             f.sliding = sliding;
+        }
+    }
+    // the normal force of the touching pairs, as their records have it
+    if cohesive {
+        for q in 0..m {
+            normal[q] -= 2.0 * kappa * r_stars[q];
         }
     }
     m
@@ -818,15 +839,27 @@ pub(crate) fn contact_force<L: TangentialLaw>(
     overlap: f64,
 ) -> PairForce {
     let eta = s.damping.coefficient(pp, nf.contact_radius);
-    let fn_ = damped_normal(nf.elastic, eta, v_n);
+    let damped = damped_normal(nf.elastic, eta, v_n);
+    // with cohesion (F_c = κ R*) the load F_Hertz + F_c, as in the pair kernel
+    let kappa = crate::contact::cohesion::per_radius(s.cohesion);
+    let load = if kappa != 0.0 {
+        damped + kappa * pp.r_star
+    } else {
+        damped
+    };
     // The tangential law sees the total normal force (damping included), so that
     // Coulomb's limit is μ times the force actually pressing the surfaces together.
     let total = crate::NormalForce {
-        elastic: fn_,
+        elastic: load,
         contact_radius: nf.contact_radius,
     };
     let t = law.update(h, &TangentialInput::new(pp, &total, v_t * dt));
-    let (tt, sliding) = damp_and_cap(s, pp.friction * fn_, t.force, t.sliding, (eta, v_t));
+    let (tt, sliding) = damp_and_cap(s, pp.friction * load, t.force, t.sliding, (eta, v_t));
+    let fn_ = if kappa != 0.0 {
+        load - 2.0 * kappa * pp.r_star
+    } else {
+        load
+    };
     PairForce {
         fn_,
         ft: -tt,

@@ -1,5 +1,6 @@
 //! Numerical and dissipation settings of a world (time step, skin, damping, material).
 
+use crate::contact::cohesion::Cohesion;
 use crate::contact::damping::NormalDamping;
 use crate::contact::rolling::Rolling;
 use crate::material::Material;
@@ -21,4 +22,7 @@ pub struct Settings {
     /// Rolling resistance at every contact ([`Rolling`]), or none (no moment).
     #[serde(default)]
     pub rolling: Option<Rolling>,
+    /// Cohesion at every contact ([`Cohesion`]), or none.
+    #[serde(default)]
+    pub cohesion: Option<Cohesion>,
 }

@@ -84,6 +84,7 @@ fn settings(damping: NormalDamping, mu: f64, dt_frac: f64, d: f64) -> Settings {
         tangential_damping: 0.0,
         material: m,
         rolling: None,
+        cohesion: None,
     }
 }
 

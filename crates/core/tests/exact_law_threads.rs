@@ -34,6 +34,7 @@ fn world() -> World<MindlinDeresiewiczExact> {
         tangential_damping: 0.0,
         material: m,
         rolling: None,
+        cohesion: None,
     };
     let domain = Domain {
         width: Some(width),

@@ -29,6 +29,7 @@ fn settings(m: Material) -> Settings {
         tangential_damping: 0.0,
         material: m,
         rolling: None,
+        cohesion: None,
     }
 }
 

@@ -32,6 +32,7 @@ fn settings(mu: f64, mu_r: f64) -> Settings {
         tangential_damping: 0.0,
         material: m,
         rolling: Some(Rolling::Epsd { damping_ratio: 0.3 }),
+        cohesion: None,
     }
 }
 

@@ -24,6 +24,7 @@ fn settings(mu: f64) -> Settings {
         tangential_damping: 0.0,
         material: m,
         rolling: None,
+        cohesion: None,
     }
 }
 

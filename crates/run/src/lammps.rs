@@ -116,6 +116,19 @@ struct Pile {
     /// With `contact.rolling = "epsd"`: η_r and the reference overlap α_ref at which
     /// LAMMPS's constant k_roll is ours (`contact.linear_reference_overlap`).
     rolling: Option<(f64, f64)>,
+    /// With `contact.cohesion = "dmt"`: w, the work of adhesion (J/m²).
+    cohesion: Option<f64>,
+}
+
+/// The normal model's keyword and its cohesion argument: `hertz/material` (E e ν), or
+/// `dmt` (E e ν γ) with LAMMPS's γ = w/2 (its pull-off 4π γ R* is our 2π w R*); and the
+/// `limit_damping` flag, left out with cohesion (LAMMPS clamps the total normal force,
+/// cohesion included, at 0, which would cancel the tension; we clamp the Hertz part).
+fn normal_model(pile: &Pile) -> (&'static str, String, &'static str) {
+    match pile.cohesion {
+        Some(w) => ("dmt", format!(" {}", Shortest(0.5 * w)), ""),
+        None => ("hertz/material", String::new(), " limit_damping"),
+    }
 }
 
 /// ` rolling sds k_roll γ_roll μ_r` for `pair_coeff` or `wall/gran`: our `epsd` law at
@@ -290,6 +303,11 @@ fn read_pile(run_json: &Path) -> Result<Pile, RunError> {
         damping,
         grain_material: grain,
         floor_material: floor_mat,
+        cohesion: c
+            .contact
+            .cohesion
+            .as_ref()
+            .map(|_| c.material.surface_energy),
         rolling: c.contact.rolling.as_ref().map(|_| {
             (
                 c.contact.rolling_damping.unwrap_or(0.0),
@@ -395,6 +413,7 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
         &Body::sphere(r_mean, grain),
         grain.friction,
     );
+    let (normal, gamma, limit) = normal_model(pile);
     let roll_pair = rolling_sds(pile, &gp, grain.rolling_friction, false, r_mean, m_mean);
     let roll_floor = rolling_sds(pile, &wp, floor_mat.rolling_friction, true, r_mean, m_mean);
 
@@ -452,12 +471,12 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
     let _ = writeln!(s, "pair_style granular");
     let _ = writeln!(
         s,
-        "pair_coeff * * hertz/material {e_mod} {e_2022} {nu} tangential {tangential} NULL {xgt} {mu} damping tsuji{roll_pair} limit_damping"
+        "pair_coeff * * {normal} {e_mod} {e_2022} {nu}{gamma} tangential {tangential} NULL {xgt} {mu} damping tsuji{roll_pair}{limit}"
     );
     if floor == "flat" {
         let _ = writeln!(
             s,
-            "fix floor mobile wall/gran granular hertz/material {e_in} {e_2022} {nu} tangential {tangential} {k_in} {xgt} {floor_mu} damping tsuji{roll_floor} limit_damping yplane 0.0 NULL{contacts}"
+            "fix floor mobile wall/gran granular {normal} {e_in} {e_2022} {nu}{gamma} tangential {tangential} {k_in} {xgt} {floor_mu} damping tsuji{roll_floor}{limit} yplane 0.0 NULL{contacts}"
         );
     }
     // the walls beside the floor, wall k as fix wall{k}, with the same conversion
@@ -470,7 +489,7 @@ fn input_script(run_dir: &Path, pile: &Pile, d_mean: f64, n_fixed: usize) -> Str
         let roll = rolling_sds(pile, &wp, w.material.rolling_friction, true, r_mean, m_mean);
         let _ = writeln!(
             s,
-            "fix wall{k} mobile wall/gran granular hertz/material {} {e_2022} {nu} tangential {tangential} {} {xgt} {} damping tsuji{roll} limit_damping {} {}{}{contacts}",
+            "fix wall{k} mobile wall/gran granular {normal} {} {e_2022} {nu}{gamma} tangential {tangential} {} {xgt} {} damping tsuji{roll}{limit} {} {}{}{contacts}",
             Shortest(2.0 * (1.0 - pile.nu) * wp.e_star),
             Shortest(8.0 * wp.g_star),
             Shortest(w.material.friction),

@@ -209,6 +209,10 @@ pub struct RunRecord {
     /// Rain: the step at which the last grain entered.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rain_complete_step: Option<u64>,
+    /// With cohesion: the Bond number Bo = F_c / (m g), the pull-off force of two grains
+    /// of the mean radius R̄ (R* = R̄/2) over the weight of one (∞ at g = 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bond_number: Option<f64>,
     /// The resolved configuration.
     pub config: RunSpec,
 }
@@ -344,6 +348,11 @@ pub fn build(spec: &RunSpec) -> (Domain, Settings, Particles) {
             registry::rolling(name, spec.contact.rolling_damping.unwrap_or(0.0))
                 .expect("contact.rolling is checked against the registry before a pile is built")
                 .expect("a rolling name other than none builds a law")
+        }),
+        cohesion: spec.contact.cohesion.as_deref().map(|name| {
+            registry::cohesion(name, spec.material.surface_energy)
+                .expect("contact.cohesion is checked against the registry before a pile is built")
+                .expect("a cohesion name other than none builds a law")
         }),
     };
     (domain, settings, particles)
@@ -1070,6 +1079,13 @@ fn record<L: TangentialLaw>(s: &Session<'_, L>, wall: f64, stop_reason: &str) ->
         threads: rayon::current_num_threads(),
         phases: s.runner.records(world, wall),
         rain_complete_step: s.runner.state.rain.and_then(|r| r.complete_step),
+        bond_number: world.settings.cohesion.map(|c| {
+            let p = &world.particles;
+            let n = p.len().max(1) as f64;
+            let r = p.radius.iter().sum::<f64>() / n;
+            let m = world.settings.material.sphere_mass(r);
+            c.pulloff(0.5 * r) / (m * world.domain.gravity)
+        }),
         config: spec.clone(),
     }
 }

@@ -5,6 +5,7 @@
 //! * [`tangential`]: the tangential laws (`mindlin-deresiewicz`,
 //!   `mindlin-no-slip`, `linear-coulomb`, `mindlin-deresiewicz-exact`), each with its
 //!   own per-contact history.
+//! * [`cohesion`]: attraction between surfaces in contact (`dmt`).
 //! * [`rolling`]: rolling resistance (`epsd`), a moment with its own history.
 //! * [`registry`]: the one list of these sub-models by slot and name, which the
 //!   configuration, `run`, `bench`, `export-lammps` and docs/contact-models.md read.
@@ -12,6 +13,7 @@
 //! The laws are pure functions of their inputs and of a small `Copy` history
 //! owned by the caller (the engine's contact table).
 
+pub mod cohesion;
 pub mod damping;
 pub mod normal;
 pub mod registry;

@@ -1,7 +1,7 @@
 //! The one list of contact sub-models, by slot and name (docs/contact-models.md).
 //!
 //! A contact model is composed of one sub-model per slot: normal, damping,
-//! tangential and rolling. Each registered sub-model is one line of the macro below: its
+//! tangential, rolling and cohesion. Each registered sub-model is one line of the macro below: its
 //! configuration name, a one-line summary (the row of docs/contact-models.md, checked
 //! by a test), the keyword of LAMMPS `pair granular` that `export-lammps` writes for it
 //! (the same law or the nearest), and, for a tangential law, how it is built from [`TangentialParams`].
@@ -12,6 +12,7 @@
 //! The engine is generic over the tangential law (static calls, exact history
 //! size), so a law is handed to a [`WithTangential`] visitor rather than returned.
 
+use super::cohesion::Cohesion;
 use super::damping::{tsuji_alpha, NormalDamping};
 use super::rolling::Rolling;
 use super::tangential::{
@@ -30,6 +31,8 @@ pub enum Slot {
     Tangential,
     /// Rolling resistance, a moment with its own history, `contact.rolling`.
     Rolling,
+    /// Attraction between surfaces in contact, `contact.cohesion`.
+    Cohesion,
 }
 
 impl Slot {
@@ -40,6 +43,7 @@ impl Slot {
             Slot::Damping => "damping",
             Slot::Tangential => "tangential",
             Slot::Rolling => "rolling",
+            Slot::Cohesion => "cohesion",
         }
     }
 }
@@ -196,6 +200,22 @@ pub const ROLLING: [SubModel; 2] = [
     },
 ];
 
+/// The cohesion laws, "none" (the default) first.
+pub const COHESION: [SubModel; 2] = [
+    SubModel {
+        slot: Slot::Cohesion,
+        name: "none",
+        summary: "no attraction: contacts only push",
+        lammps: None,
+    },
+    SubModel {
+        slot: Slot::Cohesion,
+        name: "dmt",
+        summary: "DMT: F_n = F_Hertz − 2π w R* for α > 0, limits on F_n + 2 F_c, no history",
+        lammps: Some("dmt"),
+    },
+];
+
 /// Every registered sub-model, slot by slot.
 pub fn all() -> impl Iterator<Item = &'static SubModel> {
     NORMAL
@@ -203,6 +223,7 @@ pub fn all() -> impl Iterator<Item = &'static SubModel> {
         .chain(DAMPING.iter())
         .chain(TANGENTIAL.iter())
         .chain(ROLLING.iter())
+        .chain(COHESION.iter())
 }
 
 /// The sub-models of `slot`.
@@ -236,6 +257,12 @@ pub fn damping(name: &str, e: f64) -> Result<NormalDamping, UnknownSubModel> {
 pub fn rolling(name: &str, damping_ratio: f64) -> Result<Option<Rolling>, UnknownSubModel> {
     find(Slot::Rolling, name)?;
     Ok((name == "epsd").then_some(Rolling::Epsd { damping_ratio }))
+}
+
+/// The cohesion law `name` with work of adhesion `work` (w, J/m²); `None` for "none".
+pub fn cohesion(name: &str, work: f64) -> Result<Option<Cohesion>, UnknownSubModel> {
+    find(Slot::Cohesion, name)?;
+    Ok((name == "dmt").then_some(Cohesion::Dmt { work }))
 }
 
 #[cfg(test)]
@@ -308,5 +335,11 @@ mod tests {
             Some(Rolling::Epsd { damping_ratio: 0.3 })
         );
         assert!(rolling("sds", 0.3).is_err());
+        assert_eq!(cohesion("none", 0.1).unwrap(), None);
+        assert_eq!(
+            cohesion("dmt", 0.1).unwrap(),
+            Some(Cohesion::Dmt { work: 0.1 })
+        );
+        assert!(cohesion("jkr ", 0.1).is_err());
     }
 }

@@ -51,7 +51,7 @@ fn moment(
     law: &Rolling,
     h: &mut RollingHistory,
     f: &PairForce,
-    mixed: &Mixed,
+    (mixed, kappa): (&Mixed, f64),
     radius: f64,
     inv_inertia: f64,
     spin: f64,
@@ -67,7 +67,8 @@ fn moment(
         &RollingInput {
             friction: mixed.rolling_friction,
             radius,
-            normal_force: f.fn_,
+            // with cohesion the load F_n + 2 F_c (F_c = κ R_r)
+            normal_force: f.fn_ + 2.0 * kappa * radius,
             normal_stiffness: 2.0 * mixed.e_star * a,
             inv_inertia,
             relative_spin: spin,
@@ -83,6 +84,7 @@ impl<L: TangentialLaw> World<L> {
             return;
         };
         let gp = self.grain_pair;
+        let kappa = crate::contact::cohesion::per_radius(self.settings.cohesion);
         let p = &mut self.particles;
         let t = &mut self.pairs;
         column(t);
@@ -91,7 +93,16 @@ impl<L: TangentialLaw> World<L> {
             let (ri, rj) = (p.radius[i], p.radius[j]);
             let r_star = ri * rj / (ri + rj);
             let inv = inv_rolling(p, i) + inv_rolling(p, j);
-            let m = moment(&law, h, f, &gp, r_star, inv, p.omega[i] - p.omega[j], dt);
+            let m = moment(
+                &law,
+                h,
+                f,
+                (&gp, kappa),
+                r_star,
+                inv,
+                p.omega[i] - p.omega[j],
+                dt,
+            );
             if m != 0.0 {
                 p.torque[i] += m;
                 p.torque[j] -= m;
@@ -106,7 +117,7 @@ impl<L: TangentialLaw> World<L> {
                     &law,
                     h,
                     f,
-                    &wp,
+                    (&wp, kappa),
                     p.radius[i],
                     inv_rolling(p, i),
                     p.omega[i],
@@ -130,6 +141,7 @@ impl<L: TangentialLaw> World<L> {
             return;
         }
         let grain = self.settings.material;
+        let kappa = crate::contact::cohesion::per_radius(self.settings.cohesion);
         let nw = b.walls.len();
         let mixed: Vec<Mixed> = (b.walls.iter().map(|w| w.material))
             .chain(b.discs.iter().map(|d| d.material))
@@ -148,7 +160,7 @@ impl<L: TangentialLaw> World<L> {
                 &law,
                 h,
                 f,
-                &mixed[k],
+                (&mixed[k], kappa),
                 radius,
                 inv_rolling(p, i),
                 p.omega[i],

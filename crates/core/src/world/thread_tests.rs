@@ -52,6 +52,7 @@ fn world_with(shuffle: bool, extra: Option<f64>) -> World<MindlinDeresiewicz> {
         tangential_damping: 0.0,
         material: m,
         rolling: None,
+        cohesion: None,
     };
     let domain = Domain {
         width: Some(width),

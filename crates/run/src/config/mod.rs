@@ -32,6 +32,9 @@ pub const DAMPINGS: [&str; registry::DAMPING.len()] = registry::names(&registry:
 /// The names `contact.rolling` accepts, `"none"` (the default) first.
 pub const ROLLINGS: [&str; registry::ROLLING.len()] = registry::names(&registry::ROLLING);
 
+/// The names `contact.cohesion` accepts, `"none"` (the default) first.
+pub const COHESIONS: [&str; registry::COHESION.len()] = registry::names(&registry::COHESION);
+
 /// The default η_r of `contact.rolling_damping` (docs/contact-models.md).
 pub const ROLLING_DAMPING: f64 = 0.3;
 
@@ -67,6 +70,9 @@ pub struct MaterialSpec {
     /// μ_r (recorded when not 0).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub rolling_friction: f64,
+    /// w, the work of adhesion (J/m², recorded when not 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub surface_energy: f64,
     /// e.
     pub restitution: f64,
 }
@@ -95,6 +101,9 @@ pub struct ContactSpec {
     /// η_r of the rolling dashpot (with `rolling`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rolling_damping: Option<f64>,
+    /// The cohesion law, `"dmt"` (recorded only then; absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cohesion: Option<String>,
 }
 
 impl ContactSpec {

@@ -115,6 +115,8 @@ pub struct RawMaterial {
     pub friction: Option<f64>,
     /// μ_r, the rolling-resistance coefficient.
     pub rolling_friction: Option<f64>,
+    /// w, the work of adhesion (J/m²).
+    pub surface_energy: Option<f64>,
     /// e.
     pub restitution: Option<f64>,
 }
@@ -137,6 +139,8 @@ pub struct RawContact {
     pub rolling: Option<String>,
     /// η_r, the rolling dashpot's fraction of critical damping.
     pub rolling_damping: Option<f64>,
+    /// Cohesion: "none" (default) or "dmt".
+    pub cohesion: Option<String>,
 }
 
 /// `[domain]`

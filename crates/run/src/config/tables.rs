@@ -8,7 +8,7 @@ use super::raw::{
 };
 use super::{
     protocol, read_grain_csv, resolve, Check, ContactSpec, DomainSpec, FloorSpec, MaterialSpec,
-    OutputSpec, RunSpec, TimeSpec, DAMPINGS, LAWS, ROLLINGS, ROLLING_DAMPING,
+    OutputSpec, RunSpec, TimeSpec, COHESIONS, DAMPINGS, LAWS, ROLLINGS, ROLLING_DAMPING,
 };
 use crate::error::RunError;
 use forcechain_core::GrainInit;
@@ -25,6 +25,8 @@ pub(super) fn material(c: &Check, m: RawMaterial) -> Result<MaterialSpec, RunErr
             "material.rolling_friction",
             m.rolling_friction.unwrap_or(0.0),
         )?,
+        surface_energy: c
+            .non_negative("material.surface_energy", m.surface_energy.unwrap_or(0.0))?,
         restitution: {
             let e = m.restitution.unwrap_or(0.5);
             c.num(
@@ -73,6 +75,14 @@ pub(super) fn contact(c: &Check, k: RawContact, diameter: f64) -> Result<Contact
             law => Some(law),
         },
         rolling_damping: None,
+        cohesion: match c.choice(
+            "contact.cohesion",
+            k.cohesion.unwrap_or_else(|| COHESIONS[0].into()),
+            &COHESIONS,
+        )? {
+            none if none == COHESIONS[0] => None,
+            law => Some(law),
+        },
     };
     let contact = match (&contact.rolling, k.rolling_damping) {
         (None, Some(_)) => {

@@ -1,8 +1,14 @@
-//! Rolling resistance (`[contact] rolling = "epsd"`) through the whole program: the
-//! configuration records it, contacts.csv and contacts.vtp gain the `mr` column (and
-//! only then: a run without it keeps its bytes), the bits are the same on 1 and 2
-//! threads, and a run interrupted and resumed from its checkpoint ends with the bits of
-//! an uninterrupted one (the rolling histories are in the checkpoint).
+//! The contact sub-models through the whole program.
+//!
+//! Rolling resistance (`[contact] rolling = "epsd"`): the configuration records it,
+//! contacts.csv and contacts.vtp gain the `mr` column (and only then: a run without it
+//! keeps its bytes), `analyze` reports the rolling mobilisation, the bits are the same on
+//! 1 and 2 threads, and a run interrupted and resumed from its checkpoint ends with the
+//! bits of an uninterrupted one (the rolling histories are in the checkpoint).
+//!
+//! Cohesion (`contact.cohesion = "dmt"`) with rolling: the same bits on 1 and 2 threads
+//! and after a resume, contacts in tension, run.json's Bond number, and the LAMMPS
+//! script's `dmt` with γ = w/2 and `rolling sds`.
 
 use crate::common;
 
@@ -142,4 +148,96 @@ fn rolling_resistance_same_bits_on_threads_and_after_resume() {
     let (head, _) = read_csv(&p.join("contacts.csv"));
     assert!(!head.iter().any(|h| h == "mr"), "{head:?}");
     assert!(run_json(&n)["config"]["contact"].get("rolling").is_none());
+}
+
+const COHESIVE: &str = r#"
+[grains]
+count = 500
+seed = 5
+
+[material]
+friction = 0.5
+rolling_friction = 0.05
+surface_energy = 0.02
+
+[contact]
+rolling = "epsd"
+cohesion = "dmt"
+
+[domain]
+width = 0.05
+
+[time]
+max_time = 0.08
+stop = "max_time"
+
+[output]
+checkpoint_every = 0.05
+"#;
+
+#[test]
+fn cohesion_same_bits_on_threads_and_after_resume_with_tension_and_its_bond_number() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "dmt.toml", COHESIVE);
+    let (a, b, c) = (
+        dir.path().join("a"),
+        dir.path().join("b"),
+        dir.path().join("c"),
+    );
+    run_ok(&cfg, &a, &["--threads", "1"]);
+    run_ok(&cfg, &b, &["--threads", "2"]);
+    same_outputs(&a, &b);
+    run_ok(&cfg, &c, &["--threads", "2", "--stop-after-steps", "2000"]);
+    run_ok(&cfg, &c, &["--resume", "--threads", "1"]);
+    same_outputs(&a, &c);
+
+    let rec = run_json(&a);
+    assert_eq!(rec["config"]["contact"]["cohesion"], "dmt");
+    assert_eq!(rec["config"]["material"]["surface_energy"], 0.02);
+    // Bo = 2π w (R/2) / (ρ (4/3) π R³ g)
+    let r: f64 = 0.5 * 0.0025;
+    let m = 2650.0 * 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let want = 2.0 * std::f64::consts::PI * 0.02 * 0.5 * r / (m * 9.8);
+    let bo = rec["bond_number"].as_f64().unwrap();
+    assert!((bo - want).abs() < 1e-12 * want, "Bo {bo} against {want}");
+
+    // tension: some contacts pull, none beyond the pull-off F_c = 2π w R*
+    let (head, rows) = read_csv(&a.join("contacts.csv"));
+    let col = |name: &str| head.iter().position(|h| h == name).unwrap();
+    let (j, fn_) = (col("j"), col("fn"));
+    let fc = 2.0 * std::f64::consts::PI * 0.02 * 0.5 * r;
+    let tensile = rows.iter().filter(|c| c[fn_] < 0.0).count();
+    for c in &rows {
+        let limit = if c[j] < 0.0 { 2.0 * fc } else { fc };
+        assert!(
+            c[fn_] >= -limit * (1.0 + 1e-12),
+            "fn {} beyond the pull-off",
+            c[fn_]
+        );
+    }
+    println!(
+        "{tensile} of {} contacts in tension, Bo = {bo:.3}",
+        rows.len()
+    );
+    assert!(tensile > 0, "no contact in tension");
+
+    // the LAMMPS script: dmt with LAMMPS's surface energy γ = w/2, no limit_damping
+    let lmp = dir.path().join("lmp");
+    let o = common::bin()
+        .arg("export-lammps")
+        .arg(&a)
+        .arg("-o")
+        .arg(&lmp)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let script = std::fs::read_to_string(lmp.join("in.forcechain")).unwrap();
+    let pair = script
+        .lines()
+        .find(|l| l.starts_with("pair_coeff"))
+        .unwrap();
+    assert!(pair.contains("pair_coeff * * dmt 1e8 "), "{pair}");
+    assert!(pair.contains(" 0.3 0.01 tangential "), "{pair}");
+    assert!(pair.contains(" rolling sds "), "{pair}");
+    assert!(!script.contains("limit_damping"), "{pair}");
 }
