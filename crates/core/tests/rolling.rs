@@ -154,3 +154,50 @@ fn a_sphere_on_an_incline_rests_iff_tan_theta_is_at_most_mu_r() {
         "μ_r = 0: a {got} against {want}"
     );
 }
+
+/// A frictionless grain (μ = 0: no tangential force) resting on a fixed one and spinning
+/// at ω₀: the only torque is the pair's rolling moment, −μ_r R* m g once it saturates
+/// (R* = R/2), so ω falls at μ_r (R/2) m g / I = 1.25 μ_r g / R (within 2 %) and the fixed
+/// grain takes the opposite moment.
+#[test]
+fn a_spinning_grain_on_a_fixed_one_slows_at_mu_r_r_star_m_g_over_i() {
+    let mu_r = 0.1;
+    let s = settings(0.0, mu_r);
+    let r = 0.5 * D;
+    let m = s.material.sphere_mass(r);
+    // two grains of the same material: 1/E* = 2(1 − ν²)/E, R* = R/2
+    let e_pair = s.material.youngs_modulus / (2.0 * (1.0 - s.material.poisson_ratio.powi(2)));
+    let a0 = (m * G / (4.0 / 3.0 * e_pair * (0.5 * r).sqrt())).powf(2.0 / 3.0);
+    let fixed = GrainInit {
+        fixed: true,
+        ..sphere(0.0, 0.0, 0.0, 0.0, 0.0)
+    };
+    let omega0 = 10.0;
+    let top = sphere(0.0, D - a0, 0.0, 0.0, omega0);
+    let p = Particles::from_grains(&[fixed, top], s.material.density);
+    let dom = Domain {
+        width: None,
+        floor: Floor::None,
+        gravity: G,
+    };
+    let mut w = World::new(MindlinDeresiewicz, dom, s, p);
+    let (t1, t2) = (2e-3, 6e-3);
+    w.advance((t1 / s.dt) as u64);
+    let w1 = w.particles.omega[1];
+    let torque_fixed = w.particles.torque[0];
+    let torque_top = w.particles.torque[1];
+    w.advance(((t2 - t1) / s.dt) as u64);
+    let got = (w1 - w.particles.omega[1]) / (((t2 - t1) / s.dt) as u64 as f64 * s.dt);
+    let want = 1.25 * mu_r * G / r;
+    let err = (got - want) / want;
+    println!(
+        "dω/dt = {got:.2} rad/s², closed form {want:.2} ({:+.3} %)",
+        100.0 * err
+    );
+    assert!(err.abs() < 0.02, "{got} against {want}");
+    assert!(w.particles.omega[1] > 0.0 && w.particles.omega[1] < w1);
+    assert_eq!(
+        torque_fixed, -torque_top,
+        "the moments are equal and opposite"
+    );
+}

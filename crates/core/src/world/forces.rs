@@ -3,8 +3,10 @@
 
 use super::rendezvous::Rendezvous;
 use super::World;
+use crate::contact::rolling::{inverse_rolling_inertia, Rolling, RollingHistory, RollingInput};
 use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
+use crate::material::Mixed;
 use crate::pair_kernel::{
     pair_chunk, wall_force, ChunkScratch, Kinematics, Touching, Uniform, FORCE_CHUNK,
 };
@@ -65,6 +67,15 @@ impl<L: TangentialLaw> World<L> {
         self.packed_fresh = false;
         let packed = packs.then_some(&self.packed[..]);
         let law = self.law;
+        // the rolling law, advanced per chunk while its touching pairs are in cache
+        let rolls = self.settings.rolling;
+        if rolls.is_some() {
+            super::rolling::column(&mut self.pairs);
+        }
+        let roll = Roll {
+            kappa: crate::contact::cohesion::per_radius(self.settings.cohesion),
+            mixed: self.grain_pair,
+        };
         let d = &self.domain;
         let s = &self.settings;
         let gp = self.grain_pair;
@@ -82,6 +93,7 @@ impl<L: TangentialLaw> World<L> {
             fx,
             fy,
             torque,
+            inv_inertia,
             ..
         } = &mut self.particles;
         let kin = Kinematics {
@@ -100,13 +112,20 @@ impl<L: TangentialLaw> World<L> {
             keys,
             history,
             force,
-            ..
+            rolling,
         } = &mut self.pairs;
         let walls = &mut self.walls;
         let pb = &plan.pair_bounds;
         let gb = &plan.grain_bounds;
         let wb = &plan.wall_bounds;
+        let rolling_parts: Vec<&mut [RollingHistory]> = if rolls.is_some() {
+            split_by(&mut rolling[..], pb)
+        } else {
+            (0..r).map(|_| Default::default()).collect()
+        };
+        let inv_inertia = &inv_inertia[..];
         let jobs = (
+            rolling_parts,
             split_by(&mut history[..], pb),
             split_by(&mut force[..], pb),
             split_by(&mut fx[..], gb),
@@ -122,7 +141,7 @@ impl<L: TangentialLaw> World<L> {
         jobs.into_par_iter()
             .zip(self.scratch.par_iter_mut())
             .enumerate()
-            .for_each(|(t, ((h, f, bfx, bfy, btq, bc, wh, wf), sc))| {
+            .for_each(|(t, ((rh, h, f, bfx, bfy, btq, bc, wh, wf), sc))| {
                 meet.start();
                 bfx.fill(0.0);
                 bfy.fill(0.0);
@@ -147,15 +166,21 @@ impl<L: TangentialLaw> World<L> {
                 };
                 let k = &keys[pb[t]..pb[t + 1]];
                 let local = &plan.local_chunk[pb[t] / FORCE_CHUNK..];
-                for (((kc, hc), fc), &local) in k
+                for (c, (((kc, hc), fc), &local)) in k
                     .chunks(FORCE_CHUNK)
                     .zip(h.chunks_mut(FORCE_CHUNK))
                     .zip(f.chunks_mut(FORCE_CHUNK))
                     .zip(local)
+                    .enumerate()
                 {
                     let fc = record.then_some(fc);
                     let m = pair_chunk(&law, &kin, d, s, &gp, kc, hc, fc, chunk, dt);
                     let touching = chunk.touching(m);
+                    if let Some(rl) = &rolls {
+                        let at = c * FORCE_CHUNK;
+                        let rc = &mut rh[at..at + kc.len()];
+                        roll.chunk(rl, &kin, inv_inertia, kc, &touching, rc, dt);
+                    }
                     match (record, local) {
                         (true, true) => sums.scatter::<true, true>(kin.radius, ur, kc, &touching),
                         (true, false) => sums.scatter::<true, false>(kin.radius, ur, kc, &touching),
@@ -225,6 +250,63 @@ impl<L: TangentialLaw> World<L> {
                     );
                 }
             }
+        }
+    }
+}
+
+/// What the rolling law needs of the grain pairs beside the kinematics.
+struct Roll {
+    /// κ of the cohesion law (0 without): the rolling limit's load is F_n + 2 κ R*.
+    kappa: f64,
+    /// E* and μ_r of the grain pairs.
+    mixed: Mixed,
+}
+
+impl Roll {
+    /// Advances the rolling law of each pair of a chunk (`keys`, its column `rc`): the
+    /// touching ones (`t`, from the pair kernel) with their normal force and overlap, the
+    /// others reset. The moments are added to the torques after the force pass
+    /// ([`World::rolling_moments`](super::World)).
+    #[allow(clippy::too_many_arguments)]
+    fn chunk(
+        &self,
+        law: &Rolling,
+        kin: &Kinematics<'_>,
+        inv_inertia: &[f64],
+        keys: &[(u32, u32)],
+        t: &Touching<'_>,
+        rc: &mut [RollingHistory],
+        dt: f64,
+    ) {
+        let mut q = 0;
+        for (k, h) in rc.iter_mut().enumerate() {
+            let here = q < t.index.len() && t.index[q] as usize == k;
+            // touching and α > 0, as the scatter takes it
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !here || !(t.overlap[q] > 0.0) {
+                *h = RollingHistory::default();
+                q += usize::from(here);
+                continue;
+            }
+            let (i, j) = keys[k];
+            let (i, j) = (i as usize, j as usize);
+            let (ri, rj) = (kin.radius[i], kin.radius[j]);
+            let r_star = ri * rj / (ri + rj);
+            let inv = |g: usize, r: f64| inverse_rolling_inertia(inv_inertia[g], kin.mass[g], r);
+            let a = (r_star * t.overlap[q]).sqrt();
+            law.update(
+                h,
+                &RollingInput {
+                    friction: self.mixed.rolling_friction,
+                    radius: r_star,
+                    normal_force: t.fn_[q] + 2.0 * self.kappa * r_star,
+                    normal_stiffness: 2.0 * self.mixed.e_star * a,
+                    inv_inertia: inv(i, ri) + inv(j, rj),
+                    relative_spin: kin.omega[i] - kin.omega[j],
+                    dt,
+                },
+            );
+            q += 1;
         }
     }
 }

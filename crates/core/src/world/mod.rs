@@ -357,7 +357,6 @@ impl<L: TangentialLaw> World<L> {
         // R and 1/m do not change within an advance (checked at each one, as
         // `particles` is public)
         let uniform = self.uniform_grains();
-        let rolls = self.settings.rolling.is_some();
         // the steps run on a worker thread of the pool, so that each parallel
         // region below is a cheap join rather than a job injected from outside
         // and waited for on a lock
@@ -368,10 +367,9 @@ impl<L: TangentialLaw> World<L> {
                 if self.kick_drift(0.5 * dt, dt, pending) {
                     self.rebuild();
                 }
-                // only the last step's pair forces can be observed (a rolling law
-                // reads every step's)
+                // only the last step's pair forces can be observed
                 let record = s + 1 == steps;
-                self.forces(dt, record || rolls, uniform);
+                self.forces(dt, record, uniform);
                 self.wall_forces((self.step + 1) as f64 * dt, dt, record);
                 self.rolling_moments(dt);
                 self.damp(record);

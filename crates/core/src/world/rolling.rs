@@ -1,12 +1,11 @@
-//! The rolling moments: after the contact forces and the drivers' forces of a step, each
-//! touching contact's rolling law ([`crate::contact::rolling`]) is advanced and its
-//! moment added to the torques, pairs in pair order, then the floor's contacts, then the
-//! drivers' (walls, then discs), in key order: one serial pass, so the sums do not depend
-//! on the thread count. Without a rolling law nothing here runs and no column exists.
-//!
-//! The pass reads each contact's force record (F_n with damping and the overlap), so a
-//! world with a rolling law keeps the pairs' records on every step
-//! ([`World::advance`](super::World::advance)).
+//! The rolling moments ([`crate::contact::rolling`]). The grain pairs' laws are advanced
+//! inside the parallel force pass, chunk by chunk, from the pair kernel's touching pairs
+//! (their F_n and overlap still in cache); after the contact forces and the drivers'
+//! forces of a step, the floor's contacts are advanced and each grain's torque takes its
+//! pairs' moments in pair order, then its floor contact's (parallel over grains, each
+//! grain's sum in a fixed order: the same bits on any thread count); then the drivers'
+//! contacts (walls, then discs) are advanced and added in key order. Without a rolling
+//! law nothing here runs and no column exists.
 
 use super::World;
 use crate::contact::rolling::{inverse_rolling_inertia, Rolling, RollingHistory, RollingInput};
@@ -15,6 +14,7 @@ use crate::contact::tangential::TangentialLaw;
 use crate::material::Mixed;
 use crate::particles::Particles;
 use crate::walls::split_key;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// The rolling histories of a world's three contact tables, as a checkpoint saves them
@@ -30,7 +30,7 @@ pub struct RollingColumns {
 }
 
 /// A table's rolling column, made (fresh) on first use: empty or one per key.
-fn column<H, K>(t: &mut ContactTable<H, K>) {
+pub(super) fn column<H, K>(t: &mut ContactTable<H, K>) {
     if t.rolling.len() != t.keys.len() {
         t.rolling.clear();
         t.rolling.resize(t.keys.len(), RollingHistory::default());
@@ -78,54 +78,64 @@ fn moment(
 }
 
 impl<L: TangentialLaw> World<L> {
-    /// Adds the rolling moments of every contact over a step of `dt` (module docs).
+    /// Adds the rolling moments of every contact over a step of `dt` (module docs): the
+    /// pairs' laws were advanced by the force pass, chunk by chunk; here the floor's
+    /// contacts are advanced, each grain's torque takes its pairs' moments in pair order
+    /// and then its floor contact's (in parallel over the grains: the same sums on any
+    /// thread count), and then the drivers' contacts are advanced and added.
     pub(super) fn rolling_moments(&mut self, dt: f64) {
         let Some(law) = self.settings.rolling else {
             return;
         };
-        let gp = self.grain_pair;
         let kappa = crate::contact::cohesion::per_radius(self.settings.cohesion);
-        let p = &mut self.particles;
-        let t = &mut self.pairs;
-        column(t);
-        for ((&(i, j), f), h) in t.keys.iter().zip(&t.force).zip(t.rolling.iter_mut()) {
-            let (i, j) = (i as usize, j as usize);
-            let (ri, rj) = (p.radius[i], p.radius[j]);
-            let r_star = ri * rj / (ri + rj);
-            let inv = inv_rolling(p, i) + inv_rolling(p, j);
-            let m = moment(
-                &law,
-                h,
-                f,
-                (&gp, kappa),
-                r_star,
-                inv,
-                p.omega[i] - p.omega[j],
-                dt,
-            );
-            if m != 0.0 {
-                p.torque[i] += m;
-                p.torque[j] -= m;
-            }
-        }
         if let Some(wp) = self.wall_pair {
+            let p = &self.particles;
             let t = &mut self.walls;
             column(t);
             for ((&i, f), h) in t.keys.iter().zip(&t.force).zip(t.rolling.iter_mut()) {
                 let i = i as usize;
-                let m = moment(
-                    &law,
-                    h,
-                    f,
-                    (&wp, kappa),
-                    p.radius[i],
-                    inv_rolling(p, i),
-                    p.omega[i],
-                    dt,
-                );
-                p.torque[i] += m;
+                let inv = inv_rolling(p, i);
+                moment(&law, h, f, (&wp, kappa), p.radius[i], inv, p.omega[i], dt);
             }
         }
+        let n = self.particles.len();
+        if self.incidence_start.len() != n + 1 || self.floor_slot.len() != n {
+            // not after a force pass (which makes both): nothing to add
+            self.driver_rolling_moments(dt);
+            return;
+        }
+        let (start, incidence, slot) = (&self.incidence_start, &self.incidence, &self.floor_slot);
+        let (pairs, floor) = (&self.pairs.rolling, &self.walls.rolling);
+        let c = n
+            .div_ceil(rayon::current_num_threads())
+            .max(super::MIN_CHUNK)
+            .max(1);
+        self.particles
+            .torque
+            .par_chunks_mut(c)
+            .enumerate()
+            .for_each(|(b, torque)| {
+                for (o, tq) in torque.iter_mut().enumerate() {
+                    let g = b * c + o;
+                    let (lo, hi) = (start[g] as usize, start[g + 1] as usize);
+                    for &e in &incidence[lo..hi] {
+                        let m = pairs.get(e as usize / 2).map_or(0.0, |h| h.moment);
+                        if m != 0.0 {
+                            // + M_r on i, − M_r on j
+                            if e & 1 == 0 {
+                                *tq += m;
+                            } else {
+                                *tq -= m;
+                            }
+                        }
+                    }
+                    if let Some(h) = floor.get(slot[g] as usize) {
+                        if h.moment != 0.0 {
+                            *tq += h.moment;
+                        }
+                    }
+                }
+            });
         self.driver_rolling_moments(dt);
     }
 

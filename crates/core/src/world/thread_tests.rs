@@ -18,6 +18,25 @@ fn world(shuffle: bool) -> World<MindlinDeresiewicz> {
     world_with(shuffle, None)
 }
 
+/// [`world`] with rolling resistance (μ_r = 0.1) and DMT cohesion at every contact.
+fn rolling_world(shuffle: bool) -> World<MindlinDeresiewicz> {
+    let mut w = world_with(shuffle, None);
+    w.settings.rolling = Some(crate::contact::rolling::Rolling::Epsd { damping_ratio: 0.3 });
+    w.settings.cohesion = Some(crate::contact::cohesion::Cohesion::Dmt { work: 0.02 });
+    w.settings.material.rolling_friction = 0.1;
+    w.grain_pair = crate::material::Mixed::of(&w.settings.material, &w.settings.material, 0.5);
+    if let Floor::Flat(m) = &mut w.domain.floor {
+        m.rolling_friction = 0.2;
+        w.wall_pair = Some(crate::material::Mixed::of(
+            &w.settings.material,
+            m,
+            m.friction,
+        ));
+    }
+    w.compute_forces(0.0);
+    w
+}
+
 /// [`world`], plus one grain of radius `extra` far above the pile (touching nothing).
 fn world_with(shuffle: bool, extra: Option<f64>) -> World<MindlinDeresiewicz> {
     let width = 30.0 * D;
@@ -85,6 +104,9 @@ fn bits(w: &World<MindlinDeresiewicz>) -> Vec<u64> {
     for f in w.pairs.force.iter().chain(&w.walls.force) {
         out.extend([f.fn_, f.ft, f.overlap].map(f64::to_bits));
     }
+    for h in w.pairs.rolling.iter().chain(&w.walls.rolling) {
+        out.extend([h.spring, h.moment].map(f64::to_bits));
+    }
     for h in w.pairs.history.iter().chain(&w.walls.history) {
         // Debug prints each f64 so that it reads back to the same bits
         out.extend(format!("{h:?}").bytes().map(u64::from));
@@ -94,6 +116,10 @@ fn bits(w: &World<MindlinDeresiewicz>) -> Vec<u64> {
 }
 
 fn check(shuffle: bool) {
+    check_with(shuffle, world)
+}
+
+fn check_with(shuffle: bool, world: fn(bool) -> World<MindlinDeresiewicz>) {
     const STEPS: u64 = 600;
     let reference = in_pool(1, || {
         let mut w = world(shuffle);
@@ -160,6 +186,24 @@ fn same_bits_on_any_thread_count() {
 #[test]
 fn same_bits_when_every_grain_is_spread_over_the_ranges() {
     check(true);
+}
+
+/// Rolling moments (advanced in the force pass's chunks, added per grain after it) and
+/// cohesion: the same bits on any thread count and split, the pile spread over the ranges.
+#[test]
+fn rolling_and_cohesion_have_the_same_bits_on_any_thread_count() {
+    check_with(true, rolling_world);
+    let w = in_pool(2, || {
+        let mut w = rolling_world(true);
+        w.advance(600);
+        w
+    });
+    let carried = w.pairs.rolling.iter().filter(|h| h.moment != 0.0).count();
+    assert!(carried > 200, "only {carried} pairs carry a rolling moment");
+    assert!(
+        w.pairs.force.iter().any(|f| f.active() && f.fn_ < 0.0),
+        "no pair in tension"
+    );
 }
 
 /// Equal grains take the kernel's constant-R, constant-1/m path; one grain of another
