@@ -271,3 +271,99 @@ fn an_exported_silo_has_the_same_wall_forces_in_lammps() {
         "{err}"
     );
 }
+
+/// A pile with DMT cohesion and rolling resistance exported to LAMMPS (`dmt` with its
+/// γ = w/2, `rolling sds`, no `limit_damping`) and evaluated there at step 0 with the
+/// velocities zeroed: every grain–grain contact's normal force is ours, Hertz less the
+/// pull-off 2π w R*, within 1e-6 of the pull-off force (the tensile ones included).
+/// With the velocities zeroed and LAMMPS's rolling history empty, LAMMPS's rolling
+/// moments are 0; ours carry the spring's history, so the torques are not compared
+/// (docs/contact-models.md says where the models differ).
+#[test]
+fn an_exported_cohesive_pile_has_the_same_normal_forces_in_lammps() {
+    let Some(lmp) = lammps() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let w = 0.05;
+    let cfg = write_config(
+        dir.path(),
+        "pile.toml",
+        &format!(
+            "[grains]\ncount = 500\nseed = 9\n[material]\nsurface_energy = {w}\n\
+             rolling_friction = 0.05\n[contact]\ncohesion = \"dmt\"\nrolling = \"epsd\"\n\
+             [domain]\nwidth = 0.05\nfloor = \"rough\"\n[time]\nmax_time = 20.0\n"
+        ),
+    );
+    let run = dir.path().join("run");
+    run_ok(&cfg, &run, &[]);
+    let exp = dir.path().join("lammps");
+    let o = bin()
+        .arg("export-lammps")
+        .arg(&run)
+        .arg("-o")
+        .arg(&exp)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = std::process::Command::new(lmp)
+        .current_dir(&exp)
+        .args(["-in", "in.forcechain", "-var", "zero_velocities", "1"])
+        .args(["-log", "none", "-screen", "none"])
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "lmp failed: {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let (_, contacts) = common::read_csv(&run.join("contacts.csv"));
+    let (_, grains) = common::read_csv(&run.join("grains.csv"));
+    let (e, nu, r) = (100e6_f64, 0.3_f64, 1.25e-3_f64);
+    let e_star = e / (2.0 * (1.0 - nu * nu));
+    let fc = 2.0 * std::f64::consts::PI * w * 0.5 * r;
+    let ours: BTreeMap<(usize, usize), f64> = contacts
+        .iter()
+        .filter(|c| c[1] >= 0.0)
+        .map(|c| {
+            let hertz = 4.0 / 3.0 * e_star * (0.5 * r).sqrt() * c[8].powf(1.5);
+            ((c[0] as usize, c[1] as usize), hertz - fc)
+        })
+        .collect();
+    assert!(ours.values().any(|&f| f < 0.0), "no contact in tension");
+    let dump = std::fs::read_to_string(exp.join("pairs.dump")).unwrap();
+    let start = dump
+        .lines()
+        .position(|l| l.starts_with("ITEM: ENTRIES"))
+        .unwrap();
+    let (mut seen, mut worst) = (0, 0.0_f64);
+    for l in dump.lines().skip(start + 1) {
+        let f: Vec<f64> = l.split_whitespace().map(|v| v.parse().unwrap()).collect();
+        let (a, b) = (f[0] as usize - 1, f[1] as usize - 1);
+        let key = (a.min(b), a.max(b));
+        let want = *ours
+            .get(&key)
+            .unwrap_or_else(|| panic!("LAMMPS contact {key:?} is not one of ours"));
+        // the dump's (fx, fy) is the force on the first atom a: repulsion points from b
+        // to a (the minimum image in the periodic x)
+        let (ga, gb) = (&grains[a], &grains[b]);
+        let mut dx = ga[1] - gb[1];
+        dx -= 0.05 * (dx / 0.05).round();
+        let dy = ga[2] - gb[2];
+        let along = (f[3] * dx + f[4] * dy) / dx.hypot(dy);
+        worst = worst.max((along - want).abs() / fc);
+        seen += 1;
+    }
+    assert_eq!(
+        seen,
+        ours.len(),
+        "LAMMPS has {seen} contacts, we have {}",
+        ours.len()
+    );
+    let tensile = ours.values().filter(|&&f| f < 0.0).count();
+    println!("{seen} contacts ({tensile} in tension): worst |ΔF_n| = {worst:.2e} F_c");
+    assert!(
+        worst < 1e-6,
+        "normal forces differ by {worst:e} of the pull-off force"
+    );
+}

@@ -54,6 +54,8 @@ pub struct BenchArgs {
     pub against: Option<String>,
     /// With Some(μ_r): the `epsd` rolling law with that μ_r (grains and floor).
     pub rolling_friction: Option<f64>,
+    /// With Some(w): DMT cohesion with that work of adhesion (J/m²).
+    pub surface_energy: Option<f64>,
 }
 
 /// One JSON line of results.
@@ -115,6 +117,9 @@ pub struct BenchResult {
     /// μ_r of the `epsd` rolling law benched (with `--rolling-friction`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rolling_friction: Option<f64>,
+    /// w of the DMT cohesion benched (with `--surface-energy`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface_energy: Option<f64>,
     /// A second law timed in the same process and rounds (with `--against`);
     /// this line's other fields are then the first law's from the same blocks.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -185,6 +190,10 @@ pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, RunError> {
         edit.set("contact", "rolling", "epsd")
             .set("material", "rolling_friction", mu_r);
     }
+    if let Some(w) = args.surface_energy {
+        edit.set("contact", "cohesion", "dmt")
+            .set("material", "surface_energy", w);
+    }
     let text = edit.text();
     RunSpec::from_str(&text, Path::new("<bench pile>"))
 }
@@ -229,27 +238,49 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, RunError> {
     order.sort_by(|&a, &b| rates[a].total_cmp(&rates[b]));
     let mut result = ours.swap_remove(order[order.len() / 2]);
     result.rounds = rates.len();
-    result.lammps =
-        lammps.map(|(cmd, _)| {
-            let l: Vec<f64> = theirs.iter().map(|t| t.grain_steps_per_s).collect();
-            let ratios: Vec<f64> = rates.iter().zip(&l).map(|(a, b)| a / b).collect();
-            LammpsSide {
-                command: cmd.to_string(),
-                processes: theirs.first().map_or(1, |t| t.processes),
-                grain_steps_per_s: median(&l),
-                grain_steps_per_s_rounds: l,
-                ratio: median(&ratios),
-                note: format!(
-                "forcechain {}{} on {} thread(s) against LAMMPS pair granular hertz/material + \
-                 tangential mindlin (no-slip, no M-D memory) + damping tsuji{} on 1 process, \
-                 identical pile and time step",
-                args.law,
-                if args.rolling_friction.is_some() { " + rolling epsd" } else { "" },
+    let ours_laws = format!(
+        "{}{}{}",
+        args.law,
+        if args.rolling_friction.is_some() {
+            " + rolling epsd"
+        } else {
+            ""
+        },
+        if args.surface_energy.is_some() {
+            " + dmt"
+        } else {
+            ""
+        },
+    );
+    let (normal, rolling) = (
+        if args.surface_energy.is_some() {
+            "dmt"
+        } else {
+            "hertz/material"
+        },
+        if args.rolling_friction.is_some() {
+            " + rolling sds"
+        } else {
+            ""
+        },
+    );
+    result.lammps = lammps.map(|(cmd, _)| {
+        let l: Vec<f64> = theirs.iter().map(|t| t.grain_steps_per_s).collect();
+        let ratios: Vec<f64> = rates.iter().zip(&l).map(|(a, b)| a / b).collect();
+        LammpsSide {
+            command: cmd.to_string(),
+            processes: theirs.first().map_or(1, |t| t.processes),
+            grain_steps_per_s: median(&l),
+            grain_steps_per_s_rounds: l,
+            ratio: median(&ratios),
+            note: format!(
+                "forcechain {ours_laws} on {} thread(s) against LAMMPS pair granular {normal} + \
+                 tangential mindlin (no-slip, no M-D memory) + damping tsuji{rolling} on 1 \
+                 process, identical pile and time step",
                 rayon::current_num_threads(),
-                if args.rolling_friction.is_some() { " + rolling sds" } else { "" },
             ),
-            }
-        });
+        }
+    });
     result.grain_steps_per_s_rounds = rates;
     Ok(result)
 }
@@ -422,6 +453,9 @@ impl<L: TangentialLaw> Timed for Loaded<L> {
                 .settings
                 .rolling
                 .map(|_| world.settings.material.rolling_friction),
+            surface_energy: world.settings.cohesion.map(|c| match c {
+                forcechain_core::contact::cohesion::Cohesion::Dmt { work } => work,
+            }),
         }
     }
 }

@@ -53,6 +53,10 @@ pub struct Args {
     /// (its own pile, settled with it); with --lammps, LAMMPS runs `rolling sds`.
     #[arg(long)]
     rolling_friction: Option<f64>,
+    /// Cohesion: DMT with this work of adhesion w (J/m²) at every contact (its own pile,
+    /// settled with it); with --lammps, LAMMPS runs `dmt`.
+    #[arg(long)]
+    surface_energy: Option<f64>,
 }
 
 /// Times the pile (and LAMMPS or a second law in the same rounds) and prints the JSON.
@@ -77,6 +81,7 @@ pub fn main(a: Args) -> Result<(), RunError> {
         lammps: a.lammps.then_some(a.lammps_cmd),
         against: a.against,
         rolling_friction: a.rolling_friction,
+        surface_energy: a.surface_energy,
     })?;
     println!("{}", serde_json::to_string(&r).unwrap_or_default());
     Ok(())

@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""The table of study d in docs/contact-models.md (cohesive piles), from the sweeps of run.sh.
+
+Usage: python3 table.py DIR
+DIR holds boBO/ (one `forcechain paper` directory per Bond number). Prints one row per Bond
+number: mean ± sample sd over seeds of run.json's bond_number, φ, z, z without rattlers, the
+share of contacts in tension (f_n < 0, from contacts.csv), the mean tension over the mean
+|f_n| of the compressive contacts, and the steps to static. Standard library only.
+"""
+import csv
+import glob
+import json
+import os
+import statistics as st
+import sys
+
+COLS = [("Bo", "bo", "%.3g"), ("φ", "phi", "%.3f"), ("z", "z", "%.2f"),
+        ("z w/o rattlers", "znr", "%.2f"), ("tensile share", "ten", "%.3f"),
+        ("⟨tension⟩/⟨compression⟩", "ratio", "%.3f"), ("steps", "steps", "%.0f")]
+
+
+def reading(d):
+    a = os.path.join(d, "analysis", "analysis.json")
+    if not os.path.exists(a):
+        return None
+    r, A = json.load(open(os.path.join(d, "run.json"))), json.load(open(a))
+    fns = [float(row["fn"]) for row in csv.DictReader(open(os.path.join(d, "contacts.csv")))
+           if int(row["j"]) >= 0]
+    ten = [-f for f in fns if f < 0]
+    com = [f for f in fns if f > 0]
+    c = A["coordination"]
+    return dict(bo=r.get("bond_number", 0.0), phi=A["packing_fraction"], z=c["mean"],
+                znr=c["mean_without_rattlers"], ten=len(ten) / max(len(fns), 1),
+                ratio=(st.mean(ten) / st.mean(com)) if ten and com else 0.0, steps=r["steps"])
+
+
+def mean_sd(xs, f):
+    xs = [x for x in xs if x == x]
+    if not xs:
+        return "—"
+    return f % xs[0] if len(xs) == 1 else (f + " ± " + f) % (st.mean(xs), st.stdev(xs))
+
+
+def main():
+    groups = {}
+    for d in sorted(glob.glob(os.path.join(sys.argv[1], "bo*", "runs", "*", "*", ""))):
+        v = reading(d.rstrip("/"))
+        if v:
+            label = os.path.basename(os.path.dirname(os.path.dirname(os.path.dirname(d.rstrip("/")))))
+            groups.setdefault(float(label[2:]), []).append(v)
+    print("| Bo (nominal) | n | " + " | ".join(c[0] for c in COLS) + " |")
+    print("|---|---|" + "---|" * len(COLS))
+    for bo, vs in sorted(groups.items()):
+        cells = [mean_sd([v[k] for v in vs], f) for _, k, f in COLS]
+        print(f"| {bo:g} | {len(vs)} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
