@@ -6,8 +6,8 @@
 //! 1 and 2 threads, and a run interrupted and resumed from its checkpoint ends with the
 //! bits of an uninterrupted one (the rolling histories are in the checkpoint).
 //!
-//! Cohesion (`contact.cohesion = "dmt"`) with rolling: the same bits on 1 and 2 threads
-//! and after a resume, contacts in tension, run.json's Bond number, and the LAMMPS
+//! Cohesion (`contact.cohesion = "dmt"`) with rolling: the same bits on 1 and 2 threads,
+//! after a stop and resume and after a SIGKILL and resume, contacts in tension, run.json's Bond number, and the LAMMPS
 //! script's `dmt` with γ = w/2 and `rolling sds`.
 
 use crate::common;
@@ -168,11 +168,11 @@ cohesion = "dmt"
 width = 0.05
 
 [time]
-max_time = 0.08
+max_time = 0.3
 stop = "max_time"
 
 [output]
-checkpoint_every = 0.05
+checkpoint_every = 0.02
 "#;
 
 #[test]
@@ -190,6 +190,11 @@ fn cohesion_same_bits_on_threads_and_after_resume_with_tension_and_its_bond_numb
     run_ok(&cfg, &c, &["--threads", "2", "--stop-after-steps", "2000"]);
     run_ok(&cfg, &c, &["--resume", "--threads", "1"]);
     same_outputs(&a, &c);
+    // killed (SIGKILL) after a checkpoint, midway, then resumed
+    let k = dir.path().join("k");
+    common::kill_midway(&cfg, &k, &a);
+    run_ok(&cfg, &k, &["--resume"]);
+    same_outputs(&a, &k);
 
     let rec = run_json(&a);
     assert_eq!(rec["config"]["contact"]["cohesion"], "dmt");
