@@ -188,6 +188,10 @@ pub struct Rain {
     pub floor_top: f64,
     /// Seed.
     pub seed: u64,
+    /// A source narrower than the box: (x_c, w_s), the grains entering at x uniform in
+    /// [x_c − w_s/2, x_c + w_s/2] at `rate` × w_s grains per second, in a box whose x is
+    /// not periodic (a heap from a point source); `None`: the whole periodic width.
+    pub source: Option<[f64; 2]>,
 }
 
 /// Where a rain stands: what a checkpoint must hold to continue it bit for bit.
@@ -205,9 +209,21 @@ impl Rain {
     /// Positions drawn per insertion attempt before the grain waits.
     pub const TRIES: u64 = 50;
 
-    /// Entry time of grain k after the start (s).
+    /// Entry time of grain k after the start (s): k / (rate × the source's width).
     pub fn entry_time(&self, k: usize) -> f64 {
-        k as f64 / (self.rate * self.width)
+        let w = self.source.map_or(self.width, |s| s[1]);
+        k as f64 / (self.rate * w)
+    }
+
+    /// The geometry of the deposit: x periodic over the width, or not with a source.
+    fn domain(&self) -> Domain {
+        match self.source {
+            None => periodic(self.width),
+            Some(_) => Domain {
+                width: None,
+                ..periodic(self.width)
+            },
+        }
     }
 
     /// Whether every grain has entered.
@@ -218,7 +234,7 @@ impl Rain {
     /// The grains due by time `t` (s since the start) that find a free place,
     /// in order, given the current grains `p`; advances `s`.
     pub fn enter(&self, s: &mut RainState, p: &Particles, t: f64) -> Vec<GrainInit> {
-        let domain = periodic(self.width);
+        let domain = self.domain();
         let r = 0.5 * self.diameter;
         let mut out = Vec::new();
         if self.complete(s) || self.entry_time(s.inserted) > t {
@@ -256,7 +272,10 @@ impl Rain {
         let mut rng = ChaCha8Rng::from_seed(seed);
         s.attempts += 1;
         (0..Self::TRIES).find_map(|_| {
-            let x = rng.random_range(0.0..self.width);
+            let x = match self.source {
+                None => rng.random_range(0.0..self.width),
+                Some([c, w]) => c + w * (rng.random_range(0.0..1.0) - 0.5),
+            };
             let mut top = self.floor_top;
             for k in bins.near(x) {
                 let dx = domain.min_image_dx(p.x[k] - x);

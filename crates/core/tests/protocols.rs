@@ -220,6 +220,7 @@ fn rain_of(count: usize, width: f64, seed: u64) -> Rain {
         rate: 20.0 / D,
         floor_top: 0.0,
         seed,
+        source: None,
     }
 }
 
@@ -412,6 +413,7 @@ proptest! {
             rate: rate_per_d / D,
             floor_top: top,
             seed,
+            source: None,
         };
         let mut r = Runner::new(Phase::settle(0.0), rule(), Some(rain));
         let mut bad = Vec::new();
@@ -521,4 +523,68 @@ fn rain_from_a_saved_state_enters_the_same_grains() {
     let b = rain.enter(&mut t, &p, 10.0);
     assert_eq!(a, b);
     assert_eq!(s, t);
+}
+
+/// A rain from a source (a heap): a narrow source over a box whose x is not periodic.
+/// Every grain enters within [x_c − w_s/2, x_c + w_s/2], at the rate × w_s, none
+/// overlapping another; the heap grows there, its grains spreading beyond the source
+/// only by rolling down its flanks, never by wrapping around the box.
+#[test]
+fn a_rain_from_a_source_enters_within_it_and_builds_a_heap() {
+    let width = 60.0 * D;
+    let (c, ws) = (0.5 * width, 2.0 * D);
+    let rain = Rain {
+        source: Some([c, ws]),
+        rate: 400.0 / ws,
+        ..rain_of(150, width, 7)
+    };
+    assert!((rain.entry_time(10) - 10.0 / 400.0).abs() < 1e-15);
+    // rolling resistance keeps the grains from rolling away over the flat floor
+    let m = Material {
+        rolling_friction: 0.2,
+        ..material(0.5)
+    };
+    let s = Settings {
+        rolling: Some(forcechain_core::contact::rolling::Rolling::Epsd { damping_ratio: 0.3 }),
+        ..settings(m)
+    };
+    let dom = Domain {
+        width: None,
+        floor: Floor::Flat(m),
+        gravity: G,
+    };
+    let mut w = World::new(MindlinDeresiewicz, dom, s, Particles::default());
+    let mut r = Runner::new(Phase::settle(0.0), rule(), Some(rain));
+    let (_, _) = drive(&mut w, &mut r, 200_000, |w, before| {
+        let p = &w.particles;
+        for k in before..p.len() {
+            assert!(
+                (p.x[k] - c).abs() <= 0.5 * ws,
+                "grain {k} entered at x = {} outside the source",
+                p.x[k]
+            );
+            for q in 0..k {
+                assert!(!overlapping(
+                    width,
+                    (p.x[k], p.y[k], p.radius[k]),
+                    (p.x[q], p.y[q], p.radius[q])
+                ));
+            }
+        }
+    });
+    let p = &w.particles;
+    assert_eq!(p.len(), 150, "every grain entered");
+    let spread = p.x.iter().map(|x| (x - c).abs()).fold(0.0, f64::max);
+    let top = p.y.iter().fold(0.0_f64, |a, &y| a.max(y));
+    println!(
+        "heap of 150: half-width {:.1} d, top {:.1} d",
+        spread / D,
+        top / D
+    );
+    assert!(
+        spread > ws && spread < 0.5 * width,
+        "half-width {} d",
+        spread / D
+    );
+    assert!(top > 3.0 * D, "a heap, not a layer: top {} d", top / D);
 }

@@ -352,7 +352,7 @@ impl RunSpec {
         let walls = walls::walls(&c, raw.wall, raw.side_walls, &domain, &material)?;
         let bodies = bodies::bodies(&c, raw.body, &material)?;
         let (source, explicit, count) = tables::grains(&c, raw.grain, &g, path, diameter)?;
-        let deposit = protocol::deposit(&c, raw.deposit, source == "lattice")?;
+        let deposit = protocol::deposit(&c, raw.deposit, source == "lattice", &domain, diameter)?;
         let settle = protocol::settle(&c, raw.settle, &time.stop, time.static_kinetic)?;
         let spec = RunSpec {
             grains: GrainsSpec {
@@ -416,6 +416,11 @@ impl RunSpec {
             rate: self.deposit.rate.unwrap_or(protocol::RAIN_RATE),
             floor_top: self.floor_top(),
             seed: self.grains.seed,
+            source: self
+                .deposit
+                .source_x
+                .zip(self.deposit.source_width)
+                .map(|(x, w)| [x, w]),
         })
     }
 

@@ -26,6 +26,12 @@ pub struct DepositSpec {
     /// Rain: grains per second per metre of width.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rate: Option<f64>,
+    /// Rain from a source (a heap): its centre x (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source_x: Option<f64>,
+    /// Rain from a source: its width (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source_width: Option<f64>,
     /// Gas: initial area fraction φ₀.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub gas_fraction: Option<f64>,
@@ -38,6 +44,8 @@ impl Default for DepositSpec {
             drop_height: None,
             entry_speed: None,
             rate: None,
+            source_x: None,
+            source_width: None,
             gas_fraction: None,
         }
     }
@@ -102,6 +110,8 @@ pub(super) fn deposit(
     c: &Check<'_>,
     raw: Option<RawDeposit>,
     counted: bool,
+    domain: &super::DomainSpec,
+    diameter: f64,
 ) -> Result<DepositSpec, RunError> {
     let r = raw.unwrap_or_default();
     let protocol = c.choice(
@@ -128,9 +138,42 @@ pub(super) fn deposit(
     only("deposit.entry_speed", r.entry_speed.is_some(), "rain")?;
     only("deposit.rate", r.rate.is_some(), "rain")?;
     only("deposit.gas_fraction", r.gas_fraction.is_some(), "gas")?;
+    only("deposit.source_x", r.source_x.is_some(), "rain")?;
+    only("deposit.source_width", r.source_width.is_some(), "rain")?;
     let rain = protocol == "rain";
     let gas = protocol == "gas";
+    // a heap from a source: either key makes one (x at the middle, 1 d wide by default),
+    // in a box whose x is not periodic
+    let sourced = r.source_x.is_some() || r.source_width.is_some();
+    if sourced && domain.periodic {
+        let key = if r.source_x.is_some() {
+            "deposit.source_x"
+        } else {
+            "deposit.source_width"
+        };
+        return Err(c.fail(
+            key,
+            "a rain from a source builds a heap on a floor wider than it: set [domain] \
+             periodic = false"
+                .into(),
+        ));
+    }
+    let (source_x, source_width) = if sourced {
+        let x = r.source_x.unwrap_or(0.5 * domain.width);
+        let x = c.num(
+            "deposit.source_x",
+            x,
+            (0.0..=domain.width).contains(&x),
+            "an x within [0, domain.width]",
+        )?;
+        let w = c.positive("deposit.source_width", r.source_width.unwrap_or(diameter))?;
+        (Some(x), Some(w))
+    } else {
+        (None, None)
+    };
     Ok(DepositSpec {
+        source_x,
+        source_width,
         drop_height: rain
             .then(|| {
                 c.non_negative(

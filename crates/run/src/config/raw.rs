@@ -49,6 +49,10 @@ pub struct RawDeposit {
     pub entry_speed: Option<f64>,
     /// Rain: grains per second per metre of width.
     pub rate: Option<f64>,
+    /// Rain from a source: its centre x (m).
+    pub source_x: Option<f64>,
+    /// Rain from a source: its width (m).
+    pub source_width: Option<f64>,
     /// Gas: initial area fraction.
     pub gas_fraction: Option<f64>,
 }
