@@ -257,6 +257,51 @@ pub const CONTRACT_KEYS: &[&str] = &[
     "/chains/length_histogram",
 ];
 
+/// The grain–grain contacts in tension (f_n < 0), counted apart from the compressive ones.
+#[derive(Clone, Debug, Serialize)]
+pub struct Tension {
+    /// How many.
+    pub contacts: usize,
+    /// Their share of the grain–grain contacts.
+    pub share: f64,
+    /// Their mean tension −⟨f_n⟩ (N).
+    #[serde(rename = "mean_tension_N")]
+    pub mean_tension_n: f64,
+    /// The largest tension (N).
+    #[serde(rename = "max_tension_N")]
+    pub max_tension_n: f64,
+    /// Their mean tension over the mean f_n of the compressive grain–grain contacts.
+    pub over_mean_compression: f64,
+}
+
+impl Tension {
+    /// The tensile grain–grain contacts of `frame`, or `None` when there is none.
+    pub fn of(frame: &Frame) -> Option<Tension> {
+        let gg: Vec<f64> = (frame.contacts.iter())
+            .filter(|c| c.is_grain_grain())
+            .map(|c| c.fn_)
+            .collect();
+        let pulled: Vec<f64> = gg.iter().filter(|&&f| f < 0.0).map(|f| -f).collect();
+        if pulled.is_empty() {
+            return None;
+        }
+        let pushed: Vec<f64> = gg.iter().copied().filter(|&f| f > 0.0).collect();
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let t = mean(&pulled);
+        Some(Tension {
+            contacts: pulled.len(),
+            share: pulled.len() as f64 / gg.len() as f64,
+            mean_tension_n: t,
+            max_tension_n: pulled.iter().copied().fold(0.0, f64::max),
+            over_mean_compression: if pushed.is_empty() {
+                0.0
+            } else {
+                t / mean(&pushed)
+            },
+        })
+    }
+}
+
 /// Everything [`analyze`] computes; serialises to OUT/analysis.json.
 #[derive(Debug, Clone, Serialize)]
 pub struct Analysis {
@@ -314,6 +359,10 @@ pub struct Analysis {
     /// or none; absent for LAMMPS dumps and rough floors).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub force_balance: Option<boundaries::ForceBalance>,
+    /// The grain–grain contacts in tension (f_n < 0, with cohesion), counted apart; absent
+    /// when there is none. P(f) and the other statistics take every contact's |F|.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tension: Option<Tension>,
     /// Per-contact forces (not serialised; see contacts_f.csv).
     #[serde(skip)]
     pub forces: ContactForces,
@@ -430,6 +479,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         figures,
         notes,
         force_balance: None,
+        tension: Tension::of(frame),
         forces,
         cg: cg_field,
     }

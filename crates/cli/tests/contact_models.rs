@@ -225,6 +225,26 @@ fn cohesion_same_bits_on_threads_and_after_resume_with_tension_and_its_bond_numb
         rows.len()
     );
     assert!(tensile > 0, "no contact in tension");
+    // analyze counts the tensile grain–grain contacts apart
+    let an = dir.path().join("an");
+    let o = common::bin()
+        .args(["analyze", "--quiet", "--no-figures"])
+        .arg(&a)
+        .arg("--out")
+        .arg(&an)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let pulled: Vec<f64> = rows
+        .iter()
+        .filter(|c| c[j] >= 0.0 && c[fn_] < 0.0)
+        .map(|c| -c[fn_])
+        .collect();
+    assert_eq!(v["tension"]["contacts"], pulled.len());
+    let max = pulled.iter().copied().fold(0.0, f64::max);
+    assert_eq!(v["tension"]["max_tension_N"].as_f64(), Some(max));
 
     // the LAMMPS script: dmt with LAMMPS's surface energy γ = w/2, no limit_damping
     let lmp = dir.path().join("lmp");
