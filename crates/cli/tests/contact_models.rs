@@ -14,6 +14,20 @@ use crate::common;
 
 use common::{read_csv, run_json, run_ok, same_outputs, write_config};
 
+/// `forcechain analyze RUN --out OUT --quiet [extra]`, its analysis.json.
+fn analyze(run: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> serde_json::Value {
+    let o = common::bin()
+        .args(["analyze", "--quiet"])
+        .args(extra)
+        .arg(run)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap()
+}
+
 const PILE: &str = r#"
 [grains]
 count = 500
@@ -93,17 +107,7 @@ fn rolling_resistance_same_bits_on_threads_and_after_resume() {
     );
     // analyze: the rolling mobilisation |M_r| / (μ_r R_r f_n) of the grain–grain contacts,
     // against the same mean taken here from contacts.csv (equal grains: R_r = R/2)
-    let an = dir.path().join("an");
-    let o = common::bin()
-        .args(["analyze", "--quiet"])
-        .arg(&a)
-        .arg("--out")
-        .arg(&an)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let v = analyze(&a, &dir.path().join("an"), &[]);
     let fb = &v["force_balance"];
     let interior: Vec<f64> = rows
         .iter()
@@ -226,17 +230,7 @@ fn cohesion_same_bits_on_threads_and_after_resume_with_tension_and_its_bond_numb
     );
     assert!(tensile > 0, "no contact in tension");
     // analyze counts the tensile grain–grain contacts apart
-    let an = dir.path().join("an");
-    let o = common::bin()
-        .args(["analyze", "--quiet", "--no-figures"])
-        .arg(&a)
-        .arg("--out")
-        .arg(&an)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let v = analyze(&a, &dir.path().join("an"), &["--no-figures"]);
     let pulled: Vec<f64> = rows
         .iter()
         .filter(|c| c[j] >= 0.0 && c[fn_] < 0.0)

@@ -19,20 +19,17 @@ fn analysis(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("analysis.json")).unwrap()).unwrap()
 }
 
-#[test]
-fn exported_pile_has_the_same_forces_in_lammps_and_the_same_analysis() {
-    let Some(lmp) = lammps() else {
-        return;
-    };
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(
-        dir.path(),
-        "pile.toml",
-        "[grains]\ncount = 500\nseed = 9\n[domain]\nwidth = 0.05\nfloor = \"rough\"\n[time]\nmax_time = 20.0\n",
-    );
-    let run = dir.path().join("run");
+/// Runs the pile `toml` to its end in DIR/run, exports it to DIR/lammps and evaluates it
+/// there at step 0 with the velocities zeroed (pairs.dump, atoms.dump): the two dirs.
+fn settled_and_evaluated_in_lammps(
+    dir: &Path,
+    toml: &str,
+    lmp: &str,
+) -> (std::path::PathBuf, std::path::PathBuf) {
+    let cfg = write_config(dir, "pile.toml", toml);
+    let run = dir.join("run");
     run_ok(&cfg, &run, &[]);
-    let exp = dir.path().join("lammps");
+    let exp = dir.join("lammps");
     let o = bin()
         .arg("export-lammps")
         .arg(&run)
@@ -41,27 +38,44 @@ fn exported_pile_has_the_same_forces_in_lammps_and_the_same_analysis() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-
-    // Step 0 in LAMMPS with the velocities zeroed: elastic normal forces only.
     let o = std::process::Command::new(lmp)
         .current_dir(&exp)
-        .args([
-            "-in",
-            "in.forcechain",
-            "-var",
-            "zero_velocities",
-            "1",
-            "-log",
-            "none",
-            "-screen",
-            "none",
-        ])
+        .args(["-in", "in.forcechain", "-var", "zero_velocities", "1"])
+        .args(["-log", "none", "-screen", "none"])
         .output()
         .unwrap();
     assert!(
         o.status.success(),
         "lmp failed: {}",
         String::from_utf8_lossy(&o.stdout)
+    );
+    (run, exp)
+}
+
+/// The rows of LAMMPS's pairs.dump: id1 id2 dist fx fy fz (the force on id1).
+fn dumped_pairs(exp: &Path) -> Vec<Vec<f64>> {
+    let dump = std::fs::read_to_string(exp.join("pairs.dump")).unwrap();
+    let start = dump
+        .lines()
+        .position(|l| l.starts_with("ITEM: ENTRIES"))
+        .unwrap();
+    dump.lines()
+        .skip(start + 1)
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect()
+}
+
+#[test]
+fn exported_pile_has_the_same_forces_in_lammps_and_the_same_analysis() {
+    let Some(lmp) = lammps() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    // Step 0 in LAMMPS with the velocities zeroed: elastic normal forces only.
+    let (run, exp) = settled_and_evaluated_in_lammps(
+        dir.path(),
+        "[grains]\ncount = 500\nseed = 9\n[domain]\nwidth = 0.05\nfloor = \"rough\"\n[time]\nmax_time = 20.0\n",
+        lmp,
     );
     let (_, contacts) = common::read_csv(&run.join("contacts.csv"));
     let (e, nu, r) = (100e6_f64, 0.3_f64, 1.25e-3_f64);
@@ -76,15 +90,9 @@ fn exported_pile_has_the_same_forces_in_lammps_and_the_same_analysis() {
             )
         })
         .collect();
-    let dump = std::fs::read_to_string(exp.join("pairs.dump")).unwrap();
-    let start = dump
-        .lines()
-        .position(|l| l.starts_with("ITEM: ENTRIES"))
-        .unwrap();
     let mut seen = 0;
     let mut worst: f64 = 0.0;
-    for l in dump.lines().skip(start + 1) {
-        let f: Vec<f64> = l.split_whitespace().map(|v| v.parse().unwrap()).collect();
+    for f in dumped_pairs(&exp) {
         let (a, b) = (f[0] as usize - 1, f[1] as usize - 1);
         let key = (a.min(b), a.max(b));
         let want = ours
@@ -286,37 +294,12 @@ fn an_exported_cohesive_pile_has_the_same_normal_forces_in_lammps() {
     };
     let dir = tempfile::tempdir().unwrap();
     let w = 0.05;
-    let cfg = write_config(
-        dir.path(),
-        "pile.toml",
-        &format!(
-            "[grains]\ncount = 500\nseed = 9\n[material]\nsurface_energy = {w}\n\
-             rolling_friction = 0.05\n[contact]\ncohesion = \"dmt\"\nrolling = \"epsd\"\n\
-             [domain]\nwidth = 0.05\nfloor = \"rough\"\n[time]\nmax_time = 20.0\n"
-        ),
+    let toml = format!(
+        "[grains]\ncount = 500\nseed = 9\n[material]\nsurface_energy = {w}\n\
+         rolling_friction = 0.05\n[contact]\ncohesion = \"dmt\"\nrolling = \"epsd\"\n\
+         [domain]\nwidth = 0.05\nfloor = \"rough\"\n[time]\nmax_time = 20.0\n"
     );
-    let run = dir.path().join("run");
-    run_ok(&cfg, &run, &[]);
-    let exp = dir.path().join("lammps");
-    let o = bin()
-        .arg("export-lammps")
-        .arg(&run)
-        .arg("-o")
-        .arg(&exp)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let o = std::process::Command::new(lmp)
-        .current_dir(&exp)
-        .args(["-in", "in.forcechain", "-var", "zero_velocities", "1"])
-        .args(["-log", "none", "-screen", "none"])
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "lmp failed: {}",
-        String::from_utf8_lossy(&o.stdout)
-    );
+    let (run, exp) = settled_and_evaluated_in_lammps(dir.path(), &toml, lmp);
     let (_, contacts) = common::read_csv(&run.join("contacts.csv"));
     let (_, grains) = common::read_csv(&run.join("grains.csv"));
     let (e, nu, r) = (100e6_f64, 0.3_f64, 1.25e-3_f64);
@@ -331,14 +314,8 @@ fn an_exported_cohesive_pile_has_the_same_normal_forces_in_lammps() {
         })
         .collect();
     assert!(ours.values().any(|&f| f < 0.0), "no contact in tension");
-    let dump = std::fs::read_to_string(exp.join("pairs.dump")).unwrap();
-    let start = dump
-        .lines()
-        .position(|l| l.starts_with("ITEM: ENTRIES"))
-        .unwrap();
     let (mut seen, mut worst) = (0, 0.0_f64);
-    for l in dump.lines().skip(start + 1) {
-        let f: Vec<f64> = l.split_whitespace().map(|v| v.parse().unwrap()).collect();
+    for f in dumped_pairs(&exp) {
         let (a, b) = (f[0] as usize - 1, f[1] as usize - 1);
         let key = (a.min(b), a.max(b));
         let want = *ours
