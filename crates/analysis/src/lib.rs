@@ -23,6 +23,7 @@ pub mod fit;
 pub mod forces;
 pub mod frame;
 pub mod grain_force;
+pub mod heap;
 pub mod io;
 pub mod number;
 mod output;
@@ -363,6 +364,10 @@ pub struct Analysis {
     /// when there is none. P(f) and the other statistics take every contact's |F|.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tension: Option<Tension>,
+    /// A heap from a source (run.json's `deposit.source_x`, no walls): the floor's load
+    /// profile, its dip and the angle of repose ([`heap`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heap: Option<heap::Heap>,
     /// Per-contact forces (not serialised; see contacts_f.csv).
     #[serde(skip)]
     pub forces: ContactForces,
@@ -480,6 +485,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         notes,
         force_balance: None,
         tension: Tension::of(frame),
+        heap: None,
         forces,
         cg: cg_field,
     }
@@ -624,6 +630,18 @@ fn stress_summary(
     (stress, cg_field)
 }
 
+/// The heap of a run from a source without walls or bodies (see [`heap`]), else `None`.
+fn heap_of(run_dir: &Path, frame: &Frame) -> Option<heap::Heap> {
+    let v: serde_json::Value = std::fs::read_to_string(run_dir.join("run.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())?;
+    let c = &v["config"];
+    let centre = c["deposit"]["source_x"].as_f64()?;
+    let none = |k: &str| c[k].as_array().is_none_or(|a| a.is_empty());
+    (none("walls") && none("bodies") && c["domain"]["floor"] == "flat")
+        .then(|| heap::heap(frame, centre))
+}
+
 /// Reads `run_dir`, analyses it and writes everything into `out_dir` (see [`write_outputs`]).
 pub fn analyze_dir(
     run_dir: &Path,
@@ -637,6 +655,7 @@ pub fn analyze_dir(
     }
     let mut analysis = analyze(&frame, &opts);
     analysis.force_balance = boundaries::force_balance(run_dir)?;
+    analysis.heap = heap_of(run_dir, &frame);
     write_outputs(&analysis, &frame, out_dir)?;
     Ok(analysis)
 }

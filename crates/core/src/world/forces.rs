@@ -278,6 +278,13 @@ impl Roll {
         rc: &mut [RollingHistory],
         dt: f64,
     ) {
+        let inv = |g: usize, r: f64| inverse_rolling_inertia(inv_inertia[g], kin.mass[g], r);
+        // equal grains (every R, m and so 1/I the same bits): R* and 1/I_r once, the
+        // same arithmetic as per pair
+        let uniform = kin.uniform.map(|u| {
+            let r = u.radius;
+            (r * r / (r + r), inv(0, r) + inv(0, r))
+        });
         let mut q = 0;
         for (k, h) in rc.iter_mut().enumerate() {
             let here = q < t.index.len() && t.index[q] as usize == k;
@@ -290,9 +297,13 @@ impl Roll {
             }
             let (i, j) = keys[k];
             let (i, j) = (i as usize, j as usize);
-            let (ri, rj) = (kin.radius[i], kin.radius[j]);
-            let r_star = ri * rj / (ri + rj);
-            let inv = |g: usize, r: f64| inverse_rolling_inertia(inv_inertia[g], kin.mass[g], r);
+            let (r_star, inv_r) = match uniform {
+                Some(u) => u,
+                None => {
+                    let (ri, rj) = (kin.radius[i], kin.radius[j]);
+                    (ri * rj / (ri + rj), inv(i, ri) + inv(j, rj))
+                }
+            };
             let a = (r_star * t.overlap[q]).sqrt();
             law.update(
                 h,
@@ -301,7 +312,7 @@ impl Roll {
                     radius: r_star,
                     normal_force: t.fn_[q] + 2.0 * self.kappa * r_star,
                     normal_stiffness: 2.0 * self.mixed.e_star * a,
-                    inv_inertia: inv(i, ri) + inv(j, rj),
+                    inv_inertia: inv_r,
                     relative_spin: kin.omega[i] - kin.omega[j],
                     dt,
                 },
