@@ -1,10 +1,11 @@
 //! A heap from a source (`[deposit] source_x`, a rain in a box whose x is not periodic):
 //! the floor's load under it and the angle of its flanks.
 //!
-//! * `floor_profile`: the floor contacts' normal forces f_n summed in bins of width d (the
-//!   mean diameter) by the contact's x − x_c (x_c the source's centre), over the bin width:
-//!   the floor's normal load per unit length σ(x) (N/m). The dip is 1 − σ(centre)/σ_max with
-//!   σ(centre) the mean of the two bins beside x_c.
+//! * `floor_profile`: the floor contacts' normal forces f_n summed in bins of width 4 d (d the
+//!   mean diameter; a bin of one d holds one floor contact or none) by the contact's x − x_c
+//!   (x_c the source's centre), over the bin width: the floor's normal load per unit length
+//!   σ(x) (N/m). The dip is 1 − σ(centre)/σ_max with σ(centre) the mean of the two bins
+//!   beside x_c.
 //! * `repose_angle_deg`: the free surface h(x) is, in each bin of width d, the highest grain
 //!   top y + R; on each flank the bins whose h lies between 20 % and 80 % of the heap's height
 //!   are fitted by least squares with a line, and the angle is atan of its slope's magnitude
@@ -29,8 +30,10 @@ pub struct LoadBin {
 pub struct Heap {
     /// x_c, the source's centre (m).
     pub centre_x_m: f64,
-    /// The bins' width (m): the mean diameter.
+    /// The surface bins' width (m): the mean diameter d.
     pub bin_m: f64,
+    /// The floor profile's bins' width (m): 4 d.
+    pub floor_bin_m: f64,
     /// The heap's height: the highest grain top (m).
     pub height_m: f64,
     /// σ(x − x_c) in bins from the leftmost to the rightmost floor contact.
@@ -88,15 +91,18 @@ pub fn heap(frame: &Frame, centre: f64) -> Heap {
         (a, b) => a.or(b),
     };
     // the floor's load
+    let fb = 4.0 * d;
     let mut load: std::collections::BTreeMap<i64, f64> = Default::default();
     for c in frame.contacts.iter().filter(|c| c.j.is_none()) {
-        *load.entry(bin(c.cx)).or_insert(0.0) += c.fn_;
+        *load
+            .entry(((c.cx - centre) / fb).floor() as i64)
+            .or_insert(0.0) += c.fn_;
     }
     let floor_profile: Vec<LoadBin> = match (load.keys().next(), load.keys().last()) {
         (Some(&lo), Some(&hi)) => (lo..=hi)
             .map(|k| LoadBin {
-                x_m: (k as f64 + 0.5) * d,
-                load_n_per_m: load.get(&k).copied().unwrap_or(0.0) / d,
+                x_m: (k as f64 + 0.5) * fb,
+                load_n_per_m: load.get(&k).copied().unwrap_or(0.0) / fb,
             })
             .collect(),
         _ => Vec::new(),
@@ -105,11 +111,12 @@ pub fn heap(frame: &Frame, centre: f64) -> Heap {
         .iter()
         .map(|b| b.load_n_per_m)
         .fold(0.0, f64::max);
-    let at = |k: i64| load.get(&k).copied().unwrap_or(0.0) / d;
+    let at = |k: i64| load.get(&k).copied().unwrap_or(0.0) / fb;
     let dip = (max > 0.0).then(|| 1.0 - 0.5 * (at(-1) + at(0)) / max);
     Heap {
         centre_x_m: centre,
         bin_m: d,
+        floor_bin_m: fb,
         height_m: height,
         floor_profile,
         dip,
@@ -145,12 +152,16 @@ mod tests {
             }
             x += 0.1 * d;
         }
-        // the floor under it: a load of 1 N/m everywhere but the middle, 0.6 N/m there
+        // the floor under it: a load of 1 N/m everywhere but the middle 8 d, 0.6 N/m there
         let mut contacts = Vec::new();
         let mut k = 0;
         let mut xf = c - half + 0.05 * d;
         while xf < c + half {
-            let f = if (xf - c).abs() < d { 0.6e-4 } else { 1e-4 };
+            let f = if (xf - c).abs() < 4.0 * d {
+                0.6e-4
+            } else {
+                1e-4
+            };
             let mut ct = Contact::new(0, None, f, 0.0, [0.0, -1.0], [xf, 0.0]);
             ct.i = k % grains.len();
             contacts.push(ct);
@@ -164,7 +175,7 @@ mod tests {
         for a in [hp.repose_angle_left_deg, hp.repose_angle_right_deg] {
             assert!((a.unwrap() - 30.0).abs() < 1.5, "{a:?}");
         }
-        // ten contacts of 1e-4 N per bin of 1 mm: 1 N/m, and the dip 1 − 0.6/1
+        // forty contacts of 1e-4 N per bin of 4 mm: 1 N/m, and the dip 1 − 0.6/1
         let mid = hp.floor_profile[hp.floor_profile.len() / 4].load_n_per_m;
         assert!((mid - 1.0).abs() < 1e-9, "{mid}");
         assert!((hp.dip.unwrap() - 0.4).abs() < 1e-9, "{:?}", hp.dip);

@@ -401,3 +401,60 @@ fn arrest_keys_are_checked_and_vanish_without_damping() {
     assert!(run_json(&p)["config"].get("settle").is_none());
     common::same_outputs(&p, &n);
 }
+
+/// A heap from a point source (`deposit.source_x`, x not periodic, rolling resistance so
+/// that the grains stay on the flat floor): static, same bits on 1 and 2 threads, and
+/// `analyze`'s `heap`: the floor profile carries the grains' weight (Σ σ Δx = M g to the
+/// static residual), the flanks have an angle, and the heap stands on the floor about the
+/// source.
+#[test]
+fn a_heap_from_a_source_carries_its_weight_and_has_an_angle_of_repose() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "heap.toml",
+        "[grains]\ncount = 150\nseed = 2\n[material]\nrolling_friction = 0.2\n\
+         [contact]\nrolling = \"epsd\"\n[domain]\nwidth = 0.1\nperiodic = false\n\
+         [deposit]\nprotocol = \"rain\"\nsource_x = 0.05\nsource_width = 0.005\nrate = 60000.0\n\
+         [time]\nmax_time = 10.0\n",
+    );
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    run_ok(&cfg, &a, &["--threads", "1"]);
+    run_ok(&cfg, &b, &["--threads", "2"]);
+    common::same_outputs(&a, &b);
+    let rec = run_json(&a);
+    assert_eq!(rec["stop_reason"], "static");
+    let an = dir.path().join("an");
+    let o = bin()
+        .args(["analyze", "--quiet", "--no-figures"])
+        .arg(&a)
+        .arg("-o")
+        .arg(&an)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let h = &v["heap"];
+    let fb = h["floor_bin_m"].as_f64().unwrap();
+    let carried: f64 = h["floor_profile"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b["load_N_per_m"].as_f64().unwrap() * fb)
+        .sum();
+    let (_, grains) = common::read_csv(&a.join("grains.csv"));
+    let weight: f64 = grains.iter().map(|g| g[7] * 9.8).sum();
+    assert!(
+        (carried - weight).abs() < 1e-3 * weight,
+        "the floor carries {carried} N of {weight} N"
+    );
+    let angle = h["repose_angle_deg"].as_f64().unwrap();
+    println!("150-grain heap: angle {angle:.1}°, dip {}", h["dip"]);
+    assert!((5.0..45.0).contains(&angle), "{angle}°");
+    let far = grains
+        .iter()
+        .map(|g| (g[1] - 0.05).abs())
+        .fold(0.0, f64::max);
+    assert!(far < 0.045, "a grain {far} m from the source: rolled off");
+}

@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""The tables of studies b and c in docs/contact-models.md, from the heaps of run.sh.
+
+Usage: python3 table.py DIR
+Prints, per (μ, μ_r), mean ± sample sd over the heaps of the angle of repose (the mean of
+the two flanks), the flanks' difference, the height in d, the dip 1 − σ(centre)/σ_max and
+the steps; then the dip of every heap at μ = 0.5, μ_r = 0.1 with its mean and standard
+error. Standard library only.
+"""
+import glob
+import json
+import os
+import re
+import statistics as st
+import sys
+
+
+def main():
+    groups = {}
+    for d in sorted(glob.glob(os.path.join(sys.argv[1], "mu*-mur*-s*/"))):
+        m = re.match(r"mu([\d.]+)-mur([\d.]+)-s(\d+)$", os.path.basename(d.rstrip("/")))
+        a = os.path.join(d, "analysis", "analysis.json")
+        if not (m and os.path.exists(a)):
+            continue
+        h = json.load(open(a))["heap"]
+        r = json.load(open(os.path.join(d, "run.json")))
+        dd = 2.0 * h["bin_m"] / 2.0
+        groups.setdefault((float(m.group(1)), float(m.group(2))), []).append(dict(
+            seed=int(m.group(3)), angle=h["repose_angle_deg"],
+            flanks=abs(h["repose_angle_left_deg"] - h["repose_angle_right_deg"]),
+            height=h["height_m"] / dd, dip=h["dip"], steps=r["steps"],
+            static=r["stop_reason"] == "static"))
+
+    def ms(xs, f="%.2f"):
+        xs = [x for x in xs if x is not None]
+        return (f % xs[0]) if len(xs) == 1 else (f + " ± " + f) % (st.mean(xs), st.stdev(xs))
+
+    print("| μ | μ_r | heaps | static | angle of repose (°) | \\|left − right\\| (°) | height (d) | dip | steps |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for (mu, mur), vs in sorted(groups.items()):
+        print(f"| {mu:g} | {mur:g} | {len(vs)} | {sum(v['static'] for v in vs)} | "
+              f"{ms([v['angle'] for v in vs], '%.1f')} | {ms([v['flanks'] for v in vs], '%.1f')} | "
+              f"{ms([v['height'] for v in vs], '%.1f')} | {ms([v['dip'] for v in vs])} | "
+              f"{ms([v['steps'] for v in vs], '%.0f')} |")
+    c = groups.get((0.5, 0.1), [])
+    if c:
+        dips = [v["dip"] for v in c]
+        se = st.stdev(dips) / len(dips) ** 0.5 if len(dips) > 1 else float("nan")
+        print()
+        print("dips at μ = 0.5, μ_r = 0.1, by seed:",
+              ", ".join(f"{v['seed']}: {v['dip']:.2f}" for v in sorted(c, key=lambda v: v["seed"])))
+        print(f"mean {st.mean(dips):.3f}, sd {st.stdev(dips):.3f}, standard error {se:.3f}, "
+              f"n = {len(dips)}")
+
+
+if __name__ == "__main__":
+    main()
