@@ -5,7 +5,9 @@ Usage: python3 table.py DIR
 Prints, per (μ, μ_r), mean ± sample sd over the heaps of the angle of repose (the mean of
 the two flanks), the flanks' difference, the height in d, the dip 1 − σ(centre)/σ_max and
 the steps; then the dip of every heap at μ = 0.5, μ_r = 0.1 with its mean and standard
-error. Standard library only.
+error, and the dip of their mean profile (the heaps' floor profiles averaged bin by bin
+about the source): a single heap's dip takes σ_max over noisy bins and so is biased up,
+the mean profile's much less. Standard library only.
 """
 import glob
 import json
@@ -27,6 +29,8 @@ def main():
         dd = 2.0 * h["bin_m"] / 2.0
         groups.setdefault((float(m.group(1)), float(m.group(2))), []).append(dict(
             seed=int(m.group(3)), angle=h["repose_angle_deg"],
+            profile={round(b["x_m"] / h["floor_bin_m"] - 0.5): b["load_N_per_m"]
+                     for b in h["floor_profile"]},
             flanks=abs(h["repose_angle_left_deg"] - h["repose_angle_right_deg"]),
             height=h["height_m"] / dd, dip=h["dip"], steps=r["steps"],
             static=r["stop_reason"] == "static"))
@@ -51,6 +55,14 @@ def main():
               ", ".join(f"{v['seed']}: {v['dip']:.2f}" for v in sorted(c, key=lambda v: v["seed"])))
         print(f"mean {st.mean(dips):.3f}, sd {st.stdev(dips):.3f}, standard error {se:.3f}, "
               f"n = {len(dips)}")
+        bins = sorted({k for v in c for k in v["profile"]})
+        mean = {k: sum(v["profile"].get(k, 0.0) for v in c) / len(c) for k in bins}
+        top = max(mean.values())
+        centre = 0.5 * (mean.get(-1, 0.0) + mean.get(0, 0.0))
+        print("mean profile (N/m) by bin of 4 d from the source:",
+              ", ".join(f"{k}: {mean[k]:.2f}" for k in bins if mean[k] > 0.01))
+        print(f"mean profile's dip {1 - centre / top:.3f}; its maximum in bin "
+              f"{max(bins, key=lambda k: mean[k])}")
 
 
 if __name__ == "__main__":
