@@ -458,3 +458,45 @@ fn a_heap_from_a_source_carries_its_weight_and_has_an_angle_of_repose() {
         .fold(0.0, f64::max);
     assert!(far < 0.045, "a grain {far} m from the source: rolled off");
 }
+
+/// `[grains] distribution = "bidisperse"`: the lattice deposit draws round(f N) large grains of
+/// r d and the rest d from the seed, run.json records the distribution, the bits are the
+/// same on 1 and 2 threads, and `analyze` takes the mean diameter.
+#[test]
+fn a_bidisperse_lattice_has_its_sizes_and_its_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        dir.path(),
+        "bi.toml",
+        "[grains]\ncount = 400\ndistribution = \"bidisperse\"\nsize_ratio = 1.4\n\
+         large_fraction = 0.25\n[domain]\nwidth = 0.05\n[time]\nmax_time = 0.1\nstop = \"max_time\"\n",
+    );
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    run_ok(&cfg, &a, &["--threads", "1"]);
+    run_ok(&cfg, &b, &["--threads", "2"]);
+    common::same_outputs(&a, &b);
+    let rec = run_json(&a);
+    let g = &rec["config"]["grains"];
+    assert_eq!(g["distribution"], "bidisperse");
+    assert_eq!(g["size_ratio"], 1.4);
+    assert_eq!(g["large_fraction"], 0.25);
+    let (_, grains) = common::read_csv(&a.join("grains.csv"));
+    let r = 0.5 * 2.5e-3;
+    let large = grains.iter().filter(|g| g[6] == 1.4 * 2.5e-3 * 0.5).count();
+    let small = grains.iter().filter(|g| g[6] == r).count();
+    assert_eq!((large, small), (100, 300));
+    let an = dir.path().join("an");
+    let o = bin()
+        .args(["analyze", "--quiet", "--no-figures"])
+        .arg(&a)
+        .arg("-o")
+        .arg(&an)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let want = (100.0 * 1.4 * 2.5e-3 + 300.0 * 2.5e-3) / 400.0;
+    let got = v["mean_diameter_m"].as_f64().unwrap();
+    assert!((got - want).abs() < 1e-15, "{got} against {want}");
+}

@@ -26,6 +26,112 @@ use serde::{Deserialize, Serialize};
 /// Lattice spacing in diameters.
 pub const SPACING: f64 = 1.25;
 
+/// How the deposited grains' diameters are drawn (`[grains] distribution`), d being
+/// `grains.diameter`:
+///
+/// * `Mono`: every grain d;
+/// * `Bidisperse`: round(f N) large grains of diameter r d (f = `large_fraction`, the number
+///   fraction; r = `size_ratio`, large/small), the others d (the small ones), their order
+///   shuffled by the seed;
+/// * `Uniform`: each diameter uniform in [d, r d] (r = `size_ratio`, max/min);
+/// * `Lognormal`: ln(D/d) normal with σ = `spread` (d the median), drawn truncated to
+///   |ln(D/d)| ≤ 3σ so that the largest grain, which sets the lattice spacing, stays bounded.
+///
+/// Drawn from their own stream of the seed (ChaCha8 seeded with the seed and a tag), so the
+/// positions' draws are those of the equal grains of the same seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Sizes {
+    /// Equal grains.
+    Mono,
+    /// Two sizes.
+    Bidisperse {
+        /// r = large / small.
+        size_ratio: f64,
+        /// f, the number fraction of large grains.
+        large_fraction: f64,
+    },
+    /// Uniform in [d, r d].
+    Uniform {
+        /// r = max / min.
+        size_ratio: f64,
+    },
+    /// Lognormal about the median d.
+    Lognormal {
+        /// σ of ln D.
+        spread: f64,
+    },
+}
+
+impl Sizes {
+    /// The `count` diameters for `d` and `seed`.
+    pub fn diameters(&self, count: usize, d: f64, seed: u64) -> Vec<f64> {
+        let mut key = [0u8; 32];
+        key[..8].copy_from_slice(&seed.to_le_bytes());
+        key[24..].copy_from_slice(b"fc-sizes");
+        let mut rng = ChaCha8Rng::from_seed(key);
+        match *self {
+            Sizes::Mono => vec![d; count],
+            Sizes::Bidisperse {
+                size_ratio,
+                large_fraction,
+            } => {
+                let large = (large_fraction * count as f64).round() as usize;
+                let mut out: Vec<f64> = (0..count)
+                    .map(|k| if k < large { size_ratio * d } else { d })
+                    .collect();
+                // Fisher–Yates, from the seed
+                for k in (1..count).rev() {
+                    out.swap(k, rng.random_range(0..=k));
+                }
+                out
+            }
+            Sizes::Uniform { size_ratio } => (0..count)
+                .map(|_| d * (1.0 + (size_ratio - 1.0) * rng.random_range(0.0..1.0)))
+                .collect(),
+            Sizes::Lognormal { spread } => (0..count)
+                .map(|_| loop {
+                    // Box–Muller
+                    let (u, v): (f64, f64) =
+                        (rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+                    let z = (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos();
+                    if z.abs() <= 3.0 {
+                        break d * (spread * z).exp();
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// The largest diameter it can draw for `d`.
+    pub fn max_diameter(&self, d: f64) -> f64 {
+        match *self {
+            Sizes::Mono => d,
+            Sizes::Bidisperse { size_ratio, .. } | Sizes::Uniform { size_ratio } => {
+                d * size_ratio.max(1.0)
+            }
+            Sizes::Lognormal { spread } => d * (3.0 * spread).exp(),
+        }
+    }
+}
+
+/// [`lattice`] with one diameter per grain (`diameters`, their count the grains'): the
+/// spacing 1.25 d_max, the jitter a fraction of d_max. Equal diameters give the bits of
+/// [`lattice`].
+pub fn lattice_sized(
+    diameters: &[f64],
+    width: f64,
+    y0: f64,
+    jitter: f64,
+    seed: u64,
+) -> Vec<GrainInit> {
+    let d = diameters.iter().copied().fold(0.0, f64::max);
+    let mut out = lattice(diameters.len(), d, width, y0, jitter, seed);
+    for (g, &dk) in out.iter_mut().zip(diameters) {
+        g.radius = 0.5 * dk;
+    }
+    out
+}
+
 /// `count` grains of diameter `d` on a jittered lattice in a box of `width`,
 /// the lowest row at `y0` + 0.625 d.
 pub fn lattice(
@@ -71,15 +177,39 @@ pub fn gas(
     fraction: f64,
     seed: u64,
 ) -> Option<Vec<GrainInit>> {
-    let height = count as f64 * std::f64::consts::PI * d * d / 4.0 / (fraction * width);
-    let (r, domain) = (0.5 * d, periodic(width));
-    let mut grid = Bins::new(width, d);
+    gas_sized(&vec![d; count], width, y0, fraction, seed)
+}
+
+/// [`gas`] with one diameter per grain: H = Σ π d_k²/4 / (fraction · width), each grain
+/// placed with its own radius (equal diameters give the bits of [`gas`]).
+pub fn gas_sized(
+    diameters: &[f64],
+    width: f64,
+    y0: f64,
+    fraction: f64,
+    seed: u64,
+) -> Option<Vec<GrainInit>> {
+    let count = diameters.len();
+    let d_max = diameters.iter().copied().fold(0.0, f64::max);
+    let area: f64 = if diameters.iter().all(|&x| x == d_max) {
+        // equal grains: the arithmetic of the equal-grain form
+        count as f64 * std::f64::consts::PI * d_max * d_max / 4.0
+    } else {
+        diameters
+            .iter()
+            .map(|&x| std::f64::consts::PI * x * x / 4.0)
+            .sum()
+    };
+    let height = area / (fraction * width);
+    let domain = periodic(width);
+    let mut grid = Bins::new(width, d_max);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out: Vec<GrainInit> = Vec::with_capacity(count);
-    for _ in 0..count {
+    for &dk in diameters {
+        let r = 0.5 * dk;
         let placed = (0..10_000).find_map(|_| {
             let x = rng.random_range(0.0..width);
-            let y = y0 + r + rng.random_range(0.0..1.0) * (height - d).max(0.0);
+            let y = y0 + r + rng.random_range(0.0..1.0) * (height - dk).max(0.0);
             let free = grid.near(x).all(|k| !overlaps(&domain, &out[k], x, y, r));
             free.then_some((x, y))
         })?;
@@ -333,4 +463,70 @@ pub fn rough_floor(d: f64, width: f64) -> Vec<GrainInit> {
             fixed: true,
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn size_distributions_draw_what_they_say() {
+        let d = 1e-3;
+        let n = 10_000;
+        let bi = Sizes::Bidisperse {
+            size_ratio: 1.4,
+            large_fraction: 0.3,
+        }
+        .diameters(n, d, 5);
+        let large = bi.iter().filter(|&&x| x == 1.4 * d).count();
+        assert_eq!(large, 3000);
+        assert_eq!(bi.iter().filter(|&&x| x == d).count(), 7000);
+        // shuffled: the large ones spread over the list
+        assert!(bi[..1000].iter().filter(|&&x| x > d).count() > 200);
+        let uni = Sizes::Uniform { size_ratio: 2.0 }.diameters(n, d, 5);
+        assert!(uni.iter().all(|&x| (d..=2.0 * d).contains(&x)));
+        let mean = uni.iter().sum::<f64>() / n as f64;
+        assert!((mean - 1.5 * d).abs() < 0.01 * d, "{mean}");
+        let s = 0.2;
+        let ln: Vec<f64> = (Sizes::Lognormal { spread: s }.diameters(n, d, 5))
+            .iter()
+            .map(|x| (x / d).ln())
+            .collect();
+        let m = ln.iter().sum::<f64>() / n as f64;
+        let sd = (ln.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+        // truncated at 3σ: σ × 0.9865
+        assert!(
+            m.abs() < 0.01 && (sd - 0.9865 * s).abs() < 0.03 * s,
+            "{m} {sd}"
+        );
+        assert!(ln.iter().all(|x| x.abs() <= 3.0 * s));
+        // the same seed, the same sizes; equal grains: the lattice's bits
+        assert_eq!(Sizes::Uniform { size_ratio: 2.0 }.diameters(n, d, 5), uni);
+        assert_eq!(
+            lattice_sized(&[d; 50], 0.03, 0.0, 0.1, 3),
+            lattice(50, d, 0.03, 0.0, 0.1, 3)
+        );
+    }
+
+    #[test]
+    fn sized_deposits_never_overlap() {
+        let d = 1e-3;
+        let sizes = Sizes::Bidisperse {
+            size_ratio: 1.4,
+            large_fraction: 0.5,
+        }
+        .diameters(400, d, 2);
+        let dom = periodic(0.04);
+        for gs in [
+            lattice_sized(&sizes, 0.04, 0.0, 0.12, 2),
+            gas_sized(&sizes, 0.04, 0.0, 0.3, 2).unwrap(),
+        ] {
+            for (k, g) in gs.iter().enumerate() {
+                assert_eq!(g.radius, 0.5 * sizes[k]);
+                for h in &gs[..k] {
+                    assert!(!overlaps(&dom, h, g.x, g.y, g.radius), "{k} overlaps");
+                }
+            }
+        }
+    }
 }

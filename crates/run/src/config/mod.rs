@@ -54,6 +54,53 @@ pub struct GrainsSpec {
     pub source: String,
     /// The CSV file, when `source = "file"`.
     pub file: Option<String>,
+    /// The size distribution (recorded when not "mono"; [`deposit::Sizes`]).
+    #[serde(default = "mono", skip_serializing_if = "is_mono")]
+    pub distribution: String,
+    /// bidisperse: large/small; uniform: max/min (with those).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size_ratio: Option<f64>,
+    /// bidisperse: the number fraction of large grains.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub large_fraction: Option<f64>,
+    /// lognormal: σ of ln d.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spread: Option<f64>,
+}
+
+fn mono() -> String {
+    "mono".into()
+}
+
+fn is_mono(s: &str) -> bool {
+    s == "mono"
+}
+
+/// `[grains] distribution` names, "mono" (the default) first.
+pub const DISTRIBUTIONS: [&str; 4] = ["mono", "bidisperse", "uniform", "lognormal"];
+
+impl GrainsSpec {
+    /// The size distribution.
+    pub fn sizes(&self) -> deposit::Sizes {
+        match self.distribution.as_str() {
+            "bidisperse" => deposit::Sizes::Bidisperse {
+                size_ratio: self.size_ratio.unwrap_or(1.0),
+                large_fraction: self.large_fraction.unwrap_or(0.0),
+            },
+            "uniform" => deposit::Sizes::Uniform {
+                size_ratio: self.size_ratio.unwrap_or(1.0),
+            },
+            "lognormal" => deposit::Sizes::Lognormal {
+                spread: self.spread.unwrap_or(0.0),
+            },
+            _ => deposit::Sizes::Mono,
+        }
+    }
+
+    /// The deposited grains' diameters, drawn from the seed.
+    pub fn diameters(&self) -> Vec<f64> {
+        self.sizes().diameters(self.count, self.diameter, self.seed)
+    }
 }
 
 /// `[material]`, resolved.
@@ -343,6 +390,7 @@ impl RunSpec {
             (0.0..0.125).contains(&g.jitter.unwrap_or(0.1)),
             "a jitter in [0, 0.125) (grains must not overlap at the start)",
         )?;
+        let (distribution, size_ratio, large_fraction, spread) = tables::sizes(&c, &g)?;
         let material = tables::material(&c, raw.material.unwrap_or_default())?;
         let contact = tables::contact(&c, raw.contact.unwrap_or_default(), diameter)?;
         let domain = tables::domain(&c, raw.domain.unwrap_or_default())?;
@@ -353,6 +401,20 @@ impl RunSpec {
         let bodies = bodies::bodies(&c, raw.body, &material)?;
         let (source, explicit, count) = tables::grains(&c, raw.grain, &g, path, diameter)?;
         let deposit = protocol::deposit(&c, raw.deposit, source == "lattice", &domain, diameter)?;
+        if distribution != "mono" && (source != "lattice" || deposit.protocol == "rain") {
+            return Err(c.fail(
+                "grains.distribution",
+                format!(
+                    "\"{distribution}\" draws the sizes of the lattice and gas deposits only, not \
+                     of {}",
+                    if source != "lattice" {
+                        "explicit grains"
+                    } else {
+                        "a rain (not built yet)"
+                    }
+                ),
+            ));
+        }
         let settle = protocol::settle(&c, raw.settle, &time.stop, time.static_kinetic)?;
         let spec = RunSpec {
             grains: GrainsSpec {
@@ -362,6 +424,10 @@ impl RunSpec {
                 jitter,
                 source: source.into(),
                 file: g.file,
+                distribution,
+                size_ratio,
+                large_fraction,
+                spread,
             },
             material,
             contact,
@@ -392,9 +458,8 @@ impl RunSpec {
 
     /// The gas deposit's grains (random sequential addition), if it finds room.
     fn gas(&self) -> Option<Vec<GrainInit>> {
-        deposit::gas(
-            self.grains.count,
-            self.grains.diameter,
+        deposit::gas_sized(
+            &self.grains.diameters(),
             self.domain.width,
             self.floor_top(),
             self.deposit.gas_fraction.unwrap_or(protocol::GAS_FRACTION),
@@ -424,11 +489,12 @@ impl RunSpec {
         })
     }
 
-    /// The largest grain diameter (m).
+    /// The largest grain diameter (m): of the explicit grains, or the largest the size
+    /// distribution draws.
     pub fn max_diameter(&self) -> f64 {
         self.explicit.iter().map(|g| 2.0 * g.radius).fold(
             if self.explicit.is_empty() {
-                self.grains.diameter
+                self.grains.sizes().max_diameter(self.grains.diameter)
             } else {
                 0.0
             },
@@ -450,7 +516,6 @@ impl RunSpec {
     /// The initial grains: the floor's fixed grains (rough floor) first, then the
     /// deposited or explicit grains.
     pub fn initial_grains(&self) -> Vec<GrainInit> {
-        let d = self.grains.diameter;
         let mut out = Vec::new();
         let y0 = self.floor_top();
         if self.domain.floor == "rough" {
@@ -463,9 +528,8 @@ impl RunSpec {
         } else if self.deposit.protocol == "gas" {
             out.extend(self.gas().unwrap_or_default());
         } else {
-            out.extend(deposit::lattice(
-                self.grains.count,
-                d,
+            out.extend(deposit::lattice_sized(
+                &self.grains.diameters(),
                 self.domain.width,
                 y0,
                 self.grains.jitter,

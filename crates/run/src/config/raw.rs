@@ -83,6 +83,14 @@ pub struct RawGrains {
     pub jitter: Option<f64>,
     /// CSV of explicit grains.
     pub file: Option<String>,
+    /// "mono" (default), "bidisperse", "uniform" or "lognormal".
+    pub distribution: Option<String>,
+    /// bidisperse: large/small; uniform: max/min.
+    pub size_ratio: Option<f64>,
+    /// bidisperse: the number fraction of large grains.
+    pub large_fraction: Option<f64>,
+    /// lognormal: σ of ln d.
+    pub spread: Option<f64>,
 }
 
 /// One `[[grain]]`.

@@ -6,6 +6,7 @@
 use super::raw::{
     RawContact, RawDomain, RawFloor, RawGrain, RawGrains, RawMaterial, RawOutput, RawTime,
 };
+use super::DISTRIBUTIONS;
 use super::{
     protocol, read_grain_csv, resolve, Check, ContactSpec, DomainSpec, FloorSpec, MaterialSpec,
     OutputSpec, RunSpec, TimeSpec, COHESIONS, DAMPINGS, LAWS, ROLLINGS, ROLLING_DAMPING,
@@ -13,6 +14,76 @@ use super::{
 use crate::error::RunError;
 use forcechain_core::GrainInit;
 use std::path::Path;
+
+/// `[grains]`'s size distribution: (distribution, size_ratio, large_fraction, spread), each
+/// key only with its distribution.
+#[allow(clippy::type_complexity)]
+pub(super) fn sizes(
+    c: &Check,
+    g: &RawGrains,
+) -> Result<(String, Option<f64>, Option<f64>, Option<f64>), RunError> {
+    let dist = c.choice(
+        "grains.distribution",
+        g.distribution
+            .clone()
+            .unwrap_or_else(|| DISTRIBUTIONS[0].into()),
+        &DISTRIBUTIONS,
+    )?;
+    let only = |key: &str, given: bool, with: &[&str]| -> Result<(), RunError> {
+        match given && !with.contains(&dist.as_str()) {
+            true => Err(c.fail(
+                key,
+                format!("only used with distribution {with:?}, not \"{dist}\": remove it"),
+            )),
+            false => Ok(()),
+        }
+    };
+    only(
+        "grains.size_ratio",
+        g.size_ratio.is_some(),
+        &["bidisperse", "uniform"],
+    )?;
+    only(
+        "grains.large_fraction",
+        g.large_fraction.is_some(),
+        &["bidisperse"],
+    )?;
+    only("grains.spread", g.spread.is_some(), &["lognormal"])?;
+    let ratio = |default: f64| -> Result<Option<f64>, RunError> {
+        let r = g.size_ratio.unwrap_or(default);
+        c.num(
+            "grains.size_ratio",
+            r,
+            (1.0..=10.0).contains(&r),
+            "a ratio in [1, 10]",
+        )
+        .map(Some)
+    };
+    Ok(match dist.as_str() {
+        "bidisperse" => {
+            let f = g.large_fraction.unwrap_or(0.5);
+            let f = c.num(
+                "grains.large_fraction",
+                f,
+                (0.0..=1.0).contains(&f),
+                "a number fraction in [0, 1]",
+            )?;
+            (dist, ratio(1.4)?, Some(f), None)
+        }
+        "uniform" => (dist, ratio(2.0)?, None, None),
+        "lognormal" => {
+            let s = g.spread.unwrap_or(0.2);
+            let s = c.num(
+                "grains.spread",
+                s,
+                (0.0..=0.5).contains(&s),
+                "a σ of ln d in [0, 0.5]",
+            )?;
+            (dist, None, None, Some(s))
+        }
+        _ => (dist, None, None, None),
+    })
+}
 
 /// `[material]`.
 pub(super) fn material(c: &Check, m: RawMaterial) -> Result<MaterialSpec, RunError> {
