@@ -14,20 +14,6 @@ use crate::common;
 
 use common::{read_csv, run_json, run_ok, same_outputs, write_config};
 
-/// `forcechain analyze RUN --out OUT --quiet [extra]`, its analysis.json.
-fn analyze(run: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> serde_json::Value {
-    let o = common::bin()
-        .args(["analyze", "--quiet"])
-        .args(extra)
-        .arg(run)
-        .arg("--out")
-        .arg(out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap()
-}
-
 const PILE: &str = r#"
 [grains]
 count = 500
@@ -107,7 +93,7 @@ fn rolling_resistance_same_bits_on_threads_and_after_resume() {
     );
     // analyze: the rolling mobilisation |M_r| / (μ_r R_r f_n) of the grain–grain contacts,
     // against the same mean taken here from contacts.csv (equal grains: R_r = R/2)
-    let v = analyze(&a, &dir.path().join("an"), &[]);
+    let v = common::analyze(&a, &dir.path().join("an"), &[]);
     let fb = &v["force_balance"];
     let interior: Vec<f64> = rows
         .iter()
@@ -230,7 +216,7 @@ fn cohesion_same_bits_on_threads_and_after_resume_with_tension_and_its_bond_numb
     );
     assert!(tensile > 0, "no contact in tension");
     // analyze counts the tensile grain–grain contacts apart
-    let v = analyze(&a, &dir.path().join("an"), &["--no-figures"]);
+    let v = common::analyze(&a, &dir.path().join("an"), &["--no-figures"]);
     let pulled: Vec<f64> = rows
         .iter()
         .filter(|c| c[j] >= 0.0 && c[fn_] < 0.0)

@@ -424,17 +424,7 @@ fn a_heap_from_a_source_carries_its_weight_and_has_an_angle_of_repose() {
     common::same_outputs(&a, &b);
     let rec = run_json(&a);
     assert_eq!(rec["stop_reason"], "static");
-    let an = dir.path().join("an");
-    let o = bin()
-        .args(["analyze", "--quiet", "--no-figures"])
-        .arg(&a)
-        .arg("-o")
-        .arg(&an)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let v = common::analyze(&a, &dir.path().join("an"), &["--no-figures"]);
     let h = &v["heap"];
     let fb = h["floor_bin_m"].as_f64().unwrap();
     let carried: f64 = h["floor_profile"]
@@ -485,17 +475,7 @@ fn a_bidisperse_lattice_has_its_sizes_and_its_bits() {
     let large = grains.iter().filter(|g| g[6] == 1.4 * 2.5e-3 * 0.5).count();
     let small = grains.iter().filter(|g| g[6] == r).count();
     assert_eq!((large, small), (100, 300));
-    let an = dir.path().join("an");
-    let o = bin()
-        .args(["analyze", "--quiet", "--no-figures"])
-        .arg(&a)
-        .arg("-o")
-        .arg(&an)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(an.join("analysis.json")).unwrap()).unwrap();
+    let v = common::analyze(&a, &dir.path().join("an"), &["--no-figures"]);
     let want = (100.0 * 1.4 * 2.5e-3 + 300.0 * 2.5e-3) / 400.0;
     let got = v["mean_diameter_m"].as_f64().unwrap();
     assert!((got - want).abs() < 1e-15, "{got} against {want}");

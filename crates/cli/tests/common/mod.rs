@@ -61,6 +61,20 @@ pub fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 }
 
 /// run.json as JSON.
+/// `forcechain analyze RUN -o OUT --quiet [extra]`, asserted to succeed; its analysis.json.
+pub fn analyze(run: &Path, out: &Path, extra: &[&str]) -> serde_json::Value {
+    let o = bin()
+        .args(["analyze", "--quiet"])
+        .args(extra)
+        .arg(run)
+        .arg("-o")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_str(&std::fs::read_to_string(out.join("analysis.json")).unwrap()).unwrap()
+}
+
 pub fn run_json(out: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).unwrap()).unwrap()
 }
