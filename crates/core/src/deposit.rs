@@ -322,6 +322,9 @@ pub struct Rain {
     /// [x_c − w_s/2, x_c + w_s/2] at `rate` × w_s grains per second, in a box whose x is
     /// not periodic (a heap from a point source); `None`: the whole periodic width.
     pub source: Option<[f64; 2]>,
+    /// The grains' sizes: grain k enters with the k-th diameter [`Sizes::diameters`] draws
+    /// for `count`, `diameter` and `seed` (the drop height stays in units of `diameter`).
+    pub sizes: Sizes,
 }
 
 /// Where a rain stands: what a checkpoint must hold to continue it bit for bit.
@@ -365,13 +368,17 @@ impl Rain {
     /// in order, given the current grains `p`; advances `s`.
     pub fn enter(&self, s: &mut RainState, p: &Particles, t: f64) -> Vec<GrainInit> {
         let domain = self.domain();
-        let r = 0.5 * self.diameter;
         let mut out = Vec::new();
         if self.complete(s) || self.entry_time(s.inserted) > t {
             return out;
         }
+        let diameters = match self.sizes {
+            Sizes::Mono => Vec::new(),
+            sizes => sizes.diameters(self.count, self.diameter, self.seed),
+        };
         let (pile, bins) = self.pile(p, &domain);
         while !self.complete(s) && self.entry_time(s.inserted) <= t {
+            let r = 0.5 * diameters.get(s.inserted).copied().unwrap_or(self.diameter);
             let Some(g) = self.place(s, p, &pile, &bins, &out, &domain, r) else {
                 break;
             };
@@ -426,7 +433,8 @@ impl Rain {
     /// Which grains belong to the pile (fixed, on the floor, or touching another
     /// grain), and the grains binned by x.
     fn pile(&self, p: &Particles, domain: &Domain) -> (Vec<bool>, Bins) {
-        let d_max = p.radius.iter().fold(self.diameter, |a, &r| a.max(2.0 * r));
+        let d_new = self.sizes.max_diameter(self.diameter);
+        let d_max = p.radius.iter().fold(d_new, |a, &r| a.max(2.0 * r));
         let mut bins = Bins::new(self.width, d_max);
         for k in 0..p.len() {
             bins.add(p.x[k], k);

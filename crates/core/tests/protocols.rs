@@ -221,6 +221,7 @@ fn rain_of(count: usize, width: f64, seed: u64) -> Rain {
         floor_top: 0.0,
         seed,
         source: None,
+        sizes: forcechain_core::deposit::Sizes::Mono,
     }
 }
 
@@ -414,6 +415,7 @@ proptest! {
             floor_top: top,
             seed,
             source: None,
+            sizes: forcechain_core::deposit::Sizes::Mono,
         };
         let mut r = Runner::new(Phase::settle(0.0), rule(), Some(rain));
         let mut bad = Vec::new();
@@ -587,4 +589,37 @@ fn a_rain_from_a_source_enters_within_it_and_builds_a_heap() {
         spread / D
     );
     assert!(top > 3.0 * D, "a heap, not a layer: top {} d", top / D);
+}
+
+/// A rain of two sizes: grain k enters with the k-th diameter of the distribution (their
+/// order the seed's), none overlapping another.
+#[test]
+fn a_bidisperse_rain_enters_each_grain_with_its_size() {
+    let width = 20.0 * D;
+    let sizes = forcechain_core::deposit::Sizes::Bidisperse {
+        size_ratio: 1.4,
+        large_fraction: 0.5,
+    };
+    let rain = Rain {
+        sizes,
+        ..rain_of(80, width, 3)
+    };
+    let mut w = world(&[], Some(width), Floor::Flat(material(0.5)));
+    let mut r = Runner::new(Phase::settle(0.0), rule(), Some(rain));
+    drive(&mut w, &mut r, 60_000, |w, before| {
+        let p = &w.particles;
+        for k in before..p.len() {
+            for q in 0..k {
+                assert!(!overlapping(
+                    width,
+                    (p.x[k], p.y[k], p.radius[k]),
+                    (p.x[q], p.y[q], p.radius[q])
+                ));
+            }
+        }
+    });
+    let want: Vec<f64> = sizes.diameters(80, D, 3).iter().map(|d| 0.5 * d).collect();
+    assert_eq!(w.particles.len(), 80, "every grain entered");
+    assert_eq!(w.particles.radius, want);
+    assert_eq!(want.iter().filter(|&&r| r > 0.5 * D).count(), 40);
 }

@@ -401,17 +401,12 @@ impl RunSpec {
         let bodies = bodies::bodies(&c, raw.body, &material)?;
         let (source, explicit, count) = tables::grains(&c, raw.grain, &g, path, diameter)?;
         let deposit = protocol::deposit(&c, raw.deposit, source == "lattice", &domain, diameter)?;
-        if distribution != "mono" && (source != "lattice" || deposit.protocol == "rain") {
+        if distribution != "mono" && source != "lattice" {
             return Err(c.fail(
                 "grains.distribution",
                 format!(
-                    "\"{distribution}\" draws the sizes of the lattice and gas deposits only, not \
-                     of {}",
-                    if source != "lattice" {
-                        "explicit grains"
-                    } else {
-                        "a rain (not built yet)"
-                    }
+                    "\"{distribution}\" draws the sizes of the deposited grains, not of explicit \
+                     grains (give each its radius)"
                 ),
             ));
         }
@@ -486,6 +481,7 @@ impl RunSpec {
                 .source_x
                 .zip(self.deposit.source_width)
                 .map(|(x, w)| [x, w]),
+            sizes: self.grains.sizes(),
         })
     }
 
