@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """The tables of studies b and c in docs/contact-models.md, from the heaps of run.sh.
 
-Usage: python3 table.py DIR
+Usage: python3 table.py DIR [FIGURE.svg]
 Prints, per (μ, μ_r), mean ± sample sd over the heaps of the angle of repose (the mean of
 the two flanks), the flanks' difference, the height in d, the dip 1 − σ(centre)/σ_max and
 the steps; then the dip of every heap at μ = 0.5, μ_r = 0.1 with its mean and standard
 error, and the dip of their mean profile (the heaps' floor profiles averaged bin by bin
 about the source): a single heap's dip takes σ_max over noisy bins and so is biased up,
-the mean profile's much less. Standard library only.
+the mean profile's much less. With FIGURE.svg, draws the angle against μ_r (μ = 0.5) and the
+mean floor profile. Standard library only.
 """
 import glob
 import json
@@ -15,6 +16,9 @@ import os
 import re
 import statistics as st
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from studyplot import mean_sd, points, svg_panels  # noqa: E402
 
 
 def main():
@@ -36,8 +40,7 @@ def main():
             static=r["stop_reason"] == "static"))
 
     def ms(xs, f="%.2f"):
-        xs = [x for x in xs if x is not None]
-        return (f % xs[0]) if len(xs) == 1 else (f + " ± " + f) % (st.mean(xs), st.stdev(xs))
+        return mean_sd(xs, f)
 
     print("| μ | μ_r | heaps | static | angle of repose (°) | \\|left − right\\| (°) | height (d) | dip | steps |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -63,6 +66,16 @@ def main():
               ", ".join(f"{k}: {mean[k]:.2f}" for k in bins if mean[k] > 0.01))
         print(f"mean profile's dip {1 - centre / top:.3f}; its maximum in bin "
               f"{max(bins, key=lambda k: mean[k])}")
+        if len(sys.argv) > 2:
+            fb = 4.0  # the profile's bins, in d
+            profile = [((k + 0.5) * fb, mean[k], 0.0) for k in bins if mean[k] > 0.01]
+            panels = [dict(label="angle of repose (°)", xlabel="rolling friction μ_r (μ = 0.5)",
+                           series=[("", points(groups, lambda g: g[1] if g[0] == 0.5 else None,
+                                               "angle"))]),
+                      dict(label="mean floor load (N/m), 12 heaps", xlabel="x − x_c (d)",
+                           series=[("", profile)])]
+            open(sys.argv[2], "w").write(
+                svg_panels(panels, "Heaps of 400 grains from a point source, mean ± sd"))
 
 
 if __name__ == "__main__":

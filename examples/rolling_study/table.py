@@ -12,9 +12,10 @@ over seeds, one line per μ). Standard library only.
 import glob
 import json
 import os
-import re
-import statistics as st
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from studyplot import mean_sd, points, svg_panels  # noqa: E402
 
 COLS = [("φ", "phi", "%.3f"), ("z", "z", "%.2f"), ("z w/o rattlers", "znr", "%.2f"),
         ("MLE α", "a_mle", "%.2f"), ("MLE β", "b_mle", "%.2f"), ("p_w LS k", "k_w", "%.2f"),
@@ -41,13 +42,6 @@ def reading(d):
                 mob_s=fb.get("interior_mobilisation_mean") or nan, steps=r["steps"])
 
 
-def mean_sd(xs, f):
-    xs = [x for x in xs if x == x]
-    if not xs:
-        return "—"
-    return f % xs[0] if len(xs) == 1 else (f + " ± " + f) % (st.mean(xs), st.stdev(xs))
-
-
 def main():
     groups = {}
     for d in sorted(glob.glob(os.path.join(sys.argv[1], "mur*", "runs", "*", "*", ""))):
@@ -64,52 +58,12 @@ def main():
 
 
 def figure(groups):
-    """φ and z against μ_r, one line per μ, mean ± sd over seeds: an SVG (standard library)."""
-    W, H, M = 360, 260, 50
-    panels = [("phi", "packing fraction φ"), ("z", "mean coordination z")]
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * W}" height="{H}" '
-           'font-family="sans-serif" font-size="12">']
-    colours = {0.5: "#1f77b4", 0.75: "#d62728"}
-    for p, (q, label) in enumerate(panels):
-        x0 = p * W
-        pts = {mu: [] for mu in colours}
-        for (mu, mur), vs in sorted(groups.items()):
-            if mu in pts:
-                ys = [v[q] for v in vs]
-                sd = st.stdev(ys) if len(ys) > 1 else 0.0
-                pts[mu].append((mur, st.mean(ys), sd))
-        allx = [x for v in pts.values() for x, _, _ in v] or [0, 1]
-        ally = [y + s * k for v in pts.values() for _, y, s in v for k in (-1, 1)] or [0, 1]
-        xl, xh = min(allx), max(allx) or 1
-        yl, yh = min(ally), max(ally)
-        pad = 0.1 * (yh - yl or 1)
-        yl, yh = yl - pad, yh + pad
-        sx = lambda x: x0 + M + (x - xl) / ((xh - xl) or 1) * (W - 1.5 * M)
-        sy = lambda y: H - M + (yl - y) / (yh - yl) * (H - 1.6 * M)
-        out.append(f'<rect x="{x0 + M}" y="{0.6 * M}" width="{W - 1.5 * M}" '
-                   f'height="{H - 1.6 * M}" fill="none" stroke="#444"/>')
-        for k in range(5):
-            x = xl + (xh - xl) * k / 4
-            y = yl + (yh - yl) * k / 4
-            out.append(f'<text x="{sx(x):.1f}" y="{H - M + 16}" text-anchor="middle">{x:g}</text>')
-            out.append(f'<text x="{x0 + M - 4}" y="{sy(y) + 4:.1f}" text-anchor="end">{y:.3g}</text>')
-        out.append(f'<text x="{x0 + M + (W - 1.5 * M) / 2}" y="{H - 12}" '
-                   'text-anchor="middle">rolling friction μ_r</text>')
-        out.append(f'<text x="{x0 + M}" y="{0.6 * M - 8}">{label}</text>')
-        for mu, v in pts.items():
-            c = colours[mu]
-            path = " ".join(f"{sx(x):.1f},{sy(y):.1f}" for x, y, _ in v)
-            out.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="1.5"/>')
-            for x, y, s in v:
-                out.append(f'<line x1="{sx(x):.1f}" x2="{sx(x):.1f}" y1="{sy(y - s):.1f}" '
-                           f'y2="{sy(y + s):.1f}" stroke="{c}"/>')
-                out.append(f'<circle cx="{sx(x):.1f}" cy="{sy(y):.1f}" r="3" fill="{c}"/>')
-            if p == 0:
-                ly = 0.6 * M + 16 + 16 * list(pts).index(mu)
-                out.append(f'<text x="{x0 + W - 0.5 * M - 6}" y="{ly}" fill="{c}" '
-                           f'text-anchor="end">μ = {mu}</text>')
-    out.append("</svg>")
-    return "\n".join(out) + "\n"
+    """φ and z against μ_r, one line per μ, mean ± sd over seeds."""
+    panels = [dict(label=label, xlabel="rolling friction μ_r",
+                   series=[(f"μ = {mu}", points(groups, lambda k, mu=mu: k[1] if k[0] == mu else None, q))
+                           for mu in (0.5, 0.75)])
+              for q, label in [("phi", "packing fraction φ"), ("z", "mean coordination z")]]
+    return svg_panels(panels, "The paper's pile with rolling resistance (epsd), mean ± sd over seeds")
 
 
 if __name__ == "__main__":
