@@ -3,7 +3,7 @@
 
 use super::rendezvous::Rendezvous;
 use super::World;
-use crate::contact::rolling::{inverse_rolling_inertia, Rolling, RollingHistory, RollingInput};
+use crate::contact::rolling::{inverse_rolling_inertia, Rolling, RollingHistory};
 use crate::contact::table::{ContactTable, PairForce};
 use crate::contact::tangential::TangentialLaw;
 use crate::material::Mixed;
@@ -287,12 +287,10 @@ impl Roll {
         });
         let mut q = 0;
         for (k, h) in rc.iter_mut().enumerate() {
-            let here = q < t.index.len() && t.index[q] as usize == k;
-            // touching and α > 0, as the scatter takes it
-            #[allow(clippy::neg_cmp_op_on_partial_ord)]
-            if !here || !(t.overlap[q] > 0.0) {
+            // not among the touching: no moment, no memory (α > 0 is tested by `moment`,
+            // as the scatter takes it)
+            if !(q < t.index.len() && t.index[q] as usize == k) {
                 *h = RollingHistory::default();
-                q += usize::from(here);
                 continue;
             }
             let (i, j) = keys[k];
@@ -304,19 +302,10 @@ impl Roll {
                     (ri * rj / (ri + rj), inv(i, ri) + inv(j, rj))
                 }
             };
-            let a = (r_star * t.overlap[q]).sqrt();
-            law.update(
-                h,
-                &RollingInput {
-                    friction: self.mixed.rolling_friction,
-                    radius: r_star,
-                    normal_force: t.fn_[q] + 2.0 * self.kappa * r_star,
-                    normal_stiffness: 2.0 * self.mixed.e_star * a,
-                    inv_inertia: inv_r,
-                    relative_spin: kin.omega[i] - kin.omega[j],
-                    dt,
-                },
-            );
+            let spin = kin.omega[i] - kin.omega[j];
+            let normal = (t.fn_[q], t.overlap[q]);
+            let mixed = (&self.mixed, self.kappa);
+            super::rolling::moment(law, h, normal, mixed, r_star, inv_r, spin, dt);
             q += 1;
         }
     }

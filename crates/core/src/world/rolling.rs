@@ -9,7 +9,7 @@
 
 use super::World;
 use crate::contact::rolling::{inverse_rolling_inertia, Rolling, RollingHistory, RollingInput};
-use crate::contact::table::{ContactTable, PairForce};
+use crate::contact::table::ContactTable;
 use crate::contact::tangential::TangentialLaw;
 use crate::material::Mixed;
 use crate::particles::Particles;
@@ -43,32 +43,37 @@ fn inv_rolling(p: &Particles, i: usize) -> f64 {
     inverse_rolling_inertia(p.inv_inertia[i], p.mass[i], p.radius[i])
 }
 
-/// Advances one contact's rolling law: R_r `radius`, the pair's E* and μ_r from `mixed`,
-/// 1/I_r `inv_inertia`, ω_i − ω_j `spin`. Returns M_r on i (0 when not touching).
+/// Advances one contact's rolling law from its normal force `fn_` and overlap `overlap`
+/// (not touching, α ≤ 0 or NaN: no moment, no memory): R_r `radius`, the pair's E* and μ_r
+/// from `mixed`, κ of the cohesion, 1/I_r `inv_inertia`, ω_i − ω_j `spin`. Returns M_r on i.
+/// The one place every contact's rolling input is made (pairs in the force pass, the
+/// floor and the drivers after it).
 #[inline]
 #[allow(clippy::too_many_arguments)]
-fn moment(
+pub(super) fn moment(
     law: &Rolling,
     h: &mut RollingHistory,
-    f: &PairForce,
+    (fn_, overlap): (f64, f64),
     (mixed, kappa): (&Mixed, f64),
     radius: f64,
     inv_inertia: f64,
     spin: f64,
     dt: f64,
 ) -> f64 {
-    if !f.active() {
+    // `PairForce::active`, NaN included
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    if !(overlap > 0.0) {
         *h = RollingHistory::default();
         return 0.0;
     }
-    let a = (radius * f.overlap).sqrt();
+    let a = (radius * overlap).sqrt();
     law.update(
         h,
         &RollingInput {
             friction: mixed.rolling_friction,
             radius,
             // with cohesion the load F_n + 2 F_c (F_c = κ R_r)
-            normal_force: f.fn_ + 2.0 * kappa * radius,
+            normal_force: fn_ + 2.0 * kappa * radius,
             normal_stiffness: 2.0 * mixed.e_star * a,
             inv_inertia,
             relative_spin: spin,
@@ -95,7 +100,16 @@ impl<L: TangentialLaw> World<L> {
             for ((&i, f), h) in t.keys.iter().zip(&t.force).zip(t.rolling.iter_mut()) {
                 let i = i as usize;
                 let inv = inv_rolling(p, i);
-                moment(&law, h, f, (&wp, kappa), p.radius[i], inv, p.omega[i], dt);
+                moment(
+                    &law,
+                    h,
+                    (f.fn_, f.overlap),
+                    (&wp, kappa),
+                    p.radius[i],
+                    inv,
+                    p.omega[i],
+                    dt,
+                );
             }
         }
         let n = self.particles.len();
@@ -169,7 +183,7 @@ impl<L: TangentialLaw> World<L> {
             let m = moment(
                 &law,
                 h,
-                f,
+                (f.fn_, f.overlap),
                 (&mixed[k], kappa),
                 radius,
                 inv_rolling(p, i),
