@@ -8,6 +8,7 @@
 //! and the baseline and chosen at run time; every variant, and the pair-by-pair
 //! [`contact_force`] used for the floor, give the same bits.
 
+use crate::contact::cohesion;
 use crate::contact::damping::damped_normal;
 use crate::contact::table::PairForce;
 use crate::contact::tangential::{
@@ -287,8 +288,7 @@ fn pair_block<const U: bool, const V: u8>(
     let damping = s.damping.lanes();
     let e_star = mixed.e_star;
     // cohesion: the tangential and rolling limits take F_Hertz + F_c (F_c = κ R*)
-    let kappa = crate::contact::cohesion::per_radius(s.cohesion);
-    let cohesive = kappa != 0.0;
+    let kappa = cohesion::per_radius(s.cohesion);
     // every field of every lane is written by the loop below: a zeroed block
     // (a 520-byte memset the AVX2 build did not remove, 3 % of its step) is not
     // needed
@@ -324,8 +324,7 @@ fn pair_block<const U: bool, const V: u8>(
             (*bp).ny[l] = ny;
             // with cohesion, the load of the Coulomb limit F_Hertz + F_c (the force
             // itself is that less 2 F_c)
-            let f = damped_normal(elastic, eta, v_n);
-            (*bp).fn_[l] = if cohesive { f + kappa * r_star } else { f };
+            (*bp).fn_[l] = cohesion::load(kappa, damped_normal(elastic, eta, v_n), r_star);
             (*bp).radius[l] = a;
             (*bp).r_star[l] = r_star;
             (*bp).eta[l] = eta;
@@ -377,8 +376,7 @@ fn pair_chunk_body<L: TangentialLaw, const V: u8>(
         batch,
     } = scratch;
     // with cohesion the block's fn_ is the load F_Hertz + F_c; the force is it − 2 F_c
-    let kappa = crate::contact::cohesion::per_radius(s.cohesion);
-    let cohesive = kappa != 0.0;
+    let kappa = cohesion::per_radius(s.cohesion);
     // the touching pairs compacted without a branch on touching (a quarter of the
     // candidates do not touch, at random: the branch was mispredicted often):
     // every lane is written, the counts move on by the flag
@@ -396,12 +394,7 @@ fn pair_chunk_body<L: TangentialLaw, const V: u8>(
         if let Some(out) = out.as_deref_mut() {
             for l in 0..kb.len() {
                 let touch = b.touching[l];
-                let load = b.fn_[l];
-                let f = if cohesive {
-                    load - 2.0 * kappa * b.r_star[l]
-                } else {
-                    load
-                };
+                let f = cohesion::force(kappa, b.fn_[l], b.r_star[l]);
                 out[block * LANES + l] = PairForce {
                     fn_: sel(touch, f, 0.0),
                     ft: 0.0,
@@ -493,9 +486,9 @@ fn pair_chunk_body<L: TangentialLaw, const V: u8>(
         }
     }
     // the normal force of the touching pairs, as their records have it
-    if cohesive {
+    if kappa != 0.0 {
         for q in 0..m {
-            normal[q] -= 2.0 * kappa * r_stars[q];
+            normal[q] = cohesion::force(kappa, normal[q], r_stars[q]);
         }
     }
     m
@@ -841,12 +834,8 @@ pub(crate) fn contact_force<L: TangentialLaw>(
     let eta = s.damping.coefficient(pp, nf.contact_radius);
     let damped = damped_normal(nf.elastic, eta, v_n);
     // with cohesion (F_c = κ R*) the load F_Hertz + F_c, as in the pair kernel
-    let kappa = crate::contact::cohesion::per_radius(s.cohesion);
-    let load = if kappa != 0.0 {
-        damped + kappa * pp.r_star
-    } else {
-        damped
-    };
+    let kappa = cohesion::per_radius(s.cohesion);
+    let load = cohesion::load(kappa, damped, pp.r_star);
     // The tangential law sees the total normal force (damping included), so that
     // Coulomb's limit is μ times the force actually pressing the surfaces together.
     let total = crate::NormalForce {
@@ -855,11 +844,7 @@ pub(crate) fn contact_force<L: TangentialLaw>(
     };
     let t = law.update(h, &TangentialInput::new(pp, &total, v_t * dt));
     let (tt, sliding) = damp_and_cap(s, pp.friction * load, t.force, t.sliding, (eta, v_t));
-    let fn_ = if kappa != 0.0 {
-        load - 2.0 * kappa * pp.r_star
-    } else {
-        load
-    };
+    let fn_ = cohesion::force(kappa, load, pp.r_star);
     PairForce {
         fn_,
         ft: -tt,

@@ -45,6 +45,28 @@ impl Cohesion {
     }
 }
 
+/// The load of the Coulomb and rolling limits, F_Hertz + F_c = `damped` + κ R*, from the
+/// damped Hertz force (exactly `damped` without cohesion: κ = 0 adds nothing, not even a
+/// change of the sign of a zero). The pair kernel's lanes and every boundary call it.
+#[inline(always)]
+pub fn load(kappa: f64, damped: f64, r_star: f64) -> f64 {
+    if kappa != 0.0 {
+        damped + kappa * r_star
+    } else {
+        damped
+    }
+}
+
+/// The normal force from the load: F_n = load − 2 F_c (the load itself without cohesion).
+#[inline(always)]
+pub fn force(kappa: f64, load: f64, r_star: f64) -> f64 {
+    if kappa != 0.0 {
+        load - 2.0 * kappa * r_star
+    } else {
+        load
+    }
+}
+
 /// κ of an optional law (0 without one).
 #[inline]
 pub fn per_radius(c: Option<Cohesion>) -> f64 {
