@@ -6,10 +6,12 @@
 //! boundary, t = (−n_y, n_x)), and what it carries is C_b = −F_b,y. The grains obey
 //! Σ_b (−F_b) − M g ŷ = Σ m a, so in a static pile Σ_b C_b = M g to the residual Σ m a_y
 //! (a free body's own load passes through the grains to the floor and cancels against
-//! the grains' push on the body). The mobilisation of a contact is |f_t| / (μ f_n),
+//! the grains' push on the body). The mobilisation of a contact is |f_t| / (μ N),
 //! 1 at the Coulomb limit; with a rolling law (contacts.csv's `mr`) its rolling
-//! mobilisation is |M_r| / (μ_r R_r f_n), 1 at the rolling limit, with R_r = R_i R_j /
-//! (R_i + R_j) between grains and R_i on a boundary (on a body: with its radius).
+//! mobilisation is |M_r| / (μ_r R_r N), 1 at the rolling limit, with R_r = R_i R_j /
+//! (R_i + R_j) between grains and R_i on a boundary (on a body: with its radius). N is the
+//! limits' load: f_n, or f_n + 2 F_c with DMT cohesion (F_c = 2π w R_r, run.json's
+//! `contact.cohesion` and `material.surface_energy`).
 
 use crate::table::{Columns, Table};
 use crate::AnalysisError;
@@ -176,6 +178,14 @@ pub fn force_balance(dir: &Path) -> Result<Option<ForceBalance>, AnalysisError> 
             .unwrap_or(0.0)
     });
     let mut mass = 0.0;
+    // with DMT cohesion the limits' load is f_n + 2 F_c, F_c = κ R_r with κ = 2π w
+    let kappa = match config["contact"]["cohesion"].as_str() {
+        Some("dmt") => {
+            2.0 * std::f64::consts::PI
+                * config["material"]["surface_energy"].as_f64().unwrap_or(0.0)
+        }
+        _ => 0.0,
+    };
     let mut radius = Vec::new();
     Table::open(&dir.join("grains.csv"), MASS)?.for_each(|r| {
         mass += r.f64("mass")?;
@@ -193,26 +203,28 @@ pub fn force_balance(dir: &Path) -> Result<Option<ForceBalance>, AnalysisError> 
         let mr = r.parse_or("mr", None, |s| crate::table::finite(s).map(Some))?;
         let ri = r_of(r.int("i")?);
         if j >= 0 {
-            interior.add(fn_, ft, grain_mu, sliding);
+            let rj = r_of(j);
+            let r_r = ri * rj / (ri + rj);
+            let load = fn_ + 2.0 * kappa * r_r;
+            interior.add(load, ft, grain_mu, sliding);
             if let Some(mr) = mr {
-                let rj = r_of(j);
-                let r_r = ri * rj / (ri + rj);
-                interior_rolling.add(fn_, mr / r_r, grain_mu_r, false);
+                interior_rolling.add(load, mr / r_r, grain_mu_r, false);
             }
             return Ok(());
         }
         let b = known.get(&j).copied();
+        let r_r = match b.and_then(|k| k.radius) {
+            Some(rb) => ri * rb / (ri + rb),
+            None => ri,
+        };
+        let load = fn_ + 2.0 * kappa * r_r;
         let e = per.entry(j).or_default();
         e.0[0] += fn_ * nx - ft * ny;
         e.0[1] += fn_ * ny + ft * nx;
         e.1 += 1;
-        e.2.add(fn_, ft, b.and_then(|k| k.mu), sliding);
+        e.2.add(load, ft, b.and_then(|k| k.mu), sliding);
         if let Some(mr) = mr {
-            let r_r = match b.and_then(|k| k.radius) {
-                Some(rb) => ri * rb / (ri + rb),
-                None => ri,
-            };
-            e.3.add(fn_, mr / r_r, b.and_then(|k| k.mu_r), false);
+            e.3.add(load, mr / r_r, b.and_then(|k| k.mu_r), false);
         }
         Ok(())
     })?;

@@ -225,6 +225,19 @@ fn cohesion_same_bits_on_threads_and_after_resume_with_tension_and_its_bond_numb
     assert_eq!(v["tension"]["contacts"], pulled.len());
     let max = pulled.iter().copied().fold(0.0, f64::max);
     assert_eq!(v["tension"]["max_tension_N"].as_f64(), Some(max));
+    // the rolling mobilisation takes the limit's load f_n + 2 F_c (R_r = R/2 between grains)
+    let mr = head.iter().position(|h| h == "mr").unwrap();
+    let ratios: Vec<f64> = rows
+        .iter()
+        .filter(|c| c[j] >= 0.0)
+        .map(|c| c[mr].abs() / (0.05 * 0.5 * r * (c[fn_] + 2.0 * fc)))
+        .collect();
+    let want = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    let got = v["force_balance"]["interior_rolling_mobilisation_mean"]
+        .as_f64()
+        .unwrap();
+    assert!((got - want).abs() < 1e-9 * want, "{got} against {want}");
+    assert!(ratios.iter().all(|&x| x <= 1.0 + 1e-9), "a moment beyond its limit");
 
     // the LAMMPS script: dmt with LAMMPS's surface energy γ = w/2, no limit_damping
     let lmp = dir.path().join("lmp");
