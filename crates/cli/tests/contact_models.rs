@@ -237,7 +237,10 @@ fn cohesion_same_bits_on_threads_and_after_resume_with_tension_and_its_bond_numb
         .as_f64()
         .unwrap();
     assert!((got - want).abs() < 1e-9 * want, "{got} against {want}");
-    assert!(ratios.iter().all(|&x| x <= 1.0 + 1e-9), "a moment beyond its limit");
+    assert!(
+        ratios.iter().all(|&x| x <= 1.0 + 1e-9),
+        "a moment beyond its limit"
+    );
 
     // the LAMMPS script: dmt with LAMMPS's surface energy γ = w/2, no limit_damping
     let lmp = dir.path().join("lmp");
