@@ -47,6 +47,7 @@ fn pile<L: TangentialLaw>(law: L) -> World<L> {
             width: Some(width),
             floor: Floor::Flat(m),
             gravity: 9.8,
+            height: None,
         },
         Settings {
             dt,

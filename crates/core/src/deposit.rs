@@ -219,6 +219,64 @@ pub fn gas_sized(
     Some(out)
 }
 
+/// A bi-periodic cell of `width` × `height` filled by random sequential addition:
+/// one grain per diameter of `diameters`, in that order, each at a uniformly random
+/// point of [0, W) × [0, H) where it overlaps no grain placed before it (minimum
+/// image in x and y), at rest. `None` if some grain found no free place in 10⁴
+/// draws (the area fraction is too close to RSA jamming, about 0.55 for equal discs).
+pub fn cell_gas(diameters: &[f64], width: f64, height: f64, seed: u64) -> Option<Vec<GrainInit>> {
+    let d_max = diameters.iter().copied().fold(0.0, f64::max);
+    let domain = Domain {
+        width: Some(width),
+        floor: crate::domain::Floor::None,
+        gravity: 0.0,
+        height: Some(height),
+    };
+    // bins of side ≥ d_max, wrapped in both directions
+    let (nx, ny) = (
+        ((width / d_max).floor() as usize).max(1),
+        ((height / d_max).floor() as usize).max(1),
+    );
+    let bin = |x: f64, y: f64| {
+        let cx = ((x / width * nx as f64).floor() as usize).min(nx - 1);
+        let cy = ((y / height * ny as f64).floor() as usize).min(ny - 1);
+        (cx, cy)
+    };
+    let mut bins: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out: Vec<GrainInit> = Vec::with_capacity(diameters.len());
+    for &dk in diameters {
+        let r = 0.5 * dk;
+        let placed = (0..10_000).find_map(|_| {
+            let x = rng.random_range(0.0..width);
+            let y = rng.random_range(0.0..height);
+            let (cx, cy) = bin(x, y);
+            let mut near: Vec<usize> = Vec::with_capacity(9);
+            for oy in [ny - 1, 0, 1] {
+                for ox in [nx - 1, 0, 1] {
+                    near.push(((cy + oy) % ny) * nx + (cx + ox) % nx);
+                }
+            }
+            near.sort_unstable();
+            near.dedup();
+            let free = near.iter().all(|&c| {
+                bins[c].iter().all(|&k| {
+                    let g = &out[k];
+                    let dx = domain.min_image_dx(g.x - x);
+                    let dy = domain.min_image_dy(g.y - y);
+                    let s = g.radius + r;
+                    dx * dx + dy * dy >= s * s
+                })
+            });
+            free.then_some((x, y))
+        })?;
+        let (cx, cy) = bin(placed.0, placed.1);
+        bins[cy * nx + cx].push(out.len());
+        out.push(at_rest(placed.0, placed.1, r, 0.0));
+    }
+    Some(out)
+}
+
 /// A grain of radius `r` at (x, y) with vertical speed `vy`, no spin.
 fn at_rest(x: f64, y: f64, r: f64, vy: f64) -> GrainInit {
     GrainInit {
@@ -238,6 +296,7 @@ fn periodic(width: f64) -> Domain {
         width: Some(width),
         floor: crate::domain::Floor::None,
         gravity: 0.0,
+        height: None,
     }
 }
 

@@ -1,4 +1,9 @@
-//! The box: periodic x, a floor at y = 0, an open top, gravity along −y.
+//! The box: periodic x, a floor at y = 0, an open top, gravity along −y; or a
+//! bi-periodic cell, periodic in x and in y, without a floor.
+//!
+//! In a bi-periodic cell of width W and height H every separation takes the
+//! minimum image in both directions, dy wrapped into [−H/2, H/2) and dx into
+//! [−W/2, W/2), and positions are kept in [0, W) × [0, H).
 
 use crate::material::Material;
 use serde::{Deserialize, Serialize};
@@ -23,6 +28,9 @@ pub struct Domain {
     pub floor: Floor,
     /// Gravitational acceleration g ≥ 0 (m/s²), acting along −y.
     pub gravity: f64,
+    /// Period in y (m) of a bi-periodic cell (then the floor is `None`); `None`
+    /// for an open y.
+    pub height: Option<f64>,
 }
 
 impl Domain {
@@ -37,19 +45,43 @@ impl Domain {
         }
     }
 
+    /// Minimum-image y separation dy = y_j − y_i wrapped into [−H/2, H/2) in a
+    /// bi-periodic cell (positions in [0, H), so one shift suffices).
+    #[inline]
+    pub fn min_image_dy(&self, dy: f64) -> f64 {
+        match self.height {
+            Some(h) if dy >= 0.5 * h => dy - h,
+            Some(h) if dy < -0.5 * h => dy + h,
+            _ => dy,
+        }
+    }
+
+    /// Wraps a y coordinate into [0, H) in a bi-periodic cell.
+    #[inline]
+    pub fn wrap_y(&self, y: f64) -> f64 {
+        match self.height {
+            Some(h) => wrap(y, h),
+            None => y,
+        }
+    }
+
     /// Wraps an x coordinate into [0, W).
     #[inline]
     pub fn wrap_x(&self, x: f64) -> f64 {
         match self.width {
-            Some(w) => {
-                let r = x - w * (x / w).floor();
-                if r >= w {
-                    r - w
-                } else {
-                    r
-                }
-            }
+            Some(w) => wrap(x, w),
             None => x,
         }
+    }
+}
+
+/// x wrapped into [0, w).
+#[inline]
+fn wrap(x: f64, w: f64) -> f64 {
+    let r = x - w * (x / w).floor();
+    if r >= w {
+        r - w
+    } else {
+        r
     }
 }

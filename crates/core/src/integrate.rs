@@ -1,8 +1,9 @@
 //! The grain pass of velocity Verlet that opens a step: the half kick
 //! v ← v + h (F/m − g ŷ), ω ← ω + h τ/I, optionally preceded by the previous
 //! step's second half kick (the same formula, applied first), then the drift
-//! x ← x + Δt v wrapped into [0, W), y ← y + Δt v_y, for mobile grains (1/m > 0);
-//! and the skin check |x − x_ref|² > (skin/2)² that decides a neighbour rebuild.
+//! x ← x + Δt v wrapped into [0, W), y ← y + Δt v_y (wrapped into [0, H) in a
+//! bi-periodic cell), for mobile grains (1/m > 0); and the skin check
+//! |x − x_ref|² > (skin/2)² (minimum image) that decides a neighbour rebuild.
 //!
 //! The pass is written without branches on the grain (selects), so that it runs
 //! in SIMD lanes, and compiled for AVX-512, AVX2 and the baseline, chosen at run
@@ -83,14 +84,14 @@ fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
         v += h * (fy[q] * im[q] - g);
         o += h * t[q] * ii[q];
         let nx = d.wrap_x(x[q] + dt * u);
-        let ny = y[q] + dt * v;
+        let ny = d.wrap_y(y[q] + dt * v);
         vx[q] = sel(mobile, u, vx[q]);
         vy[q] = sel(mobile, v, vy[q]);
         w[q] = sel(mobile, o, w[q]);
         x[q] = sel(mobile, nx, x[q]);
         y[q] = sel(mobile, ny, y[q]);
         let ex = d.min_image_dx(x[q] - rx[q]);
-        let ey = y[q] - ry[q];
+        let ey = d.min_image_dy(y[q] - ry[q]);
         moved |= ex * ex + ey * ey > k.limit;
     }
     // the packed copy in a loop of its own: inside the one above, its
@@ -164,13 +165,14 @@ pub(crate) fn kick(p: &mut Particles, h: f64, g: f64) {
         });
 }
 
-/// The drift on its own: x ← x + Δt v, wrapped into [0, W) (mobile grains).
+/// The drift on its own: x ← x + Δt v, wrapped into [0, W) (and y into [0, H) in a
+/// bi-periodic cell; mobile grains).
 pub(crate) fn drift(p: &mut Particles, dt: f64, d: &Domain) {
     if rayon::current_num_threads() == 1 {
         for i in 0..p.len() {
             if p.inv_mass[i] > 0.0 {
                 p.x[i] = d.wrap_x(p.x[i] + dt * p.vx[i]);
-                p.y[i] += dt * p.vy[i];
+                p.y[i] = d.wrap_y(p.y[i] + dt * p.vy[i]);
             }
         }
         return;
@@ -183,7 +185,7 @@ pub(crate) fn drift(p: &mut Particles, dt: f64, d: &Domain) {
         .for_each(|(((x, y), (vx, vy)), im)| {
             if *im > 0.0 {
                 *x = d.wrap_x(*x + dt * vx);
-                *y += dt * vy;
+                *y = d.wrap_y(*y + dt * vy);
             }
         });
 }

@@ -8,6 +8,7 @@
 //! Units are SI throughout. Motion is two-dimensional (x horizontal, y up) but
 //! mass, inertia and contact mechanics are those of 3D spheres.
 
+pub mod cell;
 pub mod contact;
 pub mod deposit;
 pub mod discs;

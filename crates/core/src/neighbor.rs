@@ -3,7 +3,8 @@
 //!
 //! Pairs come out as `(i, j)` with i < j, sorted by (i, j), so that the contact
 //! table can carry histories across rebuilds by a sorted merge and the force
-//! reduction order is fixed. Separations use the minimum image in periodic x.
+//! reduction order is fixed. Separations use the minimum image in periodic x, and
+//! in a bi-periodic cell in y too (the grid then wraps in both directions).
 
 use crate::domain::Domain;
 use crate::particles::Particles;
@@ -12,7 +13,7 @@ use crate::particles::Particles;
 #[inline]
 pub fn within(d: &Domain, p: &Particles, i: usize, j: usize, skin: f64) -> bool {
     let dx = d.min_image_dx(p.x[j] - p.x[i]);
-    let dy = p.y[j] - p.y[i];
+    let dy = d.min_image_dy(p.y[j] - p.y[i]);
     let c = p.radius[i] + p.radius[j] + skin;
     dx * dx + dy * dy < c * c
 }
@@ -74,12 +75,24 @@ impl CellGrid {
                 (nx as usize, x_min, ((x_max - x_min) / nx).max(cell), false)
             }
         };
-        let ny_f = ((y_max - y_min) / cell).floor().clamp(1.0, cap);
+        let (ny_f, y_min, wy, periodic_y) = match d.height {
+            Some(h) => {
+                let ny = (h / cell).floor();
+                if ny < 3.0 || !y_min.is_finite() {
+                    return self.fallback(d, p, skin, out);
+                }
+                let ny = ny.min(cap);
+                (ny, 0.0, h / ny, true)
+            }
+            None => {
+                let ny = ((y_max - y_min) / cell).floor().clamp(1.0, cap);
+                (ny, y_min, ((y_max - y_min) / ny).max(cell), false)
+            }
+        };
         if !ny_f.is_finite() || !x0.is_finite() {
             return self.fallback(d, p, skin, out);
         }
         let ny = ny_f as usize;
-        let wy = ((y_max - y_min) / ny_f).max(cell);
         let ncell = nx * ny;
 
         // Counting sort of the grains by cell.
@@ -110,8 +123,10 @@ impl CellGrid {
             let (cx, cy) = ((c % nx) as isize, (c / nx) as isize);
             self.scratch.clear();
             for oy in -1..=1 {
-                let yy = cy + oy;
-                if yy < 0 || yy >= ny as isize {
+                let mut yy = cy + oy;
+                if periodic_y {
+                    yy = yy.rem_euclid(ny as isize);
+                } else if yy < 0 || yy >= ny as isize {
                     continue;
                 }
                 for ox in -1..=1 {

@@ -284,6 +284,11 @@ fn pair_block<const U: bool, const V: u8>(
         Some(w) => (true, w),
         None => (false, 0.0),
     };
+    // a bi-periodic cell: the minimum image in y as well
+    let (periodic_y, h) = match d.height {
+        Some(h) => (true, h),
+        None => (false, 0.0),
+    };
     // Tsuji η = α √(c m* (4/3) E* a) with c = 2 (particle-mass convention) or 1
     let damping = s.damping.lanes();
     let e_star = mixed.e_star;
@@ -298,7 +303,13 @@ fn pair_block<const U: bool, const V: u8>(
         let raw = g[1][l] - g[0][l];
         let wrapped = sel(raw >= 0.5 * w, raw - w, sel(raw < -0.5 * w, raw + w, raw));
         let dx = sel(periodic, wrapped, raw);
-        let dy = g[3][l] - g[2][l];
+        let raw_y = g[3][l] - g[2][l];
+        let wrapped_y = sel(
+            raw_y >= 0.5 * h,
+            raw_y - h,
+            sel(raw_y < -0.5 * h, raw_y + h, raw_y),
+        );
+        let dy = sel(periodic_y, wrapped_y, raw_y);
         let (ri, rj) = (rad_i[l], rad_j[l]);
         let sum = ri + rj;
         let r2 = dx * dx + dy * dy;

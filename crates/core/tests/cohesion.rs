@@ -52,6 +52,7 @@ fn open(gravity: f64) -> Domain {
         width: None,
         floor: Floor::None,
         gravity,
+        height: None,
     }
 }
 

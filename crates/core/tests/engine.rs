@@ -1,6 +1,8 @@
 //! The engine's integration tests, one test binary (one link instead of one per file).
 //! Each file below is a module; `cargo test --release -p forcechain-core --test engine FILE::` runs one.
 
+#[path = "cell.rs"]
+mod cell;
 #[path = "cohesion.rs"]
 mod cohesion;
 mod common;

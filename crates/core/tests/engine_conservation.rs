@@ -39,7 +39,7 @@ proptest! {
             x: u * width, y: v * height, vx: 0.0, vy: 0.0, omega: 0.0, radius: 0.5 * d * r, fixed: false,
         }).collect();
         let p = Particles::from_grains(&grains, 2650.0);
-        let dom = Domain { width: periodic.then_some(width), floor: Floor::None, gravity: 0.0 };
+        let dom = Domain { width: periodic.then_some(width), floor: Floor::None, gravity: 0.0, height: None };
         let mut grid = CellGrid::default();
         let mut got = Vec::new();
         grid.pairs(&dom, &p, skin, &mut got);
@@ -65,6 +65,7 @@ fn seam_pairs_are_found() {
         width: Some(0.1),
         floor: Floor::None,
         gravity: 0.0,
+        height: None,
     };
     let mut out = Vec::new();
     CellGrid::default().pairs(&dom, &p, 0.0, &mut out);
@@ -98,6 +99,7 @@ fn linear_momentum_is_conserved_in_a_dense_gas() {
         width: Some(width),
         floor: Floor::None,
         gravity: 0.0,
+        height: None,
     };
     let p = Particles::from_grains(&grains, 2650.0);
     let s = settings(NormalDamping::from_restitution(0.5), 0.5, 0.2, d);
@@ -141,6 +143,7 @@ fn energy_is_conserved_without_damping_or_friction() {
         width: Some(width),
         floor: Floor::None,
         gravity: 0.0,
+        height: None,
     };
     let p = Particles::from_grains(&grains, 2650.0);
     // Δt = 0.05 T_R: ~60 steps per collision at 1 m/s (at 0.2 T_R the bounded

@@ -40,6 +40,7 @@ fn world() -> World<MindlinDeresiewiczExact> {
         width: Some(width),
         floor: Floor::Flat(m),
         gravity: 9.81,
+        height: None,
     };
     World::new(
         MindlinDeresiewiczExact,

@@ -41,6 +41,7 @@ fn world(grains: &[GrainInit], width: Option<f64>, floor: Floor) -> World<Mindli
             width,
             floor,
             gravity: G,
+            height: None,
         },
         settings(m),
         Particles::from_grains(grains, m.density),
@@ -554,6 +555,7 @@ fn a_rain_from_a_source_enters_within_it_and_builds_a_heap() {
         width: None,
         floor: Floor::Flat(m),
         gravity: G,
+        height: None,
     };
     let mut w = World::new(MindlinDeresiewicz, dom, s, Particles::default());
     let mut r = Runner::new(Phase::settle(0.0), rule(), Some(rain));

@@ -52,6 +52,7 @@ fn a_wall_in_the_floors_place_gives_the_floors_bits() {
         width: Some(width),
         floor: Floor::Flat(s.material),
         gravity: 9.8,
+        height: None,
     };
     let mut a = World::new(MindlinDeresiewicz, floor, s, p.clone());
     let open = Domain {
@@ -115,6 +116,7 @@ fn incline(theta: f64, mu: f64, steps: u64) -> (f64, f64, f64, bool) {
         width: None,
         floor: Floor::None,
         gravity: 9.8,
+        height: None,
     };
     let wall = Wall {
         point: [0.0, 0.0],
@@ -191,6 +193,7 @@ fn a_moving_wall_gives_a_grain_the_impulse_it_takes() {
         width: None,
         floor: Floor::None,
         gravity: 0.0,
+        height: None,
     };
     let wall = Wall {
         point: [0.0, 0.0],
@@ -235,6 +238,7 @@ fn silo(threads: usize) -> World<MindlinDeresiewicz> {
         width: None,
         floor: Floor::Flat(s.material),
         gravity: 9.8,
+        height: None,
     };
     let side = |x: f64, nx: f64| Wall {
         point: [x, 0.0],
@@ -330,6 +334,7 @@ fn a_servo_wall_settles_at_its_target_force() {
         width: None,
         floor: Floor::Flat(s.material),
         gravity: 0.0,
+        height: None,
     };
     let target = 2e-3; // N, about 10 m g of the grain
                        // inside both stability bounds: G k Δt ≈ 0.05 (k ≈ 3.4e3 N/m, the contact's

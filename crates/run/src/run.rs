@@ -332,6 +332,7 @@ pub fn build(spec: &RunSpec) -> (Domain, Settings, Particles) {
         width: spec.domain.periodic.then_some(spec.domain.width),
         floor,
         gravity: spec.domain.gravity,
+        height: None,
     };
     let particles = Particles::from_grains(&spec.initial_grains(), m.density);
     // the name was checked against the registry with the configuration (and by with_law)

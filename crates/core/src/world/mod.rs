@@ -35,6 +35,7 @@
 //! checkpoint saves).
 
 mod block_plan;
+mod cell;
 mod diagnostics;
 mod forces;
 mod rebuild;
@@ -119,6 +120,10 @@ pub struct World<L: TangentialLaw> {
     /// cleared by each force pass: `particles` is public and may change between
     /// advances).
     packed_fresh: bool,
+    /// The deformation of a bi-periodic cell, if it is driven.
+    cell: Option<crate::cell::Cell>,
+    /// The largest grain radius at the last rebuild (the cell's skin limit).
+    r_max: f64,
 }
 
 impl<L: TangentialLaw> World<L> {
@@ -171,6 +176,7 @@ impl<L: TangentialLaw> World<L> {
             w.ref_x = s.ref_x;
             w.ref_y = s.ref_y;
             w.build_incidence();
+            w.r_max = w.particles.radius.iter().fold(0.0, |a: f64, &r| a.max(r));
         } else {
             w.rebuild();
         }
@@ -210,6 +216,8 @@ impl<L: TangentialLaw> World<L> {
             scratch: Vec::new(),
             packed: Vec::new(),
             packed_fresh: false,
+            cell: None,
+            r_max: 0.0,
         }
     }
 
@@ -249,7 +257,14 @@ impl<L: TangentialLaw> World<L> {
         let g = self.domain.gravity;
         let d = self.domain;
         let half = 0.5 * self.settings.skin;
-        let lim = half * half;
+        // a deforming cell: the affine compression since the rebuild takes its share
+        // of the skin (a limit below zero rebuilds at once)
+        let lim = match self.cell {
+            None => half * half,
+            Some(c) => {
+                crate::cell::skin_limit(self.settings.skin, c.scale, self.r_max).unwrap_or(-1.0)
+            }
+        };
         let p = &mut self.particles;
         let n = p.len();
         if self.ref_x.len() != n || self.ref_y.len() != n {
@@ -361,18 +376,23 @@ impl<L: TangentialLaw> World<L> {
         // region below is a cheap join rather than a job injected from outside
         // and waited for on a lock
         rayon::scope(|_| {
+            let servo = self.cell_reads_forces();
             for s in 0..steps {
+                // a deforming cell's affine remap opens the step
+                self.deform_cell(dt);
                 // the previous step's second half kick, still pending
                 let pending = s > 0;
                 if self.kick_drift(0.5 * dt, dt, pending) {
                     self.rebuild();
                 }
-                // only the last step's pair forces can be observed
+                // only the last step's pair forces can be observed (a cell's servo
+                // reads them every step)
                 let record = s + 1 == steps;
-                self.forces(dt, record, uniform);
+                self.forces(dt, record || servo, uniform);
                 self.wall_forces((self.step + 1) as f64 * dt, dt, record);
                 self.rolling_moments(dt);
                 self.damp(record);
+                self.drive_cell();
                 self.step += 1;
             }
             if steps > 0 {

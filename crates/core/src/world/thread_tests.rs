@@ -77,6 +77,7 @@ fn world_with(shuffle: bool, extra: Option<f64>) -> World<MindlinDeresiewicz> {
         width: Some(width),
         floor: Floor::Flat(m),
         gravity: 9.81,
+        height: None,
     };
     World::new(
         MindlinDeresiewicz,

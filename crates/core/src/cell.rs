@@ -1,0 +1,150 @@
+//! A bi-periodic cell that deforms: an imposed isotropic strain rate, or a servo
+//! on the mean stress; and the cell's stress tensor.
+//!
+//! **Deformation.** Each step opens with an affine remap of the whole cell by the
+//! factor s = 1 + ε̇ Δt: W ← s W, H ← s H, and every grain's position x ← s x
+//! (wrapped into the new cell), as LAMMPS's `fix deform … remap x` and YADE's
+//! homothetic periodic cell. Velocities are not changed: they are the grains'
+//! velocities relative to the affine field ε̇ x (peculiar velocities), and the
+//! contact law sees their difference. The affine part of an isotropic
+//! deformation, ε̇ r_ij, is along the normal of every contact, so it leaves the
+//! tangential displacements exact; what the normal dashpot does not see is
+//! η ε̇ |r_ij| (at ε̇ d/v_c ≪ 1, v_c the collision speed scale, a fraction
+//! ε̇ |r| / v_n of the damping force, which is what LAMMPS's `remap x` omits too).
+//!
+//! **Neighbour lists.** The positions at the last rebuild are remapped with the
+//! grains, so the skin check measures the non-affine displacement δ; since the
+//! rebuild the cell has scaled by S = Π s, and a pair that was farther than
+//! R_i + R_j + skin can touch only if 2δ > skin − (1 − S)(2 R_max + skin). The
+//! step rebuilds when any grain's δ exceeds skin/2 − max(0, 1 − S)(2 R_max + skin)/2
+//! ([`skin_limit`]).
+//!
+//! **Servo.** With a target mean stress p_t (N/m: the 2D stress is a force per
+//! length) the strain rate of the next step is
+//!
+//! ε̇ = r_max · clamp((p − p_t)/p_t, −1, 1),
+//!
+//! p the mean stress of the step just taken: a proportional controller saturating
+//! at ±r_max, expanding when p > p_t. Near the target p − p_t ≈ −K_2D (ε − ε_t)
+//! with K_2D the packing's bulk modulus, so the error relaxes at the rate
+//! r_max K_2D / p_t. It is stable when that rate stays well below the inverse of
+//! the time a pressure wave takes across the cell (W / c, c = √(K_2D/ρ_2D)), so
+//! that each correction is felt before the next; the documented choice is an
+//! r_max with r_max · t_c · K_2D/p_t ≲ 10⁻², t_c the collision time.
+//!
+//! **Stress.** σ_ab = (1/A) [Σ_c F_a l_b + Σ_i m_i v_a v_b], A = W H: the contact
+//! virial over the grain–grain contacts (F the force on j from i, l = (R_i + R_j − α) n
+//! the branch vector from i to j), plus the kinetic part of the peculiar velocities;
+//! compression positive. `sxy` is Σ F_x l_y (+ m v_x v_y): the x force carried
+//! across a plane of normal y.
+
+use serde::{Deserialize, Serialize};
+
+/// How a bi-periodic cell's size is driven.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum CellDrive {
+    /// An imposed isotropic strain rate ε̇ (1/s; negative compresses).
+    Strain {
+        /// ε̇ (1/s).
+        rate: f64,
+    },
+    /// A servo holding the mean stress (σ_xx + σ_yy)/2 at `target` (N/m).
+    Pressure {
+        /// p_t (N/m).
+        target: f64,
+        /// r_max, the largest |ε̇| the servo uses (1/s).
+        rate: f64,
+    },
+}
+
+impl CellDrive {
+    /// The strain rate of the next step, given the mean stress `p` of the last.
+    pub fn strain_rate(&self, p: f64) -> f64 {
+        match *self {
+            CellDrive::Strain { rate } => rate,
+            CellDrive::Pressure { target, rate } => rate * ((p - target) / target).clamp(-1.0, 1.0),
+        }
+    }
+}
+
+/// A deforming cell's state between steps (what a checkpoint saves beside W and H).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Cell {
+    /// How it is driven.
+    pub drive: CellDrive,
+    /// The strain rate the next step applies (1/s).
+    pub strain_rate: f64,
+    /// S, the product of the scale factors since the last neighbour rebuild.
+    pub scale: f64,
+    /// The mean stress of the last step (N/m; 0 before the first).
+    pub pressure: f64,
+}
+
+impl Cell {
+    /// A cell about to take its first step: an imposed rate starts at once, a servo
+    /// from p = 0 (so it compresses at r_max until the stress is measured).
+    pub fn new(drive: CellDrive) -> Self {
+        Cell {
+            drive,
+            strain_rate: drive.strain_rate(0.0),
+            scale: 1.0,
+            pressure: 0.0,
+        }
+    }
+}
+
+/// The squared skin limit of the non-affine displacement since the last rebuild,
+/// (skin/2 − max(0, 1 − S)(2 R_max + skin)/2)², or `None` when that is ≤ 0 (then the
+/// lists must be rebuilt now).
+pub fn skin_limit(skin: f64, scale: f64, r_max: f64) -> Option<f64> {
+    let l = 0.5 * skin - 0.5 * (1.0 - scale).max(0.0) * (2.0 * r_max + skin);
+    (l > 0.0).then_some(l * l)
+}
+
+/// The stress tensor of a cell (N/m), compression positive.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CellStress {
+    /// σ_xx.
+    pub sxx: f64,
+    /// σ_yy.
+    pub syy: f64,
+    /// σ_xy = (1/A)(Σ F_x l_y + Σ m v_x v_y).
+    pub sxy: f64,
+}
+
+impl CellStress {
+    /// The mean stress p = (σ_xx + σ_yy)/2.
+    pub fn pressure(&self) -> f64 {
+        0.5 * (self.sxx + self.syy)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_servo_is_proportional_and_saturates() {
+        let d = CellDrive::Pressure {
+            target: 2.0,
+            rate: 0.1,
+        };
+        assert_eq!(d.strain_rate(2.0), 0.0);
+        assert_eq!(d.strain_rate(3.0), 0.05);
+        assert_eq!(d.strain_rate(1.0), -0.05);
+        assert_eq!(d.strain_rate(0.0), -0.1);
+        assert_eq!(d.strain_rate(10.0), 0.1);
+        assert_eq!(Cell::new(d).strain_rate, -0.1);
+        assert_eq!(CellDrive::Strain { rate: -0.3 }.strain_rate(5.0), -0.3);
+    }
+
+    #[test]
+    fn the_skin_limit_shrinks_with_compression_only() {
+        assert_eq!(skin_limit(0.2, 1.0, 1.0), Some(0.01));
+        assert_eq!(skin_limit(0.2, 1.5, 1.0), Some(0.01));
+        // S = 0.99: 0.1 − 0.005 · 2.2 = 0.089
+        let l = skin_limit(0.2, 0.99, 1.0).unwrap().sqrt();
+        assert!((l - 0.089).abs() < 1e-12, "{l}");
+        assert_eq!(skin_limit(0.2, 0.9, 1.0), None);
+    }
+}

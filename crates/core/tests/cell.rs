@@ -1,0 +1,303 @@
+//! The bi-periodic cell: neighbour search, forces across both seams, the affine
+//! remap of a deforming cell, its neighbour lists under compression, its stress,
+//! and the pressure servo.
+
+use forcechain_core::cell::{Cell, CellDrive};
+use forcechain_core::contact::damping::NormalDamping;
+use forcechain_core::deposit::{self, Sizes};
+use forcechain_core::neighbor::{brute_force_pairs, CellGrid};
+use forcechain_core::{
+    Domain, Floor, GrainInit, Material, MindlinDeresiewicz, Particles, Settings, World,
+};
+use proptest::prelude::*;
+
+fn cell(width: f64, height: f64) -> Domain {
+    Domain {
+        width: Some(width),
+        floor: Floor::None,
+        gravity: 0.0,
+        height: Some(height),
+    }
+}
+
+fn settings(mu: f64, d: f64) -> Settings {
+    let m = Material {
+        friction: mu,
+        ..Material::PAPER_SAND
+    };
+    Settings {
+        dt: 0.2 * forcechain_core::timestep::rayleigh_time(0.5 * d, &m),
+        skin: 0.1 * d,
+        damping: NormalDamping::from_restitution(0.5),
+        tangential_damping: 0.0,
+        material: m,
+        rolling: None,
+        cohesion: None,
+    }
+}
+
+fn grain(x: f64, y: f64, vx: f64, vy: f64, r: f64) -> GrainInit {
+    GrainInit {
+        x,
+        y,
+        vx,
+        vy,
+        omega: 0.0,
+        radius: r,
+        fixed: false,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Random positions and radii in a bi-periodic cell: the cell grid finds exactly
+    /// the pairs the O(n²) oracle finds, pairs across both seams and the corner included.
+    #[test]
+    fn cell_grid_equals_brute_force_in_both_directions(
+        pts in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.5f64..1.0), 2..200),
+        width in 0.012f64..0.1,
+        height in 0.012f64..0.1,
+        skin in 0.0f64..0.002,
+    ) {
+        let d = 0.004;
+        let grains: Vec<GrainInit> = pts
+            .iter()
+            .map(|&(u, v, r)| grain(u * width, v * height, 0.0, 0.0, 0.5 * d * r))
+            .collect();
+        let p = Particles::from_grains(&grains, 2650.0);
+        let dom = cell(width, height);
+        let mut got = Vec::new();
+        CellGrid::default().pairs(&dom, &p, skin, &mut got);
+        prop_assert_eq!(&got, &brute_force_pairs(&dom, &p, skin));
+    }
+}
+
+#[test]
+fn a_corner_pair_is_found_through_both_seams() {
+    let r = 0.001;
+    let p = Particles::from_grains(
+        &[
+            grain(0.0005, 0.0005, 0.0, 0.0, r),
+            grain(0.0995, 0.0495, 0.0, 0.0, r),
+            grain(0.05, 0.025, 0.0, 0.0, r),
+        ],
+        2650.0,
+    );
+    let mut out = Vec::new();
+    CellGrid::default().pairs(&cell(0.1, 0.05), &p, 0.0, &mut out);
+    assert_eq!(out, vec![(0, 1)]);
+}
+
+/// A pair that touches across the y seam (and one across the corner) gets, at the
+/// first evaluation and with dyadic positions (so the wrapped separations are
+/// exact), the same bits of force as the same pair inside the cell; over 2000 steps
+/// of sliding and rolling the two stay equal to 1e-9 of the force.
+#[test]
+fn a_pair_across_the_seams_feels_the_force_of_the_same_pair_inside() {
+    let (w, h) = (0.0625, 0.03125);
+    let r = 0.001;
+    // centre separation (2⁻¹⁰, 1.75 · 2⁻¹⁰): |r| ≈ 0.00197 < 2R, an overlap of 1.6 % of R
+    let (sx, sy) = (0.000_976_562_5, 0.001_708_984_375);
+    let pair = |x0: f64, y0: f64| {
+        let (x1, y1) = (x0 + sx, y0 + sy);
+        let wrap = |v: f64, l: f64| if v >= l { v - l } else { v };
+        vec![
+            grain(x0, y0, 0.05, -0.02, r),
+            grain(wrap(x1, w), wrap(y1, h), -0.03, 0.04, r),
+        ]
+    };
+    let run = |grains: Vec<GrainInit>| {
+        let p = Particles::from_grains(&grains, 2650.0);
+        let mut world = World::new(MindlinDeresiewicz, cell(w, h), settings(0.5, 2.0 * r), p);
+        let first = world.pairs.force[0];
+        let mut track = Vec::new();
+        for _ in 0..2000 {
+            world.step();
+            track.push(world.pairs.force.first().copied().unwrap_or_default());
+        }
+        (first, track)
+    };
+    let (inside, a) = run(pair(0.03125, 0.015625));
+    let (seam_y, b) = run(pair(0.03125, 0.03125 - 0.000_976_562_5));
+    let (corner, c) = run(pair(0.0625 - 0.000_488_281_25, 0.03125 - 0.000_976_562_5));
+    assert!(inside.active(), "the pair must touch: {inside:?}");
+    assert_eq!(inside, seam_y, "across the y seam");
+    assert_eq!(inside, corner, "across the corner");
+    let scale = a.iter().map(|f| f.fn_.abs()).fold(0.0, f64::max);
+    assert!(scale > 0.0);
+    for (k, ((fa, fb), fc)) in a.iter().zip(&b).zip(&c).enumerate() {
+        for (x, y) in [(fa, fb), (fa, fc)] {
+            assert!(
+                (x.fn_ - y.fn_).abs() <= 1e-9 * scale && (x.ft - y.ft).abs() <= 1e-9 * scale,
+                "step {k}: {x:?} against {y:?}"
+            );
+        }
+    }
+}
+
+/// An imposed strain rate: after n steps W and H are W₀ sⁿ and H₀ sⁿ, and grains
+/// at rest without contacts (a lattice of spacing 4 d, compressed by 18 %) are every
+/// one at its affine image (x/W unchanged to 1e-12).
+#[test]
+fn an_imposed_strain_rate_maps_the_cell_affinely() {
+    let d = 0.002;
+    let (w0, h0) = (40.0 * d, 28.0 * d);
+    let grains: Vec<GrainInit> = (0..10 * 7)
+        .map(|k| {
+            let (i, j) = ((k % 10) as f64, (k / 10) as f64);
+            grain((i + 0.3) * 4.0 * d, (j + 0.6) * 4.0 * d, 0.0, 0.0, 0.5 * d)
+        })
+        .collect();
+    let p = Particles::from_grains(&grains, 2650.0);
+    let s = settings(0.5, d);
+    let mut world = World::new(MindlinDeresiewicz, cell(w0, h0), s, p);
+    let rate = -0.5 / (1000.0 * s.dt);
+    world.set_cell(Some(Cell::new(CellDrive::Strain { rate })));
+    let (u0, v0): (Vec<f64>, Vec<f64>) = grains.iter().map(|g| (g.x / w0, g.y / h0)).unzip();
+    let steps = 400;
+    world.advance(steps);
+    let f = (1.0 + rate * s.dt).powi(steps as i32);
+    let (w, h) = (world.domain.width.unwrap(), world.domain.height.unwrap());
+    assert!(
+        (w / (w0 * f) - 1.0).abs() < 1e-12,
+        "W {w} against {}",
+        w0 * f
+    );
+    assert!((h / (h0 * f) - 1.0).abs() < 1e-12, "H {h}");
+    assert_eq!(world.pairs.active_count(), 0, "a dilute gas at rest");
+    let p = &world.particles;
+    for i in 0..p.len() {
+        assert!((p.x[i] / w - u0[i]).abs() < 1e-12, "grain {i} x");
+        assert!((p.y[i] / h - v0[i]).abs() < 1e-12, "grain {i} y");
+    }
+}
+
+/// Steps a cell compressed at `rate` for `steps` steps and checks at every step that
+/// the touching pairs the world found are those a brute-force search of the current
+/// positions finds; returns the rebuilds and the contacts seen.
+fn compress_and_check(grains: &[GrainInit], side: f64, d: f64, strain: f64) -> (u64, usize) {
+    let p = Particles::from_grains(grains, 2650.0);
+    let s = settings(0.3, d);
+    let mut world = World::new(MindlinDeresiewicz, cell(side, side), s, p);
+    let steps = 400;
+    let rate = -strain / (steps as f64 * s.dt);
+    world.set_cell(Some(Cell::new(CellDrive::Strain { rate })));
+    let before = world.rebuilds;
+    let mut seen = 0;
+    for _ in 0..steps {
+        world.step();
+        let found: Vec<(u32, u32)> = world
+            .pairs
+            .keys
+            .iter()
+            .zip(&world.pairs.force)
+            .filter(|(_, f)| f.active())
+            .map(|(k, _)| *k)
+            .collect();
+        let dom = world.domain;
+        let truth: Vec<(u32, u32)> = brute_force_pairs(&dom, &world.particles, 0.0);
+        assert_eq!(found, truth, "step {}", world.step);
+        seen += found.len();
+    }
+    (world.rebuilds - before, seen)
+}
+
+/// Under compression the Verlet lists, whose skin the affine strain shares, never
+/// miss a touching pair. A square lattice at rest with gaps of 0.12 d (more than
+/// the skin, 0.1 d) compressed by 12 %: no grain moves relative to the affine field
+/// until all touch at once, so only the affine share of the skin can call the
+/// rebuild that finds them. Then a bidisperse gas compressed by 25 %.
+#[test]
+fn a_compressing_cell_misses_no_contact() {
+    let d = 0.002;
+    let n = 15;
+    let a = 1.12 * d;
+    let lattice: Vec<GrainInit> = (0..n * n)
+        .map(|k| {
+            let (i, j) = ((k % n) as f64, (k / n) as f64);
+            grain((i + 0.5) * a, (j + 0.5) * a, 0.0, 0.0, 0.5 * d)
+        })
+        .collect();
+    let (rebuilds, seen) = compress_and_check(&lattice, n as f64 * a, d, 0.12);
+    assert!(
+        seen > 0 && rebuilds >= 1,
+        "{rebuilds} rebuilds, {seen} contacts"
+    );
+    let sizes = Sizes::Bidisperse {
+        size_ratio: 1.4,
+        large_fraction: 0.5,
+    }
+    .diameters(300, d, 11);
+    let side = 30.0 * d;
+    let gas = deposit::cell_gas(&sizes, side, side, 5).expect("fits");
+    let (rebuilds, seen) = compress_and_check(&gas, side, d, 0.25);
+    assert!(
+        seen > 0 && rebuilds >= 10,
+        "{rebuilds} rebuilds, {seen} contacts"
+    );
+}
+
+/// The cell's stress is the virial of its contacts: recounted here from the force
+/// records (σ_xx + σ_yy = Σ F·l / A for the normal part), and the servo holds a
+/// frictional bidisperse packing at its target mean stress within 1 %.
+#[test]
+fn the_servo_reaches_its_pressure_and_the_stress_is_the_virial() {
+    let d = 0.002;
+    let sizes = Sizes::Bidisperse {
+        size_ratio: 1.4,
+        large_fraction: 0.5,
+    }
+    .diameters(400, d, 2);
+    let area: f64 = sizes
+        .iter()
+        .map(|x| std::f64::consts::PI * x * x / 4.0)
+        .sum();
+    let side = (area / 0.45).sqrt();
+    let grains = deposit::cell_gas(&sizes, side, side, 9).expect("fits");
+    let p = Particles::from_grains(&grains, 2650.0);
+    let s = settings(0.3, d);
+    let m = s.material;
+    let mut world = World::new(MindlinDeresiewicz, cell(side, side), s, p);
+    // p_t = 1e-4 E d (2D stress, N/m); r_max from the collision time t_c ≈ 5 Δt
+    let target = 1e-4 * m.youngs_modulus * d;
+    let rate = 2e-3 / (5.0 * s.dt) * 1e-1;
+    world.set_cell(Some(Cell::new(CellDrive::Pressure { target, rate })));
+    // local damping takes the kinetic energy the compression feeds in
+    world.local_damping = Some(forcechain_core::LocalDamping { gamma: 0.3 });
+    let mut window = Vec::new();
+    for k in 0..120 {
+        world.advance(500);
+        if k >= 100 {
+            window.push(world.cell().unwrap().pressure);
+        }
+    }
+    let mean = window.iter().sum::<f64>() / window.len() as f64;
+    assert!(
+        (mean / target - 1.0).abs() < 0.01,
+        "mean stress {mean:e} against {target:e} (last {:?})",
+        window.last()
+    );
+    // the virial recount (normal and tangential parts, kinetic part apart)
+    let st = world.cell_stress();
+    let pp = &world.particles;
+    let (mut trace, mut kin) = (0.0, 0.0);
+    for (&(i, j), f) in world.pairs.keys.iter().zip(&world.pairs.force) {
+        if f.active() {
+            let l = pp.radius[i as usize] + pp.radius[j as usize] - f.overlap;
+            // F·l = F_n |l| (the tangential part is ⟂ l)
+            trace += f.fn_ * l;
+        }
+    }
+    for i in 0..pp.len() {
+        kin += pp.mass[i] * (pp.vx[i] * pp.vx[i] + pp.vy[i] * pp.vy[i]);
+    }
+    let (w, h) = (world.domain.width.unwrap(), world.domain.height.unwrap());
+    let recount = 0.5 * (trace + kin) / (w * h);
+    assert!(
+        (st.pressure() / recount - 1.0).abs() < 1e-12,
+        "stress {} against the recount {recount}",
+        st.pressure()
+    );
+    assert!(kin < 1e-3 * trace, "the packing must be nearly static");
+}
