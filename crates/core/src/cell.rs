@@ -22,15 +22,18 @@
 //! **Servo.** With a target mean stress p_t (N/m: the 2D stress is a force per
 //! length) the strain rate of the next step is
 //!
-//! ε̇ = r_max · clamp((p − p_t)/p_t, −1, 1),
+//! ε̇ = clamp(G (p − p_t) / (L √(K ρ)), −r_max, r_max),
 //!
-//! p the mean stress of the step just taken: a proportional controller saturating
-//! at ±r_max, expanding when p > p_t. Near the target p − p_t ≈ −K_2D (ε − ε_t)
-//! with K_2D the packing's bulk modulus, so the error relaxes at the rate
-//! r_max K_2D / p_t. It is stable when that rate stays well below the inverse of
-//! the time a pressure wave takes across the cell (W / c, c = √(K_2D/ρ_2D)), so
-//! that each correction is felt before the next; the documented choice is an
-//! r_max with r_max · t_c · K_2D/p_t ≲ 10⁻², t_c the collision time.
+//! p the mean stress of the step just taken, K = (1/2A) Σ_c k_c l_c² the cell's
+//! isotropic stiffness dp/d(−ε) from its contacts (k_c = 2 E* a, Hertz's tangent
+//! stiffness), ρ = Σ m / A the areal density, L = max(W, H). √(K/ρ) is the speed of
+//! a pressure wave, so t_w = L/√(K/ρ) is the time it takes across the cell, and
+//! near the target dp/dt = −K ε̇ = −(G/t_w)(p − p_t): the error relaxes over t_w/G,
+//! which with G < 1 is longer than the time the packing takes to feel a correction
+//! (a servo faster than t_w overshoots, as PFC's and YADE's `PeriTriaxController`
+//! documents warn; the latter scales its strain step by the contacts' stiffness the
+//! same way). Without contacts (K = 0, a gas) the rate is ±r_max: the cell
+//! compresses at r_max until the grains touch.
 //!
 //! **Stress.** σ_ab = (1/A) [Σ_c F_a l_b + Σ_i m_i v_a v_b], A = W H: the contact
 //! virial over the grain–grain contacts (F the force on j from i, l = (R_i + R_j − α) n
@@ -52,17 +55,44 @@ pub enum CellDrive {
     Pressure {
         /// p_t (N/m).
         target: f64,
+        /// G, the fraction of the error corrected per pressure-wave crossing time.
+        gain: f64,
         /// r_max, the largest |ε̇| the servo uses (1/s).
         rate: f64,
     },
 }
 
+/// What the servo reads of the packing after a step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CellResponse {
+    /// The mean stress p (N/m).
+    pub pressure: f64,
+    /// The isotropic stiffness K = (1/2A) Σ k_c l_c² (N/m).
+    pub stiffness: f64,
+    /// The areal density ρ = Σ m / A (kg/m²).
+    pub density: f64,
+    /// L = max(W, H) (m).
+    pub size: f64,
+}
+
 impl CellDrive {
-    /// The strain rate of the next step, given the mean stress `p` of the last.
-    pub fn strain_rate(&self, p: f64) -> f64 {
+    /// The strain rate of the next step, given the packing's response to the last.
+    pub fn strain_rate(&self, r: &CellResponse) -> f64 {
         match *self {
             CellDrive::Strain { rate } => rate,
-            CellDrive::Pressure { target, rate } => rate * ((p - target) / target).clamp(-1.0, 1.0),
+            CellDrive::Pressure { target, gain, rate } => {
+                let err = r.pressure - target;
+                let k = (r.stiffness * r.density).sqrt() * r.size;
+                if k > 0.0 {
+                    (gain * err / k).clamp(-rate, rate)
+                } else if err > 0.0 {
+                    rate
+                } else if err < 0.0 {
+                    -rate
+                } else {
+                    0.0
+                }
+            }
         }
     }
 }
@@ -86,7 +116,7 @@ impl Cell {
     pub fn new(drive: CellDrive) -> Self {
         Cell {
             drive,
-            strain_rate: drive.strain_rate(0.0),
+            strain_rate: drive.strain_rate(&CellResponse::default()),
             scale: 1.0,
             pressure: 0.0,
         }
@@ -124,18 +154,29 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_servo_is_proportional_and_saturates() {
+    fn the_servo_corrects_by_the_wave_time_and_saturates() {
         let d = CellDrive::Pressure {
             target: 2.0,
-            rate: 0.1,
+            gain: 0.1,
+            rate: 0.5,
         };
-        assert_eq!(d.strain_rate(2.0), 0.0);
-        assert_eq!(d.strain_rate(3.0), 0.05);
-        assert_eq!(d.strain_rate(1.0), -0.05);
-        assert_eq!(d.strain_rate(0.0), -0.1);
-        assert_eq!(d.strain_rate(10.0), 0.1);
-        assert_eq!(Cell::new(d).strain_rate, -0.1);
-        assert_eq!(CellDrive::Strain { rate: -0.3 }.strain_rate(5.0), -0.3);
+        // K = 4, ρ = 1, L = 2: L √(K ρ) = 4
+        let r = |p: f64| CellResponse {
+            pressure: p,
+            stiffness: 4.0,
+            density: 1.0,
+            size: 2.0,
+        };
+        assert_eq!(d.strain_rate(&r(2.0)), 0.0);
+        assert_eq!(d.strain_rate(&r(3.0)), 0.025);
+        assert_eq!(d.strain_rate(&r(1.0)), -0.025);
+        assert_eq!(d.strain_rate(&r(100.0)), 0.5);
+        assert_eq!(d.strain_rate(&r(-100.0)), -0.5);
+        // a gas: no stiffness, the largest rate towards the target
+        assert_eq!(d.strain_rate(&CellResponse::default()), -0.5);
+        assert_eq!(Cell::new(d).strain_rate, -0.5);
+        let s = CellDrive::Strain { rate: -0.3 };
+        assert_eq!(s.strain_rate(&r(5.0)), -0.3);
     }
 
     #[test]

@@ -4,12 +4,17 @@
 //! the mean kinetic energy per grain is below `kinetic` (in units of m g d of
 //! the mean grain), the unbalanced force ratio is below `unbalanced`, and, if
 //! set, the worst per-grain imbalance |ΣF + m g|/(m g) of grains with two or
-//! more contacts is below `max_imbalance`. A single quiet sample is not enough:
+//! more contacts is below `max_imbalance`. In a bi-periodic cell the energy
+//! scale is p d² instead of m g d, and a pressure-servoed cell must also hold
+//! its mean stress within [`PRESSURE_TOLERANCE`] of the target. A single quiet sample is not enough:
 //! a settled pile rings, and its kinetic energy passes near zero at turning
 //! points (see the LAMMPS peer's notes).
 
 use crate::world::Diagnostics;
 use serde::{Deserialize, Serialize};
+
+/// A servoed cell is static only with |p − p_t| ≤ this × p_t.
+pub const PRESSURE_TOLERANCE: f64 = 0.01;
 
 /// Thresholds of the `static` rule.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -30,6 +35,7 @@ impl StaticRule {
         d.kinetic_per_grain_mgd < self.kinetic
             && d.unbalanced_force_ratio < self.unbalanced
             && self.max_imbalance.is_none_or(|m| d.max_imbalance_mg < m)
+            && d.pressure_error <= PRESSURE_TOLERANCE
     }
 }
 

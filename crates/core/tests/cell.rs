@@ -259,10 +259,14 @@ fn the_servo_reaches_its_pressure_and_the_stress_is_the_virial() {
     let s = settings(0.3, d);
     let m = s.material;
     let mut world = World::new(MindlinDeresiewicz, cell(side, side), s, p);
-    // p_t = 1e-4 E d (2D stress, N/m); r_max from the collision time t_c ≈ 5 Δt
+    // p_t = 1e-4 E d (2D stress, N/m); r_max 1e-5 per step, G = 0.1
     let target = 1e-4 * m.youngs_modulus * d;
-    let rate = 2e-3 / (5.0 * s.dt) * 1e-1;
-    world.set_cell(Some(Cell::new(CellDrive::Pressure { target, rate })));
+    let rate = 1e-5 / s.dt;
+    world.set_cell(Some(Cell::new(CellDrive::Pressure {
+        target,
+        gain: 0.1,
+        rate,
+    })));
     // local damping takes the kinetic energy the compression feeds in
     world.local_damping = Some(forcechain_core::LocalDamping { gamma: 0.3 });
     let mut window = Vec::new();

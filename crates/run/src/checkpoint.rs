@@ -20,7 +20,9 @@
 //! written by a binary without such phases). Version 6 adds the walls beside the
 //! floor (their contacts, forces and servo states); version 7 the driven discs after
 //! them and each driver's torque, a version-6 checkpoint being read without discs;
-//! version 8 the rolling law's histories (a version-7 checkpoint: none).
+//! version 8 the rolling law's histories (a version-7 checkpoint: none); version 9
+//! a bi-periodic cell's size, drive state and cell.csv length (a version-8
+//! checkpoint: no cell).
 
 use crate::error::RunError;
 use forcechain_core::deposit::RainState;
@@ -34,7 +36,9 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 8;
+pub const VERSION: u32 = 9;
+/// An older format version still read (no cell).
+pub const VERSION_8: u32 = 8;
 /// An older format version still read (no rolling histories).
 pub const VERSION_7: u32 = 7;
 /// An older format version still read (walls, no discs).
@@ -70,6 +74,53 @@ pub struct Payload<H> {
     pub drivers_bytes: u64,
     /// The rolling law's histories (empty columns without one).
     pub rolling: RollingColumns,
+    /// A bi-periodic cell's state (default outside a cell).
+    pub cell: CellCheckpoint,
+}
+
+/// What a checkpoint keeps of a bi-periodic cell: its size (it changes as it
+/// deforms), its drive's state, and the length of cell.csv.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CellCheckpoint {
+    /// W and H (m), for a bi-periodic cell.
+    pub size: Option<[f64; 2]>,
+    /// The drive's state, if it deforms.
+    pub drive: Option<forcechain_core::cell::Cell>,
+    /// Bytes of cell.csv covered by this state.
+    pub csv_bytes: u64,
+}
+
+/// The version-8 payload (no cell).
+#[derive(Serialize, Deserialize)]
+struct PayloadV8<H> {
+    law: String,
+    world: WorldState<H>,
+    runner: RunnerState,
+    wall_time_s: f64,
+    trace_bytes: (u64, u64),
+    finished: bool,
+    stop_reason: Option<String>,
+    boundaries: Walls<H>,
+    drivers_bytes: u64,
+    rolling: RollingColumns,
+}
+
+impl<H> From<PayloadV8<H>> for Payload<H> {
+    fn from(p: PayloadV8<H>) -> Self {
+        Payload {
+            law: p.law,
+            world: p.world,
+            runner: p.runner,
+            wall_time_s: p.wall_time_s,
+            trace_bytes: p.trace_bytes,
+            finished: p.finished,
+            stop_reason: p.stop_reason,
+            boundaries: p.boundaries,
+            drivers_bytes: p.drivers_bytes,
+            rolling: p.rolling,
+            cell: CellCheckpoint::default(),
+        }
+    }
 }
 
 /// The version-7 payload (no rolling histories).
@@ -99,6 +150,7 @@ impl<H> From<PayloadV7<H>> for Payload<H> {
             boundaries: p.boundaries,
             drivers_bytes: p.drivers_bytes,
             rolling: RollingColumns::default(),
+            cell: CellCheckpoint::default(),
         }
     }
 }
@@ -149,6 +201,7 @@ impl<H> From<PayloadV6<H>> for Payload<H> {
             },
             drivers_bytes: p.drivers_bytes,
             rolling: RollingColumns::default(),
+            cell: CellCheckpoint::default(),
         }
     }
 }
@@ -178,6 +231,7 @@ impl<H> From<PayloadV5<H>> for Payload<H> {
             boundaries: Walls::default(),
             drivers_bytes: 0,
             rolling: RollingColumns::default(),
+            cell: CellCheckpoint::default(),
         }
     }
 }
@@ -251,6 +305,7 @@ impl<H> From<PayloadV4<H>> for Payload<H> {
             boundaries: Walls::default(),
             drivers_bytes: 0,
             rolling: RollingColumns::default(),
+            cell: CellCheckpoint::default(),
         }
     }
 }
@@ -283,6 +338,7 @@ impl<H> From<PayloadV3<H>> for Payload<H> {
             boundaries: Walls::default(),
             drivers_bytes: 0,
             rolling: RollingColumns::default(),
+            cell: CellCheckpoint::default(),
         }
     }
 }
@@ -355,7 +411,7 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().unwrap_or([0; 4]));
     let version = u32_at(8);
     if ![
-        VERSION, VERSION_7, VERSION_6, VERSION_5, VERSION_4, VERSION_3,
+        VERSION, VERSION_8, VERSION_7, VERSION_6, VERSION_5, VERSION_4, VERSION_3,
     ]
     .contains(&version)
     {
@@ -392,6 +448,11 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     if version == VERSION_6 {
         return postcard::from_bytes::<PayloadV6<H>>(body)
+            .map(Payload::from)
+            .map_err(damaged);
+    }
+    if version == VERSION_8 {
+        return postcard::from_bytes::<PayloadV8<H>>(body)
             .map(Payload::from)
             .map_err(damaged);
     }

@@ -5,6 +5,7 @@ use crate::checkpoint::{self, Payload};
 use crate::config::RunSpec;
 use crate::error::RunError;
 use crate::lock::DirLock;
+use crate::output::cell::{CellLog, CellRow};
 use crate::output::drivers::Drivers;
 use crate::output::{csv, vtp, write_file};
 use forcechain_analysis::number::Shortest;
@@ -213,6 +214,9 @@ pub struct RunRecord {
     /// of the mean radius R̄ (R* = R̄/2) over the weight of one (∞ at g = 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bond_number: Option<f64>,
+    /// A bi-periodic cell at the end: its final size, shift, stress and packing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<CellRecord>,
     /// The resolved configuration.
     pub config: RunSpec,
 }
@@ -332,7 +336,7 @@ pub fn build(spec: &RunSpec) -> (Domain, Settings, Particles) {
         width: spec.domain.periodic.then_some(spec.domain.width),
         floor,
         gravity: spec.domain.gravity,
-        height: None,
+        height: spec.domain.height.filter(|_| spec.domain.periodic_y),
     };
     let particles = Particles::from_grains(&spec.initial_grains(), m.density);
     // the name was checked against the registry with the configuration (and by with_law)
@@ -481,6 +485,8 @@ struct Session<'a, L: TangentialLaw> {
     trace: Option<Trace>,
     /// drivers.csv, when the run has walls beside the floor.
     drivers: Option<Drivers>,
+    /// cell.csv, in a bi-periodic cell.
+    cell_log: Option<CellLog>,
     /// The frames store, with `output.frames_every`.
     frames: Option<crate::output::frames::Frames>,
     stop_reason: Option<String>,
@@ -670,6 +676,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             .iter()
             .map(|b| b.disc(spec.material.density))
             .collect();
+        let mut cell_at = None;
         let (world, wall_before, trace_at, finished, drivers_at) = if opts.resume {
             let c: Payload<L::History> = checkpoint::read(dir, fingerprint)?;
             if c.law != L::NAME {
@@ -688,12 +695,26 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             }
             w.boundaries = c.boundaries;
             w.restore_rolling(c.rolling);
+            if let Some([width, height]) = c.cell.size {
+                w.domain.width = Some(width);
+                w.domain.height = Some(height);
+            }
+            w.set_cell(c.cell.drive);
+            cell_at = Some(c.cell.csv_bytes);
             let fin = c
                 .finished
                 .then(|| c.stop_reason.clone().unwrap_or_default());
             let drivers = Some(c.drivers_bytes);
             (w, c.wall_time_s, Some(c.trace_bytes), fin, drivers)
         } else if let Some(pile) = &opts.from {
+            if spec.domain.periodic_y {
+                return Err(RunError::Invalid {
+                    path: spec.path.clone(),
+                    key: "domain.periodic_y".into(),
+                    message: "a loading run (--from) starts from a pile on a floor, not in a bi-periodic cell"
+                        .into(),
+                });
+            }
             let _ = std::fs::remove_file(checkpoint::path(dir));
             let _ = std::fs::remove_file(dir.join("drivers.csv"));
             let w = start_from(law, spec, pile, domain, settings, walls, discs)?;
@@ -708,7 +729,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 &[],
             )?;
             let particles0 = without(particles0, &remove);
-            let w = World::with_drivers(law, domain, settings, particles0, walls, discs);
+            let _ = std::fs::remove_file(dir.join("cell.csv"));
+            let mut w = World::with_drivers(law, domain, settings, particles0, walls, discs);
+            let drive = spec.cell.as_ref().and_then(|c| c.drive(timing.dt));
+            w.set_cell(drive.map(forcechain_core::cell::Cell::new));
             (w, 0.0, None, None, None)
         };
         let mut world = world;
@@ -721,6 +745,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         let drivers = match spec.walls.is_empty() && spec.bodies.is_empty() {
             false => Some(Drivers::start(dir, drivers_at, &world)?),
             true => None,
+        };
+        let cell_log = match spec.domain.periodic_y {
+            true => Some(CellLog::start(dir, cell_at, &world)?),
+            false => None,
         };
         let frames = match spec.output.frames_every {
             Some(every) => {
@@ -749,6 +777,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             start: Instant::now(),
             trace,
             drivers,
+            cell_log,
             frames,
             stop_reason: finished,
             bar,
@@ -789,6 +818,19 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             Some(d) => d.flush()?,
             None => 0,
         };
+        let cell = match &mut self.cell_log {
+            Some(log) => checkpoint::CellCheckpoint {
+                size: self
+                    .world
+                    .domain
+                    .width
+                    .zip(self.world.domain.height)
+                    .map(|(w, h)| [w, h]),
+                drive: self.world.cell().copied(),
+                csv_bytes: log.flush()?,
+            },
+            None => checkpoint::CellCheckpoint::default(),
+        };
         checkpoint::write(
             dir,
             self.fingerprint,
@@ -803,6 +845,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 boundaries: self.world.boundaries.clone(),
                 drivers_bytes,
                 rolling: self.world.rolling_columns(),
+                cell,
             },
         )
     }
@@ -876,6 +919,9 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             let every = self.spec.output.record_every.unwrap_or(check_every);
             if let (Some(d), 0) = (&mut self.drivers, self.world.step % every) {
                 d.record(&self.world)?;
+            }
+            if let (Some(c), 0) = (&mut self.cell_log, self.world.step % every) {
+                c.record(&self.world)?;
             }
             self.check()?;
         }
@@ -1009,11 +1055,12 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         let every = self.spec.time.check_every;
         let every_record = self.spec.output.record_every.unwrap_or(every);
         let step = self.world.step;
-        if let (Some(d), false) = (
-            &mut self.drivers,
-            step % every == 0 && step % every_record == 0,
-        ) {
+        let recorded = step % every == 0 && step % every_record == 0;
+        if let (Some(d), false) = (&mut self.drivers, recorded) {
             d.record(&self.world)?;
+        }
+        if let (Some(c), false) = (&mut self.cell_log, recorded) {
+            c.record(&self.world)?;
         }
         if let Some(f) = &mut self.frames {
             f.write(&self.world)?;
@@ -1087,8 +1134,45 @@ fn record<L: TangentialLaw>(s: &Session<'_, L>, wall: f64, stop_reason: &str) ->
             let m = world.settings.material.sphere_mass(r);
             c.pulloff(0.5 * r) / (m * world.domain.gravity)
         }),
+        cell: world.domain.height.map(|_| {
+            let row = CellRow::of(world);
+            CellRecord {
+                width: row.width,
+                height: row.height,
+                shift: 0.0,
+                phi: row.phi,
+                pressure: row.stress.pressure(),
+                sxx: row.stress.sxx,
+                syy: row.stress.syy,
+                sxy: row.stress.sxy,
+                z: row.z,
+            }
+        }),
         config: spec.clone(),
     }
+}
+
+/// run.json's `cell`: a bi-periodic cell at the end of the run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CellRecord {
+    /// W (m).
+    pub width: f64,
+    /// H (m).
+    pub height: f64,
+    /// The Lees–Edwards shift of the upper image in x (m; 0 without shear).
+    pub shift: f64,
+    /// Area fraction Σ π R² / (W H).
+    pub phi: f64,
+    /// Mean stress (σ_xx + σ_yy)/2 (N/m).
+    pub pressure: f64,
+    /// σ_xx (N/m, compression positive).
+    pub sxx: f64,
+    /// σ_yy (N/m).
+    pub syy: f64,
+    /// σ_xy (N/m).
+    pub sxy: f64,
+    /// Mean coordination 2 C / N.
+    pub z: f64,
 }
 
 /// `time.stop = "displacement"` or `"force"`: the reason to stop when driver

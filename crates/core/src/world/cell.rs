@@ -3,7 +3,7 @@
 //! tensor (see [`crate::cell`] for the formulas).
 
 use super::World;
-use crate::cell::{Cell, CellStress};
+use crate::cell::{Cell, CellResponse, CellStress};
 use crate::contact::tangential::TangentialLaw;
 
 impl<L: TangentialLaw> World<L> {
@@ -48,10 +48,36 @@ impl<L: TangentialLaw> World<L> {
         let Some(cell) = self.cell else {
             return;
         };
-        let p = self.cell_stress().pressure();
+        let r = self.cell_response();
         let c = self.cell.as_mut().expect("checked above");
-        c.pressure = p;
-        c.strain_rate = cell.drive.strain_rate(p);
+        c.pressure = r.pressure;
+        c.strain_rate = cell.drive.strain_rate(&r);
+    }
+
+    /// The mean stress, the isotropic stiffness (1/2A) Σ k_c l_c² with Hertz's
+    /// k_c = 2 E* a, and the areal density of the cell at the last recorded evaluation.
+    pub fn cell_response(&self) -> CellResponse {
+        let (Some(w), Some(h)) = (self.domain.width, self.domain.height) else {
+            return CellResponse::default();
+        };
+        let p = &self.particles;
+        let e_star = self.grain_pair.e_star;
+        let mut k = 0.0;
+        for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
+            if f.active() {
+                let (ri, rj) = (p.radius[i as usize], p.radius[j as usize]);
+                let l = ri + rj - f.overlap;
+                let a = (ri * rj / (ri + rj) * f.overlap).sqrt();
+                k += 2.0 * e_star * a * l * l;
+            }
+        }
+        let area = w * h;
+        CellResponse {
+            pressure: self.cell_stress().pressure(),
+            stiffness: 0.5 * k / area,
+            density: p.mass.iter().sum::<f64>() / area,
+            size: w.max(h),
+        }
     }
 
     /// Whether the steps must record the pair forces (a servo reads them each step).

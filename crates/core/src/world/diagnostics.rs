@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 pub struct Diagnostics {
     /// Kinetic energy (translation + rotation) of the mobile grains (J).
     pub kinetic_energy: f64,
-    /// Mean kinetic energy per mobile grain divided by m g d of the mean grain.
+    /// Mean kinetic energy per mobile grain divided by m g d of the mean grain; in a
+    /// bi-periodic cell divided instead by p d² (p the servo's target, else the measured
+    /// mean stress, d the mean diameter), the confining scale that works at g = 0.
     pub kinetic_per_grain_mgd: f64,
     /// Unbalanced force ratio: mean over mobile grains of |ΣF + m g| divided by the
     /// mean contact force magnitude (∞ with no contact).
@@ -20,6 +22,8 @@ pub struct Diagnostics {
     pub max_imbalance_mg: f64,
     /// Contacts in force (grain–grain and grain–floor).
     pub contacts: usize,
+    /// A pressure-servoed cell's |p − p_t|/p_t (0 otherwise).
+    pub pressure_error: f64,
 }
 
 /// What made a state unusable.
@@ -170,7 +174,20 @@ impl<L: TangentialLaw> World<L> {
                 nc += 1;
             }
         }
-        let mgd = (m_sum / mobile) * g.max(f64::MIN_POSITIVE) * (d_sum / mobile);
+        let d_mean = d_sum / mobile;
+        let (mgd, pressure_error) = match (self.domain.height, self.cell) {
+            (Some(_), cell) => {
+                let (p, err) = match cell.map(|c| c.drive) {
+                    Some(crate::cell::CellDrive::Pressure { target, .. }) => {
+                        let p = self.cell_stress().pressure();
+                        (target, ((p - target) / target).abs())
+                    }
+                    _ => (self.cell_stress().pressure(), 0.0),
+                };
+                (p.max(f64::MIN_POSITIVE) * d_mean * d_mean, err)
+            }
+            (None, _) => ((m_sum / mobile) * g.max(f64::MIN_POSITIVE) * d_mean, 0.0),
+        };
         Diagnostics {
             kinetic_energy: ke,
             kinetic_per_grain_mgd: ke / mobile / mgd,
@@ -181,6 +198,7 @@ impl<L: TangentialLaw> World<L> {
             },
             max_imbalance_mg: worst,
             contacts: nc,
+            pressure_error,
         }
     }
 }

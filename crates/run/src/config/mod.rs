@@ -125,6 +125,10 @@ pub struct MaterialSpec {
 }
 
 /// `true` for 0 (a key recorded in run.json only when it is set).
+pub(crate) fn is_false(v: &bool) -> bool {
+    !*v
+}
+
 pub(crate) fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
@@ -177,6 +181,51 @@ pub struct DomainSpec {
     /// "walls" when the sides are walls (recorded only then).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sides: Option<String>,
+    /// A bi-periodic cell (recorded only then).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub periodic_y: bool,
+    /// The cell's period in y (m; recorded only for a cell).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
+}
+
+/// `[cell]`, resolved: how a bi-periodic cell is driven (absent: a cell of fixed size).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CellSpec {
+    /// The servo's target mean stress (N/m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure: Option<f64>,
+    /// An imposed isotropic strain rate (1/s).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strain_rate: Option<f64>,
+    /// The servo's largest strain rate (1/s); absent: 10⁻⁵ per time step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_rate: Option<f64>,
+    /// The servo's gain G: the fraction of the error corrected per pressure-wave
+    /// crossing time (recorded with a servo).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub servo_gain: Option<f64>,
+}
+
+impl CellSpec {
+    /// The servo's default largest strain rate, 10⁻⁵ per time step (1/s).
+    pub const SERVO_RATE_PER_STEP: f64 = 1e-5;
+    /// The servo's default gain G.
+    pub const SERVO_GAIN: f64 = 0.1;
+
+    /// The core's drive for time step `dt`.
+    pub fn drive(&self, dt: f64) -> Option<forcechain_core::cell::CellDrive> {
+        use forcechain_core::cell::CellDrive;
+        match (self.pressure, self.strain_rate) {
+            (Some(target), _) => Some(CellDrive::Pressure {
+                target,
+                gain: self.servo_gain.unwrap_or(Self::SERVO_GAIN),
+                rate: self.servo_rate.unwrap_or(Self::SERVO_RATE_PER_STEP / dt),
+            }),
+            (None, Some(rate)) => Some(CellDrive::Strain { rate }),
+            (None, None) => None,
+        }
+    }
 }
 
 /// `[floor]`, resolved.
@@ -267,6 +316,9 @@ pub struct RunSpec {
     /// Settling aid (not serialized when off).
     #[serde(default, skip_serializing_if = "SettleSpec::is_off")]
     pub settle: SettleSpec,
+    /// A bi-periodic cell's drive, `[cell]` (not serialized when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<CellSpec>,
     /// The walls beside the floor: the side walls, then `[[wall]]` (not serialized
     /// when there is none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -411,6 +463,7 @@ impl RunSpec {
             ));
         }
         let settle = protocol::settle(&c, raw.settle, &time.stop, time.static_kinetic)?;
+        let cell = tables::cell(&c, raw.cell, &domain)?;
         let spec = RunSpec {
             grains: GrainsSpec {
                 count,
@@ -432,6 +485,7 @@ impl RunSpec {
             output,
             deposit,
             settle,
+            cell,
             walls,
             bodies,
             start: start::StartSpec::from_raw(raw.start),
@@ -451,8 +505,17 @@ impl RunSpec {
         }
     }
 
-    /// The gas deposit's grains (random sequential addition), if it finds room.
+    /// The gas deposit's grains (random sequential addition), if it finds room: in a
+    /// bi-periodic cell, the whole cell filled.
     fn gas(&self) -> Option<Vec<GrainInit>> {
+        if let Some(h) = self.domain.height {
+            return deposit::cell_gas(
+                &self.grains.diameters(),
+                self.domain.width,
+                h,
+                self.grains.seed,
+            );
+        }
         deposit::gas_sized(
             &self.grains.diameters(),
             self.domain.width,

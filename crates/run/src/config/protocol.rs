@@ -5,7 +5,7 @@
 //! run.json, exactly as before they existed (and finished piles are reused).
 
 use super::raw::{RawDeposit, RawSettle};
-use super::Check;
+use super::{Check, DomainSpec};
 use crate::error::RunError;
 use serde::{Deserialize, Serialize};
 
@@ -188,7 +188,8 @@ pub(super) fn deposit(
         rate: rain
             .then(|| c.positive("deposit.rate", r.rate.unwrap_or(RAIN_RATE)))
             .transpose()?,
-        gas_fraction: gas
+        // a bi-periodic cell's gas fills the cell: its fraction is the cell's
+        gas_fraction: (gas && !cell_gas(c, domain, r.gas_fraction.is_some())?)
             .then(|| {
                 let f = r.gas_fraction.unwrap_or(GAS_FRACTION);
                 c.num(
@@ -358,4 +359,17 @@ mod tests {
         let settle = config_json(&format!("{CONFIG}[settle]\nlocal_damping = 0.7\n"));
         assert_eq!(settle["settle"]["local_damping"], 0.7);
     }
+}
+
+/// Whether the gas fills a bi-periodic cell (then `deposit.gas_fraction` is refused).
+fn cell_gas(c: &Check, domain: &DomainSpec, fraction_given: bool) -> Result<bool, RunError> {
+    if domain.periodic_y && fraction_given {
+        return Err(c.fail(
+            "deposit.gas_fraction",
+            "in a bi-periodic cell the gas fills the cell: its fraction is set by grains.count, \
+             domain.width and domain.height; remove gas_fraction"
+                .into(),
+        ));
+    }
+    Ok(domain.periodic_y)
 }

@@ -35,6 +35,8 @@ pub struct RawConfig {
     pub deposit: Option<RawDeposit>,
     /// `[settle]`
     pub settle: Option<RawSettle>,
+    /// `[cell]`
+    pub cell: Option<RawCell>,
 }
 
 /// `[deposit]`
@@ -169,6 +171,24 @@ pub struct RawDomain {
     pub periodic: Option<bool>,
     /// "periodic" (default) or "walls": walls at x = 0 and x = width, no periodicity.
     pub sides: Option<String>,
+    /// A bi-periodic cell: y periodic too, with period `height` (default false).
+    pub periodic_y: Option<bool>,
+    /// The cell's period in y (m).
+    pub height: Option<f64>,
+}
+
+/// `[cell]`
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawCell {
+    /// The servo's target mean stress (N/m).
+    pub pressure: Option<f64>,
+    /// An imposed isotropic strain rate (1/s).
+    pub strain_rate: Option<f64>,
+    /// The servo's largest strain rate (1/s).
+    pub servo_rate: Option<f64>,
+    /// The servo's gain (per pressure-wave crossing).
+    pub servo_gain: Option<f64>,
 }
 
 /// `[floor]`

@@ -188,18 +188,123 @@ pub(super) fn domain(c: &Check, d: RawDomain) -> Result<DomainSpec, RunError> {
         ));
     }
     let periodic = d.periodic.unwrap_or(!walled);
+    let periodic_y = d.periodic_y.unwrap_or(false);
+    let height = match (periodic_y, d.height) {
+        (true, Some(h)) => Some(c.positive("domain.height", h)?),
+        (true, None) => {
+            return Err(c.fail(
+                "domain.height",
+                "a bi-periodic cell (periodic_y = true) needs its period in y, height (m)".into(),
+            ))
+        }
+        (false, Some(_)) => return Err(c.fail(
+            "domain.height",
+            "height is the period in y of a bi-periodic cell: set periodic_y = true, or remove it"
+                .into(),
+        )),
+        (false, None) => None,
+    };
+    let floor = c.choice(
+        "domain.floor",
+        d.floor
+            .unwrap_or_else(|| if periodic_y { "none" } else { "flat" }.into()),
+        &["flat", "rough", "none"],
+    )?;
+    if periodic_y && (floor != "none" || walled || !periodic) {
+        return Err(c.fail(
+            "domain.periodic_y",
+            format!(
+                "a bi-periodic cell has no floor and periodic sides: expected floor = \"none\" \
+                 (got \"{floor}\"), sides = \"periodic\" and periodic = true"
+            ),
+        ));
+    }
     let domain = DomainSpec {
         width: c.positive("domain.width", d.width.unwrap_or(0.25))?,
         periodic,
-        floor: c.choice(
-            "domain.floor",
-            d.floor.unwrap_or_else(|| "flat".into()),
-            &["flat", "rough", "none"],
+        floor,
+        gravity: c.non_negative(
+            "domain.gravity",
+            d.gravity.unwrap_or(if periodic_y { 0.0 } else { 9.8 }),
         )?,
-        gravity: c.non_negative("domain.gravity", d.gravity.unwrap_or(9.8))?,
         sides: walled.then(|| "walls".to_string()),
+        periodic_y,
+        height,
     };
     Ok(domain)
+}
+
+/// `[cell]`: an imposed strain rate or a pressure servo, for a bi-periodic cell only.
+pub(super) fn cell(
+    c: &Check,
+    raw: Option<super::raw::RawCell>,
+    domain: &DomainSpec,
+) -> Result<Option<super::CellSpec>, RunError> {
+    let Some(r) = raw else {
+        return Ok(None);
+    };
+    if !domain.periodic_y {
+        let key = match (r.pressure, r.strain_rate) {
+            (Some(_), _) => "cell.pressure",
+            (None, Some(_)) => "cell.strain_rate",
+            _ => "cell",
+        };
+        return Err(c.fail(
+            key,
+            "deforms a bi-periodic cell: expected domain.periodic_y = true".into(),
+        ));
+    }
+    if r.pressure.is_some() && r.strain_rate.is_some() {
+        return Err(c.fail(
+            "cell.strain_rate",
+            "a cell is driven by a pressure or by a strain rate, not both: remove one".into(),
+        ));
+    }
+    let pressure = r
+        .pressure
+        .map(|p| c.positive("cell.pressure", p))
+        .transpose()?;
+    let strain_rate = r
+        .strain_rate
+        .map(|e| {
+            c.num(
+                "cell.strain_rate",
+                e,
+                e.is_finite(),
+                "a finite strain rate (1/s)",
+            )
+        })
+        .transpose()?;
+    for (key, given) in [
+        ("cell.servo_rate", r.servo_rate.is_some()),
+        ("cell.servo_gain", r.servo_gain.is_some()),
+    ] {
+        if given && pressure.is_none() {
+            return Err(c.fail(
+                key,
+                "belongs to the pressure servo: set cell.pressure, or remove it".into(),
+            ));
+        }
+    }
+    let servo_gain = match r.servo_gain {
+        Some(g) => Some(c.num(
+            "cell.servo_gain",
+            g,
+            g > 0.0 && g <= 1.0,
+            "a gain in (0, 1]: the fraction of the error corrected per pressure-wave crossing",
+        )?),
+        None => pressure.map(|_| super::CellSpec::SERVO_GAIN),
+    };
+    let servo_rate = r
+        .servo_rate
+        .map(|v| c.positive("cell.servo_rate", v))
+        .transpose()?;
+    Ok(Some(super::CellSpec {
+        pressure,
+        strain_rate,
+        servo_rate,
+        servo_gain,
+    }))
 }
 
 /// `[floor]`: the flat floor's material (the grains' by default) and the rough floor's roughness.
@@ -447,11 +552,85 @@ pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), RunError> {
             ),
         ));
     }
+    if spec.domain.periodic_y {
+        cell_across_tables(c, spec)?;
+    }
+    if spec.domain.periodic_y && spec.deposit.protocol == "gas" && spec.gas().is_none() {
+        let d = spec.grains.diameters();
+        let area: f64 = d.iter().map(|x| std::f64::consts::PI * x * x / 4.0).sum();
+        let phi = area / (spec.domain.width * spec.domain.height.unwrap_or(f64::NAN));
+        return Err(c.fail(
+            "grains.count",
+            format!(
+                "random sequential addition found no free place in the cell for some grain: the \
+                 grains fill {phi:.3} of it; expected at most about 0.45 (a larger cell, then \
+                 [cell] pressure or strain_rate to compress it)"
+            ),
+        ));
+    }
     if spec.deposit.protocol == "gas" && spec.gas().is_none() {
         return Err(c.fail(
             "deposit.gas_fraction",
             "random sequential addition found no free place for some grain: expected a lower fraction".into(),
         ));
+    }
+    Ok(())
+}
+
+/// What a bi-periodic cell refuses: walls and bodies, rain, and grains outside [0, W) × [0, H); and a lattice must fit in H.
+fn cell_across_tables(c: &Check, spec: &RunSpec) -> Result<(), RunError> {
+    let h = spec.domain.height.unwrap_or(0.0);
+    if !spec.walls.is_empty() {
+        return Err(c.fail(
+            "wall",
+            "a bi-periodic cell (domain.periodic_y) has no walls: remove [[wall]] and [side_walls]"
+                .into(),
+        ));
+    }
+    if !spec.bodies.is_empty() {
+        return Err(c.fail(
+            "body",
+            "a bi-periodic cell (domain.periodic_y) does not yet take driven bodies: remove [[body]]"
+                .into(),
+        ));
+    }
+    if spec.deposit.protocol == "rain" {
+        return Err(c.fail(
+            "deposit.protocol",
+            "a bi-periodic cell is filled by \"gas\" or \"lattice\" (or explicit grains), not rain"
+                .into(),
+        ));
+    }
+    if h < 3.0 * spec.grains.diameter.max(spec.max_diameter()) {
+        return Err(c.fail(
+            "domain.height",
+            format!("expected at least 3 grain diameters, got {h}"),
+        ));
+    }
+    for (n, gr) in spec.explicit.iter().enumerate() {
+        if gr.y < 0.0 || gr.y >= h {
+            return Err(c.fail(
+                &format!("grain[{n}].y"),
+                format!("expected y in [0, domain.height = {h}), got {}", gr.y),
+            ));
+        }
+    }
+    if spec.grains.source == "lattice" && spec.deposit.protocol == "lattice" {
+        let top = spec
+            .initial_grains()
+            .iter()
+            .map(|g| g.y + g.radius)
+            .fold(0.0, f64::max);
+        if top > h {
+            return Err(c.fail(
+                "grains.count",
+                format!(
+                    "the lattice of {} grains reaches y = {top:.4e}, above domain.height = {h}: \
+                     fewer grains, a taller cell, or deposit.protocol = \"gas\"",
+                    spec.grains.count
+                ),
+            ));
+        }
     }
     Ok(())
 }

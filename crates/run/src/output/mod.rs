@@ -1,5 +1,6 @@
 //! Writers of a run's outputs: CSV frames, VTK PolyData, the walls' record, traces.
 
+pub mod cell;
 pub mod csv;
 pub mod drivers;
 pub mod frames;
