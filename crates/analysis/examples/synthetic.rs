@@ -30,6 +30,7 @@ fn main() {
         contacts: Vec::new(),
         width,
         gravity_m_s2: Some(9.8),
+        height: None,
     };
     let mut state = 12345u64;
     let mut uniform = move || {

@@ -164,7 +164,7 @@ pub fn peters_chains(frame: &Frame, angle_threshold_deg: f64, min_grains: usize)
             let (gc, gn) = (&frame.grains[cur], &frame.grains[next]);
             pos.push([
                 last[0] + frame.min_image(gn.x - gc.x),
-                last[1] + gn.y - gc.y,
+                last[1] + frame.min_image_y(gn.y - gc.y),
             ]);
             order.push(next);
             prev = cur;

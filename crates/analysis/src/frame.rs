@@ -123,6 +123,8 @@ pub struct Frame {
     pub width: f64,
     /// Gravity magnitude from run.json, if given (m/s²); the analysis takes ĝ = (0, −1).
     pub gravity_m_s2: Option<f64>,
+    /// The period in y of a bi-periodic cell (m; y in [0, height)); `None` for a pile.
+    pub height: Option<f64>,
 }
 
 impl Frame {
@@ -138,6 +140,7 @@ impl Frame {
             contacts,
             width,
             gravity_m_s2: None,
+            height: None,
         };
         f.validate()?;
         Ok(f)
@@ -190,6 +193,15 @@ impl Frame {
         dx - self.width * (dx / self.width).round()
     }
 
+    /// Minimum image of a separation in y: dy − H·round(dy/H) in a bi-periodic cell, dy
+    /// otherwise.
+    pub fn min_image_y(&self, dy: f64) -> f64 {
+        match self.height {
+            Some(h) => dy - h * (dy / h).round(),
+            None => dy,
+        }
+    }
+
     /// Wraps x into [0, width).
     pub fn wrap_x(&self, x: f64) -> f64 {
         let w = x.rem_euclid(self.width);
@@ -200,11 +212,12 @@ impl Frame {
         }
     }
 
-    /// Branch vector r_ij = r_j − r_i (minimum image in x) of a grain–grain contact; `None` for a wall.
+    /// Branch vector r_ij = r_j − r_i (minimum image in x, and in y in a bi-periodic cell) of a
+    /// grain–grain contact; `None` for a wall.
     pub fn branch(&self, c: &Contact) -> Option<[f64; 2]> {
         let j = c.j?;
         let (gi, gj) = (&self.grains[c.i], &self.grains[j]);
-        Some([self.min_image(gj.x - gi.x), gj.y - gi.y])
+        Some([self.min_image(gj.x - gi.x), self.min_image_y(gj.y - gi.y)])
     }
 
     /// The lever arm of a contact in the stress sum: the branch vector r_ij for a grain–grain contact;
@@ -215,7 +228,7 @@ impl Frame {
             Some(r) => r,
             None => {
                 let g = &self.grains[c.i];
-                [self.min_image(c.cx - g.x), c.cy - g.y]
+                [self.min_image(c.cx - g.x), self.min_image_y(c.cy - g.y)]
             }
         }
     }

@@ -15,11 +15,14 @@ use crate::AnalysisError;
 ///   sliding is 0/1 or true/false. Column order is free; a missing or unknown column is an
 ///   error naming it (the reader is [`Table`], the one of every table forcechain reads).
 /// - run.json: the periodic width is `config.domain.width`, else a top-level `domain_width_m`;
-///   `config.domain.gravity` (a number or a vector) is recorded when present.
+///   `config.domain.gravity` (a number or a vector) is recorded when present; with
+///   `config.domain.periodic_y` true, `config.domain.height` is the period in y of a
+///   bi-periodic cell, and a top-level `cell` gives its size at the end (`width`,
+///   `height`), which then replace the configured ones.
 ///
 /// Errors name the file, the line and the column; nothing here panics on bad input.
 pub fn read_run_dir(dir: &Path) -> Result<Frame, AnalysisError> {
-    let (width, gravity) = read_run_json(&dir.join("run.json"))?;
+    let (width, gravity, height) = read_run_json(&dir.join("run.json"))?;
     let grains = read_grains(&dir.join("grains.csv"))?;
     let contacts = read_contacts(&dir.join("contacts.csv"), grains.len())?;
     let frame = Frame {
@@ -27,12 +30,16 @@ pub fn read_run_dir(dir: &Path) -> Result<Frame, AnalysisError> {
         contacts,
         width,
         gravity_m_s2: gravity,
+        height,
     };
     frame.validate()?;
     Ok(frame)
 }
 
-fn read_run_json(path: &Path) -> Result<(f64, Option<f64>), AnalysisError> {
+/// The period in x, gravity and a bi-periodic cell's period in y of a run.json.
+type RunGeometry = (f64, Option<f64>, Option<f64>);
+
+fn read_run_json(path: &Path) -> Result<RunGeometry, AnalysisError> {
     let text = std::fs::read_to_string(path).map_err(|source| AnalysisError::Io {
         file: path.to_path_buf(),
         source,
@@ -65,7 +72,35 @@ fn read_run_json(path: &Path) -> Result<(f64, Option<f64>), AnalysisError> {
         }
         _ => None,
     });
-    Ok((width, gravity))
+    let height = match domain.and_then(|d| d.get("periodic_y")) {
+        Some(serde_json::Value::Bool(true)) => {
+            let h = domain.and_then(|d| d.get("height"));
+            Some(
+                h.and_then(|h| h.as_f64())
+                    .filter(|h| h.is_finite() && *h > 0.0)
+                    .ok_or_else(|| AnalysisError::Json {
+                        file: path.to_path_buf(),
+                        message: format!(
+                            "a bi-periodic cell (config.domain.periodic_y) needs a positive \
+                             config.domain.height, found {}",
+                            h.map_or("none".to_string(), |h| h.to_string())
+                        ),
+                    })?,
+            )
+        }
+        _ => None,
+    };
+    // a cell that deformed: its size at the end (run.json `cell`) is the pile's
+    let size = |k: &str| {
+        v.get("cell")
+            .and_then(|c| c.get(k))
+            .and_then(|x| x.as_f64())
+            .filter(|x| x.is_finite() && *x > 0.0)
+    };
+    match (height, size("width"), size("height")) {
+        (Some(_), Some(w), Some(h)) => Ok((w, gravity, Some(h))),
+        _ => Ok((width, gravity, height)),
+    }
 }
 
 /// The friction coefficient `config.material.friction` of a run.json, if the file and the key

@@ -45,7 +45,23 @@ pub fn packing_fraction_in(frame: &Frame, y0: f64, y1: f64) -> Option<f64> {
 
 /// Packing fraction in the bulk window: from `margin_d` mean diameters above the floor (min y − R)
 /// to `margin_d` below the top-most grain (max y + R), unless `window` gives [y₀, y₁] explicitly.
+///
+/// In a bi-periodic cell (without an explicit window) the window is the whole cell,
+/// [0, H), and φ = Σ π R² / (W H) exactly.
 pub fn packing(frame: &Frame, margin_d: f64, window: Option<[f64; 2]>) -> Packing {
+    if let (Some(h), None) = (frame.height, window) {
+        let area: f64 = frame
+            .grains
+            .iter()
+            .map(|g| std::f64::consts::PI * g.radius * g.radius)
+            .sum();
+        return Packing {
+            packing_fraction: Some(area / (frame.width * h)),
+            window_y_m: [0.0, h],
+            window_area_m2: frame.width * h,
+            rule: "a bi-periodic cell: the whole cell, phi = sum of pi R^2 / (W H)".into(),
+        };
+    }
     let (w, rule) = match window {
         Some(w) => (w, "window given explicitly".to_string()),
         None => {

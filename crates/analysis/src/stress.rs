@@ -100,9 +100,23 @@ impl GridSpec {
 
     /// Square cells of side ≈ `cell` spanning the periodic width exactly (nx = round(W/cell) ≥ 1)
     /// and the frame's height from the floor up to the top-most grain, extended by `pad` (m) both ways in y.
+    ///
+    /// In a bi-periodic cell the grid spans the cell's height exactly too
+    /// (ny = round(H/cell) ≥ 1, dy = H/ny, no pad): the cells are then as square as W and H allow.
     pub fn covering(frame: &Frame, cell: f64, pad: f64) -> GridSpec {
         let nx = ((frame.width / cell).round() as usize).max(1);
         let dx = frame.width / nx as f64;
+        if let Some(h) = frame.height {
+            let ny = ((h / cell).round() as usize).max(1);
+            return GridSpec {
+                x0: 0.0,
+                y0: 0.0,
+                nx,
+                ny,
+                dx,
+                dy: h / ny as f64,
+            };
+        }
         let (lo, hi) = (frame.y_floor() - pad, frame.y_top() + pad);
         let ny = (((hi - lo) / dx).ceil() as usize).max(1);
         GridSpec {
@@ -154,8 +168,16 @@ pub struct StressGrid {
     pub outside: usize,
 }
 
+/// Whether the grid spans a bi-periodic cell's height exactly (then y wraps onto it).
+fn spans_height(frame: &Frame, spec: &GridSpec) -> bool {
+    frame
+        .height
+        .is_some_and(|h| ((spec.ny as f64 * spec.dy) - h).abs() < 1e-9 * h)
+}
+
 /// σ = (1/S) Σ_{c in cell} F_c ⊗ r_c per cell, a contact belonging to the cell that holds its contact
-/// point (x wrapped periodically onto the grid when the grid spans the width). Interior flags are
+/// point (x wrapped periodically onto the grid when the grid spans the width, and y when it spans a
+/// bi-periodic cell's height). Interior flags are
 /// left false (see [`mark_interior`]).
 pub fn grid_stress(frame: &Frame, spec: &GridSpec) -> StressGrid {
     let n = spec.nx * spec.ny;
@@ -163,11 +185,19 @@ pub fn grid_stress(frame: &Frame, spec: &GridSpec) -> StressGrid {
     let mut counts = vec![0usize; n];
     let mut solid = vec![0.0; n];
     let periodic = ((spec.nx as f64 * spec.dx) - frame.width).abs() < 1e-9 * frame.width;
+    let periodic_y = spans_height(frame, spec);
     let locate = |x: f64, y: f64| -> Option<usize> {
         let x = if periodic {
             spec.x0 + frame.wrap_x(x - spec.x0)
         } else {
             x
+        };
+        let y = match (periodic_y, frame.height) {
+            (true, Some(h)) => {
+                let w = (y - spec.y0).rem_euclid(h);
+                spec.y0 + if w >= h { 0.0 } else { w }
+            }
+            _ => y,
         };
         let fx = ((x - spec.x0) / spec.dx).floor();
         let fy = ((y - spec.y0) / spec.dy).floor();
@@ -315,7 +345,7 @@ fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
 /// Goldhirsch (2010) coarse-grained stress at the grid's cell centres:
 /// σ(r) = Σ_c F_c ⊗ r_c ∫₀¹ φ(r − r_i − s r_c) ds, the s-integral by Gauss–Legendre quadrature,
 /// φ a Gaussian of standard deviation w, periodic in x (all images within the cutoff) when the grid
-/// spans the width.
+/// spans the width, and in y when it spans a bi-periodic cell's height.
 pub fn coarse_grained_stress(frame: &Frame, spec: &GridSpec, cg: &CgSpec) -> CgField {
     let mut values = vec![Tensor2::default(); spec.nx * spec.ny];
     let w = cg.width.max(1e-300);
@@ -325,6 +355,7 @@ pub fn coarse_grained_stress(frame: &Frame, spec: &GridSpec, cg: &CgSpec) -> CgF
     let norm = 1.0 / (2.0 * std::f64::consts::PI * w * w * kept);
     let quad = gauss_legendre(cg.quad_points);
     let periodic = ((spec.nx as f64 * spec.dx) - frame.width).abs() < 1e-9 * frame.width;
+    let periodic_y = spans_height(frame, spec);
     for c in &frame.contacts {
         let r = frame.arm(c);
         let g = &frame.grains[c.i];
@@ -332,13 +363,19 @@ pub fn coarse_grained_stress(frame: &Frame, spec: &GridSpec, cg: &CgSpec) -> CgF
         for &(s, ws) in &quad {
             let px = g.x + s * r[0];
             let py = g.y + s * r[1];
-            let iy0 = (((py - rc - spec.y0) / spec.dy - 0.5).ceil()).max(0.0) as i64;
-            let iy1 =
-                (((py + rc - spec.y0) / spec.dy - 0.5).floor()).min(spec.ny as f64 - 1.0) as i64;
+            let (mut iy0, mut iy1) = (
+                ((py - rc - spec.y0) / spec.dy - 0.5).ceil() as i64,
+                ((py + rc - spec.y0) / spec.dy - 0.5).floor() as i64,
+            );
+            if !periodic_y {
+                iy0 = iy0.max(0);
+                iy1 = iy1.min(spec.ny as i64 - 1);
+            }
             let ix0 = ((px - rc - spec.x0) / spec.dx - 0.5).ceil() as i64;
             let ix1 = ((px + rc - spec.x0) / spec.dx - 0.5).floor() as i64;
-            for iy in iy0..=iy1 {
-                let ddy = spec.y0 + (iy as f64 + 0.5) * spec.dy - py;
+            for iyu in iy0..=iy1 {
+                let ddy = spec.y0 + (iyu as f64 + 0.5) * spec.dy - py;
+                let iy = iyu.rem_euclid(spec.ny as i64);
                 for ixu in ix0..=ix1 {
                     let ix = if periodic {
                         ixu.rem_euclid(spec.nx as i64)

@@ -56,6 +56,7 @@ fn random_frame(seed: u64) -> forcechain_analysis::Frame {
         contacts: Vec::new(),
         width,
         gravity_m_s2: None,
+        height: None,
     };
     for _ in 0..900 {
         let i = (rng.next_u64() % 300) as usize;

@@ -57,6 +57,7 @@ fn invalid_contacts_are_dropped_not_panicking() {
         contacts,
         width: 0.01,
         gravity_m_s2: None,
+        height: None,
     };
     assert!(frame.validate().is_err());
     let a = analyze(

@@ -11,6 +11,8 @@ mod bad_config;
 mod bench_cmd;
 #[path = "bodies.rs"]
 mod bodies;
+#[path = "cells.rs"]
+mod cells;
 mod common;
 #[path = "contact_models.rs"]
 mod contact_models;

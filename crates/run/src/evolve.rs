@@ -125,6 +125,7 @@ fn analysis_frame(f: &FrameData, rho: f64, width: f64, periodic: bool) -> Frame 
         contacts,
         width,
         gravity_m_s2: None,
+        height: None,
     }
 }
 

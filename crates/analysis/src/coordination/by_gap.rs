@@ -69,15 +69,25 @@ pub fn near_pairs(frame: &Frame, max_gap: f64) -> Vec<(usize, usize, f64)> {
     let cell = 2.0 * r_max + max_gap.max(0.0);
     let nx = ((frame.width / cell).floor() as usize).max(1);
     let cw = frame.width / nx as f64;
-    let y0 = g.iter().map(|g| g.y).fold(f64::INFINITY, f64::min);
-    let ny = (g
-        .iter()
-        .map(|g| ((g.y - y0) / cell) as usize)
-        .max()
-        .unwrap_or(0))
-        + 1;
+    // in a bi-periodic cell the rows span [0, H) exactly and wrap, as the columns do
+    let (y0, ny, ch) = match frame.height {
+        Some(h) => (0.0, ((h / cell).floor() as usize).max(1), None),
+        None => {
+            let y0 = g.iter().map(|g| g.y).fold(f64::INFINITY, f64::min);
+            let ny = g
+                .iter()
+                .map(|g| ((g.y - y0) / cell) as usize)
+                .max()
+                .unwrap_or(0)
+                + 1;
+            (y0, ny, Some(cell))
+        }
+    };
+    let row_h = ch.unwrap_or_else(|| frame.height.unwrap_or(1.0) / ny as f64);
     let cx_of = |x: f64| ((frame.wrap_x(x) / cw) as usize).min(nx - 1);
-    let cy_of = |y: f64| ((y - y0) / cell) as usize;
+    let cy_of = |y: f64| (((y - y0) / row_h).max(0.0) as usize).min(ny - 1);
+    let periodic_y = frame.height.is_some();
+    let mut rows: Vec<usize> = Vec::with_capacity(3);
     let mut cells: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
     for (k, gr) in g.iter().enumerate() {
         cells[cy_of(gr.y) * nx + cx_of(gr.x)].push(k);
@@ -93,14 +103,27 @@ pub fn near_pairs(frame: &Frame, max_gap: f64) -> Vec<(usize, usize, f64)> {
                 cols.push(c);
             }
         }
-        for yy in cy.saturating_sub(1)..=(cy + 1).min(ny - 1) {
+        rows.clear();
+        if periodic_y {
+            for d in [ny - 1, 0, 1] {
+                let r = (cy + d) % ny;
+                if !rows.contains(&r) {
+                    rows.push(r);
+                }
+            }
+        } else {
+            rows.extend(cy.saturating_sub(1)..=(cy + 1).min(ny - 1));
+        }
+        for &yy in &rows {
             for &c in &cols {
                 for &j in &cells[yy * nx + c] {
                     if j <= i {
                         continue;
                     }
                     let gj = &g[j];
-                    let dist = frame.min_image(gj.x - gi.x).hypot(gj.y - gi.y);
+                    let dist = frame
+                        .min_image(gj.x - gi.x)
+                        .hypot(frame.min_image_y(gj.y - gi.y));
                     let gap = dist - gi.radius - gj.radius;
                     if gap < max_gap {
                         out.push((i, j, gap));

@@ -21,7 +21,7 @@ pub fn force_class(f: f64) -> usize {
 }
 
 /// Draws a segment between the centres of every grain–grain contact (minimum image; a segment
-/// that crosses the periodic seam is drawn on both sides, each clipped by the pile's frame), in the
+/// that crosses a periodic seam (x; and y in a bi-periodic cell) is drawn on both sides, each clipped by the pile's frame), in the
 /// three classes, the weak ones first, line width ∝ f (at least 1 px; at least 2 px for black so
 /// that black pixels are exact). Only strong contacts produce pure black pixels: text is blue.
 pub fn draw_network<DB: DrawingBackend>(
@@ -85,11 +85,22 @@ pub fn draw_network<DB: DrawingBackend>(
             } else if x1 >= frame.width {
                 shifts.push(-frame.width);
             }
+            // in a bi-periodic cell a contact across the y seam is drawn at both ends too
+            let mut shifts_y = vec![0.0];
+            if let Some(h) = frame.height {
+                if y1 < 0.0 {
+                    shifts_y.push(h);
+                } else if y1 >= h {
+                    shifts_y.push(-h);
+                }
+            }
             for sh in shifts {
-                let p0 = to_px(x0 + sh, y0);
-                let p1 = to_px(x1 + sh, y1);
-                area.draw(&PathElement::new(vec![p0, p1], style))
-                    .map_err(|e| e.to_string())?;
+                for &sy in &shifts_y {
+                    let p0 = to_px(x0 + sh, y0 + sy);
+                    let p1 = to_px(x1 + sh, y1 + sy);
+                    area.draw(&PathElement::new(vec![p0, p1], style))
+                        .map_err(|e| e.to_string())?;
+                }
             }
         }
     }

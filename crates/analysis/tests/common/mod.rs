@@ -28,6 +28,7 @@ pub fn hex_lattice(ncol: usize, nrow: usize, r: f64, a: f64, y0: f64, f: f64) ->
         contacts: Vec::new(),
         width,
         gravity_m_s2: None,
+        height: None,
     };
     let mut pairs = Vec::new();
     for k in 0..nrow {
@@ -69,6 +70,7 @@ pub fn square_lattice(ncol: usize, nrow: usize, r: f64, a: f64, y0: f64) -> Fram
         contacts: Vec::new(),
         width: ncol as f64 * a,
         gravity_m_s2: None,
+        height: None,
     }
 }
 

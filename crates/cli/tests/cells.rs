@@ -1,0 +1,141 @@
+//! The bi-periodic cell end to end: a pressure-servoed bidisperse cell gives the same
+//! bits on 1 and 2 threads and after a SIGKILL and resume (cell.csv included), holds
+//! its target pressure, records a stress that a virial recount from contacts.csv and
+//! grains.csv reproduces, and `analyze` reads it as a cell (φ of the whole cell, pairs
+//! across the y seam counted).
+
+use crate::common;
+
+use common::{read_csv, run_json, run_ok, same_outputs, write_config};
+
+const CELL: &str = r#"
+[grains]
+count = 240
+distribution = "bidisperse"
+size_ratio = 1.4
+large_fraction = 0.5
+seed = 3
+
+[deposit]
+protocol = "gas"
+
+[domain]
+periodic_y = true
+width = 0.064
+height = 0.064
+
+[cell]
+pressure = 2.0
+
+[material]
+friction = 0.3
+
+[time]
+max_time = 2.0
+
+[output]
+checkpoint_every = 0.05
+"#;
+
+#[test]
+fn a_servoed_cell_same_bits_on_threads_and_after_a_kill_with_its_stress_recounted() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = write_config(dir.path(), "cell.toml", CELL);
+    let (a, b, k) = (
+        dir.path().join("a"),
+        dir.path().join("b"),
+        dir.path().join("k"),
+    );
+    run_ok(&cfg, &a, &["--threads", "1"]);
+    run_ok(&cfg, &b, &["--threads", "2"]);
+    same_outputs(&a, &b);
+    let cell_csv = |d: &std::path::Path| std::fs::read(d.join("cell.csv")).unwrap();
+    assert_eq!(cell_csv(&a), cell_csv(&b), "cell.csv on 1 and 2 threads");
+    common::kill_midway(&cfg, &k, &a);
+    run_ok(&cfg, &k, &["--resume"]);
+    same_outputs(&a, &k);
+    assert_eq!(
+        cell_csv(&a),
+        cell_csv(&k),
+        "cell.csv after a kill and resume"
+    );
+
+    // the servo held the target: the last rows within 1 %
+    let rec = run_json(&a);
+    assert_eq!(
+        rec["stop_reason"], "static",
+        "static at g = 0 on the p d² scale"
+    );
+    let cell = &rec["cell"];
+    let (w, h) = (
+        cell["width"].as_f64().unwrap(),
+        cell["height"].as_f64().unwrap(),
+    );
+    assert!(w < 0.064 && h < 0.064, "the cell was compressed: {w} × {h}");
+    let p = cell["pressure"].as_f64().unwrap();
+    assert!((p / 2.0 - 1.0).abs() < 0.01, "final mean stress {p} N/m");
+    let (head, rows) = read_csv(&a.join("cell.csv"));
+    assert_eq!(head.join(","), "t,width,height,shift,phi,sxx,syy,sxy,z,ke");
+    let last = rows.last().unwrap();
+    assert_eq!(last[1], w);
+    assert_eq!(last[2], h);
+
+    // the virial recount from the written pile: Σ F ⊗ l over contacts.csv (l the
+    // minimum-image branch vector from grains.csv) plus Σ m v ⊗ v, over W H
+    let (gh, grains) = read_csv(&a.join("grains.csv"));
+    let g = |name: &str| gh.iter().position(|c| c == name).unwrap();
+    let (gx, gy, gvx, gvy, gm) = (g("x"), g("y"), g("vx"), g("vy"), g("mass"));
+    let (ch, contacts) = read_csv(&a.join("contacts.csv"));
+    let c = |name: &str| ch.iter().position(|x| x == name).unwrap();
+    let (ci, cj, cfn, cft, cnx, cny) = (c("i"), c("j"), c("fn"), c("ft"), c("nx"), c("ny"));
+    let image = |d: f64, l: f64| d - l * (d / l).round();
+    let (mut xx, mut yy, mut xy) = (0.0, 0.0, 0.0);
+    let mut seam = 0;
+    for row in &contacts {
+        let (i, j) = (row[ci] as usize, row[cj] as usize);
+        let raw = grains[j][gy] - grains[i][gy];
+        let ly = image(raw, h);
+        let lx = image(grains[j][gx] - grains[i][gx], w);
+        if ly != raw {
+            seam += 1;
+        }
+        let (nx, ny) = (row[cnx], row[cny]);
+        let fx = row[cfn] * nx - row[cft] * ny;
+        let fy = row[cfn] * ny + row[cft] * nx;
+        xx += fx * lx;
+        yy += fy * ly;
+        xy += fx * ly;
+    }
+    for gr in &grains {
+        xx += gr[gm] * gr[gvx] * gr[gvx];
+        yy += gr[gm] * gr[gvy] * gr[gvy];
+        xy += gr[gm] * gr[gvx] * gr[gvy];
+    }
+    assert!(seam > 0, "some contacts cross the y seam");
+    let a_cell = w * h;
+    for (name, got, want) in [
+        ("sxx", last[5], xx / a_cell),
+        ("syy", last[6], yy / a_cell),
+        ("sxy", last[7], xy / a_cell),
+    ] {
+        assert!(
+            (got - want).abs() <= 1e-9 * p,
+            "{name}: cell.csv {got} against the recount {want}"
+        );
+    }
+
+    // analyze reads the cell: φ of the whole cell, every contact found by gap
+    let an = common::analyze(&a, &dir.path().join("an"), &[]);
+    let phi = an["packing"]["packing_fraction"].as_f64().unwrap();
+    assert!(
+        (phi - last[4]).abs() < 1e-12,
+        "φ {phi} against cell.csv {}",
+        last[4]
+    );
+    let by_gap = &an["coordination"]["by_gap"]["levels"][0];
+    assert_eq!(
+        by_gap["n_pairs"].as_u64().unwrap() as usize,
+        contacts.len(),
+        "pairs touching by gap (across both seams) are the listed contacts"
+    );
+}
