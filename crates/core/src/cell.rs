@@ -30,9 +30,8 @@
 //! a pressure wave, so t_w = L/√(K/ρ) is the time it takes across the cell, and
 //! near the target dp/dt = −K ε̇ = −(G/t_w)(p − p_t): the error relaxes over t_w/G,
 //! which with G < 1 is longer than the time the packing takes to feel a correction
-//! (a servo faster than t_w overshoots, as PFC's and YADE's `PeriTriaxController`
-//! documents warn; the latter scales its strain step by the contacts' stiffness the
-//! same way). Without contacts (K = 0, a gas) the rate is ±r_max: the cell
+//! (a servo faster than t_w overshoots: a rate proportional to the relative error
+//! alone reached 10 % overlaps at jamming, docs/cells.md). Without contacts (K = 0, a gas) the rate is ±r_max: the cell
 //! compresses at r_max until the grains touch.
 //!
 //! **Stress.** σ_ab = (1/A) [Σ_c F_a l_b + Σ_i m_i v_a v_b], A = W H: the contact

@@ -280,6 +280,19 @@ pub(super) fn roughness(
     }
 }
 
+/// Whether the gas fills a bi-periodic cell (then `deposit.gas_fraction` is refused).
+fn cell_gas(c: &Check, domain: &DomainSpec, fraction_given: bool) -> Result<bool, RunError> {
+    if domain.periodic_y && fraction_given {
+        return Err(c.fail(
+            "deposit.gas_fraction",
+            "in a bi-periodic cell the gas fills the cell: its fraction is set by grains.count, \
+             domain.width and domain.height; remove gas_fraction"
+                .into(),
+        ));
+    }
+    Ok(domain.periodic_y)
+}
+
 #[cfg(test)]
 mod tests {
     use crate::config::RunSpec;
@@ -359,17 +372,4 @@ mod tests {
         let settle = config_json(&format!("{CONFIG}[settle]\nlocal_damping = 0.7\n"));
         assert_eq!(settle["settle"]["local_damping"], 0.7);
     }
-}
-
-/// Whether the gas fills a bi-periodic cell (then `deposit.gas_fraction` is refused).
-fn cell_gas(c: &Check, domain: &DomainSpec, fraction_given: bool) -> Result<bool, RunError> {
-    if domain.periodic_y && fraction_given {
-        return Err(c.fail(
-            "deposit.gas_fraction",
-            "in a bi-periodic cell the gas fills the cell: its fraction is set by grains.count, \
-             domain.width and domain.height; remove gas_fraction"
-                .into(),
-        ));
-    }
-    Ok(domain.periodic_y)
 }
