@@ -180,8 +180,10 @@ mod tests {
 
     #[test]
     fn the_skin_limit_shrinks_with_compression_only() {
-        assert_eq!(skin_limit(0.2, 1.0, 1.0), Some(0.01));
-        assert_eq!(skin_limit(0.2, 1.5, 1.0), Some(0.01));
+        // (skin/2)² = 0.1² without compression, whatever the expansion
+        let plain = skin_limit(0.2, 1.0, 1.0).unwrap();
+        assert!((plain - 0.01).abs() < 1e-15, "{plain}");
+        assert_eq!(skin_limit(0.2, 1.5, 1.0), Some(plain));
         // S = 0.99: 0.1 − 0.005 · 2.2 = 0.089
         let l = skin_limit(0.2, 0.99, 1.0).unwrap().sqrt();
         assert!((l - 0.089).abs() < 1e-12, "{l}");
