@@ -31,6 +31,7 @@ fn main() {
         width,
         gravity_m_s2: Some(9.8),
         height: None,
+        shift: 0.0,
     };
     let mut state = 12345u64;
     let mut uniform = move || {

@@ -162,10 +162,8 @@ pub fn peters_chains(frame: &Frame, angle_threshold_deg: f64, min_grains: usize)
             }
             let last = pos[pos.len() - 1];
             let (gc, gn) = (&frame.grains[cur], &frame.grains[next]);
-            pos.push([
-                last[0] + frame.min_image(gn.x - gc.x),
-                last[1] + frame.min_image_y(gn.y - gc.y),
-            ]);
+            let [dx, dy] = frame.min_image_xy(gn.x - gc.x, gn.y - gc.y);
+            pos.push([last[0] + dx, last[1] + dy]);
             order.push(next);
             prev = cur;
             cur = next;

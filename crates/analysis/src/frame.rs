@@ -125,6 +125,8 @@ pub struct Frame {
     pub gravity_m_s2: Option<f64>,
     /// The period in y of a bi-periodic cell (m; y in [0, height)); `None` for a pile.
     pub height: Option<f64>,
+    /// A sheared cell's Lees–Edwards shift: the image above is displaced by this in x (m).
+    pub shift: f64,
 }
 
 impl Frame {
@@ -141,6 +143,7 @@ impl Frame {
             width,
             gravity_m_s2: None,
             height: None,
+            shift: 0.0,
         };
         f.validate()?;
         Ok(f)
@@ -212,12 +215,24 @@ impl Frame {
         }
     }
 
-    /// Branch vector r_ij = r_j − r_i (minimum image in x, and in y in a bi-periodic cell) of a
-    /// grain–grain contact; `None` for a wall.
+    /// Minimum image (dx, dy) of a separation r_j − r_i: in y in a bi-periodic cell, where the
+    /// image k H above (k = ±1) is displaced by k δ in x (Lees–Edwards), then in x.
+    pub fn min_image_xy(&self, dx: f64, dy: f64) -> [f64; 2] {
+        match self.height {
+            Some(h) => {
+                let k = -(dy / h).round();
+                [self.min_image(dx + k * self.shift), dy + k * h]
+            }
+            None => [self.min_image(dx), dy],
+        }
+    }
+
+    /// Branch vector r_ij = r_j − r_i (minimum image in x, and in y in a bi-periodic cell, with
+    /// its Lees–Edwards shift) of a grain–grain contact; `None` for a wall.
     pub fn branch(&self, c: &Contact) -> Option<[f64; 2]> {
         let j = c.j?;
         let (gi, gj) = (&self.grains[c.i], &self.grains[j]);
-        Some([self.min_image(gj.x - gi.x), self.min_image_y(gj.y - gi.y)])
+        Some(self.min_image_xy(gj.x - gi.x, gj.y - gi.y))
     }
 
     /// The lever arm of a contact in the stress sum: the branch vector r_ij for a grain–grain contact;
@@ -228,7 +243,7 @@ impl Frame {
             Some(r) => r,
             None => {
                 let g = &self.grains[c.i];
-                [self.min_image(c.cx - g.x), self.min_image_y(c.cy - g.y)]
+                self.min_image_xy(c.cx - g.x, c.cy - g.y)
             }
         }
     }

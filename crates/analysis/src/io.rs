@@ -18,11 +18,11 @@ use crate::AnalysisError;
 ///   `config.domain.gravity` (a number or a vector) is recorded when present; with
 ///   `config.domain.periodic_y` true, `config.domain.height` is the period in y of a
 ///   bi-periodic cell, and a top-level `cell` gives its size at the end (`width`,
-///   `height`), which then replace the configured ones.
+///   `height`), which then replace the configured ones, and its Lees–Edwards `shift`.
 ///
 /// Errors name the file, the line and the column; nothing here panics on bad input.
 pub fn read_run_dir(dir: &Path) -> Result<Frame, AnalysisError> {
-    let (width, gravity, height) = read_run_json(&dir.join("run.json"))?;
+    let (width, gravity, height, shift) = read_run_json(&dir.join("run.json"))?;
     let grains = read_grains(&dir.join("grains.csv"))?;
     let contacts = read_contacts(&dir.join("contacts.csv"), grains.len())?;
     let frame = Frame {
@@ -31,13 +31,14 @@ pub fn read_run_dir(dir: &Path) -> Result<Frame, AnalysisError> {
         width,
         gravity_m_s2: gravity,
         height,
+        shift,
     };
     frame.validate()?;
     Ok(frame)
 }
 
-/// The period in x, gravity and a bi-periodic cell's period in y of a run.json.
-type RunGeometry = (f64, Option<f64>, Option<f64>);
+/// The period in x, gravity, and a bi-periodic cell's period in y and shift of a run.json.
+type RunGeometry = (f64, Option<f64>, Option<f64>, f64);
 
 fn read_run_json(path: &Path) -> Result<RunGeometry, AnalysisError> {
     let text = std::fs::read_to_string(path).map_err(|source| AnalysisError::Io {
@@ -97,9 +98,15 @@ fn read_run_json(path: &Path) -> Result<RunGeometry, AnalysisError> {
             .and_then(|x| x.as_f64())
             .filter(|x| x.is_finite() && *x > 0.0)
     };
+    let shift = v
+        .get("cell")
+        .and_then(|c| c.get("shift"))
+        .and_then(|x| x.as_f64())
+        .filter(|x| x.is_finite())
+        .unwrap_or(0.0);
     match (height, size("width"), size("height")) {
-        (Some(_), Some(w), Some(h)) => Ok((w, gravity, Some(h))),
-        _ => Ok((width, gravity, height)),
+        (Some(_), Some(w), Some(h)) => Ok((w, gravity, Some(h), shift)),
+        _ => Ok((width, gravity, height, 0.0)),
     }
 }
 

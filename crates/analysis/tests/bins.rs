@@ -57,6 +57,7 @@ fn random_frame(seed: u64) -> forcechain_analysis::Frame {
         width,
         gravity_m_s2: None,
         height: None,
+        shift: 0.0,
     };
     for _ in 0..900 {
         let i = (rng.next_u64() % 300) as usize;

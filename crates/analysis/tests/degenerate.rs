@@ -58,6 +58,7 @@ fn invalid_contacts_are_dropped_not_panicking() {
         width: 0.01,
         gravity_m_s2: None,
         height: None,
+        shift: 0.0,
     };
     assert!(frame.validate().is_err());
     let a = analyze(

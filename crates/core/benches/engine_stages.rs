@@ -48,6 +48,7 @@ fn pile<L: TangentialLaw>(law: L) -> World<L> {
             floor: Floor::Flat(m),
             gravity: 9.8,
             height: None,
+            motion: Default::default(),
         },
         Settings {
             dt,

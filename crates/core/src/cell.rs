@@ -1,23 +1,34 @@
-//! A bi-periodic cell that deforms: an imposed isotropic strain rate, or a servo
-//! on the mean stress; and the cell's stress tensor.
+//! A bi-periodic cell that deforms and shears: an imposed isotropic strain rate, or
+//! a servo on the mean stress (or on σ_yy through H alone), Lees–Edwards shear; and
+//! the cell's stress tensor.
 //!
 //! **Deformation.** Each step opens with an affine remap of the whole cell by the
-//! factor s = 1 + ε̇ Δt: W ← s W, H ← s H, and every grain's position x ← s x
-//! (wrapped into the new cell), as LAMMPS's `fix deform … remap x` and YADE's
-//! homothetic periodic cell. Velocities are not changed: they are the grains'
-//! velocities relative to the affine field ε̇ x (peculiar velocities), and the
-//! contact law sees their difference. The affine part of an isotropic
-//! deformation, ε̇ r_ij, is along the normal of every contact, so it leaves the
-//! tangential displacements exact; what the normal dashpot does not see is
-//! η ε̇ |r_ij| (at ε̇ d/v_c ≪ 1, v_c the collision speed scale, a fraction
-//! ε̇ |r| / v_n of the damping force, which is what LAMMPS's `remap x` omits too).
+//! factors s = 1 + ε̇ Δt: W ← s_x W, H ← s_y H, every grain's position
+//! (x, y) ← (s_x x, s_y y) (wrapped into the new cell) and the shift δ ← s_x δ, as
+//! LAMMPS's `fix deform … remap x` and YADE's homothetic periodic cell (s_x = s_y
+//! for an isotropic strain; s_x = 1 when only H is servoed). Velocities are not
+//! changed by the remap: they are the grains' velocities relative to the affine
+//! field (ε̇_x x, ε̇_y y), and a contact's relative velocity is their difference plus
+//! the affine part (ε̇_x dx, ε̇_y dy) ([`crate::domain::CellMotion`]), so that the
+//! normal dashpot and the tangential displacement see the whole relative motion
+//! (LAMMPS's `remap x` leaves the affine part out).
+//!
+//! **Shear** (Lees–Edwards, in the lab frame). The image above the cell is shifted
+//! by δ in x and moves at Δv = γ̇ H: δ ← δ + Δv Δt (wrapped into [0, W)) at the
+//! opening of each step, and a pair across the seam or a grain through it takes the
+//! image's shift and velocity ([`crate::domain`]). The grains' velocities are lab
+//! velocities (the shear profile included, γ̇ (y − H/2) at the start): nothing
+//! else drives the flow, unlike SLLOD, whose equations of motion add −γ̇ v_y to
+//! every grain's x acceleration and whose velocities are peculiar. For a granular
+//! flow, where the boundary is all that should drive it, the Lees–Edwards boundary
+//! alone is the choice of MercuryDPM and LAMMPS's `fix deform … remap v`.
 //!
 //! **Neighbour lists.** The positions at the last rebuild are remapped with the
-//! grains, so the skin check measures the non-affine displacement δ; since the
-//! rebuild the cell has scaled by S = Π s, and a pair that was farther than
-//! R_i + R_j + skin can touch only if 2δ > skin − (1 − S)(2 R_max + skin). The
-//! step rebuilds when any grain's δ exceeds skin/2 − max(0, 1 − S)(2 R_max + skin)/2
-//! ([`skin_limit`]).
+//! grains, so the skin check measures the non-affine displacement u; since the
+//! rebuild the cell has scaled by at least S = Π min(s_x, s_y) and the shift has
+//! travelled s, and a pair that was farther than R_i + R_j + skin can touch only if
+//! 2u > skin − (1 − S)(2 R_max + skin) − s. The step rebuilds when any grain's u
+//! exceeds skin/2 − max(0, 1 − S)(2 R_max + skin)/2 − s/2 ([`skin_limit`]).
 //!
 //! **Servo.** With a target mean stress p_t (N/m: the 2D stress is a force per
 //! length) the strain rate of the next step is
@@ -38,7 +49,8 @@
 //! virial over the grain–grain contacts (F the force on j from i, l = (R_i + R_j − α) n
 //! the branch vector from i to j), plus the kinetic part of the peculiar velocities;
 //! compression positive. `sxy` is Σ F_x l_y (+ m v_x v_y): the x force carried
-//! across a plane of normal y.
+//! across a plane of normal y. In a sheared cell the kinetic part takes the
+//! velocities less the shear profile, v_x − γ̇ (y − H/2).
 
 use serde::{Deserialize, Serialize};
 
@@ -50,7 +62,9 @@ pub enum CellDrive {
         /// ε̇ (1/s).
         rate: f64,
     },
-    /// A servo holding the mean stress (σ_xx + σ_yy)/2 at `target` (N/m).
+    /// A servo holding the mean stress (σ_xx + σ_yy)/2 at `target` (N/m); with
+    /// `height_only`, σ_yy, by straining H alone (the constant-pressure shear of da
+    /// Cruz et al. 2005).
     Pressure {
         /// p_t (N/m).
         target: f64,
@@ -58,15 +72,18 @@ pub enum CellDrive {
         gain: f64,
         /// r_max, the largest |ε̇| the servo uses (1/s).
         rate: f64,
+        /// Only H deforms, and the servo reads σ_yy.
+        height_only: bool,
     },
 }
 
 /// What the servo reads of the packing after a step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CellResponse {
-    /// The mean stress p (N/m).
+    /// The mean stress p (N/m; σ_yy for a height-only servo).
     pub pressure: f64,
-    /// The isotropic stiffness K = (1/2A) Σ k_c l_c² (N/m).
+    /// The stiffness of that stress against the servo's strain (N/m): isotropic,
+    /// K = (1/2A) Σ k_c l_c²; height only, K_yy = (1/A) Σ k_c l_c² n_y⁴.
     pub stiffness: f64,
     /// The areal density ρ = Σ m / A (kg/m²).
     pub density: f64,
@@ -79,7 +96,9 @@ impl CellDrive {
     pub fn strain_rate(&self, r: &CellResponse) -> f64 {
         match *self {
             CellDrive::Strain { rate } => rate,
-            CellDrive::Pressure { target, gain, rate } => {
+            CellDrive::Pressure {
+                target, gain, rate, ..
+            } => {
                 let err = r.pressure - target;
                 let k = (r.stiffness * r.density).sqrt() * r.size;
                 if k > 0.0 {
@@ -96,37 +115,56 @@ impl CellDrive {
     }
 }
 
-/// A deforming cell's state between steps (what a checkpoint saves beside W and H).
+/// A deforming or sheared cell's state between steps (what a checkpoint saves beside
+/// W, H and the shift).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Cell {
-    /// How it is driven.
-    pub drive: CellDrive,
+    /// How its size is driven (`None`: fixed).
+    pub drive: Option<CellDrive>,
+    /// γ̇, the Lees–Edwards shear rate (1/s; 0: no shear).
+    pub shear_rate: f64,
     /// The strain rate the next step applies (1/s).
     pub strain_rate: f64,
-    /// S, the product of the scale factors since the last neighbour rebuild.
+    /// S, the product of the smaller scale factor of each step since the last rebuild.
     pub scale: f64,
-    /// The mean stress of the last step (N/m; 0 before the first).
+    /// How far the shift has moved since the last rebuild (m).
+    pub sheared: f64,
+    /// The servo's stress at the last step (N/m; 0 before the first).
     pub pressure: f64,
 }
 
 impl Cell {
     /// A cell about to take its first step: an imposed rate starts at once, a servo
     /// from p = 0 (so it compresses at r_max until the stress is measured).
-    pub fn new(drive: CellDrive) -> Self {
+    pub fn new(drive: Option<CellDrive>, shear_rate: f64) -> Self {
         Cell {
             drive,
-            strain_rate: drive.strain_rate(&CellResponse::default()),
+            shear_rate,
+            strain_rate: drive.map_or(0.0, |d| d.strain_rate(&CellResponse::default())),
             scale: 1.0,
+            sheared: 0.0,
             pressure: 0.0,
         }
+    }
+
+    /// Whether only H deforms.
+    pub fn height_only(&self) -> bool {
+        matches!(
+            self.drive,
+            Some(CellDrive::Pressure {
+                height_only: true,
+                ..
+            })
+        )
     }
 }
 
 /// The squared skin limit of the non-affine displacement since the last rebuild,
-/// (skin/2 − max(0, 1 − S)(2 R_max + skin)/2)², or `None` when that is ≤ 0 (then the
-/// lists must be rebuilt now).
-pub fn skin_limit(skin: f64, scale: f64, r_max: f64) -> Option<f64> {
-    let l = 0.5 * skin - 0.5 * (1.0 - scale).max(0.0) * (2.0 * r_max + skin);
+/// (skin/2 − max(0, 1 − S)(2 R_max + skin)/2 − s/2)² with s the shift's travel since
+/// the rebuild (a pair across the sheared seam approaches by s besides its grains'
+/// own displacements), or `None` when that is ≤ 0 (then the lists must be rebuilt now).
+pub fn skin_limit(skin: f64, scale: f64, r_max: f64, sheared: f64) -> Option<f64> {
+    let l = 0.5 * skin - 0.5 * (1.0 - scale).max(0.0) * (2.0 * r_max + skin) - 0.5 * sheared;
     (l > 0.0).then_some(l * l)
 }
 
@@ -158,6 +196,7 @@ mod tests {
             target: 2.0,
             gain: 0.1,
             rate: 0.5,
+            height_only: false,
         };
         // K = 4, ρ = 1, L = 2: L √(K ρ) = 4
         let r = |p: f64| CellResponse {
@@ -173,7 +212,8 @@ mod tests {
         assert_eq!(d.strain_rate(&r(-100.0)), -0.5);
         // a gas: no stiffness, the largest rate towards the target
         assert_eq!(d.strain_rate(&CellResponse::default()), -0.5);
-        assert_eq!(Cell::new(d).strain_rate, -0.5);
+        assert_eq!(Cell::new(Some(d), 0.0).strain_rate, -0.5);
+        assert_eq!(Cell::new(None, 1.0).strain_rate, 0.0);
         let s = CellDrive::Strain { rate: -0.3 };
         assert_eq!(s.strain_rate(&r(5.0)), -0.3);
     }
@@ -181,12 +221,16 @@ mod tests {
     #[test]
     fn the_skin_limit_shrinks_with_compression_only() {
         // (skin/2)² = 0.1² without compression, whatever the expansion
-        let plain = skin_limit(0.2, 1.0, 1.0).unwrap();
+        let plain = skin_limit(0.2, 1.0, 1.0, 0.0).unwrap();
         assert!((plain - 0.01).abs() < 1e-15, "{plain}");
-        assert_eq!(skin_limit(0.2, 1.5, 1.0), Some(plain));
+        assert_eq!(skin_limit(0.2, 1.5, 1.0, 0.0), Some(plain));
         // S = 0.99: 0.1 − 0.005 · 2.2 = 0.089
-        let l = skin_limit(0.2, 0.99, 1.0).unwrap().sqrt();
+        let l = skin_limit(0.2, 0.99, 1.0, 0.0).unwrap().sqrt();
         assert!((l - 0.089).abs() < 1e-12, "{l}");
-        assert_eq!(skin_limit(0.2, 0.9, 1.0), None);
+        assert_eq!(skin_limit(0.2, 0.9, 1.0, 0.0), None);
+        // the shift's travel takes its half: 0.1 − 0.05
+        let l = skin_limit(0.2, 1.0, 1.0, 0.1).unwrap().sqrt();
+        assert!((l - 0.05).abs() < 1e-12, "{l}");
+        assert_eq!(skin_limit(0.2, 1.0, 1.0, 0.2), None);
     }
 }

@@ -231,6 +231,7 @@ pub fn cell_gas(diameters: &[f64], width: f64, height: f64, seed: u64) -> Option
         floor: crate::domain::Floor::None,
         gravity: 0.0,
         height: Some(height),
+        motion: Default::default(),
     };
     // bins of side ≥ d_max, wrapped in both directions
     let (nx, ny) = (
@@ -297,6 +298,7 @@ fn periodic(width: f64) -> Domain {
         floor: crate::domain::Floor::None,
         gravity: 0.0,
         height: None,
+        motion: Default::default(),
     }
 }
 

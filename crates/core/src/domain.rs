@@ -4,6 +4,13 @@
 //! In a bi-periodic cell of width W and height H every separation takes the
 //! minimum image in both directions, dy wrapped into [−H/2, H/2) and dx into
 //! [−W/2, W/2), and positions are kept in [0, W) × [0, H).
+//!
+//! **Lees–Edwards.** A sheared cell's image above is displaced by the shift δ
+//! in x and moves at Δv = γ̇ H in x: the image of grain j above the cell is at
+//! (x_j + δ, y_j + H) with velocity v_j + Δv x̂ (below: −δ, −H, −Δv). A
+//! separation that takes the image k = +1 above (dy < −H/2) or k = −1 below
+//! (dy ≥ H/2) is dy + k H, dx + k δ (then wrapped in x), dv_x + k Δv; a grain that
+//! leaves through the top (y ≥ H) comes back at y − H, x − δ, v_x − Δv.
 
 use crate::material::Material;
 use serde::{Deserialize, Serialize};
@@ -31,6 +38,21 @@ pub struct Domain {
     /// Period in y (m) of a bi-periodic cell (then the floor is `None`); `None`
     /// for an open y.
     pub height: Option<f64>,
+    /// A bi-periodic cell's motion: its Lees–Edwards shift and the affine strain
+    /// rates (all zero at rest and outside a cell).
+    pub motion: CellMotion,
+}
+
+/// The kinematics of a bi-periodic cell that the contacts see.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct CellMotion {
+    /// δ, the x offset of the image above, in [0, W) (m).
+    pub shift: f64,
+    /// Δv = γ̇ H, the x velocity of the image above relative to the cell (m/s).
+    pub shear_velocity: f64,
+    /// The affine strain rates (ε̇_x, ε̇_y) of the remap (1/s): a contact's relative
+    /// velocity is the peculiar velocities' difference plus (ε̇_x dx, ε̇_y dy).
+    pub strain_rate: [f64; 2],
 }
 
 impl Domain {
@@ -53,6 +75,46 @@ impl Domain {
             Some(h) if dy >= 0.5 * h => dy - h,
             Some(h) if dy < -0.5 * h => dy + h,
             _ => dy,
+        }
+    }
+
+    /// The image k of a y separation in a bi-periodic cell: +1 when j's image above is
+    /// nearest (dy < −H/2), −1 below (dy ≥ H/2), 0 otherwise (and outside a cell).
+    #[inline]
+    pub fn image_k(&self, dy: f64) -> f64 {
+        match self.height {
+            Some(h) if dy >= 0.5 * h => -1.0,
+            Some(h) if dy < -0.5 * h => 1.0,
+            _ => 0.0,
+        }
+    }
+
+    /// The minimum-image separation (dx, dy) = r_j − r_i, Lees–Edwards shift included.
+    #[inline]
+    pub fn min_image(&self, dx: f64, dy: f64) -> (f64, f64) {
+        match self.height {
+            Some(h) => {
+                let k = self.image_k(dy);
+                let x = self.min_image_dx(self.min_image_dx(dx + k * self.motion.shift));
+                (x, dy + k * h)
+            }
+            None => (self.min_image_dx(dx), dy),
+        }
+    }
+
+    /// A point wrapped into the cell: y into [0, H) with the Lees–Edwards shift carried
+    /// into x, then x into [0, W).
+    #[inline]
+    pub fn wrap_point(&self, x: f64, y: f64) -> (f64, f64) {
+        match self.height {
+            Some(h) => {
+                let k = (y / h).floor();
+                (
+                    self.wrap_x(x - k * self.motion.shift),
+                    self.wrap_y(y - k * h),
+                )
+            }
+            None => (self.wrap_x(x), y),
         }
     }
 

@@ -54,11 +54,26 @@ pub(crate) struct KickDrift {
     pub(crate) pending: bool,
 }
 
+#[inline(always)]
+fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
+    // a bi-periodic cell has its own loop (y wrapped with the Lees–Edwards shift), so
+    // that the pile's loop keeps its instructions and bits
+    match d.height {
+        Some(_) => body_of::<true>(c, k, d),
+        None => body_of::<false>(c, k, d),
+    }
+}
+
 // one index into many columns is the SIMD lane
 #[allow(clippy::needless_range_loop)]
 #[inline(always)]
-fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
+fn body_of<const CELL: bool>(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
     let (h, dt, g) = (k.h, k.dt, k.gravity);
+    let (hh, shift, dv) = (
+        d.height.unwrap_or(0.0),
+        d.motion.shift,
+        d.motion.shear_velocity,
+    );
     let n = c.x.len();
     let (fx, fy, t) = (&c.fx[..n], &c.fy[..n], &c.torque[..n]);
     let (im, ii) = (&c.inv_mass[..n], &c.inv_inertia[..n]);
@@ -83,15 +98,28 @@ fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
         u += h * fx[q] * im[q];
         v += h * (fy[q] * im[q] - g);
         o += h * t[q] * ii[q];
-        let nx = d.wrap_x(x[q] + dt * u);
-        let ny = d.wrap_y(y[q] + dt * v);
+        let (nx, ny) = if CELL {
+            // leaving through the top (bottom) the grain comes back at the bottom (top)
+            // of the cell: y ∓ H, x ∓ δ, v_x ∓ Δv
+            let yr = y[q] + dt * v;
+            let kk = sel(yr >= hh, -1.0, sel(yr < 0.0, 1.0, 0.0));
+            let nx = d.wrap_x(x[q] + dt * u + kk * shift);
+            u += kk * dv;
+            (nx, yr + kk * hh)
+        } else {
+            (d.wrap_x(x[q] + dt * u), y[q] + dt * v)
+        };
         vx[q] = sel(mobile, u, vx[q]);
         vy[q] = sel(mobile, v, vy[q]);
         w[q] = sel(mobile, o, w[q]);
         x[q] = sel(mobile, nx, x[q]);
         y[q] = sel(mobile, ny, y[q]);
-        let ex = d.min_image_dx(x[q] - rx[q]);
-        let ey = d.min_image_dy(y[q] - ry[q]);
+        let (ex, ey) = if CELL {
+            // the physical displacement: the image that undoes a crossing of the seam
+            d.min_image(x[q] - rx[q], y[q] - ry[q])
+        } else {
+            (d.min_image_dx(x[q] - rx[q]), y[q] - ry[q])
+        };
         moved |= ex * ex + ey * ey > k.limit;
     }
     // the packed copy in a loop of its own: inside the one above, its
@@ -168,11 +196,25 @@ pub(crate) fn kick(p: &mut Particles, h: f64, g: f64) {
 /// The drift on its own: x ← x + Δt v, wrapped into [0, W) (and y into [0, H) in a
 /// bi-periodic cell; mobile grains).
 pub(crate) fn drift(p: &mut Particles, dt: f64, d: &Domain) {
+    if let Some(hh) = d.height {
+        // a cell: through the seam as in the kick–drift pass
+        let (shift, dv) = (d.motion.shift, d.motion.shear_velocity);
+        for i in 0..p.len() {
+            if p.inv_mass[i] > 0.0 {
+                let yr = p.y[i] + dt * p.vy[i];
+                let kk = sel(yr >= hh, -1.0, sel(yr < 0.0, 1.0, 0.0));
+                p.x[i] = d.wrap_x(p.x[i] + dt * p.vx[i] + kk * shift);
+                p.vx[i] += kk * dv;
+                p.y[i] = yr + kk * hh;
+            }
+        }
+        return;
+    }
     if rayon::current_num_threads() == 1 {
         for i in 0..p.len() {
             if p.inv_mass[i] > 0.0 {
                 p.x[i] = d.wrap_x(p.x[i] + dt * p.vx[i]);
-                p.y[i] = d.wrap_y(p.y[i] + dt * p.vy[i]);
+                p.y[i] += dt * p.vy[i];
             }
         }
         return;
@@ -185,7 +227,7 @@ pub(crate) fn drift(p: &mut Particles, dt: f64, d: &Domain) {
         .for_each(|(((x, y), (vx, vy)), im)| {
             if *im > 0.0 {
                 *x = d.wrap_x(*x + dt * vx);
-                *y = d.wrap_y(*y + dt * vy);
+                *y += dt * vy;
             }
         });
 }

@@ -4,7 +4,8 @@
 //! Pairs come out as `(i, j)` with i < j, sorted by (i, j), so that the contact
 //! table can carry histories across rebuilds by a sorted merge and the force
 //! reduction order is fixed. Separations use the minimum image in periodic x, and
-//! in a bi-periodic cell in y too (the grid then wraps in both directions).
+//! in a bi-periodic cell in y too (the grid then wraps in both directions; across a
+//! Lees–Edwards boundary the row beyond the seam is searched around x ∓ δ).
 
 use crate::domain::Domain;
 use crate::particles::Particles;
@@ -12,8 +13,7 @@ use crate::particles::Particles;
 /// `true` when grains i and j are closer than R_i + R_j + skin (minimum image).
 #[inline]
 pub fn within(d: &Domain, p: &Particles, i: usize, j: usize, skin: f64) -> bool {
-    let dx = d.min_image_dx(p.x[j] - p.x[i]);
-    let dy = d.min_image_dy(p.y[j] - p.y[i]);
+    let (dx, dy) = d.min_image(p.x[j] - p.x[i], p.y[j] - p.y[i]);
     let c = p.radius[i] + p.radius[j] + skin;
     dx * dx + dy * dy < c * c
 }
@@ -124,13 +124,27 @@ impl CellGrid {
             self.scratch.clear();
             for oy in -1..=1 {
                 let mut yy = cy + oy;
+                // across a sheared seam the neighbours' images are displaced by ±δ:
+                // search the columns around x_i ∓ δ
+                let mut cxs = cx;
                 if periodic_y {
+                    let k = if yy >= ny as isize {
+                        1.0
+                    } else if yy < 0 {
+                        -1.0
+                    } else {
+                        0.0
+                    };
+                    if k != 0.0 && d.motion.shift != 0.0 && periodic {
+                        let xs = d.wrap_x(p.x[i] - k * d.motion.shift);
+                        cxs = ((xs / wx).floor().max(0.0) as isize).min(nx as isize - 1);
+                    }
                     yy = yy.rem_euclid(ny as isize);
                 } else if yy < 0 || yy >= ny as isize {
                     continue;
                 }
                 for ox in -1..=1 {
-                    let mut xx = cx + ox;
+                    let mut xx = cxs + ox;
                     if periodic {
                         xx = xx.rem_euclid(nx as isize);
                     } else if xx < 0 || xx >= nx as isize {

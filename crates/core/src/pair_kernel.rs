@@ -284,11 +284,14 @@ fn pair_block<const U: bool, const V: u8>(
         Some(w) => (true, w),
         None => (false, 0.0),
     };
-    // a bi-periodic cell: the minimum image in y as well
+    // a bi-periodic cell: the minimum image in y as well, with the Lees–Edwards
+    // shift and velocity of the image, and the remap's affine velocity
     let (periodic_y, h) = match d.height {
         Some(h) => (true, h),
         None => (false, 0.0),
     };
+    let cm = d.motion;
+    let (shift, dv_shear, [ex, ey]) = (cm.shift, cm.shear_velocity, cm.strain_rate);
     // Tsuji η = α √(c m* (4/3) E* a) with c = 2 (particle-mass convention) or 1
     let damping = s.damping.lanes();
     let e_star = mixed.e_star;
@@ -300,16 +303,20 @@ fn pair_block<const U: bool, const V: u8>(
     let mut block = core::mem::MaybeUninit::<PairBlock>::uninit();
     let bp = block.as_mut_ptr();
     for l in 0..LANES {
-        let raw = g[1][l] - g[0][l];
-        let wrapped = sel(raw >= 0.5 * w, raw - w, sel(raw < -0.5 * w, raw + w, raw));
-        let dx = sel(periodic, wrapped, raw);
+        // k = +1: j's image above (x + δ, y + H, v_x + Δv), −1: below, 0: none
         let raw_y = g[3][l] - g[2][l];
-        let wrapped_y = sel(
-            raw_y >= 0.5 * h,
-            raw_y - h,
-            sel(raw_y < -0.5 * h, raw_y + h, raw_y),
+        let k = sel(raw_y >= 0.5 * h, -1.0, sel(raw_y < -0.5 * h, 1.0, 0.0));
+        let dy = sel(periodic_y, raw_y + k * h, raw_y);
+        let raw = g[1][l] - g[0][l];
+        let raw = sel(periodic_y, raw + k * shift, raw);
+        let wrapped = sel(raw >= 0.5 * w, raw - w, sel(raw < -0.5 * w, raw + w, raw));
+        // with a shift |raw| < 2W: a second wrap in a cell
+        let again = sel(
+            wrapped >= 0.5 * w,
+            wrapped - w,
+            sel(wrapped < -0.5 * w, wrapped + w, wrapped),
         );
-        let dy = sel(periodic_y, wrapped_y, raw_y);
+        let dx = sel(periodic, sel(periodic_y, again, wrapped), raw);
         let (ri, rj) = (rad_i[l], rad_j[l]);
         let sum = ri + rj;
         let r2 = dx * dx + dy * dy;
@@ -320,6 +327,9 @@ fn pair_block<const U: bool, const V: u8>(
         let (r_star, m_star) = (ri * rj / sum, 1.0 / (im_i[l] + im_j[l]));
         let (a, elastic) = hertz_lane(e_star, r_star, overlap);
         let (dvx, dvy) = (g[5][l] - g[4][l], g[7][l] - g[6][l]);
+        // a cell: the image's shear velocity and the affine velocity of the remap
+        let dvx = sel(periodic_y, dvx + k * dv_shear + ex * dx, dvx);
+        let dvy = sel(periodic_y, dvy + ey * dy, dvy);
         let v_n = dvx * nx + dvy * ny;
         let half = 0.5 * overlap;
         let v_t = -dvx * ny + dvy * nx - g[8][l] * (ri - half) - g[9][l] * (rj - half);

@@ -105,8 +105,14 @@ impl<L: TangentialLaw> World<L> {
                 ft: f.ft,
                 nx: f.nx,
                 ny: f.ny,
-                cx: self.domain.wrap_x(p.x[i] + l * f.nx),
-                cy: self.domain.wrap_y(p.y[i] + l * f.ny),
+                cx: self
+                    .domain
+                    .wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny)
+                    .0,
+                cy: self
+                    .domain
+                    .wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny)
+                    .1,
                 overlap: f.overlap,
                 sliding: f.sliding,
                 mr: mr(&self.pairs.rolling, k),
@@ -141,8 +147,14 @@ impl<L: TangentialLaw> World<L> {
                 ft: f.ft,
                 nx: f.nx,
                 ny: f.ny,
-                cx: self.domain.wrap_x(p.x[i] + l * f.nx),
-                cy: self.domain.wrap_y(p.y[i] + l * f.ny),
+                cx: self
+                    .domain
+                    .wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny)
+                    .0,
+                cy: self
+                    .domain
+                    .wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny)
+                    .1,
                 overlap: f.overlap,
                 sliding: f.sliding,
                 mr: mr(&self.boundaries.contacts.rolling, c),

@@ -17,6 +17,7 @@ fn cell(width: f64, height: f64) -> Domain {
         floor: Floor::None,
         gravity: 0.0,
         height: Some(height),
+        motion: Default::default(),
     }
 }
 
@@ -51,14 +52,16 @@ fn grain(x: f64, y: f64, vx: f64, vy: f64, r: f64) -> GrainInit {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// Random positions and radii in a bi-periodic cell: the cell grid finds exactly
-    /// the pairs the O(n²) oracle finds, pairs across both seams and the corner included.
+    /// Random positions and radii in a bi-periodic cell, its image above shifted by a
+    /// random Lees–Edwards δ: the cell grid finds exactly the pairs the O(n²) oracle
+    /// finds, pairs across both seams and the corner included.
     #[test]
     fn cell_grid_equals_brute_force_in_both_directions(
         pts in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, 0.5f64..1.0), 2..200),
         width in 0.012f64..0.1,
         height in 0.012f64..0.1,
         skin in 0.0f64..0.002,
+        shift in prop_oneof![Just(0.0f64), 0.0f64..1.0],
     ) {
         let d = 0.004;
         let grains: Vec<GrainInit> = pts
@@ -66,7 +69,9 @@ proptest! {
             .map(|&(u, v, r)| grain(u * width, v * height, 0.0, 0.0, 0.5 * d * r))
             .collect();
         let p = Particles::from_grains(&grains, 2650.0);
-        let dom = cell(width, height);
+        let mut dom = cell(width, height);
+        // a Lees–Edwards shift of the image above (0 half the time)
+        dom.motion.shift = shift * width;
         let mut got = Vec::new();
         CellGrid::default().pairs(&dom, &p, skin, &mut got);
         prop_assert_eq!(&got, &brute_force_pairs(&dom, &p, skin));
@@ -153,7 +158,7 @@ fn an_imposed_strain_rate_maps_the_cell_affinely() {
     let s = settings(0.5, d);
     let mut world = World::new(MindlinDeresiewicz, cell(w0, h0), s, p);
     let rate = -0.5 / (1000.0 * s.dt);
-    world.set_cell(Some(Cell::new(CellDrive::Strain { rate })));
+    world.set_cell(Some(Cell::new(Some(CellDrive::Strain { rate }), 0.0)));
     let (u0, v0): (Vec<f64>, Vec<f64>) = grains.iter().map(|g| (g.x / w0, g.y / h0)).unzip();
     let steps = 400;
     world.advance(steps);
@@ -182,7 +187,7 @@ fn compress_and_check(grains: &[GrainInit], side: f64, d: f64, strain: f64) -> (
     let mut world = World::new(MindlinDeresiewicz, cell(side, side), s, p);
     let steps = 400;
     let rate = -strain / (steps as f64 * s.dt);
-    world.set_cell(Some(Cell::new(CellDrive::Strain { rate })));
+    world.set_cell(Some(Cell::new(Some(CellDrive::Strain { rate }), 0.0)));
     let before = world.rebuilds;
     let mut seen = 0;
     for _ in 0..steps {
@@ -262,11 +267,15 @@ fn the_servo_reaches_its_pressure_and_the_stress_is_the_virial() {
     // p_t = 1e-4 E d (2D stress, N/m); r_max 1e-5 per step, G = 0.1
     let target = 1e-4 * m.youngs_modulus * d;
     let rate = 1e-5 / s.dt;
-    world.set_cell(Some(Cell::new(CellDrive::Pressure {
-        target,
-        gain: 0.1,
-        rate,
-    })));
+    world.set_cell(Some(Cell::new(
+        Some(CellDrive::Pressure {
+            target,
+            gain: 0.1,
+            rate,
+            height_only: false,
+        }),
+        0.0,
+    )));
     // local damping takes the kinetic energy the compression feeds in
     world.local_damping = Some(forcechain_core::LocalDamping { gamma: 0.3 });
     let mut window = Vec::new();
@@ -304,4 +313,137 @@ fn the_servo_reaches_its_pressure_and_the_stress_is_the_virial() {
         st.pressure()
     );
     assert!(kin < 1e-3 * trace, "the packing must be nearly static");
+}
+
+/// A sheared cell (Lees–Edwards) at rest in the sheared frame: a lattice without
+/// contacts given the shear profile v_x = γ̇ (y − H/2) stays on it while the shift
+/// wraps around the cell three times: each grain at x₀ + γ̇ (y − H/2) t (mod W, to
+/// 1e-9 W), y and the velocities unchanged, no contact ever found.
+#[test]
+fn a_sheared_lattice_without_contacts_stays_at_rest_in_the_sheared_frame() {
+    let d = 0.002;
+    let (nx, ny) = (8, 6);
+    let a = 3.0 * d;
+    let (w, h) = (nx as f64 * a, ny as f64 * a);
+    let grains: Vec<GrainInit> = (0..nx * ny)
+        .map(|k| {
+            let (i, j) = ((k % nx) as f64, (k / nx) as f64);
+            grain((i + 0.5) * a, (j + 0.5) * a, 0.0, 0.0, 0.5 * d)
+        })
+        .collect();
+    let p = Particles::from_grains(&grains, 2650.0);
+    let s = settings(0.5, d);
+    let mut world = World::new(MindlinDeresiewicz, cell(w, h), s, p);
+    let steps = 3000u64;
+    // the shift travels 3.2 W over the run
+    let gamma = 3.2 * w / (h * steps as f64 * s.dt);
+    world.set_cell(Some(Cell::new(None, gamma)));
+    world.impose_shear_profile();
+    let v0: Vec<f64> = world.particles.vx.clone();
+    let before = world.rebuilds;
+    for _ in 0..steps {
+        world.step();
+        assert_eq!(world.pairs.active_count(), 0, "step {}", world.step);
+    }
+    assert!(
+        world.rebuilds - before > 10,
+        "the lab-frame flow forces rebuilds"
+    );
+    let t = world.time();
+    let shift = world.domain.motion.shift;
+    let travel = gamma * h * t;
+    let wrapped = travel - w * (travel / w).floor();
+    assert!(
+        (shift - wrapped).abs() < 1e-9 * w,
+        "shift {shift} against {wrapped}"
+    );
+    let p = &world.particles;
+    for (k, g) in grains.iter().enumerate() {
+        assert_eq!(p.y[k], g.y, "grain {k} y");
+        assert_eq!(p.vy[k], 0.0);
+        assert_eq!(p.vx[k], v0[k], "grain {k} v_x");
+        let want = g.x + gamma * (g.y - 0.5 * h) * t;
+        let err = p.x[k] - want;
+        let err = err - w * (err / w).round();
+        assert!(
+            err.abs() < 1e-9 * w,
+            "grain {k}: x {} against {want}",
+            p.x[k]
+        );
+    }
+}
+
+/// A pair in contact across the sheared seam, j's image above taken (at x_j + δ with
+/// v_j + Δv), against the same pair inside the cell. Grain i is fixed and j rests on
+/// it under gravity while it slides and sticks, so the contact and its tangential
+/// history last the whole run. The first evaluation gives the same bits (dyadic
+/// positions and velocities, so that every wrapped difference is exact); over 4000
+/// steps, while the shift advances by 23 grain diameters, the normal and tangential
+/// forces stay within 1e-9 of each other.
+#[test]
+fn a_pair_across_the_sheared_seam_feels_the_force_of_the_same_pair_inside() {
+    let (w, h) = (0.0625, 0.03125);
+    // R = 2⁻¹⁰; j on i at 2R − 2⁻²³: an overlap of 1.2e-7 m, near its weight's 1.5e-7
+    let r = 0.000_976_562_5;
+    let (sx, sy) = (0.0, 2.0 * r - 2f64.powi(-23));
+    // γ̇ H = Δv = 2 m/s: over 4000 steps of 7e-6 s the shift moves 46 mm, 23 d
+    let gamma = 64.0;
+    let dv = gamma * h;
+    let vj = [0.0625, 0.0];
+    let run = |grains: Vec<GrainInit>| {
+        let p = Particles::from_grains(&grains, 2650.0);
+        let dom = Domain {
+            gravity: 9.8,
+            ..cell(w, h)
+        };
+        let mut world = World::new(MindlinDeresiewicz, dom, settings(0.5, 2.0 * r), p);
+        world.set_cell(Some(Cell::new(None, gamma)));
+        world.rebuild();
+        world.compute_forces(0.0);
+        let first = world.pairs.force[0];
+        let mut track = Vec::new();
+        for _ in 0..4000 {
+            world.step();
+            track.push(world.pairs.force.first().copied().unwrap_or_default());
+        }
+        (first, track, world.domain.motion.shift)
+    };
+    let fixed = |x: f64, y: f64| GrainInit {
+        fixed: true,
+        ..grain(x, y, 0.0, 0.0, r)
+    };
+    // inside: i fixed at (x0, y0), j on it at (x0 + sx, y0 + sy)
+    let (x0, y0) = (0.03125, 0.015625);
+    let inside = vec![fixed(x0, y0), grain(x0 + sx, y0 + sy, vj[0], vj[1], r)];
+    // across: i fixed just below the top; j near the bottom, so that its image above
+    // (x_j + δ, y_j + H, v_j + Δv) is where the inside pair's j is (δ = 0 at the
+    // first evaluation); its lab velocity carries −Δv
+    let yi = h - r;
+    let across = vec![
+        fixed(x0, yi),
+        grain(x0 + sx, yi + sy - h, vj[0] - dv, vj[1], r),
+    ];
+    let (fa, a, _) = run(inside);
+    let (fb, b, shift) = run(across);
+    assert!(fa.active(), "the pair must touch: {fa:?}");
+    assert_eq!(fa, fb, "the first evaluation across the sheared seam");
+    let scale = a.iter().map(|f| f.fn_.abs()).fold(0.0, f64::max);
+    let mut compared = 0;
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        assert_eq!(x.active(), y.active(), "step {k}");
+        assert!(
+            (x.fn_ - y.fn_).abs() <= 1e-9 * scale && (x.ft - y.ft).abs() <= 1e-9 * scale,
+            "step {k}: {x:?} against {y:?}"
+        );
+        compared += x.active() as usize;
+    }
+    assert!(
+        compared == a.len(),
+        "the pair stayed in contact {compared} steps"
+    );
+    let travel = 4000.0 * dv * settings(0.5, 2.0 * r).dt;
+    assert!(
+        travel > 20.0 * 2.0 * r,
+        "the shift travelled {travel} (now at {shift})"
+    );
 }

@@ -53,6 +53,7 @@ fn open(gravity: f64) -> Domain {
         floor: Floor::None,
         gravity,
         height: None,
+        motion: Default::default(),
     }
 }
 

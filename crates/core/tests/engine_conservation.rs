@@ -39,7 +39,7 @@ proptest! {
             x: u * width, y: v * height, vx: 0.0, vy: 0.0, omega: 0.0, radius: 0.5 * d * r, fixed: false,
         }).collect();
         let p = Particles::from_grains(&grains, 2650.0);
-        let dom = Domain { width: periodic.then_some(width), floor: Floor::None, gravity: 0.0, height: None };
+        let dom = Domain { width: periodic.then_some(width), floor: Floor::None, gravity: 0.0, height: None, motion: Default::default() };
         let mut grid = CellGrid::default();
         let mut got = Vec::new();
         grid.pairs(&dom, &p, skin, &mut got);
@@ -66,6 +66,7 @@ fn seam_pairs_are_found() {
         floor: Floor::None,
         gravity: 0.0,
         height: None,
+        motion: Default::default(),
     };
     let mut out = Vec::new();
     CellGrid::default().pairs(&dom, &p, 0.0, &mut out);
@@ -100,6 +101,7 @@ fn linear_momentum_is_conserved_in_a_dense_gas() {
         floor: Floor::None,
         gravity: 0.0,
         height: None,
+        motion: Default::default(),
     };
     let p = Particles::from_grains(&grains, 2650.0);
     let s = settings(NormalDamping::from_restitution(0.5), 0.5, 0.2, d);
@@ -144,6 +146,7 @@ fn energy_is_conserved_without_damping_or_friction() {
         floor: Floor::None,
         gravity: 0.0,
         height: None,
+        motion: Default::default(),
     };
     let p = Particles::from_grains(&grains, 2650.0);
     // Δt = 0.05 T_R: ~60 steps per collision at 1 m/s (at 0.2 T_R the bounded

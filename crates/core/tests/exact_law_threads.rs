@@ -41,6 +41,7 @@ fn world() -> World<MindlinDeresiewiczExact> {
         floor: Floor::Flat(m),
         gravity: 9.81,
         height: None,
+        motion: Default::default(),
     };
     World::new(
         MindlinDeresiewiczExact,

@@ -42,6 +42,7 @@ fn world(grains: &[GrainInit], width: Option<f64>, floor: Floor) -> World<Mindli
             floor,
             gravity: G,
             height: None,
+            motion: Default::default(),
         },
         settings(m),
         Particles::from_grains(grains, m.density),
@@ -556,6 +557,7 @@ fn a_rain_from_a_source_enters_within_it_and_builds_a_heap() {
         floor: Floor::Flat(m),
         gravity: G,
         height: None,
+        motion: Default::default(),
     };
     let mut w = World::new(MindlinDeresiewicz, dom, s, Particles::default());
     let mut r = Runner::new(Phase::settle(0.0), rule(), Some(rain));

@@ -69,6 +69,7 @@ fn a_rolling_sphere_stops_after_v0_squared_over_two_five_sevenths_mu_r_g() {
             floor: Floor::Flat(s.material),
             gravity: G,
             height: None,
+            motion: Default::default(),
         };
         let mut w = World::new(MindlinDeresiewicz, dom, s, p);
         let want = v0 * v0 / (2.0 * 5.0 / 7.0 * mu_r * G);
@@ -109,6 +110,7 @@ fn incline(theta: f64, mu: f64, mu_r: f64, steps: u64) -> (f64, f64, f64) {
         floor: Floor::None,
         gravity: G,
         height: None,
+        motion: Default::default(),
     };
     let wall = Wall {
         point: [0.0, 0.0],
@@ -182,6 +184,7 @@ fn a_spinning_grain_on_a_fixed_one_slows_at_mu_r_r_star_m_g_over_i() {
         floor: Floor::None,
         gravity: G,
         height: None,
+        motion: Default::default(),
     };
     let mut w = World::new(MindlinDeresiewicz, dom, s, p);
     let (t1, t2) = (2e-3, 6e-3);

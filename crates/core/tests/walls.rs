@@ -53,6 +53,7 @@ fn a_wall_in_the_floors_place_gives_the_floors_bits() {
         floor: Floor::Flat(s.material),
         gravity: 9.8,
         height: None,
+        motion: Default::default(),
     };
     let mut a = World::new(MindlinDeresiewicz, floor, s, p.clone());
     let open = Domain {
@@ -117,6 +118,7 @@ fn incline(theta: f64, mu: f64, steps: u64) -> (f64, f64, f64, bool) {
         floor: Floor::None,
         gravity: 9.8,
         height: None,
+        motion: Default::default(),
     };
     let wall = Wall {
         point: [0.0, 0.0],
@@ -194,6 +196,7 @@ fn a_moving_wall_gives_a_grain_the_impulse_it_takes() {
         floor: Floor::None,
         gravity: 0.0,
         height: None,
+        motion: Default::default(),
     };
     let wall = Wall {
         point: [0.0, 0.0],
@@ -239,6 +242,7 @@ fn silo(threads: usize) -> World<MindlinDeresiewicz> {
         floor: Floor::Flat(s.material),
         gravity: 9.8,
         height: None,
+        motion: Default::default(),
     };
     let side = |x: f64, nx: f64| Wall {
         point: [x, 0.0],
@@ -335,6 +339,7 @@ fn a_servo_wall_settles_at_its_target_force() {
         floor: Floor::Flat(s.material),
         gravity: 0.0,
         height: None,
+        motion: Default::default(),
     };
     let target = 2e-3; // N, about 10 m g of the grain
                        // inside both stability bounds: G k Δt ≈ 0.05 (k ≈ 3.4e3 N/m, the contact's

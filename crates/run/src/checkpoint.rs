@@ -84,8 +84,10 @@ pub struct Payload<H> {
 pub struct CellCheckpoint {
     /// W and H (m), for a bi-periodic cell.
     pub size: Option<[f64; 2]>,
-    /// The drive's state, if it deforms.
+    /// The drive's state, if it deforms or shears.
     pub drive: Option<forcechain_core::cell::Cell>,
+    /// The Lees–Edwards shift (m).
+    pub shift: f64,
     /// Bytes of cell.csv covered by this state.
     pub csv_bytes: u64,
 }

@@ -126,6 +126,7 @@ fn analysis_frame(f: &FrameData, rho: f64, width: f64, periodic: bool) -> Frame 
         width,
         gravity_m_s2: None,
         height: None,
+        shift: 0.0,
     }
 }
 

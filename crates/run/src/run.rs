@@ -337,6 +337,7 @@ pub fn build(spec: &RunSpec) -> (Domain, Settings, Particles) {
         floor,
         gravity: spec.domain.gravity,
         height: spec.domain.height.filter(|_| spec.domain.periodic_y),
+        motion: Default::default(),
     };
     let particles = Particles::from_grains(&spec.initial_grains(), m.density);
     // the name was checked against the registry with the configuration (and by with_law)
@@ -700,6 +701,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 w.domain.height = Some(height);
             }
             w.set_cell(c.cell.drive);
+            w.domain.motion.shift = c.cell.shift;
             cell_at = Some(c.cell.csv_bytes);
             let fin = c
                 .finished
@@ -731,8 +733,11 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             let particles0 = without(particles0, &remove);
             let _ = std::fs::remove_file(dir.join("cell.csv"));
             let mut w = World::with_drivers(law, domain, settings, particles0, walls, discs);
-            let drive = spec.cell.as_ref().and_then(|c| c.drive(timing.dt));
-            w.set_cell(drive.map(forcechain_core::cell::Cell::new));
+            if let Some(c) = &spec.cell {
+                w.set_cell(Some(c.cell(timing.dt)));
+                // a sheared cell starts on the affine profile v_x = γ̇ (y − H/2)
+                w.impose_shear_profile();
+            }
             (w, 0.0, None, None, None)
         };
         let mut world = world;
@@ -827,6 +832,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                     .zip(self.world.domain.height)
                     .map(|(w, h)| [w, h]),
                 drive: self.world.cell().copied(),
+                shift: self.world.domain.motion.shift,
                 csv_bytes: log.flush()?,
             },
             None => checkpoint::CellCheckpoint::default(),
@@ -1139,7 +1145,7 @@ fn record<L: TangentialLaw>(s: &Session<'_, L>, wall: f64, stop_reason: &str) ->
             CellRecord {
                 width: row.width,
                 height: row.height,
-                shift: 0.0,
+                shift: row.shift,
                 phi: row.phi,
                 pressure: row.stress.pressure(),
                 sxx: row.stress.sxx,

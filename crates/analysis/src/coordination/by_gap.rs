@@ -87,7 +87,22 @@ pub fn near_pairs(frame: &Frame, max_gap: f64) -> Vec<(usize, usize, f64)> {
     let cx_of = |x: f64| ((frame.wrap_x(x) / cw) as usize).min(nx - 1);
     let cy_of = |y: f64| (((y - y0) / row_h).max(0.0) as usize).min(ny - 1);
     let periodic_y = frame.height.is_some();
-    let mut rows: Vec<usize> = Vec::with_capacity(3);
+    if periodic_y && (nx < 3 || ny < 3) {
+        // a cell too small for the wrapped 3 × 3 search: every pair
+        let mut out = Vec::new();
+        for i in 0..g.len() {
+            for j in i + 1..g.len() {
+                let [dx, dy] = frame.min_image_xy(g[j].x - g[i].x, g[j].y - g[i].y);
+                let gap = dx.hypot(dy) - g[i].radius - g[j].radius;
+                if gap < max_gap {
+                    out.push((i, j, gap));
+                }
+            }
+        }
+        return out;
+    }
+    // each row searched with its column centre (across a sheared seam, x_i ∓ δ)
+    let mut rows: Vec<(usize, usize)> = Vec::with_capacity(3);
     let mut cells: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
     for (k, gr) in g.iter().enumerate() {
         cells[cy_of(gr.y) * nx + cx_of(gr.x)].push(k);
@@ -96,34 +111,41 @@ pub fn near_pairs(frame: &Frame, max_gap: f64) -> Vec<(usize, usize, f64)> {
     let mut out = Vec::new();
     for (i, gi) in g.iter().enumerate() {
         let (cx, cy) = (cx_of(gi.x), cy_of(gi.y));
-        cols.clear();
-        for d in [nx - 1, 0, 1] {
-            let c = (cx + d) % nx;
-            if !cols.contains(&c) {
-                cols.push(c);
-            }
-        }
         rows.clear();
         if periodic_y {
             for d in [ny - 1, 0, 1] {
                 let r = (cy + d) % ny;
-                if !rows.contains(&r) {
-                    rows.push(r);
+                // beyond the top the images above (at x + δ), below the bottom those below
+                let centre = if cy + d >= ny && d == 1 {
+                    cx_of(gi.x - frame.shift)
+                } else if cy + d < ny && d == ny - 1 && cy == 0 {
+                    cx_of(gi.x + frame.shift)
+                } else {
+                    cx
+                };
+                if !rows.iter().any(|&(q, _)| q == r) {
+                    rows.push((r, centre));
                 }
             }
         } else {
-            rows.extend(cy.saturating_sub(1)..=(cy + 1).min(ny - 1));
+            rows.extend((cy.saturating_sub(1)..=(cy + 1).min(ny - 1)).map(|r| (r, cx)));
         }
-        for &yy in &rows {
+        for &(yy, centre) in &rows {
+            cols.clear();
+            for d in [nx - 1, 0, 1] {
+                let c = (centre + d) % nx;
+                if !cols.contains(&c) {
+                    cols.push(c);
+                }
+            }
             for &c in &cols {
                 for &j in &cells[yy * nx + c] {
                     if j <= i {
                         continue;
                     }
                     let gj = &g[j];
-                    let dist = frame
-                        .min_image(gj.x - gi.x)
-                        .hypot(frame.min_image_y(gj.y - gi.y));
+                    let [dx, dy] = frame.min_image_xy(gj.x - gi.x, gj.y - gi.y);
+                    let dist = dx.hypot(dy);
                     let gap = dist - gi.radius - gj.radius;
                     if gap < max_gap {
                         out.push((i, j, gap));

@@ -86,18 +86,23 @@ pub fn draw_network<DB: DrawingBackend>(
                 shifts.push(-frame.width);
             }
             // in a bi-periodic cell a contact across the y seam is drawn at both ends too
-            let mut shifts_y = vec![0.0];
+            // (its copy at the other end displaced by the Lees–Edwards shift)
+            let mut shifts_y = vec![(0.0, 0.0)];
             if let Some(h) = frame.height {
                 if y1 < 0.0 {
-                    shifts_y.push(h);
+                    shifts_y.push((frame.shift, h));
                 } else if y1 >= h {
-                    shifts_y.push(-h);
+                    shifts_y.push((-frame.shift, -h));
                 }
             }
             for sh in shifts {
-                for &sy in &shifts_y {
-                    let p0 = to_px(x0 + sh, y0 + sy);
-                    let p1 = to_px(x1 + sh, y1 + sy);
+                for &(sx, sy) in &shifts_y {
+                    let (p0, p1) = if sx == 0.0 {
+                        (to_px(x0 + sh, y0 + sy), to_px(x1 + sh, y1 + sy))
+                    } else {
+                        let xs = frame.wrap_x(x0 + sx);
+                        (to_px(xs, y0 + sy), to_px(xs + r[0], y1 + sy))
+                    };
                     area.draw(&PathElement::new(vec![p0, p1], style))
                         .map_err(|e| e.to_string())?;
                 }

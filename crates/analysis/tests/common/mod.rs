@@ -29,6 +29,7 @@ pub fn hex_lattice(ncol: usize, nrow: usize, r: f64, a: f64, y0: f64, f: f64) ->
         width,
         gravity_m_s2: None,
         height: None,
+        shift: 0.0,
     };
     let mut pairs = Vec::new();
     for k in 0..nrow {
@@ -71,6 +72,7 @@ pub fn square_lattice(ncol: usize, nrow: usize, r: f64, a: f64, y0: f64) -> Fram
         width: ncol as f64 * a,
         gravity_m_s2: None,
         height: None,
+        shift: 0.0,
     }
 }
 

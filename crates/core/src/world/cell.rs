@@ -1,65 +1,111 @@
-//! A deforming bi-periodic cell inside the step: the affine remap that opens a
-//! step, the stress the servo reads after the forces, and the cell's stress
-//! tensor (see [`crate::cell`] for the formulas).
+//! A deforming or sheared bi-periodic cell inside the step: the affine remap and the
+//! Lees–Edwards shift that open a step, the stress the servo reads after the forces,
+//! and the cell's stress tensor (see [`crate::cell`] for the formulas).
 
 use super::World;
-use crate::cell::{Cell, CellResponse, CellStress};
+use crate::cell::{Cell, CellDrive, CellResponse, CellStress};
 use crate::contact::tangential::TangentialLaw;
 
 impl<L: TangentialLaw> World<L> {
     /// Starts driving the cell (a bi-periodic domain) by `cell`, or stops (`None`).
+    /// The domain's motion takes the shear velocity γ̇ H at once.
     pub fn set_cell(&mut self, cell: Option<Cell>) {
         self.cell = cell;
+        let h = self.domain.height.unwrap_or(0.0);
+        self.domain.motion.shear_velocity = cell.map_or(0.0, |c| c.shear_rate * h);
+        if cell.is_none() {
+            self.domain.motion.strain_rate = [0.0, 0.0];
+        }
     }
 
-    /// The cell's drive and state, if it deforms.
+    /// The cell's drive and state, if it deforms or shears.
     pub fn cell(&self) -> Option<&Cell> {
         self.cell.as_ref()
     }
 
-    /// The affine remap by s = 1 + ε̇ Δt of the cell and of every grain (and of the
-    /// positions at the last rebuild), at the opening of a step.
-    pub(super) fn deform_cell(&mut self, dt: f64) {
-        let Some(cell) = self.cell.as_mut() else {
+    /// Gives every mobile grain the shear profile: v_x += γ̇ (y − H/2) (the start of
+    /// a sheared run).
+    pub fn impose_shear_profile(&mut self) {
+        let (Some(c), Some(h)) = (self.cell, self.domain.height) else {
             return;
         };
-        let s = 1.0 + cell.strain_rate * dt;
-        if s == 1.0 {
-            return;
-        }
-        cell.scale *= s;
-        let d = &mut self.domain;
-        d.width = d.width.map(|w| w * s);
-        d.height = d.height.map(|h| h * s);
-        let d = self.domain;
         let p = &mut self.particles;
-        for x in p.x.iter_mut().chain(self.ref_x.iter_mut()) {
-            *x = d.wrap_x(s * *x);
-        }
-        for y in p.y.iter_mut().chain(self.ref_y.iter_mut()) {
-            *y = d.wrap_y(s * *y);
+        for i in 0..p.len() {
+            if p.is_mobile(i) {
+                p.vx[i] += c.shear_rate * (p.y[i] - 0.5 * h);
+            }
         }
         self.packed_fresh = false;
     }
 
-    /// After a step's forces: the servo measures the mean stress and sets the next
-    /// step's strain rate.
+    /// At the opening of a step: the affine remap by (s_x, s_y) = 1 + ε̇ Δt of the cell,
+    /// of every grain, of the positions at the last rebuild and of the shift; then the
+    /// shift advances by γ̇ H Δt.
+    pub(super) fn deform_cell(&mut self, dt: f64) {
+        let Some(cell) = self.cell.as_mut() else {
+            return;
+        };
+        let rate = cell.strain_rate;
+        let s = 1.0 + rate * dt;
+        let (sx, sy) = if cell.height_only() { (1.0, s) } else { (s, s) };
+        self.domain.motion.strain_rate = [if sx == 1.0 { 0.0 } else { rate }, rate];
+        if s != 1.0 {
+            cell.scale *= sx.min(sy);
+            let d = &mut self.domain;
+            d.width = d.width.map(|w| w * sx);
+            d.height = d.height.map(|h| h * sy);
+            d.motion.shift *= sx;
+            let d = self.domain;
+            let p = &mut self.particles;
+            if sx != 1.0 {
+                for x in p.x.iter_mut().chain(self.ref_x.iter_mut()) {
+                    *x = d.wrap_x(sx * *x);
+                }
+            }
+            for y in p.y.iter_mut().chain(self.ref_y.iter_mut()) {
+                *y = d.wrap_y(sy * *y);
+            }
+            self.packed_fresh = false;
+        }
+        if cell.shear_rate != 0.0 {
+            let d = &mut self.domain;
+            let dv = cell.shear_rate * d.height.unwrap_or(0.0);
+            d.motion.shear_velocity = dv;
+            let shift = d.motion.shift + dv * dt;
+            d.motion.shift = d.wrap_x(shift);
+            cell.sheared += (dv * dt).abs();
+        }
+    }
+
+    /// After a step's forces: the servo measures its stress and sets the next step's
+    /// strain rate.
     pub(super) fn drive_cell(&mut self) {
-        let Some(cell) = self.cell else {
+        let Some(drive) = self.cell.and_then(|c| c.drive) else {
             return;
         };
         let r = self.cell_response();
         let c = self.cell.as_mut().expect("checked above");
         c.pressure = r.pressure;
-        c.strain_rate = cell.drive.strain_rate(&r);
+        c.strain_rate = drive.strain_rate(&r);
     }
 
-    /// The mean stress, the isotropic stiffness (1/2A) Σ k_c l_c² with Hertz's
-    /// k_c = 2 E* a, and the areal density of the cell at the last recorded evaluation.
+    /// Whether the steps must record the pair forces (a servo reads them each step).
+    pub(super) fn cell_reads_forces(&self) -> bool {
+        matches!(
+            self.cell.and_then(|c| c.drive),
+            Some(CellDrive::Pressure { .. })
+        )
+    }
+
+    /// The servo's stress (the mean stress, or σ_yy for a height-only servo), its
+    /// stiffness against the servo's strain (isotropic (1/2A) Σ k_c l_c², or
+    /// (1/A) Σ k_c l_c² n_y⁴, Hertz's k_c = 2 E* a), and the areal density of the cell
+    /// at the last recorded evaluation.
     pub fn cell_response(&self) -> CellResponse {
         let (Some(w), Some(h)) = (self.domain.width, self.domain.height) else {
             return CellResponse::default();
         };
+        let height_only = self.cell.is_some_and(|c| c.height_only());
         let p = &self.particles;
         let e_star = self.grain_pair.e_star;
         let mut k = 0.0;
@@ -68,36 +114,33 @@ impl<L: TangentialLaw> World<L> {
                 let (ri, rj) = (p.radius[i as usize], p.radius[j as usize]);
                 let l = ri + rj - f.overlap;
                 let a = (ri * rj / (ri + rj) * f.overlap).sqrt();
-                k += 2.0 * e_star * a * l * l;
+                let kc = 2.0 * e_star * a * l * l;
+                k += if height_only {
+                    kc * f.ny.powi(4)
+                } else {
+                    0.5 * kc
+                };
             }
         }
         let area = w * h;
+        let st = self.cell_stress();
         CellResponse {
-            pressure: self.cell_stress().pressure(),
-            stiffness: 0.5 * k / area,
+            pressure: if height_only { st.syy } else { st.pressure() },
+            stiffness: k / area,
             density: p.mass.iter().sum::<f64>() / area,
             size: w.max(h),
         }
     }
 
-    /// Whether the steps must record the pair forces (a servo reads them each step).
-    pub(super) fn cell_reads_forces(&self) -> bool {
-        matches!(
-            self.cell,
-            Some(Cell {
-                drive: crate::cell::CellDrive::Pressure { .. },
-                ..
-            })
-        )
-    }
-
     /// The stress tensor of the cell (N/m, compression positive): the contact virial
     /// of the grain–grain contacts of the last recorded evaluation plus the kinetic
-    /// part, over the area W H. Zero outside a bi-periodic cell.
+    /// part (velocities less the shear profile γ̇ (y − H/2)), over the area W H. Zero
+    /// outside a bi-periodic cell.
     pub fn cell_stress(&self) -> CellStress {
         let (Some(w), Some(h)) = (self.domain.width, self.domain.height) else {
             return CellStress::default();
         };
+        let gamma = self.cell.map_or(0.0, |c| c.shear_rate);
         let p = &self.particles;
         let (mut xx, mut yy, mut xy) = (0.0, 0.0, 0.0);
         for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
@@ -115,9 +158,10 @@ impl<L: TangentialLaw> World<L> {
         }
         for i in 0..p.len() {
             if p.is_mobile(i) {
-                xx += p.mass[i] * p.vx[i] * p.vx[i];
+                let u = p.vx[i] - gamma * (p.y[i] - 0.5 * h);
+                xx += p.mass[i] * u * u;
                 yy += p.mass[i] * p.vy[i] * p.vy[i];
-                xy += p.mass[i] * p.vx[i] * p.vy[i];
+                xy += p.mass[i] * u * p.vy[i];
             }
         }
         let a = w * h;

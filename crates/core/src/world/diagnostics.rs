@@ -177,9 +177,9 @@ impl<L: TangentialLaw> World<L> {
         let d_mean = d_sum / mobile;
         let (mgd, pressure_error) = match (self.domain.height, self.cell) {
             (Some(_), cell) => {
-                let (p, err) = match cell.map(|c| c.drive) {
+                let (p, err) = match cell.and_then(|c| c.drive) {
                     Some(crate::cell::CellDrive::Pressure { target, .. }) => {
-                        let p = self.cell_stress().pressure();
+                        let p = self.cell_response().pressure;
                         (target, ((p - target) / target).abs())
                     }
                     _ => (self.cell_stress().pressure(), 0.0),

@@ -261,9 +261,8 @@ impl<L: TangentialLaw> World<L> {
         // of the skin (a limit below zero rebuilds at once)
         let lim = match self.cell {
             None => half * half,
-            Some(c) => {
-                crate::cell::skin_limit(self.settings.skin, c.scale, self.r_max).unwrap_or(-1.0)
-            }
+            Some(c) => crate::cell::skin_limit(self.settings.skin, c.scale, self.r_max, c.sheared)
+                .unwrap_or(-1.0),
         };
         let p = &mut self.particles;
         let n = p.len();

@@ -37,6 +37,7 @@ impl<L: TangentialLaw> World<L> {
             .fold(0.0, |a: f64, &r| a.max(r));
         if let Some(c) = self.cell.as_mut() {
             c.scale = 1.0;
+            c.sheared = 0.0;
         }
     }
 

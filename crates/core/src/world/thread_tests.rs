@@ -78,6 +78,7 @@ fn world_with(shuffle: bool, extra: Option<f64>) -> World<MindlinDeresiewicz> {
         floor: Floor::Flat(m),
         gravity: 9.81,
         height: None,
+        motion: Default::default(),
     };
     World::new(
         MindlinDeresiewicz,

@@ -205,6 +205,10 @@ pub struct CellSpec {
     /// crossing time (recorded with a servo).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub servo_gain: Option<f64>,
+    /// The Lees–Edwards shear rate γ̇ (1/s); with `pressure`, the servo holds σ_yy by H
+    /// alone (constant-pressure shear).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_rate: Option<f64>,
 }
 
 impl CellSpec {
@@ -212,6 +216,11 @@ impl CellSpec {
     pub const SERVO_RATE_PER_STEP: f64 = 1e-5;
     /// The servo's default gain G.
     pub const SERVO_GAIN: f64 = 0.1;
+
+    /// The core's cell for time step `dt` (its drive, if any, and its shear rate).
+    pub fn cell(&self, dt: f64) -> forcechain_core::cell::Cell {
+        forcechain_core::cell::Cell::new(self.drive(dt), self.shear_rate.unwrap_or(0.0))
+    }
 
     /// The core's drive for time step `dt`.
     pub fn drive(&self, dt: f64) -> Option<forcechain_core::cell::CellDrive> {
@@ -221,6 +230,7 @@ impl CellSpec {
                 target,
                 gain: self.servo_gain.unwrap_or(Self::SERVO_GAIN),
                 rate: self.servo_rate.unwrap_or(Self::SERVO_RATE_PER_STEP / dt),
+                height_only: self.shear_rate.is_some(),
             }),
             (None, Some(rate)) => Some(CellDrive::Strain { rate }),
             (None, None) => None,

@@ -189,6 +189,8 @@ pub struct RawCell {
     pub servo_rate: Option<f64>,
     /// The servo's gain (per pressure-wave crossing).
     pub servo_gain: Option<f64>,
+    /// The Lees–Edwards shear rate γ̇ (1/s).
+    pub shear_rate: Option<f64>,
 }
 
 /// `[floor]`

@@ -244,9 +244,10 @@ pub(super) fn cell(
         return Ok(None);
     };
     if !domain.periodic_y {
-        let key = match (r.pressure, r.strain_rate) {
-            (Some(_), _) => "cell.pressure",
-            (None, Some(_)) => "cell.strain_rate",
+        let key = match (r.pressure, r.strain_rate, r.shear_rate) {
+            (Some(_), _, _) => "cell.pressure",
+            (None, Some(_), _) => "cell.strain_rate",
+            (None, None, Some(_)) => "cell.shear_rate",
             _ => "cell",
         };
         return Err(c.fail(
@@ -299,11 +300,23 @@ pub(super) fn cell(
         .servo_rate
         .map(|v| c.positive("cell.servo_rate", v))
         .transpose()?;
+    let shear_rate = r
+        .shear_rate
+        .map(|g| {
+            c.num(
+                "cell.shear_rate",
+                g,
+                g.is_finite(),
+                "a finite shear rate (1/s)",
+            )
+        })
+        .transpose()?;
     Ok(Some(super::CellSpec {
         pressure,
         strain_rate,
         servo_rate,
         servo_gain,
+        shear_rate,
     }))
 }
 

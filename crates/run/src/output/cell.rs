@@ -65,7 +65,7 @@ impl CellLog {
             Shortest(w.time()),
             Shortest(row.width),
             Shortest(row.height),
-            Shortest(0.0),
+            Shortest(row.shift),
             Shortest(row.phi),
             Shortest(row.stress.sxx),
             Shortest(row.stress.syy),
@@ -92,6 +92,8 @@ pub struct CellRow {
     pub width: f64,
     /// H (m).
     pub height: f64,
+    /// The Lees–Edwards shift (m).
+    pub shift: f64,
     /// Σ π R² / (W H).
     pub phi: f64,
     /// The stress tensor (N/m).
@@ -115,6 +117,7 @@ impl CellRow {
         CellRow {
             width,
             height,
+            shift: w.domain.motion.shift,
             phi: area / (width * height),
             stress: w.cell_stress(),
             z: 2.0 * contacts as f64 / p.len().max(1) as f64,
