@@ -25,10 +25,14 @@
 //!
 //! **Neighbour lists.** The positions at the last rebuild are remapped with the
 //! grains, so the skin check measures the non-affine displacement u; since the
-//! rebuild the cell has scaled by at least S = Π min(s_x, s_y) and the shift has
-//! travelled s, and a pair that was farther than R_i + R_j + skin can touch only if
-//! 2u > skin − (1 − S)(2 R_max + skin) − s. The step rebuilds when any grain's u
-//! exceeds skin/2 − max(0, 1 − S)(2 R_max + skin)/2 − s/2 ([`skin_limit`]).
+//! rebuild the cell has scaled by at least S = Π min(s_x, s_y), and under shear the
+//! skin check takes each grain's displacement less the shear profile's,
+//! γ (y_ref − H/2) in x, γ the shear strain since the rebuild. The profile moves two
+//! grains closer than R_i + R_j + skin by at most γ (2 R_max + skin) (across the
+//! sheared seam too: the image's shift is the profile's), so a pair that was
+//! farther than R_i + R_j + skin can touch only if
+//! 2u > skin − (1 − S + γ)(2 R_max + skin). The step rebuilds when any grain's u
+//! exceeds skin/2 − (max(0, 1 − S) + γ)(2 R_max + skin)/2 ([`skin_limit`]).
 //!
 //! **Servo.** With a target mean stress p_t (N/m: the 2D stress is a force per
 //! length) the strain rate of the next step is
@@ -127,7 +131,7 @@ pub struct Cell {
     pub strain_rate: f64,
     /// S, the product of the smaller scale factor of each step since the last rebuild.
     pub scale: f64,
-    /// How far the shift has moved since the last rebuild (m).
+    /// The shear strain γ since the last rebuild, Σ |γ̇| Δt.
     pub sheared: f64,
     /// The servo's stress at the last step (N/m; 0 before the first).
     pub pressure: f64,
@@ -160,11 +164,12 @@ impl Cell {
 }
 
 /// The squared skin limit of the non-affine displacement since the last rebuild,
-/// (skin/2 − max(0, 1 − S)(2 R_max + skin)/2 − s/2)² with s the shift's travel since
-/// the rebuild (a pair across the sheared seam approaches by s besides its grains'
-/// own displacements), or `None` when that is ≤ 0 (then the lists must be rebuilt now).
+/// (skin/2 − [max(0, 1 − S) + γ](2 R_max + skin)/2)² with γ the shear strain since the
+/// rebuild (the shear profile moves a pair closer than R_i + R_j + skin by at most
+/// γ (2 R_max + skin), across the sheared seam as inside: the image's shift is the
+/// profile's), or `None` when that is ≤ 0 (then the lists must be rebuilt now).
 pub fn skin_limit(skin: f64, scale: f64, r_max: f64, sheared: f64) -> Option<f64> {
-    let l = 0.5 * skin - 0.5 * (1.0 - scale).max(0.0) * (2.0 * r_max + skin) - 0.5 * sheared;
+    let l = 0.5 * skin - 0.5 * ((1.0 - scale).max(0.0) + sheared) * (2.0 * r_max + skin);
     (l > 0.0).then_some(l * l)
 }
 
@@ -228,9 +233,9 @@ mod tests {
         let l = skin_limit(0.2, 0.99, 1.0, 0.0).unwrap().sqrt();
         assert!((l - 0.089).abs() < 1e-12, "{l}");
         assert_eq!(skin_limit(0.2, 0.9, 1.0, 0.0), None);
-        // the shift's travel takes its half: 0.1 − 0.05
-        let l = skin_limit(0.2, 1.0, 1.0, 0.1).unwrap().sqrt();
-        assert!((l - 0.05).abs() < 1e-12, "{l}");
-        assert_eq!(skin_limit(0.2, 1.0, 1.0, 0.2), None);
+        // a shear strain of 0.01 since the rebuild: 0.1 − 0.005 · 2.2 = 0.089
+        let l = skin_limit(0.2, 1.0, 1.0, 0.01).unwrap().sqrt();
+        assert!((l - 0.089).abs() < 1e-12, "{l}");
+        assert_eq!(skin_limit(0.2, 1.0, 1.0, 0.1), None);
     }
 }

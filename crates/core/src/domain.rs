@@ -53,6 +53,9 @@ pub struct CellMotion {
     /// The affine strain rates (ε̇_x, ε̇_y) of the remap (1/s): a contact's relative
     /// velocity is the peculiar velocities' difference plus (ε̇_x dx, ε̇_y dy).
     pub strain_rate: [f64; 2],
+    /// γ, the shear strain since the last neighbour rebuild: the skin check measures a
+    /// grain's displacement less the shear profile's, γ (y_ref − H/2) in x.
+    pub shear_strain: f64,
 }
 
 impl Domain {

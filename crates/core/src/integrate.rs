@@ -69,10 +69,11 @@ fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
 #[inline(always)]
 fn body_of<const CELL: bool>(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
     let (h, dt, g) = (k.h, k.dt, k.gravity);
-    let (hh, shift, dv) = (
+    let (hh, shift, dv, gamma) = (
         d.height.unwrap_or(0.0),
         d.motion.shift,
         d.motion.shear_velocity,
+        d.motion.shear_strain,
     );
     let n = c.x.len();
     let (fx, fy, t) = (&c.fx[..n], &c.fy[..n], &c.torque[..n]);
@@ -115,8 +116,10 @@ fn body_of<const CELL: bool>(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool
         x[q] = sel(mobile, nx, x[q]);
         y[q] = sel(mobile, ny, y[q]);
         let (ex, ey) = if CELL {
-            // the physical displacement: the image that undoes a crossing of the seam
-            d.min_image(x[q] - rx[q], y[q] - ry[q])
+            // the physical displacement (the image that undoes a crossing of the seam)
+            // less the shear profile's since the rebuild
+            let (ex, ey) = d.min_image(x[q] - rx[q], y[q] - ry[q]);
+            (ex - gamma * (ry[q] - 0.5 * hh), ey)
         } else {
             (d.min_image_dx(x[q] - rx[q]), y[q] - ry[q])
         };

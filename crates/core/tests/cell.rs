@@ -181,13 +181,21 @@ fn an_imposed_strain_rate_maps_the_cell_affinely() {
 /// Steps a cell compressed at `rate` for `steps` steps and checks at every step that
 /// the touching pairs the world found are those a brute-force search of the current
 /// positions finds; returns the rebuilds and the contacts seen.
-fn compress_and_check(grains: &[GrainInit], side: f64, d: f64, strain: f64) -> (u64, usize) {
+fn compress_and_check(
+    grains: &[GrainInit],
+    [w, h]: [f64; 2],
+    d: f64,
+    strain: f64,
+    shear: f64,
+) -> (u64, usize) {
     let p = Particles::from_grains(grains, 2650.0);
     let s = settings(0.3, d);
-    let mut world = World::new(MindlinDeresiewicz, cell(side, side), s, p);
+    let mut world = World::new(MindlinDeresiewicz, cell(w, h), s, p);
     let steps = 400;
     let rate = -strain / (steps as f64 * s.dt);
-    world.set_cell(Some(Cell::new(Some(CellDrive::Strain { rate }), 0.0)));
+    let gamma = shear / (steps as f64 * s.dt);
+    world.set_cell(Some(Cell::new(Some(CellDrive::Strain { rate }), gamma)));
+    world.impose_shear_profile();
     let before = world.rebuilds;
     let mut seen = 0;
     for _ in 0..steps {
@@ -212,7 +220,8 @@ fn compress_and_check(grains: &[GrainInit], side: f64, d: f64, strain: f64) -> (
 /// miss a touching pair. A square lattice at rest with gaps of 0.12 d (more than
 /// the skin, 0.1 d) compressed by 12 %: no grain moves relative to the affine field
 /// until all touch at once, so only the affine share of the skin can call the
-/// rebuild that finds them. Then a bidisperse gas compressed by 25 %.
+/// rebuild that finds them. Then a bidisperse gas compressed by 25 %, and both again
+/// under Lees–Edwards shear.
 #[test]
 fn a_compressing_cell_misses_no_contact() {
     let d = 0.002;
@@ -224,7 +233,7 @@ fn a_compressing_cell_misses_no_contact() {
             grain((i + 0.5) * a, (j + 0.5) * a, 0.0, 0.0, 0.5 * d)
         })
         .collect();
-    let (rebuilds, seen) = compress_and_check(&lattice, n as f64 * a, d, 0.12);
+    let (rebuilds, seen) = compress_and_check(&lattice, [n as f64 * a; 2], d, 0.12, 0.0);
     assert!(
         seen > 0 && rebuilds >= 1,
         "{rebuilds} rebuilds, {seen} contacts"
@@ -236,9 +245,49 @@ fn a_compressing_cell_misses_no_contact() {
     .diameters(300, d, 11);
     let side = 30.0 * d;
     let gas = deposit::cell_gas(&sizes, side, side, 5).expect("fits");
-    let (rebuilds, seen) = compress_and_check(&gas, side, d, 0.25);
+    let (rebuilds, seen) = compress_and_check(&gas, [side; 2], d, 0.25, 0.0);
     assert!(
         seen > 0 && rebuilds >= 10,
+        "{rebuilds} rebuilds, {seen} contacts"
+    );
+    // and sheared by γ = 1 while compressed: the skin check takes the displacements
+    // less the shear profile's, the profile's share of the skin γ (2 R_max + skin)
+    let (rebuilds, seen) = compress_and_check(&gas, [side; 2], d, 0.25, 1.0);
+    assert!(
+        seen > 0 && rebuilds >= 10,
+        "{rebuilds} rebuilds, {seen} contacts"
+    );
+    // a lattice at rest on the profile, its gaps (0.12 d) beyond the skin, sheared by
+    // γ = 1.5 while compressed by 12 %: only the profile's and the strain's shares of
+    // the skin can call the rebuilds that find its contacts
+    let (rebuilds, seen) = compress_and_check(&lattice, [n as f64 * a; 2], d, 0.12, 1.5);
+    assert!(
+        seen > 0 && rebuilds >= 1,
+        "{rebuilds} rebuilds, {seen} contacts"
+    );
+    // pure shear: rows 0.9 d apart, grains 2.5 d apart in a row, every other row offset
+    // by 1.25 d (gaps of 0.54 d, beyond the skin). On the shear profile nothing moves
+    // but the affine flow, and diagonal neighbours meet at γ ≈ 0.9 (the rows across
+    // the sheared seam as the others): only the profile's share of the skin can call
+    // the rebuilds that find them
+    let (cols, rows) = (10, 16);
+    let (bx, by) = (2.5 * d, 0.9 * d);
+    let staggered: Vec<GrainInit> = (0..cols * rows)
+        .map(|k| {
+            let (i, j) = (k % cols, k / cols);
+            let x = (i as f64 + 0.25 + 0.5 * (j % 2) as f64) * bx;
+            grain(x, (j as f64 + 0.5) * by, 0.0, 0.0, 0.5 * d)
+        })
+        .collect();
+    let (rebuilds, seen) = compress_and_check(
+        &staggered,
+        [cols as f64 * bx, rows as f64 * by],
+        d,
+        0.0,
+        1.2,
+    );
+    assert!(
+        seen > 0 && rebuilds >= 1,
         "{rebuilds} rebuilds, {seen} contacts"
     );
 }

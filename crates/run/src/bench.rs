@@ -56,7 +56,16 @@ pub struct BenchArgs {
     pub rolling_friction: Option<f64>,
     /// With Some(w): DMT cohesion with that work of adhesion (J/m²).
     pub surface_energy: Option<f64>,
+    /// A bi-periodic cell instead of the pile: 50:50 bidisperse (ratio 1.4), filled by
+    /// the gas at φ 0.42, compressed to φ 0.81 while sheared at [`CELL_SHEAR_RATE`] over
+    /// the settling time, then timed at fixed size under that Lees–Edwards shear.
+    pub cell: bool,
 }
+
+/// The shear rate γ̇ of the `--cell` bench (1/s).
+pub const CELL_SHEAR_RATE: f64 = 2.0;
+/// The area fraction the `--cell` bench's gas starts from and the one it is compressed to.
+const CELL_PHI: [f64; 2] = [0.42, 0.81];
 
 /// One JSON line of results.
 #[derive(Clone, Debug, Serialize)]
@@ -120,6 +129,9 @@ pub struct BenchResult {
     /// w of the DMT cohesion benched (with `--surface-energy`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub surface_energy: Option<f64>,
+    /// γ̇ of the sheared bi-periodic cell benched (with `--cell`, 1/s).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cell_shear_rate: Option<f64>,
     /// A second law timed in the same process and rounds (with `--against`);
     /// this line's other fields are then the first law's from the same blocks.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -194,12 +206,44 @@ pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, RunError> {
         edit.set("contact", "cohesion", "dmt")
             .set("material", "surface_energy", w);
     }
+    if args.cell {
+        // a square cell whose gas fills CELL_PHI[0] with the bidisperse mixture's mean
+        // disc area (d = 2.5 mm small, 3.5 mm large, 50:50)
+        let d = 2.5e-3;
+        let mean_area = std::f64::consts::PI / 4.0 * d * d * 0.5 * (1.0 + 1.4 * 1.4);
+        let side = (n as f64 * mean_area / CELL_PHI[0]).sqrt();
+        let rate = -0.5 * (CELL_PHI[1] / CELL_PHI[0]).ln() / args.settle_time;
+        edit.set("grains", "distribution", "bidisperse")
+            .set("grains", "size_ratio", 1.4)
+            .set("grains", "large_fraction", 0.5)
+            .set("deposit", "protocol", "gas")
+            .set("domain", "periodic_y", true)
+            .set("domain", "width", side)
+            .set("domain", "height", side)
+            .set("domain", "floor", "none")
+            .set("domain", "gravity", 0.0)
+            .set("cell", "strain_rate", rate)
+            .set("cell", "shear_rate", CELL_SHEAR_RATE);
+    }
     let text = edit.text();
     RunSpec::from_str(&text, Path::new("<bench pile>"))
 }
 
 /// Runs the bench.
 pub fn bench(args: &BenchArgs) -> Result<BenchResult, RunError> {
+    if args.cell && args.grains > BASE_GRAINS {
+        return Err(RunError::Usage(format!(
+            "--cell benches one cell of at most {BASE_GRAINS} grains (asked {}): cells are not tiled",
+            args.grains
+        )));
+    }
+    if args.cell && args.lammps.is_some() {
+        return Err(RunError::Usage(
+            "--cell cannot be timed against LAMMPS yet: export-lammps writes no sheared \
+             (triclinic) box"
+                .into(),
+        ));
+    }
     if args.lammps.is_some() && args.grains > BASE_GRAINS {
         return Err(RunError::Usage(format!(
             "--lammps times the base pile only: --grains must be at most {BASE_GRAINS} (asked \
@@ -456,6 +500,7 @@ impl<L: TangentialLaw> Timed for Loaded<L> {
             surface_energy: world.settings.cohesion.map(|c| match c {
                 forcechain_core::contact::cohesion::Cohesion::Dmt { work } => work,
             }),
+            cell_shear_rate: world.cell().map(|c| c.shear_rate),
         }
     }
 }
@@ -493,6 +538,16 @@ fn loaded<L: TangentialLaw>(
         c.world
     };
     let mut world = World::from_state(law, domain, settings, state);
+    if let Some([w, h]) = c.cell.size {
+        // the cell as it ended, then at fixed size under its Lees–Edwards shear
+        world.domain.width = Some(w);
+        world.domain.height = Some(h);
+        world.domain.motion.shift = c.cell.shift;
+        let shear = c.cell.drive.map_or(0.0, |d| d.shear_rate);
+        world.set_cell(Some(forcechain_core::cell::Cell::new(None, shear)));
+        // a fresh cell state: fresh lists for its skin account
+        world.rebuild();
+    }
     world.compute_forces(0.0);
     let contacts = world.diagnostics().contacts;
     let rebuilds0 = world.rebuilds;

@@ -57,6 +57,11 @@ pub struct Args {
     /// settled with it); with --lammps, LAMMPS runs `dmt`.
     #[arg(long)]
     surface_energy: Option<f64>,
+    /// A sheared bi-periodic cell instead of the pile: 50:50 bidisperse grains (ratio 1.4)
+    /// compressed from φ 0.42 to 0.81 while sheared at γ̇ = 2/s over the settling time,
+    /// then timed at fixed size under that Lees–Edwards shear (at most 12000 grains).
+    #[arg(long)]
+    cell: bool,
 }
 
 /// Times the pile (and LAMMPS or a second law in the same rounds) and prints the JSON.
@@ -82,6 +87,7 @@ pub fn main(a: Args) -> Result<(), RunError> {
         against: a.against,
         rolling_friction: a.rolling_friction,
         surface_energy: a.surface_energy,
+        cell: a.cell,
     })?;
     println!("{}", serde_json::to_string(&r).unwrap_or_default());
     Ok(())

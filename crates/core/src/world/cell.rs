@@ -13,6 +13,7 @@ impl<L: TangentialLaw> World<L> {
         self.cell = cell;
         let h = self.domain.height.unwrap_or(0.0);
         self.domain.motion.shear_velocity = cell.map_or(0.0, |c| c.shear_rate * h);
+        self.domain.motion.shear_strain = cell.map_or(0.0, |c| c.shear_rate.signum() * c.sheared);
         if cell.is_none() {
             self.domain.motion.strain_rate = [0.0, 0.0];
         }
@@ -73,7 +74,8 @@ impl<L: TangentialLaw> World<L> {
             d.motion.shear_velocity = dv;
             let shift = d.motion.shift + dv * dt;
             d.motion.shift = d.wrap_x(shift);
-            cell.sheared += (dv * dt).abs();
+            cell.sheared += (cell.shear_rate * dt).abs();
+            d.motion.shear_strain = cell.shear_rate.signum() * cell.sheared;
         }
     }
 

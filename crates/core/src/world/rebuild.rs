@@ -39,6 +39,7 @@ impl<L: TangentialLaw> World<L> {
             c.scale = 1.0;
             c.sheared = 0.0;
         }
+        self.domain.motion.shear_strain = 0.0;
     }
 
     /// Per-grain lists of pair indices in increasing pair order (the first one
