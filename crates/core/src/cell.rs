@@ -21,7 +21,9 @@
 //! else drives the flow, unlike SLLOD, whose equations of motion add −γ̇ v_y to
 //! every grain's x acceleration and whose velocities are peculiar. For a granular
 //! flow, where the boundary is all that should drive it, the Lees–Edwards boundary
-//! alone is the choice of MercuryDPM and LAMMPS's `fix deform … remap v`.
+//! alone is the choice of MercuryDPM and LAMMPS's `fix deform … remap v`. When the
+//! sheared cell also deforms, the remap maps the shear profile with it:
+//! v_x += γ̇ (s_y − 1)(y − H/2), so that a grain on the profile stays on it.
 //!
 //! **Neighbour lists.** The positions at the last rebuild are remapped with the
 //! grains, so the skin check measures the non-affine displacement u; since the

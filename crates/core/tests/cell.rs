@@ -496,3 +496,47 @@ fn a_pair_across_the_sheared_seam_feels_the_force_of_the_same_pair_inside() {
         "the shift travelled {travel} (now at {shift})"
     );
 }
+
+/// A sheared cell that is compressed at the same time maps the shear profile with it: a
+/// lattice without contacts on the profile stays on v_x = γ̇ (y − H/2) of the shrinking
+/// cell (to 1e-9 γ̇ H) and at rest in the sheared, compressed frame.
+#[test]
+fn a_compressed_sheared_lattice_stays_on_the_shear_profile() {
+    let d = 0.002;
+    let (nx, ny) = (8, 6);
+    let a = 3.0 * d;
+    let grains: Vec<GrainInit> = (0..nx * ny)
+        .map(|k| {
+            let (i, j) = ((k % nx) as f64, (k / nx) as f64);
+            grain((i + 0.5) * a, (j + 0.5) * a, 0.0, 0.0, 0.5 * d)
+        })
+        .collect();
+    let p = Particles::from_grains(&grains, 2650.0);
+    let s = settings(0.5, d);
+    let (w0, h0) = (nx as f64 * a, ny as f64 * a);
+    let mut world = World::new(MindlinDeresiewicz, cell(w0, h0), s, p);
+    let steps = 2000u64;
+    let gamma = 2.0 / (steps as f64 * s.dt);
+    let rate = -0.2 / (steps as f64 * s.dt);
+    world.set_cell(Some(Cell::new(Some(CellDrive::Strain { rate }), gamma)));
+    world.impose_shear_profile();
+    for _ in 0..steps {
+        world.step();
+        assert_eq!(world.pairs.active_count(), 0, "step {}", world.step);
+    }
+    let h = world.domain.height.unwrap();
+    assert!(h < 0.85 * h0, "the cell was compressed: {h} against {h0}");
+    let p = &world.particles;
+    for k in 0..p.len() {
+        let off = p.vx[k] - gamma * (p.y[k] - 0.5 * h);
+        assert!(
+            off.abs() < 1e-9 * gamma * h,
+            "grain {k}: {off} off the profile"
+        );
+        assert!(
+            p.vy[k].abs() < 1e-12 * gamma * h,
+            "grain {k}: v_y {}",
+            p.vy[k]
+        );
+    }
+}

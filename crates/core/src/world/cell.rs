@@ -58,6 +58,16 @@ impl<L: TangentialLaw> World<L> {
             d.motion.shift *= sx;
             let d = self.domain;
             let p = &mut self.particles;
+            if cell.shear_rate != 0.0 {
+                // the shear profile is mapped with the cell: a grain on it stays on it,
+                // v_x += γ̇ (s_y − 1)(y − H/2) (H the height before this remap)
+                let h = d.height.unwrap_or(0.0) / sy;
+                for i in 0..p.len() {
+                    if p.is_mobile(i) {
+                        p.vx[i] += cell.shear_rate * (sy - 1.0) * (p.y[i] - 0.5 * h);
+                    }
+                }
+            }
             if sx != 1.0 {
                 for x in p.x.iter_mut().chain(self.ref_x.iter_mut()) {
                     *x = d.wrap_x(sx * *x);
