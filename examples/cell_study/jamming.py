@@ -2,7 +2,7 @@
 """Study a of docs/cells.md: frictionless jamming of a 50:50 bidisperse (ratio 1.4) cell at
 g = 0, servoed to pressures p/(E d) over decades, three seeds each.
 
-Usage: python3 jamming.py OUT [--grains N] [--pressures 1e-5,1e-4,1e-3] [--seeds 1,2,3]
+Usage: python3 jamming.py OUT [--grains N] [--pressures 1e-6,3e-6,...] [--seeds 1,2,3]
            [--figure FIGURE.svg]
 
 Each run is `forcechain run` of a bi-periodic cell filled by the gas at φ 0.40, μ = 0,
@@ -102,7 +102,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("out")
     ap.add_argument("--grains", type=int, default=1000)
-    ap.add_argument("--pressures", default="1e-5,1e-4,1e-3")
+    ap.add_argument("--pressures", default="1e-6,3e-6,1e-5,3e-5,1e-4,3e-4,1e-3")
     ap.add_argument("--seeds", default="1,2,3")
     ap.add_argument("--figure")
     a = ap.parse_args()
@@ -147,6 +147,23 @@ def main():
         if okz:
             print("φ_J'", mean_sd([f[0] for f in okz], "%.4f"), " z₀", mean_sd([f[1] for f in okz], "%.2f"),
                   " ζ", mean_sd([f[2] for f in okz], "%.2f"))
+    # φ_J-free: z − 4 ∝ p^{ζ/β} (1/3 for Hertz with ζ = 1/2, β = 3/2), the slope in logs
+    slopes = []
+    for s in seeds:
+        pts = [(math.log(rows[(s, ps)]["p"]), math.log(rows[(s, ps)]["znr"] - 4.0))
+               for ps in pressures if rows[(s, ps)]["znr"] > 4.0]
+        if len(pts) >= 2:
+            mx = sum(x for x, _ in pts) / len(pts)
+            my = sum(y for _, y in pts) / len(pts)
+            slopes.append(sum((x - mx) * (y - my) for x, y in pts)
+                          / sum((x - mx) ** 2 for x, _ in pts))
+    if slopes:
+        print("slope of ln(z − 4) against ln p (no φ_J):", mean_sd(slopes, "%.3f"),
+              "per seed", ", ".join("%.3f" % x for x in slopes))
+    for s, (fp, fz) in zip(seeds, fits):
+        if fp and fz:
+            print(f"seed {s}: φ_J {fp[0]:.4f} A {fp[1]:.3g} β {fp[2]:.2f}; "
+                  f"φ_J' {fz[0]:.4f} z₀ {fz[1]:.2f} ζ {fz[2]:.2f}")
     json.dump({f"{s}_{p:g}": v for (s, p), v in rows.items()}, open(os.path.join(a.out, "jamming.json"), "w"),
               indent=1)
     if a.figure:
