@@ -265,3 +265,24 @@ fn a_sheared_cell_same_bits_on_threads_and_after_a_kill_mid_shear_with_its_stres
         contacts.len()
     );
 }
+
+/// `evolve` refuses a bi-periodic cell's frames with exit 2 naming the key (the store has
+/// no per-frame cell size or shift yet), rather than reading them as a pile's.
+#[test]
+fn evolve_refuses_a_cell_clearly() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = SHEARED
+        .replace("max_time = 0.8", "max_time = 0.01")
+        .replace("[output]", "[output]\nframes_every = 0.005");
+    let cfg = write_config(dir.path(), "frames.toml", &text);
+    let run = dir.path().join("run");
+    run_ok(&cfg, &run, &[]);
+    let out = dir.path().join("evolve");
+    let o = common::bin()
+        .args(["evolve", run.to_str().unwrap(), "-o", out.to_str().unwrap(), "--quiet"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("config.domain.periodic_y"), "{err}");
+}

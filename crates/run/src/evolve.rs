@@ -186,6 +186,16 @@ pub fn evolve_with(
     // silent default width or density
     let rec = crate::run::RunRecord::read(&run_dir.join("run.json"))?;
     let c = &rec.config;
+    if c.domain.periodic_y {
+        // the frames store holds no cell size or shift per frame yet
+        return Err(RunError::Invalid {
+            path: run_dir.join("run.json"),
+            key: "config.domain.periodic_y".into(),
+            message: "evolve does not yet read a bi-periodic cell's frames (the store keeps no \
+                      per-frame cell size or Lees–Edwards shift); analyze the finished cell instead"
+                .into(),
+        });
+    }
     let rho = c.material.density;
     let width = c.domain.width;
     let diameter = c.grains.diameter;
