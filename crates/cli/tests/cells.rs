@@ -279,7 +279,13 @@ fn evolve_refuses_a_cell_clearly() {
     run_ok(&cfg, &run, &[]);
     let out = dir.path().join("evolve");
     let o = common::bin()
-        .args(["evolve", run.to_str().unwrap(), "-o", out.to_str().unwrap(), "--quiet"])
+        .args([
+            "evolve",
+            run.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);

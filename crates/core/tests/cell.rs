@@ -540,3 +540,54 @@ fn a_compressed_sheared_lattice_stays_on_the_shear_profile() {
         );
     }
 }
+
+/// Grains that cross the sheared seam: a column of grains on the shear profile, all moving
+/// up at the same v_y (so they never meet), crosses the top many times. Each crossing takes
+/// y − H, x − δ and v_x − Δv, so every grain keeps v_x − γ̇ (y − H/2) = −γ̇ v_y t (to
+/// 1e-9 Δv; the profile grows under a rising grain), and no grain ever touches another.
+#[test]
+fn grains_crossing_the_sheared_seam_stay_on_the_profile() {
+    let d = 0.002;
+    let (w, h) = (20.0 * d, 24.0 * d);
+    let n = 8;
+    let grains: Vec<GrainInit> = (0..n)
+        .map(|k| {
+            grain(
+                0.3 * w + 0.5 * d * k as f64,
+                (k as f64 + 0.5) * h / n as f64,
+                0.0,
+                0.0,
+                0.5 * d,
+            )
+        })
+        .collect();
+    let p = Particles::from_grains(&grains, 2650.0);
+    let s = settings(0.5, d);
+    let mut world = World::new(MindlinDeresiewicz, cell(w, h), s, p);
+    let steps = 6000u64;
+    // the column crosses the cell 5 times while the shift wraps 7 times
+    let vy = 5.0 * h / (steps as f64 * s.dt);
+    let gamma = 7.0 * w / (h * steps as f64 * s.dt);
+    world.set_cell(Some(Cell::new(None, gamma)));
+    world.impose_shear_profile();
+    for k in 0..n {
+        world.particles.vy[k] = vy;
+    }
+    let dv = gamma * h;
+    for _ in 0..steps {
+        world.step();
+        assert_eq!(world.pairs.active_count(), 0, "step {}", world.step);
+        let p = &world.particles;
+        for k in 0..n {
+            // v_x stays, the profile under the rising grain grows by γ̇ v_y t, and each
+            // crossing takes Δv off both: v_x − γ̇ (y − H/2) = −γ̇ v_y t exactly
+            let off = p.vx[k] - gamma * (p.y[k] - 0.5 * h) + gamma * vy * world.time();
+            assert!(
+                off.abs() <= 1e-9 * dv,
+                "step {} grain {k}: v_x {} off the profile by {off}",
+                world.step,
+                p.vx[k]
+            );
+        }
+    }
+}

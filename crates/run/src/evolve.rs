@@ -191,9 +191,10 @@ pub fn evolve_with(
         return Err(RunError::Invalid {
             path: run_dir.join("run.json"),
             key: "config.domain.periodic_y".into(),
-            message: "evolve does not yet read a bi-periodic cell's frames (the store keeps no \
+            message:
+                "evolve does not yet read a bi-periodic cell's frames (the store keeps no \
                       per-frame cell size or Lees–Edwards shift); analyze the finished cell instead"
-                .into(),
+                    .into(),
         });
     }
     let rho = c.material.density;

@@ -73,7 +73,26 @@ impl<L: TangentialLaw> World<L> {
                     *x = d.wrap_x(sx * *x);
                 }
             }
-            for y in p.y.iter_mut().chain(self.ref_y.iter_mut()) {
+            // s_y y < s_y H mathematically, but the rounding can land a grain on H: it then
+            // leaves through the top as the drift's grains do (y − H, x − δ, v_x − Δv), so
+            // that its image and velocity stay consistent (a bare wrap of y would put it
+            // at the bottom with the top's velocity)
+            let (h, shift, dv) = (
+                d.height.unwrap_or(0.0),
+                d.motion.shift,
+                cell.shear_rate * d.height.unwrap_or(0.0),
+            );
+            for i in 0..p.len() {
+                let y = sy * p.y[i];
+                if y >= h {
+                    p.y[i] = y - h;
+                    p.x[i] = d.wrap_x(p.x[i] - shift);
+                    p.vx[i] -= dv;
+                } else {
+                    p.y[i] = y;
+                }
+            }
+            for y in self.ref_y.iter_mut() {
                 *y = d.wrap_y(sy * *y);
             }
             self.packed_fresh = false;
