@@ -23,6 +23,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from jamming import BIN, D, E  # noqa: E402
+from jamming import config as jamming_config  # noqa: E402
 from studyplot import mean_sd, svg_panels  # noqa: E402
 
 RHO, PSTAR = 2650.0, 1e-4
@@ -35,31 +36,13 @@ def shear_rate(i):
 
 
 def config(n, seed, mu, i):
-    mean_area = math.pi / 4 * D * D * 0.5 * (1 + 1.4 ** 2)
-    side = math.sqrt(n * mean_area / 0.40)
+    """jamming.py's cell at p/(E d) = PSTAR, with friction μ, sheared at γ̇(I) for 2 s plus 4
+    strain units, to max_time."""
     g = shear_rate(i)
-    return f"""
-[grains]
-count = {n}
-distribution = "bidisperse"
-size_ratio = 1.4
-large_fraction = 0.5
-seed = {seed}
-[deposit]
-protocol = "gas"
-[domain]
-periodic_y = true
-width = {side}
-height = {side}
-[cell]
-pressure = {PSTAR * E * D}
-shear_rate = {g}
-[material]
-friction = {mu}
-[time]
-max_time = {2.0 + 4.0 / g}
-stop = "max_time"
-"""
+    return (jamming_config(n, seed, PSTAR)
+            .replace("friction = 0.0", f"friction = {mu}")
+            .replace("[material]", f"shear_rate = {g}\n[material]")
+            .replace("max_time = 30.0", f'max_time = {2.0 + 4.0 / g}\nstop = "max_time"'))
 
 
 def steady(run, i):

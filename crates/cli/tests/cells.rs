@@ -75,15 +75,12 @@ fn recount(dir: &std::path::Path, w: f64, h: f64, shift: f64, gamma: f64) -> ([f
     ([xx / a, yy / a, xy / a], seam)
 }
 
-#[test]
-fn a_servoed_cell_same_bits_on_threads_and_after_a_kill_with_its_stress_recounted() {
-    let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "cell.toml", CELL);
-    let (a, b, k) = (
-        dir.path().join("a"),
-        dir.path().join("b"),
-        dir.path().join("k"),
-    );
+/// Runs `toml` on 1 and 2 threads and once killed mid-way then resumed, in `dir`, and
+/// asserts the same grains.csv, contacts.csv and cell.csv from all three; returns the
+/// one-thread run.
+fn same_bits_on_threads_and_after_a_kill(dir: &std::path::Path, toml: &str) -> std::path::PathBuf {
+    let cfg = write_config(dir, "cell.toml", toml);
+    let (a, b, k) = (dir.join("a"), dir.join("b"), dir.join("k"));
     run_ok(&cfg, &a, &["--threads", "1"]);
     run_ok(&cfg, &b, &["--threads", "2"]);
     same_outputs(&a, &b);
@@ -97,6 +94,13 @@ fn a_servoed_cell_same_bits_on_threads_and_after_a_kill_with_its_stress_recounte
         cell_csv(&k),
         "cell.csv after a kill and resume"
     );
+    a
+}
+
+#[test]
+fn a_servoed_cell_same_bits_on_threads_and_after_a_kill_with_its_stress_recounted() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = same_bits_on_threads_and_after_a_kill(dir.path(), CELL);
 
     // the servo held the target: the last rows within 1 %
     let rec = run_json(&a);
@@ -183,25 +187,7 @@ checkpoint_every = 0.05
 #[test]
 fn a_sheared_cell_same_bits_on_threads_and_after_a_kill_mid_shear_with_its_stress_recounted() {
     let dir = tempfile::tempdir().unwrap();
-    let cfg = write_config(dir.path(), "sheared.toml", SHEARED);
-    let (a, b, k) = (
-        dir.path().join("a"),
-        dir.path().join("b"),
-        dir.path().join("k"),
-    );
-    run_ok(&cfg, &a, &["--threads", "1"]);
-    run_ok(&cfg, &b, &["--threads", "2"]);
-    same_outputs(&a, &b);
-    let cell_csv = |d: &std::path::Path| std::fs::read(d.join("cell.csv")).unwrap();
-    assert_eq!(cell_csv(&a), cell_csv(&b), "cell.csv on 1 and 2 threads");
-    common::kill_midway(&cfg, &k, &a);
-    run_ok(&cfg, &k, &["--resume"]);
-    same_outputs(&a, &k);
-    assert_eq!(
-        cell_csv(&a),
-        cell_csv(&k),
-        "cell.csv after a kill mid-shear and resume"
-    );
+    let a = same_bits_on_threads_and_after_a_kill(dir.path(), SHEARED);
 
     let rec = run_json(&a);
     let cell = &rec["cell"];

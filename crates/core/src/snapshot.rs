@@ -98,6 +98,7 @@ impl<L: TangentialLaw> World<L> {
             }
             let (i, j) = (i as usize, j as usize);
             let l = p.radius[i] - 0.5 * f.overlap;
+            let (cx, cy) = self.domain.wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny);
             out.push(ContactRow {
                 i,
                 j: j as i64,
@@ -105,14 +106,8 @@ impl<L: TangentialLaw> World<L> {
                 ft: f.ft,
                 nx: f.nx,
                 ny: f.ny,
-                cx: self
-                    .domain
-                    .wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny)
-                    .0,
-                cy: self
-                    .domain
-                    .wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny)
-                    .1,
+                cx,
+                cy,
                 overlap: f.overlap,
                 sliding: f.sliding,
                 mr: mr(&self.pairs.rolling, k),
@@ -140,6 +135,7 @@ impl<L: TangentialLaw> World<L> {
         // the wall (on a disc, midway through the overlap)
         for (c, (k, i, f)) in self.boundaries.touching_indexed() {
             let l = self.boundaries.lever(k, p.radius[i], f.overlap);
+            let (cx, cy) = self.domain.wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny);
             out.push(ContactRow {
                 i,
                 j: crate::walls::wall_j(k),
@@ -147,14 +143,8 @@ impl<L: TangentialLaw> World<L> {
                 ft: f.ft,
                 nx: f.nx,
                 ny: f.ny,
-                cx: self
-                    .domain
-                    .wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny)
-                    .0,
-                cy: self
-                    .domain
-                    .wrap_point(p.x[i] + l * f.nx, p.y[i] + l * f.ny)
-                    .1,
+                cx,
+                cy,
                 overlap: f.overlap,
                 sliding: f.sliding,
                 mr: mr(&self.boundaries.contacts.rolling, c),

@@ -15,7 +15,7 @@ use forcechain_analysis::number::Shortest;
 use forcechain_core::contact::tangential::TangentialLaw;
 use forcechain_core::walls::wall_j;
 use forcechain_core::World;
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 
@@ -38,16 +38,7 @@ impl Drivers {
     ) -> Result<Drivers, RunError> {
         let path = dir.join("drivers.csv");
         let fail = |e| RunError::write(&path, e);
-        let mut f = OpenOptions::new()
-            .create(true)
-            .write(true)
-            .truncate(resume_at.is_none())
-            .open(&path)
-            .map_err(fail)?;
-        if let Some(len) = resume_at {
-            f.set_len(len).map_err(fail)?;
-            f.seek(std::io::SeekFrom::End(0)).map_err(fail)?;
-        }
+        let f = super::open_appended(&path, resume_at)?;
         let mut d = Drivers {
             file: BufWriter::new(f),
             path: path.clone(),

@@ -11,6 +11,24 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
+/// Opens a record appended as a run goes (drivers.csv, cell.csv): new and empty, or, resuming,
+/// cut back to `resume_at` bytes (the checkpoint's length) and positioned at its end.
+pub(crate) fn open_appended(path: &Path, resume_at: Option<u64>) -> Result<File, RunError> {
+    use std::io::Seek;
+    let fail = |e| RunError::write(path, e);
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .write(true)
+        .truncate(resume_at.is_none())
+        .open(path)
+        .map_err(fail)?;
+    if let Some(len) = resume_at {
+        f.set_len(len).map_err(fail)?;
+        f.seek(std::io::SeekFrom::End(0)).map_err(fail)?;
+    }
+    Ok(f)
+}
+
 /// Writes `path` whole or not at all: into `path.tmp`, synced, then renamed over `path`
 /// (the temporary file is removed if any write fails), as the checkpoint is written.
 /// The finished run's files and the frames store's shortened index are written so.
