@@ -54,6 +54,16 @@ pub(crate) struct KickDrift {
     pub(crate) pending: bool,
 }
 
+/// The drift of a grain in a bi-periodic cell: (x, y) ← (x, y) + Δt (u, v), and a grain
+/// that leaves through the top (bottom) comes back at the bottom (top) of the cell,
+/// y ∓ H, x ∓ δ, u ∓ Δv (`seam` = [H, δ, Δv]). Returns (x, y, u), x wrapped into [0, W).
+#[inline(always)]
+fn cell_drift(d: &Domain, [x, y, u, v]: [f64; 4], dt: f64, [hh, shift, dv]: [f64; 3]) -> [f64; 3] {
+    let yr = y + dt * v;
+    let kk = sel(yr >= hh, -1.0, sel(yr < 0.0, 1.0, 0.0));
+    [d.wrap_x(x + dt * u + kk * shift), yr + kk * hh, u + kk * dv]
+}
+
 #[inline(always)]
 fn body(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool {
     // a bi-periodic cell has its own loop (y wrapped with the Lees–Edwards shift), so
@@ -100,13 +110,9 @@ fn body_of<const CELL: bool>(c: GrainRun<'_>, k: &KickDrift, d: &Domain) -> bool
         v += h * (fy[q] * im[q] - g);
         o += h * t[q] * ii[q];
         let (nx, ny) = if CELL {
-            // leaving through the top (bottom) the grain comes back at the bottom (top)
-            // of the cell: y ∓ H, x ∓ δ, v_x ∓ Δv
-            let yr = y[q] + dt * v;
-            let kk = sel(yr >= hh, -1.0, sel(yr < 0.0, 1.0, 0.0));
-            let nx = d.wrap_x(x[q] + dt * u + kk * shift);
-            u += kk * dv;
-            (nx, yr + kk * hh)
+            let [nx, ny, nu] = cell_drift(d, [x[q], y[q], u, v], dt, [hh, shift, dv]);
+            u = nu;
+            (nx, ny)
         } else {
             (d.wrap_x(x[q] + dt * u), y[q] + dt * v)
         };
@@ -201,14 +207,11 @@ pub(crate) fn kick(p: &mut Particles, h: f64, g: f64) {
 pub(crate) fn drift(p: &mut Particles, dt: f64, d: &Domain) {
     if let Some(hh) = d.height {
         // a cell: through the seam as in the kick–drift pass
-        let (shift, dv) = (d.motion.shift, d.motion.shear_velocity);
+        let seam = [hh, d.motion.shift, d.motion.shear_velocity];
         for i in 0..p.len() {
             if p.inv_mass[i] > 0.0 {
-                let yr = p.y[i] + dt * p.vy[i];
-                let kk = sel(yr >= hh, -1.0, sel(yr < 0.0, 1.0, 0.0));
-                p.x[i] = d.wrap_x(p.x[i] + dt * p.vx[i] + kk * shift);
-                p.vx[i] += kk * dv;
-                p.y[i] = yr + kk * hh;
+                let g = [p.x[i], p.y[i], p.vx[i], p.vy[i]];
+                [p.x[i], p.y[i], p.vx[i]] = cell_drift(d, g, dt, seam);
             }
         }
         return;

@@ -50,7 +50,7 @@ impl CellGrid {
         if n < 2 {
             return;
         }
-        let r_max = p.radius.iter().cloned().fold(0.0, f64::max);
+        let r_max = p.max_radius();
         let cell = 2.0 * r_max + skin;
         let (mut y_min, mut y_max) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut x_min, mut x_max) = (f64::INFINITY, f64::NEG_INFINITY);

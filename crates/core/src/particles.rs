@@ -105,6 +105,11 @@ impl Particles {
             .sum()
     }
 
+    /// The largest radius (0 without grains).
+    pub fn max_radius(&self) -> f64 {
+        self.radius.iter().fold(0.0, |a: f64, &r| a.max(r))
+    }
+
     /// Number of mobile grains.
     pub fn mobile_count(&self) -> usize {
         (0..self.len()).filter(|&i| self.is_mobile(i)).count()

@@ -58,31 +58,22 @@ impl<L: TangentialLaw> World<L> {
             d.motion.shift *= sx;
             let d = self.domain;
             let p = &mut self.particles;
-            if cell.shear_rate != 0.0 {
-                // the shear profile is mapped with the cell: a grain on it stays on it,
-                // v_x += γ̇ (s_y − 1)(y − H/2) (H the height before this remap)
-                let h = d.height.unwrap_or(0.0) / sy;
-                for i in 0..p.len() {
-                    if p.is_mobile(i) {
-                        p.vx[i] += cell.shear_rate * (sy - 1.0) * (p.y[i] - 0.5 * h);
-                    }
-                }
-            }
-            if sx != 1.0 {
-                for x in p.x.iter_mut().chain(self.ref_x.iter_mut()) {
-                    *x = d.wrap_x(sx * *x);
-                }
-            }
+            // the shear profile is mapped with the cell: a grain on it stays on it,
+            // v_x += γ̇ (s_y − 1)(y − H/2) (H the height before this remap)
+            let (gamma, h0) = (cell.shear_rate, d.height.unwrap_or(0.0) / sy);
             // s_y y < s_y H mathematically, but the rounding can land a grain on H: it then
             // leaves through the top as the drift's grains do (y − H, x − δ, v_x − Δv), so
             // that its image and velocity stay consistent (a bare wrap of y would put it
             // at the bottom with the top's velocity)
-            let (h, shift, dv) = (
-                d.height.unwrap_or(0.0),
-                d.motion.shift,
-                cell.shear_rate * d.height.unwrap_or(0.0),
-            );
+            let h = d.height.unwrap_or(0.0);
+            let (shift, dv) = (d.motion.shift, gamma * h);
             for i in 0..p.len() {
+                if gamma != 0.0 && p.is_mobile(i) {
+                    p.vx[i] += gamma * (sy - 1.0) * (p.y[i] - 0.5 * h0);
+                }
+                if sx != 1.0 {
+                    p.x[i] = d.wrap_x(sx * p.x[i]);
+                }
                 let y = sy * p.y[i];
                 if y >= h {
                     p.y[i] = y - h;
@@ -90,6 +81,11 @@ impl<L: TangentialLaw> World<L> {
                     p.vx[i] -= dv;
                 } else {
                     p.y[i] = y;
+                }
+            }
+            if sx != 1.0 {
+                for x in self.ref_x.iter_mut() {
+                    *x = d.wrap_x(sx * *x);
                 }
             }
             for y in self.ref_y.iter_mut() {
@@ -133,17 +129,56 @@ impl<L: TangentialLaw> World<L> {
     /// (1/A) Σ k_c l_c² n_y⁴, Hertz's k_c = 2 E* a), and the areal density of the cell
     /// at the last recorded evaluation.
     pub fn cell_response(&self) -> CellResponse {
-        let (Some(w), Some(h)) = (self.domain.width, self.domain.height) else {
+        let height_only = self.cell.is_some_and(|c| c.height_only());
+        let Some(s) = self.cell_sums(Some(height_only)) else {
             return CellResponse::default();
         };
-        let height_only = self.cell.is_some_and(|c| c.height_only());
-        let p = &self.particles;
+        CellResponse {
+            pressure: if height_only {
+                s.stress.syy
+            } else {
+                s.stress.pressure()
+            },
+            stiffness: s.stiffness,
+            density: s.density,
+            size: s.size,
+        }
+    }
+
+    /// The stress tensor of the cell (N/m, compression positive): the contact virial
+    /// of the grain–grain contacts of the last recorded evaluation plus the kinetic
+    /// part (velocities less the shear profile γ̇ (y − H/2)), over the area W H. Zero
+    /// outside a bi-periodic cell.
+    pub fn cell_stress(&self) -> CellStress {
+        self.cell_sums(None)
+            .map_or_else(CellStress::default, |s| s.stress)
+    }
+
+    /// One pass over the contacts and one over the grains: the stress, and with
+    /// `stiffness` = Some(height only) the servo's stiffness too; the areal density and
+    /// L = max(W, H). `None` outside a bi-periodic cell.
+    fn cell_sums(&self, stiffness: Option<bool>) -> Option<CellSums> {
+        let (Some(w), Some(h)) = (self.domain.width, self.domain.height) else {
+            return None;
+        };
+        let gamma = self.cell.map_or(0.0, |c| c.shear_rate);
         let e_star = self.grain_pair.e_star;
-        let mut k = 0.0;
+        let p = &self.particles;
+        let (mut xx, mut yy, mut xy, mut k) = (0.0, 0.0, 0.0, 0.0);
         for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
-            if f.active() {
-                let (ri, rj) = (p.radius[i as usize], p.radius[j as usize]);
-                let l = ri + rj - f.overlap;
+            if !f.active() {
+                continue;
+            }
+            let (ri, rj) = (p.radius[i as usize], p.radius[j as usize]);
+            let l = ri + rj - f.overlap;
+            let (lx, ly) = (l * f.nx, l * f.ny);
+            // the force on j: F_n n + F_t t, t = (−n_y, n_x)
+            let fx = f.fn_ * f.nx - f.ft * f.ny;
+            let fy = f.fn_ * f.ny + f.ft * f.nx;
+            xx += fx * lx;
+            yy += fy * ly;
+            xy += fx * ly;
+            if let Some(height_only) = stiffness {
                 let a = (ri * rj / (ri + rj) * f.overlap).sqrt();
                 let kc = 2.0 * e_star * a * l * l;
                 k += if height_only {
@@ -153,41 +188,9 @@ impl<L: TangentialLaw> World<L> {
                 };
             }
         }
-        let area = w * h;
-        let st = self.cell_stress();
-        CellResponse {
-            pressure: if height_only { st.syy } else { st.pressure() },
-            stiffness: k / area,
-            density: p.mass.iter().sum::<f64>() / area,
-            size: w.max(h),
-        }
-    }
-
-    /// The stress tensor of the cell (N/m, compression positive): the contact virial
-    /// of the grain–grain contacts of the last recorded evaluation plus the kinetic
-    /// part (velocities less the shear profile γ̇ (y − H/2)), over the area W H. Zero
-    /// outside a bi-periodic cell.
-    pub fn cell_stress(&self) -> CellStress {
-        let (Some(w), Some(h)) = (self.domain.width, self.domain.height) else {
-            return CellStress::default();
-        };
-        let gamma = self.cell.map_or(0.0, |c| c.shear_rate);
-        let p = &self.particles;
-        let (mut xx, mut yy, mut xy) = (0.0, 0.0, 0.0);
-        for (&(i, j), f) in self.pairs.keys.iter().zip(&self.pairs.force) {
-            if !f.active() {
-                continue;
-            }
-            let l = p.radius[i as usize] + p.radius[j as usize] - f.overlap;
-            let (lx, ly) = (l * f.nx, l * f.ny);
-            // the force on j: F_n n + F_t t, t = (−n_y, n_x)
-            let fx = f.fn_ * f.nx - f.ft * f.ny;
-            let fy = f.fn_ * f.ny + f.ft * f.nx;
-            xx += fx * lx;
-            yy += fy * ly;
-            xy += fx * ly;
-        }
+        let mut mass = 0.0;
         for i in 0..p.len() {
+            mass += p.mass[i];
             if p.is_mobile(i) {
                 let u = p.vx[i] - gamma * (p.y[i] - 0.5 * h);
                 xx += p.mass[i] * u * u;
@@ -196,10 +199,23 @@ impl<L: TangentialLaw> World<L> {
             }
         }
         let a = w * h;
-        CellStress {
-            sxx: xx / a,
-            syy: yy / a,
-            sxy: xy / a,
-        }
+        Some(CellSums {
+            stress: CellStress {
+                sxx: xx / a,
+                syy: yy / a,
+                sxy: xy / a,
+            },
+            stiffness: k / a,
+            density: mass / a,
+            size: w.max(h),
+        })
     }
+}
+
+/// What [`World::cell_sums`] adds up.
+struct CellSums {
+    stress: CellStress,
+    stiffness: f64,
+    density: f64,
+    size: f64,
 }

@@ -176,7 +176,7 @@ impl<L: TangentialLaw> World<L> {
             w.ref_x = s.ref_x;
             w.ref_y = s.ref_y;
             w.build_incidence();
-            w.r_max = w.particles.radius.iter().fold(0.0, |a: f64, &r| a.max(r));
+            w.r_max = w.particles.max_radius();
         } else {
             w.rebuild();
         }
@@ -257,8 +257,9 @@ impl<L: TangentialLaw> World<L> {
         let g = self.domain.gravity;
         let d = self.domain;
         let half = 0.5 * self.settings.skin;
-        // a deforming cell: the affine compression since the rebuild takes its share
-        // of the skin (a limit below zero rebuilds at once)
+        // a deforming or sheared cell: the affine compression and the shear profile
+        // since the rebuild take their shares of the skin (a limit below zero rebuilds
+        // at once)
         let lim = match self.cell {
             None => half * half,
             Some(c) => crate::cell::skin_limit(self.settings.skin, c.scale, self.r_max, c.sheared)

@@ -30,11 +30,7 @@ impl<L: TangentialLaw> World<L> {
         self.ref_x.clone_from(&self.particles.x);
         self.ref_y.clone_from(&self.particles.y);
         self.rebuilds += 1;
-        self.r_max = self
-            .particles
-            .radius
-            .iter()
-            .fold(0.0, |a: f64, &r| a.max(r));
+        self.r_max = self.particles.max_radius();
         if let Some(c) = self.cell.as_mut() {
             c.scale = 1.0;
             c.sheared = 0.0;
