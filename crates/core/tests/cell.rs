@@ -49,6 +49,17 @@ fn grain(x: f64, y: f64, vx: f64, vy: f64, r: f64) -> GrainInit {
     }
 }
 
+/// Grains of diameter `d` at rest on a square lattice of `nx` × `ny` sites of spacing `a`,
+/// the first at (a/2, a/2).
+fn square_lattice(nx: usize, ny: usize, a: f64, d: f64) -> Vec<GrainInit> {
+    (0..nx * ny)
+        .map(|k| {
+            let (i, j) = ((k % nx) as f64, (k / nx) as f64);
+            grain((i + 0.5) * a, (j + 0.5) * a, 0.0, 0.0, 0.5 * d)
+        })
+        .collect()
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -227,12 +238,7 @@ fn a_compressing_cell_misses_no_contact() {
     let d = 0.002;
     let n = 15;
     let a = 1.12 * d;
-    let lattice: Vec<GrainInit> = (0..n * n)
-        .map(|k| {
-            let (i, j) = ((k % n) as f64, (k / n) as f64);
-            grain((i + 0.5) * a, (j + 0.5) * a, 0.0, 0.0, 0.5 * d)
-        })
-        .collect();
+    let lattice = square_lattice(n, n, a, d);
     let (rebuilds, seen) = compress_and_check(&lattice, [n as f64 * a; 2], d, 0.12, 0.0);
     assert!(
         seen > 0 && rebuilds >= 1,
@@ -374,12 +380,7 @@ fn a_sheared_lattice_without_contacts_stays_at_rest_in_the_sheared_frame() {
     let (nx, ny) = (8, 6);
     let a = 3.0 * d;
     let (w, h) = (nx as f64 * a, ny as f64 * a);
-    let grains: Vec<GrainInit> = (0..nx * ny)
-        .map(|k| {
-            let (i, j) = ((k % nx) as f64, (k / nx) as f64);
-            grain((i + 0.5) * a, (j + 0.5) * a, 0.0, 0.0, 0.5 * d)
-        })
-        .collect();
+    let grains = square_lattice(nx, ny, a, d);
     let p = Particles::from_grains(&grains, 2650.0);
     let s = settings(0.5, d);
     let mut world = World::new(MindlinDeresiewicz, cell(w, h), s, p);
@@ -505,12 +506,7 @@ fn a_compressed_sheared_lattice_stays_on_the_shear_profile() {
     let d = 0.002;
     let (nx, ny) = (8, 6);
     let a = 3.0 * d;
-    let grains: Vec<GrainInit> = (0..nx * ny)
-        .map(|k| {
-            let (i, j) = ((k % nx) as f64, (k / nx) as f64);
-            grain((i + 0.5) * a, (j + 0.5) * a, 0.0, 0.0, 0.5 * d)
-        })
-        .collect();
+    let grains = square_lattice(nx, ny, a, d);
     let p = Particles::from_grains(&grains, 2650.0);
     let s = settings(0.5, d);
     let (w0, h0) = (nx as f64 * a, ny as f64 * a);
