@@ -196,15 +196,6 @@ impl Frame {
         dx - self.width * (dx / self.width).round()
     }
 
-    /// Minimum image of a separation in y: dy − H·round(dy/H) in a bi-periodic cell, dy
-    /// otherwise.
-    pub fn min_image_y(&self, dy: f64) -> f64 {
-        match self.height {
-            Some(h) => dy - h * (dy / h).round(),
-            None => dy,
-        }
-    }
-
     /// Wraps x into [0, width).
     pub fn wrap_x(&self, x: f64) -> f64 {
         let w = x.rem_euclid(self.width);

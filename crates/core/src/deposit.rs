@@ -263,8 +263,7 @@ pub fn cell_gas(diameters: &[f64], width: f64, height: f64, seed: u64) -> Option
             let free = near.iter().all(|&c| {
                 bins[c].iter().all(|&k| {
                     let g = &out[k];
-                    let dx = domain.min_image_dx(g.x - x);
-                    let dy = domain.min_image_dy(g.y - y);
+                    let (dx, dy) = domain.min_image(g.x - x, g.y - y);
                     let s = g.radius + r;
                     dx * dx + dy * dy >= s * s
                 })

@@ -70,17 +70,6 @@ impl Domain {
         }
     }
 
-    /// Minimum-image y separation dy = y_j − y_i wrapped into [−H/2, H/2) in a
-    /// bi-periodic cell (positions in [0, H), so one shift suffices).
-    #[inline]
-    pub fn min_image_dy(&self, dy: f64) -> f64 {
-        match self.height {
-            Some(h) if dy >= 0.5 * h => dy - h,
-            Some(h) if dy < -0.5 * h => dy + h,
-            _ => dy,
-        }
-    }
-
     /// The image k of a y separation in a bi-periodic cell: +1 when j's image above is
     /// nearest (dy < −H/2), −1 below (dy ≥ H/2), 0 otherwise (and outside a cell).
     #[inline]
