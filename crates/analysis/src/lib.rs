@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 pub mod angle_fits;
+pub mod arches;
 pub mod boundaries;
 pub mod chains;
 pub mod coordination;
@@ -372,6 +373,10 @@ pub struct Analysis {
     /// profile, its dip and the angle of repose ([`heap`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub heap: Option<heap::Heap>,
+    /// Over an outlet between two segment walls: the lowest arch of contacts spanning it
+    /// ([`arches`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub arches: Option<arches::Arches>,
     /// Per-contact forces (not serialised; see contacts_f.csv).
     #[serde(skip)]
     pub forces: ContactForces,
@@ -492,6 +497,7 @@ pub fn analyze(frame: &Frame, opts: &AnalyzeOptions) -> Analysis {
         force_balance: None,
         tension: Tension::of(frame),
         heap: None,
+        arches: None,
         forces,
         cg: cg_field,
     }
@@ -648,6 +654,53 @@ fn heap_of(run_dir: &Path, frame: &Frame) -> Option<heap::Heap> {
         .then(|| heap::heap(frame, centre))
 }
 
+/// The arches over the outlet of a run whose walls include two segments (see
+/// [`arches`]), else `None`. The segments are run.json's `config.walls[k]` with `to`, at
+/// their place at t = 0; each contact's wall is contacts.csv's j = −2 − k.
+fn arches_of(
+    run_dir: &Path,
+    frame: &Frame,
+    mean_force: f64,
+) -> Result<Option<arches::Arches>, AnalysisError> {
+    let Some(v) = std::fs::read_to_string(run_dir.join("run.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+    else {
+        return Ok(None);
+    };
+    let pair = |x: &serde_json::Value| Some([x.get(0)?.as_f64()?, x.get(1)?.as_f64()?]);
+    let segments: Vec<arches::Segment> = v["config"]["walls"]
+        .as_array()
+        .map(|ws| {
+            ws.iter()
+                .enumerate()
+                .filter_map(|(k, w)| {
+                    Some(arches::Segment {
+                        wall: k,
+                        from: pair(&w["point"])?,
+                        to: pair(&w["to"])?,
+                    })
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let d =
+        frame.grains.iter().map(|g| 2.0 * g.radius).sum::<f64>() / frame.grains.len().max(1) as f64;
+    let Some(outlet) = arches::outlet(&segments, d) else {
+        return Ok(None);
+    };
+    // the wall of each contact, from contacts.csv's j (rows in the frame's order)
+    let mut walls = Vec::with_capacity(frame.contacts.len());
+    let mut t = table::Table::open(&run_dir.join("contacts.csv"), io::CONTACT_COLUMNS)?;
+    t.for_each(|r| {
+        let j = r.int("j")?;
+        walls.push((j <= -2).then(|| (-2 - j) as usize));
+        Ok(())
+    })?;
+    let g = frame.gravity_m_s2.unwrap_or(9.8);
+    Ok(Some(arches::arches(frame, &walls, &outlet, mean_force, g)))
+}
+
 /// Reads `run_dir`, analyses it and writes everything into `out_dir` (see [`write_outputs`]).
 pub fn analyze_dir(
     run_dir: &Path,
@@ -662,6 +715,7 @@ pub fn analyze_dir(
     let mut analysis = analyze(&frame, &opts);
     analysis.force_balance = boundaries::force_balance(run_dir)?;
     analysis.heap = heap_of(run_dir, &frame);
+    analysis.arches = arches_of(run_dir, &frame, analysis.mean_force_n)?;
     write_outputs(&analysis, &frame, out_dir)?;
     Ok(analysis)
 }

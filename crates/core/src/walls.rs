@@ -181,13 +181,17 @@ impl WallMotion {
 }
 
 /// A straight wall: the line through `point` (at t = 0) with unit normal `normal`
-/// pointing into the grains, of its own material, moving by `motion`.
+/// pointing into the grains, of its own material, moving by `motion`; or, with an
+/// `end`, the segment from `point` to `end` with rounded ends (a [`Segment`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
-    /// A point of the wall at t = 0 (m).
+    /// A point of the wall at t = 0 (m); a segment's first end.
     pub point: [f64; 2],
-    /// Unit normal pointing into the grains.
+    /// Unit normal pointing into the grains; a segment's: (to − from) turned by +90°,
+    /// normalised (a segment is touched from both sides).
     pub normal: [f64; 2],
+    /// A segment's second end at t = 0 (m); `None` for an infinite line.
+    pub end: Option<[f64; 2]>,
     /// The wall's material (E = ∞ for a rigid wall); its friction is the contact's μ.
     pub material: Material,
     /// Its prescribed motion.
@@ -195,6 +199,25 @@ pub struct Wall {
 }
 
 impl Wall {
+    /// The segment from `from` to `to` (fixed, of `material`): its normal is
+    /// (to − from) turned by +90°, normalised. `None` when the two ends coincide.
+    pub fn segment(
+        from: [f64; 2],
+        to: [f64; 2],
+        material: Material,
+        motion: WallMotion,
+    ) -> Option<Wall> {
+        let (sx, sy) = (to[0] - from[0], to[1] - from[1]);
+        let l = (sx * sx + sy * sy).sqrt();
+        (l > 0.0 && l.is_finite()).then_some(Wall {
+            point: from,
+            normal: [-sy / l, sx / l],
+            end: Some(to),
+            material,
+            motion,
+        })
+    }
+
     /// The wall's point at time `t`: `point` + the motion's displacement.
     pub fn position(&self, t: f64) -> [f64; 2] {
         let d = self.motion.displacement(t);
@@ -207,6 +230,39 @@ impl Wall {
         let p = self.position(t);
         (x - p[0]) * self.normal[0] + (y - p[1]) * self.normal[1]
     }
+}
+
+impl Wall {
+    /// A segment's vector end − point (m), `None` for a line.
+    #[inline]
+    pub fn segment_vector(&self) -> Option<[f64; 2]> {
+        self.end
+            .map(|e| [e[0] - self.point[0], e[1] - self.point[1]])
+    }
+}
+
+/// The offset of (x, y) from the nearest point of the segment from `a` along `s`, and its
+/// length: (d_x, d_y, |d|) with d = c − u s, c = (x, y) − a and
+/// u = clamp(c·s / s·s, 0, 1) (u = 0 or 1: the rounded end, a point contact). In a periodic
+/// box c_x is the minimum image about the segment's midpoint (exact while the segment's x
+/// extent is below W − 2R, which the configuration checks).
+#[inline]
+pub fn segment_offset(
+    domain: &Domain,
+    a: [f64; 2],
+    s: [f64; 2],
+    x: f64,
+    y: f64,
+) -> (f64, f64, f64) {
+    let raw = x - (a[0] + 0.5 * s[0]);
+    let cx = match domain.width {
+        Some(w) => raw - w * (raw / w).round(),
+        None => raw,
+    } + 0.5 * s[0];
+    let cy = y - a[1];
+    let u = ((cx * s[0] + cy * s[1]) / (s[0] * s[0] + s[1] * s[1])).clamp(0.0, 1.0);
+    let (dx, dy) = (cx - u * s[0], cy - u * s[1]);
+    (dx, dy, (dx * dx + dy * dy).sqrt())
 }
 
 /// Contact key of grain `grain` with wall `wall`: wall-major, so that a table sorted by
@@ -461,6 +517,18 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
         let nw = self.walls.len();
         for (k, w) in self.walls.iter().enumerate() {
             let pos = self.position(k, t);
+            if let Some(seg) = w.segment_vector() {
+                for i in 0..p.len() {
+                    if !p.is_mobile(i) {
+                        continue;
+                    }
+                    let (_, _, dist) = segment_offset(domain, pos, seg, p.x[i], p.y[i]);
+                    if dist < p.radius[i] {
+                        keys.push(wall_key(k, i));
+                    }
+                }
+                continue;
+            }
             for i in 0..p.len() {
                 if !p.is_mobile(i) {
                     continue;
@@ -521,6 +589,18 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
             // the normal n_ij from the grain to the driver, the overlap, the grain's
             // lever arm, R* and m*, and the driver's (a disc's radius; 0 for a wall)
             let (nx, ny, overlap, lever, r_star, m_star, r_b) = match k.checked_sub(nw) {
+                None if walls[k].end.is_some() => {
+                    let seg = walls[k].segment_vector().unwrap_or([0.0, 0.0]);
+                    let (dx, dy, dist) = segment_offset(domain, pos, seg, p.x[i], p.y[i]);
+                    // from the grain to the segment's nearest point; a centre on the
+                    // segment itself takes the normal's side
+                    let (nx, ny) = if dist > 0.0 {
+                        (-dx / dist, -dy / dist)
+                    } else {
+                        (-walls[k].normal[0], -walls[k].normal[1])
+                    };
+                    (nx, ny, r - dist, dist, r, p.mass[i], 0.0)
+                }
                 None => {
                     let n = walls[k].normal;
                     let overlap = r - ((p.x[i] - pos[0]) * n[0] + (p.y[i] - pos[1]) * n[1]);
@@ -610,7 +690,13 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
                 let (a, b) = (&walls[k], &from.walls[k]);
                 let p = from.position(k, t);
                 let off = (a.point[0] - p[0]) * b.normal[0] + (a.point[1] - p[1]) * b.normal[1];
-                a.normal == b.normal && a.material == b.material && off.abs() <= tol
+                a.normal == b.normal
+                    && a.material == b.material
+                    && a.segment_vector() == b.segment_vector()
+                    && off.abs() <= tol
+                    // a segment also where it ends, not only on its line
+                    && (b.end.is_none()
+                        || ((a.point[0] - p[0]).abs() <= tol && (a.point[1] - p[1]).abs() <= tol))
             })
             .collect()
     }
@@ -680,6 +766,7 @@ mod tests {
         let wall = Wall {
             point: [0.0, 0.1],
             normal: [0.0, -1.0],
+            end: None,
             material: Material::PAPER_SAND,
             motion,
         };

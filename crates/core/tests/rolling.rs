@@ -115,6 +115,7 @@ fn incline(theta: f64, mu: f64, mu_r: f64, steps: u64) -> (f64, f64, f64) {
     let wall = Wall {
         point: [0.0, 0.0],
         normal: n,
+        end: None,
         material: s.material,
         motion: WallMotion::Fixed,
     };

@@ -63,6 +63,7 @@ fn a_wall_in_the_floors_place_gives_the_floors_bits() {
     let wall = Wall {
         point: [0.0, 0.0],
         normal: [0.0, 1.0],
+        end: None,
         material: s.material,
         motion: WallMotion::Fixed,
     };
@@ -123,6 +124,7 @@ fn incline(theta: f64, mu: f64, steps: u64) -> (f64, f64, f64, bool) {
     let wall = Wall {
         point: [0.0, 0.0],
         normal: n,
+        end: None,
         material: s.material,
         motion: WallMotion::Fixed,
     };
@@ -201,6 +203,7 @@ fn a_moving_wall_gives_a_grain_the_impulse_it_takes() {
     let wall = Wall {
         point: [0.0, 0.0],
         normal: [1.0, 0.0],
+        end: None,
         material: Material {
             youngs_modulus: f64::INFINITY,
             ..s.material
@@ -247,6 +250,7 @@ fn silo(threads: usize) -> World<MindlinDeresiewicz> {
     let side = |x: f64, nx: f64| Wall {
         point: [x, 0.0],
         normal: [nx, 0.0],
+        end: None,
         material: s.material,
         motion: WallMotion::Fixed,
     };
@@ -349,6 +353,7 @@ fn a_servo_wall_settles_at_its_target_force() {
     let servo = Wall {
         point: [0.0, 2.0 * r + 1e-6],
         normal: [0.0, -1.0],
+        end: None,
         material: s.material,
         motion: WallMotion::Servo {
             target,

@@ -22,7 +22,8 @@
 //! them and each driver's torque, a version-6 checkpoint being read without discs;
 //! version 8 the rolling law's histories (a version-7 checkpoint: none); version 9
 //! a bi-periodic cell's size, drive state and cell.csv length (a version-8
-//! checkpoint: no cell).
+//! checkpoint: no cell); version 10 a segment wall's second end and the outflow's
+//! state (a version-9 checkpoint: lines only, no outflow).
 
 use crate::error::RunError;
 use forcechain_core::deposit::RainState;
@@ -36,7 +37,9 @@ use std::path::{Path, PathBuf};
 
 const MAGIC: &[u8; 8] = b"FCCKPT\0\0";
 /// Format version written and accepted.
-pub const VERSION: u32 = 9;
+pub const VERSION: u32 = 10;
+/// An older format version still read (walls without segments, no outflow).
+pub const VERSION_9: u32 = 9;
 /// An older format version still read (no cell).
 pub const VERSION_8: u32 = 8;
 /// An older format version still read (no rolling histories).
@@ -76,6 +79,8 @@ pub struct Payload<H> {
     pub rolling: RollingColumns,
     /// A bi-periodic cell's state (default outside a cell).
     pub cell: CellCheckpoint,
+    /// The outflow's state (default without one).
+    pub outflow: crate::outflow::OutflowState,
 }
 
 /// What a checkpoint keeps of a bi-periodic cell: its size (it changes as it
@@ -92,6 +97,88 @@ pub struct CellCheckpoint {
     pub csv_bytes: u64,
 }
 
+/// A wall as versions 6 to 9 wrote it (a line: no segment end).
+#[derive(Clone, Copy, Serialize, Deserialize)]
+struct WallV9 {
+    point: [f64; 2],
+    normal: [f64; 2],
+    material: forcechain_core::Material,
+    motion: forcechain_core::WallMotion,
+}
+
+impl From<WallV9> for forcechain_core::Wall {
+    fn from(w: WallV9) -> Self {
+        forcechain_core::Wall {
+            point: w.point,
+            normal: w.normal,
+            end: None,
+            material: w.material,
+            motion: w.motion,
+        }
+    }
+}
+
+/// The drivers as versions 7 to 9 wrote them (walls without segments).
+#[derive(Serialize, Deserialize)]
+struct WallsV9<H> {
+    walls: Vec<WallV9>,
+    contacts: forcechain_core::contact::table::ContactTable<H, u64>,
+    force: Vec<[f64; 2]>,
+    servo: Vec<[f64; 2]>,
+    discs: Vec<forcechain_core::Disc>,
+    disc_state: Vec<forcechain_core::discs::DiscState>,
+    torque: Vec<f64>,
+}
+
+impl<H> From<WallsV9<H>> for Walls<H> {
+    fn from(b: WallsV9<H>) -> Self {
+        Walls {
+            walls: b.walls.into_iter().map(Into::into).collect(),
+            contacts: b.contacts,
+            force: b.force,
+            servo: b.servo,
+            discs: b.discs,
+            disc_state: b.disc_state,
+            torque: b.torque,
+        }
+    }
+}
+
+/// The version-9 payload (walls without segments, no outflow).
+#[derive(Serialize, Deserialize)]
+struct PayloadV9<H> {
+    law: String,
+    world: WorldState<H>,
+    runner: RunnerState,
+    wall_time_s: f64,
+    trace_bytes: (u64, u64),
+    finished: bool,
+    stop_reason: Option<String>,
+    boundaries: WallsV9<H>,
+    drivers_bytes: u64,
+    rolling: RollingColumns,
+    cell: CellCheckpoint,
+}
+
+impl<H> From<PayloadV9<H>> for Payload<H> {
+    fn from(p: PayloadV9<H>) -> Self {
+        Payload {
+            law: p.law,
+            world: p.world,
+            runner: p.runner,
+            wall_time_s: p.wall_time_s,
+            trace_bytes: p.trace_bytes,
+            finished: p.finished,
+            stop_reason: p.stop_reason,
+            boundaries: p.boundaries.into(),
+            drivers_bytes: p.drivers_bytes,
+            rolling: p.rolling,
+            cell: p.cell,
+            outflow: Default::default(),
+        }
+    }
+}
+
 /// The version-8 payload (no cell).
 #[derive(Serialize, Deserialize)]
 struct PayloadV8<H> {
@@ -102,7 +189,7 @@ struct PayloadV8<H> {
     trace_bytes: (u64, u64),
     finished: bool,
     stop_reason: Option<String>,
-    boundaries: Walls<H>,
+    boundaries: WallsV9<H>,
     drivers_bytes: u64,
     rolling: RollingColumns,
 }
@@ -117,10 +204,11 @@ impl<H> From<PayloadV8<H>> for Payload<H> {
             trace_bytes: p.trace_bytes,
             finished: p.finished,
             stop_reason: p.stop_reason,
-            boundaries: p.boundaries,
+            boundaries: p.boundaries.into(),
             drivers_bytes: p.drivers_bytes,
             rolling: p.rolling,
             cell: CellCheckpoint::default(),
+            outflow: Default::default(),
         }
     }
 }
@@ -135,7 +223,7 @@ struct PayloadV7<H> {
     trace_bytes: (u64, u64),
     finished: bool,
     stop_reason: Option<String>,
-    boundaries: Walls<H>,
+    boundaries: WallsV9<H>,
     drivers_bytes: u64,
 }
 
@@ -149,10 +237,11 @@ impl<H> From<PayloadV7<H>> for Payload<H> {
             trace_bytes: p.trace_bytes,
             finished: p.finished,
             stop_reason: p.stop_reason,
-            boundaries: p.boundaries,
+            boundaries: p.boundaries.into(),
             drivers_bytes: p.drivers_bytes,
             rolling: RollingColumns::default(),
             cell: CellCheckpoint::default(),
+            outflow: Default::default(),
         }
     }
 }
@@ -160,7 +249,7 @@ impl<H> From<PayloadV7<H>> for Payload<H> {
 /// The drivers as version 6 wrote them (walls only).
 #[derive(Serialize, Deserialize)]
 struct WallsV6<H> {
-    walls: Vec<forcechain_core::Wall>,
+    walls: Vec<WallV9>,
     contacts: forcechain_core::contact::table::ContactTable<H, u64>,
     force: Vec<[f64; 2]>,
     servo: Vec<[f64; 2]>,
@@ -193,7 +282,7 @@ impl<H> From<PayloadV6<H>> for Payload<H> {
             finished: p.finished,
             stop_reason: p.stop_reason,
             boundaries: Walls {
-                walls: b.walls,
+                walls: b.walls.into_iter().map(Into::into).collect(),
                 contacts: b.contacts,
                 force: b.force,
                 servo: b.servo,
@@ -204,6 +293,7 @@ impl<H> From<PayloadV6<H>> for Payload<H> {
             drivers_bytes: p.drivers_bytes,
             rolling: RollingColumns::default(),
             cell: CellCheckpoint::default(),
+            outflow: Default::default(),
         }
     }
 }
@@ -234,6 +324,7 @@ impl<H> From<PayloadV5<H>> for Payload<H> {
             drivers_bytes: 0,
             rolling: RollingColumns::default(),
             cell: CellCheckpoint::default(),
+            outflow: Default::default(),
         }
     }
 }
@@ -308,6 +399,7 @@ impl<H> From<PayloadV4<H>> for Payload<H> {
             drivers_bytes: 0,
             rolling: RollingColumns::default(),
             cell: CellCheckpoint::default(),
+            outflow: Default::default(),
         }
     }
 }
@@ -341,6 +433,7 @@ impl<H> From<PayloadV3<H>> for Payload<H> {
             drivers_bytes: 0,
             rolling: RollingColumns::default(),
             cell: CellCheckpoint::default(),
+            outflow: Default::default(),
         }
     }
 }
@@ -413,7 +506,7 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().unwrap_or([0; 4]));
     let version = u32_at(8);
     if ![
-        VERSION, VERSION_8, VERSION_7, VERSION_6, VERSION_5, VERSION_4, VERSION_3,
+        VERSION, VERSION_9, VERSION_8, VERSION_7, VERSION_6, VERSION_5, VERSION_4, VERSION_3,
     ]
     .contains(&version)
     {
@@ -450,6 +543,11 @@ pub fn read<H: DeserializeOwned>(dir: &Path, fingerprint: u32) -> Result<Payload
     }
     if version == VERSION_6 {
         return postcard::from_bytes::<PayloadV6<H>>(body)
+            .map(Payload::from)
+            .map_err(damaged);
+    }
+    if version == VERSION_9 {
+        return postcard::from_bytes::<PayloadV9<H>>(body)
             .map(Payload::from)
             .map_err(damaged);
     }
@@ -606,6 +704,7 @@ mod tests {
         let wall = forcechain_core::Wall {
             point: [0.0, 0.1],
             normal: [0.0, -1.0],
+            end: None,
             material: forcechain_core::Material::PAPER_SAND,
             motion: forcechain_core::WallMotion::Servo {
                 target: 1.0,

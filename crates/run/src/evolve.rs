@@ -295,10 +295,12 @@ pub fn evolve_with(
 /// included), then its bodies.
 fn shapes(config: &crate::config::RunSpec) -> Vec<crate::evolve_player::Shape> {
     use crate::evolve_player::Shape;
-    let walls = config
-        .walls
-        .iter()
-        .map(|w| Shape::Wall { normal: w.normal });
+    let walls = config.walls.iter().map(|w| match w.to {
+        Some(to) => Shape::Segment {
+            vector: [to[0] - w.point[0], to[1] - w.point[1]],
+        },
+        None => Shape::Wall { normal: w.normal },
+    });
     let bodies = config
         .bodies
         .iter()

@@ -27,6 +27,11 @@ pub enum Shape {
         /// The wall's normal (unit).
         normal: [f64; 2],
     },
+    /// A segment from its point along `vector` (m), with rounded ends.
+    Segment {
+        /// The segment's end minus its point (m).
+        vector: [f64; 2],
+    },
     /// A disc of this radius (m) about its centre.
     Disc {
         /// R_b (m).
@@ -66,6 +71,7 @@ pub fn page(
             Shape::Disc { radius } => y + radius,
             Shape::Wall { normal } if normal[1].abs() > 1e-9 => *y,
             Shape::Wall { .. } => 0.0,
+            Shape::Segment { vector } => y + vector[1].max(0.0),
         })
     });
     let top = frames
@@ -137,6 +143,16 @@ pub fn page(
                         (Some(Shape::Wall { normal }), _) => {
                             Some((xi - ri * normal[0], yi - ri * normal[1]))
                         }
+                        (Some(Shape::Segment { vector: v }), Some((&bx, &by))) => {
+                            // the segment's nearest point to the grain's centre
+                            let mut dx = xi - bx;
+                            if periodic {
+                                dx -= width * ((dx - 0.5 * v[0]) / width).round();
+                            }
+                            let l2 = (v[0] * v[0] + v[1] * v[1]).max(1e-300);
+                            let u = ((dx * v[0] + (yi - by) * v[1]) / l2).clamp(0.0, 1.0);
+                            Some((xi - dx + u * v[0], by + u * v[1]))
+                        }
                         (Some(Shape::Disc { .. }), Some((&bx, &by))) => {
                             let mut dx = bx - xi;
                             if periodic {
@@ -193,6 +209,11 @@ pub fn page(
                 "{{\"w\":[{},{}]}}",
                 (-normal[1] * 1e6).round(),
                 (normal[0] * 1e6 * sy / sx).round()
+            ),
+            Shape::Segment { vector } => format!(
+                "{{\"s\":[{},{}]}}",
+                (vector[0] * sx).round(),
+                (vector[1] * sy).round()
             ),
             Shape::Disc { radius } => format!("{{\"r\":{}}}", (radius * sx).round()),
         })
@@ -291,7 +312,13 @@ function draw(k) {
     if (n % 2 || !SHAPES[n / 2]) return;
     const s = SHAPES[n / 2], px = v * sx, py = canvas.height - f.d[n + 1] * sy;
     g.lineWidth = Math.max(1.5, canvas.width / 400);
-    if (s.w) {
+    if (s.s) {
+      g.strokeStyle = "#555";
+      g.beginPath();
+      g.moveTo(px, py);
+      g.lineTo(px + s.s[0] * sx, py - s.s[1] * sy);
+      g.stroke();
+    } else if (s.w) {
       g.strokeStyle = "#555";
       g.beginPath();
       g.moveTo(px - s.w[0] * sx, py + s.w[1] * sy);

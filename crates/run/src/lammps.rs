@@ -200,6 +200,13 @@ fn lammps_wall(
         key: format!("config.walls[{k}]"),
         message,
     };
+    if let Some(to) = w.to {
+        return Err(refuse(format!(
+            "a segment (from {:?} to {to:?}, with rounded ends): LAMMPS's fix wall/gran \
+             planes are infinite; a segment would need a region wall (fix wall/gran/region)",
+            w.point
+        )));
+    }
     let (point, n) = (w.point, w.normal);
     let (style, axis, at) = match n {
         [a, b] if b == 0.0 && a.abs() == 1.0 => ("xplane", 0, point[0]),

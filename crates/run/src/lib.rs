@@ -24,5 +24,6 @@ pub mod evolve;
 pub mod evolve_player;
 pub mod lammps;
 pub mod lock;
+pub mod outflow;
 pub mod output;
 pub mod run;

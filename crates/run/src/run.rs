@@ -233,6 +233,9 @@ pub struct RunRecord {
     /// A bi-periodic cell at the end: its final size, shift, stress and packing.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cell: Option<CellRecord>,
+    /// With `[outflow]`: the grains at the start, present, removed, the exits and clogs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outflow: Option<crate::outflow::OutflowRecord>,
     /// The resolved configuration.
     pub config: RunSpec,
 }
@@ -504,6 +507,8 @@ struct Session<'a, L: TangentialLaw> {
     drivers: Option<Drivers>,
     /// cell.csv, in a bi-periodic cell.
     cell_log: Option<CellLog>,
+    /// outflow.csv and avalanches.csv, with `[outflow]`.
+    outflow: Option<crate::outflow::Outflow>,
     /// The frames store, with `output.frames_every`.
     frames: Option<crate::output::frames::Frames>,
     stop_reason: Option<String>,
@@ -697,6 +702,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             .map(|b| b.disc(spec.material.density))
             .collect();
         let mut cell_at = None;
+        let mut outflow_at = None;
         let (world, wall_before, trace_at, finished, drivers_at) = if opts.resume {
             let c: Payload<L::History> = checkpoint::read(dir, fingerprint)?;
             if c.law != L::NAME {
@@ -722,6 +728,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             w.set_cell(c.cell.drive);
             w.domain.motion.shift = c.cell.shift;
             cell_at = Some(c.cell.csv_bytes);
+            outflow_at = Some(c.outflow);
             let fin = c
                 .finished
                 .then(|| c.stop_reason.clone().unwrap_or_default());
@@ -781,6 +788,11 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             true => Some(CellLog::start(dir, cell_at, &world)?),
             false => None,
         };
+        if outflow_at.is_none() {
+            let _ = std::fs::remove_file(dir.join("outflow.csv"));
+            let _ = std::fs::remove_file(dir.join("avalanches.csv"));
+        }
+        let outflow = crate::outflow::Outflow::start(dir, spec, outflow_at, &world)?;
         let frames = match spec.output.frames_every {
             Some(every) => {
                 let steps = (every / timing.dt).round().max(1.0) as u64;
@@ -809,6 +821,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             trace,
             drivers,
             cell_log,
+            outflow,
             frames,
             resumed_finished: finished.is_some(),
             stop_reason: finished,
@@ -864,6 +877,10 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
             },
             None => checkpoint::CellCheckpoint::default(),
         };
+        let outflow = match &mut self.outflow {
+            Some(o) => o.flush()?,
+            None => Default::default(),
+        };
         checkpoint::write(
             dir,
             self.fingerprint,
@@ -879,6 +896,7 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
                 drivers_bytes,
                 rolling: self.world.rolling_columns(),
                 cell,
+                outflow,
             },
         )
     }
@@ -928,7 +946,15 @@ impl<'a, L: TangentialLaw> Session<'a, L> {
         }
         let check_every = self.spec.time.check_every;
         if self.world.step % check_every == 0 {
-            // grains enter only at checks, so that every split of the run feeds alike
+            // grains leave and enter only at checks, so that every split of the run
+            // removes and feeds alike
+            if let Some(o) = &mut self.outflow {
+                let clogged = o.at_check(&mut self.world)?;
+                if clogged && self.spec.time.stop == "clog" {
+                    self.stop_reason = Some("clog".into());
+                    return Ok(None);
+                }
+            }
             self.runner.feed(&mut self.world);
         }
         let chunk = self.chunk();
@@ -1168,6 +1194,7 @@ fn record<L: TangentialLaw>(s: &Session<'_, L>, wall: f64, stop_reason: &str) ->
             let m = world.settings.material.sphere_mass(r);
             c.pulloff(0.5 * r) / (m * world.domain.gravity)
         }),
+        outflow: s.outflow.as_ref().map(|o| o.record(world.particles.len())),
         cell: world.domain.height.map(|_| {
             let row = CellRow::of(world);
             CellRecord {
@@ -1236,7 +1263,7 @@ fn driver_stop<L: TangentialLaw>(spec: &RunSpec, world: &World<L>) -> Option<&'s
 
 /// The drivers' outlines at the world's time: each wall a segment through its point,
 /// centred on the foot of the grains' centroid and as long as the grains' bounding
-/// box's diagonal; each body a circle.
+/// box's diagonal (a segment wall: itself); each body a circle.
 fn outlines<L: TangentialLaw>(
     world: &World<L>,
     grains: &[forcechain_core::snapshot::GrainRow],
@@ -1266,6 +1293,13 @@ fn outlines<L: TangentialLaw>(
                     centre: p,
                     radius: d.radius,
                 },
+                None if b.walls[k].end.is_some() => {
+                    let v = b.walls[k].segment_vector().unwrap_or([0.0, 0.0]);
+                    vtp::Outline::Segment {
+                        a: p,
+                        b: [p[0] + v[0], p[1] + v[1]],
+                    }
+                }
                 None => {
                     let nrm = b.walls[k].normal;
                     let tan = [-nrm[1], nrm[0]];

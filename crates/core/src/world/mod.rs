@@ -37,6 +37,7 @@
 mod block_plan;
 mod cell;
 mod diagnostics;
+mod exits;
 mod forces;
 mod rebuild;
 mod rendezvous;

@@ -4,6 +4,7 @@
 
 pub mod bodies;
 pub mod edit;
+pub mod outflow;
 pub mod protocol;
 pub mod raw;
 pub mod start;
@@ -356,6 +357,9 @@ pub struct RunSpec {
     /// A bi-periodic cell's drive, `[cell]` (not serialized when absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cell: Option<CellSpec>,
+    /// Grains leaving below a line, `[outflow]` (not serialized when absent).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outflow: Option<outflow::OutflowSpec>,
     /// The walls beside the floor: the side walls, then `[[wall]]` (not serialized
     /// when there is none).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -501,6 +505,7 @@ impl RunSpec {
         }
         let settle = protocol::settle(&c, raw.settle, &time.stop, time.static_kinetic)?;
         let cell = tables::cell(&c, raw.cell, &domain)?;
+        let outflow = outflow::outflow(&c, raw.outflow)?;
         let spec = RunSpec {
             grains: GrainsSpec {
                 count,
@@ -523,6 +528,7 @@ impl RunSpec {
             deposit,
             settle,
             cell,
+            outflow,
             walls,
             bodies,
             start: start::StartSpec::from_raw(raw.start),
@@ -530,6 +536,7 @@ impl RunSpec {
             path: path.to_path_buf(),
         };
         tables::across_tables(&c, &spec)?;
+        outflow::across(&c, &spec)?;
         Ok(spec)
     }
 

@@ -37,6 +37,8 @@ pub struct RawConfig {
     pub settle: Option<RawSettle>,
     /// `[cell]`
     pub cell: Option<RawCell>,
+    /// `[outflow]`
+    pub outflow: Option<super::outflow::RawOutflow>,
 }
 
 /// `[deposit]`

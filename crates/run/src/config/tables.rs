@@ -384,7 +384,7 @@ pub(super) fn time(c: &Check, t: RawTime) -> Result<TimeSpec, RunError> {
     let stop = c.choice(
         "time.stop",
         t.stop.unwrap_or_else(|| "static".into()),
-        &["static", "max_time", "displacement", "force"],
+        &["static", "max_time", "displacement", "force", "clog"],
     )?;
     let unused = |key: &str, given: bool| -> Result<(), RunError> {
         match given {
@@ -571,6 +571,40 @@ pub(super) fn across_tables(c: &Check, spec: &RunSpec) -> Result<(), RunError> {
             "deposit.protocol",
             "rain does not yet place its grains clear of the walls: use the lattice, gas or explicit grains".into(),
         ));
+    }
+
+    // a segment across a periodic width: its nearest image is the one about its midpoint
+    // only while its x extent stays below W − d_max
+    let first_table = if spec.domain.sides.as_deref() == Some("walls") {
+        2
+    } else {
+        0
+    };
+    for (k, w) in spec.walls.iter().enumerate() {
+        let Some(to) = w.to else { continue };
+        let t = format!("wall[{}]", k.saturating_sub(first_table));
+        let span = (to[0] - w.point[0]).abs();
+        let limit = spec.domain.width - spec.max_diameter();
+        if spec.domain.periodic && span >= limit {
+            return Err(c.fail(
+                &format!("{t}.to"),
+                format!(
+                    "a segment across the periodic width spans {span} m in x, at most                      domain.width − d_max = {limit} m: split it in two"
+                ),
+            ));
+        }
+        if matches!(
+            w.motion,
+            super::walls::Motion::Servo {
+                target_stress: Some(_),
+                ..
+            }
+        ) {
+            return Err(c.fail(
+                &format!("{t}.target_stress"),
+                "a segment holds a force (target), not a stress across the width".into(),
+            ));
+        }
     }
 
     if spec.domain.periodic {

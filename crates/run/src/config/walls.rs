@@ -15,6 +15,10 @@ use serde::{Deserialize, Serialize};
 pub struct RawWall {
     /// A point of the wall at t = 0 (m).
     pub point: Option<[f64; 2]>,
+    /// A segment's first end at t = 0 (m), with `to` (instead of `point` and `normal`).
+    pub from: Option<[f64; 2]>,
+    /// A segment's second end at t = 0 (m).
+    pub to: Option<[f64; 2]>,
     /// Normal pointing into the grains (normalised).
     pub normal: Option<[f64; 2]>,
     /// Infinitely stiff.
@@ -75,10 +79,13 @@ pub struct RawSideWalls {
 /// A wall, resolved (run.json's `config.walls[]`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WallSpec {
-    /// A point of the wall at t = 0 (m).
+    /// A point of the wall at t = 0 (m); a segment's first end (`from`).
     pub point: [f64; 2],
-    /// Unit normal pointing into the grains.
+    /// Unit normal pointing into the grains; a segment's: (to − from) turned by +90°.
     pub normal: [f64; 2],
+    /// A segment's second end at t = 0 (m), `None` for a line (written only for a segment).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<[f64; 2]>,
     /// Infinitely stiff.
     pub rigid: bool,
     /// E (Pa).
@@ -232,6 +239,7 @@ impl WallSpec {
         Wall {
             point: self.point,
             normal: self.normal,
+            end: self.to,
             material,
             motion: self.motion.engine(),
         }
@@ -437,6 +445,7 @@ pub(super) fn walls(
                 out.push(WallSpec {
                     point: [x, 0.0],
                     normal: [nx, 0.0],
+                    to: None,
                     rigid,
                     youngs_modulus,
                     poisson_ratio,
@@ -457,22 +466,68 @@ pub(super) fn walls(
     for (k, w) in tables.unwrap_or_default().into_iter().enumerate() {
         let t = format!("wall[{k}]");
         let key = |name: &str| format!("{t}.{name}");
-        let point = w
-            .point
-            .ok_or_else(|| c.fail(&key("point"), "missing: give point = [x, y] (m)".into()))?;
-        if !(point[0].is_finite() && point[1].is_finite()) {
-            return Err(c.fail(
-                &key("point"),
-                format!("expected finite [x, y], got {point:?}"),
-            ));
-        }
-        let normal = w.normal.ok_or_else(|| {
-            c.fail(
-                &key("normal"),
-                "missing: give normal = [nx, ny], pointing into the grains".into(),
-            )
-        })?;
-        let normal = unit(c, &key("normal"), normal)?;
+        let finite = |name: &str, v: [f64; 2]| {
+            if v[0].is_finite() && v[1].is_finite() {
+                Ok(v)
+            } else {
+                Err(c.fail(&key(name), format!("expected finite [x, y], got {v:?}")))
+            }
+        };
+        let (point, normal, to) = match (w.from, w.to) {
+            (None, None) => {
+                let point = w.point.ok_or_else(|| {
+                    c.fail(
+                        &key("point"),
+                        "missing: give point = [x, y] (m), or a segment's from and to".into(),
+                    )
+                })?;
+                let point = finite("point", point)?;
+                let normal = w.normal.ok_or_else(|| {
+                    c.fail(
+                        &key("normal"),
+                        "missing: give normal = [nx, ny], pointing into the grains".into(),
+                    )
+                })?;
+                (point, unit(c, &key("normal"), normal)?, None)
+            }
+            (Some(from), Some(to)) => {
+                for (name, given) in [("point", w.point.is_some()), ("normal", w.normal.is_some())]
+                {
+                    if given {
+                        return Err(c.fail(
+                            &key(name),
+                            "a segment (from, to) has no point or normal: remove it".into(),
+                        ));
+                    }
+                }
+                let (from, to) = (finite("from", from)?, finite("to", to)?);
+                let probe = Wall::segment(
+                    from,
+                    to,
+                    forcechain_core::Material::PAPER_SAND,
+                    WallMotion::Fixed,
+                );
+                let Some(seg) = probe else {
+                    return Err(c.fail(
+                        &key("to"),
+                        format!("a segment of zero length: from and to are both {from:?}"),
+                    ));
+                };
+                (from, seg.normal, Some(to))
+            }
+            (Some(_), None) => {
+                return Err(c.fail(
+                    &key("to"),
+                    "missing: a segment needs from and to = [x, y] (m)".into(),
+                ))
+            }
+            (None, Some(_)) => {
+                return Err(c.fail(
+                    &key("from"),
+                    "missing: a segment needs from and to = [x, y] (m)".into(),
+                ))
+            }
+        };
         let m = (w.rigid, w.youngs_modulus, w.poisson_ratio, w.friction);
         let (rigid, youngs_modulus, poisson_ratio, friction) = material(c, &t, m, grains)?;
         let rolling_friction = rolling(c, &t, w.rolling_friction, grains)?;
@@ -524,6 +579,7 @@ pub(super) fn walls(
         out.push(WallSpec {
             point,
             normal,
+            to,
             rigid,
             youngs_modulus,
             poisson_ratio,

@@ -1,0 +1,351 @@
+//! The outflow of a run with `[outflow]` (docs/flows.md): at every check of the stop
+//! rule (every `time.check_every` steps, so that every split of the run removes alike)
+//! the grains whose centre is below `outflow.below` leave. Each exit is a row of
+//! outflow.csv, `t,id,x,vx,vy` (its time, its id at the start of the run, and its x and
+//! velocity as it left); without `reinsert` the grain is removed and the others are
+//! renumbered in order (the files of the end list the grains present, id = row index);
+//! with it the grain is put back at rest at `reinsert_height`, at an x drawn from the
+//! seed where it overlaps no grain and no wall, and keeps its id.
+//!
+//! A clog is no exit for `outflow.clog_time` seconds; each clog closes an avalanche, a
+//! row of avalanches.csv `start,end,grains`: when the flow started (the run's start, or
+//! the first exit after the previous clog), its last exit, and how many grains left.
+//! Both files are appended as the run goes and cut back to the checkpoint's length on
+//! resume, as drivers.csv.
+
+use crate::config::outflow::OutflowSpec;
+use crate::error::RunError;
+use forcechain_analysis::number::Shortest;
+use forcechain_core::contact::tangential::TangentialLaw;
+use forcechain_core::World;
+use rand::{Rng, SeedableRng};
+use serde::{Deserialize, Serialize};
+use std::fs::File;
+use std::io::{BufWriter, Seek, Write};
+use std::path::{Path, PathBuf};
+
+/// Header of outflow.csv.
+pub const OUTFLOW_HEADER: &str = "t,id,x,vx,vy";
+/// Header of avalanches.csv.
+pub const AVALANCHES_HEADER: &str = "start,end,grains";
+/// Draws of an x for one reinserted grain before the column counts as full.
+const REINSERT_TRIES: u32 = 1000;
+
+/// What a checkpoint keeps of the outflow.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct OutflowState {
+    /// Each present grain's id at the start of the run, in index order.
+    pub ids: Vec<u32>,
+    /// Grains at the start.
+    pub grains_start: u64,
+    /// Exits so far (each reinserted grain's exits counted).
+    pub exits: u64,
+    /// Grains removed (0 with reinsertion).
+    pub removed: u64,
+    /// The time of the last exit (s).
+    pub last_exit: Option<f64>,
+    /// When the current avalanche started (s).
+    pub flow_start: f64,
+    /// Grains out in the current avalanche.
+    pub avalanche: u64,
+    /// Whether the flow is clogged now.
+    pub clogged: bool,
+    /// Clogs so far.
+    pub clogs: u64,
+    /// The height of a reinserted grain's centre (m), fixed at the start.
+    pub reinsert_height: Option<f64>,
+    /// Bytes of outflow.csv and avalanches.csv covered by this state.
+    pub bytes: (u64, u64),
+}
+
+/// The outflow's summary in run.json (`outflow`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OutflowRecord {
+    /// Grains at the start.
+    pub grains_start: u64,
+    /// Grains present at the end.
+    pub grains_present: u64,
+    /// Grains removed; present + removed = start.
+    pub removed: u64,
+    /// Exits (with reinsertion, the grains put back).
+    pub exits: u64,
+    /// Clogs.
+    pub clogs: u64,
+    /// The time of the last exit (s).
+    pub last_exit_s: Option<f64>,
+    /// The height reinserted grains were put at (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reinsert_height_m: Option<f64>,
+}
+
+/// The outflow of a session: its rule, its state and its two open files.
+pub struct Outflow {
+    spec: OutflowSpec,
+    seed: u64,
+    /// The box's width (m): the x range of reinsertion.
+    width: f64,
+    config: PathBuf,
+    /// Its state (checkpointed).
+    pub state: OutflowState,
+    exits: Log,
+    avalanches: Log,
+}
+
+/// An appended CSV file.
+struct Log {
+    file: BufWriter<File>,
+    path: PathBuf,
+}
+
+impl Log {
+    fn open(dir: &Path, name: &str, header: &str, resume_at: Option<u64>) -> Result<Log, RunError> {
+        let path = dir.join(name);
+        let f = crate::output::open_appended(&path, resume_at)?;
+        let mut log = Log {
+            file: BufWriter::new(f),
+            path,
+        };
+        if resume_at.is_none() {
+            writeln!(log.file, "{header}").map_err(|e| RunError::write(&log.path, e))?;
+        }
+        Ok(log)
+    }
+
+    fn line(&mut self, s: std::fmt::Arguments<'_>) -> Result<(), RunError> {
+        self.file
+            .write_fmt(s)
+            .and_then(|_| self.file.write_all(b"\n"))
+            .map_err(|e| RunError::write(&self.path, e))
+    }
+
+    fn flush(&mut self) -> Result<u64, RunError> {
+        let fail = |e| RunError::write(&self.path, e);
+        self.file.flush().map_err(fail)?;
+        self.file.get_mut().sync_data().map_err(fail)?;
+        self.file.get_mut().stream_position().map_err(fail)
+    }
+}
+
+impl Outflow {
+    /// Opens the outflow of a run into `dir`: new (its state from the world at the start)
+    /// or, resuming, `resumed` with its files cut back to the state's lengths.
+    pub fn start<L: TangentialLaw>(
+        dir: &Path,
+        spec: &crate::config::RunSpec,
+        resumed: Option<OutflowState>,
+        w: &World<L>,
+    ) -> Result<Option<Outflow>, RunError> {
+        let Some(o) = &spec.outflow else {
+            return Ok(None);
+        };
+        let (state, at) = match resumed {
+            Some(s) => {
+                let at = s.bytes;
+                (s, Some(at))
+            }
+            None => {
+                let p = &w.particles;
+                let n = p.len();
+                let top = (0..n).map(|i| p.y[i]).fold(f64::NEG_INFINITY, f64::max);
+                let d = spec.max_diameter();
+                let height = o.reinsert.then(|| {
+                    o.reinsert_height.unwrap_or(if top.is_finite() {
+                        top + d
+                    } else {
+                        o.below + d
+                    })
+                });
+                (
+                    OutflowState {
+                        ids: (0..n as u32).collect(),
+                        grains_start: n as u64,
+                        flow_start: w.time(),
+                        reinsert_height: height,
+                        ..OutflowState::default()
+                    },
+                    None,
+                )
+            }
+        };
+        Ok(Some(Outflow {
+            spec: o.clone(),
+            seed: spec.grains.seed,
+            width: spec.domain.width,
+            config: spec.path.clone(),
+            exits: Log::open(dir, "outflow.csv", OUTFLOW_HEADER, at.map(|b| b.0))?,
+            avalanches: Log::open(dir, "avalanches.csv", AVALANCHES_HEADER, at.map(|b| b.1))?,
+            state,
+        }))
+    }
+
+    /// At a check: the grains below the line leave (removed or put back), and a clog
+    /// is detected. Returns whether the flow clogged at this check.
+    pub fn at_check<L: TangentialLaw>(&mut self, w: &mut World<L>) -> Result<bool, RunError> {
+        let t = w.time();
+        let p = &w.particles;
+        let gone: Vec<usize> = (0..p.len())
+            .filter(|&i| p.is_mobile(i) && p.y[i] < self.spec.below)
+            .collect();
+        for &i in &gone {
+            let id = self.state.ids.get(i).copied().unwrap_or(i as u32);
+            self.exits.line(format_args!(
+                "{},{id},{},{},{}",
+                Shortest(t),
+                Shortest(p.x[i]),
+                Shortest(p.vx[i]),
+                Shortest(p.vy[i])
+            ))?;
+        }
+        let n = gone.len() as u64;
+        if n > 0 {
+            if self.spec.reinsert {
+                let places = self.places(w, &gone)?;
+                w.place_at_rest(&places);
+            } else {
+                let new_id = w.remove_grains(&gone);
+                let mut ids = vec![0; w.particles.len()];
+                for (old, &new) in new_id.iter().enumerate() {
+                    if new != u32::MAX {
+                        ids[new as usize] = self.state.ids.get(old).copied().unwrap_or(old as u32);
+                    }
+                }
+                self.state.ids = ids;
+                self.state.removed += n;
+            }
+            if self.state.clogged {
+                // the flow broke its clog: a new avalanche from this exit
+                self.state.clogged = false;
+                self.state.flow_start = t;
+            }
+            self.state.exits += n;
+            self.state.avalanche += n;
+            self.state.last_exit = Some(t);
+            return Ok(false);
+        }
+        let since = self.state.last_exit.unwrap_or(self.state.flow_start);
+        if self.state.clogged || t - since < self.spec.clog_time {
+            return Ok(false);
+        }
+        self.avalanches.line(format_args!(
+            "{},{},{}",
+            Shortest(self.state.flow_start),
+            Shortest(
+                self.state
+                    .last_exit
+                    .unwrap_or(self.state.flow_start)
+                    .max(self.state.flow_start)
+            ),
+            self.state.avalanche
+        ))?;
+        self.state.clogged = true;
+        self.state.clogs += 1;
+        self.state.avalanche = 0;
+        Ok(true)
+    }
+
+    /// Where each grain of `gone` is put back: at the reinsertion height, at an x drawn
+    /// from the seed (uniform over the box, one diameter clear of its sides without
+    /// periodicity) where it overlaps no grain (those placed before it included) and no
+    /// wall. No such x in [`REINSERT_TRIES`] draws is an error: the column is full.
+    fn places<L: TangentialLaw>(
+        &mut self,
+        w: &World<L>,
+        gone: &[usize],
+    ) -> Result<Vec<(usize, f64, f64)>, RunError> {
+        let y = self.state.reinsert_height.unwrap_or(self.spec.below);
+        let p = &w.particles;
+        let width = w.domain.width.unwrap_or(self.width);
+        let periodic = w.domain.width.is_some();
+        let mut placed: Vec<(usize, f64, f64)> = Vec::with_capacity(gone.len());
+        for &i in gone {
+            let r = p.radius[i];
+            // one stream per exit: the draws depend on the exit count only
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(
+                self.seed
+                    ^ 0x6f75_7466_6c6f_7700
+                    ^ (self.state.exits + placed.len() as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+            );
+            let (lo, hi) = if periodic {
+                (0.0, width)
+            } else {
+                (r, width - r)
+            };
+            let mut found = None;
+            for _ in 0..REINSERT_TRIES {
+                let x = rng.random_range(lo..hi.max(lo + f64::MIN_POSITIVE));
+                if self.free(w, i, x, y, &placed) {
+                    found = Some(x);
+                    break;
+                }
+            }
+            let Some(x) = found else {
+                return Err(RunError::Invalid {
+                    path: self.config.clone(),
+                    key: "outflow.reinsert_height".into(),
+                    message: format!(
+                        "no room to put grain {i} back at y = {y} m: the column is full up to \
+                         there ({REINSERT_TRIES} draws of x all overlapped a grain or a wall); \
+                         raise reinsert_height or use fewer grains"
+                    ),
+                });
+            };
+            placed.push((i, x, y));
+        }
+        Ok(placed)
+    }
+
+    /// Whether grain `i` at (`x`, `y`) overlaps no other grain (at its position, or at its
+    /// place if already placed in `placed`) and no wall.
+    fn free<L: TangentialLaw>(
+        &self,
+        w: &World<L>,
+        i: usize,
+        x: f64,
+        y: f64,
+        placed: &[(usize, f64, f64)],
+    ) -> bool {
+        let p = &w.particles;
+        let d = &w.domain;
+        let r = p.radius[i];
+        let clear = |xj: f64, yj: f64, rj: f64| {
+            let dx = d.min_image_dx(xj - x);
+            let dy = yj - y;
+            dx * dx + dy * dy >= (r + rj) * (r + rj)
+        };
+        let moved = |j: usize| placed.iter().any(|&(k, _, _)| k == j);
+        let grains = (0..p.len())
+            .filter(|&j| j != i && !moved(j))
+            .all(|j| clear(p.x[j], p.y[j], p.radius[j]));
+        let others = placed.iter().all(|&(j, xj, yj)| clear(xj, yj, p.radius[j]));
+        let b = &w.boundaries;
+        let t = w.time();
+        let walls = b.walls.iter().enumerate().all(|(k, wall)| {
+            let at = b.position(k, t);
+            match wall.segment_vector() {
+                Some(s) => forcechain_core::walls::segment_offset(d, at, s, x, y).2 >= r,
+                None => (x - at[0]) * wall.normal[0] + (y - at[1]) * wall.normal[1] >= r,
+            }
+        });
+        grains && others && walls
+    }
+
+    /// Flushes both files and records their lengths in the state (for the checkpoint).
+    pub fn flush(&mut self) -> Result<OutflowState, RunError> {
+        self.state.bytes = (self.exits.flush()?, self.avalanches.flush()?);
+        Ok(self.state.clone())
+    }
+
+    /// The summary for run.json, with `present` grains at the end.
+    pub fn record(&self, present: usize) -> OutflowRecord {
+        let s = &self.state;
+        OutflowRecord {
+            grains_start: s.grains_start,
+            grains_present: present as u64,
+            removed: s.removed,
+            exits: s.exits,
+            clogs: s.clogs,
+            last_exit_s: s.last_exit,
+            reinsert_height_m: s.reinsert_height,
+        }
+    }
+}
