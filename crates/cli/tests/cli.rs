@@ -22,6 +22,8 @@ mod contact_models;
 mod evolve_cmd;
 #[path = "exact_law.rs"]
 mod exact_law;
+#[path = "flows.rs"]
+mod flows;
 #[path = "full_size.rs"]
 mod full_size;
 #[path = "grain_files.rs"]

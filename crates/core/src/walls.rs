@@ -241,28 +241,48 @@ impl Wall {
     }
 }
 
-/// The offset of (x, y) from the nearest point of the segment from `a` along `s`, and its
-/// length: (d_x, d_y, |d|) with d = c − u s, c = (x, y) − a and
-/// u = clamp(c·s / s·s, 0, 1) (u = 0 or 1: the rounded end, a point contact). In a periodic
-/// box c_x is the minimum image about the segment's midpoint (exact while the segment's x
-/// extent is below W − 2R, which the configuration checks).
+/// The contact geometry of a grain centred at (x, y) with the segment from `a` along `s`
+/// (unit normal `normal`): (n_x, n_y, |d|), where d = c − u s is the centre's offset from
+/// the segment's nearest point, c = (x, y) − a, u = clamp(c·s / s·s, 0, 1), and n = d/|d|
+/// points from the segment to the grain. On the straight part (0 < u < 1) n is ±`normal`
+/// and |d| = |c·normal|, the line's own arithmetic (so a grain there has a line wall's
+/// bits); at u = 0 or 1 it is the rounded end, a point contact. In a periodic box c_x is
+/// the minimum image about the segment's midpoint (exact while the segment's x extent
+/// is below W − 2R, which the configuration checks).
 #[inline]
-pub fn segment_offset(
+pub fn segment_contact(
     domain: &Domain,
     a: [f64; 2],
     s: [f64; 2],
+    normal: [f64; 2],
     x: f64,
     y: f64,
 ) -> (f64, f64, f64) {
-    let raw = x - (a[0] + 0.5 * s[0]);
-    let cx = match domain.width {
-        Some(w) => raw - w * (raw / w).round(),
-        None => raw,
-    } + 0.5 * s[0];
+    let mut cx = x - a[0];
+    if let Some(w) = domain.width {
+        let raw = cx - 0.5 * s[0];
+        if raw.abs() > 0.5 * w {
+            cx = raw - w * (raw / w).round() + 0.5 * s[0];
+        }
+    }
     let cy = y - a[1];
-    let u = ((cx * s[0] + cy * s[1]) / (s[0] * s[0] + s[1] * s[1])).clamp(0.0, 1.0);
+    let u = (cx * s[0] + cy * s[1]) / (s[0] * s[0] + s[1] * s[1]);
+    if u > 0.0 && u < 1.0 {
+        let signed = cx * normal[0] + cy * normal[1];
+        return if signed >= 0.0 {
+            (normal[0], normal[1], signed)
+        } else {
+            (-normal[0], -normal[1], -signed)
+        };
+    }
+    let u = u.clamp(0.0, 1.0);
     let (dx, dy) = (cx - u * s[0], cy - u * s[1]);
-    (dx, dy, (dx * dx + dy * dy).sqrt())
+    let dist = (dx * dx + dy * dy).sqrt();
+    if dist > 0.0 {
+        (dx / dist, dy / dist, dist)
+    } else {
+        (normal[0], normal[1], 0.0)
+    }
 }
 
 /// Contact key of grain `grain` with wall `wall`: wall-major, so that a table sorted by
@@ -522,7 +542,7 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
                     if !p.is_mobile(i) {
                         continue;
                     }
-                    let (_, _, dist) = segment_offset(domain, pos, seg, p.x[i], p.y[i]);
+                    let (_, _, dist) = segment_contact(domain, pos, seg, w.normal, p.x[i], p.y[i]);
                     if dist < p.radius[i] {
                         keys.push(wall_key(k, i));
                     }
@@ -590,16 +610,13 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
             // lever arm, R* and m*, and the driver's (a disc's radius; 0 for a wall)
             let (nx, ny, overlap, lever, r_star, m_star, r_b) = match k.checked_sub(nw) {
                 None if walls[k].end.is_some() => {
-                    let seg = walls[k].segment_vector().unwrap_or([0.0, 0.0]);
-                    let (dx, dy, dist) = segment_offset(domain, pos, seg, p.x[i], p.y[i]);
-                    // from the grain to the segment's nearest point; a centre on the
-                    // segment itself takes the normal's side
-                    let (nx, ny) = if dist > 0.0 {
-                        (-dx / dist, -dy / dist)
-                    } else {
-                        (-walls[k].normal[0], -walls[k].normal[1])
-                    };
-                    (nx, ny, r - dist, dist, r, p.mass[i], 0.0)
+                    let w = &walls[k];
+                    let seg = w.segment_vector().unwrap_or([0.0, 0.0]);
+                    let (ox, oy, dist) =
+                        segment_contact(domain, pos, seg, w.normal, p.x[i], p.y[i]);
+                    // n_ij from the grain to the segment; the lever arm R − α = |d|
+                    let overlap = r - dist;
+                    (-ox, -oy, overlap, r - overlap, r, p.mass[i], 0.0)
                 }
                 None => {
                     let n = walls[k].normal;

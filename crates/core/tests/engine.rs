@@ -26,6 +26,8 @@ mod protocols;
 mod registry_documented;
 #[path = "rolling.rs"]
 mod rolling;
+#[path = "segments.rs"]
+mod segments;
 #[path = "size_distributions.rs"]
 mod size_distributions;
 #[path = "walls.rs"]

@@ -723,7 +723,12 @@ mod tests {
             finished: false,
             stop_reason: None,
             boundaries: WallsV6 {
-                walls: vec![wall],
+                walls: vec![WallV9 {
+                    point: wall.point,
+                    normal: wall.normal,
+                    material: wall.material,
+                    motion: wall.motion,
+                }],
                 contacts: contacts.clone(),
                 force: vec![[0.0, 2.0]],
                 servo: vec![[-1e-4, 3e-3]],
@@ -743,5 +748,55 @@ mod tests {
         assert!(b.discs.is_empty() && b.disc_state.is_empty());
         assert_eq!(b.torque, vec![0.0]);
         assert_eq!(p.drivers_bytes, 77);
+    }
+
+    /// A version-9 file (lines only, no outflow) reads back with its walls as lines
+    /// (no segment end) and the outflow's default state.
+    #[test]
+    fn version_9_checkpoints_are_read_with_line_walls_and_no_outflow() {
+        let dir = tempfile::tempdir().unwrap();
+        let world = WorldState::<MdHistory> {
+            particles: Particles::from_grains(&[], 2650.0),
+            pairs: Default::default(),
+            walls: Default::default(),
+            ref_x: vec![],
+            ref_y: vec![],
+            step: 12,
+        };
+        let line = WallV9 {
+            point: [0.0, 0.0],
+            normal: [1.0, 0.0],
+            material: forcechain_core::Material::PAPER_SAND,
+            motion: forcechain_core::WallMotion::Fixed,
+        };
+        let old = PayloadV9 {
+            law: "mindlin-deresiewicz".into(),
+            world: world.clone(),
+            runner: RunnerState::default(),
+            wall_time_s: 2.0,
+            trace_bytes: (0, 0),
+            finished: false,
+            stop_reason: None,
+            boundaries: WallsV9 {
+                walls: vec![line],
+                contacts: Default::default(),
+                force: vec![[0.0, 0.0]],
+                servo: vec![[0.0, 0.0]],
+                discs: Vec::new(),
+                disc_state: Vec::new(),
+                torque: vec![0.0],
+            },
+            drivers_bytes: 5,
+            rolling: RollingColumns::default(),
+            cell: CellCheckpoint::default(),
+        };
+        write_as(dir.path(), VERSION_9, 3, &old);
+        let p: Payload<MdHistory> = read(dir.path(), 3).unwrap();
+        assert_eq!(p.world, world);
+        assert_eq!(p.boundaries.walls.len(), 1);
+        assert_eq!(p.boundaries.walls[0].end, None);
+        assert_eq!(p.boundaries.walls[0].normal, [1.0, 0.0]);
+        assert_eq!(p.outflow, crate::outflow::OutflowState::default());
+        assert_eq!(p.drivers_bytes, 5);
     }
 }

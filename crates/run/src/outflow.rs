@@ -1,8 +1,9 @@
 //! The outflow of a run with `[outflow]` (docs/flows.md): at every check of the stop
 //! rule (every `time.check_every` steps, so that every split of the run removes alike)
 //! the grains whose centre is below `outflow.below` leave. Each exit is a row of
-//! outflow.csv, `t,id,x,vx,vy` (its time, its id at the start of the run, and its x and
-//! velocity as it left); without `reinsert` the grain is removed and the others are
+//! outflow.csv, `t,id,x,vx,vy,present` (its time, its id at the start of the run, its x
+//! and velocity as it left, and the grains present once it has gone: present + the rows
+//! so far = the grains at the start, without reinsertion); without `reinsert` the grain is removed and the others are
 //! renumbered in order (the files of the end list the grains present, id = row index);
 //! with it the grain is put back at rest at `reinsert_height`, at an x drawn from the
 //! seed where it overlaps no grain and no wall, and keeps its id.
@@ -25,7 +26,7 @@ use std::io::{BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// Header of outflow.csv.
-pub const OUTFLOW_HEADER: &str = "t,id,x,vx,vy";
+pub const OUTFLOW_HEADER: &str = "t,id,x,vx,vy,present";
 /// Header of avalanches.csv.
 pub const AVALANCHES_HEADER: &str = "start,end,grains";
 /// Draws of an x for one reinserted grain before the column counts as full.
@@ -186,10 +187,14 @@ impl Outflow {
         let gone: Vec<usize> = (0..p.len())
             .filter(|&i| p.is_mobile(i) && p.y[i] < self.spec.below)
             .collect();
-        for &i in &gone {
+        for (k, &i) in gone.iter().enumerate() {
             let id = self.state.ids.get(i).copied().unwrap_or(i as u32);
+            let present = match self.spec.reinsert {
+                true => p.len(),
+                false => p.len() - k - 1,
+            };
             self.exits.line(format_args!(
-                "{},{id},{},{},{}",
+                "{},{id},{},{},{},{present}",
                 Shortest(t),
                 Shortest(p.x[i]),
                 Shortest(p.vx[i]),
@@ -322,7 +327,9 @@ impl Outflow {
         let walls = b.walls.iter().enumerate().all(|(k, wall)| {
             let at = b.position(k, t);
             match wall.segment_vector() {
-                Some(s) => forcechain_core::walls::segment_offset(d, at, s, x, y).2 >= r,
+                Some(s) => {
+                    forcechain_core::walls::segment_contact(d, at, s, wall.normal, x, y).2 >= r
+                }
                 None => (x - at[0]) * wall.normal[0] + (y - at[1]) * wall.normal[1] >= r,
             }
         });
@@ -347,5 +354,109 @@ impl Outflow {
             last_exit_s: s.last_exit,
             reinsert_height_m: s.reinsert_height,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use forcechain_core::contact::damping::NormalDamping;
+    use forcechain_core::{
+        deposit, Domain, Floor, Material, MindlinDeresiewicz, Particles, Settings,
+    };
+
+    /// Grains put back into the top rows of a lattice 12 d wide between side walls
+    /// (a height where about a third of each row is taken): each lands where it overlaps
+    /// no grain, none of the others put back, and no wall; the same exits give the same
+    /// places (the draws depend on the exit count only).
+    #[test]
+    fn reinserted_grains_overlap_nothing() {
+        let d = 2.5e-3;
+        let width = 12.0 * d;
+        let m = Material::PAPER_SAND;
+        let s = Settings {
+            dt: 1e-6,
+            skin: 0.1 * d,
+            damping: NormalDamping::from_restitution(0.5),
+            tangential_damping: 0.0,
+            material: m,
+            rolling: None,
+            cohesion: None,
+        };
+        let mut grains = deposit::lattice(120, d, width, 0.0, 0.1, 3);
+        // thin out the top row: room for some, not for all
+        grains.retain(|g| g.y < 11.0 * d || g.x < 0.4 * width);
+        let n = grains.len();
+        let p = Particles::from_grains(&grains, m.density);
+        let dom = Domain {
+            width: None,
+            floor: Floor::None,
+            gravity: 0.0,
+            height: None,
+            motion: Default::default(),
+        };
+        let side = |x: f64, nx: f64| forcechain_core::Wall {
+            point: [x, 0.0],
+            normal: [nx, 0.0],
+            end: None,
+            material: m,
+            motion: forcechain_core::WallMotion::Fixed,
+        };
+        let w = World::with_walls(
+            MindlinDeresiewicz,
+            dom,
+            s,
+            p,
+            vec![side(0.0, 1.0), side(width, -1.0)],
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let top = grains.iter().map(|g| g.y).fold(0.0, f64::max);
+        let mut o = Outflow {
+            spec: OutflowSpec {
+                below: -d,
+                reinsert: true,
+                reinsert_height: None,
+                clog_time: 0.2,
+            },
+            seed: 7,
+            width,
+            config: PathBuf::from("test.toml"),
+            state: OutflowState {
+                reinsert_height: Some(top),
+                exits: 5,
+                ..OutflowState::default()
+            },
+            exits: Log::open(dir.path(), "outflow.csv", OUTFLOW_HEADER, None).unwrap(),
+            avalanches: Log::open(dir.path(), "avalanches.csv", AVALANCHES_HEADER, None).unwrap(),
+        };
+        let gone: Vec<usize> = (0..3).collect();
+        let places = o.places(&w, &gone).unwrap();
+        assert_eq!(places.len(), gone.len());
+        let g = &w.particles;
+        let at = |i: usize| {
+            places
+                .iter()
+                .find(|pl| pl.0 == i)
+                .map_or((g.x[i], g.y[i]), |pl| (pl.1, pl.2))
+        };
+        for &(i, x, y) in &places {
+            assert_eq!(y, top);
+            let r = g.radius[i];
+            assert!(x >= r && x <= width - r, "inside the walls: x = {x}");
+            for j in (0..n).filter(|&j| j != i) {
+                let (xj, yj) = at(j);
+                let gap = (xj - x).hypot(yj - y) - r - g.radius[j];
+                assert!(
+                    gap >= 0.0,
+                    "grain {i} put back overlapping grain {j} by {}",
+                    -gap
+                );
+            }
+        }
+        assert_eq!(
+            o.places(&w, &gone).unwrap(),
+            places,
+            "the same exits, the same places"
+        );
     }
 }
