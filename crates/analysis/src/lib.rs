@@ -701,6 +701,19 @@ fn arches_of(
     Ok(Some(arches::arches(frame, &walls, &outlet, mean_force, g)))
 }
 
+/// What an analysis of `frame` takes from its run directory beside the frame: what the
+/// boundaries carry (run.json, contacts.csv), a heap's profile and an outlet's arches.
+pub fn from_run_files(
+    analysis: &mut Analysis,
+    run_dir: &Path,
+    frame: &Frame,
+) -> Result<(), AnalysisError> {
+    analysis.force_balance = boundaries::force_balance(run_dir)?;
+    analysis.heap = heap_of(run_dir, frame);
+    analysis.arches = arches_of(run_dir, frame, analysis.mean_force_n)?;
+    Ok(())
+}
+
 /// Reads `run_dir`, analyses it and writes everything into `out_dir` (see [`write_outputs`]).
 pub fn analyze_dir(
     run_dir: &Path,
@@ -713,9 +726,7 @@ pub fn analyze_dir(
         opts.friction = io::read_friction(&run_dir.join("run.json"));
     }
     let mut analysis = analyze(&frame, &opts);
-    analysis.force_balance = boundaries::force_balance(run_dir)?;
-    analysis.heap = heap_of(run_dir, &frame);
-    analysis.arches = arches_of(run_dir, &frame, analysis.mean_force_n)?;
+    from_run_files(&mut analysis, run_dir, &frame)?;
     write_outputs(&analysis, &frame, out_dir)?;
     Ok(analysis)
 }

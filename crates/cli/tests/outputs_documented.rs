@@ -351,6 +351,16 @@ fn every_output_key_and_column_is_documented() {
          direction = [0.0, -1.0]\ntarget = 0.01\ngain = 0.5\nmax_speed = 0.01\n\
          [[body]]\ncentre = [0.004, 0.01]\nradius = 0.002\nrigid = true\nmotion = \"free\"\nmass = 0.001\n",
     );
+    // a refilled silo whose outlet clogs (segments, the outflow, its logs and arches)
+    let silo = write_config(
+        d,
+        "silo.toml",
+        "[grains]\ncount = 300\n[domain]\nwidth = 0.05\nfloor = \"none\"\nsides = \"walls\"\n\
+         [[wall]]\nfrom = [0.0, 0.0]\nto = [0.0219, 0.0]\n[[wall]]\nfrom = [0.0281, 0.0]\nto = [0.05, 0.0]\n\
+         [outflow]\nbelow = -0.005\nreinsert = true\nreinsert_height = 0.06\nclog_time = 0.05\n\
+         [time]\nstop = \"clog\"\nmax_time = 1.0\n",
+    );
+    let silo_dir = d.join("silo");
     let default_file = write_config(d, "default.toml", &default);
     let (run_dir, rain_dir, trace_dir, paper_dir, drivers_dir) = (
         d.join("pile"),
@@ -364,6 +374,7 @@ fn every_output_key_and_column_is_documented() {
         ("run rain.toml", spawn_run(&rain, &rain_dir)),
         ("run trace.toml", spawn_run(&trace, &trace_dir)),
         ("run drivers.toml", spawn_run(&drivers, &drivers_dir)),
+        ("run silo.toml", spawn_run(&silo, &silo_dir)),
         (
             "paper",
             bin()
@@ -384,7 +395,7 @@ fn every_output_key_and_column_is_documented() {
                 .unwrap(),
         ),
     ];
-    let resolved: Vec<Value> = [&default_file, &rain, &gas, &trace, &drivers]
+    let resolved: Vec<Value> = [&default_file, &rain, &gas, &trace, &drivers, &silo]
         .iter()
         .map(|c| serde_json::from_str(&output(bin().arg("config").arg("check").arg(c))).unwrap())
         .collect();
@@ -406,9 +417,11 @@ fn every_output_key_and_column_is_documented() {
     }
     let an_dir = run_dir.join("analysis");
     let drivers_an = drivers_dir.join("analysis");
+    let silo_an = silo_dir.join("analysis");
     for (run, an, figures) in [
         (&run_dir, &an_dir, true),
         (&drivers_dir, &drivers_an, false),
+        (&silo_dir, &silo_an, false),
     ] {
         let mut analyze = bin();
         analyze
@@ -443,7 +456,7 @@ fn every_output_key_and_column_is_documented() {
 
     // run.json: its `config` is the resolved configuration
     let mut run_keys = BTreeSet::new();
-    for dir in [&run_dir, &rain_dir, &trace_dir, &drivers_dir] {
+    for dir in [&run_dir, &rain_dir, &trace_dir, &drivers_dir, &silo_dir] {
         for p in json_paths(&read_json(&dir.join("run.json"))) {
             match p.strip_prefix("config.") {
                 Some(k) => config_keys.insert(k.to_string()),
@@ -465,6 +478,12 @@ fn every_output_key_and_column_is_documented() {
     let analysis = read_json(&an_dir.join("analysis.json"));
     let mut analysis_keys = json_paths(&analysis);
     analysis_keys.extend(json_paths(&read_json(&drivers_an.join("analysis.json"))));
+    let silo_analysis = read_json(&silo_an.join("analysis.json"));
+    assert!(
+        !silo_analysis["arches"]["arches"].as_array().unwrap().is_empty(),
+        "the silo clogged with an arch"
+    );
+    analysis_keys.extend(json_paths(&silo_analysis));
     c.names("`analysis.json`", analysis_keys.iter().map(String::as_str));
     let figures: Vec<&str> = analysis["figures"]
         .as_array()
@@ -481,6 +500,7 @@ fn every_output_key_and_column_is_documented() {
         (&an_dir, ""),
         (&trace_dir, ""),
         (&drivers_dir, "analysis"),
+        (&silo_dir, "analysis"),
     ] {
         for f in files(dir, &[skip]) {
             if f.ends_with(".csv") {
@@ -497,7 +517,7 @@ fn every_output_key_and_column_is_documented() {
 
     // every file written: by name, figures by their figure name
     let mut written = BTreeSet::new();
-    for dir in [&run_dir, &trace_dir, &rain_dir, &drivers_dir] {
+    for dir in [&run_dir, &trace_dir, &rain_dir, &drivers_dir, &silo_dir] {
         written.extend(files(dir, &["analysis"]));
     }
     for f in files(&an_dir, &[]) {

@@ -76,10 +76,10 @@ pub fn analyze<'py>(
         let dir = run_dir.clone();
         let frame = frame_of(run_dir, lammps)?;
         let mut a = forcechain_analysis::analyze(&frame, &opts);
-        // as `forcechain analyze DIR`: what the boundaries carry, from the run's files
+        // as `forcechain analyze DIR`: what the boundaries carry, a heap's profile and an
+        // outlet's arches, from the run's files
         if let Some(dir) = &dir {
-            a.force_balance =
-                forcechain_analysis::boundaries::force_balance(dir).map_err(errors::analysis)?;
+            forcechain_analysis::from_run_files(&mut a, dir, &frame).map_err(errors::analysis)?;
         }
         if let Some(dir) = &out {
             forcechain_analysis::write_outputs(&a, &frame, dir).map_err(errors::analysis)?;

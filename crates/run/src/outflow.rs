@@ -29,8 +29,10 @@ use std::path::{Path, PathBuf};
 pub const OUTFLOW_HEADER: &str = "t,id,x,vx,vy,present";
 /// Header of avalanches.csv.
 pub const AVALANCHES_HEADER: &str = "start,end,grains";
-/// Draws of an x for one reinserted grain before the column counts as full.
-const REINSERT_TRIES: u32 = 1000;
+/// Draws of an x for one reinserted grain in one layer before the next layer up.
+const REINSERT_TRIES: u32 = 200;
+/// Layers of reinsertion, each 1.05 d_max above the last, before the column counts as full.
+const REINSERT_LAYERS: u32 = 20;
 
 /// What a checkpoint keeps of the outflow.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -249,16 +251,19 @@ impl Outflow {
     }
 
     /// Where each grain of `gone` is put back: at the reinsertion height, at an x drawn
-    /// from the seed (uniform over the box, one diameter clear of its sides without
+    /// from the seed (uniform over the box, a radius clear of its sides without
     /// periodicity) where it overlaps no grain (those placed before it included) and no
-    /// wall. No such x in [`REINSERT_TRIES`] draws is an error: the column is full.
+    /// wall; after [`REINSERT_TRIES`] draws without room, in the layer 1.05 d_max higher
+    /// (a burst of exits fills a layer). No room in [`REINSERT_LAYERS`] layers is an error:
+    /// the column is full.
     fn places<L: TangentialLaw>(
         &mut self,
         w: &World<L>,
         gone: &[usize],
     ) -> Result<Vec<(usize, f64, f64)>, RunError> {
-        let y = self.state.reinsert_height.unwrap_or(self.spec.below);
+        let y0 = self.state.reinsert_height.unwrap_or(self.spec.below);
         let p = &w.particles;
+        let layer = 1.05 * 2.0 * p.max_radius();
         let width = w.domain.width.unwrap_or(self.width);
         let periodic = w.domain.width.is_some();
         let mut placed: Vec<(usize, f64, f64)> = Vec::with_capacity(gone.len());
@@ -276,21 +281,25 @@ impl Outflow {
                 (r, width - r)
             };
             let mut found = None;
-            for _ in 0..REINSERT_TRIES {
-                let x = rng.random_range(lo..hi.max(lo + f64::MIN_POSITIVE));
-                if self.free(w, i, x, y, &placed) {
-                    found = Some(x);
-                    break;
+            'layers: for k in 0..REINSERT_LAYERS {
+                let y = y0 + f64::from(k) * layer;
+                for _ in 0..REINSERT_TRIES {
+                    let x = rng.random_range(lo..hi.max(lo + f64::MIN_POSITIVE));
+                    if self.free(w, i, x, y, &placed) {
+                        found = Some((x, y));
+                        break 'layers;
+                    }
                 }
             }
-            let Some(x) = found else {
+            let Some((x, y)) = found else {
                 return Err(RunError::Invalid {
                     path: self.config.clone(),
                     key: "outflow.reinsert_height".into(),
                     message: format!(
-                        "no room to put grain {i} back at y = {y} m: the column is full up to \
-                         there ({REINSERT_TRIES} draws of x all overlapped a grain or a wall); \
-                         raise reinsert_height or use fewer grains"
+                        "no room to put grain {i} back at y = {y0} m or in the {REINSERT_LAYERS} \
+                         layers above: the column is full up to there ({REINSERT_TRIES} draws of \
+                         x per layer all overlapped a grain or a wall); raise reinsert_height or \
+                         use fewer grains"
                     ),
                 });
             };
@@ -440,7 +449,7 @@ mod tests {
                 .map_or((g.x[i], g.y[i]), |pl| (pl.1, pl.2))
         };
         for &(i, x, y) in &places {
-            assert_eq!(y, top);
+            assert!(y >= top, "at or above the reinsertion height");
             let r = g.radius[i];
             assert!(x >= r && x <= width - r, "inside the walls: x = {x}");
             for j in (0..n).filter(|&j| j != i) {

@@ -23,7 +23,8 @@ pub fn force_class(f: f64) -> usize {
 /// Draws a segment between the centres of every grain–grain contact (minimum image; a segment
 /// that crosses a periodic seam (x; and y in a bi-periodic cell) is drawn on both sides, each clipped by the pile's frame), in the
 /// three classes, the weak ones first, line width ∝ f (at least 1 px; at least 2 px for black so
-/// that black pixels are exact). Only strong contacts produce pure black pixels: text is blue.
+/// that black pixels are exact). Only strong contacts produce pure black pixels: text is blue,
+/// and so are the circles round the grains of an outlet's arch, when the analysis has one.
 pub fn draw_network<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     a: &Analysis,
@@ -31,9 +32,15 @@ pub fn draw_network<DB: DrawingBackend>(
 ) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let (w, _, s, margin) = pile_geometry(frame, a.options.figure_width_px, 0, TITLE_PX);
+    let arch: &[usize] = a
+        .arches
+        .as_ref()
+        .and_then(|x| x.arches.first())
+        .map_or(&[], |x| &x.grains[..]);
     let title = format!(
-        "contact forces: light grey f <= 1.3, dark grey 1.3 < f <= 3, black f > 3 (f = |F|/<|F|>, <|F|> = {:.3e} N)",
-        a.mean_force_n
+        "contact forces: light grey f <= 1.3, dark grey 1.3 < f <= 3, black f > 3 (f = |F|/<|F|>, <|F|> = {:.3e} N){}",
+        a.mean_force_n,
+        if arch.is_empty() { "" } else { "; blue circles: the arch over the outlet" }
     );
     let size = ((w as f64) / 60.0).clamp(10.0, 18.0);
     root.draw_text(
@@ -108,6 +115,19 @@ pub fn draw_network<DB: DrawingBackend>(
                 }
             }
         }
+    }
+    // the arch over an outlet: its grains outlined in blue (no black pixel)
+    let blue = RGBColor(31, 119, 180);
+    for &i in arch {
+        let Some(g) = frame.grains.get(i) else { continue };
+        let style = ShapeStyle {
+            color: blue.to_rgba(),
+            filled: false,
+            stroke_width: (0.08 * px_per_d).round().max(2.0) as u32,
+        };
+        let r = (g.radius * s).round().max(2.0) as i32;
+        area.draw(&Circle::new(to_px(frame.wrap_x(g.x), g.y), r, style))
+            .map_err(|e| e.to_string())?;
     }
     Ok(())
 }
