@@ -12,8 +12,8 @@
 //! single frame cannot test; in a clogged silo the lowest path of contacts is the arch
 //! that holds the column, and the two coincide when that arch is the only support.
 //!
-//! For the arch: its grains in order from left to right; its span |x_last − x_first|
-//! + d̄ (m, and in d̄); at each inner grain the angle between the lines to its two
+//! For the arch: its grains in order from left to right; its span, d̄ more than
+//! |x_last − x_first| (m, and in d̄); at each inner grain the angle between the lines to its two
 //! neighbours (degrees: 180 for a straight row, below 180 bent upward as an arch);
 //! the force f = |F|/⟨|F|⟩ of each link; and the load it passes to the edges: the
 //! vertical push of its two end grains on their segments, beside the weight of the
@@ -90,7 +90,9 @@ pub struct Arches {
 /// pair at distance 0, two segments joined end to end, is no outlet); `None` with fewer
 /// than two segments or no gap.
 pub fn outlet(segments: &[Segment], mean_diameter: f64) -> Option<Outlet> {
-    let mut best: Option<(f64, ([f64; 2], usize), ([f64; 2], usize))> = None;
+    // (the gap, and each end with its wall)
+    type End = ([f64; 2], usize);
+    let mut best: Option<(f64, End, End)> = None;
     for (a, sa) in segments.iter().enumerate() {
         for sb in &segments[a + 1..] {
             for ea in [sa.from, sa.to] {

@@ -241,3 +241,69 @@ fn export_lammps_refuses_a_segment_naming_the_wall() {
         "{err}"
     );
 }
+
+/// Study a's script at a reduced size (600 grains, 30 d wide, three outlets, 0.5 s) end to
+/// end: its table, its Beverloo fit and figure; and the arch figure of a clogged silo.
+#[test]
+fn the_flow_study_scripts_run_at_a_reduced_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let bin = env!("CARGO_BIN_EXE_forcechain");
+    let out = dir.path().join("study");
+    let svg = dir.path().join("discharge.svg");
+    let (o, s) = (out.to_str().unwrap(), svg.to_str().unwrap());
+    let table = common::study_script(
+        "flow_study",
+        "discharge.py",
+        &[
+            bin,
+            o,
+            "--grains",
+            "600",
+            "--width-d",
+            "30",
+            "--outlets",
+            "5,8,11",
+            "--seeds",
+            "1",
+            "--time",
+            "0.5",
+            "--skip",
+            "0.2",
+            "--svg",
+            s,
+        ],
+    );
+    assert!(
+        table.contains("| 11 |") && table.contains("Beverloo over"),
+        "{table}"
+    );
+    common::assert_svg(&svg);
+    let j: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("discharge.json")).unwrap())
+            .unwrap();
+    let k = j["beverloo"]["k"].as_f64().unwrap();
+    assert!(k.is_finite() && j["rows"].as_array().unwrap().len() == 4);
+
+    let toml = silo(
+        400,
+        20.0,
+        2.5,
+        "clog_time = 0.05\n\n[time]\nstop = \"clog\"\nmax_time = 1.0\n",
+    );
+    let cfg = write_config(dir.path(), "clog.toml", &toml);
+    let run_dir = dir.path().join("clog");
+    run_ok(&cfg, &run_dir, &[]);
+    let an = dir.path().join("clog_an");
+    analyze(&run_dir, &an, &["--no-figures"]);
+    let fig = dir.path().join("arch.svg");
+    common::study_script(
+        "flow_study",
+        "arch_figure.py",
+        &[
+            run_dir.to_str().unwrap(),
+            an.to_str().unwrap(),
+            fig.to_str().unwrap(),
+        ],
+    );
+    common::assert_svg(&fig);
+}

@@ -480,7 +480,10 @@ fn every_output_key_and_column_is_documented() {
     analysis_keys.extend(json_paths(&read_json(&drivers_an.join("analysis.json"))));
     let silo_analysis = read_json(&silo_an.join("analysis.json"));
     assert!(
-        !silo_analysis["arches"]["arches"].as_array().unwrap().is_empty(),
+        !silo_analysis["arches"]["arches"]
+            .as_array()
+            .unwrap()
+            .is_empty(),
         "the silo clogged with an arch"
     );
     analysis_keys.extend(json_paths(&silo_analysis));

@@ -119,7 +119,9 @@ pub fn draw_network<DB: DrawingBackend>(
     // the arch over an outlet: its grains outlined in blue (no black pixel)
     let blue = RGBColor(31, 119, 180);
     for &i in arch {
-        let Some(g) = frame.grains.get(i) else { continue };
+        let Some(g) = frame.grains.get(i) else {
+            continue;
+        };
         let style = ShapeStyle {
             color: blue.to_rgba(),
             filled: false,
