@@ -270,3 +270,29 @@ fn the_cell_is_timed_against_the_pile_of_its_mixture() {
         assert!(err.contains("--against-pile"), "{err}");
     }
 }
+
+/// `--silo` times a refilled silo of the pile's grains, discharging through a 10 d outlet,
+/// against the static pile in one process: the line names the outlet, "against" carries
+/// the pile's throughput and the ratio of the two; with `--cell` it exits 2 naming both.
+#[test]
+fn a_discharging_silo_is_timed_against_the_static_pile() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(&bench(dir.path(), &["--silo", "--threads", "1"]));
+    assert_eq!(v["silo_outlet_d"].as_f64(), Some(10.0));
+    let a = &v["against"];
+    let (silo, pile) = (
+        v["grain_steps_per_s_block_median"].as_f64().unwrap(),
+        a["grain_steps_per_s_block_median"].as_f64().unwrap(),
+    );
+    assert!(silo > 0.0 && pile > 0.0);
+    assert!((a["throughput_ratio"].as_f64().unwrap() - silo / pile).abs() < 1e-9 * silo / pile);
+    assert_eq!(
+        v["grains"].as_u64(),
+        Some(600),
+        "the refilled silo keeps its grains"
+    );
+    let o = bench(dir.path(), &["--silo", "--cell"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--silo") && err.contains("--cell"), "{err}");
+}

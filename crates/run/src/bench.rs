@@ -69,7 +69,18 @@ pub struct BenchArgs {
     /// process, the cell and the pile advanced in alternating blocks of
     /// [`BLOCK_STEPS`] steps, for the cell's cost per contact against the pile's.
     pub against_pile: bool,
+    /// A refilled flat silo discharging through an outlet [`SILO_OUTLET_D`] d wide instead
+    /// of the pile, timed against the static pile of as many grains in the same process
+    /// (alternating blocks), for the discharge's throughput against the pile's.
+    pub silo: bool,
 }
+
+/// The outlet of the `--silo` bench, in d.
+pub const SILO_OUTLET_D: f64 = 10.0;
+/// How long the `--silo` bench's silo discharges after the settling time before it is
+/// timed (s): the released lattice collapses over the first few tenths of a second (grains
+/// at 2 m/s at 0.6 s), and the timed steps should be those of a steady discharge.
+const SILO_STEADY_TIME: f64 = 0.6;
 
 /// The build protocol of the cached piles, part of the cache's directory names: raised
 /// when a change of the deposits or the engine gives the same configuration another
@@ -155,6 +166,9 @@ pub struct BenchResult {
     /// Whether the pile is the cell's 50:50 bidisperse mixture (with `--bidisperse`).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub bidisperse: bool,
+    /// D/d of the refilled silo benched (with `--silo`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub silo_outlet_d: Option<f64>,
     /// A second law timed in the same process and rounds (with `--against`);
     /// this line's other fields are then the first law's from the same blocks.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -193,6 +207,11 @@ pub struct AgainstSide {
     pub ratio_block_median: f64,
     /// Every round's `ratio_block_median`, in order.
     pub ratio_block_median_rounds: Vec<f64>,
+    /// The second side's median over its blocks of grain-steps per second.
+    pub grain_steps_per_s_block_median: f64,
+    /// The first side's `grain_steps_per_s_block_median` over the second's (the median
+    /// round's): with `--silo`, the discharge's throughput against the static pile's.
+    pub throughput_ratio: f64,
 }
 
 /// LAMMPS timed beside forcechain.
@@ -261,7 +280,29 @@ pub fn base_spec(args: &BenchArgs) -> Result<RunSpec, RunError> {
             .set("cell", "shear_rate", CELL_SHEAR_RATE)
             .set("time", "max_time", args.settle_time + CELL_STEADY_TIME);
     }
-    let text = edit.text();
+    let mut text = edit.text();
+    if args.silo {
+        // the pile's box between side walls, its floor two segments with the outlet in the
+        // middle, refilled: the discharge after the lattice's fall, over the settling time
+        let d = 2.5e-3;
+        // at least three outlets wide
+        let width = width.max(3.0 * SILO_OUTLET_D * d);
+        let (l, r) = (
+            0.5 * (width - SILO_OUTLET_D * d),
+            0.5 * (width + SILO_OUTLET_D * d),
+        );
+        let mut e = Edit::parse(&text).map_err(|e| RunError::Usage(e.to_string()))?;
+        e.set("domain", "width", width)
+            .set("domain", "floor", "none")
+            .set("domain", "sides", "walls")
+            .set("time", "max_time", args.settle_time + SILO_STEADY_TIME);
+        text = e.text()
+            + &format!(
+                "\n[[wall]]\nfrom = [0.0, 0.0]\nto = [{l}, 0.0]\n\n[[wall]]\nfrom = [{r}, 0.0]\n\
+                 to = [{width}, 0.0]\n\n[outflow]\nbelow = {}\nreinsert = true\n",
+                -3.0 * d
+            );
+    }
     RunSpec::from_str(&text, Path::new("<bench pile>"))
 }
 
@@ -280,6 +321,27 @@ pub fn bench(args: &BenchArgs) -> Result<BenchResult, RunError> {
              a larger pile, export a run with `forcechain export-lammps`",
             args.grains
         )));
+    }
+    if args.silo {
+        if args.cell
+            || args.bidisperse
+            || args.against_pile
+            || args.lammps.is_some()
+            || args.against.is_some()
+            || args.grains > BASE_GRAINS
+        {
+            return Err(RunError::Usage(format!(
+                "--silo times a refilled silo of at most {BASE_GRAINS} grains against the \
+                 static pile of as many: not with --cell, --bidisperse, --against-pile, \
+                 --lammps or --against (asked {} grains)",
+                args.grains
+            )));
+        }
+        let second = BenchArgs {
+            silo: false,
+            ..args.clone()
+        };
+        return bench_against(args, &second);
     }
     if args.against_pile {
         if !args.cell || args.lammps.is_some() || args.against.is_some() {
@@ -429,7 +491,7 @@ fn bench_against(args: &BenchArgs, second_args: &BenchArgs) -> Result<BenchResul
             let k = left.min(BLOCK_STEPS);
             for which in [block % 2, 1 - block % 2] {
                 let w: &mut dyn Timed = if which == 0 { &mut *a } else { &mut *b };
-                sides[which].time(w, k);
+                sides[which].time(w, k)?;
             }
             block += 1;
             left -= k;
@@ -463,6 +525,9 @@ fn bench_against(args: &BenchArgs, second_args: &BenchArgs) -> Result<BenchResul
         ratio_cpu: ns_cpu(&first) / ns_cpu(&second),
         ratio_block_median: ns_block(&first) / ns_block(&second),
         ratio_block_median_rounds: ratios,
+        grain_steps_per_s_block_median: second.grain_steps_per_s_block_median,
+        throughput_ratio: first.grain_steps_per_s_block_median
+            / second.grain_steps_per_s_block_median.max(1e-300),
     });
     Ok(first)
 }
@@ -477,20 +542,21 @@ struct Side {
 
 impl Side {
     /// Advances `w` by `k` steps, timed.
-    fn time(&mut self, w: &mut dyn Timed, k: u64) {
+    fn time(&mut self, w: &mut dyn Timed, k: u64) -> Result<(), RunError> {
         let (c0, t0) = (process_cpu_ns(), Instant::now());
-        w.advance(k);
+        w.advance(k)?;
         let dt = t0.elapsed().as_secs_f64().max(1e-12);
         self.cpu += process_cpu_ns().saturating_sub(c0) as f64 * 1e-9;
         self.wall += dt;
         self.blocks.push(k as f64 / dt);
+        Ok(())
     }
 }
 
 /// A bench pile of any law, advanced block by block.
 trait Timed {
     /// Advances `k` steps.
-    fn advance(&mut self, k: u64);
+    fn advance(&mut self, k: u64) -> Result<(), RunError>;
     /// The bench line of the blocks timed in `side`.
     fn result(&self, side: &Side, args: &BenchArgs) -> BenchResult;
 }
@@ -501,11 +567,27 @@ struct Loaded<L: TangentialLaw> {
     contacts: usize,
     rebuilds0: u64,
     dt: f64,
+    /// A silo's outflow and the steps between its checks (exits and reinsertions at
+    /// every check, as in a run).
+    outflow: Option<(crate::outflow::Outflow, u64)>,
 }
 
 impl<L: TangentialLaw> Timed for Loaded<L> {
-    fn advance(&mut self, k: u64) {
-        self.world.advance(k);
+    fn advance(&mut self, k: u64) -> Result<(), RunError> {
+        let Some((o, every)) = &mut self.outflow else {
+            self.world.advance(k);
+            return Ok(());
+        };
+        let mut left = k;
+        while left > 0 {
+            if self.world.step % *every == 0 {
+                o.at_check(&mut self.world)?;
+            }
+            let n = left.min(*every - self.world.step % *every);
+            self.world.advance(n);
+            left -= n;
+        }
+        Ok(())
     }
 
     fn result(&self, side: &Side, args: &BenchArgs) -> BenchResult {
@@ -551,6 +633,7 @@ impl<L: TangentialLaw> Timed for Loaded<L> {
             }),
             cell_shear_rate: world.cell().map(|c| c.shear_rate),
             bidisperse: args.bidisperse && !args.cell,
+            silo_outlet_d: self.outflow.as_ref().map(|_| SILO_OUTLET_D),
         }
     }
 }
@@ -598,7 +681,20 @@ fn loaded<L: TangentialLaw>(
         // a fresh cell state: fresh lists for its skin account
         world.rebuild();
     }
+    if copies == 1 && !c.boundaries.walls.is_empty() {
+        world.boundaries = c.boundaries;
+    }
     world.compute_forces(0.0);
+    // a silo's outflow, its logs in a scratch directory beside the cached silo
+    let outflow = match &spec.outflow {
+        Some(_) => {
+            let logs = dir.join("bench-logs");
+            std::fs::create_dir_all(&logs).map_err(|e| RunError::write(&logs, e))?;
+            crate::outflow::Outflow::start(&logs, spec, None, &world)?
+                .map(|o| (o, spec.time.check_every))
+        }
+        None => None,
+    };
     let contacts = world.diagnostics().contacts;
     let rebuilds0 = world.rebuilds;
     Ok(Loaded {
@@ -606,6 +702,7 @@ fn loaded<L: TangentialLaw>(
         contacts,
         rebuilds0,
         dt: settings.dt,
+        outflow,
     })
 }
 
@@ -625,7 +722,7 @@ fn time_once(spec: &RunSpec, dir: &Path, args: &BenchArgs) -> Result<BenchResult
     let mut left = args.steps;
     while left > 0 {
         let k = left.min(BLOCK_STEPS);
-        side.time(&mut *w, k);
+        side.time(&mut *w, k)?;
         left -= k;
     }
     // the round as a whole (its blocks and their bookkeeping)

@@ -5,8 +5,10 @@
 //! and velocity as it left, and the grains present once it has gone: present + the rows
 //! so far = the grains at the start, without reinsertion); without `reinsert` the grain is removed and the others are
 //! renumbered in order (the files of the end list the grains present, id = row index);
-//! with it the grain is put back at rest at `reinsert_height`, at an x drawn from the
-//! seed where it overlaps no grain and no wall, and keeps its id.
+//! with it the grain is put back at rest at `reinsert_height` (by default one layer of
+//! 1.05 d_max above the column's top: the highest grain, leaving out the grains put back
+//! that have not yet touched another), at an x drawn from the seed where it overlaps no
+//! grain and no wall, and keeps its id.
 //!
 //! A clog is no exit for `outflow.clog_time` seconds; each clog closes an avalanche, a
 //! row of avalanches.csv `start,end,grains`: when the flow started (the run's start, or
@@ -55,10 +57,13 @@ pub struct OutflowState {
     pub clogged: bool,
     /// Clogs so far.
     pub clogs: u64,
-    /// The height of a reinserted grain's centre (m), fixed at the start.
+    /// The height of a reinserted grain's centre (m) when the configuration fixes it.
     pub reinsert_height: Option<f64>,
     /// Bytes of outflow.csv and avalanches.csv covered by this state.
     pub bytes: (u64, u64),
+    /// The grains put back that have not touched another grain since (still falling onto
+    /// the column), by index: the column's top leaves them out.
+    pub in_flight: Vec<u32>,
 }
 
 /// The outflow's summary in run.json (`outflow`).
@@ -147,17 +152,8 @@ impl Outflow {
                 (s, Some(at))
             }
             None => {
-                let p = &w.particles;
-                let n = p.len();
-                let top = (0..n).map(|i| p.y[i]).fold(f64::NEG_INFINITY, f64::max);
-                let d = spec.max_diameter();
-                let height = o.reinsert.then(|| {
-                    o.reinsert_height.unwrap_or(if top.is_finite() {
-                        top + d
-                    } else {
-                        o.below + d
-                    })
-                });
+                let n = w.particles.len();
+                let height = o.reinsert_height.filter(|_| o.reinsert);
                 (
                     OutflowState {
                         ids: (0..n as u32).collect(),
@@ -208,6 +204,11 @@ impl Outflow {
             if self.spec.reinsert {
                 let places = self.places(w, &gone)?;
                 w.place_at_rest(&places);
+                self.state
+                    .in_flight
+                    .extend(places.iter().map(|p| p.0 as u32));
+                self.state.in_flight.sort_unstable();
+                self.state.in_flight.dedup();
             } else {
                 let new_id = w.remove_grains(&gone);
                 let mut ids = vec![0; w.particles.len()];
@@ -261,9 +262,13 @@ impl Outflow {
         w: &World<L>,
         gone: &[usize],
     ) -> Result<Vec<(usize, f64, f64)>, RunError> {
-        let y0 = self.state.reinsert_height.unwrap_or(self.spec.below);
         let p = &w.particles;
         let layer = 1.05 * 2.0 * p.max_radius();
+        // the configuration's height, or one layer above the column's top
+        let y0 = match self.state.reinsert_height {
+            Some(h) => h,
+            None => self.column_top(w) + layer,
+        };
         let width = w.domain.width.unwrap_or(self.width);
         let periodic = w.domain.width.is_some();
         let mut placed: Vec<(usize, f64, f64)> = Vec::with_capacity(gone.len());
@@ -306,6 +311,43 @@ impl Outflow {
             placed.push((i, x, y));
         }
         Ok(placed)
+    }
+
+    /// The column's top: the highest centre of a grain that is not a reinserted grain still
+    /// falling onto it. A grain put back falls until it touches a grain of the column (any
+    /// grain not falling) or a wall; the list of falling grains is updated here from the
+    /// contact table's records of the last evaluation (which a checkpoint keeps, so a
+    /// resumed run finds the same top).
+    fn column_top<L: TangentialLaw>(&mut self, w: &World<L>) -> f64 {
+        let n = w.particles.len();
+        let mut falling = vec![false; n];
+        for &i in &self.state.in_flight {
+            if let Some(f) = falling.get_mut(i as usize) {
+                *f = true;
+            }
+        }
+        let mut landed = vec![false; n];
+        for (&(i, j), f) in w.pairs.keys.iter().zip(&w.pairs.force) {
+            let (i, j) = (i as usize, j as usize);
+            if f.active() && i < n && j < n {
+                landed[i] |= falling[i] && !falling[j];
+                landed[j] |= falling[j] && !falling[i];
+            }
+        }
+        for (_, i, _) in w.boundaries.touching() {
+            if let Some(l) = landed.get_mut(i) {
+                *l = true;
+            }
+        }
+        self.state
+            .in_flight
+            .retain(|&i| !landed.get(i as usize).copied().unwrap_or(true));
+        let p = &w.particles;
+        let flying = &self.state.in_flight;
+        (0..n)
+            .filter(|&i| flying.binary_search(&(i as u32)).is_err())
+            .map(|i| p.y[i])
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Whether grain `i` at (`x`, `y`) overlaps no other grain (at its position, or at its

@@ -73,6 +73,13 @@ pub struct Args {
     /// contact over the pile's.
     #[arg(long)]
     against_pile: bool,
+    /// A refilled flat silo instead of the pile: the pile's box between side walls, its
+    /// floor two segments with an outlet 10 d wide, the grains that leave put back at the
+    /// top, discharging over the settling time; timed against the static pile of as many
+    /// grains in alternating 100-step blocks (at most 12000 grains); adds "against" with
+    /// the discharge's throughput over the pile's.
+    #[arg(long)]
+    silo: bool,
 }
 
 /// Times the pile (and LAMMPS or a second law in the same rounds) and prints the JSON.
@@ -101,6 +108,7 @@ pub fn main(a: Args) -> Result<(), RunError> {
         cell: a.cell,
         bidisperse: a.bidisperse,
         against_pile: a.against_pile,
+        silo: a.silo,
     })?;
     println!("{}", serde_json::to_string(&r).unwrap_or_default());
     Ok(())

@@ -96,6 +96,15 @@ pub(super) fn across(c: &Check, spec: &super::RunSpec) -> Result<(), RunError> {
         }
         return Ok(());
     };
+    if !o.reinsert && spec.output.frames_every.is_some() {
+        return Err(c.fail(
+            "output.frames_every",
+            "frames of an outflow that removes grains are not built (the grains present are \
+             renumbered as others leave, so a contact's (i, j) would name other grains from \
+             frame to frame): set outflow.reinsert = true, or remove frames_every"
+                .into(),
+        ));
+    }
     if spec.domain.periodic_y {
         return Err(c.fail(
             "outflow",
