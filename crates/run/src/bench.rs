@@ -573,6 +573,8 @@ struct Loaded<L: TangentialLaw> {
 }
 
 impl<L: TangentialLaw> Timed for Loaded<L> {
+    // `u64::is_multiple_of` is newer than the workspace's rust-version (1.85)
+    #[allow(clippy::manual_is_multiple_of)]
     fn advance(&mut self, k: u64) -> Result<(), RunError> {
         let Some((o, every)) = &mut self.outflow else {
             self.world.advance(k);
