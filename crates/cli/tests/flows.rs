@@ -307,3 +307,35 @@ fn the_flow_study_scripts_run_at_a_reduced_size() {
     );
     common::assert_svg(&fig);
 }
+
+/// The experiments' protocol: a pile settled on a whole floor segment, then a loading run
+/// (`--from`) whose floor is that segment with an outlet cut into it. The two pieces lie
+/// on the pile's floor, so the grains resting there are in contact, not overlapping, and
+/// the grains over the outlet leave.
+#[test]
+fn an_outlet_opens_under_a_settled_pile() {
+    let dir = tempfile::tempdir().unwrap();
+    let pile = write_config(
+        dir.path(),
+        "pile.toml",
+        "[grains]\ncount = 300\n[domain]\nwidth = 0.05\nfloor = \"none\"\nsides = \"walls\"\n\
+         [[wall]]\nfrom = [0.0, 0.0]\nto = [0.05, 0.0]\n[time]\nmax_time = 2.0\n",
+    );
+    let pile_dir = dir.path().join("pile");
+    run_ok(&pile, &pile_dir, &[]);
+    assert_eq!(run_json(&pile_dir)["stop_reason"], "static");
+    let open = write_config(
+        dir.path(),
+        "open.toml",
+        &silo(
+            300,
+            20.0,
+            5.0,
+            "\n[time]\nstop = \"max_time\"\nmax_time = 0.3\n",
+        ),
+    );
+    let out = dir.path().join("open");
+    run_ok(&open, &out, &["--from", pile_dir.to_str().unwrap()]);
+    let removed = balanced(&out, 300);
+    assert!(removed > 0, "grains left through the opened outlet");
+}

@@ -182,7 +182,8 @@ impl WallMotion {
 
 /// A straight wall: the line through `point` (at t = 0) with unit normal `normal`
 /// pointing into the grains, of its own material, moving by `motion`; or, with an
-/// `end`, the segment from `point` to `end` with rounded ends (a [`Segment`]).
+/// `end`, the segment from `point` to `end` with rounded ends (its contacts:
+/// [`segment_contact`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
     /// A point of the wall at t = 0 (m); a segment's first end.
@@ -230,9 +231,7 @@ impl Wall {
         let p = self.position(t);
         (x - p[0]) * self.normal[0] + (y - p[1]) * self.normal[1]
     }
-}
 
-impl Wall {
     /// A segment's vector end − point (m), `None` for a line.
     #[inline]
     pub fn segment_vector(&self) -> Option<[f64; 2]> {
@@ -714,6 +713,38 @@ impl<H: Copy + Default + PartialEq> Walls<H> {
                     // a segment also where it ends, not only on its line
                     && (b.end.is_none()
                         || ((a.point[0] - p[0]).abs() <= tol && (a.point[1] - p[1]).abs() <= tol))
+            })
+            .collect()
+    }
+
+    /// The segments k of `walls` that lie on a wall of `from` at time `t` (both ends on
+    /// its line, or on its segment, within `tol` m) of the same material: the pieces of a
+    /// pile's floor that stay when an outlet is cut into it. Grains resting on them at the
+    /// start of a loading run are in contact, not overlapping.
+    pub fn lying_on(walls: &[Wall], from: &Walls<H>, t: f64, tol: f64) -> Vec<usize> {
+        let on = |b: &Wall, at: [f64; 2], q: [f64; 2]| {
+            let (cx, cy) = (q[0] - at[0], q[1] - at[1]);
+            let across = (cx * b.normal[0] + cy * b.normal[1]).abs() <= tol;
+            across
+                && match b.segment_vector() {
+                    None => true,
+                    Some(s) => {
+                        let l2 = s[0] * s[0] + s[1] * s[1];
+                        let u = (cx * s[0] + cy * s[1]) / l2;
+                        let slack = tol / l2.sqrt();
+                        (-slack..=1.0 + slack).contains(&u)
+                    }
+                }
+        };
+        (0..walls.len())
+            .filter(|&k| {
+                let a = &walls[k];
+                let Some(end) = a.end else { return false };
+                (0..from.walls.len()).any(|j| {
+                    let b = &from.walls[j];
+                    let at = from.position(j, t);
+                    a.material == b.material && on(b, at, a.point) && on(b, at, end)
+                })
             })
             .collect()
     }

@@ -645,11 +645,20 @@ fn start_from<L: TangentialLaw>(
     }
     let t_pile = c.world.step as f64 * settings.dt;
     let kept = forcechain_core::Walls::matching(&walls, &c.boundaries, t_pile, 1e-9);
+    // segments on the pile's walls (its floor with an outlet cut into it) carry the grains
+    // resting there: in contact, not overlapping (their contacts start afresh)
+    let mut clear = kept.clone();
+    clear.extend(forcechain_core::Walls::lying_on(
+        &walls,
+        &c.boundaries,
+        t_pile,
+        1e-9,
+    ));
     let remove = crate::config::start::grains_to_remove(
         spec,
         &c.world.particles,
         &format!("the pile {}", pile.display()),
-        &kept,
+        &clear,
     )?;
     let mut state = c.world;
     let mut from = c.boundaries;

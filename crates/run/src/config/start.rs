@@ -45,9 +45,28 @@ fn overlaps(spec: &RunSpec, p: &Particles, kept: &[usize]) -> Vec<(String, Vec<u
         if kept.contains(&k) {
             continue;
         }
+        let domain = forcechain_core::Domain {
+            width: spec.domain.periodic.then_some(spec.domain.width),
+            floor: forcechain_core::Floor::None,
+            gravity: 0.0,
+            height: None,
+            motion: Default::default(),
+        };
         let hit: Vec<usize> = (0..p.len())
             .filter(|&i| {
-                let d = (p.x[i] - w.point[0]) * w.normal[0] + (p.y[i] - w.point[1]) * w.normal[1];
+                let d = match w.to {
+                    // a segment: the distance from its nearest point
+                    Some(to) => {
+                        let s = [to[0] - w.point[0], to[1] - w.point[1]];
+                        forcechain_core::walls::segment_contact(
+                            &domain, w.point, s, w.normal, p.x[i], p.y[i],
+                        )
+                        .2
+                    }
+                    None => {
+                        (p.x[i] - w.point[0]) * w.normal[0] + (p.y[i] - w.point[1]) * w.normal[1]
+                    }
+                };
                 p.is_mobile(i) && d < p.radius[i]
             })
             .collect();
