@@ -339,3 +339,44 @@ fn an_outlet_opens_under_a_settled_pile() {
     let removed = balanced(&out, 300);
     assert!(removed > 0, "grains left through the opened outlet");
 }
+
+/// The air jet (`unclog = "jet"`) blows each clog of a 3 d outlet open: several clogs and
+/// avalanches in one run, at least a jet per clog; the same bits (avalanches.csv and the
+/// jet's state included) on 1 and 2 threads and after a SIGKILL and resume.
+#[test]
+fn a_jet_reopens_clogs_with_the_same_bits_on_threads_and_after_a_kill() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = silo(
+        600,
+        20.0,
+        3.0,
+        "reinsert = true\nclog_time = 0.05\nunclog = \"jet\"\n\n[time]\nstop = \"max_time\"\nmax_time = 1.2\n\n[output]\ncheckpoint_every = 0.05\n",
+    );
+    let cfg = write_config(dir.path(), "jet.toml", &toml);
+    let (a, b, k) = (
+        dir.path().join("a"),
+        dir.path().join("b"),
+        dir.path().join("k"),
+    );
+    run_ok(&cfg, &a, &["--threads", "1"]);
+    run_ok(&cfg, &b, &["--threads", "2"]);
+    same_outputs(&a, &b);
+    common::kill_midway(&cfg, &k, &a);
+    run_ok(&cfg, &k, &["--resume"]);
+    same_outputs(&a, &k);
+    for f in ["outflow.csv", "avalanches.csv"] {
+        let r = |d: &Path| std::fs::read(d.join(f)).unwrap();
+        assert_eq!(r(&a), r(&b), "{f} on 1 and 2 threads");
+        assert_eq!(r(&a), r(&k), "{f} after a kill and resume");
+    }
+    let o = &run_json(&a)["outflow"];
+    let (clogs, jets) = (o["clogs"].as_u64().unwrap(), o["jets"].as_u64().unwrap());
+    assert!(clogs >= 2, "{clogs} clogs");
+    assert!(jets >= clogs, "{jets} jets for {clogs} clogs");
+    let (_, av) = read_csv(&a.join("avalanches.csv"));
+    assert_eq!(av.len() as u64, clogs);
+    // each avalanche after the first starts after the previous one ended
+    for w in av.windows(2) {
+        assert!(w[1][0] > w[0][1], "avalanches in order: {w:?}");
+    }
+}

@@ -64,6 +64,10 @@ pub struct OutflowState {
     /// The grains put back that have not touched another grain since (still falling onto
     /// the column), by index: the column's top leaves them out.
     pub in_flight: Vec<u32>,
+    /// With a jet: when the current jet started (s), while the flow is clogged.
+    pub jet_start: Option<f64>,
+    /// Jets blown so far.
+    pub jets: u64,
 }
 
 /// The outflow's summary in run.json (`outflow`).
@@ -79,6 +83,10 @@ pub struct OutflowRecord {
     pub exits: u64,
     /// Clogs.
     pub clogs: u64,
+    /// With `unclog = "jet"`: jets blown (each clog's, and again after a jet that opened
+    /// nothing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jets: Option<u64>,
     /// The time of the last exit (s).
     pub last_exit_s: Option<f64>,
     /// The height reinserted grains were put at (m).
@@ -86,12 +94,22 @@ pub struct OutflowRecord {
     pub reinsert_height_m: Option<f64>,
 }
 
+/// The grains' mean diameter (m; 0 without grains).
+fn mean_diameter<L: TangentialLaw>(w: &World<L>) -> f64 {
+    let p = &w.particles;
+    2.0 * p.radius.iter().sum::<f64>() / p.len().max(1) as f64
+}
+
 /// The outflow of a session: its rule, its state and its two open files.
 pub struct Outflow {
     spec: OutflowSpec,
+    /// The outlet, for the jet.
+    outlet: Option<forcechain_analysis::arches::Outlet>,
     seed: u64,
     /// The box's width (m): the x range of reinsertion.
     width: f64,
+    /// The simulated time between two checks (s).
+    check_interval: f64,
     config: PathBuf,
     /// Its state (checkpointed).
     pub state: OutflowState,
@@ -166,10 +184,25 @@ impl Outflow {
                 )
             }
         };
+        let segments: Vec<forcechain_analysis::arches::Segment> = spec
+            .walls
+            .iter()
+            .enumerate()
+            .filter_map(|(k, w)| {
+                w.to.map(|to| forcechain_analysis::arches::Segment {
+                    wall: k,
+                    from: w.point,
+                    to,
+                })
+            })
+            .collect();
+        let d = mean_diameter(w);
         Ok(Some(Outflow {
+            outlet: forcechain_analysis::arches::outlet(&segments, d),
             spec: o.clone(),
             seed: spec.grains.seed,
             width: spec.domain.width,
+            check_interval: spec.time.check_every as f64 * w.settings.dt,
             config: spec.path.clone(),
             exits: Log::open(dir, "outflow.csv", OUTFLOW_HEADER, at.map(|b| b.0))?,
             avalanches: Log::open(dir, "avalanches.csv", AVALANCHES_HEADER, at.map(|b| b.1))?,
@@ -223,6 +256,7 @@ impl Outflow {
             if self.state.clogged {
                 // the flow broke its clog: a new avalanche from this exit
                 self.state.clogged = false;
+                self.state.jet_start = None;
                 self.state.flow_start = t;
             }
             self.state.exits += n;
@@ -230,8 +264,12 @@ impl Outflow {
             self.state.last_exit = Some(t);
             return Ok(false);
         }
+        if self.state.clogged {
+            self.blow(w, t);
+            return Ok(false);
+        }
         let since = self.state.last_exit.unwrap_or(self.state.flow_start);
-        if self.state.clogged || t - since < self.spec.clog_time {
+        if t - since < self.spec.clog_time {
             return Ok(false);
         }
         self.avalanches.line(format_args!(
@@ -248,7 +286,46 @@ impl Outflow {
         self.state.clogged = true;
         self.state.clogs += 1;
         self.state.avalanche = 0;
+        self.blow(w, t);
         Ok(true)
+    }
+
+    /// With a jet, while clogged at time `t`: a jet starts at the clog (and again
+    /// `clog_time` after a jet that opened nothing), and during its `jet_time` each check
+    /// kicks the grains in its reach upward by `jet_speed` × (the checks' interval /
+    /// `jet_time`), the whole of `jet_speed` when `jet_time` is shorter than one interval.
+    fn blow<L: TangentialLaw>(&mut self, w: &mut World<L>, t: f64) {
+        let (Some(jet), Some(o)) = (self.spec.jet, self.outlet) else {
+            return;
+        };
+        let start = match self.state.jet_start {
+            Some(s) if t < s + jet.time + self.spec.clog_time => s,
+            _ => {
+                self.state.jets += 1;
+                self.state.jet_start = Some(t);
+                t
+            }
+        };
+        if t >= start + jet.time && t > start {
+            return;
+        }
+        let interval = self.check_interval;
+        let kick = jet.speed * (interval / jet.time).min(1.0);
+        let d = mean_diameter(w);
+        let y0 = o.left[1].min(o.right[1]);
+        let reach = jet.height.unwrap_or(4.0 * d);
+        let (x0, x1) = (o.left[0] - d, o.right[0] + d);
+        let p = &mut w.particles;
+        for i in 0..p.len() {
+            if p.is_mobile(i)
+                && p.x[i] >= x0
+                && p.x[i] <= x1
+                && p.y[i] > y0 - d
+                && p.y[i] < y0 + reach
+            {
+                p.vy[i] += kick;
+            }
+        }
     }
 
     /// Where each grain of `gone` is put back: at the reinsertion height, at an x drawn
@@ -402,6 +479,7 @@ impl Outflow {
             removed: s.removed,
             exits: s.exits,
             clogs: s.clogs,
+            jets: self.spec.jet.map(|_| s.jets),
             last_exit_s: s.last_exit,
             reinsert_height_m: s.reinsert_height,
         }
@@ -468,7 +546,10 @@ mod tests {
                 reinsert: true,
                 reinsert_height: None,
                 clog_time: 0.2,
+                jet: None,
             },
+            outlet: None,
+            check_interval: 1e-4,
             seed: 7,
             width,
             config: PathBuf::from("test.toml"),

@@ -8,7 +8,13 @@
 //! * `reinsert_height` (m): the y of a reinserted grain's centre, by default one
 //!   diameter above the highest grain at the start;
 //! * `clog_time` (s, 0.2): no grain leaving for this long is a clog (`time.stop =
-//!   "clog"` stops the run at the first).
+//!   "clog"` stops the run at the first);
+//! * `unclog` ("none"): `"jet"` blows each clog open, as the experiments' air jet: the
+//!   grains whose centres lie over the outlet (between its edges, widened by d̄ on each
+//!   side) and less than `jet_height` above its lower edge gain an upward velocity
+//!   `jet_speed` over `jet_time`, in equal kicks at the checks (one kick when `jet_time`
+//!   is shorter than a check's interval); a jet that opens nothing is blown again after
+//!   `clog_time`.
 
 use super::Check;
 use crate::error::RunError;
@@ -26,6 +32,31 @@ pub struct RawOutflow {
     pub reinsert_height: Option<f64>,
     /// No exit for this long is a clog (s).
     pub clog_time: Option<f64>,
+    /// "none" or "jet".
+    pub unclog: Option<String>,
+    /// The jet's upward velocity (m/s).
+    pub jet_speed: Option<f64>,
+    /// The jet's duration (s).
+    pub jet_time: Option<f64>,
+    /// The jet's reach above the outlet (m).
+    pub jet_height: Option<f64>,
+}
+
+/// A jet's velocity when `outflow.jet_speed` is not given (m/s).
+pub const JET_SPEED: f64 = 1.0;
+/// A jet's duration when `outflow.jet_time` is not given (s).
+pub const JET_TIME: f64 = 0.01;
+
+/// The air jet that blows a clog open (`[outflow] unclog = "jet"`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JetSpec {
+    /// The upward velocity each grain in its reach gains (m/s).
+    pub speed: f64,
+    /// Over how long (s).
+    pub time: f64,
+    /// Its reach above the outlet's lower edge (m); `None`: 4 d̄.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
 }
 
 /// The clog time when `outflow.clog_time` is not given (s).
@@ -44,6 +75,9 @@ pub struct OutflowSpec {
     pub reinsert_height: Option<f64>,
     /// No exit for this long is a clog (s).
     pub clog_time: f64,
+    /// The jet that blows each clog open (`unclog = "jet"`), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jet: Option<JetSpec>,
 }
 
 /// Checks `[outflow]`.
@@ -77,11 +111,41 @@ pub(super) fn outflow(c: &Check, raw: Option<RawOutflow>) -> Result<Option<Outfl
         })
         .transpose()?;
     let clog_time = c.positive("outflow.clog_time", r.clog_time.unwrap_or(CLOG_TIME))?;
+    let unclog = c.choice(
+        "outflow.unclog",
+        r.unclog.unwrap_or_else(|| "none".into()),
+        &["none", "jet"],
+    )?;
+    let jet = if unclog == "jet" {
+        Some(JetSpec {
+            speed: c.positive("outflow.jet_speed", r.jet_speed.unwrap_or(JET_SPEED))?,
+            time: c.positive("outflow.jet_time", r.jet_time.unwrap_or(JET_TIME))?,
+            height: r
+                .jet_height
+                .map(|h| c.positive("outflow.jet_height", h))
+                .transpose()?,
+        })
+    } else {
+        for (key, given) in [
+            ("jet_speed", r.jet_speed.is_some()),
+            ("jet_time", r.jet_time.is_some()),
+            ("jet_height", r.jet_height.is_some()),
+        ] {
+            if given {
+                return Err(c.fail(
+                    &format!("outflow.{key}"),
+                    "only used with unclog = \"jet\": remove it or set unclog".into(),
+                ));
+            }
+        }
+        None
+    };
     Ok(Some(OutflowSpec {
         below,
         reinsert,
         reinsert_height,
         clog_time,
+        jet,
     }))
 }
 
@@ -96,6 +160,22 @@ pub(super) fn across(c: &Check, spec: &super::RunSpec) -> Result<(), RunError> {
         }
         return Ok(());
     };
+    if o.jet.is_some() && spec.time.stop == "clog" {
+        return Err(c.fail(
+            "outflow.unclog",
+            "a jet blows every clog open, so time.stop = \"clog\" would stop at the first \
+             anyway: use stop = \"max_time\" with the jet, or no jet"
+                .into(),
+        ));
+    }
+    if o.jet.is_some() && spec.walls.iter().filter(|w| w.to.is_some()).count() < 2 {
+        return Err(c.fail(
+            "outflow.unclog",
+            "the jet blows over an outlet, the gap between two segment walls: give two \
+             [[wall]] segments"
+                .into(),
+        ));
+    }
     if !o.reinsert && spec.output.frames_every.is_some() {
         return Err(c.fail(
             "output.frames_every",
