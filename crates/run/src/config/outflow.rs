@@ -5,8 +5,9 @@
 //!   outlet, not across the column);
 //! * `reinsert` (false): put each leaving grain back at rest at `reinsert_height`, at an
 //!   x drawn from the seed where it overlaps nothing (a refilled silo);
-//! * `reinsert_height` (m): the y of a reinserted grain's centre, by default one
-//!   diameter above the highest grain at the start;
+//! * `reinsert_height` (m): the y of a reinserted grain's centre, by default 1.05 d_max
+//!   above the column's top at each check (the highest grain, leaving out the grains put
+//!   back that are still falling);
 //! * `clog_time` (s, 0.2): no grain leaving for this long is a clog (`time.stop =
 //!   "clog"` stops the run at the first);
 //! * `unclog` ("none"): `"jet"` blows each clog open, as the experiments' air jet: the
@@ -69,8 +70,8 @@ pub struct OutflowSpec {
     pub below: f64,
     /// Put leaving grains back at the top.
     pub reinsert: bool,
-    /// The height of a reinserted grain's centre (m); `None`: one diameter above the
-    /// highest grain at the start.
+    /// The height of a reinserted grain's centre (m); `None`: 1.05 d_max above the
+    /// column's top at each check.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reinsert_height: Option<f64>,
     /// No exit for this long is a clog (s).
