@@ -13,8 +13,9 @@
 //! that holds the column, and the two coincide when that arch is the only support.
 //!
 //! For the arch: its grains in order from left to right; its span, d̄ more than
-//! |x_last − x_first| (m, and in d̄); at each inner grain the angle between the lines to its two
-//! neighbours (degrees: 180 for a straight row, below 180 bent upward as an arch);
+//! |x_last − x_first| (m, and in d̄); at each inner grain the angle from the line to the
+//! previous grain to the line to the next, counter-clockwise, in [0, 360) degrees (180 for
+//! a straight row, below 180 bent upward as an arch, above 180 bent downward: a defect);
 //! the force f = |F|/⟨|F|⟩ of each link; and the load it passes to the edges: the
 //! vertical push of its two end grains on their segments, beside the weight of the
 //! grains whose centres lie above the outlet between E_L and E_R (their ratio can exceed
@@ -63,7 +64,8 @@ pub struct Arch {
     pub span: f64,
     /// The span in d̄.
     pub span_d: f64,
-    /// At each inner grain, the angle between the lines to its two neighbours (°).
+    /// At each inner grain, the angle counter-clockwise from the line to the previous grain
+    /// to the line to the next, in [0, 360) (°): below 180 bent upward, above 180 a defect.
     pub angles_deg: Vec<f64>,
     /// f = |F|/⟨|F|⟩ of each link, left to right.
     pub forces: Vec<f64>,
@@ -114,6 +116,19 @@ pub fn outlet(segments: &[Segment], mean_diameter: f64) -> Option<Outlet> {
         right_wall: r.1,
         width_d: d / mean_diameter,
     })
+}
+
+/// The angle at `b` counter-clockwise from the line to `a` (the previous grain) to the
+/// line to `c` (the next), in [0, 360) degrees: below 180 bent upward, above 180 downward.
+pub fn inner_angle(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    let (ux, uy) = (a[0] - b[0], a[1] - b[1]);
+    let (vx, vy) = (c[0] - b[0], c[1] - b[1]);
+    let t = (ux * vy - uy * vx).atan2(ux * vx + uy * vy).to_degrees();
+    if t < 0.0 {
+        t + 360.0
+    } else {
+        t
+    }
 }
 
 /// A node of the search: its cost so far and its grain (a min-heap on cost, then index).
@@ -225,10 +240,7 @@ pub fn arches(
             .windows(3)
             .map(|w| {
                 let (a, b, c) = (&g[w[0]], &g[w[1]], &g[w[2]]);
-                let (ux, uy) = (a.x - b.x, a.y - b.y);
-                let (vx, vy) = (c.x - b.x, c.y - b.y);
-                let cos = (ux * vx + uy * vy) / (ux.hypot(uy) * vx.hypot(vy));
-                cos.clamp(-1.0, 1.0).acos().to_degrees()
+                inner_angle([a.x, a.y], [b.x, b.y], [c.x, c.y])
             })
             .collect();
         // the push of an end grain on its segment: −F_y of the force on the wall
@@ -267,6 +279,17 @@ pub fn arches(
 mod tests {
     use super::*;
     use crate::frame::{Contact, Grain};
+
+    /// Bent upward below 180°, straight 180°, bent downward above 180°.
+    #[test]
+    fn inner_angles_tell_arches_from_defects() {
+        let up = inner_angle([-1.0, -1.0], [0.0, 0.0], [1.0, -1.0]);
+        assert!((up - 90.0).abs() < 1e-12, "{up}");
+        let flat = inner_angle([-1.0, 0.0], [0.0, 0.0], [1.0, 0.0]);
+        assert!((flat - 180.0).abs() < 1e-12, "{flat}");
+        let down = inner_angle([-1.0, 1.0], [0.0, 0.0], [1.0, 1.0]);
+        assert!((down - 270.0).abs() < 1e-12, "{down}");
+    }
 
     /// Three grains bridging a gap of 2 d between two floor segments: the arch is the
     /// three, left to right, with the middle grain's angle from the geometry.
