@@ -306,6 +306,51 @@ fn the_flow_study_scripts_run_at_a_reduced_size() {
         ],
     );
     common::assert_svg(&fig);
+
+    // studies b and c, reduced: two outlets, one short run or two seeds each
+    let clog = dir.path().join("clogging");
+    let table = common::study_script(
+        "flow_study",
+        "clogging.py",
+        &[
+            bin,
+            clog.to_str().unwrap(),
+            "--grains",
+            "300",
+            "--width-d",
+            "15",
+            "--outlets",
+            "2.5,3",
+            "--time",
+            "1.0",
+        ],
+    );
+    assert!(
+        table.contains("| 2.5 |") && table.contains("| 3 |"),
+        "{table}"
+    );
+    let arches = dir.path().join("arches");
+    let asvg = dir.path().join("arches.svg");
+    let table = common::study_script(
+        "flow_study",
+        "arches.py",
+        &[
+            bin,
+            arches.to_str().unwrap(),
+            "--grains",
+            "300",
+            "--width-d",
+            "15",
+            "--outlets",
+            "2.5,3",
+            "--seeds",
+            "2",
+            "--svg",
+            asvg.to_str().unwrap(),
+        ],
+    );
+    assert!(table.contains("2 of 2"), "{table}");
+    common::assert_svg(&asvg);
 }
 
 /// The experiments' protocol: a pile settled on a whole floor segment, then a loading run
