@@ -155,10 +155,29 @@ fn a_flat_silo_clogs_with_an_arch_at_3_d_and_drains_at_12_d() {
     assert!(removed >= 1900, "only {removed} of 2000 grains drained");
 }
 
+/// Runs `cfg` on 1 and 2 threads and killed midway then resumed, in `dir`; asserts the same
+/// grains.csv, contacts.csv, outflow.csv and avalanches.csv in all three; returns the
+/// one-thread run.
+fn same_bits_on_threads_and_after_a_kill(cfg: &Path, dir: &Path) -> std::path::PathBuf {
+    let (a, b, k) = (dir.join("a"), dir.join("b"), dir.join("k"));
+    run_ok(cfg, &a, &["--threads", "1"]);
+    run_ok(cfg, &b, &["--threads", "2"]);
+    same_outputs(&a, &b);
+    common::kill_midway(cfg, &k, &a);
+    run_ok(cfg, &k, &["--resume"]);
+    same_outputs(&a, &k);
+    for f in ["outflow.csv", "avalanches.csv"] {
+        let r = |d: &Path| std::fs::read(d.join(f)).unwrap();
+        assert_eq!(r(&a), r(&b), "{f} on 1 and 2 threads");
+        assert_eq!(r(&a), r(&k), "{f} after a kill and resume");
+    }
+    a
+}
+
 /// A refilled silo (`reinsert = true`) of 600 grains, 20 d wide with D = 4 d: the same
 /// bits on 1 and 2 threads and after a SIGKILL and resume, outflow.csv and
-/// avalanches.csv included; every grain stays (ids stable), and the grains put back
-/// never overlapped another where they were put.
+/// avalanches.csv included; every grain stays (ids stable). That the grains put back
+/// overlap nothing where they are put is the unit test of `outflow.rs`.
 #[test]
 fn a_refilled_discharge_same_bits_on_threads_and_after_a_kill() {
     let dir = tempfile::tempdir().unwrap();
@@ -169,22 +188,7 @@ fn a_refilled_discharge_same_bits_on_threads_and_after_a_kill() {
         "reinsert = true\nclog_time = 0.05\n\n[time]\nstop = \"max_time\"\nmax_time = 0.6\n\n[output]\ncheckpoint_every = 0.05\n",
     );
     let cfg = write_config(dir.path(), "refill.toml", &toml);
-    let (a, b, k) = (
-        dir.path().join("a"),
-        dir.path().join("b"),
-        dir.path().join("k"),
-    );
-    run_ok(&cfg, &a, &["--threads", "1"]);
-    run_ok(&cfg, &b, &["--threads", "2"]);
-    same_outputs(&a, &b);
-    common::kill_midway(&cfg, &k, &a);
-    run_ok(&cfg, &k, &["--resume"]);
-    same_outputs(&a, &k);
-    for f in ["outflow.csv", "avalanches.csv"] {
-        let r = |d: &Path| std::fs::read(d.join(f)).unwrap();
-        assert_eq!(r(&a), r(&b), "{f} on 1 and 2 threads");
-        assert_eq!(r(&a), r(&k), "{f} after a kill and resume");
-    }
+    let a = same_bits_on_threads_and_after_a_kill(&cfg, dir.path());
     let rec = run_json(&a);
     let o = &rec["outflow"];
     assert_eq!(o["grains_present"].as_u64(), Some(600));
@@ -398,22 +402,7 @@ fn a_jet_reopens_clogs_with_the_same_bits_on_threads_and_after_a_kill() {
         "reinsert = true\nclog_time = 0.05\nunclog = \"jet\"\n\n[time]\nstop = \"max_time\"\nmax_time = 1.2\n\n[output]\ncheckpoint_every = 0.05\n",
     );
     let cfg = write_config(dir.path(), "jet.toml", &toml);
-    let (a, b, k) = (
-        dir.path().join("a"),
-        dir.path().join("b"),
-        dir.path().join("k"),
-    );
-    run_ok(&cfg, &a, &["--threads", "1"]);
-    run_ok(&cfg, &b, &["--threads", "2"]);
-    same_outputs(&a, &b);
-    common::kill_midway(&cfg, &k, &a);
-    run_ok(&cfg, &k, &["--resume"]);
-    same_outputs(&a, &k);
-    for f in ["outflow.csv", "avalanches.csv"] {
-        let r = |d: &Path| std::fs::read(d.join(f)).unwrap();
-        assert_eq!(r(&a), r(&b), "{f} on 1 and 2 threads");
-        assert_eq!(r(&a), r(&k), "{f} after a kill and resume");
-    }
+    let a = same_bits_on_threads_and_after_a_kill(&cfg, dir.path());
     let o = &run_json(&a)["outflow"];
     let (clogs, jets) = (o["clogs"].as_u64().unwrap(), o["jets"].as_u64().unwrap());
     assert!(clogs >= 2, "{clogs} clogs");
